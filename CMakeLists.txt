@@ -1,0 +1,97 @@
+cmake_minimum_required(VERSION 3.22)
+project(idmpc VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
+
+option(IDMPC_NATIVE "Compile for this machine's CPU (-march=native)" ON)
+option(IDMPC_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(IDMPC_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(IDMPC_BUILD_APPS "Build the idmpc command-line program" ON)
+
+include(GNUInstallDirs)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(URDFDOM REQUIRED IMPORTED_TARGET urdfdom)
+pkg_check_modules(TINYXML REQUIRED IMPORTED_TARGET tinyxml)
+pkg_check_modules(CONSOLE_BRIDGE REQUIRED IMPORTED_TARGET console_bridge)
+
+add_library(idmpc_warnings INTERFACE)
+target_compile_options(idmpc_warnings INTERFACE -Wall -Wextra -Wpedantic -Wno-maybe-uninitialized)
+if(IDMPC_NATIVE)
+  add_compile_options(-march=native)
+endif()
+
+set(IDMPC_INSTALL_MODEL_DIR "${CMAKE_INSTALL_FULL_DATADIR}/idmpc/models")
+
+add_library(idmpc SHARED
+  src/spatial/lie.cpp
+  src/rbd/model.cpp
+  src/rbd/data.cpp
+  src/rbd/kinematics.cpp
+  src/rbd/rnea.cpp
+  src/rbd/aba.cpp
+  src/rbd/crba.cpp
+  src/rbd/minv.cpp
+  src/rbd/configuration.cpp
+  src/rbd/urdf.cpp
+  src/rbd/builders.cpp
+)
+add_library(idmpc::idmpc ALIAS idmpc)
+target_include_directories(idmpc PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(idmpc
+  PUBLIC Eigen3::Eigen
+  PRIVATE PkgConfig::URDFDOM PkgConfig::TINYXML PkgConfig::CONSOLE_BRIDGE idmpc_warnings)
+target_compile_definitions(idmpc PRIVATE
+  IDMPC_SOURCE_MODEL_DIR="${CMAKE_CURRENT_SOURCE_DIR}/models"
+  IDMPC_INSTALL_MODEL_DIR="${IDMPC_INSTALL_MODEL_DIR}")
+set_target_properties(idmpc PROPERTIES
+  VERSION ${PROJECT_VERSION}
+  SOVERSION ${PROJECT_VERSION_MAJOR}
+  INSTALL_RPATH "${CMAKE_INSTALL_FULL_LIBDIR}")
+
+find_package(mujoco QUIET)
+if(mujoco_FOUND)
+  message(STATUS "idmpc: MuJoCo ${mujoco_VERSION} found")
+else()
+  message(STATUS "idmpc: MuJoCo not found; its tests and benchmarks are skipped")
+endif()
+
+if(IDMPC_BUILD_APPS)
+  find_package(CLI11 REQUIRED CONFIG)
+  add_subdirectory(apps)
+endif()
+if(IDMPC_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(IDMPC_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()
+
+# Installation: headers, the library, models, and an idmpcConfig.cmake for find_package(idmpc).
+install(DIRECTORY include/idmpc DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(TARGETS idmpc EXPORT idmpcTargets
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY models/ DESTINATION ${CMAKE_INSTALL_DATADIR}/idmpc/models)
+install(EXPORT idmpcTargets NAMESPACE idmpc:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/idmpc)
+include(CMakePackageConfigHelpers)
+configure_package_config_file(cmake/idmpcConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/idmpcConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/idmpc)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/idmpcConfigVersion.cmake
+  COMPATIBILITY SameMajorVersion)
+install(FILES
+  ${CMAKE_CURRENT_BINARY_DIR}/idmpcConfig.cmake
+  ${CMAKE_CURRENT_BINARY_DIR}/idmpcConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/idmpc)

@@ -1,0 +1,115 @@
+#include "idmpc/rbd/aba.hpp"
+
+#include <cassert>
+
+#include <Eigen/Cholesky>
+
+#include "idmpc/rbd/rnea.hpp"
+#include "joint_kernels.hpp"
+
+namespace idmpc {
+namespace {
+
+// Featherstone's articulated-body algorithm in local body frames, with the symbols of the book:
+// IA (data.Yaba), pA, c, U, D^-1, u. data.fext must hold the external body forces when
+// kExternal is true.
+template <bool kWorld, bool kExternal>
+void abaImpl(const Model& model, Data& data, ConstVecRef q, ConstVecRef v, ConstVecRef tau) {
+  // Pass 1: kinematics, velocity-product terms, rigid-body inertias and bias forces.
+  for (int i = 1; i < model.nbodies; ++i) {
+    const int p = model.parents[i];
+    const JointModel& j = model.joints[i];
+    const SE3& liMi = data.liMi[i] =
+        kernels::bodyPlacement(j, model.joint_placements[i], q.data());
+    if constexpr (kWorld) data.oMi[i] = p > 0 ? data.oMi[p] * liMi : liMi;
+    const Motion vj = kernels::jointMotion(j, v.data());
+    if (p > 0) {
+      data.v[i] = liMi.actInv(data.v[p]) + vj;
+      data.c[i] = data.v[i].cross(vj);
+    } else {
+      data.v[i] = vj;
+      data.c[i].setZero();
+    }
+    const Inertia& Y = model.inertias[i];
+    data.Yaba[i] = Y.matrix();
+    data.pA[i] = crossDual(data.v[i], Y * data.v[i]);
+    if constexpr (kExternal) data.pA[i] -= data.fext[i];
+  }
+  // Pass 2: articulated inertias and bias forces, leaves to root.
+  for (int i = model.nbodies - 1; i > 0; --i) {
+    const int p = model.parents[i];
+    const JointModel& j = model.joints[i];
+    const Mat6& IA = data.Yaba[i];
+    const Force& pA = data.pA[i];
+    if (j.nv == 1) {
+      const Vec6 S = model.motion_subspace.col(j.idx_v);
+      const Vec6 U = IA * S;
+      const double Dinv = 1.0 / S.dot(U);
+      const double u = tau[j.idx_v] - S.dot(pA.toVector());
+      data.U.col(j.idx_v) = U;
+      data.Dinv(0, j.idx_v) = Dinv;
+      data.u[j.idx_v] = u;
+      if (p > 0) {
+        const Mat6 Ia = IA - (U * Dinv) * U.transpose();
+        const Vec6 pa = pA.toVector() + Ia * data.c[i].toVector() + U * (Dinv * u);
+        const Mat6 A = kernels::actInvMatrix(data.liMi[i]);
+        data.Yaba[p].noalias() += A.transpose() * Ia * A;
+        data.pA[p] += data.liMi[i].act(Force(pa));
+      }
+    } else {
+      // Free-flyer: S = I, so U = IA, D = IA, and the articulated inertia passed on is zero.
+      const Eigen::Matrix<double, 6, 6> Dinv = IA.llt().solve(Mat6::Identity());
+      data.U.middleCols<6>(j.idx_v) = IA;
+      data.Dinv.middleCols<6>(j.idx_v) = Dinv;
+      data.u.segment<6>(j.idx_v) = tau.segment<6>(j.idx_v) - pA.toVector();
+      if (p > 0) {
+        // pa = pA + U D^-1 u = pA + u = tau_i (in body axes).
+        data.pA[p] += data.liMi[i].act(Force(Vec6(tau.segment<6>(j.idx_v))));
+      }
+    }
+  }
+  // Pass 3: accelerations, root to leaves.
+  const Motion minus_gravity(-model.gravity, Vec3::Zero());
+  for (int i = 1; i < model.nbodies; ++i) {
+    const int p = model.parents[i];
+    const JointModel& j = model.joints[i];
+    Motion& a = data.a_gf[i];
+    a = data.liMi[i].actInv(p > 0 ? data.a_gf[p] : minus_gravity) + data.c[i];
+    if (j.nv == 1) {
+      const double qdd =
+          data.Dinv(0, j.idx_v) * (data.u[j.idx_v] - data.U.col(j.idx_v).dot(a.toVector()));
+      data.ddq[j.idx_v] = qdd;
+      a += Motion(model.motion_subspace.col(j.idx_v) * qdd);
+    } else {
+      const Vec6 qdd = data.Dinv.middleCols<6>(j.idx_v) *
+                       (data.u.segment<6>(j.idx_v) - data.U.middleCols<6>(j.idx_v).transpose() *
+                                                         a.toVector());
+      data.ddq.segment<6>(j.idx_v) = qdd;
+      a += Motion(qdd);
+    }
+  }
+}
+
+}  // namespace
+
+const VectorX& aba(const Model& model, Data& data, ConstVecRef q, ConstVecRef v, ConstVecRef tau) {
+  assert(q.size() == model.nq && v.size() == model.nv && tau.size() == model.nv);
+  abaImpl<false, false>(model, data, q, v, tau);
+  return data.ddq;
+}
+
+const VectorX& aba(const Model& model,
+                   Data& data,
+                   ConstVecRef q,
+                   ConstVecRef v,
+                   ConstVecRef tau,
+                   const std::vector<FrameForce>& forces,
+                   ConstVecRef f) {
+  assert(q.size() == model.nq && v.size() == model.nv && tau.size() == model.nv);
+  forwardKinematics(model, data, q);
+  frameForcesToBodies(model, data, forces, f);
+  abaImpl<false, true>(model, data, q, v, tau);
+  return data.ddq;
+}
+
+}  // namespace idmpc

@@ -1,0 +1,100 @@
+#include "idmpc/rbd/configuration.hpp"
+
+#include <cmath>
+
+#include "idmpc/error.hpp"
+#include "idmpc/spatial/lie.hpp"
+
+namespace idmpc {
+
+void checkVector(ConstVecRef x, Eigen::Index size, const char* what) {
+  if (x.size() != size) fail(what, ": expected size ", size, ", got ", x.size());
+  for (Eigen::Index k = 0; k < x.size(); ++k) {
+    if (!std::isfinite(x[k])) fail(what, ": entry ", k, " is not finite (", x[k], ")");
+  }
+}
+
+void integrate(const Model& model, ConstVecRef q, ConstVecRef v, Eigen::Ref<VectorX> out) {
+  for (int i = 1; i < model.nbodies; ++i) {
+    const JointModel& j = model.joints[i];
+    if (j.kind != JointKind::FreeFlyer) {
+      out[j.idx_q] = q[j.idx_q] + v[j.idx_v];
+      continue;
+    }
+    const Eigen::Map<const Quat> quat(q.data() + j.idx_q + 3);
+    const SE3 M0(quat.normalized().toRotationMatrix(), q.segment<3>(j.idx_q));
+    const SE3 M1 = M0 * exp6(Motion(v.segment<3>(j.idx_v), v.segment<3>(j.idx_v + 3)));
+    Quat q1(M1.R);
+    // Keep the quaternion in the hemisphere of the input, so that small steps stay small.
+    if (q1.coeffs().dot(quat.coeffs()) < 0.0) q1.coeffs() *= -1.0;
+    out.segment<3>(j.idx_q) = M1.p;
+    out.segment<4>(j.idx_q + 3) = q1.normalized().coeffs();
+  }
+}
+
+VectorX integrate(const Model& model, ConstVecRef q, ConstVecRef v) {
+  VectorX out(model.nq);
+  integrate(model, q, v, out);
+  return out;
+}
+
+void difference(const Model& model, ConstVecRef q0, ConstVecRef q1, Eigen::Ref<VectorX> out) {
+  for (int i = 1; i < model.nbodies; ++i) {
+    const JointModel& j = model.joints[i];
+    if (j.kind != JointKind::FreeFlyer) {
+      out[j.idx_v] = q1[j.idx_q] - q0[j.idx_q];
+      continue;
+    }
+    const Eigen::Map<const Quat> a(q0.data() + j.idx_q + 3);
+    const Eigen::Map<const Quat> b(q1.data() + j.idx_q + 3);
+    const SE3 M0(a.normalized().toRotationMatrix(), q0.segment<3>(j.idx_q));
+    const SE3 M1(b.normalized().toRotationMatrix(), q1.segment<3>(j.idx_q));
+    const Motion nu = log6(M0.actInv(M1));
+    out.segment<3>(j.idx_v) = nu.v;
+    out.segment<3>(j.idx_v + 3) = nu.w;
+  }
+}
+
+VectorX difference(const Model& model, ConstVecRef q0, ConstVecRef q1) {
+  VectorX out(model.nv);
+  difference(model, q0, q1, out);
+  return out;
+}
+
+VectorX neutralConfiguration(const Model& model) {
+  VectorX q = VectorX::Zero(model.nq);
+  for (int i = 1; i < model.nbodies; ++i) {
+    const JointModel& j = model.joints[i];
+    if (j.kind == JointKind::FreeFlyer) q[j.idx_q + 6] = 1.0;
+  }
+  return q;
+}
+
+VectorX randomConfiguration(const Model& model, std::mt19937& rng) {
+  VectorX q = neutralConfiguration(model);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  for (int i = 1; i < model.nbodies; ++i) {
+    const JointModel& j = model.joints[i];
+    if (j.kind == JointKind::FreeFlyer) {
+      for (int k = 0; k < 3; ++k) q[j.idx_q + k] = unit(rng);
+      Vec4 quat(normal(rng), normal(rng), normal(rng), normal(rng));
+      q.segment<4>(j.idx_q + 3) = quat.normalized();
+      continue;
+    }
+    const double bound = j.kind == JointKind::Revolute ? M_PI : 1.0;
+    const double lo = std::max(model.lower_position_limit[j.idx_q], -bound);
+    const double hi = std::min(model.upper_position_limit[j.idx_q], bound);
+    q[j.idx_q] = lo + 0.5 * (unit(rng) + 1.0) * (hi - lo);
+  }
+  return q;
+}
+
+void normalizeConfiguration(const Model& model, Eigen::Ref<VectorX> q) {
+  for (int i = 1; i < model.nbodies; ++i) {
+    const JointModel& j = model.joints[i];
+    if (j.kind == JointKind::FreeFlyer) q.segment<4>(j.idx_q + 3).normalize();
+  }
+}
+
+}  // namespace idmpc

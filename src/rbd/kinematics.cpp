@@ -1,0 +1,158 @@
+#include "idmpc/rbd/kinematics.hpp"
+
+#include <cassert>
+
+#include "joint_kernels.hpp"
+
+namespace idmpc {
+
+void forwardKinematics(const Model& model, Data& data, ConstVecRef q) {
+  assert(q.size() == model.nq);
+  for (int i = 1; i < model.nbodies; ++i) {
+    const int p = model.parents[i];
+    data.liMi[i] = kernels::bodyPlacement(model.joints[i], model.joint_placements[i], q.data());
+    data.oMi[i] = p > 0 ? data.oMi[p] * data.liMi[i] : data.liMi[i];
+  }
+}
+
+void forwardKinematics(const Model& model, Data& data, ConstVecRef q, ConstVecRef v) {
+  assert(q.size() == model.nq && v.size() == model.nv);
+  for (int i = 1; i < model.nbodies; ++i) {
+    const int p = model.parents[i];
+    const JointModel& j = model.joints[i];
+    data.liMi[i] = kernels::bodyPlacement(j, model.joint_placements[i], q.data());
+    data.oMi[i] = p > 0 ? data.oMi[p] * data.liMi[i] : data.liMi[i];
+    data.v[i] = kernels::jointMotion(j, v.data());
+    if (p > 0) data.v[i] += data.liMi[i].actInv(data.v[p]);
+  }
+}
+
+void forwardKinematics(const Model& model, Data& data, ConstVecRef q, ConstVecRef v, ConstVecRef a) {
+  assert(q.size() == model.nq && v.size() == model.nv && a.size() == model.nv);
+  for (int i = 1; i < model.nbodies; ++i) {
+    const int p = model.parents[i];
+    const JointModel& j = model.joints[i];
+    data.liMi[i] = kernels::bodyPlacement(j, model.joint_placements[i], q.data());
+    data.oMi[i] = p > 0 ? data.oMi[p] * data.liMi[i] : data.liMi[i];
+    const Motion vj = kernels::jointMotion(j, v.data());
+    data.v[i] = vj;
+    data.a[i] = kernels::jointMotion(j, a.data());
+    if (p > 0) {
+      data.v[i] += data.liMi[i].actInv(data.v[p]);
+      data.a[i] += data.liMi[i].actInv(data.a[p]) + data.v[i].cross(vj);
+    }
+  }
+}
+
+void updateFramePlacements(const Model& model, Data& data) {
+  for (size_t k = 0; k < model.frames.size(); ++k) {
+    const Frame& fr = model.frames[k];
+    data.oMf[k] = fr.body > 0 ? data.oMi[fr.body] * fr.placement : fr.placement;
+  }
+}
+
+SE3 framePlacement(const Model& model, const Data& data, int frame) {
+  const Frame& fr = model.frames[frame];
+  return fr.body > 0 ? data.oMi[fr.body] * fr.placement : fr.placement;
+}
+
+namespace {
+// A motion of the body (in body axes) re-expressed for the frame in the requested axes.
+Motion expressBodyMotion(const Model& model, const Data& data, int frame, const Motion& m_body,
+                         ReferenceFrame rf) {
+  const Frame& fr = model.frames[frame];
+  if (fr.body == 0) return Motion();
+  const SE3& oMi = data.oMi[fr.body];
+  switch (rf) {
+    case ReferenceFrame::Local:
+      return fr.placement.actInv(m_body);
+    case ReferenceFrame::LocalWorldAligned: {
+      const Vec3 w = oMi.R * m_body.w;
+      const Vec3 v = oMi.R * (m_body.v + m_body.w.cross(fr.placement.p));
+      return Motion(v, w);
+    }
+    case ReferenceFrame::World:
+      return oMi.act(m_body);
+  }
+  return Motion();
+}
+}  // namespace
+
+Motion frameVelocity(const Model& model, const Data& data, int frame, ReferenceFrame rf) {
+  return expressBodyMotion(model, data, frame, data.v[model.frames[frame].body], rf);
+}
+
+Motion frameAcceleration(const Model& model, const Data& data, int frame, ReferenceFrame rf) {
+  return expressBodyMotion(model, data, frame, data.a[model.frames[frame].body], rf);
+}
+
+Motion frameClassicalAcceleration(const Model& model, const Data& data, int frame,
+                                  ReferenceFrame rf) {
+  const Frame& fr = model.frames[frame];
+  if (fr.body == 0) return Motion();
+  // In the frame's own axes: classical = spatial linear + w x v.
+  const Motion vf = fr.placement.actInv(data.v[fr.body]);
+  Motion af = fr.placement.actInv(data.a[fr.body]);
+  af.v += vf.w.cross(vf.v);
+  if (rf == ReferenceFrame::Local) return af;
+  const Mat3 oRf = data.oMi[fr.body].R * fr.placement.R;
+  return Motion(oRf * af.v, oRf * af.w);
+}
+
+void computeJointJacobians(const Model& model, Data& data, ConstVecRef q) {
+  forwardKinematics(model, data, q);
+  for (int i = 1; i < model.nbodies; ++i) {
+    const JointModel& j = model.joints[i];
+    const SE3& oMi = data.oMi[i];
+    for (int k = 0; k < j.nv; ++k) {
+      const Motion s(model.motion_subspace.col(j.idx_v + k));
+      const Motion os = oMi.act(s);
+      data.J.col(j.idx_v + k) << os.v, os.w;
+    }
+  }
+}
+
+void getFrameJacobian(const Model& model,
+                      const Data& data,
+                      int frame,
+                      ReferenceFrame rf,
+                      Eigen::Ref<Matrix6X> J) {
+  assert(J.cols() == model.nv);
+  J.setZero();
+  const Frame& fr = model.frames[frame];
+  if (fr.body == 0) return;
+  const SE3 oMf = data.oMi[fr.body] * fr.placement;
+  for (int b = fr.body; b > 0; b = model.parents[b]) {
+    const JointModel& j = model.joints[b];
+    for (int k = 0; k < j.nv; ++k) {
+      const int col = j.idx_v + k;
+      const Vec3 w = data.J.col(col).tail<3>();
+      const Vec3 v0 = data.J.col(col).head<3>();
+      switch (rf) {
+        case ReferenceFrame::World:
+          J.col(col) = data.J.col(col);
+          break;
+        case ReferenceFrame::LocalWorldAligned:
+          J.col(col).head<3>() = v0 + w.cross(oMf.p);
+          J.col(col).tail<3>() = w;
+          break;
+        case ReferenceFrame::Local:
+          J.col(col).head<3>() = oMf.R.transpose() * (v0 + w.cross(oMf.p));
+          J.col(col).tail<3>() = oMf.R.transpose() * w;
+          break;
+      }
+    }
+  }
+}
+
+void computeFrameJacobian(const Model& model,
+                          Data& data,
+                          ConstVecRef q,
+                          int frame,
+                          ReferenceFrame rf,
+                          Eigen::Ref<Matrix6X> J) {
+  computeJointJacobians(model, data, q);
+  getFrameJacobian(model, data, frame, rf, J);
+}
+
+}  // namespace idmpc

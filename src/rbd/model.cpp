@@ -1,0 +1,250 @@
+#include "idmpc/rbd/model.hpp"
+
+#include <cmath>
+#include <iomanip>
+#include <limits>
+#include <sstream>
+
+#include "idmpc/error.hpp"
+
+namespace idmpc {
+
+const char* jointKindName(JointKind kind) {
+  switch (kind) {
+    case JointKind::Revolute:
+      return "revolute";
+    case JointKind::Prismatic:
+      return "prismatic";
+    case JointKind::FreeFlyer:
+      return "free-flyer";
+  }
+  return "unknown";
+}
+
+Model::Model() {
+  parents.push_back(-1);
+  joints.emplace_back();
+  joints[0].nq = joints[0].nv = 0;
+  joint_placements.push_back(SE3::Identity());
+  inertias.push_back(Inertia::Zero());
+  joint_names.push_back("universe");
+  body_names.push_back("universe");
+  subtree_end_v.push_back(0);
+  frames.push_back(Frame{"universe", 0, SE3::Identity(), FrameKind::Fixed});
+}
+
+int Model::addBody(int parent,
+                   JointKind kind,
+                   const Vec3& axis,
+                   const SE3& parent_body_M_joint,
+                   const Inertia& inertia,
+                   const std::string& joint_name,
+                   const std::string& body_name) {
+  if (parent < 0 || parent >= nbodies) {
+    fail("Model::addBody: joint '", joint_name, "': parent body index ", parent,
+         " out of range [0, ", nbodies, ")");
+  }
+  if (hasJoint(joint_name)) fail("Model::addBody: a joint named '", joint_name, "' exists");
+  JointModel j;
+  j.kind = kind;
+  j.idx_q = nq;
+  j.idx_v = nv;
+  if (kind == JointKind::FreeFlyer) {
+    j.nq = 7;
+    j.nv = 6;
+  } else {
+    const double n = axis.norm();
+    if (!(n > 1e-9) || !std::isfinite(n)) {
+      fail("Model::addBody: joint '", joint_name, "' has a zero or non-finite axis (",
+           axis.transpose(), ")");
+    }
+    j.axis = axis / n;
+  }
+  const int id = nbodies++;
+  parents.push_back(parent);
+  joints.push_back(j);
+  joint_placements.push_back(parent_body_M_joint);
+  inertias.push_back(inertia);
+  joint_names.push_back(joint_name);
+  body_names.push_back(body_name);
+  nq += j.nq;
+  nv += j.nv;
+
+  auto grow = [](VectorX& x, int n, double value) {
+    const Eigen::Index old = x.size();
+    x.conservativeResize(n);
+    x.tail(n - old).setConstant(value);
+  };
+  const double inf = std::numeric_limits<double>::infinity();
+  grow(lower_position_limit, nq, -inf);
+  grow(upper_position_limit, nq, inf);
+  grow(velocity_limit, nv, inf);
+  grow(effort_limit, nv, inf);
+  motion_subspace.conservativeResize(6, nv);
+  if (kind == JointKind::FreeFlyer) {
+    motion_subspace.rightCols<6>().setIdentity();
+  } else {
+    motion_subspace.col(nv - 1).setZero();
+    if (kind == JointKind::Revolute) motion_subspace.col(nv - 1).tail<3>() = j.axis;
+    if (kind == JointKind::Prismatic) motion_subspace.col(nv - 1).head<3>() = j.axis;
+  }
+  for (int k = 0; k < j.nv; ++k) {
+    passive_v.push_back(kind == JointKind::FreeFlyer);
+    v_to_body.push_back(id);
+  }
+  // Subtree ends: this body's subtree ends at nv for now, and so do its ancestors' (bodies
+  // are appended depth-first in a valid order only if each new body's ancestors are the
+  // latest; recompute for all to stay correct for any insertion order).
+  subtree_end_v.push_back(nv);
+  for (int b = parent; b > 0; b = parents[b]) subtree_end_v[b] = nv;
+  for (int b = 1; b < id; ++b) {
+    bool ancestor = false;
+    for (int a = parent; a > 0; a = parents[a]) ancestor |= (a == b);
+    if (!ancestor && b != parent && subtree_end_v[b] > joints[id].idx_v) {
+      fail("Model::addBody: joint '", joint_name,
+           "' breaks the depth-first order of the tree (add each subtree contiguously)");
+    }
+  }
+
+  passive_dofs.clear();
+  actuated_dofs.clear();
+  for (int k = 0; k < nv; ++k) (passive_v[k] ? passive_dofs : actuated_dofs).push_back(k);
+
+  frames.push_back(Frame{joint_name, id, SE3::Identity(), FrameKind::Joint});
+  if (body_name != joint_name) {
+    frames.push_back(Frame{body_name, id, SE3::Identity(), FrameKind::Body});
+  }
+  return id;
+}
+
+void Model::appendInertia(int body, const Inertia& inertia) {
+  if (body < 0 || body >= nbodies) fail("Model::appendInertia: body index ", body, " out of range");
+  inertias[body] += inertia;
+}
+
+int Model::addFrame(const Frame& frame) {
+  if (hasFrame(frame.name)) fail("Model::addFrame: a frame named '", frame.name, "' exists");
+  if (frame.body < 0 || frame.body >= nbodies) {
+    fail("Model::addFrame: frame '", frame.name, "': body index ", frame.body, " out of range");
+  }
+  frames.push_back(frame);
+  return static_cast<int>(frames.size()) - 1;
+}
+
+void Model::setPassive(const std::string& joint_name) {
+  const JointModel& j = joints[jointIndex(joint_name)];
+  for (int k = 0; k < j.nv; ++k) passive_v[j.idx_v + k] = true;
+  passive_dofs.clear();
+  actuated_dofs.clear();
+  for (int k = 0; k < nv; ++k) (passive_v[k] ? passive_dofs : actuated_dofs).push_back(k);
+}
+
+void Model::setLimits(const std::string& joint_name, double lower, double upper, double velocity,
+                      double effort) {
+  const JointModel& j = joints[jointIndex(joint_name)];
+  if (j.nv != 1) fail("Model::setLimits: joint '", joint_name, "' is not a 1-dof joint");
+  if (!(lower <= upper)) {
+    fail("Model::setLimits: joint '", joint_name, "': lower limit ", lower, " > upper ", upper);
+  }
+  lower_position_limit[j.idx_q] = lower;
+  upper_position_limit[j.idx_q] = upper;
+  velocity_limit[j.idx_v] = velocity;
+  effort_limit[j.idx_v] = effort;
+}
+
+double Model::totalMass() const {
+  double m = 0.0;
+  for (int i = 1; i < nbodies; ++i) m += inertias[i].m;
+  return m;
+}
+
+bool Model::hasFrame(const std::string& name) const {
+  for (const Frame& f : frames) {
+    if (f.name == name) return true;
+  }
+  return false;
+}
+
+int Model::frameIndex(const std::string& name) const {
+  for (size_t k = 0; k < frames.size(); ++k) {
+    if (frames[k].name == name) return static_cast<int>(k);
+  }
+  std::ostringstream os;
+  os << "unknown frame '" << name << "'; the model has:";
+  for (const Frame& f : frames) os << " " << f.name;
+  throw Error(os.str());
+}
+
+bool Model::hasJoint(const std::string& name) const {
+  for (int i = 1; i < nbodies; ++i) {
+    if (joint_names[i] == name) return true;
+  }
+  return false;
+}
+
+int Model::jointIndex(const std::string& name) const {
+  for (int i = 1; i < nbodies; ++i) {
+    if (joint_names[i] == name) return i;
+  }
+  std::ostringstream os;
+  os << "unknown joint '" << name << "'; the model has:";
+  for (int i = 1; i < nbodies; ++i) os << " " << joint_names[i];
+  throw Error(os.str());
+}
+
+namespace {
+const char* frameKindName(FrameKind k) {
+  switch (k) {
+    case FrameKind::Body:
+      return "body";
+    case FrameKind::Joint:
+      return "joint";
+    case FrameKind::Fixed:
+      return "fixed";
+    case FrameKind::Operational:
+      return "operational";
+  }
+  return "?";
+}
+}  // namespace
+
+std::string Model::describe() const {
+  std::ostringstream os;
+  os << std::setprecision(6);
+  os << "nq = " << nq << ", nv = " << nv << ", bodies = " << nbodies - 1
+     << ", actuated dofs = " << nactuated() << ", passive dofs = " << npassive() << "\n";
+  os << "total mass = " << totalMass() << " kg, gravity = " << gravity.transpose() << "\n";
+  os << "tree (body: joint type [axis] q/v indices, mass):\n";
+  for (int i = 1; i < nbodies; ++i) {
+    int depth = 0;
+    for (int b = parents[i]; b > 0; b = parents[b]) ++depth;
+    const JointModel& j = joints[i];
+    os << "  " << std::string(2 * depth, ' ') << body_names[i] << ": " << joint_names[i] << " "
+       << jointKindName(j.kind);
+    if (j.kind != JointKind::FreeFlyer) os << " [" << j.axis.transpose() << "]";
+    os << " q[" << j.idx_q << ":" << j.idx_q + j.nq << ") v[" << j.idx_v << ":" << j.idx_v + j.nv
+       << ")";
+    if (passive_v[j.idx_v]) os << " passive";
+    os << ", " << inertias[i].m << " kg\n";
+  }
+  os << "passive joints:";
+  bool any = false;
+  for (int i = 1; i < nbodies; ++i) {
+    if (passive_v[joints[i].idx_v]) {
+      os << " " << joint_names[i];
+      any = true;
+    }
+  }
+  os << (any ? "\n" : " none\n");
+  os << "frames (" << frames.size() << "):\n";
+  for (const Frame& f : frames) {
+    os << "  " << f.name << " (" << frameKindName(f.kind) << ", on " << body_names[f.body];
+    if (!f.placement.p.isZero() || !f.placement.R.isIdentity()) {
+      os << ", at [" << f.placement.p.transpose() << "]";
+    }
+    os << ")\n";
+  }
+  return os.str();
+}
+
+}  // namespace idmpc
