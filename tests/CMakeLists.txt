@@ -1,1 +1,46 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
 
+# Test support: random states and the MuJoCo reference (an independent engine).
+add_library(idmpc_test_support STATIC support/random_state.cpp)
+target_include_directories(idmpc_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(idmpc_test_support PUBLIC idmpc GTest::gtest)
+if(mujoco_FOUND)
+  target_sources(idmpc_test_support PRIVATE support/mujoco_reference.cpp)
+  target_link_libraries(idmpc_test_support PUBLIC mujoco::mujoco)
+  target_compile_definitions(idmpc_test_support PUBLIC IDMPC_HAVE_MUJOCO=1)
+endif()
+
+function(idmpc_add_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE idmpc_test_support idmpc_warnings GTest::gtest_main)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()
+
+idmpc_add_test(test_spatial rbd/test_spatial.cpp)
+idmpc_add_test(test_lie rbd/test_lie.cpp)
+idmpc_add_test(test_urdf_errors rbd/test_urdf_errors.cpp)
+idmpc_add_test(test_model rbd/test_model.cpp)
+if(mujoco_FOUND)
+  idmpc_add_test(test_dynamics_mujoco rbd/test_dynamics_mujoco.cpp)
+endif()
+
+# The allocation test needs the library compiled with EIGEN_RUNTIME_NO_MALLOC, so that every
+# Eigen heap allocation inside the algorithms is checked.
+get_target_property(IDMPC_LIB_SOURCES idmpc SOURCES)
+list(TRANSFORM IDMPC_LIB_SOURCES PREPEND ${PROJECT_SOURCE_DIR}/)
+add_executable(test_no_malloc rbd/test_no_malloc.cpp support/random_state.cpp ${IDMPC_LIB_SOURCES})
+target_include_directories(test_no_malloc PRIVATE ${PROJECT_SOURCE_DIR}/include ${CMAKE_CURRENT_SOURCE_DIR})
+# Eigen checks the malloc guard with eigen_assert, so this target keeps assertions on.
+target_compile_options(test_no_malloc PRIVATE -UNDEBUG)
+target_compile_definitions(test_no_malloc PRIVATE EIGEN_RUNTIME_NO_MALLOC
+  IDMPC_SOURCE_MODEL_DIR="${PROJECT_SOURCE_DIR}/models" IDMPC_INSTALL_MODEL_DIR="${IDMPC_INSTALL_MODEL_DIR}")
+target_link_libraries(test_no_malloc PRIVATE Eigen3::Eigen PkgConfig::URDFDOM PkgConfig::TINYXML
+  PkgConfig::CONSOLE_BRIDGE GTest::gtest_main)
+gtest_discover_tests(test_no_malloc DISCOVERY_TIMEOUT 60)
+
+# The installed package must be usable by another CMake project.
+add_test(NAME install_and_find_package
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DBUILD_DIR=${PROJECT_BINARY_DIR}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/install/check_install.cmake)
+set_tests_properties(install_and_find_package PROPERTIES TIMEOUT 600)

@@ -43,7 +43,9 @@ const MatrixX& computeMinverse(const Model& model, Data& data, ConstVecRef q) {
     if (end > iv + n) {
       auto T = data.Ftmp.topLeftCorner(n, end - iv - n);
       T.noalias() = S.transpose() * data.Fminv[i].middleCols(iv + n, end - iv - n);
-      data.Minv.block(iv, iv + n, n, end - iv - n).noalias() = -Dinv * T;
+      auto row = data.Minv.block(iv, iv + n, n, end - iv - n);
+      row.noalias() = Dinv * T;
+      row = -row;
     }
     const int p = model.parents[i];
     if (p > 0) {

@@ -1,0 +1,31 @@
+# Installs idmpc into a scratch prefix and builds a small consumer with find_package(idmpc).
+set(prefix ${BUILD_DIR}/install-check/prefix)
+set(consumer_build ${BUILD_DIR}/install-check/consumer)
+file(REMOVE_RECURSE ${BUILD_DIR}/install-check)
+execute_process(COMMAND ${CMAKE_COMMAND} --install ${BUILD_DIR} --prefix ${prefix}
+                RESULT_VARIABLE rc OUTPUT_QUIET)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "cmake --install failed (${rc})")
+endif()
+foreach(f include/idmpc/rbd/rnea.hpp lib/cmake/idmpc/idmpcConfig.cmake share/idmpc/models/anymal/anymal.urdf)
+  if(NOT EXISTS ${prefix}/${f})
+    message(FATAL_ERROR "not installed: ${f}")
+  endif()
+endforeach()
+execute_process(COMMAND ${CMAKE_COMMAND} -S ${SOURCE_DIR}/tests/install/consumer -B ${consumer_build}
+                -DCMAKE_PREFIX_PATH=${prefix} -DCMAKE_BUILD_TYPE=Release
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "consumer configure failed:\n${out}\n${err}")
+endif()
+execute_process(COMMAND ${CMAKE_COMMAND} --build ${consumer_build}
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "consumer build failed:\n${out}\n${err}")
+endif()
+execute_process(COMMAND ${consumer_build}/consumer ${prefix}/share/idmpc/models/anymal/anymal.urdf
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "consumer run failed:\n${out}\n${err}")
+endif()
+message(STATUS "consumer: ${out}")

@@ -1,0 +1,5 @@
+cmake_minimum_required(VERSION 3.22)
+project(idmpc_consumer CXX)
+find_package(idmpc REQUIRED)
+add_executable(consumer main.cpp)
+target_link_libraries(consumer PRIVATE idmpc::idmpc)
