@@ -24,13 +24,18 @@ const MatrixX& crba(const Model& model, Data& data, ConstVecRef q) {
       const Force F = Y * Motion(data.J.col(j.idx_v + k));
       data.Fcrb.col(j.idx_v + k) << F.f, F.n;
     }
+    // M(I, T(i)) by 6-vector dot products (fixed size: no dynamic-product dispatch per body).
     const int end = model.subtree_end_v[i];
-    data.M.block(j.idx_v, j.idx_v, j.nv, end - j.idx_v).noalias() =
-        data.J.middleCols(j.idx_v, j.nv).transpose() * data.Fcrb.middleCols(j.idx_v, end - j.idx_v);
+    for (int r = j.idx_v; r < j.idx_v + j.nv; ++r) {
+      const Vec6 s = data.J.col(r);
+      for (int c = r; c < end; ++c) data.M(r, c) = s.dot(data.Fcrb.col(c));
+    }
     const int p = model.parents[i];
     if (p > 0) data.Ycrb[p] += Y;
   }
-  data.M.triangularView<Eigen::StrictlyLower>() = data.M.transpose();
+  for (int c = 0; c < model.nv; ++c) {
+    for (int r = c + 1; r < model.nv; ++r) data.M(r, c) = data.M(c, r);
+  }
   return data.M;
 }
 

@@ -31,11 +31,33 @@ inline Mat3 axisRotation(const Vec3& a, double c, double s) {
   return R;
 }
 
+/// Rotation about the coordinate axis k (0: x, 1: y, 2: z).
+inline Mat3 axisAlignedRotation(int k, double c, double s) {
+  Mat3 R;
+  switch (k) {
+    case 0:
+      R << 1.0, 0.0, 0.0, 0.0, c, -s, 0.0, s, c;
+      break;
+    case 1:
+      R << c, 0.0, s, 0.0, 1.0, 0.0, -s, 0.0, c;
+      break;
+    default:
+      R << c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0;
+      break;
+  }
+  return R;
+}
+
 /// liMi = parentMjoint * X_J(q): body i in its parent.
 inline SE3 bodyPlacement(const JointModel& j, const SE3& parentMjoint, const double* q) {
   switch (j.kind) {
     case JointKind::Revolute: {
-      const Mat3 Rj = axisRotation(j.axis, std::cos(q[j.idx_q]), std::sin(q[j.idx_q]));
+      const double c = std::cos(q[j.idx_q]), s = std::sin(q[j.idx_q]);
+      if (j.axis_index >= 0 && j.placement_rotation_identity) {
+        return SE3(axisAlignedRotation(j.axis_index, c, s), parentMjoint.p);
+      }
+      const Mat3 Rj = axisRotation(j.axis, c, s);
+      if (j.placement_rotation_identity) return SE3(Rj, parentMjoint.p);
       return SE3(parentMjoint.R * Rj, parentMjoint.p);
     }
     case JointKind::Prismatic:

@@ -59,7 +59,11 @@ int Model::addBody(int parent,
            axis.transpose(), ")");
     }
     j.axis = axis / n;
+    for (int k = 0; k < 3; ++k) {
+      if (j.axis == Vec3::Unit(k)) j.axis_index = k;
+    }
   }
+  j.placement_rotation_identity = parent_body_M_joint.R == Mat3::Identity();
   const int id = nbodies++;
   parents.push_back(parent);
   joints.push_back(j);

@@ -1,1 +1,471 @@
+// Every bad input of the model loaders throws idmpc::Error whose message names the
+// offending element and its value. Each case is a small URDF text; one case writes a file.
+
 #include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "idmpc/error.hpp"
+#include "idmpc/rbd/builders.hpp"
+#include "idmpc/rbd/urdf.hpp"
+
+namespace idmpc {
+namespace {
+
+// Runs f, which must throw idmpc::Error, and returns the message ("" and a failure if not).
+std::string errorMessage(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    return e.what();
+  } catch (const std::exception& e) {
+    ADD_FAILURE() << "threw a std::exception that is not idmpc::Error: " << e.what();
+    return "";
+  }
+  ADD_FAILURE() << "did not throw";
+  return "";
+}
+
+bool contains(const std::string& text, const std::string& piece) {
+  return text.find(piece) != std::string::npos;
+}
+
+#define EXPECT_MESSAGE_HAS(message, piece)                                             \
+  EXPECT_TRUE(contains((message), (piece))) << "message: \"" << (message) << "\"\n" \
+                                            << "lacks: \"" << (piece) << "\""
+
+// Pieces of URDF text.
+std::string link(const std::string& name, double mass = 1.0) {
+  return "  <link name=\"" + name + "\">\n    <inertial>\n      <mass value=\"" +
+         std::to_string(mass) +
+         "\"/>\n      <inertia ixx=\"0.01\" ixy=\"0\" ixz=\"0\" iyy=\"0.01\" iyz=\"0\" "
+         "izz=\"0.01\"/>\n    </inertial>\n  </link>\n";
+}
+std::string emptyLink(const std::string& name) { return "  <link name=\"" + name + "\"/>\n"; }
+std::string joint(const std::string& name,
+                  const std::string& type,
+                  const std::string& parent,
+                  const std::string& child,
+                  const std::string& extra = "") {
+  return "  <joint name=\"" + name + "\" type=\"" + type + "\">\n    <parent link=\"" + parent +
+         "\"/>\n    <child link=\"" + child + "\"/>\n    <origin xyz=\"0 0 0.1\" rpy=\"0 0 0\"/>\n" +
+         (type == "fixed" ? std::string() : "    <axis xyz=\"0 0 1\"/>\n") +
+         // urdfdom requires limits on revolute and prismatic joints.
+         (type == "revolute" || type == "prismatic"
+              ? "    <limit lower=\"-1\" upper=\"1\" effort=\"10\" velocity=\"2\"/>\n"
+              : std::string()) +
+         extra + "  </joint>\n";
+}
+std::string robot(const std::string& body) {
+  return "<?xml version=\"1.0\"?>\n<robot name=\"test_robot\">\n" + body + "</robot>\n";
+}
+
+Model load(const std::string& xml, const UrdfOptions& options = {}) {
+  return loadUrdfFromString(xml, options, "test.urdf");
+}
+
+// ------------------------------------------------------------------ files and XML
+
+TEST(UrdfErrors, MissingFileNamesThePath) {
+  const std::string path =
+      (std::filesystem::temp_directory_path() / "idmpc_no_such_dir_4711" / "robot.urdf").string();
+  const std::string msg = errorMessage([&] { loadUrdf(path); });
+  EXPECT_MESSAGE_HAS(msg, path);
+}
+
+TEST(UrdfErrors, MalformedXmlNamesTheLine) {
+  // Line 4 holds an attribute with no name.
+  const std::string xml =
+      "<?xml version=\"1.0\"?>\n"
+      "<robot name=\"r\">\n"
+      "  <link name=\"base\"/>\n"
+      "  <link name=\"arm\" =\"oops\"/>\n"
+      "</robot>\n";
+  const std::string msg = errorMessage([&] { load(xml); });
+  EXPECT_MESSAGE_HAS(msg, "malformed");
+  EXPECT_MESSAGE_HAS(msg, "line 4");
+  EXPECT_MESSAGE_HAS(msg, "test.urdf");  // the source
+}
+
+TEST(UrdfErrors, MalformedXmlUnclosedElement) {
+  const std::string xml = "<robot name=\"r\">\n  <link name=\"base\">\n";
+  const std::string msg = errorMessage([&] { load(xml); });
+  EXPECT_MESSAGE_HAS(msg, "malformed");
+  EXPECT_MESSAGE_HAS(msg, "line");
+}
+
+TEST(UrdfErrors, NoRobotElement) {
+  const std::string xml = "<?xml version=\"1.0\"?>\n<model name=\"r\">\n" + link("base") +
+                          "</model>\n";
+  const std::string msg = errorMessage([&] { load(xml); });
+  EXPECT_MESSAGE_HAS(msg, "<robot>");
+}
+
+// ------------------------------------------------------------------ tree structure
+
+TEST(UrdfErrors, TwoLinkLoopHasNoRoot) {
+  // Each link is the other's child: every link has a parent, so there is no root.
+  const std::string xml = robot(link("link_alpha") + link("link_beta") +
+                                joint("j_ab", "revolute", "link_alpha", "link_beta") +
+                                joint("j_ba", "revolute", "link_beta", "link_alpha"));
+  const std::string msg = errorMessage([&] { load(xml); });
+  EXPECT_TRUE(contains(msg, "loop") || contains(msg, "no root")) << msg;
+  EXPECT_MESSAGE_HAS(msg, "link_alpha");
+  EXPECT_MESSAGE_HAS(msg, "link_beta");
+}
+
+TEST(UrdfErrors, ThreeLinkLoopBesideAValidRoot) {
+  // 'base' is a valid root with a child; the three links ring_x -> ring_y -> ring_z -> ring_x
+  // form a cycle of their own (each with exactly one parent joint).
+  const std::string xml =
+      robot(link("base") + link("arm") + link("ring_x") + link("ring_y") + link("ring_z") +
+            joint("base_arm", "revolute", "base", "arm") +
+            joint("j_xy", "revolute", "ring_x", "ring_y") +
+            joint("j_yz", "revolute", "ring_y", "ring_z") +
+            joint("j_zx", "revolute", "ring_z", "ring_x"));
+  const std::string msg = errorMessage([&] { load(xml); });
+  EXPECT_MESSAGE_HAS(msg, "loop");
+  EXPECT_MESSAGE_HAS(msg, "ring_x");
+  EXPECT_MESSAGE_HAS(msg, "ring_y");
+  EXPECT_MESSAGE_HAS(msg, "ring_z");
+  EXPECT_FALSE(contains(msg, "'arm'")) << msg;  // the valid branch is not blamed
+}
+
+TEST(UrdfErrors, LoopHangingUnderTheRootIsTwoParents) {
+  // base -> ring_x, and ring_x -> ring_y -> ring_z -> ring_x: ring_x has two parent joints.
+  const std::string xml =
+      robot(link("base") + link("ring_x") + link("ring_y") + link("ring_z") +
+            joint("base_to_x", "revolute", "base", "ring_x") +
+            joint("j_xy", "revolute", "ring_x", "ring_y") +
+            joint("j_yz", "revolute", "ring_y", "ring_z") +
+            joint("j_zx", "revolute", "ring_z", "ring_x"));
+  const std::string msg = errorMessage([&] { load(xml); });
+  EXPECT_MESSAGE_HAS(msg, "two parent");
+  EXPECT_MESSAGE_HAS(msg, "ring_x");
+  EXPECT_MESSAGE_HAS(msg, "base_to_x");
+  EXPECT_MESSAGE_HAS(msg, "j_zx");
+}
+
+TEST(UrdfErrors, LinkWithTwoParents) {
+  // A diamond: base -> left -> tip and base -> right -> tip.
+  const std::string xml = robot(
+      link("base") + link("left") + link("right") + link("tip") +
+      joint("base_left", "revolute", "base", "left") +
+      joint("base_right", "revolute", "base", "right") +
+      joint("left_tip", "revolute", "left", "tip") + joint("right_tip", "revolute", "right", "tip"));
+  const std::string msg = errorMessage([&] { load(xml); });
+  EXPECT_MESSAGE_HAS(msg, "two parent");
+  EXPECT_MESSAGE_HAS(msg, "'tip'");
+  EXPECT_MESSAGE_HAS(msg, "left_tip");
+  EXPECT_MESSAGE_HAS(msg, "right_tip");
+}
+
+TEST(UrdfErrors, SeveralRoots) {
+  const std::string xml = robot(link("first_root") + link("child") + link("second_root") +
+                                joint("j", "revolute", "first_root", "child"));
+  const std::string msg = errorMessage([&] { load(xml); });
+  EXPECT_MESSAGE_HAS(msg, "root");
+  EXPECT_MESSAGE_HAS(msg, "first_root");
+  EXPECT_MESSAGE_HAS(msg, "second_root");
+  EXPECT_FALSE(contains(msg, "'child'")) << msg;
+}
+
+TEST(UrdfErrors, JointNamesUnknownChildLink) {
+  const std::string xml = robot(link("base") + joint("to_ghost", "revolute", "base", "ghost_link"));
+  const std::string msg = errorMessage([&] { load(xml); });
+  EXPECT_MESSAGE_HAS(msg, "to_ghost");
+  EXPECT_MESSAGE_HAS(msg, "ghost_link");
+  EXPECT_MESSAGE_HAS(msg, "child");
+}
+
+TEST(UrdfErrors, JointNamesUnknownParentLink) {
+  const std::string xml =
+      robot(link("base") + link("arm") + joint("from_ghost", "revolute", "ghost_parent", "arm"));
+  const std::string msg = errorMessage([&] { load(xml); });
+  EXPECT_MESSAGE_HAS(msg, "from_ghost");
+  EXPECT_MESSAGE_HAS(msg, "ghost_parent");
+}
+
+// ------------------------------------------------------------------ joint types
+
+TEST(UrdfErrors, UnknownJointType) {
+  const std::string xml = robot(link("base") + link("arm") + joint("elbow", "hinge", "base", "arm"));
+  const std::string msg = errorMessage([&] { load(xml); });
+  EXPECT_MESSAGE_HAS(msg, "'elbow'");
+  EXPECT_MESSAGE_HAS(msg, "'hinge'");
+}
+
+TEST(UrdfErrors, UnsupportedJointTypesInsideTheTree) {
+  for (const std::string type : {"floating", "planar"}) {
+    SCOPED_TRACE(type);
+    const std::string name = "odd_" + type + "_joint";
+    const std::string xml = robot(link("base") + link("arm") + joint(name, type, "base", "arm"));
+    const std::string msg = errorMessage([&] { load(xml); });
+    EXPECT_MESSAGE_HAS(msg, "'" + name + "'");
+    EXPECT_MESSAGE_HAS(msg, "'" + type + "'");
+  }
+}
+
+// ------------------------------------------------------------------ inertias
+
+TEST(UrdfErrors, NegativeMassNamesLinkAndValue) {
+  const std::string xml =
+      robot(link("base") + link("heavy_link", -2.5) + joint("j", "revolute", "base", "heavy_link"));
+  const std::string msg = errorMessage([&] { load(xml); });
+  EXPECT_MESSAGE_HAS(msg, "heavy_link");
+  EXPECT_MESSAGE_HAS(msg, "-2.5");
+  EXPECT_MESSAGE_HAS(msg, "mass");
+}
+
+TEST(UrdfErrors, NonPositiveDefiniteInertiaOnMovingBody) {
+  // Eigenvalues of diag(0.1, 0.1, -0.05): one negative.
+  const std::string bad_link =
+      "  <link name=\"wobbly_link\">\n    <inertial>\n      <mass value=\"1.5\"/>\n"
+      "      <inertia ixx=\"0.1\" ixy=\"0\" ixz=\"0\" iyy=\"0.1\" iyz=\"0\" izz=\"-0.05\"/>\n"
+      "    </inertial>\n  </link>\n";
+  const std::string xml =
+      robot(link("base") + bad_link + joint("j", "revolute", "base", "wobbly_link"));
+  const std::string msg = errorMessage([&] { load(xml); });
+  EXPECT_MESSAGE_HAS(msg, "wobbly_link");
+  EXPECT_MESSAGE_HAS(msg, "positive definite");
+}
+
+TEST(UrdfErrors, SingularInertiaWithMass) {
+  // A positive mass with a zero rotational inertia: only positive semi-definite.
+  const std::string bad_link =
+      "  <link name=\"point_link\">\n    <inertial>\n      <mass value=\"1.0\"/>\n"
+      "      <inertia ixx=\"0\" ixy=\"0\" ixz=\"0\" iyy=\"0\" iyz=\"0\" izz=\"0\"/>\n"
+      "    </inertial>\n  </link>\n";
+  const std::string xml =
+      robot(link("base") + bad_link + joint("j", "revolute", "base", "point_link"));
+  const std::string msg = errorMessage([&] { load(xml); });
+  EXPECT_MESSAGE_HAS(msg, "point_link");
+}
+
+TEST(UrdfErrors, MasslessMovingSubtree) {
+  // A revolute joint whose child has no inertial and no children: M would be singular.
+  const std::string xml =
+      robot(link("base") + emptyLink("ghost_body") + joint("spin", "revolute", "base", "ghost_body"));
+  const std::string msg = errorMessage([&] { load(xml); });
+  EXPECT_MESSAGE_HAS(msg, "ghost_body");
+  EXPECT_MESSAGE_HAS(msg, "spin");
+  EXPECT_MESSAGE_HAS(msg, "mass");
+}
+
+TEST(UrdfErrors, MasslessBodyWithMassiveChildIsAccepted) {
+  // The counterpart of the case above: a massless moving link whose subtree carries mass.
+  const std::string xml = robot(link("base") + emptyLink("carrier") + link("payload") +
+                                joint("spin", "revolute", "base", "carrier") +
+                                joint("lift", "prismatic", "carrier", "payload"));
+  const Model model = load(xml);
+  EXPECT_EQ(model.nv, 2);
+}
+
+// ------------------------------------------------------------------ names and options
+
+TEST(UrdfErrors, PassiveJointThatDoesNotExist) {
+  const std::string xml = robot(link("base") + link("arm") + joint("shoulder", "revolute", "base", "arm"));
+  UrdfOptions options;
+  options.passive_joints = {"no_such_elbow"};
+  const std::string msg = errorMessage([&] { load(xml, options); });
+  EXPECT_MESSAGE_HAS(msg, "no_such_elbow");
+  // With the right name it loads, and the joint is passive.
+  options.passive_joints = {"shoulder"};
+  const Model model = load(xml, options);
+  ASSERT_EQ(model.npassive(), 1);
+  EXPECT_EQ(model.passive_dofs[0], model.joints[model.jointIndex("shoulder")].idx_v);
+}
+
+TEST(UrdfErrors, PassiveFixedJointIsNotAMovingJoint) {
+  const std::string xml = robot(link("base") + link("arm") + link("tool") +
+                                joint("shoulder", "revolute", "base", "arm") +
+                                joint("arm_to_tool", "fixed", "arm", "tool"));
+  UrdfOptions options;
+  options.passive_joints = {"arm_to_tool"};
+  const std::string msg = errorMessage([&] { load(xml, options); });
+  EXPECT_MESSAGE_HAS(msg, "arm_to_tool");
+}
+
+TEST(ModelErrors, UnknownFrameNamesIt) {
+  const Model model = loadModel("arm");
+  const std::string msg = errorMessage([&] { model.frameIndex("nope"); });
+  EXPECT_MESSAGE_HAS(msg, "'nope'");
+  EXPECT_FALSE(model.hasFrame("nope"));
+}
+
+TEST(ModelErrors, UnknownJointNamesIt) {
+  const Model model = loadModel("odd");
+  const std::string msg = errorMessage([&] { model.jointIndex("nope_joint"); });
+  EXPECT_MESSAGE_HAS(msg, "'nope_joint'");
+  EXPECT_FALSE(model.hasJoint("nope_joint"));
+  // A fixed joint is a frame, not a moving joint.
+  EXPECT_THROW(model.jointIndex("hand_to_tool"), Error);
+}
+
+TEST(ModelErrors, LoadModelBadChainSpec) {
+  const std::string msg = errorMessage([] { loadModel("chain:x"); });
+  EXPECT_MESSAGE_HAS(msg, "chain:x");
+  EXPECT_MESSAGE_HAS(msg, "'x'");
+  EXPECT_MESSAGE_HAS(errorMessage([] { loadModel("chain:3:1:2"); }), "chain:3:1:2");
+  EXPECT_MESSAGE_HAS(errorMessage([] { loadModel("chain:"); }), "chain:");
+  EXPECT_MESSAGE_HAS(errorMessage([] { loadModel("chain:3x"); }), "3x");
+}
+
+TEST(ModelErrors, LoadModelUnknownName) {
+  const std::string msg = errorMessage([] { loadModel("banana"); });
+  EXPECT_MESSAGE_HAS(msg, "'banana'");
+}
+
+TEST(ModelErrors, BuildChainBadSizes) {
+  const std::string zero = errorMessage([] { buildChain(0); });
+  EXPECT_MESSAGE_HAS(zero, "got 0");
+  const std::string negative = errorMessage([] { buildChain(-3); });
+  EXPECT_MESSAGE_HAS(negative, "-3");
+  const std::string too_many = errorMessage([] { buildChain(4, 5); });
+  EXPECT_MESSAGE_HAS(too_many, "5");
+  EXPECT_MESSAGE_HAS(too_many, "passive");
+  EXPECT_MESSAGE_HAS(errorMessage([] { buildChain(4, -1); }), "-1");
+  // And through loadModel.
+  EXPECT_MESSAGE_HAS(errorMessage([] { loadModel("chain:4:5"); }), "5");
+}
+
+// ------------------------------------------------------------------ a valid file
+
+// base (fixed to the world, 3 kg)
+//  `- shoulder revolute -> upper (1 kg, com 0.2 along x)
+//      |- upper_to_tool fixed, at (0.5, 0, 0) -> tool (0.5 kg, com 0.1 along the tool's x)
+//      `- slide prismatic -> lower (2 kg)
+//          `- lower_to_tip fixed -> tip (massless)
+const char* kValidUrdf = R"(<?xml version="1.0"?>
+<robot name="small">
+  <link name="base">
+    <inertial><mass value="3.0"/>
+      <inertia ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.1"/></inertial>
+  </link>
+  <joint name="shoulder" type="revolute">
+    <parent link="base"/><child link="upper"/>
+    <origin xyz="0 0 0.3" rpy="0 0 0"/><axis xyz="0 1 0"/>
+    <limit lower="-1.0" upper="2.0" effort="10" velocity="3"/>
+  </joint>
+  <link name="upper">
+    <inertial><origin xyz="0.2 0 0" rpy="0 0 0"/><mass value="1.0"/>
+      <inertia ixx="0.01" ixy="0" ixz="0" iyy="0.02" iyz="0" izz="0.02"/></inertial>
+  </link>
+  <joint name="upper_to_tool" type="fixed">
+    <parent link="upper"/><child link="tool"/>
+    <origin xyz="0.5 0 0" rpy="0 0 1.5707963267948966"/>
+  </joint>
+  <link name="tool">
+    <inertial><origin xyz="0.1 0 0" rpy="0 0 0"/><mass value="0.5"/>
+      <inertia ixx="0.001" ixy="0" ixz="0" iyy="0.001" iyz="0" izz="0.001"/></inertial>
+  </link>
+  <joint name="slide" type="prismatic">
+    <parent link="upper"/><child link="lower"/>
+    <origin xyz="0.6 0 0" rpy="0 0 0"/><axis xyz="1 0 0"/>
+    <limit lower="-0.1" upper="0.4" effort="50" velocity="1"/>
+  </joint>
+  <link name="lower">
+    <inertial><mass value="2.0"/>
+      <inertia ixx="0.02" ixy="0" ixz="0" iyy="0.02" iyz="0" izz="0.02"/></inertial>
+  </link>
+  <joint name="lower_to_tip" type="fixed">
+    <parent link="lower"/><child link="tip"/>
+    <origin xyz="0.25 0 0" rpy="0 0 0"/>
+  </joint>
+  <link name="tip"/>
+</robot>
+)";
+
+TEST(UrdfValid, SmallRobotLoads) {
+  const Model model = load(kValidUrdf);
+  EXPECT_EQ(model.nq, 2);
+  EXPECT_EQ(model.nv, 2);
+  EXPECT_EQ(model.nbodies, 3);
+  EXPECT_FALSE(model.hasFreeFlyerRoot());
+  EXPECT_EQ(model.jointIndex("shoulder"), 1);
+  EXPECT_EQ(model.jointIndex("slide"), 2);
+  EXPECT_EQ(model.joints[1].kind, JointKind::Revolute);
+  EXPECT_EQ(model.joints[2].kind, JointKind::Prismatic);
+  EXPECT_EQ(model.joints[1].axis, Vec3::UnitY());
+  EXPECT_EQ(model.parents[2], 1);
+  EXPECT_DOUBLE_EQ(model.lower_position_limit[0], -1.0);
+  EXPECT_DOUBLE_EQ(model.upper_position_limit[0], 2.0);
+  EXPECT_DOUBLE_EQ(model.lower_position_limit[1], -0.1);
+  EXPECT_DOUBLE_EQ(model.upper_position_limit[1], 0.4);
+  EXPECT_EQ(model.npassive(), 0);
+  // Every link and joint is a frame, on the right body.
+  for (const std::string name : {"base", "shoulder", "upper", "upper_to_tool", "tool", "slide",
+                                  "lower", "lower_to_tip", "tip"}) {
+    EXPECT_TRUE(model.hasFrame(name)) << name;
+  }
+  const Frame& tool = model.frames[model.frameIndex("tool")];
+  EXPECT_EQ(tool.kind, FrameKind::Fixed);
+  EXPECT_EQ(tool.body, model.jointIndex("shoulder"));
+  EXPECT_LT((tool.placement.p - Vec3(0.5, 0.0, 0.0)).norm(), 1e-15);
+  EXPECT_LT((tool.placement.R * Vec3::UnitX() - Vec3::UnitY()).norm(), 1e-15);  // yaw 90 deg
+  const Frame& tip = model.frames[model.frameIndex("tip")];
+  EXPECT_EQ(tip.body, model.jointIndex("slide"));
+  EXPECT_EQ(model.frames[model.frameIndex("base")].body, 0);
+  EXPECT_EQ(model.frames[model.frameIndex("slide")].kind, FrameKind::Joint);
+  EXPECT_EQ(model.frames[model.frameIndex("lower")].kind, FrameKind::Body);
+  // The slide joint frame sits 0.6 along upper's x (no rotation).
+  EXPECT_LT((model.joint_placements[2].p - Vec3(0.6, 0.0, 0.0)).norm(), 1e-15);
+  EXPECT_LT((model.joint_placements[1].p - Vec3(0.0, 0.0, 0.3)).norm(), 1e-15);
+}
+
+TEST(UrdfValid, FixedJointMergingPreservesMass) {
+  // Fixed base: the base is welded to the world and carries no dynamics.
+  const Model fixed = load(kValidUrdf);
+  EXPECT_NEAR(fixed.totalMass(), 1.0 + 0.5 + 2.0, 1e-14);
+  const Inertia& upper = fixed.inertias[fixed.jointIndex("shoulder")];
+  EXPECT_NEAR(upper.m, 1.5, 1e-14);  // upper + tool
+  // The merged centre of mass: upper's at (0.2, 0, 0), tool's at (0.5, 0, 0) + Rz(90) (0.1, 0, 0)
+  // = (0.5, 0.1, 0).
+  const Vec3 com = (1.0 * Vec3(0.2, 0.0, 0.0) + 0.5 * Vec3(0.5, 0.1, 0.0)) / 1.5;
+  EXPECT_LT((upper.com() - com).norm(), 1e-14);
+  EXPECT_NEAR(fixed.inertias[fixed.jointIndex("slide")].m, 2.0, 1e-14);
+
+  // Free-flyer root: the base becomes a moving body and every link's mass counts.
+  UrdfOptions options;
+  options.root = RootJoint::FreeFlyer;
+  const Model floating = load(kValidUrdf, options);
+  EXPECT_EQ(floating.nq, 9);
+  EXPECT_EQ(floating.nv, 8);
+  EXPECT_TRUE(floating.hasFreeFlyerRoot());
+  EXPECT_EQ(floating.npassive(), 6);
+  EXPECT_NEAR(floating.totalMass(), 3.0 + 1.0 + 0.5 + 2.0, 1e-14);
+}
+
+TEST(UrdfValid, FileAndStringLoadTheSame) {
+  const std::filesystem::path path =
+      std::filesystem::temp_directory_path() / "idmpc_test_urdf_errors_small.urdf";
+  {
+    std::ofstream out(path);
+    out << kValidUrdf;
+  }
+  const Model from_file = loadUrdf(path.string());
+  const Model from_string = load(kValidUrdf);
+  std::filesystem::remove(path);
+  EXPECT_EQ(from_file.nq, from_string.nq);
+  EXPECT_EQ(from_file.frames.size(), from_string.frames.size());
+  EXPECT_EQ(from_file.totalMass(), from_string.totalMass());
+  // A broken file's message names the file path as its source.
+  const std::filesystem::path bad =
+      std::filesystem::temp_directory_path() / "idmpc_test_urdf_errors_bad.urdf";
+  {
+    std::ofstream out(bad);
+    out << robot(link("base") + link("arm") + joint("elbow", "hinge", "base", "arm"));
+  }
+  const std::string msg = errorMessage([&] { loadUrdf(bad.string()); });
+  std::filesystem::remove(bad);
+  EXPECT_MESSAGE_HAS(msg, bad.string());
+  EXPECT_MESSAGE_HAS(msg, "'hinge'");
+}
+
+}  // namespace
+}  // namespace idmpc

@@ -28,6 +28,8 @@ struct JointModel {
   int idx_v = 0;              // first index of the joint in v
   int nq = 1;
   int nv = 1;
+  int axis_index = -1;                      // 0, 1, 2 when axis is +x, +y, +z exactly
+  bool placement_rotation_identity = false;  // parentMjoint has no rotation
 };
 
 /// What a frame marks: a moving body's own frame, a moving joint, a link merged through a

@@ -61,12 +61,14 @@ struct Inertia {
   /// This inertia, given in frame b, expressed in frame a (aMb).
   Inertia transformedBy(const SE3& aMb) const {
     const Vec3 Rh = aMb.R * h;
-    const Mat3 RIRt = aMb.R * I * aMb.R.transpose();
-    // Parallel-axis change of reference point from b's origin to a's origin.
-    const Mat3 P = skew(aMb.p);
-    const Mat3 H = skew(Rh);
-    const Mat3 Ia = RIRt - P * H - H * P - m * P * P;
-    return Inertia(m, Rh + m * aMb.p, Ia);
+    const Vec3& p = aMb.p;
+    // Parallel-axis change of reference point from b's origin to a's origin:
+    //   I_a = R I R^T - [p]x[Rh]x - [Rh]x[p]x - m [p]x^2, with
+    //   [p]x[h]x + [h]x[p]x = p h^T + h p^T - 2 (p.h) E and [p]x^2 = p p^T - |p|^2 E.
+    Mat3 Ia = aMb.R * I * aMb.R.transpose();
+    Ia.noalias() -= p * Rh.transpose() + Rh * p.transpose() + m * (p * p.transpose());
+    Ia.diagonal().array() += 2.0 * p.dot(Rh) + m * p.squaredNorm();
+    return Inertia(m, Rh + m * p, Ia);
   }
 };
 
