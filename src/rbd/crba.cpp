@@ -28,13 +28,10 @@ const MatrixX& crba(const Model& model, Data& data, ConstVecRef q) {
     const int end = model.subtree_end_v[i];
     for (int r = j.idx_v; r < j.idx_v + j.nv; ++r) {
       const Vec6 s = data.J.col(r);
-      for (int c = r; c < end; ++c) data.M(r, c) = s.dot(data.Fcrb.col(c));
+      for (int c = r; c < end; ++c) data.M(c, r) = data.M(r, c) = s.dot(data.Fcrb.col(c));
     }
     const int p = model.parents[i];
     if (p > 0) data.Ycrb[p] += Y;
-  }
-  for (int c = 0; c < model.nv; ++c) {
-    for (int r = c + 1; r < model.nv; ++r) data.M(r, c) = data.M(c, r);
   }
   return data.M;
 }

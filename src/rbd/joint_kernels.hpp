@@ -66,6 +66,9 @@ inline SE3 bodyPlacement(const JointModel& j, const SE3& parentMjoint, const dou
       const double* qq = q + j.idx_q;
       const Eigen::Map<const Quat> quat(qq + 3);  // Eigen stores quaternions x y z w
       const Vec3 p(qq[0], qq[1], qq[2]);
+      if (j.placement_rotation_identity && parentMjoint.p.isZero(0.0)) {
+        return SE3(quat.toRotationMatrix(), p);
+      }
       return parentMjoint * SE3(quat.toRotationMatrix(), p);
     }
   }

@@ -104,6 +104,12 @@ void computeJointJacobians(const Model& model, Data& data, ConstVecRef q) {
   for (int i = 1; i < model.nbodies; ++i) {
     const JointModel& j = model.joints[i];
     const SE3& oMi = data.oMi[i];
+    if (j.kind == JointKind::Revolute) {
+      const Vec3 w = oMi.R * j.axis;
+      data.J.col(j.idx_v).head<3>() = oMi.p.cross(w);
+      data.J.col(j.idx_v).tail<3>() = w;
+      continue;
+    }
     for (int k = 0; k < j.nv; ++k) {
       const Motion s(model.motion_subspace.col(j.idx_v + k));
       const Motion os = oMi.act(s);
