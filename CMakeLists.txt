@@ -42,6 +42,7 @@ add_library(idmpc SHARED
   src/rbd/configuration.cpp
   src/rbd/urdf.cpp
   src/rbd/builders.cpp
+  src/rbd/rnea_derivatives.cpp
 )
 add_library(idmpc::idmpc ALIAS idmpc)
 target_include_directories(idmpc PUBLIC

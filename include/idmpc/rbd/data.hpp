@@ -47,6 +47,32 @@ struct Data {
   Matrix6X Ftmp;                 // Minv: a 6 x nv scratch block
   Matrix6X J;                    // frame Jacobian workspace (6 x nv)
   VectorX tmp_nv;
+
+  // Derivatives (world frame: spatial quantities at the world origin, world axes).
+  std::vector<Motion> ov;        // body velocities
+  std::vector<Motion> oa_gf;     // body accelerations with gravity (the base accelerates by -g)
+  std::vector<Motion> oa;        // body accelerations without gravity
+  std::vector<Inertia> oY;       // body inertias
+  std::vector<Force> oh;         // body momenta oY ov
+  std::vector<Force> oF;         // subtree forces (body forces minus external forces)
+  std::vector<Mat6> oBc;         // subtree sums of d(f)/d(v) operators (v x* Y - Y v x + h-cross)
+  std::vector<Mat6> oWc;         // subtree sums of the world-aligned point-force correction
+  std::vector<Force> ofext;      // external forces on each body (world)
+  Matrix6X dVdq;                 // per column c: v_parent x S_c
+  Matrix6X dAdq;                 // per column c: a_gf_parent x S_c + v_parent x dVdq_c
+  Matrix6X dAdv;                 // per column c: (v_i + v_parent) x S_c
+  Matrix6X dAdq_nog;             // dAdq without gravity (kinematics derivatives)
+  MatrixX dtau_dq;               // d rnea / d q (nv x nv, tangent coordinates)
+  MatrixX dtau_dv;               // d rnea / d v
+  MatrixX ddq_dq;                // d aba / d q
+  MatrixX ddq_dv;                // d aba / d v
+  // Vector-Jacobian products through RNEA.
+  std::vector<Motion> sigma;     // sum over ancestors-or-self of S_j w_j
+  std::vector<Force> eta;        // subtree sums of oY_i sigma_i
+  std::vector<Force> beta;       // subtree sums of B_i^T sigma_i
+  std::vector<Force> omega;      // subtree sums of the point-force correction W^T sigma
+  VectorX vjp_dq, vjp_dv, vjp_da;
+  VectorX tmp2_nv;
 };
 
 }  // namespace idmpc

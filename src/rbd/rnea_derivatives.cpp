@@ -1,0 +1,356 @@
+#include "idmpc/rbd/rnea_derivatives.hpp"
+
+#include <cassert>
+
+#include "idmpc/rbd/rnea.hpp"
+#include "joint_kernels.hpp"
+
+namespace idmpc {
+namespace {
+
+// Notation (world frame, spatial at the world origin): S_c the motion subspace column c of
+// joint k = joint(c), lambda = parent(k), v, a (a_gf with gravity) body velocities and
+// accelerations, Y body inertias, h = Y v, F subtree forces. Perturbing q_c moves every body
+// below k rigidly by S_c, which gives for every body i below k
+//   dv_i/dq_c = S_c x v_i + D_c,            D_c = v_lambda x S_c
+//   da_i/dq_c = S_c x a_i + D_c x v_i + A_c, A_c = a_lambda x S_c + v_lambda x D_c
+//   dv_i/dqd_c = S_c,  da_i/dqd_c = E_c - v_i x S_c,  E_c = (v_k + v_lambda) x S_c
+//   df_i/dq_c = S_c x* f_i + Y_i A_c + B_i D_c,  df_i/dqd_c = Y_i E_c + B_i S_c,
+//   B_i = v_i x* Y_i - Y_i v_i x + [ . x* h_i ].
+// With tau_j = S_j^T F_j and d S_j/d q_c = S_c x S_j, the S_c x* F_j terms cancel for rows j
+// below k, leaving composite sums (Ycrb, Bc) for those rows; rows above k see the whole
+// column force Phi_c = Ycrb_k A_c + Bc_k D_c + S_c x* F_k. A world-aligned point force f at
+// p adds the correction W S_c, W S_c = (w_c x f, p x (w_c x f)), because it does not rotate.
+
+inline Vec6 vec(const Motion& m) { return m.toVector(); }
+inline Vec6 vec(const Force& f) { return f.toVector(); }
+
+// The matrix of D -> D x* h (linear first).
+Mat6 forceCrossOfMomentum(const Force& h) {
+  Mat6 M = Mat6::Zero();
+  M.topRightCorner<3, 3>() = -skew(h.f);
+  M.bottomLeftCorner<3, 3>() = -skew(h.f);
+  M.bottomRightCorner<3, 3>() = -skew(h.n);
+  return M;
+}
+
+template <bool kExternal>
+void worldPass(const Model& model,
+               Data& data,
+               ConstVecRef q,
+               ConstVecRef v,
+               ConstVecRef a,
+               const std::vector<FrameForce>* forces,
+               const Eigen::Ref<const VectorX>* f) {
+  const Motion a0(-model.gravity, Vec3::Zero());
+  const Motion zero;
+  for (int i = 1; i < model.nbodies; ++i) {
+    const int p = model.parents[i];
+    const JointModel& j = model.joints[i];
+    data.liMi[i] = kernels::bodyPlacement(j, model.joint_placements[i], q.data());
+    const SE3& oMi = data.oMi[i] = p > 0 ? data.oMi[p] * data.liMi[i] : data.liMi[i];
+    const Motion& vp = p > 0 ? data.ov[p] : zero;
+    const Motion& ap = p > 0 ? data.oa[p] : zero;
+    Motion vJ, aJ;
+    for (int k = 0; k < j.nv; ++k) {
+      const int c = j.idx_v + k;
+      Motion S;
+      if (j.kind == JointKind::Revolute) {
+        S.w = oMi.R * j.axis;
+        S.v = oMi.p.cross(S.w);
+      } else {
+        S = oMi.act(Motion(model.motion_subspace.col(c)));
+      }
+      data.J.col(c) = vec(S);
+      vJ += S * v[c];
+      aJ += S * a[c];
+    }
+    data.ov[i] = vp + vJ;
+    data.oa[i] = ap + aJ + data.ov[i].cross(vJ);
+    data.oa_gf[i] = data.oa[i] + a0;
+    const Motion vsum = data.ov[i] + vp;
+    for (int k = 0; k < j.nv; ++k) {
+      const int c = j.idx_v + k;
+      const Motion S(data.J.col(c));
+      const Motion D = vp.cross(S);
+      const Motion vD = vp.cross(D);
+      data.dVdq.col(c) = vec(D);
+      data.dAdq_nog.col(c) = vec(ap.cross(S) + vD);
+      data.dAdq.col(c) = vec((ap + a0).cross(S) + vD);
+      data.dAdv.col(c) = vec(vsum.cross(S));
+    }
+    const Inertia& Y = data.oY[i] = model.inertias[i].transformedBy(oMi);
+    data.oh[i] = Y * data.ov[i];
+    data.oF[i] = Y * data.oa_gf[i] + crossDual(data.ov[i], data.oh[i]);
+  }
+  if constexpr (kExternal) {
+    for (int i = 0; i < model.nbodies; ++i) data.ofext[i].setZero();
+    int k = 0;
+    for (const FrameForce& c : *forces) {
+      const Frame& fr = model.frames[c.frame];
+      const SE3 oMf = data.oMi[fr.body] * fr.placement;
+      Force fe;
+      if (c.type == ContactType::Point) {
+        const Vec3 fw = f->segment<3>(k);
+        fe = Force(fw, oMf.p.cross(fw));
+        k += 3;
+      } else {
+        fe = oMf.act(Force(f->segment<3>(k), f->segment<3>(k + 3)));
+        k += 6;
+      }
+      data.ofext[fr.body] += fe;
+      data.oF[fr.body] -= fe;
+    }
+  }
+  for (int i = model.nbodies - 1; i > 0; --i) {
+    const JointModel& j = model.joints[i];
+    data.tau.segment(j.idx_v, j.nv).noalias() =
+        data.J.middleCols(j.idx_v, j.nv).transpose() * vec(data.oF[i]);
+    const int p = model.parents[i];
+    if (p > 0) data.oF[p] += data.oF[i];
+  }
+}
+
+// The point-force corrections W_e (see above), added to oWc of each contact's body.
+void pointForceCorrections(const Model& model, Data& data, const std::vector<FrameForce>& forces,
+                           ConstVecRef f) {
+  int k = 0;
+  for (const FrameForce& c : forces) {
+    if (c.type != ContactType::Point) {
+      k += 6;
+      continue;
+    }
+    const Frame& fr = model.frames[c.frame];
+    const Vec3 p = data.oMi[fr.body].actPoint(fr.placement.p);
+    const Mat3 Fx = skew(f.segment<3>(k));
+    Mat6& W = data.oWc[fr.body];
+    W.topRightCorner<3, 3>() -= Fx;
+    W.bottomRightCorner<3, 3>() -= skew(p) * Fx;
+    k += 3;
+  }
+}
+
+void derivativesBackward(const Model& model, Data& data, bool with_point_forces) {
+  data.dtau_dq.setZero();
+  data.dtau_dv.setZero();
+  data.M.setZero();
+  for (int i = 1; i < model.nbodies; ++i) {
+    data.Ycrb[i] = data.oY[i];
+    const Motion& vi = data.ov[i];
+    const Mat6 Y6 = data.oY[i].matrix();
+    data.oBc[i].noalias() = forceCrossMatrix(vi) * Y6;
+    data.oBc[i].noalias() -= Y6 * motionCrossMatrix(vi);
+    data.oBc[i] += forceCrossOfMomentum(data.oh[i]);
+  }
+  for (int k = model.nbodies - 1; k > 0; --k) {
+    const JointModel& jk = model.joints[k];
+    const Inertia& Yc = data.Ycrb[k];
+    const Mat6& Bc = data.oBc[k];
+    const Mat6& Wc = data.oWc[k];
+    // Columns of k, rows of the strict ancestors.
+    for (int c = jk.idx_v; c < jk.idx_v + jk.nv; ++c) {
+      const Motion S(data.J.col(c));
+      Vec6 Phi = vec(Yc * Motion(data.dAdq.col(c))) + Bc * data.dVdq.col(c) +
+                 vec(crossDual(S, data.oF[k]));
+      if (with_point_forces) Phi.noalias() += Wc * data.J.col(c);
+      const Vec6 Psi = vec(Yc * Motion(data.dAdv.col(c))) + Bc * data.J.col(c);
+      const Vec6 Gam = vec(Yc * S);
+      for (int j = model.parents[k]; j > 0; j = model.parents[j]) {
+        const JointModel& jj = model.joints[j];
+        for (int r = jj.idx_v; r < jj.idx_v + jj.nv; ++r) {
+          const auto Sr = data.J.col(r);
+          data.dtau_dq(r, c) = Sr.dot(Phi);
+          data.dtau_dv(r, c) = Sr.dot(Psi);
+          data.M(r, c) = Sr.dot(Gam);
+        }
+      }
+    }
+    // Rows of k, columns of k and of its ancestors.
+    for (int r = jk.idx_v; r < jk.idx_v + jk.nv; ++r) {
+      const Motion Sr(data.J.col(r));
+      const Vec6 yr = vec(Yc * Sr);
+      const Vec6 br = Bc.transpose() * data.J.col(r);
+      Vec6 wr = Vec6::Zero();
+      if (with_point_forces) wr.noalias() = Wc.transpose() * data.J.col(r);
+      for (int j = k; j > 0; j = model.parents[j]) {
+        const JointModel& jj = model.joints[j];
+        for (int c = jj.idx_v; c < jj.idx_v + jj.nv; ++c) {
+          double dq = yr.dot(data.dAdq.col(c)) + br.dot(data.dVdq.col(c));
+          if (with_point_forces) dq += wr.dot(data.J.col(c));
+          data.dtau_dq(r, c) = dq;
+          data.dtau_dv(r, c) = yr.dot(data.dAdv.col(c)) + br.dot(data.J.col(c));
+          data.M(r, c) = yr.dot(data.J.col(c));
+        }
+      }
+    }
+    const int p = model.parents[k];
+    if (p > 0) {
+      data.Ycrb[p] += data.Ycrb[k];
+      data.oBc[p] += data.oBc[k];
+      if (with_point_forces) data.oWc[p] += data.oWc[k];
+    }
+  }
+}
+
+}  // namespace
+
+const VectorX& computeRneaWorld(const Model& model, Data& data, ConstVecRef q, ConstVecRef v,
+                                ConstVecRef a) {
+  assert(q.size() == model.nq && v.size() == model.nv && a.size() == model.nv);
+  worldPass<false>(model, data, q, v, a, nullptr, nullptr);
+  return data.tau;
+}
+
+const VectorX& computeRneaWorld(const Model& model,
+                                Data& data,
+                                ConstVecRef q,
+                                ConstVecRef v,
+                                ConstVecRef a,
+                                const std::vector<FrameForce>& forces,
+                                ConstVecRef f) {
+  assert(q.size() == model.nq && v.size() == model.nv && a.size() == model.nv);
+  worldPass<true>(model, data, q, v, a, &forces, &f);
+  return data.tau;
+}
+
+void computeRneaDerivatives(const Model& model, Data& data, ConstVecRef q, ConstVecRef v,
+                            ConstVecRef a) {
+  computeRneaWorld(model, data, q, v, a);
+  derivativesBackward(model, data, false);
+}
+
+void computeRneaDerivatives(const Model& model,
+                            Data& data,
+                            ConstVecRef q,
+                            ConstVecRef v,
+                            ConstVecRef a,
+                            const std::vector<FrameForce>& forces,
+                            ConstVecRef f,
+                            Eigen::Ref<MatrixX> dtau_df) {
+  assert(dtau_df.rows() == model.nv && dtau_df.cols() == totalDim(forces));
+  computeRneaWorld(model, data, q, v, a, forces, f);
+  for (int i = 0; i < model.nbodies; ++i) data.oWc[i].setZero();
+  pointForceCorrections(model, data, forces, f);
+  derivativesBackward(model, data, true);
+  // d tau / d f = -J^T: the point Jacobian (world-aligned) or the frame Jacobian (local).
+  dtau_df.setZero();
+  int k = 0;
+  for (const FrameForce& c : forces) {
+    const Frame& fr = model.frames[c.frame];
+    const SE3 oMf = data.oMi[fr.body] * fr.placement;
+    for (int b = fr.body; b > 0; b = model.parents[b]) {
+      const JointModel& jb = model.joints[b];
+      for (int col = jb.idx_v; col < jb.idx_v + jb.nv; ++col) {
+        const Motion S(data.J.col(col));
+        if (c.type == ContactType::Point) {
+          dtau_df.row(col).segment<3>(k) = -(S.v + S.w.cross(oMf.p)).transpose();
+        } else {
+          const Motion Sf = oMf.actInv(S);
+          dtau_df.row(col).segment<3>(k) = -Sf.v.transpose();
+          dtau_df.row(col).segment<3>(k + 3) = -Sf.w.transpose();
+        }
+      }
+    }
+    k += contactDim(c.type);
+  }
+}
+
+namespace {
+
+// sigma_i = sum over ancestors-or-self j of S_j w_j; eta, beta, omega subtree sums (see top).
+void vjpBackward(const Model& model,
+                 Data& data,
+                 const std::vector<FrameForce>* forces,
+                 const Eigen::Ref<const VectorX>* f,
+                 ConstVecRef w,
+                 Eigen::Ref<VectorX> wdq,
+                 Eigen::Ref<VectorX> wdv,
+                 Eigen::Ref<VectorX> wda) {
+  for (int i = 1; i < model.nbodies; ++i) {
+    const int p = model.parents[i];
+    const JointModel& j = model.joints[i];
+    Motion s = p > 0 ? data.sigma[p] : Motion();
+    for (int c = j.idx_v; c < j.idx_v + j.nv; ++c) s += Motion(data.J.col(c)) * w[c];
+    data.sigma[i] = s;
+    const Inertia& Y = data.oY[i];
+    const Motion& vi = data.ov[i];
+    data.eta[i] = Y * s;
+    // B_i^T sigma = v x* (Y sigma) - Y (v x sigma) - sigma x* h.
+    data.beta[i] = crossDual(vi, data.eta[i]) - Y * vi.cross(s) - crossDual(s, data.oh[i]);
+    data.omega[i].setZero();
+  }
+  if (forces != nullptr) {
+    int k = 0;
+    for (const FrameForce& c : *forces) {
+      if (c.type == ContactType::Point) {
+        const Frame& fr = model.frames[c.frame];
+        const Vec3 p = data.oMi[fr.body].actPoint(fr.placement.p);
+        const Motion& s = data.sigma[fr.body];
+        const Vec3 fw = f->segment<3>(k);
+        // W^T sigma = (0, f x (sigma_v - p x sigma_w)).
+        data.omega[fr.body].n += fw.cross(s.v - p.cross(s.w));
+      }
+      k += contactDim(c.type);
+    }
+  }
+  for (int k = model.nbodies - 1; k > 0; --k) {
+    const JointModel& jk = model.joints[k];
+    const int p = model.parents[k];
+    const Motion sp = p > 0 ? data.sigma[p] : Motion();
+    const Vec6 eta = vec(data.eta[k]);
+    const Vec6 beta = vec(data.beta[k]);
+    const Vec6 omega = vec(data.omega[k]);
+    for (int c = jk.idx_v; c < jk.idx_v + jk.nv; ++c) {
+      const Motion S(data.J.col(c));
+      wdq[c] = eta.dot(data.dAdq.col(c)) + beta.dot(data.dVdq.col(c)) +
+               omega.dot(data.J.col(c)) + crossDual(S, data.oF[k]).dot(sp);
+      wdv[c] = eta.dot(data.dAdv.col(c)) + beta.dot(data.J.col(c));
+      wda[c] = eta.dot(data.J.col(c));
+    }
+    if (p > 0) {
+      data.eta[p] += data.eta[k];
+      data.beta[p] += data.beta[k];
+      data.omega[p] += data.omega[k];
+    }
+  }
+}
+
+}  // namespace
+
+void rneaVjp(const Model& model,
+             Data& data,
+             ConstVecRef w,
+             Eigen::Ref<VectorX> wdq,
+             Eigen::Ref<VectorX> wdv,
+             Eigen::Ref<VectorX> wda) {
+  vjpBackward(model, data, nullptr, nullptr, w, wdq, wdv, wda);
+}
+
+void rneaVjp(const Model& model,
+             Data& data,
+             const std::vector<FrameForce>& forces,
+             ConstVecRef f,
+             ConstVecRef w,
+             Eigen::Ref<VectorX> wdq,
+             Eigen::Ref<VectorX> wdv,
+             Eigen::Ref<VectorX> wda,
+             Eigen::Ref<VectorX> wdf) {
+  vjpBackward(model, data, &forces, &f, w, wdq, wdv, wda);
+  // w^T d tau / d f_k = -(J_k w)^T: the motion sigma of the frame's body, seen at the frame.
+  int k = 0;
+  for (const FrameForce& c : forces) {
+    const Frame& fr = model.frames[c.frame];
+    const Motion& s = data.sigma[fr.body];  // sigma is the world motion J w of the body
+    const SE3 oMf = data.oMi[fr.body] * fr.placement;
+    if (c.type == ContactType::Point) {
+      wdf.segment<3>(k) = -(s.v + s.w.cross(oMf.p));
+    } else {
+      const Motion sf = oMf.actInv(s);
+      wdf.segment<3>(k) = -sf.v;
+      wdf.segment<3>(k + 3) = -sf.w;
+    }
+    k += contactDim(c.type);
+  }
+}
+
+}  // namespace idmpc

@@ -1,0 +1,160 @@
+// d rnea / d(q, v, a, f) against central finite differences on the manifold, and the O(n)
+// vector-Jacobian products against w^T times the full matrices.
+
+#include <gtest/gtest.h>
+
+#include <functional>
+#include <random>
+
+#include "idmpc/rbd/builders.hpp"
+#include "idmpc/rbd/configuration.hpp"
+#include "idmpc/rbd/crba.hpp"
+#include "idmpc/rbd/rnea.hpp"
+#include "idmpc/rbd/rnea_derivatives.hpp"
+#include "support/random_state.hpp"
+
+namespace idmpc::test {
+namespace {
+
+constexpr int kStates = 50;
+constexpr double kEps = 1e-6;
+constexpr double kFdTol = 1e-6;
+
+// Central differences of g along q (+) eps e_k.
+MatrixX fdConfiguration(const Model& model, const VectorX& q,
+                        const std::function<VectorX(const VectorX&)>& g) {
+  const VectorX g0 = g(q);
+  MatrixX J(g0.size(), model.nv);
+  for (int k = 0; k < model.nv; ++k) {
+    VectorX dv = VectorX::Zero(model.nv);
+    dv[k] = kEps;
+    const VectorX gp = g(integrate(model, q, dv));
+    const VectorX gm = g(integrate(model, q, -dv));
+    J.col(k) = (gp - gm) / (2.0 * kEps);
+  }
+  return J;
+}
+
+// Central differences of g in a vector space.
+MatrixX fdVector(const VectorX& x, const std::function<VectorX(const VectorX&)>& g) {
+  const VectorX g0 = g(x);
+  MatrixX J(g0.size(), x.size());
+  for (Eigen::Index k = 0; k < x.size(); ++k) {
+    VectorX xp = x, xm = x;
+    xp[k] += kEps;
+    xm[k] -= kEps;
+    J.col(k) = (g(xp) - g(xm)) / (2.0 * kEps);
+  }
+  return J;
+}
+
+// The test's external forces: point forces at the feet for ANYmal; for the other models a
+// point force at the last frame and a surface wrench at a frame on another body.
+std::vector<FrameForce> testForces(const Model& model) {
+  std::vector<FrameForce> forces;
+  if (model.hasFrame("LF_FOOT")) {
+    for (const char* foot : {"LF_FOOT", "LH_FOOT", "RF_FOOT", "RH_FOOT"}) {
+      forces.push_back({model.frameIndex(foot), ContactType::Point});
+    }
+    return forces;
+  }
+  const int last = static_cast<int>(model.frames.size()) - 1;
+  forces.push_back({last, ContactType::Point});
+  forces.push_back({model.frameIndex(model.body_names[std::max(1, model.nbodies / 2)]),
+                    ContactType::Surface});
+  return forces;
+}
+
+class RneaDerivatives : public ::testing::TestWithParam<std::string> {
+ protected:
+  void SetUp() override { model_ = std::make_unique<Model>(loadModel(GetParam())); }
+  std::unique_ptr<Model> model_;
+};
+
+TEST_P(RneaDerivatives, MatchFiniteDifferences) {
+  const Model& model = *model_;
+  Data data(model), fd_data(model);
+  std::mt19937 rng(21);
+  for (int s = 0; s < kStates; ++s) {
+    const State x = randomState(model, rng);
+    computeRneaDerivatives(model, data, x.q, x.v, x.a);
+    auto tau = [&](const VectorX& q, const VectorX& v, const VectorX& a) -> VectorX {
+      return rnea(model, fd_data, q, v, a);
+    };
+    const MatrixX dq = fdConfiguration(model, x.q, [&](const VectorX& q) { return tau(q, x.v, x.a); });
+    const MatrixX dv = fdVector(x.v, [&](const VectorX& v) { return tau(x.q, v, x.a); });
+    ASSERT_LT(relativeError(data.dtau_dq, dq), kFdTol) << "dq, state " << s;
+    ASSERT_LT(relativeError(data.dtau_dv, dv), kFdTol) << "dv, state " << s;
+    ASSERT_LT(relativeError(data.M, crba(model, fd_data, x.q)), 1e-12) << "M, state " << s;
+    ASSERT_LT(relativeError(data.tau, tau(x.q, x.v, x.a)), 1e-12);
+  }
+}
+
+TEST_P(RneaDerivatives, WithFrameForcesMatchFiniteDifferences) {
+  const Model& model = *model_;
+  Data data(model), fd_data(model);
+  const std::vector<FrameForce> forces = testForces(model);
+  const int nf = totalDim(forces);
+  MatrixX dtau_df(model.nv, nf);
+  std::mt19937 rng(22);
+  for (int s = 0; s < kStates; ++s) {
+    const State x = randomState(model, rng);
+    const VectorX f = randomVector(nf, rng, 30.0);
+    computeRneaDerivatives(model, data, x.q, x.v, x.a, forces, f, dtau_df);
+    auto tau = [&](const VectorX& q, const VectorX& v, const VectorX& ff) -> VectorX {
+      return rnea(model, fd_data, q, v, x.a, forces, ff);
+    };
+    ASSERT_LT(relativeError(data.tau, tau(x.q, x.v, f)), 1e-12);
+    const MatrixX dq = fdConfiguration(model, x.q, [&](const VectorX& q) { return tau(q, x.v, f); });
+    const MatrixX dv = fdVector(x.v, [&](const VectorX& v) { return tau(x.q, v, f); });
+    const MatrixX df = fdVector(f, [&](const VectorX& ff) { return tau(x.q, x.v, ff); });
+    ASSERT_LT(relativeError(data.dtau_dq, dq), kFdTol) << "dq, state " << s;
+    ASSERT_LT(relativeError(data.dtau_dv, dv), kFdTol) << "dv, state " << s;
+    ASSERT_LT(relativeError(dtau_df, df), kFdTol) << "df, state " << s;
+  }
+}
+
+TEST_P(RneaDerivatives, VectorJacobianProductsEqualFullMatrices) {
+  const Model& model = *model_;
+  Data data(model), vjp_data(model);
+  const std::vector<FrameForce> forces = testForces(model);
+  const int nf = totalDim(forces);
+  MatrixX dtau_df(model.nv, nf);
+  VectorX wdq(model.nv), wdv(model.nv), wda(model.nv), wdf(nf);
+  std::mt19937 rng(23);
+  for (int s = 0; s < kStates; ++s) {
+    const State x = randomState(model, rng);
+    const VectorX w = randomVector(model.nv, rng);
+    // Without external forces.
+    computeRneaDerivatives(model, data, x.q, x.v, x.a);
+    computeRneaWorld(model, vjp_data, x.q, x.v, x.a);
+    rneaVjp(model, vjp_data, w, wdq, wdv, wda);
+    const double scale = 1.0 + w.norm();
+    ASSERT_LT((wdq - data.dtau_dq.transpose() * w).norm() / scale, 1e-10 * (1 + data.dtau_dq.norm()));
+    ASSERT_LT((wdv - data.dtau_dv.transpose() * w).norm() / scale, 1e-10 * (1 + data.dtau_dv.norm()));
+    ASSERT_LT((wda - data.M.transpose() * w).norm() / scale, 1e-10 * (1 + data.M.norm()));
+    // With external forces.
+    const VectorX f = randomVector(nf, rng, 30.0);
+    computeRneaDerivatives(model, data, x.q, x.v, x.a, forces, f, dtau_df);
+    computeRneaWorld(model, vjp_data, x.q, x.v, x.a, forces, f);
+    rneaVjp(model, vjp_data, forces, f, w, wdq, wdv, wda, wdf);
+    ASSERT_LT((wdq - data.dtau_dq.transpose() * w).norm() / scale, 1e-10 * (1 + data.dtau_dq.norm()))
+        << "state " << s;
+    ASSERT_LT((wdv - data.dtau_dv.transpose() * w).norm() / scale, 1e-10 * (1 + data.dtau_dv.norm()));
+    ASSERT_LT((wda - data.M.transpose() * w).norm() / scale, 1e-10 * (1 + data.M.norm()));
+    ASSERT_LT((wdf - dtau_df.transpose() * w).norm() / scale, 1e-10 * (1 + dtau_df.norm()));
+  }
+}
+
+std::string paramName(const ::testing::TestParamInfo<std::string>& info) {
+  std::string n = info.param;
+  for (char& c : n) {
+    if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+  }
+  return n;
+}
+
+INSTANTIATE_TEST_SUITE_P(Models, RneaDerivatives, ::testing::ValuesIn(allModelNames()), paramName);
+
+}  // namespace
+}  // namespace idmpc::test
