@@ -4,63 +4,68 @@
 
 #include <Eigen/Cholesky>
 
-#include "joint_kernels.hpp"
-
 namespace idmpc {
 
-// M^-1 by the articulated-body recursions (Carpentier, 2018), in local body frames.
-// Backward pass (leaves to root), for body i with dofs I and subtree columns T(i):
+// M^-1 by the articulated-body recursions (Carpentier, 2018), in world axes so that nothing
+// is transformed between bodies. With S_i the world motion subspace (data.J), IA_i the
+// articulated inertia, I the dofs of body i and T(i) the columns of its subtree:
+// Backward pass (leaves to root):
 //   U_i = IA_i S_i,  D_i = S_i^T U_i,
 //   Minv(I, I) = D_i^-1,   Minv(I, T(i) \ I) = -D_i^-1 S_i^T F_i(:, T(i) \ I),
-//   F_parent(:, T(i)) += X_i^* (F_i(:, T(i)) + U_i Minv(I, T(i))),
-//   IA_parent += X_i^* (IA_i - U_i D_i^-1 U_i^T) X_i.
+//   F_parent(:, T(i)) += F_i(:, T(i)) + U_i Minv(I, T(i)),
+//   IA_parent += IA_i - U_i D_i^-1 U_i^T.
 // Forward pass (root to leaves), on the columns from I on, with P the accelerations:
-//   Minv(I, :) -= D_i^-1 U_i^T X_i P_parent,   P_i = X_i P_parent + S_i Minv(I, :).
+//   Minv(I, :) -= D_i^-1 U_i^T P_parent,   P_i = P_parent + S_i Minv(I, :).
+// The upper triangle is computed, then mirrored.
 const MatrixX& computeMinverse(const Model& model, Data& data, ConstVecRef q) {
   assert(q.size() == model.nq);
   const int nv = model.nv;
-  forwardKinematics(model, data, q);
+  computeJointJacobians(model, data, q);
+  data.Minv.setZero();  // entries outside a body's subtree start at zero in the forward pass
   for (int i = 1; i < model.nbodies; ++i) {
-    data.Yaba[i] = model.inertias[i].matrix();
-    data.Fminv[i].setZero();
+    data.Yaba[i] = model.inertias[i].transformedBy(data.oMi[i]).matrix();
+    const JointModel& j = model.joints[i];
+    data.Fminv[i].middleCols(j.idx_v, model.subtree_end_v[i] - j.idx_v).setZero();
   }
-  data.Minv.setZero();
 
   for (int i = model.nbodies - 1; i > 0; --i) {
     const JointModel& j = model.joints[i];
     const int iv = j.idx_v, n = j.nv;
     const int end = model.subtree_end_v[i];
-    const auto S = model.motion_subspace.middleCols(iv, n);
-    data.U.middleCols(iv, n).noalias() = data.Yaba[i] * S;
-    if (n == 1) {
-      data.Dinv(0, iv) = 1.0 / S.col(0).dot(data.U.col(iv));
-    } else {
-      const Mat6 D = data.U.middleCols<6>(iv);  // S = I for the 6-dof free-flyer
-      data.Dinv.middleCols<6>(iv) = D.llt().solve(Mat6::Identity());
-    }
-    const auto Dinv = data.Dinv.block(0, iv, n, n);
-    data.Minv.block(iv, iv, n, n) = Dinv;
-    if (end > iv + n) {
-      auto T = data.Ftmp.topLeftCorner(n, end - iv - n);
-      T.noalias() = S.transpose() * data.Fminv[i].middleCols(iv + n, end - iv - n);
-      auto row = data.Minv.block(iv, iv + n, n, end - iv - n);
-      row.noalias() = Dinv * T;
-      row = -row;
-    }
     const int p = model.parents[i];
-    if (p > 0) {
-      const Mat6 A = kernels::actInvMatrix(data.liMi[i]);
-      auto Fi = data.Fminv[i].middleCols(iv, end - iv);
-      Fi.noalias() += data.U.middleCols(iv, n) * data.Minv.block(iv, iv, n, end - iv);
-      data.Fminv[p].middleCols(iv, end - iv).noalias() += A.transpose() * Fi;
-      Mat6 Ia = data.Yaba[i];
-      if (n == 1) {
-        Ia.noalias() -= (data.U.col(iv) * data.Dinv(0, iv)) * data.U.col(iv).transpose();
-      } else {
-        Ia.setZero();  // IA - IA IA^-1 IA
+    Matrix6X& F = data.Fminv[i];
+    if (n == 1) {
+      const Vec6 S = data.J.col(iv);
+      const Vec6 U = data.Yaba[i] * S;
+      const double Dinv = 1.0 / S.dot(U);
+      data.U.col(iv) = U;
+      data.Dinv(0, iv) = Dinv;
+      data.Minv(iv, iv) = Dinv;
+      for (int c = iv + 1; c < end; ++c) data.Minv(iv, c) = -Dinv * S.dot(F.col(c));
+      if (p > 0) {
+        Matrix6X& Fp = data.Fminv[p];
+        for (int c = iv; c < end; ++c) Fp.col(c) += F.col(c) + U * data.Minv(iv, c);
+        data.Yaba[p] += data.Yaba[i];
+        data.Yaba[p].noalias() -= (U * Dinv) * U.transpose();
       }
-      const Mat6 IaA = Ia * A;
-      data.Yaba[p].noalias() += A.transpose() * IaA;
+    } else {
+      // Free-flyer (6 dofs; its S is invertible): generic blocks.
+      const auto S = data.J.middleCols<6>(iv);
+      const Mat6 U = data.Yaba[i] * S;
+      const Mat6 D = S.transpose() * U;
+      const Mat6 Dinv = D.llt().solve(Mat6::Identity());
+      data.U.middleCols<6>(iv) = U;
+      data.Dinv.middleCols<6>(iv) = Dinv;
+      data.Minv.block<6, 6>(iv, iv) = Dinv;
+      const Mat6 DinvSt = Dinv * S.transpose();
+      for (int c = iv + 6; c < end; ++c) data.Minv.block<6, 1>(iv, c) = -DinvSt * F.col(c);
+      if (p > 0) {
+        Matrix6X& Fp = data.Fminv[p];
+        for (int c = iv; c < end; ++c) {
+          Fp.col(c) += F.col(c) + U * data.Minv.block<6, 1>(iv, c);
+        }
+        data.Yaba[p] += data.Yaba[i] - U * Dinv * U.transpose();
+      }
     }
   }
 
@@ -68,19 +73,36 @@ const MatrixX& computeMinverse(const Model& model, Data& data, ConstVecRef q) {
     const JointModel& j = model.joints[i];
     const int iv = j.idx_v, n = j.nv;
     const int p = model.parents[i];
-    auto Pi = data.Fminv[i].rightCols(nv - iv);
-    if (p > 0) {
-      const Mat6 A = kernels::actInvMatrix(data.liMi[i]);
-      Pi.noalias() = A * data.Fminv[p].rightCols(nv - iv);
-      auto T = data.Ftmp.topLeftCorner(n, nv - iv);
-      T.noalias() = data.U.middleCols(iv, n).transpose() * Pi;
-      data.Minv.block(iv, iv, n, nv - iv).noalias() -= data.Dinv.block(0, iv, n, n) * T;
+    Matrix6X& P = data.Fminv[i];
+    if (n == 1) {
+      const Vec6 S = data.J.col(iv);
+      if (p > 0) {
+        const Matrix6X& Pp = data.Fminv[p];
+        const Vec6 DU = data.Dinv(0, iv) * data.U.col(iv);
+        for (int c = iv; c < nv; ++c) {
+          data.Minv(iv, c) -= DU.dot(Pp.col(c));
+          P.col(c) = Pp.col(c) + S * data.Minv(iv, c);
+        }
+      } else {
+        for (int c = iv; c < nv; ++c) P.col(c) = S * data.Minv(iv, c);
+      }
     } else {
-      Pi.setZero();
+      const auto S = data.J.middleCols<6>(iv);
+      if (p > 0) {
+        const Matrix6X& Pp = data.Fminv[p];
+        const Mat6 DUt = data.Dinv.middleCols<6>(iv) * data.U.middleCols<6>(iv).transpose();
+        for (int c = iv; c < nv; ++c) {
+          data.Minv.block<6, 1>(iv, c) -= DUt * Pp.col(c);
+          P.col(c) = Pp.col(c) + S * data.Minv.block<6, 1>(iv, c);
+        }
+      } else {
+        for (int c = iv; c < nv; ++c) P.col(c) = S * data.Minv.block<6, 1>(iv, c);
+      }
     }
-    Pi.noalias() += model.motion_subspace.middleCols(iv, n) * data.Minv.block(iv, iv, n, nv - iv);
   }
-  data.Minv.triangularView<Eigen::StrictlyLower>() = data.Minv.transpose();
+  for (int c = 0; c < nv; ++c) {
+    for (int r = c + 1; r < nv; ++r) data.Minv(r, c) = data.Minv(c, r);
+  }
   return data.Minv;
 }
 

@@ -84,14 +84,16 @@ Mat3 exp3(const Vec3& w) {
 
 Vec3 log3(const Mat3& R) {
   const double c = std::clamp(0.5 * (R.trace() - 1.0), -1.0, 1.0);
-  const double t = std::acos(c);
   const Vec3 axis_sin(R(2, 1) - R(1, 2), R(0, 2) - R(2, 0), R(1, 0) - R(0, 1));  // 2 sin t u
+  const double s = 0.5 * axis_sin.norm();
+  // atan2 keeps the angle accurate where acos(c) or asin(s) alone would lose digits.
+  const double t = std::atan2(s, c);
   if (t < 1e-4) {
-    // sin t / t ~ 1 - t^2/6.
-    return 0.5 * axis_sin / (1.0 - t * t / 6.0);
+    // t / sin t ~ 1 + t^2/6.
+    return 0.5 * axis_sin * (1.0 + t * t / 6.0);
   }
   if (M_PI - t > 1e-4) {
-    return axis_sin * (t / (2.0 * std::sin(t)));
+    return axis_sin * (t / (2.0 * s));
   }
   // Near pi: recover the axis from the symmetric part R + R^T = 2 cos t E + 2 (1 - cos t) u u^T.
   const Mat3 S = 0.5 * (R + R.transpose()) - c * Mat3::Identity();

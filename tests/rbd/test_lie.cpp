@@ -299,8 +299,8 @@ TEST(Jexp3, IsTheRightJacobian) {
 TEST(Jlog3, InvertsJexp3) {
   std::mt19937 rng(113);
   for (const Vec3& x : jacobianPoints3(rng)) {
-    EXPECT_LT(relativeError(Jlog3(x) * Jexp3(x), Mat3::Identity()), 1e-12)
-        << "x = " << x.transpose();
+    const Mat3 product = Jlog3(x) * Jexp3(x);
+    EXPECT_LT(relativeError(product, Mat3::Identity()), 1e-12) << "x = " << x.transpose();
   }
 }
 

@@ -292,7 +292,7 @@ TEST(UrdfErrors, PassiveFixedJointIsNotAMovingJoint) {
 }
 
 TEST(ModelErrors, UnknownFrameNamesIt) {
-  const Model model = loadModel("arm");
+  const Model model = loadModel("odd");  // loaded from a URDF file
   const std::string msg = errorMessage([&] { model.frameIndex("nope"); });
   EXPECT_MESSAGE_HAS(msg, "'nope'");
   EXPECT_FALSE(model.hasFrame("nope"));
