@@ -43,6 +43,8 @@ add_library(idmpc SHARED
   src/rbd/urdf.cpp
   src/rbd/builders.cpp
   src/rbd/rnea_derivatives.cpp
+  src/rbd/aba_derivatives.cpp
+  src/rbd/frame_derivatives.cpp
 )
 add_library(idmpc::idmpc ALIAS idmpc)
 target_include_directories(idmpc PUBLIC

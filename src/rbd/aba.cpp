@@ -13,7 +13,7 @@ namespace {
 // Featherstone's articulated-body algorithm in local body frames, with the symbols of the book:
 // IA (data.Yaba), pA, c, U, D^-1, u. data.fext must hold the external body forces when
 // kExternal is true.
-template <bool kWorld, bool kExternal>
+template <bool kGravity, bool kExternal>
 void abaImpl(const Model& model, Data& data, ConstVecRef q, ConstVecRef v, ConstVecRef tau) {
   // Pass 1: kinematics, velocity-product terms, rigid-body inertias and bias forces.
   for (int i = 1; i < model.nbodies; ++i) {
@@ -21,7 +21,6 @@ void abaImpl(const Model& model, Data& data, ConstVecRef q, ConstVecRef v, Const
     const JointModel& j = model.joints[i];
     const SE3& liMi = data.liMi[i] =
         kernels::bodyPlacement(j, model.joint_placements[i], q.data());
-    if constexpr (kWorld) data.oMi[i] = p > 0 ? data.oMi[p] * liMi : liMi;
     const Motion vj = kernels::jointMotion(j, v.data());
     if (p > 0) {
       data.v[i] = liMi.actInv(data.v[p]) + vj;
@@ -69,7 +68,7 @@ void abaImpl(const Model& model, Data& data, ConstVecRef q, ConstVecRef v, Const
     }
   }
   // Pass 3: accelerations, root to leaves.
-  const Motion minus_gravity(-model.gravity, Vec3::Zero());
+  const Motion minus_gravity(kGravity ? Vec3(-model.gravity) : Vec3(Vec3::Zero()), Vec3::Zero());
   for (int i = 1; i < model.nbodies; ++i) {
     const int p = model.parents[i];
     const JointModel& j = model.joints[i];
@@ -94,7 +93,7 @@ void abaImpl(const Model& model, Data& data, ConstVecRef q, ConstVecRef v, Const
 
 const VectorX& aba(const Model& model, Data& data, ConstVecRef q, ConstVecRef v, ConstVecRef tau) {
   assert(q.size() == model.nq && v.size() == model.nv && tau.size() == model.nv);
-  abaImpl<false, false>(model, data, q, v, tau);
+  abaImpl<true, false>(model, data, q, v, tau);
   return data.ddq;
 }
 
@@ -108,7 +107,14 @@ const VectorX& aba(const Model& model,
   assert(q.size() == model.nq && v.size() == model.nv && tau.size() == model.nv);
   forwardKinematics(model, data, q);
   frameForcesToBodies(model, data, forces, f);
-  abaImpl<false, true>(model, data, q, v, tau);
+  abaImpl<true, true>(model, data, q, v, tau);
+  return data.ddq;
+}
+
+const VectorX& minvTimes(const Model& model, Data& data, ConstVecRef q, ConstVecRef w) {
+  assert(q.size() == model.nq && w.size() == model.nv);
+  data.tmp2_nv.setZero();
+  abaImpl<false, false>(model, data, q, data.tmp2_nv, w);
   return data.ddq;
 }
 

@@ -98,3 +98,93 @@ void normalizeConfiguration(const Model& model, Eigen::Ref<VectorX> q) {
 }
 
 }  // namespace idmpc
+
+namespace idmpc {
+namespace {
+
+SE3 freeFlyerPlacement(ConstVecRef q, int idx_q) {
+  const Eigen::Map<const Quat> quat(q.data() + idx_q + 3);
+  return SE3(quat.normalized().toRotationMatrix(), q.segment<3>(idx_q));
+}
+
+// nu = log6(M0^-1 M1) of a free-flyer.
+Motion freeFlyerDifference(ConstVecRef q0, ConstVecRef q1, int idx_q) {
+  return log6(freeFlyerPlacement(q0, idx_q).actInv(freeFlyerPlacement(q1, idx_q)));
+}
+
+// Writes the per-joint blocks of a block-diagonal Jacobian: `scalar` on 1-dof joints and
+// block(j) (6x6) on free-flyers.
+template <typename Block>
+void blockDiagonal(const Model& model, double scalar, Eigen::Ref<MatrixX> J, Block&& block) {
+  J.setZero();
+  for (int i = 1; i < model.nbodies; ++i) {
+    const JointModel& j = model.joints[i];
+    if (j.kind == JointKind::FreeFlyer) {
+      J.block<6, 6>(j.idx_v, j.idx_v) = block(j);
+    } else {
+      J(j.idx_v, j.idx_v) = scalar;
+    }
+  }
+}
+
+}  // namespace
+
+void dIntegrateDq(const Model& model, ConstVecRef, ConstVecRef v, Eigen::Ref<MatrixX> J) {
+  blockDiagonal(model, 1.0, J, [&](const JointModel& j) {
+    return exp6(-v.segment<6>(j.idx_v)).toActionMatrix();
+  });
+}
+
+void dIntegrateDv(const Model& model, ConstVecRef, ConstVecRef v, Eigen::Ref<MatrixX> J) {
+  blockDiagonal(model, 1.0, J, [&](const JointModel& j) {
+    return Jexp6(Vec6(v.segment<6>(j.idx_v)));
+  });
+}
+
+void dDifferenceDq0(const Model& model, ConstVecRef q0, ConstVecRef q1, Eigen::Ref<MatrixX> J) {
+  blockDiagonal(model, -1.0, J, [&](const JointModel& j) {
+    return Mat6(-Jlog6(-freeFlyerDifference(q0, q1, j.idx_q)));
+  });
+}
+
+void dDifferenceDq1(const Model& model, ConstVecRef q0, ConstVecRef q1, Eigen::Ref<MatrixX> J) {
+  blockDiagonal(model, 1.0, J, [&](const JointModel& j) {
+    return Jlog6(freeFlyerDifference(q0, q1, j.idx_q));
+  });
+}
+
+void dDifferenceDq1InverseTransposeTimes(const Model& model,
+                                         ConstVecRef q0,
+                                         ConstVecRef q1,
+                                         ConstVecRef x,
+                                         Eigen::Ref<VectorX> out) {
+  for (int i = 1; i < model.nbodies; ++i) {
+    const JointModel& j = model.joints[i];
+    if (j.kind != JointKind::FreeFlyer) {
+      out[j.idx_v] = x[j.idx_v];
+      continue;
+    }
+    // Dp = Jlog6(nu) = Jexp6(nu)^-1, so Dp^-T x = Jexp6(nu)^T x.
+    const Vec6 xi = x.segment<6>(j.idx_v);
+    out.segment<6>(j.idx_v) = Jexp6(freeFlyerDifference(q0, q1, j.idx_q)).transpose() * xi;
+  }
+}
+
+void dDifferenceDq0TransposeTimes(const Model& model,
+                                  ConstVecRef q0,
+                                  ConstVecRef q1,
+                                  ConstVecRef x,
+                                  Eigen::Ref<VectorX> out) {
+  for (int i = 1; i < model.nbodies; ++i) {
+    const JointModel& j = model.joints[i];
+    if (j.kind != JointKind::FreeFlyer) {
+      out[j.idx_v] = -x[j.idx_v];
+      continue;
+    }
+    const Vec6 xi = x.segment<6>(j.idx_v);
+    out.segment<6>(j.idx_v) =
+        -(Jlog6(-freeFlyerDifference(q0, q1, j.idx_q)).transpose() * xi);
+  }
+}
+
+}  // namespace idmpc

@@ -10,6 +10,9 @@
 #include <random>
 
 #include "idmpc/rbd/aba.hpp"
+#include "idmpc/rbd/aba_derivatives.hpp"
+#include "idmpc/rbd/frame_derivatives.hpp"
+#include "idmpc/rbd/rnea_derivatives.hpp"
 #include "idmpc/rbd/builders.hpp"
 #include "idmpc/rbd/configuration.hpp"
 #include "idmpc/rbd/crba.hpp"
@@ -49,6 +52,13 @@ TEST_P(NoMalloc, AlgorithmsDoNotAllocate) {
   VectorX q_out(model.nq), v_out(model.nv);
   const int frame = static_cast<int>(model.frames.size()) - 1;
 
+  const int nf = totalDim(forces);
+  MatrixX dtau_df(model.nv, nf), Jq(model.nv, model.nv);
+  VectorX wdq(model.nv), wdv(model.nv), wda(model.nv), wdf(nf);
+  Matrix3X d3a(3, model.nv), d3b(3, model.nv), d3c(3, model.nv), d3d(3, model.nv);
+  Matrix6X d6a(6, model.nv), d6b(6, model.nv), d6c(6, model.nv), d6d(6, model.nv);
+  const VectorX w = randomVector(model.nv, rng);
+
   const long news_before = g_news.load();
   Eigen::internal::set_is_malloc_allowed(false);
   rnea(model, data, s.q, s.v, s.a);
@@ -66,6 +76,28 @@ TEST_P(NoMalloc, AlgorithmsDoNotAllocate) {
   computeFrameJacobian(model, data, s.q, frame, ReferenceFrame::LocalWorldAligned, J);
   integrate(model, s.q, s.v, q_out);
   difference(model, s.q, q_out, v_out);
+  computeRneaDerivatives(model, data, s.q, s.v, s.a);
+  computeRneaDerivatives(model, data, s.q, s.v, s.a, forces, f, dtau_df);
+  computeAbaDerivatives(model, data, s.q, s.v, s.tau);
+  computeAbaDerivatives(model, data, s.q, s.v, s.tau, forces, f, dtau_df);
+  computeRneaWorld(model, data, s.q, s.v, s.a);
+  rneaVjp(model, data, w, wdq, wdv, wda);
+  computeRneaWorld(model, data, s.q, s.v, s.a, forces, f);
+  rneaVjp(model, data, forces, f, w, wdq, wdv, wda, wdf);
+  abaVjp(model, data, s.q, s.v, s.tau, w, wdq, wdv, wda);
+  abaVjp(model, data, s.q, s.v, s.tau, forces, f, w, wdq, wdv, wda, wdf);
+  minvTimes(model, data, s.q, w);
+  computeKinematicsWorld(model, data, s.q, s.v, s.a);
+  framePointDerivatives(model, data, frame, d3a, d3b, d3c, d3d);
+  framePointVjp(model, data, frame, Vec3(1.0, 2.0, 3.0), 400.0, 20.0, 1.0, wdq, wdv, wda);
+  frameSurfaceDerivatives(model, data, frame, d6a, d6b, d6c, d6d);
+  frameSurfaceVjp(model, data, frame, Vec6::Ones(), 400.0, 20.0, 1.0, wdq, wdv, wda);
+  dIntegrateDq(model, s.q, s.v, Jq);
+  dIntegrateDv(model, s.q, s.v, Jq);
+  dDifferenceDq0(model, s.q, q_out, Jq);
+  dDifferenceDq1(model, s.q, q_out, Jq);
+  dDifferenceDq1InverseTransposeTimes(model, s.q, q_out, w, wdq);
+  dDifferenceDq0TransposeTimes(model, s.q, q_out, w, wdq);
   Eigen::internal::set_is_malloc_allowed(true);
   EXPECT_EQ(g_news.load(), news_before) << "operator new was called inside an algorithm";
 }

@@ -22,4 +22,8 @@ const VectorX& aba(const Model& model,
                    const std::vector<FrameForce>& forces,
                    ConstVecRef f);
 
+/// M(q)^-1 w in O(n), by the articulated-body recursions without velocity and gravity.
+/// Returns data.ddq (overwritten). q: nq, w: nv.
+const VectorX& minvTimes(const Model& model, Data& data, ConstVecRef q, ConstVecRef w);
+
 }  // namespace idmpc

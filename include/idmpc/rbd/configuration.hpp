@@ -32,3 +32,32 @@ void normalizeConfiguration(const Model& model, Eigen::Ref<VectorX> q);
 void checkVector(ConstVecRef x, Eigen::Index size, const char* what);
 
 }  // namespace idmpc
+
+namespace idmpc {
+
+// Jacobians of integrate and difference in tangent coordinates (right perturbations
+// q (+) eps e_k, the same as the derivatives of the dynamics). For vector-space joints they
+// are +-identity blocks; for a free-flyer (SE(3), nu = v or the difference):
+//   d (q (+) v) / d q = Ad(exp6(-v)),  d (q (+) v) / d v = Jexp6(v),
+//   d (q1 (-) q0) / d q1 = Jlog6(nu),   d (q1 (-) q0) / d q0 = -Jlog6(-nu).
+// J: nv x nv, overwritten.
+void dIntegrateDq(const Model& model, ConstVecRef q, ConstVecRef v, Eigen::Ref<MatrixX> J);
+void dIntegrateDv(const Model& model, ConstVecRef q, ConstVecRef v, Eigen::Ref<MatrixX> J);
+void dDifferenceDq0(const Model& model, ConstVecRef q0, ConstVecRef q1, Eigen::Ref<MatrixX> J);
+void dDifferenceDq1(const Model& model, ConstVecRef q0, ConstVecRef q1, Eigen::Ref<MatrixX> J);
+
+// The products the costate recursion needs, block by block in O(nv), without nv x nv
+// matrices: with Dp = d (q1 (-) q0)/d q1 and Dm = d (q1 (-) q0)/d q0,
+//   out = Dp^-T x   and   out = Dm^T x.   x, out: nv (out may alias x).
+void dDifferenceDq1InverseTransposeTimes(const Model& model,
+                                         ConstVecRef q0,
+                                         ConstVecRef q1,
+                                         ConstVecRef x,
+                                         Eigen::Ref<VectorX> out);
+void dDifferenceDq0TransposeTimes(const Model& model,
+                                  ConstVecRef q0,
+                                  ConstVecRef q1,
+                                  ConstVecRef x,
+                                  Eigen::Ref<VectorX> out);
+
+}  // namespace idmpc

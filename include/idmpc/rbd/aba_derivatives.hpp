@@ -1,0 +1,53 @@
+#pragma once
+
+// Derivatives of forward dynamics ddq = FD(q, v, tau, f), from those of inverse dynamics:
+// with a = FD(q, v, tau, f), d FD / d x = -M^-1 d ID / d x for x in (q, v, f) and
+// d FD / d tau = M^-1 (Carpentier and Mansard, 2018).
+
+#include <vector>
+
+#include "idmpc/rbd/contact.hpp"
+#include "idmpc/rbd/data.hpp"
+#include "idmpc/rbd/kinematics.hpp"
+#include "idmpc/rbd/model.hpp"
+
+namespace idmpc {
+
+/// data.ddq_dq, data.ddq_dv, data.Minv (= d ddq / d tau), and data.ddq. q: nq, v, tau: nv.
+void computeAbaDerivatives(const Model& model, Data& data, ConstVecRef q, ConstVecRef v,
+                           ConstVecRef tau);
+/// The same with external forces at frames; also d ddq / d f (nv x dim f) into ddq_df.
+void computeAbaDerivatives(const Model& model,
+                           Data& data,
+                           ConstVecRef q,
+                           ConstVecRef v,
+                           ConstVecRef tau,
+                           const std::vector<FrameForce>& forces,
+                           ConstVecRef f,
+                           Eigen::Ref<MatrixX> ddq_df);
+
+/// O(n) vector-Jacobian products of forward dynamics: w^T d FD/dq, w^T d FD/dv, w^T d FD/dtau
+/// (= (M^-1 w)^T), through z = M^-1 w and the RNEA products at a = FD. Also fills data.ddq.
+void abaVjp(const Model& model,
+            Data& data,
+            ConstVecRef q,
+            ConstVecRef v,
+            ConstVecRef tau,
+            ConstVecRef w,
+            Eigen::Ref<VectorX> wdq,
+            Eigen::Ref<VectorX> wdv,
+            Eigen::Ref<VectorX> wdtau);
+void abaVjp(const Model& model,
+            Data& data,
+            ConstVecRef q,
+            ConstVecRef v,
+            ConstVecRef tau,
+            const std::vector<FrameForce>& forces,
+            ConstVecRef f,
+            ConstVecRef w,
+            Eigen::Ref<VectorX> wdq,
+            Eigen::Ref<VectorX> wdv,
+            Eigen::Ref<VectorX> wdtau,
+            Eigen::Ref<VectorX> wdf);
+
+}  // namespace idmpc

@@ -1,0 +1,237 @@
+#include "idmpc/rbd/frame_derivatives.hpp"
+
+#include "joint_kernels.hpp"
+
+namespace idmpc {
+
+// With V = (nu, w) and A = (alpha, dw) the body's world velocity and acceleration (spatial,
+// at the world origin), a point p of the body has pdot = nu + w x p and
+// pddot = alpha + dw x p + w x pdot. For a column c that moves the body, with S_c its world
+// motion, dV/dq_c = S_c x V + D_c and dA/dq_c = S_c x A + D_c x V + A_c (see
+// rnea_derivatives.cpp), dV/dv_c = S_c, dA/dv_c = E_c - V x S_c, dA/da_c = S_c, and
+// dp/dq_c = nu_c + w_c x p.
+
+void computeKinematicsWorld(const Model& model, Data& data, ConstVecRef q, ConstVecRef v,
+                            ConstVecRef a) {
+  const Motion a0(-model.gravity, Vec3::Zero());
+  const Motion zero;
+  for (int i = 1; i < model.nbodies; ++i) {
+    const int p = model.parents[i];
+    const JointModel& j = model.joints[i];
+    data.liMi[i] = kernels::bodyPlacement(j, model.joint_placements[i], q.data());
+    const SE3& oMi = data.oMi[i] = p > 0 ? data.oMi[p] * data.liMi[i] : data.liMi[i];
+    const Motion& vp = p > 0 ? data.ov[p] : zero;
+    const Motion& ap = p > 0 ? data.oa[p] : zero;
+    Motion vJ, aJ;
+    for (int k = 0; k < j.nv; ++k) {
+      const int c = j.idx_v + k;
+      const Motion S = oMi.act(Motion(model.motion_subspace.col(c)));
+      data.J.col(c) = S.toVector();
+      vJ += S * v[c];
+      aJ += S * a[c];
+    }
+    data.ov[i] = vp + vJ;
+    data.oa[i] = ap + aJ + data.ov[i].cross(vJ);
+    data.oa_gf[i] = data.oa[i] + a0;
+    const Motion vsum = data.ov[i] + vp;
+    for (int k = 0; k < j.nv; ++k) {
+      const int c = j.idx_v + k;
+      const Motion S(data.J.col(c));
+      const Motion D = vp.cross(S);
+      const Motion vD = vp.cross(D);
+      data.dVdq.col(c) = D.toVector();
+      data.dAdq_nog.col(c) = (ap.cross(S) + vD).toVector();
+      data.dAdq.col(c) = ((ap + a0).cross(S) + vD).toVector();
+      data.dAdv.col(c) = vsum.cross(S).toVector();
+    }
+  }
+}
+
+namespace {
+
+struct PointState {
+  Vec3 p, pdot;
+  Motion V, A;
+};
+
+PointState pointState(const Model& model, const Data& data, int frame) {
+  const Frame& fr = model.frames[frame];
+  PointState s;
+  if (fr.body == 0) {
+    s.p = fr.placement.p;
+    s.pdot.setZero();
+    return s;
+  }
+  s.p = data.oMi[fr.body].actPoint(fr.placement.p);
+  s.V = data.ov[fr.body];
+  s.A = data.oa[fr.body];
+  s.pdot = s.V.v + s.V.w.cross(s.p);
+  return s;
+}
+
+// The derivative columns of one dof c for a point.
+struct PointColumn {
+  Vec3 jp, dpdot_dq, dpddot_dq, dpddot_dv;
+};
+
+PointColumn pointColumn(const Data& data, const PointState& s, int c) {
+  PointColumn col;
+  const Motion S(data.J.col(c));
+  const Motion D(data.dVdq.col(c));
+  const Motion Aq(data.dAdq_nog.col(c));
+  const Motion E(data.dAdv.col(c));
+  col.jp = S.v + S.w.cross(s.p);
+  const Motion dV = S.cross(s.V) + D;
+  col.dpdot_dq = dV.v + dV.w.cross(s.p) + s.V.w.cross(col.jp);
+  const Motion dA = S.cross(s.A) + D.cross(s.V) + Aq;
+  col.dpddot_dq = dA.v + dA.w.cross(s.p) + s.A.w.cross(col.jp) + dV.w.cross(s.pdot) +
+                  s.V.w.cross(col.dpdot_dq);
+  const Motion dAv = E - s.V.cross(S);
+  col.dpddot_dv = dAv.v + dAv.w.cross(s.p) + S.w.cross(s.pdot) + s.V.w.cross(col.jp);
+  return col;
+}
+
+}  // namespace
+
+Vec3 framePointPosition(const Model& model, const Data& data, int frame) {
+  return pointState(model, data, frame).p;
+}
+
+Vec3 framePointVelocity(const Model& model, const Data& data, int frame) {
+  return pointState(model, data, frame).pdot;
+}
+
+Vec3 framePointAcceleration(const Model& model, const Data& data, int frame) {
+  const PointState s = pointState(model, data, frame);
+  return s.A.v + s.A.w.cross(s.p) + s.V.w.cross(s.pdot);
+}
+
+void framePointDerivatives(const Model& model,
+                           const Data& data,
+                           int frame,
+                           Eigen::Ref<Matrix3X> dp_dq,
+                           Eigen::Ref<Matrix3X> dpdot_dq,
+                           Eigen::Ref<Matrix3X> dpddot_dq,
+                           Eigen::Ref<Matrix3X> dpddot_dv) {
+  dp_dq.setZero();
+  dpdot_dq.setZero();
+  dpddot_dq.setZero();
+  dpddot_dv.setZero();
+  const PointState s = pointState(model, data, frame);
+  for (int b = model.frames[frame].body; b > 0; b = model.parents[b]) {
+    const JointModel& j = model.joints[b];
+    for (int c = j.idx_v; c < j.idx_v + j.nv; ++c) {
+      const PointColumn col = pointColumn(data, s, c);
+      dp_dq.col(c) = col.jp;
+      dpdot_dq.col(c) = col.dpdot_dq;
+      dpddot_dq.col(c) = col.dpddot_dq;
+      dpddot_dv.col(c) = col.dpddot_dv;
+    }
+  }
+}
+
+void framePointVjp(const Model& model,
+                   const Data& data,
+                   int frame,
+                   const Vec3& w,
+                   double cp,
+                   double cv,
+                   double ca,
+                   Eigen::Ref<VectorX> out_dq,
+                   Eigen::Ref<VectorX> out_dv,
+                   Eigen::Ref<VectorX> out_da) {
+  const PointState s = pointState(model, data, frame);
+  for (int b = model.frames[frame].body; b > 0; b = model.parents[b]) {
+    const JointModel& j = model.joints[b];
+    for (int c = j.idx_v; c < j.idx_v + j.nv; ++c) {
+      const PointColumn col = pointColumn(data, s, c);
+      const double wj = w.dot(col.jp);
+      out_dq[c] += cp * wj + cv * w.dot(col.dpdot_dq) + ca * w.dot(col.dpddot_dq);
+      out_dv[c] += cv * wj + ca * w.dot(col.dpddot_dv);
+      out_da[c] += ca * wj;
+    }
+  }
+}
+
+Motion frameSurfaceVelocity(const Model& model, const Data& data, int frame) {
+  const Frame& fr = model.frames[frame];
+  if (fr.body == 0) return Motion();
+  return (data.oMi[fr.body] * fr.placement).actInv(data.ov[fr.body]);
+}
+
+Motion frameSurfaceAcceleration(const Model& model, const Data& data, int frame) {
+  const Frame& fr = model.frames[frame];
+  if (fr.body == 0) return Motion();
+  return (data.oMi[fr.body] * fr.placement).actInv(data.oa[fr.body]);
+}
+
+namespace {
+struct SurfaceColumn {
+  Motion J, dV_dq, dA_dq, dA_dv;
+};
+SurfaceColumn surfaceColumn(const Data& data, const SE3& oMf, const Motion& V, int c) {
+  const Motion S(data.J.col(c));
+  const Motion D(data.dVdq.col(c));
+  SurfaceColumn col;
+  col.J = oMf.actInv(S);
+  col.dV_dq = oMf.actInv(D);
+  col.dA_dq = oMf.actInv(D.cross(V) + Motion(data.dAdq_nog.col(c)));
+  col.dA_dv = oMf.actInv(Motion(data.dAdv.col(c)) - V.cross(S));
+  return col;
+}
+}  // namespace
+
+void frameSurfaceDerivatives(const Model& model,
+                             const Data& data,
+                             int frame,
+                             Eigen::Ref<Matrix6X> dV_dq,
+                             Eigen::Ref<Matrix6X> dV_dv,
+                             Eigen::Ref<Matrix6X> dA_dq,
+                             Eigen::Ref<Matrix6X> dA_dv) {
+  dV_dq.setZero();
+  dV_dv.setZero();
+  dA_dq.setZero();
+  dA_dv.setZero();
+  const Frame& fr = model.frames[frame];
+  if (fr.body == 0) return;
+  const SE3 oMf = data.oMi[fr.body] * fr.placement;
+  const Motion& V = data.ov[fr.body];
+  for (int b = fr.body; b > 0; b = model.parents[b]) {
+    const JointModel& j = model.joints[b];
+    for (int c = j.idx_v; c < j.idx_v + j.nv; ++c) {
+      const SurfaceColumn col = surfaceColumn(data, oMf, V, c);
+      dV_dq.col(c) = col.dV_dq.toVector();
+      dV_dv.col(c) = col.J.toVector();
+      dA_dq.col(c) = col.dA_dq.toVector();
+      dA_dv.col(c) = col.dA_dv.toVector();
+    }
+  }
+}
+
+void frameSurfaceVjp(const Model& model,
+                     const Data& data,
+                     int frame,
+                     const Vec6& w,
+                     double cp,
+                     double cv,
+                     double ca,
+                     Eigen::Ref<VectorX> out_dq,
+                     Eigen::Ref<VectorX> out_dv,
+                     Eigen::Ref<VectorX> out_da) {
+  const Frame& fr = model.frames[frame];
+  if (fr.body == 0) return;
+  const SE3 oMf = data.oMi[fr.body] * fr.placement;
+  const Motion& V = data.ov[fr.body];
+  for (int b = fr.body; b > 0; b = model.parents[b]) {
+    const JointModel& j = model.joints[b];
+    for (int c = j.idx_v; c < j.idx_v + j.nv; ++c) {
+      const SurfaceColumn col = surfaceColumn(data, oMf, V, c);
+      const double wj = w.dot(col.J.toVector());
+      out_dq[c] += cp * wj + cv * w.dot(col.dV_dq.toVector()) + ca * w.dot(col.dA_dq.toVector());
+      out_dv[c] += cv * wj + ca * w.dot(col.dA_dv.toVector());
+      out_da[c] += ca * wj;
+    }
+  }
+}
+
+}  // namespace idmpc

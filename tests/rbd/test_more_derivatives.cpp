@@ -1,0 +1,324 @@
+// Forward-dynamics derivatives, configuration-space Jacobians and frame-kinematics
+// derivatives against central finite differences on the manifold; their vector-Jacobian
+// products and structured products against the dense matrices.
+
+#include <gtest/gtest.h>
+
+#include <functional>
+#include <random>
+
+#include "idmpc/rbd/aba.hpp"
+#include "idmpc/rbd/aba_derivatives.hpp"
+#include "idmpc/rbd/builders.hpp"
+#include "idmpc/rbd/configuration.hpp"
+#include "idmpc/rbd/frame_derivatives.hpp"
+#include "idmpc/rbd/kinematics.hpp"
+#include "idmpc/rbd/minv.hpp"
+#include "idmpc/rbd/rnea_derivatives.hpp"
+#include "support/random_state.hpp"
+
+namespace idmpc::test {
+namespace {
+
+constexpr int kStates = 50;
+// Fourth-order central differences (five-point stencil): truncation ~ h^4, round-off
+// ~ 1e-16 |g| / h, both far below the tolerance even where accelerations are large.
+constexpr double kEps = 1e-4;
+constexpr double kFdTol = 1e-6;
+
+using Fn = std::function<VectorX(const VectorX&)>;
+
+MatrixX fdConfiguration(const Model& model, const VectorX& q, const Fn& g) {
+  const VectorX g0 = g(q);
+  MatrixX J(g0.size(), model.nv);
+  for (int k = 0; k < model.nv; ++k) {
+    VectorX dv = VectorX::Zero(model.nv);
+    dv[k] = kEps;
+    J.col(k) = (8.0 * (g(integrate(model, q, dv)) - g(integrate(model, q, -dv))) -
+                (g(integrate(model, q, 2.0 * dv)) - g(integrate(model, q, -2.0 * dv)))) /
+               (12.0 * kEps);
+  }
+  return J;
+}
+
+MatrixX fdVector(const VectorX& x, const Fn& g) {
+  const VectorX g0 = g(x);
+  MatrixX J(g0.size(), x.size());
+  for (Eigen::Index k = 0; k < x.size(); ++k) {
+    VectorX xp = x, xm = x, xpp = x, xmm = x;
+    xp[k] += kEps;
+    xm[k] -= kEps;
+    xpp[k] += 2.0 * kEps;
+    xmm[k] -= 2.0 * kEps;
+    J.col(k) = (8.0 * (g(xp) - g(xm)) - (g(xpp) - g(xmm))) / (12.0 * kEps);
+  }
+  return J;
+}
+
+std::vector<FrameForce> testForces(const Model& model) {
+  std::vector<FrameForce> forces;
+  if (model.hasFrame("LF_FOOT")) {
+    for (const char* foot : {"LF_FOOT", "LH_FOOT", "RF_FOOT", "RH_FOOT"}) {
+      forces.push_back({model.frameIndex(foot), ContactType::Point});
+    }
+    return forces;
+  }
+  forces.push_back({static_cast<int>(model.frames.size()) - 1, ContactType::Point});
+  forces.push_back({model.frameIndex(model.body_names[std::max(1, model.nbodies / 2)]),
+                    ContactType::Surface});
+  return forces;
+}
+
+// Frames to check kinematics on: the feet, or the last frame and a mid body.
+std::vector<int> testFrames(const Model& model) {
+  std::vector<int> frames;
+  for (const FrameForce& f : testForces(model)) frames.push_back(f.frame);
+  return frames;
+}
+
+double vjpError(const VectorX& vjp, const MatrixX& A, const VectorX& w) {
+  return (vjp - A.transpose() * w).norm() / ((1.0 + A.norm()) * (1.0 + w.norm()));
+}
+
+class MoreDerivatives : public ::testing::TestWithParam<std::string> {
+ protected:
+  void SetUp() override { model_ = std::make_unique<Model>(loadModel(GetParam())); }
+  std::unique_ptr<Model> model_;
+};
+
+TEST_P(MoreDerivatives, AbaDerivativesMatchFiniteDifferences) {
+  const Model& model = *model_;
+  Data data(model), fd(model);
+  const std::vector<FrameForce> forces = testForces(model);
+  const int nf = totalDim(forces);
+  MatrixX ddq_df(model.nv, nf);
+  std::mt19937 rng(31);
+  for (int s = 0; s < kStates; ++s) {
+    const State x = randomState(model, rng);
+    computeAbaDerivatives(model, data, x.q, x.v, x.tau);
+    auto ddq = [&](const VectorX& q, const VectorX& v, const VectorX& tau) -> VectorX {
+      return aba(model, fd, q, v, tau);
+    };
+    ASSERT_LT(relativeError(data.ddq, ddq(x.q, x.v, x.tau)), 1e-12);
+    ASSERT_LT(relativeError(data.ddq_dq, fdConfiguration(model, x.q, [&](const VectorX& q) {
+                              return ddq(q, x.v, x.tau);
+                            })),
+              kFdTol)
+        << "state " << s;
+    ASSERT_LT(relativeError(data.ddq_dv,
+                            fdVector(x.v, [&](const VectorX& v) { return ddq(x.q, v, x.tau); })),
+              kFdTol);
+    ASSERT_LT(relativeError(data.Minv, fdVector(x.tau, [&](const VectorX& t) {
+                              return ddq(x.q, x.v, t);
+                            })),
+              kFdTol);
+    // With forces.
+    const VectorX f = randomVector(nf, rng, 10.0);
+    computeAbaDerivatives(model, data, x.q, x.v, x.tau, forces, f, ddq_df);
+    auto ddqf = [&](const VectorX& q, const VectorX& v, const VectorX& ff) -> VectorX {
+      return aba(model, fd, q, v, x.tau, forces, ff);
+    };
+    ASSERT_LT(relativeError(data.ddq_dq, fdConfiguration(model, x.q, [&](const VectorX& q) {
+                              return ddqf(q, x.v, f);
+                            })),
+              kFdTol)
+        << "state " << s;
+    ASSERT_LT(relativeError(data.ddq_dv,
+                            fdVector(x.v, [&](const VectorX& v) { return ddqf(x.q, v, f); })),
+              kFdTol);
+    ASSERT_LT(relativeError(ddq_df, fdVector(f, [&](const VectorX& ff) {
+                              return ddqf(x.q, x.v, ff);
+                            })),
+              kFdTol);
+  }
+}
+
+TEST_P(MoreDerivatives, AbaVjpEqualsFullMatrices) {
+  const Model& model = *model_;
+  Data data(model), vjp(model);
+  const std::vector<FrameForce> forces = testForces(model);
+  const int nf = totalDim(forces);
+  MatrixX ddq_df(model.nv, nf);
+  VectorX wdq(model.nv), wdv(model.nv), wdt(model.nv), wdf(nf);
+  std::mt19937 rng(32);
+  for (int s = 0; s < kStates; ++s) {
+    const State x = randomState(model, rng);
+    const VectorX w = randomVector(model.nv, rng);
+    computeAbaDerivatives(model, data, x.q, x.v, x.tau);
+    abaVjp(model, vjp, x.q, x.v, x.tau, w, wdq, wdv, wdt);
+    ASSERT_LT(vjpError(wdq, data.ddq_dq, w), 1e-10) << "state " << s;
+    ASSERT_LT(vjpError(wdv, data.ddq_dv, w), 1e-10);
+    ASSERT_LT(vjpError(wdt, data.Minv, w), 1e-10);
+    ASSERT_LT(relativeError(minvTimes(model, vjp, x.q, w), data.Minv * w), 1e-10);
+    const VectorX f = randomVector(nf, rng, 10.0);
+    computeAbaDerivatives(model, data, x.q, x.v, x.tau, forces, f, ddq_df);
+    abaVjp(model, vjp, x.q, x.v, x.tau, forces, f, w, wdq, wdv, wdt, wdf);
+    ASSERT_LT(vjpError(wdq, data.ddq_dq, w), 1e-10) << "state " << s;
+    ASSERT_LT(vjpError(wdv, data.ddq_dv, w), 1e-10);
+    ASSERT_LT(vjpError(wdt, data.Minv, w), 1e-10);
+    ASSERT_LT(vjpError(wdf, ddq_df, w), 1e-10);
+  }
+}
+
+TEST_P(MoreDerivatives, ConfigurationJacobiansMatchFiniteDifferences) {
+  const Model& model = *model_;
+  const int nv = model.nv;
+  MatrixX J(nv, nv), Jp(nv, nv), Jm(nv, nv);
+  VectorX out(nv);
+  std::mt19937 rng(33);
+  for (int s = 0; s < kStates; ++s) {
+    const VectorX q = randomConfiguration(model, rng);
+    const VectorX v = randomVector(nv, rng);
+    const VectorX q1 = integrate(model, q, randomVector(nv, rng));
+    // d (q (+) v)/dq and /dv: differences taken at the result, in its tangent space.
+    const VectorX qv = integrate(model, q, v);
+    dIntegrateDq(model, q, v, J);
+    ASSERT_LT(relativeError(J, fdConfiguration(model, q, [&](const VectorX& qq) {
+                              return difference(model, qv, integrate(model, qq, v));
+                            })),
+              kFdTol);
+    dIntegrateDv(model, q, v, J);
+    ASSERT_LT(relativeError(J, fdVector(v, [&](const VectorX& vv) {
+                              return difference(model, qv, integrate(model, q, vv));
+                            })),
+              kFdTol);
+    dDifferenceDq0(model, q, q1, Jm);
+    ASSERT_LT(relativeError(Jm, fdConfiguration(model, q, [&](const VectorX& qq) {
+                              return difference(model, qq, q1);
+                            })),
+              kFdTol);
+    dDifferenceDq1(model, q, q1, Jp);
+    ASSERT_LT(relativeError(Jp, fdConfiguration(model, q1, [&](const VectorX& qq) {
+                              return difference(model, q, qq);
+                            })),
+              kFdTol);
+    // The costate products against the dense matrices.
+    const VectorX x = randomVector(nv, rng);
+    dDifferenceDq1InverseTransposeTimes(model, q, q1, x, out);
+    ASSERT_LT((out - Jp.transpose().lu().solve(x)).norm(), 1e-10 * (1.0 + x.norm()));
+    dDifferenceDq0TransposeTimes(model, q, q1, x, out);
+    ASSERT_LT((out - Jm.transpose() * x).norm(), 1e-10 * (1.0 + x.norm()));
+  }
+}
+
+TEST_P(MoreDerivatives, FramePointDerivativesMatchFiniteDifferences) {
+  const Model& model = *model_;
+  Data data(model), fd(model);
+  const int nv = model.nv;
+  Matrix3X dp(3, nv), dpd(3, nv), dpdd(3, nv), dpddv(3, nv);
+  VectorX odq(nv), odv(nv), oda(nv);
+  std::mt19937 rng(34);
+  for (int s = 0; s < kStates; ++s) {
+    const State x = randomState(model, rng);
+    computeKinematicsWorld(model, data, x.q, x.v, x.a);
+    for (int frame : testFrames(model)) {
+      auto point = [&](const VectorX& q, const VectorX& v, const VectorX& a, int what) -> VectorX {
+        computeKinematicsWorld(model, fd, q, v, a);
+        if (what == 0) return framePointPosition(model, fd, frame);
+        if (what == 1) return framePointVelocity(model, fd, frame);
+        return framePointAcceleration(model, fd, frame);
+      };
+      // Values against the local-frame algorithms.
+      forwardKinematics(model, fd, x.q, x.v, x.a);
+      ASSERT_LT((framePointVelocity(model, data, frame) -
+                 frameVelocity(model, fd, frame, ReferenceFrame::LocalWorldAligned).v)
+                    .norm(),
+                1e-12);
+      ASSERT_LT((framePointAcceleration(model, data, frame) -
+                 frameClassicalAcceleration(model, fd, frame, ReferenceFrame::LocalWorldAligned).v)
+                    .norm(),
+                1e-10);
+      framePointDerivatives(model, data, frame, dp, dpd, dpdd, dpddv);
+      const auto fq = [&](int what) {
+        return fdConfiguration(model, x.q, [&](const VectorX& q) { return point(q, x.v, x.a, what); });
+      };
+      ASSERT_LT(relativeError(dp, fq(0)), kFdTol) << model.frames[frame].name;
+      ASSERT_LT(relativeError(dpd, fq(1)), kFdTol) << model.frames[frame].name;
+      ASSERT_LT(relativeError(dpdd, fq(2)), kFdTol) << model.frames[frame].name;
+      ASSERT_LT(relativeError(dp, fdVector(x.v, [&](const VectorX& v) { return point(x.q, v, x.a, 1); })),
+                kFdTol);
+      ASSERT_LT(relativeError(dpddv, fdVector(x.v, [&](const VectorX& v) { return point(x.q, v, x.a, 2); })),
+                kFdTol);
+      ASSERT_LT(relativeError(dp, fdVector(x.a, [&](const VectorX& a) { return point(x.q, x.v, a, 2); })),
+                kFdTol);
+      // The Baumgarte-weighted VJP against the matrices.
+      const Vec3 w = randomVector(3, rng);
+      const double cp = 400.0, cv = 20.0, ca = 1.0;
+      odq.setZero();
+      odv.setZero();
+      oda.setZero();
+      framePointVjp(model, data, frame, w, cp, cv, ca, odq, odv, oda);
+      const MatrixX Dq = cp * dp + cv * dpd + ca * dpdd;
+      const MatrixX Dv = cv * dp + ca * dpddv;
+      ASSERT_LT(vjpError(odq, Dq, w), 1e-10);
+      ASSERT_LT(vjpError(odv, Dv, w), 1e-10);
+      ASSERT_LT(vjpError(oda, ca * dp, w), 1e-10);
+    }
+  }
+}
+
+TEST_P(MoreDerivatives, FrameSurfaceDerivativesMatchFiniteDifferences) {
+  const Model& model = *model_;
+  Data data(model), fd(model);
+  const int nv = model.nv;
+  Matrix6X dVq(6, nv), dVv(6, nv), dAq(6, nv), dAv(6, nv), Jl(6, nv);
+  VectorX odq(nv), odv(nv), oda(nv);
+  std::mt19937 rng(35);
+  for (int s = 0; s < kStates; ++s) {
+    const State x = randomState(model, rng);
+    computeKinematicsWorld(model, data, x.q, x.v, x.a);
+    for (int frame : testFrames(model)) {
+      auto motion = [&](const VectorX& q, const VectorX& v, const VectorX& a, bool acc) -> VectorX {
+        computeKinematicsWorld(model, fd, q, v, a);
+        return (acc ? frameSurfaceAcceleration(model, fd, frame) : frameSurfaceVelocity(model, fd, frame))
+            .toVector();
+      };
+      forwardKinematics(model, fd, x.q, x.v, x.a);
+      ASSERT_LT((frameSurfaceVelocity(model, data, frame).toVector() -
+                 frameVelocity(model, fd, frame, ReferenceFrame::Local).toVector())
+                    .norm(),
+                1e-12);
+      ASSERT_LT((frameSurfaceAcceleration(model, data, frame).toVector() -
+                 frameAcceleration(model, fd, frame, ReferenceFrame::Local).toVector())
+                    .norm(),
+                1e-10);
+      frameSurfaceDerivatives(model, data, frame, dVq, dVv, dAq, dAv);
+      computeFrameJacobian(model, fd, x.q, frame, ReferenceFrame::Local, Jl);
+      ASSERT_LT(relativeError(dVv, Jl), 1e-12);
+      ASSERT_LT(relativeError(dVq, fdConfiguration(model, x.q, [&](const VectorX& q) {
+                                return motion(q, x.v, x.a, false);
+                              })),
+                kFdTol);
+      ASSERT_LT(relativeError(dAq, fdConfiguration(model, x.q, [&](const VectorX& q) {
+                                return motion(q, x.v, x.a, true);
+                              })),
+                kFdTol);
+      ASSERT_LT(relativeError(dAv, fdVector(x.v, [&](const VectorX& v) { return motion(x.q, v, x.a, true); })),
+                kFdTol);
+      ASSERT_LT(relativeError(Jl, fdVector(x.a, [&](const VectorX& a) { return motion(x.q, x.v, a, true); })),
+                kFdTol);
+      const Vec6 w = randomVector(6, rng);
+      const double cp = 400.0, cv = 20.0, ca = 1.0;
+      odq.setZero();
+      odv.setZero();
+      oda.setZero();
+      frameSurfaceVjp(model, data, frame, w, cp, cv, ca, odq, odv, oda);
+      ASSERT_LT(vjpError(odq, cp * Jl + cv * dVq + ca * dAq, w), 1e-10);
+      ASSERT_LT(vjpError(odv, cv * Jl + ca * dAv, w), 1e-10);
+      ASSERT_LT(vjpError(oda, ca * Jl, w), 1e-10);
+    }
+  }
+}
+
+std::string paramName(const ::testing::TestParamInfo<std::string>& info) {
+  std::string n = info.param;
+  for (char& c : n) {
+    if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+  }
+  return n;
+}
+
+INSTANTIATE_TEST_SUITE_P(Models, MoreDerivatives, ::testing::ValuesIn(allModelNames()), paramName);
+
+}  // namespace
+}  // namespace idmpc::test
