@@ -61,6 +61,26 @@ VectorX difference(const Model& model, ConstVecRef q0, ConstVecRef q1) {
   return out;
 }
 
+void coordinateGradientToTangent(const Model& model, ConstVecRef q, ConstVecRef g,
+                                 Eigen::Ref<VectorX> out) {
+  for (int i = 1; i < model.nbodies; ++i) {
+    const JointModel& j = model.joints[i];
+    if (j.kind != JointKind::FreeFlyer) {
+      out[j.idx_v] = g[j.idx_q];
+      continue;
+    }
+    const Eigen::Map<const Quat> quat(q.data() + j.idx_q + 3);
+    const Mat3 R = quat.normalized().toRotationMatrix();
+    out.segment<3>(j.idx_v) = R.transpose() * g.segment<3>(j.idx_q);
+    // d(q (x) (d/2, 0))/dd: vector part 1/2 (w E + [xyz]x), scalar part -1/2 xyz^T.
+    const Vec3 xyz = quat.vec();
+    const Vec3 gv = g.segment<3>(j.idx_q + 3);
+    const double gw = g[j.idx_q + 6];
+    out.segment<3>(j.idx_v + 3) =
+        0.5 * (quat.w() * gv + skew(xyz).transpose() * gv - gw * xyz);
+  }
+}
+
 VectorX neutralConfiguration(const Model& model) {
   VectorX q = VectorX::Zero(model.nq);
   for (int i = 1; i < model.nbodies; ++i) {
@@ -167,6 +187,22 @@ void dDifferenceDq1InverseTransposeTimes(const Model& model,
     // Dp = Jlog6(nu) = Jexp6(nu)^-1, so Dp^-T x = Jexp6(nu)^T x.
     const Vec6 xi = x.segment<6>(j.idx_v);
     out.segment<6>(j.idx_v) = Jexp6(freeFlyerDifference(q0, q1, j.idx_q)).transpose() * xi;
+  }
+}
+
+void dDifferenceDq1TransposeTimes(const Model& model,
+                                  ConstVecRef q0,
+                                  ConstVecRef q1,
+                                  ConstVecRef x,
+                                  Eigen::Ref<VectorX> out) {
+  for (int i = 1; i < model.nbodies; ++i) {
+    const JointModel& j = model.joints[i];
+    if (j.kind != JointKind::FreeFlyer) {
+      out[j.idx_v] = x[j.idx_v];
+      continue;
+    }
+    const Vec6 xi = x.segment<6>(j.idx_v);
+    out.segment<6>(j.idx_v) = Jlog6(freeFlyerDifference(q0, q1, j.idx_q)).transpose() * xi;
   }
 }
 

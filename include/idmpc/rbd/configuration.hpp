@@ -28,6 +28,13 @@ VectorX randomConfiguration(const Model& model, std::mt19937& rng);
 /// Normalises the quaternions of q in place.
 void normalizeConfiguration(const Model& model, Eigen::Ref<VectorX> q);
 
+/// The derivative of the coordinates q (+) d with respect to d at d = 0 (nq x nv): identity
+/// rows for 1-dof joints; for a free-flyer, R on the position rows and
+/// 1/2 [w E + [xyz]x ; -xyz^T] (times the angular part) on the quaternion rows.
+/// Maps a gradient in coordinates g (nq) to the tangent gradient dqdd^T g.
+void coordinateGradientToTangent(const Model& model, ConstVecRef q, ConstVecRef g,
+                                 Eigen::Ref<VectorX> out);
+
 /// Throws idmpc::Error naming the argument if x has the wrong size or a non-finite entry.
 void checkVector(ConstVecRef x, Eigen::Index size, const char* what);
 
@@ -48,12 +55,17 @@ void dDifferenceDq1(const Model& model, ConstVecRef q0, ConstVecRef q1, Eigen::R
 
 // The products the costate recursion needs, block by block in O(nv), without nv x nv
 // matrices: with Dp = d (q1 (-) q0)/d q1 and Dm = d (q1 (-) q0)/d q0,
-//   out = Dp^-T x   and   out = Dm^T x.   x, out: nv (out may alias x).
+//   out = Dp^-T x,  out = Dp^T x  and   out = Dm^T x.   x, out: nv (out may alias x).
 void dDifferenceDq1InverseTransposeTimes(const Model& model,
                                          ConstVecRef q0,
                                          ConstVecRef q1,
                                          ConstVecRef x,
                                          Eigen::Ref<VectorX> out);
+void dDifferenceDq1TransposeTimes(const Model& model,
+                                  ConstVecRef q0,
+                                  ConstVecRef q1,
+                                  ConstVecRef x,
+                                  Eigen::Ref<VectorX> out);
 void dDifferenceDq0TransposeTimes(const Model& model,
                                   ConstVecRef q0,
                                   ConstVecRef q1,
