@@ -45,6 +45,9 @@ add_library(idmpc SHARED
   src/rbd/rnea_derivatives.cpp
   src/rbd/aba_derivatives.cpp
   src/rbd/frame_derivatives.cpp
+  src/ocp/reference.cpp
+  src/ocp/cost.cpp
+  src/ocp/inverse_dynamics_ocp.cpp
 )
 add_library(idmpc::idmpc ALIAS idmpc)
 target_include_directories(idmpc PUBLIC

@@ -1,0 +1,121 @@
+#pragma once
+
+// The inverse-dynamics formulation of the discretised optimal control problem (the paper's
+// section 3.1, eqs. 15-32, with the conventions of DESIGN.md sections 3 and 3b).
+//
+// Per stage i = 0 .. N-1 the decision variables are U_i = [a_i, f_i, eta_i, nu_i, mu_i]:
+// accelerations (nv), contact forces (nc), Baumgarte multipliers (nc), passive-torque
+// multipliers (np) and user-constraint multipliers (m). The residual has the same layout:
+// F_i = [(28) nv, (30) nc, (20) nc, (21) np, (22) m].
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "idmpc/ocp/constraints.hpp"
+#include "idmpc/ocp/cost.hpp"
+#include "idmpc/ocp/ocp_problem.hpp"
+#include "idmpc/rbd/data.hpp"
+#include "idmpc/rbd/model.hpp"
+
+namespace idmpc {
+
+/// How the stage derivatives are formed: O(n) vector-Jacobian products (the default), or the
+/// full derivative matrices multiplied afterwards (the paper's way, for comparison).
+enum class DerivativeMode { VectorJacobian, FullMatrix };
+
+/// Offsets of the named blocks inside one stage of U (and, block for block, of F).
+struct StageLayout {
+  int a = 0, f = 0, eta = 0, nu = 0, mu = 0;  // offsets in U_i
+  int na = 0, nf = 0, neta = 0, nnu = 0, nmu = 0;  // sizes
+  int size = 0;
+  // F_i uses the same offsets: (28) at a, (30) at f, (20) at eta, (21) at nu, (22) at mu.
+};
+
+/// The norms the paper's Fig. 5 shows: of F in total, of the Baumgarte rows (20), of all the
+/// other rows, and of the passive rows (21) alone.
+struct ResidualNorms {
+  double total = 0.0, baumgarte = 0.0, without_baumgarte = 0.0, passive = 0.0;
+};
+
+struct InverseDynamicsOcpSettings {
+  int N = 20;                        // stages
+  std::vector<Contact> contacts;     // held along the whole horizon
+  Baumgarte baumgarte;
+  DerivativeMode derivatives = DerivativeMode::VectorJacobian;
+};
+
+class InverseDynamicsOcp : public OcpProblem {
+ public:
+  /// The model, costs and constraints must outlive the problem. Throws idmpc::Error on
+  /// wrong sizes, unknown frames, or a terminal cost that reads controls.
+  InverseDynamicsOcp(const Model& model,
+                     CostSum stage_cost,
+                     CostSum terminal_cost,
+                     InverseDynamicsOcpSettings settings,
+                     EqualityConstraints constraints = {});
+
+  int dimU() const override { return N_ * layout_.size; }
+  int dimX() const override { return model_.nq + model_.nv; }
+  int N() const { return N_; }
+  const StageLayout& layout() const { return layout_; }
+  const Model& model() const { return model_; }
+  const InverseDynamicsOcpSettings& settings() const { return settings_; }
+
+  void residual(double t, const VectorX& x, double horizon, const VectorX& U,
+                VectorX& F) override;
+  void predictState(const VectorX& x, const VectorX& U, double h, VectorX& x_next) override;
+
+  /// The augmented cost of eq. (23) with the state eliminated by the rollout (31)-(32) and u
+  /// by inverse dynamics, the multipliers held: phi + sum_i (L_i + eta_i^T Psi_i +
+  /// nu_i^T Sbar^T u_i + mu_i^T C_i) dtau. Its gradient in a_i, f_i is dtau times rows
+  /// (28), (30): the test of DESIGN.md section 5.
+  double augmentedCost(double t, const VectorX& x, double horizon, const VectorX& U);
+
+  /// Eq. (33): u = ID(q, v, a_0, f_0), all nv entries (the passive ones ~ 0 at a solution).
+  const VectorX& torque(const VectorX& q, const VectorX& v, const VectorX& U);
+
+  /// Norms of the blocks of F (see ResidualNorms).
+  ResidualNorms residualNorms(const VectorX& F) const;
+
+  // After residual() or augmentedCost(): the rollout and what each stage computed.
+  const VectorX& q(int i) const { return q_[i]; }       // i = 0 .. N
+  const VectorX& v(int i) const { return v_[i]; }
+  const VectorX& u(int i) const { return u_[i]; }       // i = 0 .. N-1
+  /// The original contact error psi (10) of stage i (nc entries).
+  const VectorX& contactError(int i) const { return psi_[i]; }
+  /// max_i ||psi_i|| over the horizon.
+  double maxContactError() const;
+  const std::vector<FrameForce>& frameForces() const { return forces_; }
+
+  /// Throws idmpc::Error if x, U have the wrong size or a non-finite entry.
+  void checkInputs(const VectorX& x, const VectorX& U) const;
+
+ private:
+  void rollout(const VectorX& x, double dtau, const VectorX& U);
+  void evaluateStage(int i, double ti, const VectorX& U);
+  void contactTerms(int i, const VectorX& U);
+
+  const Model& model_;
+  CostSum stage_cost_, terminal_cost_;
+  InverseDynamicsOcpSettings settings_;
+  EqualityConstraints constraints_;
+  int N_;
+  int nc_ = 0, m_ = 0;
+  StageLayout layout_;
+  std::vector<FrameForce> forces_;
+  std::vector<int> contact_frames_;
+  Data data_;
+
+  // Per knot.
+  std::vector<VectorX> q_, v_, a_, f_, u_;
+  std::vector<VectorX> Psi_, psi_, C_;
+  std::vector<KnotGradient> g_;  // L_x + multiplier products, per stage
+  VectorX lambda_, gamma_, next_lambda_, tmp_nv_, tmp2_nv_, tmp_f_, empty_;
+  MatrixX dtau_df_;
+  Matrix3X d3a_, d3b_, d3c_, d3d_;
+  Matrix6X d6a_, d6b_, d6c_, d6d_, Jl_;
+  KnotGradient terminal_g_;
+};
+
+}  // namespace idmpc

@@ -1,0 +1,22 @@
+#pragma once
+
+#include "idmpc/spatial/fwd.hpp"
+
+namespace idmpc {
+
+/// What a solver sees of an optimal control problem: the residual F(U, x, t) of the
+/// optimality conditions and the sizes. x = [q; v] (nq + nv).
+class OcpProblem {
+ public:
+  virtual ~OcpProblem() = default;
+  /// Size of U and of F.
+  virtual int dimU() const = 0;
+  virtual int dimX() const = 0;
+  /// F(U, x, t) over the horizon of length `horizon` (>= 0). F: dimU().
+  virtual void residual(double t, const VectorX& x, double horizon, const VectorX& U,
+                        VectorX& F) = 0;
+  /// x (+) h xdot: the state after a step h along the current solution (on the manifold).
+  virtual void predictState(const VectorX& x, const VectorX& U, double h, VectorX& x_next) = 0;
+};
+
+}  // namespace idmpc

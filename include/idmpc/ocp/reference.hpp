@@ -1,0 +1,61 @@
+#pragma once
+
+#include <functional>
+#include <vector>
+
+#include "idmpc/spatial/fwd.hpp"
+
+namespace idmpc {
+
+/// A reference that may vary with time: a constant, a function of t, or a trajectory sampled
+/// at increasing times (linear interpolation, held constant outside the samples).
+class Reference {
+ public:
+  using Function = std::function<void(double t, Eigen::Ref<VectorX> out)>;
+
+  Reference() = default;
+  /// A constant reference.
+  explicit Reference(VectorX value);
+  static Reference constant(VectorX value) { return Reference(std::move(value)); }
+  /// out = fn(t); fn must write `size` entries and must not allocate if the caller needs
+  /// allocation-free evaluation.
+  static Reference function(int size, Function fn);
+  /// Samples: times (increasing), values with one column per time.
+  static Reference trajectory(std::vector<double> times, MatrixX values);
+
+  int size() const { return size_; }
+  bool isTimeVarying() const { return kind_ != Kind::Constant; }
+  /// The reference at time t (the constant for a constant reference).
+  void evaluate(double t, Eigen::Ref<VectorX> out) const;
+
+ private:
+  enum class Kind { Constant, Function, Trajectory };
+  Kind kind_ = Kind::Constant;
+  int size_ = 0;
+  VectorX value_;
+  Function fn_;
+  std::vector<double> times_;
+  MatrixX values_;
+};
+
+/// A weight matrix: diagonal (stored as a vector) or full (symmetric positive semidefinite).
+class Weight {
+ public:
+  Weight() = default;
+  static Weight diagonal(VectorX d);
+  static Weight full(MatrixX W);
+  static Weight scaledIdentity(int n, double s) { return diagonal(VectorX::Constant(n, s)); }
+
+  int size() const { return static_cast<int>(diag_ ? d_.size() : W_.rows()); }
+  /// out = W e.
+  void apply(const Eigen::Ref<const VectorX>& e, Eigen::Ref<VectorX> out) const;
+  /// 1/2 e^T W e.
+  double halfQuadratic(const Eigen::Ref<const VectorX>& e) const;
+
+ private:
+  bool diag_ = true;
+  VectorX d_;
+  MatrixX W_;
+};
+
+}  // namespace idmpc

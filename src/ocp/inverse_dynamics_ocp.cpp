@@ -1,0 +1,310 @@
+#include "idmpc/ocp/inverse_dynamics_ocp.hpp"
+
+#include <cmath>
+
+#include "idmpc/error.hpp"
+#include "idmpc/rbd/configuration.hpp"
+#include "idmpc/rbd/frame_derivatives.hpp"
+#include "idmpc/rbd/rnea.hpp"
+#include "idmpc/rbd/rnea_derivatives.hpp"
+#include "idmpc/spatial/lie.hpp"
+
+namespace idmpc {
+
+InverseDynamicsOcp::InverseDynamicsOcp(const Model& model,
+                                       CostSum stage_cost,
+                                       CostSum terminal_cost,
+                                       InverseDynamicsOcpSettings settings,
+                                       EqualityConstraints constraints)
+    : model_(model),
+      stage_cost_(std::move(stage_cost)),
+      terminal_cost_(std::move(terminal_cost)),
+      settings_(std::move(settings)),
+      constraints_(std::move(constraints)),
+      N_(settings_.N),
+      data_(model) {
+  if (N_ < 1) fail("InverseDynamicsOcp: the number of stages N must be at least 1, got ", N_);
+  const Baumgarte& b = settings_.baumgarte;
+  if (!(b.k_v >= 0.0) || !(b.k_q >= 0.0) || !std::isfinite(b.k_v) || !std::isfinite(b.k_q)) {
+    fail("InverseDynamicsOcp: Baumgarte gains must be finite and non-negative (k_v = ", b.k_v,
+         ", k_q = ", b.k_q, ")");
+  }
+  for (const Contact& c : settings_.contacts) {
+    const int frame = model.frameIndex(c.frame);  // throws, naming the frame, if unknown
+    if (model.frames[frame].body == 0) {
+      fail("InverseDynamicsOcp: contact frame '", c.frame, "' is fixed to the world");
+    }
+    forces_.push_back({frame, c.type});
+    contact_frames_.push_back(frame);
+  }
+  nc_ = totalDim(forces_);
+  for (const auto& c : constraints_) {
+    if (!c) fail("InverseDynamicsOcp: a user constraint is null");
+    m_ += c->dim();
+  }
+  layout_.na = model.nv;
+  layout_.nf = nc_;
+  layout_.neta = nc_;
+  layout_.nnu = model.npassive();
+  layout_.nmu = m_;
+  layout_.a = 0;
+  layout_.f = layout_.a + layout_.na;
+  layout_.eta = layout_.f + layout_.nf;
+  layout_.nu = layout_.eta + layout_.neta;
+  layout_.mu = layout_.nu + layout_.nnu;
+  layout_.size = layout_.mu + layout_.nmu;
+
+  stage_cost_.check(model, model.nv, nc_, false);
+  terminal_cost_.check(model, model.nv, nc_, true);
+
+  const int nv = model.nv;
+  q_.assign(N_ + 1, VectorX::Zero(model.nq));
+  v_.assign(N_ + 1, VectorX::Zero(nv));
+  a_.assign(N_, VectorX::Zero(nv));
+  f_.assign(N_, VectorX::Zero(nc_));
+  u_.assign(N_, VectorX::Zero(nv));
+  Psi_.assign(N_, VectorX::Zero(nc_));
+  psi_.assign(N_, VectorX::Zero(nc_));
+  C_.assign(N_, VectorX::Zero(m_));
+  g_.assign(N_, KnotGradient(nv, nv, nc_));
+  terminal_g_ = KnotGradient(nv, nv, nc_);
+  lambda_ = gamma_ = next_lambda_ = tmp_nv_ = tmp2_nv_ = VectorX::Zero(nv);
+  tmp_f_ = VectorX::Zero(nc_);
+  dtau_df_ = MatrixX::Zero(nv, nc_);
+  d3a_ = d3b_ = d3c_ = d3d_ = Matrix3X::Zero(3, nv);
+  d6a_ = d6b_ = d6c_ = d6d_ = Jl_ = Matrix6X::Zero(6, nv);
+}
+
+void InverseDynamicsOcp::checkInputs(const VectorX& x, const VectorX& U) const {
+  checkVector(x, dimX(), "InverseDynamicsOcp: state x = [q; v]");
+  checkVector(U, dimU(), "InverseDynamicsOcp: decision vector U");
+}
+
+void InverseDynamicsOcp::rollout(const VectorX& x, double dtau, const VectorX& U) {
+  const StageLayout& L = layout_;
+  q_[0] = x.head(model_.nq);
+  v_[0] = x.tail(model_.nv);
+  for (int i = 0; i < N_; ++i) {
+    const int off = i * L.size;
+    a_[i] = U.segment(off + L.a, L.na);
+    f_[i] = U.segment(off + L.f, L.nf);
+    v_[i + 1] = v_[i] + dtau * a_[i];
+    tmp_nv_ = dtau * v_[i];
+    integrate(model_, q_[i], tmp_nv_, q_[i + 1]);
+  }
+}
+
+// Psi_i and psi_i from the world pass in data_, and (with U) eta_i^T dPsi/dx into g_[i].
+void InverseDynamicsOcp::contactTerms(int i, const VectorX& U) {
+  const double kv = settings_.baumgarte.k_v, kq = settings_.baumgarte.k_q;
+  const int off = i * layout_.size + layout_.eta;
+  KnotGradient& g = g_[i];
+  int k = 0;
+  for (size_t c = 0; c < forces_.size(); ++c) {
+    const Contact& contact = settings_.contacts[c];
+    const int frame = contact_frames_[c];
+    if (contact.type == ContactType::Point) {
+      const Vec3 psi = framePointPosition(model_, data_, frame) - contact.p_ref;
+      psi_[i].segment<3>(k) = psi;
+      Psi_[i].segment<3>(k) = framePointAcceleration(model_, data_, frame) +
+                              kv * framePointVelocity(model_, data_, frame) + kq * psi;
+      const Vec3 eta = U.segment<3>(off + k);
+      if (settings_.derivatives == DerivativeMode::VectorJacobian) {
+        framePointVjp(model_, data_, frame, eta, kq, kv, 1.0, g.q, g.v, g.a);
+      } else {
+        framePointDerivatives(model_, data_, frame, d3a_, d3b_, d3c_, d3d_);
+        g.q.noalias() += (kq * d3a_ + kv * d3b_ + d3c_).transpose() * eta;
+        g.v.noalias() += (kv * d3a_ + d3d_).transpose() * eta;
+        g.a.noalias() += d3a_.transpose() * eta;
+      }
+      k += 3;
+    } else {
+      const Frame& fr = model_.frames[frame];
+      const SE3 oMf = data_.oMi[fr.body] * fr.placement;
+      const Motion psi = log6(contact.M_ref.actInv(oMf));
+      const Vec6 psi6 = psi.toVector();
+      psi_[i].segment<6>(k) = psi6;
+      Psi_[i].segment<6>(k) = frameSurfaceAcceleration(model_, data_, frame).toVector() +
+                              kv * frameSurfaceVelocity(model_, data_, frame).toVector() +
+                              kq * psi6;
+      const Vec6 eta = U.segment<6>(off + k);
+      const Mat6 Jlog = Jlog6(psi);
+      if (settings_.derivatives == DerivativeMode::VectorJacobian) {
+        frameSurfaceVjp(model_, data_, frame, eta, 0.0, kv, 1.0, g.q, g.v, g.a);
+        const Vec6 eta_pos = kq * (Jlog.transpose() * eta);
+        frameSurfaceVjp(model_, data_, frame, eta_pos, 1.0, 0.0, 0.0, g.q, g.v, g.a);
+      } else {
+        frameSurfaceDerivatives(model_, data_, frame, d6a_, d6b_, d6c_, d6d_);
+        // d psi / dq = Jlog6(psi) J_local, and d6b_ is J_local.
+        g.q.noalias() += (kq * (Jlog * d6b_) + kv * d6a_ + d6c_).transpose() * eta;
+        g.v.noalias() += (kv * d6b_ + d6d_).transpose() * eta;
+        g.a.noalias() += d6b_.transpose() * eta;
+      }
+      k += 6;
+    }
+  }
+}
+
+void InverseDynamicsOcp::evaluateStage(int i, double ti, const VectorX& U) {
+  const StageLayout& L = layout_;
+  const int off = i * L.size;
+  KnotGradient& g = g_[i];
+  g.setZero();
+  // u_i = ID(q_i, v_i, a_i, f_i), keeping the world pass for the products below.
+  if (settings_.derivatives == DerivativeMode::VectorJacobian) {
+    if (nc_ > 0) {
+      u_[i] = computeRneaWorld(model_, data_, q_[i], v_[i], a_[i], forces_, f_[i]);
+    } else {
+      u_[i] = computeRneaWorld(model_, data_, q_[i], v_[i], a_[i]);
+    }
+  } else {
+    if (nc_ > 0) {
+      computeRneaDerivatives(model_, data_, q_[i], v_[i], a_[i], forces_, f_[i], dtau_df_);
+    } else {
+      computeRneaDerivatives(model_, data_, q_[i], v_[i], a_[i]);
+    }
+    u_[i] = data_.tau;
+  }
+  const KnotPoint x{ti, q_[i], v_[i], a_[i], u_[i], f_[i]};
+  stage_cost_.addGradient(x, g);
+  int k = 0;
+  for (const auto& c : constraints_) {
+    const int d = c->dim();
+    c->value(x, C_[i].segment(k, d));
+    c->addVjp(x, U.segment(off + L.mu + k, d), g);
+    k += d;
+  }
+  // beta_i = L_u + Sbar nu_i + C_u^T mu_i (29); g.u holds L_u + C_u^T mu_i.
+  VectorX& beta = tmp2_nv_;
+  beta = g.u;
+  for (int p = 0; p < L.nnu; ++p) beta[model_.passive_dofs[p]] += U[off + L.nu + p];
+  // ID_x^T beta.
+  if (settings_.derivatives == DerivativeMode::VectorJacobian) {
+    if (nc_ > 0) {
+      rneaVjp(model_, data_, forces_, f_[i], beta, data_.vjp_dq, data_.vjp_dv, data_.vjp_da,
+              tmp_f_);
+      g.f += tmp_f_;
+    } else {
+      rneaVjp(model_, data_, beta, data_.vjp_dq, data_.vjp_dv, data_.vjp_da);
+    }
+    g.q += data_.vjp_dq;
+    g.v += data_.vjp_dv;
+    g.a += data_.vjp_da;
+  } else {
+    g.q.noalias() += data_.dtau_dq.transpose() * beta;
+    g.v.noalias() += data_.dtau_dv.transpose() * beta;
+    g.a.noalias() += data_.M.transpose() * beta;
+    if (nc_ > 0) g.f.noalias() += dtau_df_.transpose() * beta;
+  }
+  if (nc_ > 0) contactTerms(i, U);
+}
+
+void InverseDynamicsOcp::residual(double t, const VectorX& x, double horizon, const VectorX& U,
+                                  VectorX& F) {
+  const StageLayout& L = layout_;
+  const double dtau = horizon / N_;
+  rollout(x, dtau, U);
+  for (int i = 0; i < N_; ++i) evaluateStage(i, t + i * dtau, U);
+
+  // Terminal conditions: lambda_N = Dp(q_N, q_{N-1})^-T phi_q, gamma_N = phi_v.
+  terminal_g_.setZero();
+  const KnotPoint xN{t + horizon, q_[N_], v_[N_], empty_, empty_, empty_};
+  terminal_cost_.addGradient(xN, terminal_g_);
+  dDifferenceDq1InverseTransposeTimes(model_, q_[N_ - 1], q_[N_], terminal_g_.q, lambda_);
+  gamma_ = terminal_g_.v;
+
+  F.resize(dimU());
+  for (int i = N_ - 1; i >= 0; --i) {
+    // Rows of stage i use gamma_{i+1} (held in gamma_ now).
+    const int off = i * L.size;
+    const KnotGradient& g = g_[i];
+    F.segment(off + L.a, L.na) = g.a + gamma_;
+    F.segment(off + L.f, L.nf) = g.f;
+    F.segment(off + L.eta, L.neta) = Psi_[i];
+    for (int p = 0; p < L.nnu; ++p) F[off + L.nu + p] = u_[i][model_.passive_dofs[p]];
+    F.segment(off + L.mu, L.nmu) = C_[i];
+    if (i == 0) break;
+    // gamma_i = gamma_{i+1} + dtau (lambda_{i+1} + g_v);
+    // lambda_i = Dp(q_i, q_{i-1})^-T [ -Dm(q_{i+1}, q_i)^T lambda_{i+1} + dtau g_q ].
+    gamma_ += dtau * (lambda_ + g.v);
+    dDifferenceDq0TransposeTimes(model_, q_[i], q_[i + 1], lambda_, tmp_nv_);
+    tmp_nv_ = dtau * g.q - tmp_nv_;
+    dDifferenceDq1InverseTransposeTimes(model_, q_[i - 1], q_[i], tmp_nv_, lambda_);
+  }
+}
+
+double InverseDynamicsOcp::augmentedCost(double t, const VectorX& x, double horizon,
+                                         const VectorX& U) {
+  const StageLayout& L = layout_;
+  const double dtau = horizon / N_;
+  rollout(x, dtau, U);
+  double J = 0.0;
+  for (int i = 0; i < N_; ++i) {
+    const int off = i * L.size;
+    const double ti = t + i * dtau;
+    if (nc_ > 0) {
+      u_[i] = computeRneaWorld(model_, data_, q_[i], v_[i], a_[i], forces_, f_[i]);
+    } else {
+      u_[i] = computeRneaWorld(model_, data_, q_[i], v_[i], a_[i]);
+    }
+    const KnotPoint xi{ti, q_[i], v_[i], a_[i], u_[i], f_[i]};
+    double Ji = stage_cost_.value(xi);
+    if (nc_ > 0) {
+      // Psi_i from the same world pass (the VJP part of contactTerms is not needed here).
+      g_[i].setZero();
+      contactTerms(i, U);
+      Ji += U.segment(off + L.eta, L.neta).dot(Psi_[i]);
+    }
+    for (int p = 0; p < L.nnu; ++p) Ji += U[off + L.nu + p] * u_[i][model_.passive_dofs[p]];
+    int k = 0;
+    for (const auto& c : constraints_) {
+      const int d = c->dim();
+      c->value(xi, C_[i].segment(k, d));
+      Ji += U.segment(off + L.mu + k, d).dot(C_[i].segment(k, d));
+      k += d;
+    }
+    J += Ji * dtau;
+  }
+  const KnotPoint xN{t + horizon, q_[N_], v_[N_], empty_, empty_, empty_};
+  return J + terminal_cost_.value(xN);
+}
+
+void InverseDynamicsOcp::predictState(const VectorX& x, const VectorX& U, double h,
+                                      VectorX& x_next) {
+  const int nq = model_.nq, nv = model_.nv;
+  x_next.resize(nq + nv);
+  tmp_nv_ = h * x.tail(nv);
+  integrate(model_, x.head(nq), tmp_nv_, x_next.head(nq));
+  x_next.tail(nv) = x.tail(nv) + h * U.segment(layout_.a, nv);
+}
+
+const VectorX& InverseDynamicsOcp::torque(const VectorX& q, const VectorX& v, const VectorX& U) {
+  a_[0] = U.segment(layout_.a, layout_.na);
+  f_[0] = U.segment(layout_.f, layout_.nf);
+  if (nc_ > 0) return rnea(model_, data_, q, v, a_[0], forces_, f_[0]);
+  return rnea(model_, data_, q, v, a_[0]);
+}
+
+ResidualNorms InverseDynamicsOcp::residualNorms(const VectorX& F) const {
+  ResidualNorms n;
+  double total = 0.0, baum = 0.0, passive = 0.0;
+  for (int i = 0; i < N_; ++i) {
+    const int off = i * layout_.size;
+    baum += F.segment(off + layout_.eta, layout_.neta).squaredNorm();
+    passive += F.segment(off + layout_.nu, layout_.nnu).squaredNorm();
+  }
+  total = F.squaredNorm();
+  n.total = std::sqrt(total);
+  n.baumgarte = std::sqrt(baum);
+  n.without_baumgarte = std::sqrt(std::max(0.0, total - baum));
+  n.passive = std::sqrt(passive);
+  return n;
+}
+
+double InverseDynamicsOcp::maxContactError() const {
+  double e = 0.0;
+  for (int i = 0; i < N_; ++i) e = std::max(e, psi_[i].norm());
+  return e;
+}
+
+}  // namespace idmpc

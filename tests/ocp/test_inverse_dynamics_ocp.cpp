@@ -1,0 +1,209 @@
+// The optimality conditions of the inverse-dynamics formulation against the cost they come
+// from (DESIGN.md section 5), and its other properties.
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "idmpc/error.hpp"
+#include "idmpc/ocp/inverse_dynamics_ocp.hpp"
+#include "idmpc/rbd/aba.hpp"
+#include "idmpc/rbd/configuration.hpp"
+#include "idmpc/rbd/rnea.hpp"
+#include "ocp/ocp_fixtures.hpp"
+#include "support/random_state.hpp"
+
+namespace idmpc::test {
+namespace {
+
+struct GradientCase {
+  std::string name;
+  DerivativeMode mode;
+};
+
+void PrintTo(const GradientCase& c, std::ostream* os) {
+  *os << c.name << (c.mode == DerivativeMode::VectorJacobian ? " (vjp)" : " (matrix)");
+}
+
+class IdGradientTest : public ::testing::TestWithParam<GradientCase> {};
+
+TEST_P(IdGradientTest, ResidualRowsAreGradientsOfTheAugmentedCost) {
+  OcpCase c = makeOcpCase(GetParam().name);
+  const Model& model = *c.model;
+  InverseDynamicsOcpSettings s;
+  s.N = 6;
+  s.contacts = c.contacts;
+  s.baumgarte = {20.0, 400.0};
+  s.derivatives = GetParam().mode;
+  InverseDynamicsOcp ocp(model, c.stage, c.terminal, s, c.constraints);
+  const StageLayout& L = ocp.layout();
+  std::mt19937 rng(41);
+  for (int trial = 0; trial < 3; ++trial) {
+    const State st = randomState(model, rng, 0.5);
+    VectorX x(ocp.dimX());
+    x << (GetParam().name == "anymal" ? anymalStanding(model) : st.q), st.v;
+    VectorX U = randomVector(ocp.dimU(), rng);
+    for (int i = 0; i < s.N; ++i) U.segment(i * L.size + L.f, L.nf) *= 50.0;  // forces ~ weight
+    const double t = 0.7, T = 0.6, dtau = T / s.N;
+    VectorX F;
+    ocp.residual(t, x, T, U, F);
+    const double eps = 1e-6;
+    double worst = 0.0;
+    for (int i = 0; i < s.N; ++i) {
+      for (int blk = 0; blk < 2; ++blk) {
+        const int off = i * L.size + (blk == 0 ? L.a : L.f);
+        const int n = blk == 0 ? L.na : L.nf;
+        for (int k = 0; k < n; ++k) {
+          VectorX Up = U, Um = U;
+          Up[off + k] += eps;
+          Um[off + k] -= eps;
+          const double fd = (ocp.augmentedCost(t, x, T, Up) - ocp.augmentedCost(t, x, T, Um)) / (2 * eps);
+          const double an = dtau * F[off + k];
+          worst = std::max(worst, std::abs(fd - an) / std::max(1.0, std::abs(fd)));
+          ASSERT_LT(std::abs(fd - an), 1e-6 * std::max(1.0, std::abs(fd)))
+              << "stage " << i << (blk == 0 ? " a" : " f") << "[" << k << "]: fd " << fd
+              << " vs dtau*F " << an;
+        }
+      }
+    }
+    RecordProperty("worst_relative_error", std::to_string(worst));
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Cases, IdGradientTest,
+    ::testing::Values(GradientCase{"arm", DerivativeMode::VectorJacobian},
+                      GradientCase{"chain16p4", DerivativeMode::VectorJacobian},
+                      GradientCase{"anymal", DerivativeMode::VectorJacobian},
+                      GradientCase{"odd", DerivativeMode::VectorJacobian},
+                      GradientCase{"arm", DerivativeMode::FullMatrix},
+                      GradientCase{"chain16p4", DerivativeMode::FullMatrix},
+                      GradientCase{"anymal", DerivativeMode::FullMatrix},
+                      GradientCase{"odd", DerivativeMode::FullMatrix}),
+    [](const auto& info) {
+      return info.param.name +
+             (info.param.mode == DerivativeMode::VectorJacobian ? "_vjp" : "_matrix");
+    });
+
+TEST(InverseDynamicsOcp, VjpAndMatrixPathsAgree) {
+  for (const char* name : {"arm", "anymal", "odd"}) {
+    OcpCase c = makeOcpCase(name);
+    InverseDynamicsOcpSettings s;
+    s.N = 8;
+    s.contacts = c.contacts;
+    s.baumgarte = {20.0, 400.0};
+    InverseDynamicsOcp vjp(*c.model, c.stage, c.terminal, s, c.constraints);
+    s.derivatives = DerivativeMode::FullMatrix;
+    InverseDynamicsOcp mat(*c.model, c.stage, c.terminal, s, c.constraints);
+    std::mt19937 rng(42);
+    const State st = randomState(*c.model, rng, 0.5);
+    VectorX x(vjp.dimX());
+    x << st.q, st.v;
+    const VectorX U = randomVector(vjp.dimU(), rng);
+    VectorX F1, F2;
+    vjp.residual(0.1, x, 0.5, U, F1);
+    mat.residual(0.1, x, 0.5, U, F2);
+    EXPECT_LT((F1 - F2).norm(), 1e-9 * (1.0 + F2.norm())) << name;
+  }
+}
+
+// Psi vanishes along a motion that keeps the feet still: ANYmal standing still at the
+// reference with its feet as the contact references.
+TEST(InverseDynamicsOcp, BaumgarteResidualVanishesWhenFeetStayStill) {
+  OcpCase c = makeOcpCase("anymal");
+  const Model& model = *c.model;
+  const VectorX q0 = anymalStanding(model);
+  Data data(model);
+  forwardKinematics(model, data, q0);
+  updateFramePlacements(model, data);
+  for (Contact& ct : c.contacts) ct.p_ref = data.oMf[model.frameIndex(ct.frame)].p;
+  InverseDynamicsOcpSettings s;
+  s.N = 10;
+  s.contacts = c.contacts;
+  s.baumgarte = {20.0, 400.0};
+  InverseDynamicsOcp ocp(model, c.stage, c.terminal, s);
+  VectorX x(ocp.dimX());
+  x << q0, VectorX::Zero(model.nv);
+  std::mt19937 rng(43);
+  VectorX U = randomVector(ocp.dimU(), rng);
+  for (int i = 0; i < s.N; ++i) U.segment(i * ocp.layout().size, model.nv).setZero();  // a = 0
+  VectorX F;
+  ocp.residual(0.0, x, 0.5, U, F);
+  EXPECT_LT(ocp.residualNorms(F).baumgarte, 1e-12);
+  EXPECT_LT(ocp.maxContactError(), 1e-12);
+  // ... and does not when a foot's reference moves.
+  s.contacts[0].p_ref.x() += 0.01;
+  InverseDynamicsOcp moved(model, c.stage, c.terminal, s);
+  moved.residual(0.0, x, 0.5, U, F);
+  EXPECT_NEAR(moved.maxContactError(), 0.01, 1e-12);
+  EXPECT_GT(moved.residualNorms(F).baumgarte, 1.0);
+}
+
+// Eq. (33) gives back the torque that produced a simulated motion.
+TEST(InverseDynamicsOcp, TorqueOfEq33ReproducesASimulatedMotion) {
+  OcpCase c = makeOcpCase("arm");
+  const Model& model = *c.model;
+  InverseDynamicsOcpSettings s;
+  s.N = 5;
+  InverseDynamicsOcp ocp(model, c.stage, c.terminal, s);
+  Data data(model);
+  std::mt19937 rng(44);
+  for (int k = 0; k < 20; ++k) {
+    const State st = randomState(model, rng);
+    const VectorX a = aba(model, data, st.q, st.v, st.tau);  // the motion tau produces
+    VectorX U = VectorX::Zero(ocp.dimU());
+    U.head(model.nv) = a;
+    const VectorX u = ocp.torque(st.q, st.v, U);
+    EXPECT_LT((u - st.tau).norm(), 1e-9 * (1.0 + st.tau.norm()));
+  }
+}
+
+TEST(InverseDynamicsOcp, BadInputsAreErrors) {
+  OcpCase c = makeOcpCase("anymal");
+  const Model& model = *c.model;
+  InverseDynamicsOcpSettings s;
+  s.N = 4;
+  s.contacts = c.contacts;
+  s.contacts[1].frame = "NO_SUCH_FOOT";
+  try {
+    InverseDynamicsOcp bad(model, c.stage, c.terminal, s);
+    FAIL() << "unknown frame accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("NO_SUCH_FOOT"), std::string::npos) << e.what();
+  }
+  s.contacts = c.contacts;
+  s.N = 0;
+  EXPECT_THROW(InverseDynamicsOcp(model, c.stage, c.terminal, s), Error);
+  s.N = 4;
+  s.baumgarte.k_v = -1.0;
+  EXPECT_THROW(InverseDynamicsOcp(model, c.stage, c.terminal, s), Error);
+  s.baumgarte.k_v = 20.0;
+  // A terminal cost that reads controls, and a weight of the wrong size.
+  CostSum terminal = c.terminal;
+  terminal.add("a", std::make_shared<QuadraticCost>(KnotVariable::Acceleration,
+                                                    Weight::scaledIdentity(model.nv, 1.0)));
+  EXPECT_THROW(InverseDynamicsOcp(model, c.stage, terminal, s), Error);
+  CostSum stage = c.stage;
+  stage.add("u2", std::make_shared<QuadraticCost>(KnotVariable::Torque, Weight::scaledIdentity(12, 1.0)));
+  try {
+    InverseDynamicsOcp bad(model, stage, c.terminal, s);
+    FAIL() << "wrong torque weight size accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("torque"), std::string::npos) << e.what();
+  }
+  InverseDynamicsOcp ocp(model, c.stage, c.terminal, s);
+  VectorX x(ocp.dimX());
+  x << anymalStanding(model), VectorX::Zero(model.nv);
+  VectorX U = VectorX::Zero(ocp.dimU());
+  EXPECT_THROW(ocp.checkInputs(x, VectorX::Zero(ocp.dimU() - 1)), Error);
+  U[3] = std::numeric_limits<double>::quiet_NaN();
+  try {
+    ocp.checkInputs(x, U);
+    FAIL() << "NaN accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("entry 3"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace idmpc::test
