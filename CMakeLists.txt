@@ -48,6 +48,7 @@ add_library(idmpc SHARED
   src/ocp/reference.cpp
   src/ocp/cost.cpp
   src/ocp/inverse_dynamics_ocp.cpp
+  src/ocp/forward_dynamics_ocp.cpp
 )
 add_library(idmpc::idmpc ALIAS idmpc)
 target_include_directories(idmpc PUBLIC

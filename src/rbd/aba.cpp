@@ -94,6 +94,7 @@ void abaImpl(const Model& model, Data& data, ConstVecRef q, ConstVecRef v, Const
 const VectorX& aba(const Model& model, Data& data, ConstVecRef q, ConstVecRef v, ConstVecRef tau) {
   assert(q.size() == model.nq && v.size() == model.nv && tau.size() == model.nv);
   abaImpl<true, false>(model, data, q, v, tau);
+  data.aba_v = v;
   return data.ddq;
 }
 
@@ -108,6 +109,7 @@ const VectorX& aba(const Model& model,
   forwardKinematics(model, data, q);
   frameForcesToBodies(model, data, forces, f);
   abaImpl<true, true>(model, data, q, v, tau);
+  data.aba_v = v;
   return data.ddq;
 }
 
@@ -116,6 +118,51 @@ const VectorX& minvTimes(const Model& model, Data& data, ConstVecRef q, ConstVec
   data.tmp2_nv.setZero();
   abaImpl<false, false>(model, data, q, data.tmp2_nv, w);
   return data.ddq;
+}
+
+// The last two ABA passes with v = 0, no gravity and torques w, on the factorisation (liMi,
+// U, D^-1) left by aba(). The bias forces start at zero; without velocity c = 0, so the force a
+// joint passes on is pa = pB + U D^-1 u (for a free-flyer, D = U = IA and pa = w). The forward
+// sweep's body accelerations are sigma_i = sum over ancestors-or-self of S_j z_j, z = M^-1 w.
+const VectorX& minvTimesAfterAba(const Model& model, Data& data, ConstVecRef w) {
+  assert(w.size() == model.nv);
+  for (int i = 1; i < model.nbodies; ++i) data.pB[i].setZero();
+  for (int i = model.nbodies - 1; i > 0; --i) {
+    const int p = model.parents[i];
+    const JointModel& j = model.joints[i];
+    const Force& pB = data.pB[i];
+    kernels::projectForce(j, pB, data.uB.data());
+    if (j.nv == 1) {
+      const double u = data.uB[j.idx_v] = w[j.idx_v] - data.uB[j.idx_v];
+      if (p > 0) {
+        const Vec6 pa = pB.toVector() + data.U.col(j.idx_v) * (data.Dinv(0, j.idx_v) * u);
+        data.pB[p] += data.liMi[i].act(Force(pa));
+      }
+    } else {
+      data.uB.segment<6>(j.idx_v) = w.segment<6>(j.idx_v) - data.uB.segment<6>(j.idx_v);
+      if (p > 0) data.pB[p] += data.liMi[i].act(Force(Vec6(w.segment<6>(j.idx_v))));
+    }
+  }
+  for (int i = 1; i < model.nbodies; ++i) {
+    const int p = model.parents[i];
+    const JointModel& j = model.joints[i];
+    Motion& a = data.lsigma[i];
+    if (p > 0) {
+      a = data.liMi[i].actInv(data.lsigma[p]);
+    } else {
+      a.setZero();
+    }
+    if (j.nv == 1) {
+      data.minv_w[j.idx_v] =
+          data.Dinv(0, j.idx_v) * (data.uB[j.idx_v] - data.U.col(j.idx_v).dot(a.toVector()));
+    } else {
+      data.minv_w.segment<6>(j.idx_v).noalias() =
+          data.Dinv.middleCols<6>(j.idx_v) *
+          (data.uB.segment<6>(j.idx_v) - data.U.middleCols<6>(j.idx_v).transpose() * a.toVector());
+    }
+    a += kernels::jointMotion(j, data.minv_w.data());
+  }
+  return data.minv_w;
 }
 
 }  // namespace idmpc

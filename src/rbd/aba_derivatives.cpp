@@ -1,5 +1,7 @@
 #include "idmpc/rbd/aba_derivatives.hpp"
 
+#include <cassert>
+
 #include "idmpc/rbd/aba.hpp"
 #include "idmpc/rbd/minv.hpp"
 #include "idmpc/rbd/rnea_derivatives.hpp"
@@ -40,6 +42,52 @@ void computeAbaDerivatives(const Model& model,
   data.ddq = data.tmp_nv;
 }
 
+// With a = FD(q, v, tau, f) and z = M^-1 w: w^T dFD/dx = -z^T dID/dx for x in (q, v, f) and
+// w^T dFD/dtau = z^T. z comes from the factorisation of the aba pass (minvTimesAfterAba), whose
+// forward sweep also leaves sigma; the ID products at a are then the local-frame products of
+// rnea_derivatives.cpp with the transmitted forces IA a + pA and IA sigma + pB.
+void abaVjpAfterAba(const Model& model,
+                    Data& data,
+                    ConstVecRef w,
+                    Eigen::Ref<VectorX> wdq,
+                    Eigen::Ref<VectorX> wdv,
+                    Eigen::Ref<VectorX> wdtau) {
+  assert(w.size() == model.nv && wdq.size() == model.nv && wdv.size() == model.nv &&
+         wdtau.size() == model.nv);
+  minvTimesAfterAba(model, data, w);
+  for (int i = 1; i < model.nbodies; ++i) data.lbeta[i].setZero();
+  detail::localVjpBackward<true, false>(model, data, data.aba_v.data(), data.ddq.data(),
+                                        data.minv_w.data(), wdq.data(), wdv.data(), nullptr,
+                                        nullptr);
+  wdq = -wdq;
+  wdv = -wdv;
+  wdtau = data.minv_w;
+}
+
+void abaVjpAfterAba(const Model& model,
+                    Data& data,
+                    const std::vector<FrameForce>& forces,
+                    ConstVecRef f,
+                    ConstVecRef w,
+                    Eigen::Ref<VectorX> wdq,
+                    Eigen::Ref<VectorX> wdv,
+                    Eigen::Ref<VectorX> wdtau,
+                    Eigen::Ref<VectorX> wdf) {
+  assert(w.size() == model.nv && wdq.size() == model.nv && wdv.size() == model.nv &&
+         wdtau.size() == model.nv && f.size() == totalDim(forces) && wdf.size() == f.size());
+  minvTimesAfterAba(model, data, w);
+  for (int i = 1; i < model.nbodies; ++i) data.lbeta[i].setZero();
+  detail::pointForceMoments(model, data, forces, f);
+  detail::localVjpBackward<true, true>(model, data, data.aba_v.data(), data.ddq.data(),
+                                       data.minv_w.data(), wdq.data(), wdv.data(), nullptr,
+                                       nullptr);
+  wdq = -wdq;
+  wdv = -wdv;
+  wdtau = data.minv_w;
+  // -z^T d tau / d f_k = (J_k z)^T.
+  detail::frameMotionsOfSigma(model, data, forces, 1.0, wdf);
+}
+
 void abaVjp(const Model& model,
             Data& data,
             ConstVecRef q,
@@ -49,14 +97,8 @@ void abaVjp(const Model& model,
             Eigen::Ref<VectorX> wdq,
             Eigen::Ref<VectorX> wdv,
             Eigen::Ref<VectorX> wdtau) {
-  wdtau = minvTimes(model, data, q, w);  // z = M^-1 w (M symmetric)
-  const VectorX& ddq = aba(model, data, q, v, tau);
-  data.tmp_nv = ddq;
-  computeRneaWorld(model, data, q, v, data.tmp_nv);
-  rneaVjp(model, data, wdtau, wdq, wdv, data.vjp_da);
-  wdq = -wdq;
-  wdv = -wdv;
-  data.ddq = data.tmp_nv;
+  aba(model, data, q, v, tau);
+  abaVjpAfterAba(model, data, w, wdq, wdv, wdtau);
 }
 
 void abaVjp(const Model& model,
@@ -71,15 +113,8 @@ void abaVjp(const Model& model,
             Eigen::Ref<VectorX> wdv,
             Eigen::Ref<VectorX> wdtau,
             Eigen::Ref<VectorX> wdf) {
-  wdtau = minvTimes(model, data, q, w);
-  const VectorX& ddq = aba(model, data, q, v, tau, forces, f);
-  data.tmp_nv = ddq;
-  computeRneaWorld(model, data, q, v, data.tmp_nv, forces, f);
-  rneaVjp(model, data, forces, f, wdtau, wdq, wdv, data.vjp_da, wdf);
-  wdq = -wdq;
-  wdv = -wdv;
-  wdf = -wdf;
-  data.ddq = data.tmp_nv;
+  aba(model, data, q, v, tau, forces, f);
+  abaVjpAfterAba(model, data, forces, f, w, wdq, wdv, wdtau, wdf);
 }
 
 }  // namespace idmpc

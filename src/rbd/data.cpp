@@ -53,6 +53,14 @@ Data::Data(const Model& model)
       vjp_dq(VectorX::Zero(model.nv)),
       vjp_dv(VectorX::Zero(model.nv)),
       vjp_da(VectorX::Zero(model.nv)),
-      tmp2_nv(VectorX::Zero(model.nv)) {}
+      tmp2_nv(VectorX::Zero(model.nv)),
+      aba_v(VectorX::Zero(model.nv)),
+      pB(model.nbodies),
+      uB(VectorX::Zero(model.nv)),
+      minv_w(VectorX::Zero(model.nv)),
+      lsigma(model.nbodies),
+      leta(model.nbodies),
+      lbeta(model.nbodies),
+      lomega(model.nbodies, Vec3::Zero()) {}
 
 }  // namespace idmpc

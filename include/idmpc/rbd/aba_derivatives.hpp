@@ -50,4 +50,24 @@ void abaVjp(const Model& model,
             Eigen::Ref<VectorX> wdtau,
             Eigen::Ref<VectorX> wdf);
 
+/// The same products given the forward dynamics: on the local quantities and the
+/// articulated-body factorisation that aba(model, data, q, v, tau[, forces, f]) left in data
+/// (precondition: that aba call was the last one on data; pass the same forces and f), without
+/// recomputing FD. w: nv. data.ddq keeps FD; data.minv_w = wdtau = M^-1 w.
+void abaVjpAfterAba(const Model& model,
+                    Data& data,
+                    ConstVecRef w,
+                    Eigen::Ref<VectorX> wdq,
+                    Eigen::Ref<VectorX> wdv,
+                    Eigen::Ref<VectorX> wdtau);
+void abaVjpAfterAba(const Model& model,
+                    Data& data,
+                    const std::vector<FrameForce>& forces,
+                    ConstVecRef f,
+                    ConstVecRef w,
+                    Eigen::Ref<VectorX> wdq,
+                    Eigen::Ref<VectorX> wdv,
+                    Eigen::Ref<VectorX> wdtau,
+                    Eigen::Ref<VectorX> wdf);
+
 }  // namespace idmpc

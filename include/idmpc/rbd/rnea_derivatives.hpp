@@ -65,4 +65,61 @@ void rneaVjp(const Model& model,
              Eigen::Ref<VectorX> wda,
              Eigen::Ref<VectorX> wdf);
 
+/// Inverse dynamics and its vector-Jacobian products in one call, in local body frames:
+/// returns tau (data.tau, the value of rnea()) and writes w^T d tau/dq, w^T d tau/dv, w^T M
+/// (each nv; the values of computeRneaWorld + rneaVjp) for less than their cost. It fills the
+/// local quantities of rnea() (liMi, v, a_gf; data.f becomes the subtree forces) and oMi with
+/// forces, not the world quantities of computeRneaWorld. The forces overload also writes
+/// w^T d tau/d f into wdf (dim f). w: nv.
+const VectorX& rneaWithVjpLocal(const Model& model,
+                                Data& data,
+                                ConstVecRef q,
+                                ConstVecRef v,
+                                ConstVecRef a,
+                                ConstVecRef w,
+                                Eigen::Ref<VectorX> wdq,
+                                Eigen::Ref<VectorX> wdv,
+                                Eigen::Ref<VectorX> wda);
+const VectorX& rneaWithVjpLocal(const Model& model,
+                                Data& data,
+                                ConstVecRef q,
+                                ConstVecRef v,
+                                ConstVecRef a,
+                                const std::vector<FrameForce>& forces,
+                                ConstVecRef f,
+                                ConstVecRef w,
+                                Eigen::Ref<VectorX> wdq,
+                                Eigen::Ref<VectorX> wdv,
+                                Eigen::Ref<VectorX> wda,
+                                Eigen::Ref<VectorX> wdf);
+
+namespace detail {
+// Shared by rneaWithVjpLocal and abaVjpAfterAba (src/rbd); not part of the API.
+// The backward sweep of the local-frame products (see rnea_derivatives.cpp): reads v, a_gf, c,
+// liMi, lsigma, the children's sums in lbeta (zero on entry for leaves) and, with kPoint, the
+// point-force moments in lomega; with kArticulated eta and F from Yaba, pB, pA, otherwise from
+// the children's sums in leta and the body forces in f (then also writes tau and wda).
+template <bool kArticulated, bool kPoint>
+void localVjpBackward(const Model& model,
+                      Data& data,
+                      const double* qd,
+                      const double* qdd,
+                      const double* z,
+                      double* wdq,
+                      double* wdv,
+                      double* wda,
+                      double* tau);
+// lomega = the point-force moments W^T lsigma of each body's own contacts (needs oMi).
+void pointForceMoments(const Model& model,
+                       Data& data,
+                       const std::vector<FrameForce>& forces,
+                       ConstVecRef f);
+// out = scale * (J_k lsigma) per force: the world-aligned point velocity, or the frame motion.
+void frameMotionsOfSigma(const Model& model,
+                         const Data& data,
+                         const std::vector<FrameForce>& forces,
+                         double scale,
+                         Eigen::Ref<VectorX> out);
+}  // namespace detail
+
 }  // namespace idmpc

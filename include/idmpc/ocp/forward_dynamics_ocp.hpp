@@ -1,0 +1,80 @@
+#pragma once
+
+// The conventional forward-dynamics formulation (the paper's Appendix B), beside the
+// inverse-dynamics one for comparison. Per stage the decision variables are
+// U_i = [u_i (actuated torques, nu), mu_i (user-constraint multipliers, m)], the rollout is
+// v_{i+1} = v_i + FD(q_i, v_i, S^T u_i) dtau, q_{i+1} = q_i (+) v_i dtau, and the
+// acceleration is penalised through velocity differences, eq. (40):
+//   1/(2 dtau^2) (v_{i+1} - v_i)^T Q_a (v_{i+1} - v_i).
+// F_i = [L_u + FD_u^T (gamma_{i+1} + L_a + C_a^T mu_i) + C_u^T mu_i (nu), C_i (m)]: a cost
+// or constraint may read a_i = FD(q_i, v_i, S^T u_i); the paper's FD problem has none and
+// penalises accelerations by eq. (40) alone.
+
+#include <vector>
+
+#include "idmpc/ocp/constraints.hpp"
+#include "idmpc/ocp/cost.hpp"
+#include "idmpc/ocp/inverse_dynamics_ocp.hpp"
+#include "idmpc/ocp/ocp_problem.hpp"
+#include "idmpc/rbd/data.hpp"
+#include "idmpc/rbd/model.hpp"
+
+namespace idmpc {
+
+struct ForwardDynamicsOcpSettings {
+  int N = 20;
+  Weight acceleration_weight;  // Q_a of eq. (40), nv (empty: no penalty)
+  DerivativeMode derivatives = DerivativeMode::VectorJacobian;
+};
+
+class ForwardDynamicsOcp : public OcpProblem {
+ public:
+  /// The stage cost may read q, v, a (= FD) and u (nu = the actuated dofs); the paper
+  /// penalises accelerations by settings.acceleration_weight (eq. 40). Throws idmpc::Error on
+  /// wrong sizes or a cost on contact forces.
+  ForwardDynamicsOcp(const Model& model,
+                     CostSum stage_cost,
+                     CostSum terminal_cost,
+                     ForwardDynamicsOcpSettings settings,
+                     EqualityConstraints constraints = {});
+
+  int dimU() const override { return N_ * stage_size_; }
+  int dimX() const override { return model_.nq + model_.nv; }
+  int N() const { return N_; }
+  int stageSize() const { return stage_size_; }
+  int nu() const { return nu_; }
+  const Model& model() const { return model_; }
+
+  void residual(double t, const VectorX& x, double horizon, const VectorX& U,
+                VectorX& F) override;
+  void predictState(const VectorX& x, const VectorX& U, double h, VectorX& x_next) override;
+
+  /// phi + sum_i (L_i + 1/2 a_i^T Q_a a_i + mu_i^T C_i) dtau along the rollout: the reduced
+  /// augmented cost whose gradient in u_i is dtau times the rows of F_i.
+  double augmentedCost(double t, const VectorX& x, double horizon, const VectorX& U);
+
+  /// S^T u_0: the generalized torque (nv) to apply.
+  const VectorX& torque(const VectorX& U);
+
+  const VectorX& q(int i) const { return q_[i]; }
+  const VectorX& v(int i) const { return v_[i]; }
+  const VectorX& a(int i) const { return a_[i]; }
+
+  void checkInputs(const VectorX& x, const VectorX& U) const;
+
+ private:
+  void rollout(const VectorX& x, double dtau, const VectorX& U);
+
+  const Model& model_;
+  CostSum stage_cost_, terminal_cost_;
+  ForwardDynamicsOcpSettings settings_;
+  EqualityConstraints constraints_;
+  int N_, nu_, m_ = 0, stage_size_;
+  Data data_;
+  std::vector<VectorX> q_, v_, a_, tau_, u_, C_;
+  KnotGradient g_, terminal_g_;
+  VectorX lambda_, gamma_, gamma_next_, tmp_nv_, wdq_, wdv_, wdtau_, Qa_a_, Qa_a_prev_, empty_,
+      torque_;
+};
+
+}  // namespace idmpc

@@ -1,0 +1,130 @@
+// The optimality conditions of the forward-dynamics formulation (Appendix B) against the
+// reduced augmented cost they come from.
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "idmpc/error.hpp"
+#include "idmpc/ocp/forward_dynamics_ocp.hpp"
+#include "ocp/ocp_fixtures.hpp"
+#include "support/random_state.hpp"
+
+namespace idmpc::test {
+namespace {
+
+struct FdCase {
+  std::string name;
+  DerivativeMode mode;
+};
+
+void PrintTo(const FdCase& c, std::ostream* os) {
+  *os << c.name << (c.mode == DerivativeMode::VectorJacobian ? " (vjp)" : " (matrix)");
+}
+
+class FdGradientTest : public ::testing::TestWithParam<FdCase> {};
+
+TEST_P(FdGradientTest, ResidualRowsAreGradientsOfTheAugmentedCost) {
+  OcpCase c = makeOcpCase(GetParam().name, true);
+  const Model& model = *c.model;
+  ForwardDynamicsOcpSettings s;
+  s.N = 6;
+  s.acceleration_weight = Weight::scaledIdentity(model.nv, 0.005);
+  s.derivatives = GetParam().mode;
+  ForwardDynamicsOcp ocp(model, c.stage, c.terminal, s, c.constraints);
+  std::mt19937 rng(51);
+  for (int trial = 0; trial < 3; ++trial) {
+    const State st = randomState(model, rng, 0.5);
+    VectorX x(ocp.dimX());
+    x << st.q, st.v;
+    // The odd robot has light links: keep its torques and horizon small so that the rollout
+    // stays bounded.
+    const bool light = GetParam().name == "odd";
+    const VectorX U = randomVector(ocp.dimU(), rng, light ? 0.05 : 2.0);
+    const double t = 0.3, T = light ? 0.1 : 0.6, dtau = T / s.N;
+    VectorX F;
+    ocp.residual(t, x, T, U, F);
+    const double eps = 1e-6;
+    for (int i = 0; i < s.N; ++i) {
+      for (int k = 0; k < ocp.nu(); ++k) {
+        const int idx = i * ocp.stageSize() + k;
+        VectorX Up = U, Um = U;
+        Up[idx] += eps;
+        Um[idx] -= eps;
+        const double fd = (ocp.augmentedCost(t, x, T, Up) - ocp.augmentedCost(t, x, T, Um)) / (2 * eps);
+        ASSERT_LT(std::abs(fd - dtau * F[idx]), 1e-6 * std::max(1.0, std::abs(fd)))
+            << "stage " << i << " u[" << k << "]: fd " << fd << " vs dtau*F " << dtau * F[idx];
+      }
+    }
+  }
+}
+
+// A direct acceleration cost, which the FD formulation differentiates through FD.
+TEST(ForwardDynamicsOcp, AccelerationCostGradient) {
+  OcpCase c = makeOcpCase("arm", true);
+  const Model& model = *c.model;
+  c.stage.add("a", std::make_shared<QuadraticCost>(KnotVariable::Acceleration,
+                                                   Weight::scaledIdentity(model.nv, 0.01)));
+  ForwardDynamicsOcpSettings s;
+  s.N = 5;
+  ForwardDynamicsOcp ocp(model, c.stage, c.terminal, s);
+  std::mt19937 rng(52);
+  const State st = randomState(model, rng, 0.5);
+  VectorX x(ocp.dimX());
+  x << st.q, st.v;
+  const VectorX U = randomVector(ocp.dimU(), rng, 2.0);
+  VectorX F;
+  ocp.residual(0.0, x, 0.5, U, F);
+  for (int idx = 0; idx < ocp.dimU(); ++idx) {
+    VectorX Up = U, Um = U;
+    Up[idx] += 1e-6;
+    Um[idx] -= 1e-6;
+    const double fd = (ocp.augmentedCost(0.0, x, 0.5, Up) - ocp.augmentedCost(0.0, x, 0.5, Um)) / 2e-6;
+    ASSERT_LT(std::abs(fd - 0.1 * F[idx]), 1e-6 * std::max(1.0, std::abs(fd))) << idx;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Cases, FdGradientTest,
+    ::testing::Values(FdCase{"arm", DerivativeMode::VectorJacobian},
+                      FdCase{"chain16p4", DerivativeMode::VectorJacobian},
+                      FdCase{"odd", DerivativeMode::VectorJacobian},
+                      FdCase{"arm", DerivativeMode::FullMatrix},
+                      FdCase{"chain16p4", DerivativeMode::FullMatrix},
+                      FdCase{"odd", DerivativeMode::FullMatrix}),
+    [](const auto& info) {
+      return info.param.name +
+             (info.param.mode == DerivativeMode::VectorJacobian ? "_vjp" : "_matrix");
+    });
+
+TEST(ForwardDynamicsOcp, BadInputsAreErrors) {
+  OcpCase c = makeOcpCase("arm", true);
+  const Model& model = *c.model;
+  ForwardDynamicsOcpSettings s;
+  s.N = 4;
+  s.acceleration_weight = Weight::scaledIdentity(model.nv + 1, 1.0);
+  EXPECT_THROW(ForwardDynamicsOcp(model, c.stage, c.terminal, s), Error);
+  s.acceleration_weight = Weight::scaledIdentity(model.nv, 1.0);
+  CostSum stage = c.stage;
+  stage.add("f", std::make_shared<QuadraticCost>(KnotVariable::Force, Weight::scaledIdentity(3, 1.0)));
+  try {
+    ForwardDynamicsOcp bad(model, stage, c.terminal, s);
+    FAIL() << "force cost accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("contact forces"), std::string::npos) << e.what();
+  }
+  // The torque weight must have the size of the actuated torques (3 for the arm).
+  OcpCase id_case = makeOcpCase("arm", false);
+  CostSum id_stage;
+  id_stage.add("u", std::make_shared<QuadraticCost>(KnotVariable::Torque, Weight::scaledIdentity(4, 1.0)));
+  EXPECT_THROW(ForwardDynamicsOcp(model, id_stage, c.terminal, s), Error);
+  ForwardDynamicsOcp ocp(model, c.stage, c.terminal, s);
+  EXPECT_EQ(ocp.dimU(), 4 * 3);
+  VectorX x = VectorX::Zero(ocp.dimX());
+  VectorX U = VectorX::Zero(ocp.dimU());
+  U[0] = std::numeric_limits<double>::infinity();
+  EXPECT_THROW(ocp.checkInputs(x, U), Error);
+}
+
+}  // namespace
+}  // namespace idmpc::test
