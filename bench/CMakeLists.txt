@@ -15,3 +15,7 @@ if(mujoco_FOUND)
   target_compile_definitions(bench_derivatives PRIVATE IDMPC_HAVE_MUJOCO=1)
 endif()
 set_target_properties(bench_derivatives PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)
+
+add_executable(bench_ocp bench_ocp.cpp)
+target_link_libraries(bench_ocp PRIVATE idmpc benchmark::benchmark idmpc_warnings)
+set_target_properties(bench_ocp PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)

@@ -33,7 +33,8 @@ endif()
 # Eigen heap allocation inside the algorithms is checked.
 get_target_property(IDMPC_LIB_SOURCES idmpc SOURCES)
 list(TRANSFORM IDMPC_LIB_SOURCES PREPEND ${PROJECT_SOURCE_DIR}/)
-add_executable(test_no_malloc rbd/test_no_malloc.cpp support/random_state.cpp ${IDMPC_LIB_SOURCES})
+add_executable(test_no_malloc rbd/test_no_malloc.cpp ocp/test_ocp_no_malloc.cpp support/random_state.cpp
+  ocp/ocp_fixtures.cpp ${IDMPC_LIB_SOURCES})
 target_include_directories(test_no_malloc PRIVATE ${PROJECT_SOURCE_DIR}/include ${CMAKE_CURRENT_SOURCE_DIR})
 # Eigen checks the malloc guard with eigen_assert, so this target keeps assertions on.
 target_compile_options(test_no_malloc PRIVATE -UNDEBUG)

@@ -113,8 +113,11 @@ void InverseDynamicsOcp::contactTerms(int i, const VectorX& U) {
         framePointVjp(model_, data_, frame, eta, kq, kv, 1.0, g.q, g.v, g.a);
       } else {
         framePointDerivatives(model_, data_, frame, d3a_, d3b_, d3c_, d3d_);
-        g.q.noalias() += (kq * d3a_ + kv * d3b_ + d3c_).transpose() * eta;
-        g.v.noalias() += (kv * d3a_ + d3d_).transpose() * eta;
+        // Psi_q = k_q dp + k_v dpdot + dpddot, Psi_v = k_v dp + dpddot_v, Psi_a = dp.
+        d3c_ += kq * d3a_ + kv * d3b_;
+        d3d_ += kv * d3a_;
+        g.q.noalias() += d3c_.transpose() * eta;
+        g.v.noalias() += d3d_.transpose() * eta;
         g.a.noalias() += d3a_.transpose() * eta;
       }
       k += 3;
@@ -136,8 +139,11 @@ void InverseDynamicsOcp::contactTerms(int i, const VectorX& U) {
       } else {
         frameSurfaceDerivatives(model_, data_, frame, d6a_, d6b_, d6c_, d6d_);
         // d psi / dq = Jlog6(psi) J_local, and d6b_ is J_local.
-        g.q.noalias() += (kq * (Jlog * d6b_) + kv * d6a_ + d6c_).transpose() * eta;
-        g.v.noalias() += (kv * d6b_ + d6d_).transpose() * eta;
+        Jl_.noalias() = Jlog * d6b_;
+        d6c_ += kq * Jl_ + kv * d6a_;
+        d6d_ += kv * d6b_;
+        g.q.noalias() += d6c_.transpose() * eta;
+        g.v.noalias() += d6d_.transpose() * eta;
         g.a.noalias() += d6b_.transpose() * eta;
       }
       k += 6;

@@ -1,0 +1,58 @@
+// The residual evaluations of both formulations allocate nothing once built (compiled into
+// test_no_malloc, whose library copy checks every Eigen heap allocation).
+
+#include <gtest/gtest.h>
+
+#include "idmpc/ocp/forward_dynamics_ocp.hpp"
+#include "idmpc/ocp/inverse_dynamics_ocp.hpp"
+#include "ocp/ocp_fixtures.hpp"
+#include "support/random_state.hpp"
+
+namespace idmpc::test {
+namespace {
+
+class OcpNoMalloc : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(OcpNoMalloc, ResidualsDoNotAllocate) {
+  for (DerivativeMode mode : {DerivativeMode::VectorJacobian, DerivativeMode::FullMatrix}) {
+    OcpCase c = makeOcpCase(GetParam());
+    const Model& model = *c.model;
+    InverseDynamicsOcpSettings s;
+    s.N = 5;
+    s.contacts = c.contacts;
+    s.baumgarte = {20.0, 400.0};
+    s.derivatives = mode;
+    InverseDynamicsOcp id(model, c.stage, c.terminal, s, c.constraints);
+    std::mt19937 rng(61);
+    const State st = randomState(model, rng, 0.5);
+    VectorX x(id.dimX()), x_next(id.dimX());
+    x << st.q, st.v;
+    const VectorX U = randomVector(id.dimU(), rng);
+    VectorX F(id.dimU());
+    Eigen::internal::set_is_malloc_allowed(false);
+    id.residual(0.2, x, 0.5, U, F);
+    id.predictState(x, U, 1e-3, x_next);
+    id.torque(st.q, st.v, U);
+    id.residualNorms(F);
+    Eigen::internal::set_is_malloc_allowed(true);
+
+    if (!c.contacts.empty()) continue;
+    OcpCase cf = makeOcpCase(GetParam(), true);
+    ForwardDynamicsOcpSettings fs;
+    fs.N = 5;
+    fs.acceleration_weight = Weight::scaledIdentity(model.nv, 0.005);
+    fs.derivatives = mode;
+    ForwardDynamicsOcp fd(*cf.model, cf.stage, cf.terminal, fs, cf.constraints);
+    const VectorX Uf = randomVector(fd.dimU(), rng);
+    VectorX Ff(fd.dimU());
+    Eigen::internal::set_is_malloc_allowed(false);
+    fd.residual(0.2, x, 0.5, Uf, Ff);
+    fd.predictState(x, Uf, 1e-3, x_next);
+    Eigen::internal::set_is_malloc_allowed(true);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Cases, OcpNoMalloc, ::testing::Values("arm", "chain16p4", "anymal", "odd"));
+
+}  // namespace
+}  // namespace idmpc::test
