@@ -49,6 +49,9 @@ add_library(idmpc SHARED
   src/ocp/cost.cpp
   src/ocp/inverse_dynamics_ocp.cpp
   src/ocp/forward_dynamics_ocp.cpp
+  src/solvers/cgmres_solver.cpp
+  src/mpc/nmpc_controller.cpp
+  src/sim/rigid_body_sim.cpp
 )
 add_library(idmpc::idmpc ALIAS idmpc)
 target_include_directories(idmpc PUBLIC
@@ -64,6 +67,23 @@ set_target_properties(idmpc PROPERTIES
   VERSION ${PROJECT_VERSION}
   SOVERSION ${PROJECT_VERSION_MAJOR}
   INSTALL_RPATH "${CMAKE_INSTALL_FULL_LIBDIR}")
+
+# The Ipopt baseline of the paper (sec. 4.1), built when Ipopt is found.
+pkg_check_modules(IPOPT QUIET IMPORTED_TARGET ipopt)
+set(IDMPC_IPOPT_TARGET "")
+if(IPOPT_FOUND)
+  message(STATUS "idmpc: Ipopt ${IPOPT_VERSION} found; building idmpc_ipopt")
+  add_library(idmpc_ipopt SHARED src/baselines/ipopt_nmpc.cpp)
+  add_library(idmpc::idmpc_ipopt ALIAS idmpc_ipopt)
+  target_link_libraries(idmpc_ipopt PUBLIC idmpc PRIVATE PkgConfig::IPOPT idmpc_warnings)
+  set_target_properties(idmpc_ipopt PROPERTIES
+    VERSION ${PROJECT_VERSION}
+    SOVERSION ${PROJECT_VERSION_MAJOR}
+    INSTALL_RPATH "${CMAKE_INSTALL_FULL_LIBDIR}")
+  set(IDMPC_IPOPT_TARGET idmpc_ipopt)
+else()
+  message(STATUS "idmpc: Ipopt not found; the Ipopt baseline is skipped")
+endif()
 
 find_package(mujoco QUIET)
 if(mujoco_FOUND)
@@ -86,7 +106,7 @@ endif()
 
 # Installation: headers, the library, models, and an idmpcConfig.cmake for find_package(idmpc).
 install(DIRECTORY include/idmpc DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(TARGETS idmpc EXPORT idmpcTargets
+install(TARGETS idmpc ${IDMPC_IPOPT_TARGET} EXPORT idmpcTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

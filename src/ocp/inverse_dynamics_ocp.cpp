@@ -284,7 +284,8 @@ void InverseDynamicsOcp::predictState(const VectorX& x, const VectorX& U, double
   x_next.tail(nv) = x.tail(nv) + h * U.segment(layout_.a, nv);
 }
 
-const VectorX& InverseDynamicsOcp::torque(const VectorX& q, const VectorX& v, const VectorX& U) {
+const VectorX& InverseDynamicsOcp::torque(const Eigen::Ref<const VectorX>& q,
+                                          const Eigen::Ref<const VectorX>& v, const VectorX& U) {
   a_[0] = U.segment(layout_.a, layout_.na);
   f_[0] = U.segment(layout_.f, layout_.nf);
   if (nc_ > 0) return rnea(model_, data_, q, v, a_[0], forces_, f_[0]);

@@ -4,7 +4,17 @@
 
 #include "idmpc/rbd/aba.hpp"
 #include "idmpc/rbd/minv.hpp"
+#include "idmpc/rbd/rnea.hpp"
 #include "idmpc/rbd/rnea_derivatives.hpp"
+#include "joint_kernels.hpp"
+
+// The hot sweeps are flattened: past a certain size of a translation unit GCC stops inlining
+// the small spatial-algebra functions (its unit-growth limit), which doubles their cost.
+#if defined(__GNUC__)
+#define IDMPC_FLATTEN __attribute__((flatten))
+#else
+#define IDMPC_FLATTEN
+#endif
 
 namespace idmpc {
 
@@ -42,10 +52,209 @@ void computeAbaDerivatives(const Model& model,
   data.ddq = data.tmp_nv;
 }
 
+// ---------------------------------------------------------------------------------------------
+// The products of rneaVjp in local body frames. Every term of its per-column formulas
+// (rnea_derivatives.cpp) pairs a force with a motion, so it can be evaluated with all
+// quantities of body k in body k's
+// frame, where S_c is the constant joint column. Moving the crosses onto the force side
+// ((m x* f) . n = -f . (m x n)) turns each column into a projection S_c^T of one force per joint:
+//   w^T dtau/dq_c = S_c^T Q_k,  Q_k = omega_k - a_l x* eta_k + v_l x* (v_l x* eta_k - beta_k)
+//                                      - sigma_l x* F_k,
+//   w^T dtau/dv_c = S_c^T P_k,  P_k = beta_k - (v_k + v_l) x* eta_k,
+//   w^T dtau/da_c = S_c^T eta_k,
+// with l = parent(k) and, in body k's frame, v_l = v_k - S_k qd_k, a_l = a_gf_k - S_k qdd_k - c_k
+// (c_k = v_k x S_k qd_k) and sigma_l = sigma_k - S_k z_k. The subtree sums are carried to the
+// parent by liMi.act. With an articulated-body factorisation at hand (aba() followed by
+// minvTimesAfterAba, z = M^-1 w) no sum but beta needs a sweep: the force a joint transmits is
+// IA a + pA, so F_k = IA_k a_gf_k + pA_k and eta_k = IA_k sigma_k + pB_k (sigma_k is the body
+// acceleration of qdd = z with v = 0 and g = 0, whose transmitted forces are the sums of Y sigma).
+// A world-aligned point force f at p on body b adds W^T sigma_b = (0, f x (velocity of p under
+// sigma_b)) to omega, a pure moment; in b's axes (0, fb x (sigma_v + sigma_w x p_b)), fb = R^T f.
+
+namespace {
+
+template <bool kArticulated, bool kPoint>
+IDMPC_FLATTEN void localVjpBackward(const Model& model,
+                                    Data& data,
+                                    const double* qd,
+                                    const double* qdd,
+                                    const double* z,
+                                    double* wdq,
+                                    double* wdv,
+                                    double* wda,
+                                    double* tau) {
+  for (int k = model.nbodies - 1; k > 0; --k) {
+    const int p = model.parents[k];
+    const JointModel& j = model.joints[k];
+    const Inertia& Y = model.inertias[k];
+    const Motion& vk = data.v[k];
+    const Motion& sk = data.lsigma[k];
+    const Force Ys = Y * sk;
+    const Force h = Y * vk;
+    // beta_k: the body's own B^T sigma plus the children's sums.
+    const Force beta = data.lbeta[k] + crossDual(vk, Ys) - Y * vk.cross(sk) - crossDual(sk, h);
+    Force eta, F;
+    if constexpr (kArticulated) {
+      eta = Force(data.Yaba[k] * sk.toVector() + data.pB[k].toVector());
+      if (p > 0) F = Force(data.Yaba[k] * data.a_gf[k].toVector() + data.pA[k].toVector());
+    } else {
+      eta = data.leta[k] + Ys;
+      F = data.f[k];
+      kernels::projectForce(j, F, tau);
+      kernels::projectForce(j, eta, wda);
+    }
+    const Motion al = data.a_gf[k] - kernels::jointMotion(j, qdd) - data.c[k];
+    Force Q, P;
+    if (p > 0) {
+      const Motion vl = vk - kernels::jointMotion(j, qd);
+      const Motion sl = sk - kernels::jointMotion(j, z);
+      const Force veta = crossDual(vl, eta);
+      Q = crossDual(vl, veta - beta) - crossDual(al, eta) - crossDual(sl, F);
+      P = beta - crossDual(vk, eta) - veta;
+    } else {
+      // The parent is the world: v_l = sigma_l = 0.
+      Q = -crossDual(al, eta);
+      P = beta - crossDual(vk, eta);
+    }
+    if constexpr (kPoint) Q.n += data.lomega[k];
+    kernels::projectForce(j, Q, wdq);
+    kernels::projectForce(j, P, wdv);
+    if (p > 0) {
+      const SE3& X = data.liMi[k];
+      data.lbeta[p] += X.act(beta);
+      if constexpr (!kArticulated) {
+        data.leta[p] += X.act(eta);
+        data.f[p] += X.act(F);
+      }
+      if constexpr (kPoint) data.lomega[p] += X.R * data.lomega[k];
+    }
+  }
+}
+
+void pointForceMoments(const Model& model,
+                       Data& data,
+                       const std::vector<FrameForce>& forces,
+                       ConstVecRef f) {
+  for (int i = 0; i < model.nbodies; ++i) data.lomega[i].setZero();
+  int k = 0;
+  for (const FrameForce& c : forces) {
+    if (c.type == ContactType::Point) {
+      const Frame& fr = model.frames[c.frame];
+      if (fr.body > 0) {
+        const Vec3 fb = data.oMi[fr.body].R.transpose() * f.segment<3>(k);
+        const Motion& s = data.lsigma[fr.body];
+        data.lomega[fr.body] += fb.cross(s.v + s.w.cross(fr.placement.p));
+      }
+    }
+    k += contactDim(c.type);
+  }
+}
+
+void frameMotionsOfSigma(const Model& model,
+                         const Data& data,
+                         const std::vector<FrameForce>& forces,
+                         double scale,
+                         Eigen::Ref<VectorX> out) {
+  int k = 0;
+  for (const FrameForce& c : forces) {
+    const Frame& fr = model.frames[c.frame];
+    if (fr.body == 0) {
+      out.segment(k, contactDim(c.type)).setZero();
+    } else if (c.type == ContactType::Point) {
+      // The world-aligned velocity of the frame origin under sigma.
+      const Motion& s = data.lsigma[fr.body];
+      out.segment<3>(k) = scale * (data.oMi[fr.body].R * (s.v + s.w.cross(fr.placement.p)));
+    } else {
+      const Motion sf = fr.placement.actInv(data.lsigma[fr.body]);
+      out.segment<3>(k) = scale * sf.v;
+      out.segment<3>(k + 3) = scale * sf.w;
+    }
+    k += contactDim(c.type);
+  }
+}
+
+// The RNEA forward pass in local frames (rnea's, plus c_i = v_i x S_i qd_i and sigma_i), with
+// the sums of the backward pass zeroed. With kWorld it also fills oMi.
+template <bool kWorld>
+IDMPC_FLATTEN void localForwardPass(
+    const Model& model, Data& data, ConstVecRef q, ConstVecRef v, ConstVecRef a, ConstVecRef w) {
+  const Motion minus_gravity(-model.gravity, Vec3::Zero());
+  for (int i = 1; i < model.nbodies; ++i) {
+    const int p = model.parents[i];
+    const JointModel& j = model.joints[i];
+    const SE3& liMi = data.liMi[i] =
+        kernels::bodyPlacement(j, model.joint_placements[i], q.data());
+    if constexpr (kWorld) data.oMi[i] = p > 0 ? data.oMi[p] * liMi : liMi;
+    const Motion vj = kernels::jointMotion(j, v.data());
+    Motion& vi = data.v[i];
+    Motion& ai = data.a_gf[i];
+    Motion& si = data.lsigma[i];
+    if (p > 0) {
+      vi = liMi.actInv(data.v[p]) + vj;
+      data.c[i] = vi.cross(vj);
+      ai = liMi.actInv(data.a_gf[p]) + kernels::jointMotion(j, a.data()) + data.c[i];
+      si = liMi.actInv(data.lsigma[p]) + kernels::jointMotion(j, w.data());
+    } else {
+      vi = vj;
+      data.c[i].setZero();
+      ai = liMi.actInv(minus_gravity) + kernels::jointMotion(j, a.data());
+      si = kernels::jointMotion(j, w.data());
+    }
+    const Inertia& Y = model.inertias[i];
+    data.f[i] = Y * ai + crossDual(vi, Y * vi);
+    data.leta[i].setZero();
+    data.lbeta[i].setZero();
+  }
+}
+
+}  // namespace
+
+const VectorX& rneaWithVjpLocal(const Model& model,
+                                Data& data,
+                                ConstVecRef q,
+                                ConstVecRef v,
+                                ConstVecRef a,
+                                ConstVecRef w,
+                                Eigen::Ref<VectorX> wdq,
+                                Eigen::Ref<VectorX> wdv,
+                                Eigen::Ref<VectorX> wda) {
+  assert(q.size() == model.nq && v.size() == model.nv && a.size() == model.nv &&
+         w.size() == model.nv);
+  localForwardPass<false>(model, data, q, v, a, w);
+  localVjpBackward<false, false>(model, data, v.data(), a.data(), w.data(), wdq.data(),
+                                 wdv.data(), wda.data(), data.tau.data());
+  return data.tau;
+}
+
+const VectorX& rneaWithVjpLocal(const Model& model,
+                                Data& data,
+                                ConstVecRef q,
+                                ConstVecRef v,
+                                ConstVecRef a,
+                                const std::vector<FrameForce>& forces,
+                                ConstVecRef f,
+                                ConstVecRef w,
+                                Eigen::Ref<VectorX> wdq,
+                                Eigen::Ref<VectorX> wdv,
+                                Eigen::Ref<VectorX> wda,
+                                Eigen::Ref<VectorX> wdf) {
+  assert(q.size() == model.nq && v.size() == model.nv && a.size() == model.nv &&
+         w.size() == model.nv && f.size() == totalDim(forces) && wdf.size() == f.size());
+  localForwardPass<true>(model, data, q, v, a, w);
+  frameForcesToBodies(model, data, forces, f);
+  for (int i = 1; i < model.nbodies; ++i) data.f[i] -= data.fext[i];
+  pointForceMoments(model, data, forces, f);
+  localVjpBackward<false, true>(model, data, v.data(), a.data(), w.data(), wdq.data(),
+                                wdv.data(), wda.data(), data.tau.data());
+  // w^T d tau / d f_k = -(J_k w)^T.
+  frameMotionsOfSigma(model, data, forces, -1.0, wdf);
+  return data.tau;
+}
+
 // With a = FD(q, v, tau, f) and z = M^-1 w: w^T dFD/dx = -z^T dID/dx for x in (q, v, f) and
 // w^T dFD/dtau = z^T. z comes from the factorisation of the aba pass (minvTimesAfterAba), whose
-// forward sweep also leaves sigma; the ID products at a are then the local-frame products of
-// rnea_derivatives.cpp with the transmitted forces IA a + pA and IA sigma + pB.
+// forward sweep also leaves sigma; the ID products at a are then the local-frame products above
+// with the transmitted forces IA a + pA and IA sigma + pB.
 void abaVjpAfterAba(const Model& model,
                     Data& data,
                     ConstVecRef w,
@@ -56,9 +265,8 @@ void abaVjpAfterAba(const Model& model,
          wdtau.size() == model.nv);
   minvTimesAfterAba(model, data, w);
   for (int i = 1; i < model.nbodies; ++i) data.lbeta[i].setZero();
-  detail::localVjpBackward<true, false>(model, data, data.aba_v.data(), data.ddq.data(),
-                                        data.minv_w.data(), wdq.data(), wdv.data(), nullptr,
-                                        nullptr);
+  localVjpBackward<true, false>(model, data, data.aba_v.data(), data.ddq.data(),
+                                data.minv_w.data(), wdq.data(), wdv.data(), nullptr, nullptr);
   wdq = -wdq;
   wdv = -wdv;
   wdtau = data.minv_w;
@@ -77,15 +285,14 @@ void abaVjpAfterAba(const Model& model,
          wdtau.size() == model.nv && f.size() == totalDim(forces) && wdf.size() == f.size());
   minvTimesAfterAba(model, data, w);
   for (int i = 1; i < model.nbodies; ++i) data.lbeta[i].setZero();
-  detail::pointForceMoments(model, data, forces, f);
-  detail::localVjpBackward<true, true>(model, data, data.aba_v.data(), data.ddq.data(),
-                                       data.minv_w.data(), wdq.data(), wdv.data(), nullptr,
-                                       nullptr);
+  pointForceMoments(model, data, forces, f);
+  localVjpBackward<true, true>(model, data, data.aba_v.data(), data.ddq.data(),
+                               data.minv_w.data(), wdq.data(), wdv.data(), nullptr, nullptr);
   wdq = -wdq;
   wdv = -wdv;
   wdtau = data.minv_w;
   // -z^T d tau / d f_k = (J_k z)^T.
-  detail::frameMotionsOfSigma(model, data, forces, 1.0, wdf);
+  frameMotionsOfSigma(model, data, forces, 1.0, wdf);
 }
 
 void abaVjp(const Model& model,

@@ -48,6 +48,7 @@ class ForwardDynamicsOcp : public OcpProblem {
   void residual(double t, const VectorX& x, double horizon, const VectorX& U,
                 VectorX& F) override;
   void predictState(const VectorX& x, const VectorX& U, double h, VectorX& x_next) override;
+  const VectorX& appliedTorque(const VectorX&, const VectorX& U) override { return torque(U); }
 
   /// phi + sum_i (L_i + 1/2 a_i^T Q_a a_i + mu_i^T C_i) dtau along the rollout: the reduced
   /// augmented cost whose gradient in u_i is dtau times the rows of F_i.

@@ -65,6 +65,9 @@ class InverseDynamicsOcp : public OcpProblem {
   void residual(double t, const VectorX& x, double horizon, const VectorX& U,
                 VectorX& F) override;
   void predictState(const VectorX& x, const VectorX& U, double h, VectorX& x_next) override;
+  const VectorX& appliedTorque(const VectorX& x, const VectorX& U) override {
+    return torque(x.head(model_.nq), x.tail(model_.nv), U);
+  }
 
   /// The augmented cost of eq. (23) with the state eliminated by the rollout (31)-(32) and u
   /// by inverse dynamics, the multipliers held: phi + sum_i (L_i + eta_i^T Psi_i +
@@ -73,7 +76,8 @@ class InverseDynamicsOcp : public OcpProblem {
   double augmentedCost(double t, const VectorX& x, double horizon, const VectorX& U);
 
   /// Eq. (33): u = ID(q, v, a_0, f_0), all nv entries (the passive ones ~ 0 at a solution).
-  const VectorX& torque(const VectorX& q, const VectorX& v, const VectorX& U);
+  const VectorX& torque(const Eigen::Ref<const VectorX>& q, const Eigen::Ref<const VectorX>& v,
+                        const VectorX& U);
 
   /// Norms of the blocks of F (see ResidualNorms).
   ResidualNorms residualNorms(const VectorX& F) const;

@@ -17,6 +17,9 @@ class OcpProblem {
                         VectorX& F) = 0;
   /// x (+) h xdot: the state after a step h along the current solution (on the manifold).
   virtual void predictState(const VectorX& x, const VectorX& U, double h, VectorX& x_next) = 0;
+  /// The generalized torque (nv) to apply at state x for the solution U: eq. (33) for the
+  /// inverse-dynamics formulation, S^T u_0 for the forward one.
+  virtual const VectorX& appliedTorque(const VectorX& x, const VectorX& U) = 0;
 };
 
 }  // namespace idmpc

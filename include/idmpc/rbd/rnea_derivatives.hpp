@@ -93,33 +93,4 @@ const VectorX& rneaWithVjpLocal(const Model& model,
                                 Eigen::Ref<VectorX> wda,
                                 Eigen::Ref<VectorX> wdf);
 
-namespace detail {
-// Shared by rneaWithVjpLocal and abaVjpAfterAba (src/rbd); not part of the API.
-// The backward sweep of the local-frame products (see rnea_derivatives.cpp): reads v, a_gf, c,
-// liMi, lsigma, the children's sums in lbeta (zero on entry for leaves) and, with kPoint, the
-// point-force moments in lomega; with kArticulated eta and F from Yaba, pB, pA, otherwise from
-// the children's sums in leta and the body forces in f (then also writes tau and wda).
-template <bool kArticulated, bool kPoint>
-void localVjpBackward(const Model& model,
-                      Data& data,
-                      const double* qd,
-                      const double* qdd,
-                      const double* z,
-                      double* wdq,
-                      double* wdv,
-                      double* wda,
-                      double* tau);
-// lomega = the point-force moments W^T lsigma of each body's own contacts (needs oMi).
-void pointForceMoments(const Model& model,
-                       Data& data,
-                       const std::vector<FrameForce>& forces,
-                       ConstVecRef f);
-// out = scale * (J_k lsigma) per force: the world-aligned point velocity, or the frame motion.
-void frameMotionsOfSigma(const Model& model,
-                         const Data& data,
-                         const std::vector<FrameForce>& forces,
-                         double scale,
-                         Eigen::Ref<VectorX> out);
-}  // namespace detail
-
 }  // namespace idmpc

@@ -1,0 +1,238 @@
+#include "experiments/swingup_experiment.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <iomanip>
+#include <memory>
+#include <ostream>
+
+#include <nlohmann/json.hpp>
+
+#include "idmpc/error.hpp"
+#include "idmpc/mpc/nmpc_controller.hpp"
+#include "idmpc/ocp/forward_dynamics_ocp.hpp"
+#include "idmpc/ocp/inverse_dynamics_ocp.hpp"
+#include "idmpc/rbd/builders.hpp"
+#include "idmpc/sim/rigid_body_sim.hpp"
+#ifdef IDMPC_HAVE_IPOPT
+#include "idmpc/baselines/ipopt_nmpc.hpp"
+#endif
+
+namespace idmpc::apps {
+
+const char* formulationName(Formulation f) {
+  switch (f) {
+    case Formulation::InverseDynamics:
+      return "id";
+    case Formulation::ForwardDynamics:
+      return "fd";
+    case Formulation::Ipopt:
+      return "ipopt";
+  }
+  return "?";
+}
+
+Formulation parseFormulation(const std::string& s) {
+  if (s == "id") return Formulation::InverseDynamics;
+  if (s == "fd") return Formulation::ForwardDynamics;
+  if (s == "ipopt") return Formulation::Ipopt;
+  fail("unknown formulation '", s, "' (use id, fd or ipopt)");
+}
+
+namespace {
+
+double percentile(std::vector<double> x, double p) {
+  if (x.empty()) return 0.0;
+  std::sort(x.begin(), x.end());
+  const double pos = p * (x.size() - 1);
+  const size_t k = static_cast<size_t>(pos);
+  const double f = pos - k;
+  return k + 1 < x.size() ? x[k] * (1 - f) + x[k + 1] * f : x[k];
+}
+
+// Costs (38), (39): the same configuration and velocity terms in both; (39) adds the
+// acceleration (ID only; FD uses eq. 40) and torque terms.
+void buildCosts(const Model& model, const SwingUpSettings& s, bool fd, CostSum& stage,
+                CostSum& terminal) {
+  const VectorX qref = VectorX::Zero(model.nq);
+  auto q = std::make_shared<ConfigurationCost>(model, Weight::scaledIdentity(model.nq, s.Qq),
+                                               Reference(qref));
+  auto v = std::make_shared<QuadraticCost>(KnotVariable::Velocity,
+                                           Weight::scaledIdentity(model.nv, s.Qv));
+  stage.add("configuration", q);
+  stage.add("velocity", v);
+  if (!fd) {
+    stage.add("acceleration", std::make_shared<QuadraticCost>(
+                                  KnotVariable::Acceleration, Weight::scaledIdentity(model.nv, s.Qa)));
+  }
+  const int nu = fd ? model.nactuated() : model.nv;
+  stage.add("torque", std::make_shared<QuadraticCost>(KnotVariable::Torque,
+                                                      Weight::scaledIdentity(nu, s.R)));
+  terminal.add("configuration", q);
+  terminal.add("velocity", v);
+}
+
+}  // namespace
+
+SwingUpSummary runSwingUp(const SwingUpSettings& s, std::vector<SwingUpRow>* log,
+                          std::ostream* progress) {
+  if (s.q0.size() != 4) fail("swingup: q0 must have 4 entries, got ", s.q0.size());
+  if (!(s.duration > 0.0)) fail("swingup: duration must be > 0, got ", s.duration);
+  const Model model = buildChain(4, 1);
+  const bool fd = s.formulation != Formulation::InverseDynamics;
+  CostSum stage, terminal;
+  buildCosts(model, s, fd, stage, terminal);
+  const DerivativeMode mode =
+      s.derivatives_vjp ? DerivativeMode::VectorJacobian : DerivativeMode::FullMatrix;
+
+  std::unique_ptr<OcpProblem> ocp;
+  if (fd) {
+    ForwardDynamicsOcpSettings fs;
+    fs.N = s.N;
+    fs.acceleration_weight = Weight::scaledIdentity(model.nv, s.Qa);
+    fs.derivatives = mode;
+    ocp = std::make_unique<ForwardDynamicsOcp>(model, stage, terminal, fs);
+  } else {
+    InverseDynamicsOcpSettings is;
+    is.N = s.N;
+    is.derivatives = mode;
+    ocp = std::make_unique<InverseDynamicsOcp>(model, stage, terminal, is);
+  }
+
+  NmpcSettings ns;
+  ns.solver.sampling_period = s.sampling_period;
+  ns.solver.h = s.h;
+  ns.solver.zeta = s.zeta;
+  ns.solver.kmax = s.kmax;
+  ns.solver.Tf = s.Tf;
+  ns.solver.alpha = s.alpha;
+  NmpcController controller(*ocp, model.nq, model.nv, ns);
+
+  VectorX q0(4);
+  for (int k = 0; k < 4; ++k) q0[k] = s.q0[k];
+  const VectorX v0 = VectorX::Zero(model.nv);
+  const VectorX U0 = VectorX::Zero(ocp->dimU());
+
+#ifdef IDMPC_HAVE_IPOPT
+  std::unique_ptr<IpoptNmpc> ipopt;
+  if (s.formulation == Formulation::Ipopt) {
+    IpoptNmpcSettings is;
+    is.tol = s.ipopt_tol;
+    ipopt = std::make_unique<IpoptNmpc>(static_cast<ForwardDynamicsOcp&>(*ocp), is);
+    ipopt->setSolution(U0);
+  }
+#else
+  if (s.formulation == Formulation::Ipopt) fail("swingup: idmpc was built without Ipopt");
+#endif
+  if (s.formulation != Formulation::Ipopt) controller.initialize(0.0, q0, v0, U0);
+
+  RigidBodySim plant(model, s.sampling_period / 10.0);
+  plant.reset(q0, v0);
+  const int steps = static_cast<int>(std::round(s.duration / s.sampling_period));
+  std::vector<double> times;
+  times.reserve(steps);
+  double residual_sum = 0.0;
+  SwingUpSummary summary;
+  summary.formulation = formulationName(s.formulation);
+  summary.status = "ok";
+  double upright_since = -1.0;
+  VectorX tau = VectorX::Zero(model.nv);
+  VectorX x(model.nq + model.nv);
+  for (int k = 0; k < steps; ++k) {
+    const double t = k * s.sampling_period;
+    double ms = 0.0, res = 0.0;
+    int status = 0;
+    if (s.formulation == Formulation::Ipopt) {
+#ifdef IDMPC_HAVE_IPOPT
+      x << plant.q(), plant.v();
+      const double T = s.Tf * (1.0 - std::exp(-s.alpha * t));
+      const IpoptNmpcResult r = ipopt->solve(t, x, std::max(T, 1e-6));
+      ms = r.wall_ms;
+      res = r.gradient_norm;
+      status = r.status == IpoptNmpcStatus::Failed ? 1 : 0;
+      tau = status == 0 ? ipopt->torque() : VectorX(VectorX::Zero(model.nv));
+#endif
+    } else {
+      const ControlOutput out = controller.update(t, plant.q(), plant.v());
+      ms = out.update_ms;
+      res = out.residual_norm;
+      status = static_cast<int>(out.status);
+      tau = *out.torque;
+    }
+    if (status != 0) {
+      ++summary.failures;
+      if (summary.status == "ok") {
+        summary.status = std::string("failure at t = ") + std::to_string(t);
+      }
+    }
+    times.push_back(ms);
+    residual_sum += res;
+    if (log) log->push_back({t, plant.q(), plant.v(), tau, res, ms, status});
+    plant.step(tau, s.sampling_period);
+    const double qerr = plant.q().cwiseAbs().maxCoeff();
+    const double verr = plant.v().cwiseAbs().maxCoeff();
+    const bool upright = std::isfinite(qerr) && qerr < s.success_q_tol && verr < s.success_v_tol;
+    if (upright && upright_since < 0.0) upright_since = t + s.sampling_period;
+    if (!upright) upright_since = -1.0;
+    if (progress && (k + 1) % 1000 == 0) {
+      *progress << "swingup[" << summary.formulation << "] t = " << std::fixed << std::setprecision(1)
+                << t + s.sampling_period << " s, |q|max = " << std::setprecision(3) << qerr
+                << " rad, update " << std::setprecision(3) << ms << " ms, ||F|| = "
+                << std::scientific << std::setprecision(2) << res << std::defaultfloat << "\n";
+    }
+  }
+  summary.updates = steps;
+  summary.final_q_error = plant.q().cwiseAbs().maxCoeff();
+  summary.time_to_upright_s = upright_since;
+  summary.success = upright_since >= 0.0 && upright_since <= s.duration - s.hold + 1e-9 &&
+                    summary.failures == 0;
+  double sum = 0.0;
+  for (double ms : times) sum += ms;
+  summary.mean_update_ms = times.empty() ? 0.0 : sum / times.size();
+  summary.median_update_ms = percentile(times, 0.5);
+  summary.p99_update_ms = percentile(times, 0.99);
+  summary.max_update_ms = times.empty() ? 0.0 : *std::max_element(times.begin(), times.end());
+  summary.mean_residual_norm = steps > 0 ? residual_sum / steps : 0.0;
+  return summary;
+}
+
+void writeSwingUp(const std::string& dir, const SwingUpSettings& s, const SwingUpSummary& r,
+                  const std::vector<SwingUpRow>& log) {
+  {
+    std::ofstream csv(dir + "/log.csv");
+    if (!csv) fail("swingup: cannot write ", dir, "/log.csv");
+    csv << "t,q1,q2,q3,q4,v1,v2,v3,v4,u1,u2,u3,u4,residual_norm,update_ms,status\n";
+    csv << std::setprecision(9);
+    for (const SwingUpRow& row : log) {
+      csv << row.t;
+      for (int k = 0; k < 4; ++k) csv << "," << row.q[k];
+      for (int k = 0; k < 4; ++k) csv << "," << row.v[k];
+      for (int k = 0; k < 4; ++k) csv << "," << row.u[k];
+      csv << "," << row.residual_norm << "," << row.update_ms << "," << row.status << "\n";
+    }
+  }
+  nlohmann::json j;
+  j["formulation"] = r.formulation;
+  j["success"] = r.success;
+  j["time_to_upright_s"] = r.time_to_upright_s >= 0.0 ? nlohmann::json(r.time_to_upright_s)
+                                                      : nlohmann::json(nullptr);
+  j["final_q_error"] = r.final_q_error;
+  j["mean_update_ms"] = r.mean_update_ms;
+  j["median_update_ms"] = r.median_update_ms;
+  j["p99_update_ms"] = r.p99_update_ms;
+  j["max_update_ms"] = r.max_update_ms;
+  j["mean_residual_norm"] = r.mean_residual_norm;
+  j["updates"] = r.updates;
+  j["failures"] = r.failures;
+  j["status"] = r.status;
+  j["settings"] = {{"N", s.N},         {"kmax", s.kmax},       {"Tf", s.Tf},
+                   {"alpha", s.alpha}, {"sampling_period", s.sampling_period},
+                   {"h", s.h},         {"duration", s.duration}, {"plant", s.plant},
+                   {"derivatives", s.derivatives_vjp ? "vjp" : "matrix"}};
+  std::ofstream out(dir + "/summary.json");
+  if (!out) fail("swingup: cannot write ", dir, "/summary.json");
+  out << j.dump(2) << "\n";
+}
+
+}  // namespace idmpc::apps

@@ -1,0 +1,69 @@
+#pragma once
+
+// The paper's first experiment (section 4.1, DESIGN.md 4.1): swing-up of the four-link arm
+// with a passive tip joint, in closed loop at 1 kHz, by C/GMRES on the inverse-dynamics
+// formulation, C/GMRES on the forward-dynamics formulation, or the Ipopt baseline.
+
+#include <string>
+#include <vector>
+
+#include "idmpc/spatial/fwd.hpp"
+
+namespace idmpc::apps {
+
+enum class Formulation { InverseDynamics, ForwardDynamics, Ipopt };
+const char* formulationName(Formulation f);
+Formulation parseFormulation(const std::string& s);
+
+struct SwingUpSettings {
+  Formulation formulation = Formulation::InverseDynamics;
+  double duration = 10.0;  // s
+  // Horizon and solver (DESIGN.md 4.1).
+  int N = 30;
+  int kmax = 5;
+  double Tf = 1.5;
+  double alpha = 1.0;
+  double sampling_period = 1e-3;
+  double h = 1e-8;
+  double zeta = 0.0;  // 0: 1 / sampling_period
+  // Costs: terminal (38), stage (39), and eq. (40) for FD.
+  double Qq = 1.0, Qv = 0.1, Qa = 0.005, R = 1e-4;
+  // Start hanging, reference upright.
+  std::vector<double> q0 = {M_PI, 0.0, 0.0, 0.0};
+  // Plant: "rbd" (ABA + RK4) or "mujoco".
+  std::string plant = "rbd";
+  double ipopt_tol = 0.005;
+  bool derivatives_vjp = true;
+  // Success: within these of upright for the final `hold` seconds.
+  double success_q_tol = 0.05, success_v_tol = 0.1, hold = 2.0;
+};
+
+struct SwingUpRow {
+  double t;
+  VectorX q, v, u;
+  double residual_norm;
+  double update_ms;
+  int status;
+};
+
+struct SwingUpSummary {
+  std::string formulation;
+  bool success = false;
+  double time_to_upright_s = -1.0;  // first time from which it stays within tolerance
+  double final_q_error = 0.0;
+  double mean_update_ms = 0.0, median_update_ms = 0.0, p99_update_ms = 0.0, max_update_ms = 0.0;
+  double mean_residual_norm = 0.0;
+  int updates = 0;
+  int failures = 0;
+  std::string status;  // "ok" or the first failure
+};
+
+/// Runs the closed loop. `progress` (may be null) gets a line now and then.
+SwingUpSummary runSwingUp(const SwingUpSettings& s, std::vector<SwingUpRow>* log,
+                          std::ostream* progress);
+
+/// Writes DIR/log.csv and DIR/summary.json.
+void writeSwingUp(const std::string& dir, const SwingUpSettings& s, const SwingUpSummary& summary,
+                  const std::vector<SwingUpRow>& log);
+
+}  // namespace idmpc::apps

@@ -1,0 +1,67 @@
+#pragma once
+
+// The NMPC controller: measured (q, v) at time t in, one C/GMRES update, torque out. It never
+// throws inside the control loop and never outputs NaN: on a non-finite measurement or a
+// lost solution it returns a status and the safe torque.
+
+#include <chrono>
+
+#include "idmpc/ocp/ocp_problem.hpp"
+#include "idmpc/solvers/cgmres_solver.hpp"
+
+namespace idmpc {
+
+enum class ControlStatus {
+  Ok,                  // solution updated, torque from it
+  NotInitialized,      // initialize() was not called: safe torque
+  NonFiniteInput,      // q, v or t not finite (or wrong size): safe torque, solution kept
+  SolverFailure,       // the solver lost the solution (non-finite or diverged): safe torque
+};
+
+const char* controlStatusName(ControlStatus s);
+
+struct ControlOutput {
+  const VectorX* torque = nullptr;  // nv, valid until the next update
+  ControlStatus status = ControlStatus::NotInitialized;
+  SolverStatus solver_status = SolverStatus::NotInitialized;
+  double update_ms = 0.0;       // wall time of the update, including the torque (eq. 33)
+  double residual_norm = 0.0;   // ||F|| at the start of the update
+  int gmres_iterations = 0;
+};
+
+struct NmpcSettings {
+  CGmresSettings solver;
+  /// Latency between the measurement and the application of the torque (eq. 34), s.
+  double delay = 0.0;
+  /// After a solver failure, keep outputting the safe torque until reset (true), or try to
+  /// continue from the last finite solution (false).
+  bool latch_failure = true;
+};
+
+class NmpcController {
+ public:
+  /// nq, nv: the model's sizes (x = [q; v]). The safe torque defaults to zero.
+  NmpcController(OcpProblem& ocp, int nq, int nv, NmpcSettings settings);
+
+  /// Newton-GMRES initialisation at t0 from the guess U0 (see CGmresSolver::initialize).
+  SolverStatus initialize(double t0, const VectorX& q0, const VectorX& v0, const VectorX& U0);
+  /// One control update. Never throws for run-time conditions.
+  ControlOutput update(double t, const VectorX& q, const VectorX& v);
+
+  void setSafeTorque(const VectorX& tau);
+  const VectorX& safeTorque() const { return safe_torque_; }
+  const CGmresSolver& solver() const { return solver_; }
+  CGmresSolver& solver() { return solver_; }
+  bool failed() const { return failed_; }
+  void reset() { failed_ = false; }
+
+ private:
+  OcpProblem& ocp_;
+  int nq_, nv_;
+  NmpcSettings settings_;
+  CGmresSolver solver_;
+  VectorX x_, x_app_, torque_, safe_torque_;
+  bool failed_ = false;
+};
+
+}  // namespace idmpc

@@ -1,0 +1,31 @@
+#pragma once
+
+#include "idmpc/rbd/data.hpp"
+#include "idmpc/rbd/model.hpp"
+
+namespace idmpc {
+
+/// A closed-loop plant for fixed-base models: forward dynamics by ABA, integrated by RK4
+/// with sub-steps, the torque held constant over a control period (zero-order hold).
+class RigidBodySim {
+ public:
+  /// Throws idmpc::Error for a model with a free-flyer (this plant has no contacts).
+  RigidBodySim(const Model& model, double max_substep);
+
+  void reset(const VectorX& q, const VectorX& v);
+  /// Advances by dt under the torque tau (nv), with sub-steps of at most max_substep.
+  void step(const VectorX& tau, double dt);
+
+  const VectorX& q() const { return q_; }
+  const VectorX& v() const { return v_; }
+  double time() const { return t_; }
+
+ private:
+  const Model& model_;
+  Data data_;
+  double max_substep_;
+  double t_ = 0.0;
+  VectorX q_, v_, k1q_, k1v_, k2q_, k2v_, k3q_, k3v_, k4q_, k4v_, qt_, vt_;
+};
+
+}  // namespace idmpc

@@ -1,0 +1,77 @@
+#pragma once
+
+// The continuation/GMRES method (Ohtsuka, 2004) for NMPC. It tracks the solution U(t) of
+// F(U, x, t) = 0 by solving, at every sampling time,
+//   F_U Udot = -F_x xdot - F_t - zeta F                          (35)
+// with forward differences of step h for the products (three residual evaluations plus one
+// per GMRES step), warm-started from the previous Udot, and then U += Udot dt (36). The
+// horizon grows smoothly as T(t) = Tf (1 - exp(-alpha t)) (37). The solver sees only F and
+// sizes (OcpProblem).
+
+#include "idmpc/ocp/ocp_problem.hpp"
+#include "idmpc/solvers/gmres.hpp"
+
+namespace idmpc {
+
+struct CGmresSettings {
+  double sampling_period = 1e-3;  // dt of (36), s
+  double h = 1e-8;                // forward-difference step
+  double zeta = 0.0;              // stabilisation; 0 means 1 / sampling_period
+  int kmax = 5;                   // GMRES iterations per update
+  double Tf = 1.0;                // final horizon length, s
+  double alpha = 1.0;             // horizon growth rate, 1/s (0: fixed horizon Tf)
+  // Newton-GMRES initialisation.
+  int newton_max_iterations = 50;
+  double newton_tolerance = 1e-8;
+  int newton_kmax = 0;  // 0: the problem size
+  // Divergence: the solution is declared lost when ||F|| exceeds this.
+  double divergence_threshold = 1e8;
+};
+
+enum class SolverStatus { Ok, NotInitialized, NotConverged, NonFinite, Diverged };
+
+const char* solverStatusName(SolverStatus s);
+
+class CGmresSolver {
+ public:
+  /// Throws idmpc::Error on invalid settings.
+  CGmresSolver(OcpProblem& ocp, CGmresSettings settings);
+
+  const CGmresSettings& settings() const { return settings_; }
+  int dimU() const { return n_; }
+
+  /// T(t) of eq. (37).
+  double horizon(double t) const;
+
+  /// Newton-GMRES on F(U, x0, t0) = 0 from the guess U0; sets the solution and Udot = 0.
+  SolverStatus initialize(double t0, const VectorX& x0, const VectorX& U0);
+  /// Sets the solution without solving (e.g. a known solution).
+  void setSolution(const VectorX& U);
+
+  /// One continuation step at the measured state x at time t: U(t + dt) = U + Udot dt.
+  /// Never throws for numerical failure: returns NonFinite or Diverged and keeps the last
+  /// finite solution.
+  SolverStatus update(double t, const VectorX& x);
+
+  const VectorX& solution() const { return U_; }
+  const VectorX& solutionRate() const { return Udot_; }
+  /// ||F(U, x, t)|| at the state and solution the last update started from.
+  double residualNorm() const { return residual_norm_; }
+  /// The residual vector of the last update (at its start).
+  const VectorX& residual() const { return F_; }
+  int lastGmresIterations() const { return last_iterations_; }
+  bool initialized() const { return initialized_; }
+
+ private:
+  OcpProblem& ocp_;
+  CGmresSettings settings_;
+  int n_;
+  bool initialized_ = false;
+  Gmres gmres_;
+  Gmres newton_gmres_;
+  VectorX U_, Udot_, U_backup_, F_, Fxh_, Fuh_, b_, Utmp_, xh_, Ftmp_, dU_;
+  double residual_norm_ = 0.0;
+  int last_iterations_ = 0;
+};
+
+}  // namespace idmpc

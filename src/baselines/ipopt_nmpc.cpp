@@ -1,0 +1,244 @@
+#include "idmpc/baselines/ipopt_nmpc.hpp"
+
+#include <IpIpoptApplication.hpp>
+#include <IpSolveStatistics.hpp>
+#include <IpTNLP.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+#include "idmpc/error.hpp"
+#include "idmpc/rbd/configuration.hpp"
+
+namespace idmpc {
+
+namespace {
+
+// Bounds beyond Ipopt's nlp_{lower,upper}_bound_inf (default -+1e19) mean "no bound".
+constexpr double kNoBound = 2e19;
+
+bool allFinite(const double* p, int n) {
+  for (int k = 0; k < n; ++k) {
+    if (!std::isfinite(p[k])) return false;
+  }
+  return true;
+}
+
+// The horizon problem as an Ipopt NLP: n = dimU free variables, no constraints. It reads and
+// writes the owner's solution vector: the starting point comes from it and the final iterate
+// goes back into it.
+class HorizonNlp : public Ipopt::TNLP {
+ public:
+  HorizonNlp(ForwardDynamicsOcp& ocp, VectorX& U)
+      : ocp_(ocp), U_(U), n_(ocp.dimU()), work_(VectorX::Zero(n_)), grad_x_(VectorX::Zero(n_)),
+        grad_(VectorX::Zero(n_)), F_(VectorX::Zero(n_)) {}
+
+  void setProblem(double t, const VectorX& x, double horizon) {
+    t_ = t;
+    x_ = x;
+    horizon_ = horizon;
+    grad_valid_ = false;
+    finalized_ = false;
+  }
+
+  bool finalized() const { return finalized_; }
+  double finalObjective() const { return final_objective_; }
+
+  /// ||dJ/dU||_inf at U_ (reusing Ipopt's last gradient evaluation when it was at U_).
+  double gradientNormAtSolution() {
+    if (!(grad_valid_ && grad_x_ == U_)) {
+      if (!gradient(U_.data())) return std::numeric_limits<double>::infinity();
+    }
+    return grad_.lpNorm<Eigen::Infinity>();
+  }
+
+  double objectiveAt(const VectorX& U) { return ocp_.augmentedCost(t_, x_, horizon_, U); }
+
+  bool get_nlp_info(Ipopt::Index& n, Ipopt::Index& m, Ipopt::Index& nnz_jac_g,
+                    Ipopt::Index& nnz_h_lag, IndexStyleEnum& index_style) override {
+    n = n_;
+    m = 0;
+    nnz_jac_g = 0;
+    nnz_h_lag = 0;  // the Hessian is approximated (limited-memory BFGS)
+    index_style = C_STYLE;
+    return true;
+  }
+
+  bool get_bounds_info(Ipopt::Index n, Ipopt::Number* x_l, Ipopt::Number* x_u, Ipopt::Index,
+                       Ipopt::Number*, Ipopt::Number*) override {
+    for (Ipopt::Index k = 0; k < n; ++k) {
+      x_l[k] = -kNoBound;
+      x_u[k] = kNoBound;
+    }
+    return true;
+  }
+
+  bool get_starting_point(Ipopt::Index n, bool init_x, Ipopt::Number* x, bool init_z,
+                          Ipopt::Number*, Ipopt::Number*, Ipopt::Index, bool init_lambda,
+                          Ipopt::Number*) override {
+    // There are no bounds and no constraints, hence no multipliers to initialise.
+    if (!init_x || init_z || init_lambda) return false;
+    Eigen::Map<VectorX>(x, n) = U_;
+    return true;
+  }
+
+  bool eval_f(Ipopt::Index n, const Ipopt::Number* x, bool, Ipopt::Number& obj_value) override {
+    try {
+      work_ = Eigen::Map<const VectorX>(x, n);
+      obj_value = ocp_.augmentedCost(t_, x_, horizon_, work_);
+    } catch (...) {
+      return false;
+    }
+    // A non-finite cost (a diverging rollout) makes Ipopt shorten the step.
+    return std::isfinite(obj_value);
+  }
+
+  bool eval_grad_f(Ipopt::Index n, const Ipopt::Number* x, bool,
+                   Ipopt::Number* grad_f) override {
+    if (!gradient(x)) return false;
+    Eigen::Map<VectorX>(grad_f, n) = grad_;
+    return true;
+  }
+
+  bool eval_g(Ipopt::Index, const Ipopt::Number*, bool, Ipopt::Index, Ipopt::Number*) override {
+    return true;
+  }
+
+  bool eval_jac_g(Ipopt::Index, const Ipopt::Number*, bool, Ipopt::Index, Ipopt::Index,
+                  Ipopt::Index*, Ipopt::Index*, Ipopt::Number*) override {
+    return true;
+  }
+
+  void finalize_solution(Ipopt::SolverReturn, Ipopt::Index n, const Ipopt::Number* x,
+                         const Ipopt::Number*, const Ipopt::Number*, Ipopt::Index,
+                         const Ipopt::Number*, const Ipopt::Number*, Ipopt::Number obj_value,
+                         const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
+    if (x == nullptr || n != n_ || !allFinite(x, n)) return;  // keep the initial guess
+    U_ = Eigen::Map<const VectorX>(x, n);
+    final_objective_ = obj_value;
+    finalized_ = true;
+  }
+
+ private:
+  // grad_ = dtau F(x), remembered together with x.
+  bool gradient(const double* x) {
+    grad_valid_ = false;
+    try {
+      grad_x_ = Eigen::Map<const VectorX>(x, n_);
+      ocp_.residual(t_, x_, horizon_, grad_x_, F_);
+    } catch (...) {
+      return false;
+    }
+    grad_ = (horizon_ / ocp_.N()) * F_;
+    if (!allFinite(grad_.data(), n_)) return false;
+    grad_valid_ = true;
+    return true;
+  }
+
+  ForwardDynamicsOcp& ocp_;
+  VectorX& U_;
+  const int n_;
+  double t_ = 0.0, horizon_ = 0.0;
+  VectorX x_, work_, grad_x_, grad_, F_;
+  bool grad_valid_ = false, finalized_ = false;
+  double final_objective_ = 0.0;
+};
+
+}  // namespace
+
+struct IpoptNmpc::Impl {
+  Ipopt::SmartPtr<Ipopt::IpoptApplication> app;
+  Ipopt::SmartPtr<HorizonNlp> nlp;
+};
+
+IpoptNmpc::IpoptNmpc(ForwardDynamicsOcp& ocp, IpoptNmpcSettings settings)
+    : ocp_(ocp), settings_(std::move(settings)), U_(VectorX::Zero(ocp.dimU())),
+      impl_(std::make_unique<Impl>()) {
+  if (ocp_.stageSize() != ocp_.nu()) {
+    fail("IpoptNmpc: the ocp has ", ocp_.stageSize() - ocp_.nu(),
+         " user-constraint rows per stage; this baseline supports unconstrained problems only");
+  }
+  if (!(settings_.tol > 0.0) || !std::isfinite(settings_.tol)) {
+    fail("IpoptNmpc: tol must be positive and finite, got ", settings_.tol);
+  }
+  if (settings_.max_iter < 0) fail("IpoptNmpc: max_iter must be >= 0, got ", settings_.max_iter);
+  if (settings_.print_level < 0 || settings_.print_level > 12) {
+    fail("IpoptNmpc: print_level must be in 0..12, got ", settings_.print_level);
+  }
+
+  impl_->app = new Ipopt::IpoptApplication();
+  Ipopt::OptionsList& opt = *impl_->app->Options();
+  auto require = [](bool ok, const char* name, const auto& value) {
+    if (!ok) fail("IpoptNmpc: Ipopt rejected option ", name, " = ", value);
+  };
+  require(opt.SetStringValue("sb", "yes"), "sb", "yes");
+  require(opt.SetIntegerValue("print_level", settings_.print_level), "print_level",
+          settings_.print_level);
+  require(opt.SetNumericValue("tol", settings_.tol), "tol", settings_.tol);
+  require(opt.SetIntegerValue("max_iter", settings_.max_iter), "max_iter", settings_.max_iter);
+  require(opt.SetStringValue("hessian_approximation", "limited-memory"), "hessian_approximation",
+          "limited-memory");
+  require(opt.SetStringValue("linear_solver", settings_.linear_solver), "linear_solver",
+          settings_.linear_solver);
+  // "" skips reading an ipopt.opt file from the working directory.
+  if (impl_->app->Initialize("") != Ipopt::Solve_Succeeded) {
+    fail("IpoptNmpc: Ipopt failed to initialize");
+  }
+  impl_->nlp = new HorizonNlp(ocp_, U_);
+}
+
+IpoptNmpc::~IpoptNmpc() = default;
+
+void IpoptNmpc::setSolution(const VectorX& U) {
+  checkVector(U, ocp_.dimU(), "IpoptNmpc: solution U");
+  U_ = U;
+}
+
+const VectorX& IpoptNmpc::torque() { return ocp_.torque(U_); }
+
+IpoptNmpcResult IpoptNmpc::solve(double t, const VectorX& x, double horizon) {
+  if (!std::isfinite(t)) fail("IpoptNmpc: time t is not finite (", t, ")");
+  if (!(horizon > 0.0) || !std::isfinite(horizon)) {
+    fail("IpoptNmpc: horizon must be positive and finite, got ", horizon);
+  }
+  checkVector(x, ocp_.dimX(), "IpoptNmpc: state x = [q; v]");
+  if (!settings_.warm_start) U_.setZero();
+
+  const auto start = std::chrono::steady_clock::now();
+  HorizonNlp& nlp = *impl_->nlp;
+  nlp.setProblem(t, x, horizon);
+  Ipopt::ApplicationReturnStatus rc = Ipopt::Internal_Error;
+  try {
+    rc = impl_->app->OptimizeTNLP(impl_->nlp);
+  } catch (...) {
+    rc = Ipopt::NonIpopt_Exception_Thrown;
+  }
+  const auto stop = std::chrono::steady_clock::now();
+
+  IpoptNmpcResult result;
+  switch (rc) {
+    case Ipopt::Solve_Succeeded:
+    case Ipopt::Solved_To_Acceptable_Level:
+      result.status = IpoptNmpcStatus::Solved;
+      break;
+    case Ipopt::Maximum_Iterations_Exceeded:
+      result.status = IpoptNmpcStatus::MaxIterations;
+      break;
+    default:
+      result.status = IpoptNmpcStatus::Failed;
+  }
+  Ipopt::SmartPtr<Ipopt::SolveStatistics> stats = impl_->app->Statistics();
+  result.iterations = Ipopt::IsValid(stats) ? stats->IterationCount() : 0;
+  try {
+    result.objective = nlp.finalized() ? nlp.finalObjective() : nlp.objectiveAt(U_);
+    result.gradient_norm = nlp.gradientNormAtSolution();
+  } catch (...) {
+    result.objective = result.gradient_norm = std::numeric_limits<double>::quiet_NaN();
+    result.status = IpoptNmpcStatus::Failed;
+  }
+  result.wall_ms = std::chrono::duration<double, std::milli>(stop - start).count();
+  return result;
+}
+
+}  // namespace idmpc

@@ -1,0 +1,108 @@
+#include "idmpc/mpc/nmpc_controller.hpp"
+
+#include <cmath>
+
+#include "idmpc/error.hpp"
+
+namespace idmpc {
+
+const char* controlStatusName(ControlStatus s) {
+  switch (s) {
+    case ControlStatus::Ok:
+      return "ok";
+    case ControlStatus::NotInitialized:
+      return "not initialized";
+    case ControlStatus::NonFiniteInput:
+      return "non-finite input";
+    case ControlStatus::SolverFailure:
+      return "solver failure";
+  }
+  return "?";
+}
+
+NmpcController::NmpcController(OcpProblem& ocp, int nq, int nv, NmpcSettings settings)
+    : ocp_(ocp),
+      nq_(nq),
+      nv_(nv),
+      settings_(settings),
+      solver_(ocp, settings.solver),
+      x_(VectorX::Zero(nq + nv)),
+      x_app_(VectorX::Zero(nq + nv)),
+      torque_(VectorX::Zero(nv)),
+      safe_torque_(VectorX::Zero(nv)) {
+  if (ocp.dimX() != nq + nv) {
+    fail("NmpcController: the problem's state has size ", ocp.dimX(), ", but nq + nv = ", nq + nv);
+  }
+  if (!(settings.delay >= 0.0)) fail("NmpcController: delay must be >= 0, got ", settings.delay);
+}
+
+void NmpcController::setSafeTorque(const VectorX& tau) {
+  if (tau.size() != nv_ || !tau.allFinite()) {
+    fail("NmpcController::setSafeTorque: need ", nv_, " finite entries, got ", tau.size());
+  }
+  safe_torque_ = tau;
+}
+
+SolverStatus NmpcController::initialize(double t0, const VectorX& q0, const VectorX& v0,
+                                        const VectorX& U0) {
+  if (q0.size() != nq_ || v0.size() != nv_ || !q0.allFinite() || !v0.allFinite()) {
+    fail("NmpcController::initialize: the initial state must have ", nq_, " + ", nv_,
+         " finite entries");
+  }
+  x_ << q0, v0;
+  failed_ = false;
+  return solver_.initialize(t0, x_, U0);
+}
+
+ControlOutput NmpcController::update(double t, const VectorX& q, const VectorX& v) {
+  const auto start = std::chrono::steady_clock::now();
+  ControlOutput out;
+  out.torque = &safe_torque_;
+  auto finish = [&](ControlOutput& o) {
+    o.update_ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    return o;
+  };
+  if (!solver_.initialized()) {
+    out.status = ControlStatus::NotInitialized;
+    return finish(out);
+  }
+  if (q.size() != nq_ || v.size() != nv_ || !std::isfinite(t) || !q.allFinite() ||
+      !v.allFinite()) {
+    out.status = ControlStatus::NonFiniteInput;
+    return finish(out);
+  }
+  if (failed_ && settings_.latch_failure) {
+    out.status = ControlStatus::SolverFailure;
+    return finish(out);
+  }
+  x_ << q, v;
+  const SolverStatus s = solver_.update(t, x_);
+  out.solver_status = s;
+  out.residual_norm = solver_.residualNorm();
+  out.gmres_iterations = solver_.lastGmresIterations();
+  if (s != SolverStatus::Ok) {
+    failed_ = true;
+    out.status = ControlStatus::SolverFailure;
+    return finish(out);
+  }
+  // The torque at the application time (eq. 34 when a delay is set, then eq. 33).
+  const VectorX* tau;
+  if (settings_.delay > 0.0) {
+    ocp_.predictState(x_, solver_.solution(), settings_.delay, x_app_);
+    tau = &ocp_.appliedTorque(x_app_, solver_.solution());
+  } else {
+    tau = &ocp_.appliedTorque(x_, solver_.solution());
+  }
+  if (!tau->allFinite()) {
+    failed_ = true;
+    out.status = ControlStatus::SolverFailure;
+    return finish(out);
+  }
+  torque_ = *tau;
+  out.torque = &torque_;
+  out.status = ControlStatus::Ok;
+  return finish(out);
+}
+
+}  // namespace idmpc

@@ -1,0 +1,153 @@
+#include "idmpc/solvers/cgmres_solver.hpp"
+
+#include <cmath>
+
+#include "idmpc/error.hpp"
+
+namespace idmpc {
+
+const char* solverStatusName(SolverStatus s) {
+  switch (s) {
+    case SolverStatus::Ok:
+      return "ok";
+    case SolverStatus::NotInitialized:
+      return "not initialized";
+    case SolverStatus::NotConverged:
+      return "not converged";
+    case SolverStatus::NonFinite:
+      return "non-finite";
+    case SolverStatus::Diverged:
+      return "diverged";
+  }
+  return "?";
+}
+
+namespace {
+CGmresSettings checked(CGmresSettings s, int n) {
+  if (!(s.sampling_period > 0.0)) fail("CGmresSettings: sampling_period must be > 0, got ", s.sampling_period);
+  if (!(s.h > 0.0)) fail("CGmresSettings: h must be > 0, got ", s.h);
+  if (s.zeta == 0.0) s.zeta = 1.0 / s.sampling_period;
+  if (!(s.zeta > 0.0)) fail("CGmresSettings: zeta must be > 0, got ", s.zeta);
+  if (s.kmax < 1) fail("CGmresSettings: kmax must be >= 1, got ", s.kmax);
+  if (s.kmax > n) s.kmax = n;
+  if (!(s.Tf > 0.0)) fail("CGmresSettings: Tf must be > 0, got ", s.Tf);
+  if (!(s.alpha >= 0.0)) fail("CGmresSettings: alpha must be >= 0, got ", s.alpha);
+  if (s.newton_kmax <= 0 || s.newton_kmax > n) s.newton_kmax = n;
+  return s;
+}
+bool finite(const VectorX& x) { return x.allFinite(); }
+}  // namespace
+
+CGmresSolver::CGmresSolver(OcpProblem& ocp, CGmresSettings settings)
+    : ocp_(ocp),
+      settings_(checked(settings, ocp.dimU())),
+      n_(ocp.dimU()),
+      gmres_(n_, settings_.kmax),
+      newton_gmres_(n_, settings_.newton_kmax),
+      U_(VectorX::Zero(n_)),
+      Udot_(VectorX::Zero(n_)),
+      U_backup_(VectorX::Zero(n_)),
+      F_(VectorX::Zero(n_)),
+      Fxh_(VectorX::Zero(n_)),
+      Fuh_(VectorX::Zero(n_)),
+      b_(VectorX::Zero(n_)),
+      Utmp_(VectorX::Zero(n_)),
+      xh_(VectorX::Zero(ocp.dimX())),
+      Ftmp_(VectorX::Zero(n_)),
+      dU_(VectorX::Zero(n_)) {}
+
+double CGmresSolver::horizon(double t) const {
+  if (settings_.alpha == 0.0) return settings_.Tf;
+  return settings_.Tf * (1.0 - std::exp(-settings_.alpha * t));
+}
+
+void CGmresSolver::setSolution(const VectorX& U) {
+  if (U.size() != n_) fail("CGmresSolver::setSolution: U has size ", U.size(), ", expected ", n_);
+  U_ = U;
+  Udot_.setZero();
+  initialized_ = true;
+}
+
+SolverStatus CGmresSolver::initialize(double t0, const VectorX& x0, const VectorX& U0) {
+  if (U0.size() != n_) fail("CGmresSolver::initialize: U0 has size ", U0.size(), ", expected ", n_);
+  if (x0.size() != ocp_.dimX()) {
+    fail("CGmresSolver::initialize: x0 has size ", x0.size(), ", expected ", ocp_.dimX());
+  }
+  U_ = U0;
+  Udot_.setZero();
+  const double T = horizon(t0);
+  const double h = settings_.h;
+  SolverStatus status = SolverStatus::NotConverged;
+  for (int it = 0; it < settings_.newton_max_iterations; ++it) {
+    ocp_.residual(t0, x0, T, U_, F_);
+    residual_norm_ = F_.norm();
+    if (!std::isfinite(residual_norm_)) return SolverStatus::NonFinite;
+    if (residual_norm_ <= settings_.newton_tolerance) {
+      status = SolverStatus::Ok;
+      break;
+    }
+    // F_U dU = -F by GMRES with forward-difference products.
+    b_ = -F_;
+    dU_.setZero();
+    double res = 0.0;
+    newton_gmres_.solve(
+        [&](const Eigen::Ref<const VectorX>& v, VectorX& out) {
+          Utmp_ = U_ + h * v;
+          ocp_.residual(t0, x0, T, Utmp_, Ftmp_);
+          out = (Ftmp_ - F_) / h;
+        },
+        b_, dU_, res, 1e-3 * settings_.newton_tolerance);
+    if (!finite(dU_)) return SolverStatus::NonFinite;
+    U_ += dU_;
+  }
+  if (status != SolverStatus::Ok) {
+    ocp_.residual(t0, x0, T, U_, F_);
+    residual_norm_ = F_.norm();
+    if (residual_norm_ <= settings_.newton_tolerance) status = SolverStatus::Ok;
+  }
+  initialized_ = true;
+  return status;
+}
+
+SolverStatus CGmresSolver::update(double t, const VectorX& x) {
+  if (!initialized_) return SolverStatus::NotInitialized;
+  const double h = settings_.h;
+  const double T = horizon(t);
+  const double Th = horizon(t + h);
+  U_backup_ = U_;
+  // F(U, x, t), F(U, x + h xdot, t + h), F(U + h Udot, x + h xdot, t + h).
+  ocp_.residual(t, x, T, U_, F_);
+  residual_norm_ = F_.norm();
+  ocp_.predictState(x, U_, h, xh_);
+  ocp_.residual(t + h, xh_, Th, U_, Fxh_);
+  Utmp_ = U_ + h * Udot_;
+  ocp_.residual(t + h, xh_, Th, Utmp_, Fuh_);
+  if (!std::isfinite(residual_norm_) || !finite(Fxh_) || !finite(Fuh_)) {
+    return SolverStatus::NonFinite;
+  }
+  // b - A Udot_prev = -zeta F - (Fuh - F) / h; GMRES solves from Udot_prev with
+  // b = -zeta F - (Fxh - F) / h and A v = (F(U + h v, xh, t + h) - Fxh) / h.
+  b_ = -settings_.zeta * F_ - (Fxh_ - F_) / h;
+  double res = 0.0;
+  last_iterations_ = gmres_.solve(
+      [&](const Eigen::Ref<const VectorX>& v, VectorX& out) {
+        Utmp_ = U_ + h * v;
+        ocp_.residual(t + h, xh_, Th, Utmp_, Ftmp_);
+        out = (Ftmp_ - Fxh_) / h;
+      },
+      b_, Udot_, res);
+  if (!finite(Udot_)) {
+    Udot_.setZero();
+    return SolverStatus::NonFinite;
+  }
+  U_ += settings_.sampling_period * Udot_;
+  if (!finite(U_)) {
+    U_ = U_backup_;
+    Udot_.setZero();
+    return SolverStatus::NonFinite;
+  }
+  if (residual_norm_ > settings_.divergence_threshold) return SolverStatus::Diverged;
+  return SolverStatus::Ok;
+}
+
+}  // namespace idmpc
