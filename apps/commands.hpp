@@ -6,5 +6,9 @@ namespace idmpc::apps {
 
 /// `idmpc info MODEL`: the tree, sizes, passive joints, mass and frames of a model.
 void addInfoCommand(CLI::App& app);
+/// `idmpc swingup`: the four-link arm experiment.
+void addSwingUpCommand(CLI::App& app);
+/// `idmpc main`: the README's main job (the swing-up by all three formulations).
+void addMainCommand(CLI::App& app);
 
 }  // namespace idmpc::apps

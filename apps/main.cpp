@@ -11,6 +11,8 @@ int main(int argc, char** argv) {
   CLI::App app{"idmpc: inverse-dynamics-based NMPC for rigid-body robots"};
   app.require_subcommand(1);
   idmpc::apps::addInfoCommand(app);
+  idmpc::apps::addSwingUpCommand(app);
+  idmpc::apps::addMainCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -166,8 +166,10 @@ SwingUpSummary runSwingUp(const SwingUpSettings& s, std::vector<SwingUpRow>* log
         summary.status = std::string("failure at t = ") + std::to_string(t);
       }
     }
-    times.push_back(ms);
-    residual_sum += res;
+    if (status == 0) {
+      times.push_back(ms);  // timing statistics over the updates that ran
+      residual_sum += res;
+    }
     if (log) log->push_back({t, plant.q(), plant.v(), tau, res, ms, status});
     plant.step(tau, s.sampling_period);
     const double qerr = plant.q().cwiseAbs().maxCoeff();
@@ -182,7 +184,7 @@ SwingUpSummary runSwingUp(const SwingUpSettings& s, std::vector<SwingUpRow>* log
                 << std::scientific << std::setprecision(2) << res << std::defaultfloat << "\n";
     }
   }
-  summary.updates = steps;
+  summary.updates = static_cast<int>(times.size());
   summary.final_q_error = plant.q().cwiseAbs().maxCoeff();
   summary.time_to_upright_s = upright_since;
   summary.success = upright_since >= 0.0 && upright_since <= s.duration - s.hold + 1e-9 &&
@@ -193,7 +195,7 @@ SwingUpSummary runSwingUp(const SwingUpSettings& s, std::vector<SwingUpRow>* log
   summary.median_update_ms = percentile(times, 0.5);
   summary.p99_update_ms = percentile(times, 0.99);
   summary.max_update_ms = times.empty() ? 0.0 : *std::max_element(times.begin(), times.end());
-  summary.mean_residual_norm = steps > 0 ? residual_sum / steps : 0.0;
+  summary.mean_residual_norm = times.empty() ? 0.0 : residual_sum / times.size();
   return summary;
 }
 

@@ -53,8 +53,8 @@ struct SwingUpSummary {
   double final_q_error = 0.0;
   double mean_update_ms = 0.0, median_update_ms = 0.0, p99_update_ms = 0.0, max_update_ms = 0.0;
   double mean_residual_norm = 0.0;
-  int updates = 0;
-  int failures = 0;
+  int updates = 0;   // successful updates (the timing statistics are over these)
+  int failures = 0;  // control periods with a failure status
   std::string status;  // "ok" or the first failure
 };
 

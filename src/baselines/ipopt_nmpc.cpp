@@ -182,7 +182,7 @@ IpoptNmpc::IpoptNmpc(ForwardDynamicsOcp& ocp, IpoptNmpcSettings settings)
   require(opt.SetStringValue("linear_solver", settings_.linear_solver), "linear_solver",
           settings_.linear_solver);
   // "" skips reading an ipopt.opt file from the working directory.
-  if (impl_->app->Initialize("") != Ipopt::Solve_Succeeded) {
+  if (impl_->app->Initialize() != Ipopt::Solve_Succeeded) {
     fail("IpoptNmpc: Ipopt failed to initialize");
   }
   impl_->nlp = new HorizonNlp(ocp_, U_);

@@ -70,6 +70,7 @@ InverseDynamicsOcp::InverseDynamicsOcp(const Model& model,
   terminal_g_ = KnotGradient(nv, nv, nc_);
   lambda_ = gamma_ = next_lambda_ = tmp_nv_ = tmp2_nv_ = VectorX::Zero(nv);
   tmp_f_ = VectorX::Zero(nc_);
+  applied_ = VectorX::Zero(nv);
   dtau_df_ = MatrixX::Zero(nv, nc_);
   d3a_ = d3b_ = d3c_ = d3d_ = Matrix3X::Zero(3, nv);
   d6a_ = d6b_ = d6c_ = d6d_ = Jl_ = Matrix6X::Zero(6, nv);
@@ -290,6 +291,12 @@ const VectorX& InverseDynamicsOcp::torque(const Eigen::Ref<const VectorX>& q,
   f_[0] = U.segment(layout_.f, layout_.nf);
   if (nc_ > 0) return rnea(model_, data_, q, v, a_[0], forces_, f_[0]);
   return rnea(model_, data_, q, v, a_[0]);
+}
+
+const VectorX& InverseDynamicsOcp::appliedTorque(const VectorX& x, const VectorX& U) {
+  applied_ = torque(x.head(model_.nq), x.tail(model_.nv), U);
+  for (int k : model_.passive_dofs) applied_[k] = 0.0;
+  return applied_;
 }
 
 ResidualNorms InverseDynamicsOcp::residualNorms(const VectorX& F) const {

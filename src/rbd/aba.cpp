@@ -7,14 +7,49 @@
 #include "idmpc/rbd/rnea.hpp"
 #include "joint_kernels.hpp"
 
+// The sweeps are flattened: GCC otherwise leaves the small spatial-algebra functions (SE3::act,
+// actInv, ...) out of line in this translation unit, which costs a third of the sweep.
+#if defined(__GNUC__)
+#define IDMPC_FLATTEN __attribute__((flatten))
+#else
+#define IDMPC_FLATTEN
+#endif
+
 namespace idmpc {
 namespace {
+
+// Yp += X^* Ia X^-1: the articulated inertia Ia of a child body, expressed in its parent's frame
+// (X = liMi = (R, p), P = [p]x, Ia = [[A, B], [B^T, D]], linear first). Rotating gives
+// A' = R A R^T, B' = R B R^T, D' = R D R^T; moving the reference point to the parent origin then
+// gives [[A', C], [C^T, D' - B'^T P + P C]] with C = B' - A' P. Row k of -A' P is (p x A'_k)^T
+// (A' symmetric) and row k of -B'^T P is (p x B'_k)^T (columns _k).
+inline void addArticulatedInertia(const SE3& X, const Mat6& Ia, Mat6& Yp) {
+  const Mat3& R = X.R;
+  const Vec3& p = X.p;
+  Mat3 T, A, B, D;
+  T.noalias() = R * Ia.topLeftCorner<3, 3>();
+  A.noalias() = T * R.transpose();
+  T.noalias() = R * Ia.topRightCorner<3, 3>();
+  B.noalias() = T * R.transpose();
+  T.noalias() = R * Ia.bottomRightCorner<3, 3>();
+  D.noalias() = T * R.transpose();
+  Mat3 C = B;
+  for (int k = 0; k < 3; ++k) {
+    C.row(k) += p.cross(A.col(k)).transpose();
+    D.row(k) += p.cross(B.col(k)).transpose();
+  }
+  for (int k = 0; k < 3; ++k) D.col(k) += p.cross(C.col(k));
+  Yp.topLeftCorner<3, 3>() += A;
+  Yp.topRightCorner<3, 3>() += C;
+  Yp.bottomLeftCorner<3, 3>() += C.transpose();
+  Yp.bottomRightCorner<3, 3>() += D;
+}
 
 // Featherstone's articulated-body algorithm in local body frames, with the symbols of the book:
 // IA (data.Yaba), pA, c, U, D^-1, u. data.fext must hold the external body forces when
 // kExternal is true.
 template <bool kGravity, bool kExternal>
-void abaImpl(const Model& model, Data& data, ConstVecRef q, ConstVecRef v, ConstVecRef tau) {
+IDMPC_FLATTEN void abaImpl(const Model& model, Data& data, ConstVecRef q, ConstVecRef v, ConstVecRef tau) {
   // Pass 1: kinematics, velocity-product terms, rigid-body inertias and bias forces.
   for (int i = 1; i < model.nbodies; ++i) {
     const int p = model.parents[i];
@@ -51,8 +86,7 @@ void abaImpl(const Model& model, Data& data, ConstVecRef q, ConstVecRef v, Const
       if (p > 0) {
         const Mat6 Ia = IA - (U * Dinv) * U.transpose();
         const Vec6 pa = pA.toVector() + Ia * data.c[i].toVector() + U * (Dinv * u);
-        const Mat6 A = kernels::actInvMatrix(data.liMi[i]);
-        data.Yaba[p].noalias() += A.transpose() * Ia * A;
+        addArticulatedInertia(data.liMi[i], Ia, data.Yaba[p]);
         data.pA[p] += data.liMi[i].act(Force(pa));
       }
     } else {
@@ -124,7 +158,7 @@ const VectorX& minvTimes(const Model& model, Data& data, ConstVecRef q, ConstVec
 // U, D^-1) left by aba(). The bias forces start at zero; without velocity c = 0, so the force a
 // joint passes on is pa = pB + U D^-1 u (for a free-flyer, D = U = IA and pa = w). The forward
 // sweep's body accelerations are sigma_i = sum over ancestors-or-self of S_j z_j, z = M^-1 w.
-const VectorX& minvTimesAfterAba(const Model& model, Data& data, ConstVecRef w) {
+IDMPC_FLATTEN const VectorX& minvTimesAfterAba(const Model& model, Data& data, ConstVecRef w) {
   assert(w.size() == model.nv);
   for (int i = 1; i < model.nbodies; ++i) data.pB[i].setZero();
   for (int i = model.nbodies - 1; i > 0; --i) {

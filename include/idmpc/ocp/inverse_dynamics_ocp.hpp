@@ -65,9 +65,8 @@ class InverseDynamicsOcp : public OcpProblem {
   void residual(double t, const VectorX& x, double horizon, const VectorX& U,
                 VectorX& F) override;
   void predictState(const VectorX& x, const VectorX& U, double h, VectorX& x_next) override;
-  const VectorX& appliedTorque(const VectorX& x, const VectorX& U) override {
-    return torque(x.head(model_.nq), x.tail(model_.nv), U);
-  }
+  /// Eq. (33) with the passive entries set to zero: what the actuators can apply.
+  const VectorX& appliedTorque(const VectorX& x, const VectorX& U) override;
 
   /// The augmented cost of eq. (23) with the state eliminated by the rollout (31)-(32) and u
   /// by inverse dynamics, the multipliers held: phi + sum_i (L_i + eta_i^T Psi_i +
@@ -115,7 +114,7 @@ class InverseDynamicsOcp : public OcpProblem {
   std::vector<VectorX> q_, v_, a_, f_, u_;
   std::vector<VectorX> Psi_, psi_, C_;
   std::vector<KnotGradient> g_;  // L_x + multiplier products, per stage
-  VectorX lambda_, gamma_, next_lambda_, tmp_nv_, tmp2_nv_, tmp_f_, empty_;
+  VectorX lambda_, gamma_, next_lambda_, tmp_nv_, tmp2_nv_, tmp_f_, applied_, empty_;
   MatrixX dtau_df_;
   Matrix3X d3a_, d3b_, d3c_, d3d_;
   Matrix6X d6a_, d6b_, d6c_, d6d_, Jl_;
