@@ -4,6 +4,8 @@ find_package(nlohmann_json 3 REQUIRED)
 # The experiments and commands, as a library the tests link too.
 add_library(idmpc_apps STATIC
   experiments/swingup_experiment.cpp
+  experiments/sweep_experiment.cpp
+  sweep_command.cpp
   plotting.cpp
   info_command.cpp
   swingup_command.cpp

@@ -8,6 +8,8 @@ namespace idmpc::apps {
 void addInfoCommand(CLI::App& app);
 /// `idmpc swingup`: the four-link arm experiment.
 void addSwingUpCommand(CLI::App& app);
+/// `idmpc sweep`: Tables 1 and 2.
+void addSweepCommand(CLI::App& app);
 /// `idmpc main`: the README's main job (the swing-up by all three formulations).
 void addMainCommand(CLI::App& app);
 

@@ -12,6 +12,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   idmpc::apps::addInfoCommand(app);
   idmpc::apps::addSwingUpCommand(app);
+  idmpc::apps::addSweepCommand(app);
   idmpc::apps::addMainCommand(app);
   try {
     app.parse(argc, argv);

@@ -1,0 +1,237 @@
+#include "experiments/sweep_experiment.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <iomanip>
+#include <memory>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "idmpc/error.hpp"
+#include "idmpc/mpc/nmpc_controller.hpp"
+#include "idmpc/ocp/forward_dynamics_ocp.hpp"
+#include "idmpc/ocp/inverse_dynamics_ocp.hpp"
+#include "idmpc/rbd/builders.hpp"
+#include "idmpc/sim/rigid_body_sim.hpp"
+
+namespace idmpc::apps {
+
+namespace {
+
+// The paper's Tables 1 and 2 (ms per update, its machine); 0 where it has no cell.
+const std::map<int, std::map<int, double>> kPaperId = {
+    {4, {{0, 2.5}, {2, 2.5}}},
+    {8, {{0, 5.3}, {2, 5.2}, {4, 5.2}}},
+    {16, {{0, 12.3}, {2, 12.5}, {4, 12.0}, {6, 12.1}}},
+    {24, {{0, 20.8}, {2, 20.7}, {4, 20.8}, {6, 20.8}, {8, 21.0}}},
+    {32, {{0, 31.8}, {2, 32.0}, {4, 32.1}, {6, 32.0}, {8, 31.8}}}};
+const std::map<int, std::map<int, double>> kPaperFd = {
+    {4, {{0, 3.8}, {2, 3.8}}},
+    {8, {{0, 9.1}, {2, 9.6}, {4, 9.4}}},
+    {16, {{0, 22.6}, {2, 22.1}, {4, 22.0}, {6, 22.2}}},
+    {24, {{0, 41.2}, {2, 40.3}, {4, 40.4}, {6, 40.1}, {8, 40.4}}},
+    {32, {{0, 64.8}, {2, 64.4}, {4, 65.0}, {6, 65.3}, {8, 64.8}}}};
+
+double paper(const std::map<int, std::map<int, double>>& t, int nj, int np) {
+  auto a = t.find(nj);
+  if (a == t.end()) return 0.0;
+  auto b = a->second.find(np);
+  return b == a->second.end() ? 0.0 : b->second;
+}
+
+SweepCell runCell(const SweepSettings& s, int nj, int np, bool fd) {
+  const Model model = buildChain(nj, np);
+  VectorX qref = VectorX::Zero(model.nq);
+  qref[0] = -M_PI;
+  CostSum stage, terminal;
+  auto q = std::make_shared<ConfigurationCost>(model, Weight::scaledIdentity(model.nq, s.Qq),
+                                               Reference(qref));
+  auto v = std::make_shared<QuadraticCost>(KnotVariable::Velocity,
+                                           Weight::scaledIdentity(model.nv, s.Qv));
+  stage.add("configuration", q);
+  stage.add("velocity", v);
+  if (!fd) {
+    stage.add("acceleration", std::make_shared<QuadraticCost>(
+                                  KnotVariable::Acceleration, Weight::scaledIdentity(model.nv, s.Qa)));
+  }
+  const int nu = fd ? model.nactuated() : model.nv;
+  stage.add("torque", std::make_shared<QuadraticCost>(KnotVariable::Torque,
+                                                      Weight::scaledIdentity(nu, s.R)));
+  terminal.add("configuration", q);
+  terminal.add("velocity", v);
+  const DerivativeMode mode =
+      s.derivatives_vjp ? DerivativeMode::VectorJacobian : DerivativeMode::FullMatrix;
+  std::unique_ptr<OcpProblem> ocp;
+  if (fd) {
+    ForwardDynamicsOcpSettings fs;
+    fs.N = s.N;
+    fs.acceleration_weight = Weight::scaledIdentity(model.nv, s.Qa);
+    fs.derivatives = mode;
+    ocp = std::make_unique<ForwardDynamicsOcp>(model, stage, terminal, fs);
+  } else {
+    InverseDynamicsOcpSettings is;
+    is.N = s.N;
+    is.derivatives = mode;
+    ocp = std::make_unique<InverseDynamicsOcp>(model, stage, terminal, is);
+  }
+  NmpcSettings ns;
+  ns.solver.sampling_period = s.sampling_period;
+  ns.solver.h = s.h;
+  ns.solver.kmax = s.kmax;
+  ns.solver.Tf = s.Tf;
+  ns.solver.alpha = s.alpha;
+  NmpcController controller(*ocp, model.nq, model.nv, ns);
+  const VectorX v0 = VectorX::Zero(model.nv);
+  controller.initialize(0.0, qref, v0, VectorX::Zero(ocp->dimU()));
+  RigidBodySim plant(model, s.sampling_period / 10.0);
+  plant.reset(qref, v0);
+  const int steps = static_cast<int>(std::round(s.duration / s.sampling_period));
+  std::vector<double> times;
+  times.reserve(steps);
+  SweepCell cell;
+  for (int k = 0; k < steps; ++k) {
+    const ControlOutput out = controller.update(k * s.sampling_period, plant.q(), plant.v());
+    if (out.status != ControlStatus::Ok || !plant.q().allFinite() ||
+        plant.q().cwiseAbs().maxCoeff() > 1e3) {
+      cell.diverged = true;
+      break;
+    }
+    times.push_back(out.update_ms);
+    plant.step(*out.torque, s.sampling_period);
+  }
+  if (!times.empty()) {
+    double sum = 0.0;
+    for (double t : times) sum += t;
+    cell.mean_ms = sum / times.size();
+    std::sort(times.begin(), times.end());
+    cell.median_ms = times[times.size() / 2];
+  }
+  cell.updates = static_cast<int>(times.size());
+  return cell;
+}
+
+}  // namespace
+
+bool isPaperCell(int nj, int np) { return paper(kPaperId, nj, np) > 0.0; }
+
+SweepResult runSweep(const SweepSettings& s, std::ostream* progress) {
+  SweepResult r;
+  for (int nj : s.joints) {
+    if (nj < 1) fail("sweep: nJ must be >= 1, got ", nj);
+    for (int np : s.passive) {
+      if (np < 0 || np >= nj) continue;
+      if (!isPaperCell(nj, np) && nj <= 32) continue;
+      // Alternate the formulations cell by cell so that machine drift hits both alike.
+      for (const char* f : {"id", "fd"}) {
+        const SweepCell c = runCell(s, nj, np, std::string(f) == "fd");
+        r.cells[f][nj][np] = c;
+        if (progress) {
+          *progress << "sweep: nJ = " << nj << ", nP = " << np << ", " << f << ": ";
+          if (c.diverged) {
+            *progress << "diverged after " << c.updates << " updates\n";
+          } else {
+            *progress << std::fixed << std::setprecision(3) << c.mean_ms << " ms per update ("
+                      << c.updates << " updates)\n" << std::defaultfloat;
+          }
+        }
+      }
+    }
+  }
+  return r;
+}
+
+std::string sweepTables(const SweepSettings& s, const SweepResult& r) {
+  std::ostringstream os;
+  os << std::fixed;
+  auto table = [&](const char* title, auto&& cellText) {
+    os << "\n" << title << "\n\n| nJ \\ nP |";
+    for (int np : s.passive) os << " " << np << " |";
+    os << "\n|---|";
+    for (size_t k = 0; k < s.passive.size(); ++k) os << "---|";
+    os << "\n";
+    for (int nj : s.joints) {
+      os << "| " << nj << " |";
+      for (int np : s.passive) os << " " << cellText(nj, np) << " |";
+      os << "\n";
+    }
+  };
+  auto measured = [&](const std::string& f, int nj, int np, const auto& paper_table) {
+    const auto fit = r.cells.find(f);
+    std::ostringstream c;
+    c << std::fixed << std::setprecision(2);
+    if (fit == r.cells.end() || !fit->second.count(nj) || !fit->second.at(nj).count(np)) return std::string("-");
+    const SweepCell& cell = fit->second.at(nj).at(np);
+    if (cell.diverged) {
+      c << "diverged";
+    } else {
+      c << cell.mean_ms;
+    }
+    const double p = paper(paper_table, nj, np);
+    if (p > 0.0) c << " (paper " << std::setprecision(1) << p << ")";
+    return c.str();
+  };
+  os << "Mean wall time per update [ms], including the torque of eq. (33); N = " << s.N
+     << ", kmax = " << s.kmax << ", derivatives: " << (s.derivatives_vjp ? "vjp" : "matrix")
+     << ". In brackets the paper's figures (its machines).\n";
+  table("Table 1: C/GMRES (ID)", [&](int nj, int np) { return measured("id", nj, np, kPaperId); });
+  table("Table 2: C/GMRES (FD)", [&](int nj, int np) { return measured("fd", nj, np, kPaperFd); });
+  table("ID / FD", [&](int nj, int np) {
+    if (!r.cells.count("id") || !r.cells.at("id").count(nj) || !r.cells.at("id").at(nj).count(np)) {
+      return std::string("-");
+    }
+    const SweepCell& a = r.cells.at("id").at(nj).at(np);
+    const SweepCell& b = r.cells.at("fd").at(nj).at(np);
+    std::ostringstream c;
+    c << std::fixed << std::setprecision(2);
+    if (a.diverged || b.diverged) {
+      c << "-";
+    } else {
+      c << a.mean_ms / b.mean_ms;
+    }
+    const double p = paper(kPaperFd, nj, np);
+    if (p > 0.0) c << " (paper " << paper(kPaperId, nj, np) / p << ")";
+    return c.str();
+  });
+  return os.str();
+}
+
+void writeSweep(const std::string& dir, const SweepSettings& s, const SweepResult& r) {
+  nlohmann::json j;
+  for (const auto& [f, by_nj] : r.cells) {
+    for (const auto& [nj, by_np] : by_nj) {
+      for (const auto& [np, c] : by_np) {
+        j[f][std::to_string(nj)][std::to_string(np)] =
+            c.diverged ? nlohmann::json("diverged") : nlohmann::json(c.mean_ms);
+        if (f == "id" && r.cells.count("fd")) {
+          const SweepCell& b = r.cells.at("fd").at(nj).at(np);
+          j["ratio"][std::to_string(nj)][std::to_string(np)] =
+              c.diverged || b.diverged ? nlohmann::json("diverged")
+                                       : nlohmann::json(c.mean_ms / b.mean_ms);
+        }
+      }
+    }
+  }
+  for (const auto& [nj, by_np] : kPaperId) {
+    for (const auto& [np, ms] : by_np) {
+      j["paper"]["id"][std::to_string(nj)][std::to_string(np)] = ms;
+      j["paper"]["fd"][std::to_string(nj)][std::to_string(np)] = kPaperFd.at(nj).at(np);
+    }
+  }
+  j["settings"] = {{"N", s.N},
+                   {"kmax", s.kmax},
+                   {"Tf", s.Tf},
+                   {"alpha", s.alpha},
+                   {"sampling_period", s.sampling_period},
+                   {"duration", s.duration},
+                   {"derivatives", s.derivatives_vjp ? "vjp" : "matrix"},
+                   {"weights", {{"Qq", s.Qq}, {"Qv", s.Qv}, {"Qa", s.Qa}, {"R", s.R}}}};
+  std::ofstream out(dir + "/summary.json");
+  if (!out) fail("sweep: cannot write ", dir, "/summary.json");
+  out << j.dump(2) << "\n";
+  std::ofstream md(dir + "/tables.md");
+  md << sweepTables(s, r);
+}
+
+}  // namespace idmpc::apps

@@ -1,0 +1,47 @@
+// `idmpc sweep`: the paper's Tables 1 and 2.
+
+#include <filesystem>
+#include <iostream>
+#include <memory>
+
+#include "commands.hpp"
+#include "experiments/sweep_experiment.hpp"
+#include "idmpc/error.hpp"
+#include "plotting.hpp"
+
+namespace idmpc::apps {
+
+void addSweepCommand(CLI::App& app) {
+  struct Options {
+    std::string out = "out/sweep";
+    std::string derivatives = "vjp";
+    bool no_plot = false;
+    SweepSettings s;
+  };
+  auto o = std::make_shared<Options>();
+  CLI::App* cmd = app.add_subcommand(
+      "sweep", "ID versus FD time per update against the number of joints (paper section 4.2)");
+  cmd->add_option("--out", o->out, "output directory")->capture_default_str();
+  cmd->add_option("--duration", o->s.duration, "simulated time per cell [s]")->capture_default_str();
+  cmd->add_option("--derivatives", o->derivatives, "vjp or matrix")->capture_default_str();
+  cmd->add_option("--joints", o->s.joints, "the nJ values")->capture_default_str();
+  cmd->add_option("--passive", o->s.passive, "the nP values")->capture_default_str();
+  cmd->add_option("--N", o->s.N, "horizon stages")->capture_default_str();
+  cmd->add_option("--kmax", o->s.kmax, "GMRES iterations per update")->capture_default_str();
+  cmd->add_flag("--no-plot", o->no_plot, "do not draw sweep.png");
+  cmd->callback([o] {
+    if (o->derivatives != "vjp" && o->derivatives != "matrix") {
+      fail("sweep: --derivatives must be vjp or matrix, got '", o->derivatives, "'");
+    }
+    o->s.derivatives_vjp = o->derivatives == "vjp";
+    std::filesystem::create_directories(o->out);
+    const SweepResult r = runSweep(o->s, &std::cerr);
+    writeSweep(o->out, o->s, r);
+    if (!o->no_plot) plotFigure("plot_sweep.py", o->out + "/summary.json", o->out + "/sweep.png");
+    std::cout << sweepTables(o->s, r);
+    std::cout << "\nWrote " << o->out << "/summary.json, tables.md"
+              << (o->no_plot ? "" : ", sweep.png") << "\n";
+  });
+}
+
+}  // namespace idmpc::apps
