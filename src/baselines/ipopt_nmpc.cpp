@@ -181,8 +181,13 @@ IpoptNmpc::IpoptNmpc(ForwardDynamicsOcp& ocp, IpoptNmpcSettings settings)
           "limited-memory");
   require(opt.SetStringValue("linear_solver", settings_.linear_solver), "linear_solver",
           settings_.linear_solver);
+  // No watchdog: on this problem it accepts unchecked steps whose rollouts diverge (costs of
+  // 1e58 with finite values), which spoils the quasi-Newton memory and ends in a failed
+  // restoration phase; with the plain filter line search such steps are backtracked.
+  require(opt.SetIntegerValue("watchdog_shortened_iter_trigger", 0),
+          "watchdog_shortened_iter_trigger", 0);
   // "" skips reading an ipopt.opt file from the working directory.
-  if (impl_->app->Initialize() != Ipopt::Solve_Succeeded) {
+  if (impl_->app->Initialize("") != Ipopt::Solve_Succeeded) {
     fail("IpoptNmpc: Ipopt failed to initialize");
   }
   impl_->nlp = new HorizonNlp(ocp_, U_);

@@ -17,6 +17,13 @@
 // (Ipopt's default gradient-based scaling, nlp_scaling_max_gradient = 100). The result reports
 // the unscaled ||dJ/dU||_inf at the returned solution.
 //
+// Ipopt options: hessian_approximation = limited-memory (L-BFGS, Ipopt's defaults: history 6,
+// scalar1 initialisation), linear_solver, tol, max_iter, print_level, sb = yes (no banner),
+// watchdog_shortened_iter_trigger = 0 (no watchdog, see ipopt_nmpc.cpp); no ipopt.opt file is
+// read. Single shooting on the swing-up is badly conditioned (Hessian eigenvalues from 1e-5 to
+// 5e3 at a solution on the paper's arm): a cold solve from the hanging arm needs on the order
+// of 1e3 iterations, far beyond max_iter = 100; warm-started solves need far fewer.
+//
 // The Ipopt headers are not needed by users of this header; link idmpc::idmpc_ipopt.
 
 #include <memory>

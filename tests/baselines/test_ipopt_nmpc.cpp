@@ -1,0 +1,192 @@
+// The Ipopt baseline (sec. 4.1) on the paper's four-link arm with a passive tip joint, FD
+// formulation with the swing-up settings of DESIGN.md 4.1 (N = 30, horizon 1.5 s).
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <iostream>
+#include <memory>
+
+#include "idmpc/baselines/ipopt_nmpc.hpp"
+#include "idmpc/error.hpp"
+#include "idmpc/ocp/forward_dynamics_ocp.hpp"
+#include "idmpc/rbd/builders.hpp"
+#include "ocp/ocp_fixtures.hpp"
+
+namespace idmpc::test {
+namespace {
+
+constexpr double kHorizon = 1.5;
+constexpr int kN = 30;
+
+struct SwingUp {
+  Model model = buildChain(4, 1);
+  std::unique_ptr<ForwardDynamicsOcp> ocp;
+
+  SwingUp() {
+    const int nq = model.nq, nv = model.nv, nu = model.nactuated();
+    const Reference q_ref = Reference::constant(VectorX::Zero(nq));
+    CostSum terminal, stage;
+    terminal.add("q", std::make_shared<ConfigurationCost>(model, Weight::scaledIdentity(nq, 1.0), q_ref));
+    terminal.add("v", std::make_shared<QuadraticCost>(KnotVariable::Velocity, Weight::scaledIdentity(nv, 0.1)));
+    stage.add("q", std::make_shared<ConfigurationCost>(model, Weight::scaledIdentity(nq, 1.0), q_ref));
+    stage.add("v", std::make_shared<QuadraticCost>(KnotVariable::Velocity, Weight::scaledIdentity(nv, 0.1)));
+    stage.add("u", std::make_shared<QuadraticCost>(KnotVariable::Torque, Weight::scaledIdentity(nu, 1e-4)));
+    ForwardDynamicsOcpSettings s;
+    s.N = kN;
+    s.acceleration_weight = Weight::scaledIdentity(nv, 0.005);  // eq. (40)
+    ocp = std::make_unique<ForwardDynamicsOcp>(model, stage, terminal, s);
+  }
+
+  VectorX initialState() const {
+    VectorX x = VectorX::Zero(ocp->dimX());
+    x.head(4) << M_PI - 0.3, 0.2, 0.0, 0.0;
+    return x;
+  }
+
+  /// ||dJ/dU||_inf = dtau ||F||_inf, evaluated here independently of the solver.
+  double gradientNorm(double t, const VectorX& x, const VectorX& U) {
+    VectorX F;
+    ocp->residual(t, x, kHorizon, U, F);
+    return (kHorizon / kN) * F.lpNorm<Eigen::Infinity>();
+  }
+};
+
+void print(const char* what, const IpoptNmpcResult& r) {
+  std::cout << "[ipopt] " << what << ": status " << static_cast<int>(r.status) << ", "
+            << r.iterations << " iterations, " << r.wall_ms << " ms, J = " << r.objective
+            << ", ||grad||_inf = " << r.gradient_norm << "\n";
+}
+
+// Ipopt's tol is on the scaled error s ||grad||_inf with s = min(1, 100 / ||grad(U_start)||_inf)
+// (gradient-based scaling at the starting point), so the unscaled gradient must satisfy
+// ||grad||_inf <= tol / s = tol * max(1, ||grad(U_start)||_inf / 100).
+double unscaledBound(double tol, double start_gradient_norm) {
+  return tol * std::max(1.0, start_gradient_norm / 100.0);
+}
+
+// One cold solve of the first horizon problem, shared by the tests that need it. A cold
+// single-shooting solve of the swing-up takes on the order of 1e3 L-BFGS iterations (about
+// 1300 with Ipopt 3.11.9), so max_iter is raised from the NMPC default of 100 for it.
+class IpoptSwingUp : public ::testing::Test {
+ protected:
+  static constexpr int kColdMaxIter = 3000;
+
+  static void SetUpTestSuite() {
+    problem_ = std::make_unique<SwingUp>();
+    x0_ = problem_->initialState();
+    IpoptNmpcSettings s;
+    s.max_iter = kColdMaxIter;
+    IpoptNmpc solver(*problem_->ocp, s);
+    cold_ = solver.solve(0.0, x0_, kHorizon);
+    U_cold_ = solver.solution();
+    tau_cold_ = solver.torque();
+    print("cold", cold_);
+  }
+  static void TearDownTestSuite() { problem_.reset(); }
+
+  static std::unique_ptr<SwingUp> problem_;
+  static VectorX x0_, U_cold_, tau_cold_;
+  static IpoptNmpcResult cold_;
+};
+
+std::unique_ptr<SwingUp> IpoptSwingUp::problem_;
+VectorX IpoptSwingUp::x0_, IpoptSwingUp::U_cold_, IpoptSwingUp::tau_cold_;
+IpoptNmpcResult IpoptSwingUp::cold_;
+
+TEST_F(IpoptSwingUp, SolvesTheHorizonProblem) {
+  ForwardDynamicsOcp& ocp = *problem_->ocp;
+  const VectorX zero = VectorX::Zero(ocp.dimU());
+  const double J0 = ocp.augmentedCost(0.0, x0_, kHorizon, zero);
+  const double g0 = problem_->gradientNorm(0.0, x0_, zero);
+
+  ASSERT_EQ(cold_.status, IpoptNmpcStatus::Solved);
+  EXPECT_GT(cold_.iterations, 0);
+  ASSERT_EQ(U_cold_.size(), ocp.dimU());
+  ASSERT_TRUE(U_cold_.allFinite());
+  const double J = ocp.augmentedCost(0.0, x0_, kHorizon, U_cold_);
+  const double g = problem_->gradientNorm(0.0, x0_, U_cold_);
+  std::cout << "[ipopt] J(0) = " << J0 << ", ||grad(0)||_inf = " << g0 << "; J(U*) = " << J
+            << ", ||grad(U*)||_inf = " << g << " (bound " << unscaledBound(0.005, g0) << ")\n";
+  EXPECT_LT(J, J0);
+  EXPECT_NEAR(cold_.objective, J, 1e-9 * std::max(1.0, std::abs(J)));
+  EXPECT_NEAR(cold_.gradient_norm, g, 1e-12 + 1e-9 * g);
+  EXPECT_LE(g, unscaledBound(0.005, g0));
+
+  // The torque to apply is S^T u_0 (joint 4 is passive).
+  ASSERT_EQ(tau_cold_.size(), problem_->model.nv);
+  EXPECT_EQ(tau_cold_[3], 0.0);
+  EXPECT_EQ(tau_cold_.head(3), U_cold_.head(3));
+}
+
+TEST_F(IpoptSwingUp, WarmStartNeedsFewerIterations) {
+  ForwardDynamicsOcp& ocp = *problem_->ocp;
+  ASSERT_EQ(cold_.status, IpoptNmpcStatus::Solved);
+  // One 1 ms step of the plant under the first torque, then the next horizon problem, started
+  // from the cold solution with the default NMPC settings (max_iter = 100).
+  const double dt = 1e-3;
+  VectorX x1;
+  ocp.predictState(x0_, U_cold_, dt, x1);
+  IpoptNmpc solver(ocp);
+  solver.setSolution(U_cold_);
+  const double g_start = problem_->gradientNorm(dt, x1, U_cold_);
+  const IpoptNmpcResult warm = solver.solve(dt, x1, kHorizon);
+  print("warm", warm);
+  ASSERT_EQ(warm.status, IpoptNmpcStatus::Solved);
+  EXPECT_LT(warm.iterations, cold_.iterations);
+  EXPECT_LE(problem_->gradientNorm(dt, x1, solver.solution()), unscaledBound(0.005, g_start));
+}
+
+// With max_iter = 0 Ipopt returns its starting point: the previous solution when warm
+// starting, U = 0 otherwise.
+TEST(IpoptNmpc, StartingPoint) {
+  SwingUp p;
+  ForwardDynamicsOcp& ocp = *p.ocp;
+  const VectorX x0 = p.initialState();
+  const VectorX guess = VectorX::Constant(ocp.dimU(), 0.5);
+  for (const bool warm : {true, false}) {
+    IpoptNmpcSettings s;
+    s.max_iter = 0;
+    s.warm_start = warm;
+    IpoptNmpc solver(ocp, s);
+    solver.setSolution(guess);
+    const IpoptNmpcResult r = solver.solve(0.0, x0, kHorizon);
+    EXPECT_EQ(r.status, IpoptNmpcStatus::MaxIterations);
+    EXPECT_EQ(r.iterations, 0);
+    const VectorX expected = warm ? guess : VectorX::Zero(ocp.dimU());
+    EXPECT_EQ(solver.solution(), expected) << "warm_start " << warm;
+    EXPECT_NEAR(r.objective, ocp.augmentedCost(0.0, x0, kHorizon, expected), 1e-12);
+    EXPECT_NEAR(r.gradient_norm, p.gradientNorm(0.0, x0, expected), 1e-12);
+  }
+}
+
+TEST(IpoptNmpc, BadInputsAreErrors) {
+  SwingUp p;
+  ForwardDynamicsOcp& ocp = *p.ocp;
+  IpoptNmpc solver(ocp);
+  const VectorX x0 = p.initialState();
+  EXPECT_THROW(solver.solve(0.0, VectorX::Zero(ocp.dimX() + 1), kHorizon), Error);
+  VectorX x_nan = x0;
+  x_nan[2] = std::nan("");
+  EXPECT_THROW(solver.solve(0.0, x_nan, kHorizon), Error);
+  EXPECT_THROW(solver.solve(0.0, x0, 0.0), Error);
+  EXPECT_THROW(solver.setSolution(VectorX::Zero(ocp.dimU() - 1)), Error);
+
+  IpoptNmpcSettings bad;
+  bad.tol = -1.0;
+  EXPECT_THROW(IpoptNmpc(ocp, bad), Error);
+  bad = IpoptNmpcSettings();
+  bad.linear_solver = "no-such-solver";
+  EXPECT_THROW(IpoptNmpc(ocp, bad), Error);
+
+  // User constraints are not supported by this baseline.
+  OcpCase odd = makeOcpCase("odd", true);
+  ForwardDynamicsOcpSettings s;
+  s.N = 3;
+  ForwardDynamicsOcp constrained(*odd.model, odd.stage, odd.terminal, s, odd.constraints);
+  ASSERT_GT(constrained.stageSize(), constrained.nu());
+  EXPECT_THROW(IpoptNmpc(constrained, IpoptNmpcSettings()), Error);
+}
+
+}  // namespace
+}  // namespace idmpc::test
