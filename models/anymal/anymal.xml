@@ -20,9 +20,9 @@
     Caution: urdfdom stores sibling joints sorted by name, so a loader that walks
     urdfdom's child_joints gets LF, LH, RF, RH; map joints by name, not by index.
   - Feet: site *_FOOT at the URDF FOOT frame origin (the NMPC point-contact point).
-    The contact sphere (r 0.031) is centred 0.031 above the FOOT origin along shank z,
-    so its bottom touches the ground exactly at the FOOT origin when the shank
-    adapter is vertical (the URDF sphere is centred only 0.02325 above it).
+    The contact sphere (r 0.031) is centred 0.031 above the FOOT origin along the world
+    vertical of the standing pose (Table 3 joints), so that in that pose its bottom is
+    exactly at the FOOT origin (the URDF sphere is centred 0.02325 above it along shank z).
   - Only the foot spheres collide; all other geoms are visual (group 1, contype 0).
 -->
 <mujoco model="anymal">
@@ -61,7 +61,7 @@
             <joint name="LF_KFE" type="hinge" axis="0 1 0" limited="false"/>
             <inertial pos="0.0587332367226867 -0.0108243960345024 -0.0980642384180747" mass="0.347375069" fullinertia="0.00685813393859364 0.0077043140742717 0.00101942295770201 3.22290297948186e-05 0.00142868592226884 -0.000316237235516046"/>
             <geom name="LF_SHANK_vis" type="capsule" fromto="0 0 0 0.1 -0.02 -0.29025" size="0.02" rgba="0.2 0.2 0.2 1" contype="0" conaffinity="0" group="1"/>
-            <geom name="LF_FOOT_sphere" type="sphere" pos="0.1 -0.02 -0.29025" size="0.031" friction="1 0.005 0.0001" condim="3" rgba="0.1 0.1 0.1 1"/>
+            <geom name="LF_FOOT_sphere" type="sphere" pos="0.112237 -0.019024 -0.292784" size="0.031" friction="1 0.005 0.0001" condim="3" rgba="0.1 0.1 0.1 1"/>
             <site name="LF_FOOT" pos="0.1 -0.02 -0.32125" size="0.01" rgba="1 0 0 1"/>
           </body>
         </body>
@@ -80,7 +80,7 @@
             <joint name="RF_KFE" type="hinge" axis="0 1 0" limited="false"/>
             <inertial pos="0.0587332367226867 0.0108243948465566 -0.0980642384180747" mass="0.347375069" fullinertia="0.00685813393102078 0.0077043140742717 0.00101942295012915 -3.22290146295634e-05 0.00142868592226884 0.000316237210277117"/>
             <geom name="RF_SHANK_vis" type="capsule" fromto="0 0 0 0.1 0.02 -0.29025" size="0.02" rgba="0.2 0.2 0.2 1" contype="0" conaffinity="0" group="1"/>
-            <geom name="RF_FOOT_sphere" type="sphere" pos="0.1 0.02 -0.29025" size="0.031" friction="1 0.005 0.0001" condim="3" rgba="0.1 0.1 0.1 1"/>
+            <geom name="RF_FOOT_sphere" type="sphere" pos="0.112237 0.019024 -0.292784" size="0.031" friction="1 0.005 0.0001" condim="3" rgba="0.1 0.1 0.1 1"/>
             <site name="RF_FOOT" pos="0.1 0.02 -0.32125" size="0.01" rgba="1 0 0 1"/>
           </body>
         </body>
@@ -99,7 +99,7 @@
             <joint name="LH_KFE" type="hinge" axis="0 1 0" limited="false"/>
             <inertial pos="-0.0587332374215733 -0.0108243960345024 -0.0980642384180747" mass="0.347375069" fullinertia="0.00685813393859364 0.00770431409430884 0.00101942297773915 -3.22290338864332e-05 -0.00142868593700244 -0.000316237235516046"/>
             <geom name="LH_SHANK_vis" type="capsule" fromto="0 0 0 -0.1 -0.02 -0.29025" size="0.02" rgba="0.2 0.2 0.2 1" contype="0" conaffinity="0" group="1"/>
-            <geom name="LH_FOOT_sphere" type="sphere" pos="-0.1 -0.02 -0.29025" size="0.031" friction="1 0.005 0.0001" condim="3" rgba="0.1 0.1 0.1 1"/>
+            <geom name="LH_FOOT_sphere" type="sphere" pos="-0.112237 -0.019024 -0.292784" size="0.031" friction="1 0.005 0.0001" condim="3" rgba="0.1 0.1 0.1 1"/>
             <site name="LH_FOOT" pos="-0.1 -0.02 -0.32125" size="0.01" rgba="1 0 0 1"/>
           </body>
         </body>
@@ -118,7 +118,7 @@
             <joint name="RH_KFE" type="hinge" axis="0 1 0" limited="false"/>
             <inertial pos="-0.0587332374215733 0.0108243948465566 -0.0980642384180747" mass="0.347375069" fullinertia="0.00685813393102078 0.00770431409430884 0.00101942297016629 3.22290149931776e-05 -0.00142868593700244 0.000316237210277117"/>
             <geom name="RH_SHANK_vis" type="capsule" fromto="0 0 0 -0.1 0.02 -0.29025" size="0.02" rgba="0.2 0.2 0.2 1" contype="0" conaffinity="0" group="1"/>
-            <geom name="RH_FOOT_sphere" type="sphere" pos="-0.1 0.02 -0.29025" size="0.031" friction="1 0.005 0.0001" condim="3" rgba="0.1 0.1 0.1 1"/>
+            <geom name="RH_FOOT_sphere" type="sphere" pos="-0.112237 0.019024 -0.292784" size="0.031" friction="1 0.005 0.0001" condim="3" rgba="0.1 0.1 0.1 1"/>
             <site name="RH_FOOT" pos="-0.1 0.02 -0.32125" size="0.01" rgba="1 0 0 1"/>
           </body>
         </body>

@@ -1,0 +1,287 @@
+#include "experiments/twist_experiment.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <iomanip>
+#include <memory>
+
+#include <nlohmann/json.hpp>
+
+#include "idmpc/error.hpp"
+#include "idmpc/mpc/nmpc_controller.hpp"
+#include "idmpc/ocp/inverse_dynamics_ocp.hpp"
+#include "idmpc/rbd/builders.hpp"
+#include "idmpc/rbd/configuration.hpp"
+#include "idmpc/rbd/kinematics.hpp"
+#include "idmpc/rbd/rnea.hpp"
+#include "idmpc/sim/mujoco_sim.hpp"
+
+namespace idmpc::apps {
+
+namespace {
+
+const char* kFeet[4] = {"LF_FOOT", "LH_FOOT", "RF_FOOT", "RH_FOOT"};
+
+// Table 3's joint references, by name.
+VectorX standing(const Model& model, double height) {
+  VectorX q = neutralConfiguration(model);
+  q[2] = height;
+  const std::pair<const char*, double> joints[] = {
+      {"LF_HAA", 0.0315},  {"LF_HFE", 0.4},  {"LF_KFE", -0.806}, {"LH_HAA", 0.0315},
+      {"LH_HFE", -0.4},    {"LH_KFE", 0.806}, {"RF_HAA", -0.0315}, {"RF_HFE", 0.4},
+      {"RF_KFE", -0.806},  {"RH_HAA", -0.0315}, {"RH_HFE", -0.4}, {"RH_KFE", 0.806}};
+  for (const auto& [name, value] : joints) q[model.joints[model.jointIndex(name)].idx_q] = value;
+  return q;
+}
+
+double yawOf(const VectorX& q) {
+  const Quat quat(q[6], q[3], q[4], q[5]);
+  const Mat3 R = quat.toRotationMatrix();
+  return std::atan2(R(1, 0), R(0, 0));
+}
+
+double percentile(std::vector<double> x, double p) {
+  if (x.empty()) return 0.0;
+  std::sort(x.begin(), x.end());
+  return x[std::min(x.size() - 1, static_cast<size_t>(p * (x.size() - 1) + 0.5))];
+}
+
+}  // namespace
+
+double yawReference(const TwistSettings& s, double t, double* rate) {
+  const bool on = t >= s.t1 && t <= s.t1 + s.t2;
+  const double w = 2.0 * M_PI / s.period;
+  if (rate) *rate = on ? s.yaw_amplitude * w * std::cos(w * (t - s.t1)) : 0.0;
+  return on ? s.yaw_amplitude * std::sin(w * (t - s.t1)) : 0.0;
+}
+
+TwistSummary runTwist(const TwistSettings& s, std::vector<TwistRow>* log, std::ostream* progress,
+                      const std::string& snapshot_dir) {
+  (void)snapshot_dir;
+  const Model model = loadModel("anymal");
+  const int nq = model.nq, nv = model.nv;
+  MujocoSim sim(model, modelDirectory() + "/anymal/anymal.xml", s.sim_timestep);
+
+  // Start at rest in the standing reference, the foot spheres touching the floor.
+  VectorX q0 = standing(model, s.base_height);
+  const VectorX v0 = VectorX::Zero(nv);
+  sim.reset(q0, v0);
+  q0[2] -= sim.lowestCollisionPoint();
+  sim.reset(q0, v0);
+  // Let the soft contacts of MuJoCo settle under a static hold (the standing torques of a
+  // quarter of the weight on each foot, plus a joint PD), then start at rest from there.
+  {
+    Data d(model);
+    std::vector<FrameForce> feet;
+    for (const char* foot : kFeet) feet.push_back({model.frameIndex(foot), ContactType::Point});
+    VectorX f = VectorX::Zero(12);
+    for (int c = 0; c < 4; ++c) f[3 * c + 2] = model.totalMass() * -model.gravity.z() / 4.0;
+    const VectorX tau_static = rnea(model, d, q0, v0, v0, feet, f);
+    VectorX q(nq), v(nv), tau(nv);
+    for (int k = 0; k < static_cast<int>(0.5 / s.sampling_period); ++k) {
+      sim.state(q, v);
+      tau = tau_static;
+      tau.tail(nv - 6) += 200.0 * (q0.tail(nq - 7) - q.tail(nq - 7)) - 5.0 * v.tail(nv - 6);
+      tau.head<6>().setZero();
+      sim.step(tau, s.sampling_period);
+    }
+    sim.state(q, v);
+    q0 = q;
+    sim.reset(q0, v0);
+  }
+
+  // The contact references: the feet where they start.
+  Data data(model);
+  forwardKinematics(model, data, q0);
+  updateFramePlacements(model, data);
+  InverseDynamicsOcpSettings os;
+  os.N = s.N;
+  os.baumgarte = {s.k_v, s.k_q};
+  os.derivatives = s.derivatives_vjp ? DerivativeMode::VectorJacobian : DerivativeMode::FullMatrix;
+  std::vector<Vec3> foot0;
+  for (const char* foot : kFeet) {
+    Contact c;
+    c.frame = foot;
+    c.p_ref = data.oMf[model.frameIndex(foot)].p;
+    foot0.push_back(c.p_ref);
+    os.contacts.push_back(c);
+  }
+
+  // Costs (44) with Table 3.
+  const VectorX qref0 = standing(model, s.base_height);
+  const TwistSettings settings = s;
+  const Reference qref = Reference::function(nq, [qref0, settings](double t, Eigen::Ref<VectorX> out) {
+    out = qref0;
+    const double th = yawReference(settings, t);
+    out[5] = std::sin(0.5 * th);
+    out[6] = std::cos(0.5 * th);
+  });
+  const Reference vref = Reference::function(nv, [settings, nv](double t, Eigen::Ref<VectorX> out) {
+    out.setZero();
+    double rate = 0.0;
+    yawReference(settings, t, &rate);
+    out[5] = rate;
+  });
+  VectorX qw = VectorX::Constant(nq, 0.1);
+  qw.head<7>() << 1, 1, 10, 100, 100, 100, 100;
+  VectorX vw = VectorX::Constant(nv, 0.1);
+  vw.head<6>().setConstant(10.0);
+  VectorX aw = VectorX::Constant(nv, 0.01);
+  aw.head<6>().setConstant(0.1);
+  auto qcost = std::make_shared<ConfigurationCost>(model, Weight::diagonal(qw), qref);
+  auto vcost = std::make_shared<QuadraticCost>(KnotVariable::Velocity, Weight::diagonal(vw), vref);
+  CostSum stage, terminal;
+  stage.add("configuration", qcost);
+  stage.add("velocity", vcost);
+  stage.add("acceleration", std::make_shared<QuadraticCost>(KnotVariable::Acceleration, Weight::diagonal(aw)));
+  // Table 3 prints Q_u = 1e-4 I_16; u has nv = 18 entries here.
+  stage.add("torque", std::make_shared<QuadraticCost>(KnotVariable::Torque, Weight::scaledIdentity(nv, 1e-4)));
+  stage.add("force", std::make_shared<QuadraticCost>(KnotVariable::Force, Weight::scaledIdentity(12, 1e-4)));
+  terminal.add("configuration", qcost);
+  terminal.add("velocity", vcost);
+  InverseDynamicsOcp ocp(model, stage, terminal, os);
+
+  NmpcSettings ns;
+  ns.solver.sampling_period = s.sampling_period;
+  ns.solver.h = s.h;
+  ns.solver.kmax = s.kmax;
+  ns.solver.Tf = s.Tf;
+  ns.solver.alpha = s.alpha;
+  ns.solver.newton_max_iterations = 20;
+  ns.solver.newton_tolerance = 1e-6;
+  NmpcController controller(ocp, nq, nv, ns);
+
+  // Initial guess: at rest, a quarter of the weight on each foot.
+  const StageLayout& L = ocp.layout();
+  VectorX U0 = VectorX::Zero(ocp.dimU());
+  const double fz = model.totalMass() * -model.gravity.z() / 4.0;
+  for (int i = 0; i < s.N; ++i) {
+    for (int c = 0; c < 4; ++c) U0[i * L.size + L.f + 3 * c + 2] = fz;
+  }
+  const SolverStatus init = controller.initialize(0.0, q0, v0, U0);
+  if (progress) {
+    *progress << "twist: Newton-GMRES initialisation: " << solverStatusName(init) << ", ||F|| = "
+              << controller.solver().residualNorm() << "\n";
+  }
+
+  TwistSummary summary;
+  std::vector<double> times;
+  double res_sum = 0.0, psi_sum = 0.0, yaw_sq = 0.0;
+  int yaw_n = 0;
+  summary.min_base_height_m = summary.max_base_height_m = q0[2];
+  const int steps = static_cast<int>(std::round(s.duration / s.sampling_period));
+  VectorX q(nq), v(nv), x(nq + nv), F;
+  for (int k = 0; k < steps; ++k) {
+    const double t = k * s.sampling_period;
+    sim.state(q, v);
+    const ControlOutput out = controller.update(t, q, v);
+    const int status = static_cast<int>(out.status);
+    if (out.status == ControlStatus::Ok) {
+      times.push_back(out.update_ms);
+      res_sum += out.residual_norm;
+    } else {
+      ++summary.failures;
+      if (summary.status == "ok") summary.status = std::string("failure at t = ") + std::to_string(t);
+    }
+    // For the figures: the residual blocks and the contact error at the updated solution.
+    x << q, v;
+    ocp.residual(t, x, controller.solver().horizon(t), controller.solver().solution(), F);
+    const ResidualNorms norms = ocp.residualNorms(F);
+    double psi = 0.0;
+    for (int i = 0; i < s.N; ++i) psi += ocp.contactError(i).squaredNorm();
+    psi = std::sqrt(psi);
+    psi_sum += psi;
+    // Feet slip: horizontal motion of the feet from where they started.
+    forwardKinematics(model, data, q);
+    updateFramePlacements(model, data);
+    double slip = 0.0;
+    for (int c = 0; c < 4; ++c) {
+      const Vec3 d = data.oMf[model.frameIndex(kFeet[c])].p - foot0[c];
+      slip = std::max(slip, d.head<2>().norm());
+    }
+    summary.max_foot_slip_m = std::max(summary.max_foot_slip_m, slip);
+    summary.min_base_height_m = std::min(summary.min_base_height_m, q[2]);
+    summary.max_base_height_m = std::max(summary.max_base_height_m, q[2]);
+    const double yaw = yawOf(q), yaw_ref = yawReference(s, t);
+    if (t >= s.t1 && t <= s.t1 + s.t2) {
+      yaw_sq += (yaw - yaw_ref) * (yaw - yaw_ref);
+      ++yaw_n;
+      summary.yaw_amplitude_rad = std::max(summary.yaw_amplitude_rad, std::abs(yaw));
+    }
+    if (log) {
+      log->push_back({t, q.head<3>(), q.segment<4>(3), yaw, yaw_ref, norms.total, norms.baumgarte,
+                      norms.without_baumgarte, psi, out.update_ms, slip, status});
+    }
+    if (progress && (k + 1) % 200 == 0) {
+      *progress << "twist: t = " << std::fixed << std::setprecision(2) << t + s.sampling_period
+                << " s, yaw " << std::setprecision(4) << yaw << " (ref " << yaw_ref
+                << "), height " << q[2] << " m, slip " << slip << " m, update "
+                << std::setprecision(1) << out.update_ms << " ms, ||F|| " << std::scientific
+                << std::setprecision(2) << out.residual_norm << std::defaultfloat << "\n";
+    }
+    sim.step(*out.torque, s.sampling_period);
+  }
+  summary.updates = static_cast<int>(times.size());
+  if (!times.empty()) {
+    double sum = 0.0;
+    for (double ms : times) sum += ms;
+    summary.mean_update_ms = sum / times.size();
+    summary.median_update_ms = percentile(times, 0.5);
+    summary.p99_update_ms = percentile(times, 0.99);
+    summary.max_update_ms = *std::max_element(times.begin(), times.end());
+    summary.mean_residual_norm = res_sum / times.size();
+  }
+  summary.mean_contact_error_m = steps > 0 ? psi_sum / steps : 0.0;
+  summary.yaw_rms_error_rad = yaw_n > 0 ? std::sqrt(yaw_sq / yaw_n) : 0.0;
+  summary.success = summary.failures == 0 &&
+                    std::abs(summary.min_base_height_m - s.base_height) <= s.height_tol &&
+                    std::abs(summary.max_base_height_m - s.base_height) <= s.height_tol &&
+                    summary.max_foot_slip_m <= s.slip_tol;
+  return summary;
+}
+
+void writeTwist(const std::string& dir, const TwistSettings& s, const TwistSummary& r,
+                const std::vector<TwistRow>& log) {
+  {
+    std::ofstream csv(dir + "/log.csv");
+    if (!csv) fail("twist: cannot write ", dir, "/log.csv");
+    csv << "t,x,y,z,qx,qy,qz,qw,yaw,yaw_ref,qz_ref,qw_ref,residual_norm,residual_baumgarte,"
+           "residual_without_baumgarte,contact_error,update_ms,max_slip,status\n";
+    csv << std::setprecision(9);
+    for (const TwistRow& row : log) {
+      csv << row.t << "," << row.base_pos.x() << "," << row.base_pos.y() << "," << row.base_pos.z()
+          << "," << row.base_quat[0] << "," << row.base_quat[1] << "," << row.base_quat[2] << ","
+          << row.base_quat[3] << "," << row.yaw << "," << row.yaw_ref << ","
+          << std::sin(0.5 * row.yaw_ref) << "," << std::cos(0.5 * row.yaw_ref) << ","
+          << row.residual << "," << row.residual_baumgarte << "," << row.residual_without_baumgarte
+          << "," << row.contact_error << "," << row.update_ms << "," << row.max_slip << ","
+          << row.status << "\n";
+    }
+  }
+  nlohmann::json j;
+  j["success"] = r.success;
+  j["yaw_rms_error_rad"] = r.yaw_rms_error_rad;
+  j["yaw_amplitude_rad"] = r.yaw_amplitude_rad;
+  j["max_foot_slip_m"] = r.max_foot_slip_m;
+  j["min_base_height_m"] = r.min_base_height_m;
+  j["max_base_height_m"] = r.max_base_height_m;
+  j["mean_update_ms"] = r.mean_update_ms;
+  j["median_update_ms"] = r.median_update_ms;
+  j["p99_update_ms"] = r.p99_update_ms;
+  j["max_update_ms"] = r.max_update_ms;
+  j["mean_residual_norm"] = r.mean_residual_norm;
+  j["mean_contact_error_m"] = r.mean_contact_error_m;
+  j["updates"] = r.updates;
+  j["failures"] = r.failures;
+  j["status"] = r.status;
+  j["settings"] = {{"N", s.N},          {"kmax", s.kmax},        {"Tf", s.Tf},
+                   {"alpha", s.alpha},  {"sampling_period", s.sampling_period},
+                   {"k_v", s.k_v},      {"k_q", s.k_q},          {"sim_timestep", s.sim_timestep},
+                   {"duration", s.duration}, {"threads", s.threads},
+                   {"derivatives", s.derivatives_vjp ? "vjp" : "matrix"}};
+  std::ofstream out(dir + "/summary.json");
+  out << j.dump(2) << "\n";
+}
+
+}  // namespace idmpc::apps

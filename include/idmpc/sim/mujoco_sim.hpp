@@ -1,0 +1,66 @@
+#pragma once
+
+// MuJoCo as the closed-loop plant: an engine no part of idmpc wrote, with contacts. The
+// robot is loaded from an MJCF whose joints carry the names of the idmpc model's joints (a
+// free joint for a free-flyer root). States are read and written in idmpc's layout:
+//   idmpc free-flyer: q = [p, quat xyzw], v = [R^T pdot, omega_local]
+//   MuJoCo free joint: qpos = [p, quat wxyz], qvel = [pdot (world), omega_local].
+// Torques on the actuated joints are applied as generalized forces (qfrc_applied), held
+// constant over each control period (zero-order hold), with simulation steps of the MJCF's
+// timestep or less.
+
+#include <string>
+#include <vector>
+
+#include "idmpc/rbd/model.hpp"
+
+struct mjModel_;
+struct mjData_;
+
+namespace idmpc {
+
+class MujocoSim {
+ public:
+  /// Throws idmpc::Error if the file cannot be loaded, sizes disagree or a joint is missing.
+  /// timestep > 0 overrides the MJCF's.
+  MujocoSim(const Model& model, const std::string& mjcf_path, double timestep = 0.0);
+  ~MujocoSim();
+  MujocoSim(const MujocoSim&) = delete;
+  MujocoSim& operator=(const MujocoSim&) = delete;
+
+  /// Sets the state (idmpc layout) and zeroes the time.
+  void reset(const VectorX& q, const VectorX& v);
+  /// Advances by dt under the generalized torque tau (nv; passive entries are ignored).
+  void step(const VectorX& tau, double dt);
+
+  /// The state in idmpc's layout.
+  void state(VectorX& q, VectorX& v) const;
+  double time() const;
+  double timestep() const;
+
+  /// idmpc (q, v) <-> MuJoCo (qpos, qvel), on this simulator's data.
+  void toMujoco(const VectorX& q, const VectorX& v);
+  void fromMujoco(VectorX& q, VectorX& v) const;
+
+  /// World position of a MuJoCo site or body by name.
+  Vec3 position(const std::string& name) const;
+  /// Recomputes positions after a reset (mj_forward).
+  void forward();
+  /// The lowest point of the geoms that collide (contype != 0) other than the floor plane.
+  double lowestCollisionPoint() const;
+
+  mjModel_* mjModel() const { return m_; }
+  mjData_* mjData() const { return d_; }
+
+ private:
+  struct JointMap {
+    int idx_q, idx_v, nv, mj_qpos, mj_dof;
+    bool free, passive;
+  };
+  const Model& model_;
+  mjModel_* m_ = nullptr;
+  mjData_* d_ = nullptr;
+  std::vector<JointMap> map_;
+};
+
+}  // namespace idmpc

@@ -1,0 +1,135 @@
+#include "idmpc/sim/mujoco_sim.hpp"
+
+#include <cmath>
+#include <limits>
+
+#include <mujoco/mujoco.h>
+
+#include "idmpc/error.hpp"
+#include "idmpc/spatial/lie.hpp"
+
+namespace idmpc {
+
+MujocoSim::MujocoSim(const Model& model, const std::string& mjcf_path, double timestep)
+    : model_(model) {
+  char error[1000] = "";
+  m_ = mj_loadXML(mjcf_path.c_str(), nullptr, error, sizeof(error));
+  if (m_ == nullptr) fail("MujocoSim: cannot load '", mjcf_path, "': ", error);
+  if (timestep > 0.0) m_->opt.timestep = timestep;
+  d_ = mj_makeData(m_);
+  if (m_->nv != model.nv || m_->nq != model.nq) {
+    fail("MujocoSim: '", mjcf_path, "' has nq = ", m_->nq, ", nv = ", m_->nv,
+         " but the model has nq = ", model.nq, ", nv = ", model.nv);
+  }
+  for (int i = 1; i < model.nbodies; ++i) {
+    const JointModel& j = model.joints[i];
+    int jid = -1;
+    if (j.kind == JointKind::FreeFlyer) {
+      for (int k = 0; k < m_->njnt; ++k) {
+        if (m_->jnt_type[k] == mjJNT_FREE) jid = k;
+      }
+    } else {
+      jid = mj_name2id(m_, mjOBJ_JOINT, model.joint_names[i].c_str());
+    }
+    if (jid < 0) {
+      fail("MujocoSim: '", mjcf_path, "' has no joint for '", model.joint_names[i], "'");
+    }
+    map_.push_back({j.idx_q, j.idx_v, j.nv, m_->jnt_qposadr[jid], m_->jnt_dofadr[jid],
+                    j.kind == JointKind::FreeFlyer, model.passive_v[j.idx_v]});
+  }
+}
+
+MujocoSim::~MujocoSim() {
+  if (d_) mj_deleteData(d_);
+  if (m_) mj_deleteModel(m_);
+}
+
+void MujocoSim::toMujoco(const VectorX& q, const VectorX& v) {
+  for (const JointMap& j : map_) {
+    if (j.free) {
+      const Vec4 quat = q.segment<4>(j.idx_q + 3).normalized();
+      const Mat3 R = quatToRotation(quat);
+      for (int k = 0; k < 3; ++k) d_->qpos[j.mj_qpos + k] = q[j.idx_q + k];
+      d_->qpos[j.mj_qpos + 3] = quat[3];
+      for (int k = 0; k < 3; ++k) d_->qpos[j.mj_qpos + 4 + k] = quat[k];
+      const Vec3 lin = R * v.segment<3>(j.idx_v);
+      for (int k = 0; k < 3; ++k) {
+        d_->qvel[j.mj_dof + k] = lin[k];
+        d_->qvel[j.mj_dof + 3 + k] = v[j.idx_v + 3 + k];
+      }
+    } else {
+      d_->qpos[j.mj_qpos] = q[j.idx_q];
+      d_->qvel[j.mj_dof] = v[j.idx_v];
+    }
+  }
+}
+
+void MujocoSim::fromMujoco(VectorX& q, VectorX& v) const {
+  q.resize(model_.nq);
+  v.resize(model_.nv);
+  for (const JointMap& j : map_) {
+    if (j.free) {
+      for (int k = 0; k < 3; ++k) q[j.idx_q + k] = d_->qpos[j.mj_qpos + k];
+      Vec4 quat(d_->qpos[j.mj_qpos + 4], d_->qpos[j.mj_qpos + 5], d_->qpos[j.mj_qpos + 6],
+                d_->qpos[j.mj_qpos + 3]);
+      quat.normalize();
+      q.segment<4>(j.idx_q + 3) = quat;
+      const Mat3 R = quatToRotation(quat);
+      const Vec3 lin(d_->qvel[j.mj_dof], d_->qvel[j.mj_dof + 1], d_->qvel[j.mj_dof + 2]);
+      v.segment<3>(j.idx_v) = R.transpose() * lin;
+      for (int k = 0; k < 3; ++k) v[j.idx_v + 3 + k] = d_->qvel[j.mj_dof + 3 + k];
+    } else {
+      q[j.idx_q] = d_->qpos[j.mj_qpos];
+      v[j.idx_v] = d_->qvel[j.mj_dof];
+    }
+  }
+}
+
+void MujocoSim::reset(const VectorX& q, const VectorX& v) {
+  if (q.size() != model_.nq || v.size() != model_.nv || !q.allFinite() || !v.allFinite()) {
+    fail("MujocoSim::reset: need ", model_.nq, " + ", model_.nv, " finite entries");
+  }
+  mj_resetData(m_, d_);
+  toMujoco(q, v);
+  mj_forward(m_, d_);
+}
+
+void MujocoSim::forward() { mj_forward(m_, d_); }
+
+void MujocoSim::step(const VectorX& tau, double dt) {
+  for (int k = 0; k < m_->nv; ++k) d_->qfrc_applied[k] = 0.0;
+  for (const JointMap& j : map_) {
+    if (j.free || j.passive) continue;
+    d_->qfrc_applied[j.mj_dof] = tau[j.idx_v];
+  }
+  const int n = std::max(1, static_cast<int>(std::round(dt / m_->opt.timestep)));
+  for (int k = 0; k < n; ++k) mj_step(m_, d_);
+}
+
+void MujocoSim::state(VectorX& q, VectorX& v) const { fromMujoco(q, v); }
+double MujocoSim::time() const { return d_->time; }
+double MujocoSim::timestep() const { return m_->opt.timestep; }
+
+Vec3 MujocoSim::position(const std::string& name) const {
+  int id = mj_name2id(m_, mjOBJ_SITE, name.c_str());
+  if (id >= 0) return Vec3(d_->site_xpos[3 * id], d_->site_xpos[3 * id + 1], d_->site_xpos[3 * id + 2]);
+  id = mj_name2id(m_, mjOBJ_BODY, name.c_str());
+  if (id < 0) fail("MujocoSim: no site or body named '", name, "'");
+  return Vec3(d_->xpos[3 * id], d_->xpos[3 * id + 1], d_->xpos[3 * id + 2]);
+}
+
+double MujocoSim::lowestCollisionPoint() const {
+  double z = std::numeric_limits<double>::infinity();
+  for (int g = 0; g < m_->ngeom; ++g) {
+    if (m_->geom_contype[g] == 0 && m_->geom_conaffinity[g] == 0) continue;
+    if (m_->geom_type[g] == mjGEOM_PLANE) continue;
+    if (m_->geom_type[g] == mjGEOM_SPHERE) {
+      z = std::min(z, d_->geom_xpos[3 * g + 2] - m_->geom_size[3 * g]);
+    } else {
+      z = std::min(z, d_->geom_xpos[3 * g + 2] - m_->geom_rbound[g]);
+    }
+  }
+  return z;
+}
+
+}  // namespace idmpc
