@@ -24,9 +24,6 @@ pkg_check_modules(CONSOLE_BRIDGE REQUIRED IMPORTED_TARGET console_bridge)
 
 add_library(idmpc_warnings INTERFACE)
 target_compile_options(idmpc_warnings INTERFACE -Wall -Wextra -Wpedantic -Wno-maybe-uninitialized)
-if(IDMPC_NATIVE)
-  add_compile_options(-march=native)
-endif()
 
 set(IDMPC_INSTALL_MODEL_DIR "${CMAKE_INSTALL_FULL_DATADIR}/idmpc/models")
 
@@ -54,6 +51,11 @@ add_library(idmpc SHARED
   src/sim/rigid_body_sim.cpp
 )
 add_library(idmpc::idmpc ALIAS idmpc)
+if(IDMPC_NATIVE)
+  # PUBLIC: Eigen's alignment (and so the ABI of every type holding Eigen members) follows
+  # the instruction set, so code that links idmpc must be compiled for the same one.
+  target_compile_options(idmpc PUBLIC -march=native)
+endif()
 target_include_directories(idmpc PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
@@ -87,7 +89,16 @@ endif()
 
 find_package(mujoco QUIET)
 if(mujoco_FOUND)
-  message(STATUS "idmpc: MuJoCo ${mujoco_VERSION} found")
+  message(STATUS "idmpc: MuJoCo ${mujoco_VERSION} found; building idmpc_mujoco")
+  # The MuJoCo plant, a leaf library beside idmpc (sim/ layer).
+  add_library(idmpc_mujoco SHARED src/sim/mujoco_sim.cpp)
+  add_library(idmpc::idmpc_mujoco ALIAS idmpc_mujoco)
+  target_link_libraries(idmpc_mujoco PUBLIC idmpc PRIVATE mujoco::mujoco idmpc_warnings)
+  set_target_properties(idmpc_mujoco PROPERTIES
+    VERSION ${PROJECT_VERSION}
+    SOVERSION ${PROJECT_VERSION_MAJOR}
+    INSTALL_RPATH "${CMAKE_INSTALL_FULL_LIBDIR}")
+  set(IDMPC_MUJOCO_TARGET idmpc_mujoco)
 else()
   message(STATUS "idmpc: MuJoCo not found; its tests and benchmarks are skipped")
 endif()
@@ -106,7 +117,7 @@ endif()
 
 # Installation: headers, the library, models, and an idmpcConfig.cmake for find_package(idmpc).
 install(DIRECTORY include/idmpc DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(TARGETS idmpc ${IDMPC_IPOPT_TARGET} EXPORT idmpcTargets
+install(TARGETS idmpc ${IDMPC_IPOPT_TARGET} ${IDMPC_MUJOCO_TARGET} EXPORT idmpcTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

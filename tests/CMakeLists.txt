@@ -43,7 +43,7 @@ add_executable(test_no_malloc rbd/test_no_malloc.cpp ocp/test_ocp_no_malloc.cpp 
   ocp/ocp_fixtures.cpp ${IDMPC_LIB_SOURCES})
 target_include_directories(test_no_malloc PRIVATE ${PROJECT_SOURCE_DIR}/include ${CMAKE_CURRENT_SOURCE_DIR})
 # Eigen checks the malloc guard with eigen_assert, so this target keeps assertions on.
-target_compile_options(test_no_malloc PRIVATE -UNDEBUG)
+target_compile_options(test_no_malloc PRIVATE -UNDEBUG $<$<BOOL:${IDMPC_NATIVE}>:-march=native>)
 target_compile_definitions(test_no_malloc PRIVATE EIGEN_RUNTIME_NO_MALLOC
   IDMPC_SOURCE_MODEL_DIR="${PROJECT_SOURCE_DIR}/models" IDMPC_INSTALL_MODEL_DIR="${IDMPC_INSTALL_MODEL_DIR}")
 target_link_libraries(test_no_malloc PRIVATE Eigen3::Eigen PkgConfig::URDFDOM PkgConfig::TINYXML
