@@ -91,9 +91,17 @@ find_package(mujoco QUIET)
 if(mujoco_FOUND)
   message(STATUS "idmpc: MuJoCo ${mujoco_VERSION} found; building idmpc_mujoco")
   # The MuJoCo plant, a leaf library beside idmpc (sim/ layer).
-  add_library(idmpc_mujoco SHARED src/sim/mujoco_sim.cpp)
+  add_library(idmpc_mujoco SHARED src/sim/mujoco_sim.cpp src/sim/mujoco_render.cpp)
   add_library(idmpc::idmpc_mujoco ALIAS idmpc_mujoco)
   target_link_libraries(idmpc_mujoco PUBLIC idmpc PRIVATE mujoco::mujoco idmpc_warnings)
+  # Headless PNG snapshots (renderMujocoPng) need OSMesa; without it they return false.
+  pkg_check_modules(OSMESA QUIET IMPORTED_TARGET osmesa)
+  if(OSMESA_FOUND)
+    target_link_libraries(idmpc_mujoco PRIVATE PkgConfig::OSMESA)
+    set_source_files_properties(src/sim/mujoco_render.cpp PROPERTIES COMPILE_DEFINITIONS IDMPC_HAVE_OSMESA=1)
+  else()
+    message(STATUS "idmpc: OSMesa not found; renderMujocoPng is disabled")
+  endif()
   set_target_properties(idmpc_mujoco PROPERTIES
     VERSION ${PROJECT_VERSION}
     SOVERSION ${PROJECT_VERSION_MAJOR}

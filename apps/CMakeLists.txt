@@ -6,6 +6,8 @@ add_library(idmpc_apps STATIC
   experiments/swingup_experiment.cpp
   experiments/sweep_experiment.cpp
   sweep_command.cpp
+  experiments/twist_experiment.cpp
+  twist_command.cpp
   plotting.cpp
   info_command.cpp
   swingup_command.cpp
@@ -16,6 +18,7 @@ target_link_libraries(idmpc_apps PUBLIC idmpc CLI11::CLI11 nlohmann_json::nlohma
 target_compile_definitions(idmpc_apps PRIVATE
   IDMPC_SOURCE_TOOLS_DIR="${PROJECT_SOURCE_DIR}/tools"
   IDMPC_INSTALL_TOOLS_DIR="${CMAKE_INSTALL_FULL_DATADIR}/idmpc/tools")
+target_link_libraries(idmpc_apps PUBLIC idmpc_mujoco)
 if(TARGET idmpc_ipopt)
   target_link_libraries(idmpc_apps PUBLIC idmpc_ipopt)
   target_compile_definitions(idmpc_apps PUBLIC IDMPC_HAVE_IPOPT=1)

@@ -10,6 +10,8 @@ void addInfoCommand(CLI::App& app);
 void addSwingUpCommand(CLI::App& app);
 /// `idmpc sweep`: Tables 1 and 2.
 void addSweepCommand(CLI::App& app);
+/// `idmpc twist`: ANYmal twisting in MuJoCo.
+void addTwistCommand(CLI::App& app);
 /// `idmpc main`: the README's main job (the swing-up by all three formulations).
 void addMainCommand(CLI::App& app);
 

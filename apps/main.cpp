@@ -13,6 +13,7 @@ int main(int argc, char** argv) {
   idmpc::apps::addInfoCommand(app);
   idmpc::apps::addSwingUpCommand(app);
   idmpc::apps::addSweepCommand(app);
+  idmpc::apps::addTwistCommand(app);
   idmpc::apps::addMainCommand(app);
   try {
     app.parse(argc, argv);

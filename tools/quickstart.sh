@@ -22,6 +22,7 @@ packages=(
   libmujoco-dev libqhull-dev coinor-libipopt-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   python3-matplotlib
+  libosmesa6-dev libstb-dev
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -99,6 +99,7 @@ TwistSummary runTwist(const TwistSettings& s, std::vector<TwistRow>* log, std::o
   os.N = s.N;
   os.baumgarte = {s.k_v, s.k_q};
   os.derivatives = s.derivatives_vjp ? DerivativeMode::VectorJacobian : DerivativeMode::FullMatrix;
+  os.threads = s.threads;
   std::vector<Vec3> foot0;
   for (const char* foot : kFeet) {
     Contact c;

@@ -22,7 +22,7 @@ struct TwistSettings {
   // Yaw reference (42): amplitude, start, length, period.
   double yaw_amplitude = 0.12, t1 = 2.0, t2 = 10.0, period = 5.0;
   double base_height = 0.48;
-  int threads = 1;  // stage evaluations in parallel (0: hardware threads)
+  int threads = 2;  // stage evaluations in parallel (0: hardware threads)
   bool derivatives_vjp = true;
   // Success: base height within this of base_height, feet slip less than this.
   double height_tol = 0.05, slip_tol = 0.02;

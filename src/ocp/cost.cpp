@@ -170,3 +170,18 @@ bool CostSum::usesForces() const {
 }
 
 }  // namespace idmpc
+
+namespace idmpc {
+
+bool CostSum::cloneInto(CostSum& out) const {
+  out.terms_.clear();
+  for (const Entry& e : terms_) {
+    std::shared_ptr<CostTerm> c = e.term->clone();
+    if (!c) return false;
+    out.terms_.push_back({e.name, std::move(c), e.weight});
+  }
+  out.scratch_ = scratch_;
+  return true;
+}
+
+}  // namespace idmpc

@@ -1,6 +1,8 @@
 #include "idmpc/ocp/inverse_dynamics_ocp.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <thread>
 
 #include "idmpc/error.hpp"
 #include "idmpc/rbd/configuration.hpp"
@@ -21,8 +23,7 @@ InverseDynamicsOcp::InverseDynamicsOcp(const Model& model,
       terminal_cost_(std::move(terminal_cost)),
       settings_(std::move(settings)),
       constraints_(std::move(constraints)),
-      N_(settings_.N),
-      data_(model) {
+      N_(settings_.N) {
   if (N_ < 1) fail("InverseDynamicsOcp: the number of stages N must be at least 1, got ", N_);
   const Baumgarte& b = settings_.baumgarte;
   if (!(b.k_v >= 0.0) || !(b.k_q >= 0.0) || !std::isfinite(b.k_v) || !std::isfinite(b.k_q)) {
@@ -68,13 +69,36 @@ InverseDynamicsOcp::InverseDynamicsOcp(const Model& model,
   C_.assign(N_, VectorX::Zero(m_));
   g_.assign(N_, KnotGradient(nv, nv, nc_));
   terminal_g_ = KnotGradient(nv, nv, nc_);
-  lambda_ = gamma_ = next_lambda_ = tmp_nv_ = tmp2_nv_ = VectorX::Zero(nv);
-  tmp_f_ = VectorX::Zero(nc_);
+  lambda_ = gamma_ = next_lambda_ = tmp_nv_ = VectorX::Zero(nv);
   applied_ = VectorX::Zero(nv);
-  dtau_df_ = MatrixX::Zero(nv, nc_);
-  d3a_ = d3b_ = d3c_ = d3d_ = Matrix3X::Zero(3, nv);
-  d6a_ = d6b_ = d6c_ = d6d_ = Jl_ = Matrix6X::Zero(6, nv);
+
+  int threads = settings_.threads;
+  if (threads <= 0) threads = std::max(1u, std::thread::hardware_concurrency());
+  threads = std::min(threads, N_);
+  ws_.push_back(std::make_unique<Workspace>(model, nc_));
+  ws_[0]->cost = stage_cost_;
+  for (int k = 1; k < threads; ++k) {
+    auto w = std::make_unique<Workspace>(model, nc_);
+    if (!stage_cost_.cloneInto(w->cost)) break;  // a term that cannot be cloned: fewer threads
+    ws_.push_back(std::move(w));
+  }
+  if (ws_.size() > 1) pool_ = std::make_unique<ParallelFor>(static_cast<int>(ws_.size()));
 }
+
+InverseDynamicsOcp::Workspace::Workspace(const Model& model, int nc)
+    : data(model),
+      beta(VectorX::Zero(model.nv)),
+      tmp_f(VectorX::Zero(nc)),
+      dtau_df(MatrixX::Zero(model.nv, nc)),
+      d3a(Matrix3X::Zero(3, model.nv)),
+      d3b(Matrix3X::Zero(3, model.nv)),
+      d3c(Matrix3X::Zero(3, model.nv)),
+      d3d(Matrix3X::Zero(3, model.nv)),
+      d6a(Matrix6X::Zero(6, model.nv)),
+      d6b(Matrix6X::Zero(6, model.nv)),
+      d6c(Matrix6X::Zero(6, model.nv)),
+      d6d(Matrix6X::Zero(6, model.nv)),
+      Jl(Matrix6X::Zero(6, model.nv)) {}
 
 void InverseDynamicsOcp::checkInputs(const VectorX& x, const VectorX& U) const {
   checkVector(x, dimX(), "InverseDynamicsOcp: state x = [q; v]");
@@ -96,7 +120,8 @@ void InverseDynamicsOcp::rollout(const VectorX& x, double dtau, const VectorX& U
 }
 
 // Psi_i and psi_i from the world pass in data_, and (with U) eta_i^T dPsi/dx into g_[i].
-void InverseDynamicsOcp::contactTerms(int i, const VectorX& U) {
+void InverseDynamicsOcp::contactTerms(int i, const VectorX& U, Workspace& w) {
+  Data& data_ = w.data;
   const double kv = settings_.baumgarte.k_v, kq = settings_.baumgarte.k_q;
   const int off = i * layout_.size + layout_.eta;
   KnotGradient& g = g_[i];
@@ -113,13 +138,13 @@ void InverseDynamicsOcp::contactTerms(int i, const VectorX& U) {
       if (settings_.derivatives == DerivativeMode::VectorJacobian) {
         framePointVjp(model_, data_, frame, eta, kq, kv, 1.0, g.q, g.v, g.a);
       } else {
-        framePointDerivatives(model_, data_, frame, d3a_, d3b_, d3c_, d3d_);
+        framePointDerivatives(model_, data_, frame, w.d3a, w.d3b, w.d3c, w.d3d);
         // Psi_q = k_q dp + k_v dpdot + dpddot, Psi_v = k_v dp + dpddot_v, Psi_a = dp.
-        d3c_ += kq * d3a_ + kv * d3b_;
-        d3d_ += kv * d3a_;
-        g.q.noalias() += d3c_.transpose() * eta;
-        g.v.noalias() += d3d_.transpose() * eta;
-        g.a.noalias() += d3a_.transpose() * eta;
+        w.d3c += kq * w.d3a + kv * w.d3b;
+        w.d3d += kv * w.d3a;
+        g.q.noalias() += w.d3c.transpose() * eta;
+        g.v.noalias() += w.d3d.transpose() * eta;
+        g.a.noalias() += w.d3a.transpose() * eta;
       }
       k += 3;
     } else {
@@ -138,21 +163,22 @@ void InverseDynamicsOcp::contactTerms(int i, const VectorX& U) {
         const Vec6 eta_pos = kq * (Jlog.transpose() * eta);
         frameSurfaceVjp(model_, data_, frame, eta_pos, 1.0, 0.0, 0.0, g.q, g.v, g.a);
       } else {
-        frameSurfaceDerivatives(model_, data_, frame, d6a_, d6b_, d6c_, d6d_);
-        // d psi / dq = Jlog6(psi) J_local, and d6b_ is J_local.
-        Jl_.noalias() = Jlog * d6b_;
-        d6c_ += kq * Jl_ + kv * d6a_;
-        d6d_ += kv * d6b_;
-        g.q.noalias() += d6c_.transpose() * eta;
-        g.v.noalias() += d6d_.transpose() * eta;
-        g.a.noalias() += d6b_.transpose() * eta;
+        frameSurfaceDerivatives(model_, data_, frame, w.d6a, w.d6b, w.d6c, w.d6d);
+        // d psi / dq = Jlog6(psi) J_local, and w.d6b is J_local.
+        w.Jl.noalias() = Jlog * w.d6b;
+        w.d6c += kq * w.Jl + kv * w.d6a;
+        w.d6d += kv * w.d6b;
+        g.q.noalias() += w.d6c.transpose() * eta;
+        g.v.noalias() += w.d6d.transpose() * eta;
+        g.a.noalias() += w.d6b.transpose() * eta;
       }
       k += 6;
     }
   }
 }
 
-void InverseDynamicsOcp::evaluateStage(int i, double ti, const VectorX& U) {
+void InverseDynamicsOcp::evaluateStage(int i, double ti, const VectorX& U, Workspace& w) {
+  Data& data_ = w.data;
   const StageLayout& L = layout_;
   const int off = i * L.size;
   KnotGradient& g = g_[i];
@@ -166,14 +192,14 @@ void InverseDynamicsOcp::evaluateStage(int i, double ti, const VectorX& U) {
     }
   } else {
     if (nc_ > 0) {
-      computeRneaDerivatives(model_, data_, q_[i], v_[i], a_[i], forces_, f_[i], dtau_df_);
+      computeRneaDerivatives(model_, data_, q_[i], v_[i], a_[i], forces_, f_[i], w.dtau_df);
     } else {
       computeRneaDerivatives(model_, data_, q_[i], v_[i], a_[i]);
     }
     u_[i] = data_.tau;
   }
   const KnotPoint x{ti, q_[i], v_[i], a_[i], u_[i], f_[i]};
-  stage_cost_.addGradient(x, g);
+  w.cost.addGradient(x, g);
   int k = 0;
   for (const auto& c : constraints_) {
     const int d = c->dim();
@@ -182,15 +208,15 @@ void InverseDynamicsOcp::evaluateStage(int i, double ti, const VectorX& U) {
     k += d;
   }
   // beta_i = L_u + Sbar nu_i + C_u^T mu_i (29); g.u holds L_u + C_u^T mu_i.
-  VectorX& beta = tmp2_nv_;
+  VectorX& beta = w.beta;
   beta = g.u;
   for (int p = 0; p < L.nnu; ++p) beta[model_.passive_dofs[p]] += U[off + L.nu + p];
   // ID_x^T beta.
   if (settings_.derivatives == DerivativeMode::VectorJacobian) {
     if (nc_ > 0) {
       rneaVjp(model_, data_, forces_, f_[i], beta, data_.vjp_dq, data_.vjp_dv, data_.vjp_da,
-              tmp_f_);
-      g.f += tmp_f_;
+              w.tmp_f);
+      g.f += w.tmp_f;
     } else {
       rneaVjp(model_, data_, beta, data_.vjp_dq, data_.vjp_dv, data_.vjp_da);
     }
@@ -201,9 +227,9 @@ void InverseDynamicsOcp::evaluateStage(int i, double ti, const VectorX& U) {
     g.q.noalias() += data_.dtau_dq.transpose() * beta;
     g.v.noalias() += data_.dtau_dv.transpose() * beta;
     g.a.noalias() += data_.M.transpose() * beta;
-    if (nc_ > 0) g.f.noalias() += dtau_df_.transpose() * beta;
+    if (nc_ > 0) g.f.noalias() += w.dtau_df.transpose() * beta;
   }
-  if (nc_ > 0) contactTerms(i, U);
+  if (nc_ > 0) contactTerms(i, U, w);
 }
 
 void InverseDynamicsOcp::residual(double t, const VectorX& x, double horizon, const VectorX& U,
@@ -211,7 +237,11 @@ void InverseDynamicsOcp::residual(double t, const VectorX& x, double horizon, co
   const StageLayout& L = layout_;
   const double dtau = horizon / N_;
   rollout(x, dtau, U);
-  for (int i = 0; i < N_; ++i) evaluateStage(i, t + i * dtau, U);
+  if (pool_) {
+    pool_->run(N_, [&](int i, int thread) { evaluateStage(i, t + i * dtau, U, *ws_[thread]); });
+  } else {
+    for (int i = 0; i < N_; ++i) evaluateStage(i, t + i * dtau, U, *ws_[0]);
+  }
 
   // Terminal conditions: lambda_N = Dp(q_N, q_{N-1})^-T phi_q, gamma_N = phi_v.
   terminal_g_.setZero();
@@ -242,6 +272,8 @@ void InverseDynamicsOcp::residual(double t, const VectorX& x, double horizon, co
 
 double InverseDynamicsOcp::augmentedCost(double t, const VectorX& x, double horizon,
                                          const VectorX& U) {
+  Workspace& w = *ws_[0];
+  Data& data_ = w.data;
   const StageLayout& L = layout_;
   const double dtau = horizon / N_;
   rollout(x, dtau, U);
@@ -259,7 +291,7 @@ double InverseDynamicsOcp::augmentedCost(double t, const VectorX& x, double hori
     if (nc_ > 0) {
       // Psi_i from the same world pass (the VJP part of contactTerms is not needed here).
       g_[i].setZero();
-      contactTerms(i, U);
+      contactTerms(i, U, w);
       Ji += U.segment(off + L.eta, L.neta).dot(Psi_[i]);
     }
     for (int p = 0; p < L.nnu; ++p) Ji += U[off + L.nu + p] * u_[i][model_.passive_dofs[p]];
@@ -287,6 +319,7 @@ void InverseDynamicsOcp::predictState(const VectorX& x, const VectorX& U, double
 
 const VectorX& InverseDynamicsOcp::torque(const Eigen::Ref<const VectorX>& q,
                                           const Eigen::Ref<const VectorX>& v, const VectorX& U) {
+  Data& data_ = ws_[0]->data;
   a_[0] = U.segment(layout_.a, layout_.na);
   f_[0] = U.segment(layout_.f, layout_.nf);
   if (nc_ > 0) return rnea(model_, data_, q, v, a_[0], forces_, f_[0]);

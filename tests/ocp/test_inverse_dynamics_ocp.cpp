@@ -107,6 +107,31 @@ TEST(InverseDynamicsOcp, VjpAndMatrixPathsAgree) {
   }
 }
 
+TEST(InverseDynamicsOcp, ThreadedResidualEqualsSerial) {
+  for (const char* name : {"anymal", "chain16p4"}) {
+    OcpCase c = makeOcpCase(name);
+    InverseDynamicsOcpSettings s;
+    s.N = 9;
+    s.contacts = c.contacts;
+    s.baumgarte = {20.0, 400.0};
+    InverseDynamicsOcp serial(*c.model, c.stage, c.terminal, s);
+    s.threads = 2;
+    InverseDynamicsOcp threaded(*c.model, c.stage, c.terminal, s);
+    EXPECT_EQ(threaded.threads(), 2);
+    std::mt19937 rng(45);
+    const State st = randomState(*c.model, rng, 0.5);
+    VectorX x(serial.dimX());
+    x << st.q, st.v;
+    for (int k = 0; k < 20; ++k) {
+      const VectorX U = randomVector(serial.dimU(), rng);
+      VectorX F1, F2;
+      serial.residual(0.1, x, 0.5, U, F1);
+      threaded.residual(0.1, x, 0.5, U, F2);
+      ASSERT_EQ(F1, F2) << name;  // the same operations in the same order per stage
+    }
+  }
+}
+
 // Psi vanishes along a motion that keeps the feet still: ANYmal standing still at the
 // reference with its feet as the contact references.
 TEST(InverseDynamicsOcp, BaumgarteResidualVanishesWhenFeetStayStill) {

@@ -28,6 +28,9 @@ class CostTerm {
   virtual bool usesAcceleration() const { return false; }
   /// Whether the term reads f.
   virtual bool usesForces() const { return false; }
+  /// A copy with its own scratch buffers, for evaluating stages on several threads. A term
+  /// that returns null (the default) keeps a problem on one thread.
+  virtual std::shared_ptr<CostTerm> clone() const { return nullptr; }
   /// Throws idmpc::Error if the term does not fit the sizes (nu: size of u, nf: size of f).
   virtual void check(const Model& model, int nu, int nf) const { (void)model, (void)nu, (void)nf; }
 };
@@ -47,6 +50,9 @@ class ConfigurationCost : public CostTerm {
   void addGradient(const KnotPoint& x, KnotGradient& g) const override;
   bool usesControls() const override { return false; }
   void check(const Model& model, int nu, int nf) const override;
+  std::shared_ptr<CostTerm> clone() const override {
+    return std::make_shared<ConfigurationCost>(*this);
+  }
 
  private:
   const Model& model_;
@@ -69,6 +75,7 @@ class QuadraticCost : public CostTerm {
   bool usesAcceleration() const override { return variable_ == KnotVariable::Acceleration; }
   bool usesForces() const override { return variable_ == KnotVariable::Force; }
   void check(const Model& model, int nu, int nf) const override;
+  std::shared_ptr<CostTerm> clone() const override { return std::make_shared<QuadraticCost>(*this); }
 
  private:
   const VectorX& pick(const KnotPoint& x) const;
@@ -87,6 +94,8 @@ class CostSum {
   void check(const Model& model, int nu, int nf, bool terminal) const;
   bool usesAcceleration() const;
   bool usesForces() const;
+  /// A deep copy (every term cloned), or false if a term cannot be cloned.
+  bool cloneInto(CostSum& out) const;
   bool empty() const { return terms_.empty(); }
   size_t size() const { return terms_.size(); }
   const std::string& name(size_t k) const { return terms_[k].name; }

@@ -17,6 +17,7 @@
 #include "idmpc/ocp/ocp_problem.hpp"
 #include "idmpc/rbd/data.hpp"
 #include "idmpc/rbd/model.hpp"
+#include "idmpc/util/parallel_for.hpp"
 
 namespace idmpc {
 
@@ -43,6 +44,10 @@ struct InverseDynamicsOcpSettings {
   std::vector<Contact> contacts;     // held along the whole horizon
   Baumgarte baumgarte;
   DerivativeMode derivatives = DerivativeMode::VectorJacobian;
+  /// Threads for the stage evaluations of one residual (0: all hardware threads). Stages are
+  /// independent once the rollout is done; cost terms are cloned per thread, and user
+  /// constraints must then be safe to call concurrently.
+  int threads = 1;
 };
 
 class InverseDynamicsOcp : public OcpProblem {
@@ -61,6 +66,8 @@ class InverseDynamicsOcp : public OcpProblem {
   const StageLayout& layout() const { return layout_; }
   const Model& model() const { return model_; }
   const InverseDynamicsOcpSettings& settings() const { return settings_; }
+  /// The number of threads the stage evaluations use.
+  int threads() const { return pool_ ? pool_->threads() : 1; }
 
   void residual(double t, const VectorX& x, double horizon, const VectorX& U,
                 VectorX& F) override;
@@ -95,9 +102,20 @@ class InverseDynamicsOcp : public OcpProblem {
   void checkInputs(const VectorX& x, const VectorX& U) const;
 
  private:
+  // What one thread needs to evaluate stages.
+  struct Workspace {
+    Workspace(const Model& model, int nc);
+    Data data;
+    CostSum cost;  // the stage cost (a clone on threads other than the first)
+    VectorX beta, tmp_f;
+    MatrixX dtau_df;
+    Matrix3X d3a, d3b, d3c, d3d;
+    Matrix6X d6a, d6b, d6c, d6d, Jl;
+  };
+
   void rollout(const VectorX& x, double dtau, const VectorX& U);
-  void evaluateStage(int i, double ti, const VectorX& U);
-  void contactTerms(int i, const VectorX& U);
+  void evaluateStage(int i, double ti, const VectorX& U, Workspace& w);
+  void contactTerms(int i, const VectorX& U, Workspace& w);
 
   const Model& model_;
   CostSum stage_cost_, terminal_cost_;
@@ -108,16 +126,14 @@ class InverseDynamicsOcp : public OcpProblem {
   StageLayout layout_;
   std::vector<FrameForce> forces_;
   std::vector<int> contact_frames_;
-  Data data_;
+  std::vector<std::unique_ptr<Workspace>> ws_;
+  std::unique_ptr<ParallelFor> pool_;
 
   // Per knot.
   std::vector<VectorX> q_, v_, a_, f_, u_;
   std::vector<VectorX> Psi_, psi_, C_;
   std::vector<KnotGradient> g_;  // L_x + multiplier products, per stage
-  VectorX lambda_, gamma_, next_lambda_, tmp_nv_, tmp2_nv_, tmp_f_, applied_, empty_;
-  MatrixX dtau_df_;
-  Matrix3X d3a_, d3b_, d3c_, d3d_;
-  Matrix6X d6a_, d6b_, d6c_, d6d_, Jl_;
+  VectorX lambda_, gamma_, next_lambda_, tmp_nv_, applied_, empty_;
   KnotGradient terminal_g_;
 };
 

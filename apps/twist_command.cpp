@@ -1,0 +1,69 @@
+// `idmpc twist`: the paper's third experiment, ANYmal twisting on four feet in MuJoCo.
+
+#include <filesystem>
+#include <iomanip>
+#include <iostream>
+#include <memory>
+
+#include "commands.hpp"
+#include "experiments/twist_experiment.hpp"
+#include "idmpc/error.hpp"
+#include "plotting.hpp"
+
+namespace idmpc::apps {
+
+void addTwistCommand(CLI::App& app) {
+  struct Options {
+    std::string out = "out/twist";
+    std::string derivatives = "vjp";
+    bool no_plot = false, no_render = false;
+    TwistSettings s;
+  };
+  auto o = std::make_shared<Options>();
+  CLI::App* cmd = app.add_subcommand(
+      "twist", "Whole-body twisting of ANYmal on four feet, simulated in MuJoCo (paper 4.3)");
+  cmd->add_option("--duration", o->s.duration, "simulated time [s]")->capture_default_str();
+  cmd->add_option("--out", o->out, "output directory")->capture_default_str();
+  cmd->add_option("--N", o->s.N, "horizon stages")->capture_default_str();
+  cmd->add_option("--kmax", o->s.kmax, "GMRES iterations per update")->capture_default_str();
+  cmd->add_option("--Tf", o->s.Tf, "final horizon length [s]")->capture_default_str();
+  cmd->add_option("--alpha", o->s.alpha, "horizon growth rate [1/s]")->capture_default_str();
+  cmd->add_option("--dt", o->s.sampling_period, "sampling period [s]")->capture_default_str();
+  cmd->add_option("--kv", o->s.k_v, "Baumgarte velocity gain")->capture_default_str();
+  cmd->add_option("--kq", o->s.k_q, "Baumgarte position gain")->capture_default_str();
+  cmd->add_option("--sim-dt", o->s.sim_timestep, "MuJoCo time step [s]")->capture_default_str();
+  cmd->add_option("--yaw-amplitude", o->s.yaw_amplitude, "yaw amplitude [rad]")->capture_default_str();
+  cmd->add_option("--threads", o->s.threads, "threads for the stage evaluations (0: all cores)")
+      ->capture_default_str();
+  cmd->add_option("--derivatives", o->derivatives, "vjp or matrix")->capture_default_str();
+  cmd->add_flag("--no-plot", o->no_plot, "do not draw fig4.png and fig5.png");
+  cmd->add_flag("--no-render", o->no_render, "do not render snapshots");
+  cmd->callback([o] {
+    if (o->derivatives != "vjp" && o->derivatives != "matrix") {
+      fail("twist: --derivatives must be vjp or matrix, got '", o->derivatives, "'");
+    }
+    if (!(o->s.sim_timestep > 0.0 && o->s.sim_timestep <= 5e-4 + 1e-12)) {
+      fail("twist: --sim-dt must be in (0, 0.0005], got ", o->s.sim_timestep);
+    }
+    o->s.derivatives_vjp = o->derivatives == "vjp";
+    std::filesystem::create_directories(o->out);
+    std::cerr << "twist: " << o->s.duration << " s of simulated time at "
+              << 1.0 / o->s.sampling_period << " Hz, writing " << o->out << "\n";
+    std::vector<TwistRow> log;
+    const TwistSummary r = runTwist(o->s, &log, &std::cerr, o->no_render ? "" : o->out);
+    writeTwist(o->out, o->s, r, log);
+    if (!o->no_plot) plotFigure("plot_twist.py", o->out + "/log.csv", o->out);
+    std::cout << std::setprecision(4) << "\nANYmal twisting, " << o->s.duration << " s:\n"
+              << "  success " << (r.success ? "yes" : "no") << " (" << r.status << ")\n"
+              << "  yaw RMS error " << r.yaw_rms_error_rad << " rad, amplitude "
+              << r.yaw_amplitude_rad << " rad (reference " << o->s.yaw_amplitude << ")\n"
+              << "  base height " << r.min_base_height_m << " .. " << r.max_base_height_m
+              << " m, max foot slip " << r.max_foot_slip_m << " m\n"
+              << "  update: mean " << r.mean_update_ms << " ms, median " << r.median_update_ms
+              << ", p99 " << r.p99_update_ms << ", max " << r.max_update_ms << " (paper: 83 ms)\n"
+              << "  mean ||F|| " << r.mean_residual_norm << ", mean contact error "
+              << r.mean_contact_error_m << " m, " << r.updates << " updates\n";
+  });
+}
+
+}  // namespace idmpc::apps

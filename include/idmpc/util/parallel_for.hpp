@@ -1,0 +1,81 @@
+#pragma once
+
+// A fixed team of worker threads for short, regular parallel loops (the stage evaluations of
+// one residual, some 10-100 us each): the caller takes part, the workers spin briefly on an
+// atomic generation counter and then yield, so starting a loop costs about a microsecond.
+// Work item k goes to thread k % threads (thread 0 is the caller).
+
+#include <atomic>
+#include <functional>
+#include <thread>
+#include <vector>
+
+namespace idmpc {
+
+class ParallelFor {
+ public:
+  /// threads >= 1 (1: everything runs on the caller).
+  explicit ParallelFor(int threads) : threads_(threads < 1 ? 1 : threads) {
+    for (int w = 1; w < threads_; ++w) workers_.emplace_back([this, w] { workerLoop(w); });
+  }
+  ~ParallelFor() {
+    stop_.store(true, std::memory_order_release);
+    generation_.fetch_add(1, std::memory_order_acq_rel);
+    for (std::thread& t : workers_) t.join();
+  }
+  ParallelFor(const ParallelFor&) = delete;
+  ParallelFor& operator=(const ParallelFor&) = delete;
+
+  int threads() const { return threads_; }
+
+  /// Calls fn(item, thread) for item = 0 .. n-1 and returns when all are done. fn must not
+  /// throw.
+  void run(int n, const std::function<void(int, int)>& fn) {
+    if (threads_ == 1 || n <= 1) {
+      for (int k = 0; k < n; ++k) fn(k, 0);
+      return;
+    }
+    fn_ = &fn;
+    n_ = n;
+    pending_.store(threads_ - 1, std::memory_order_release);
+    generation_.fetch_add(1, std::memory_order_acq_rel);
+    for (int k = 0; k < n; k += threads_) fn(k, 0);
+    while (pending_.load(std::memory_order_acquire) != 0) spinPause();
+  }
+
+ private:
+  static void spinPause() {
+#if defined(__x86_64__) || defined(__i386__)
+    __builtin_ia32_pause();
+#endif
+  }
+
+  void workerLoop(int w) {
+    unsigned seen = 0;  // the generation the team was created with; never missed
+    for (;;) {
+      int spins = 0;
+      unsigned g;
+      while ((g = generation_.load(std::memory_order_acquire)) == seen) {
+        if (++spins < 20000) {
+          spinPause();
+        } else {
+          std::this_thread::yield();
+        }
+      }
+      seen = g;
+      if (stop_.load(std::memory_order_acquire)) return;
+      for (int k = w; k < n_; k += threads_) (*fn_)(k, w);
+      pending_.fetch_sub(1, std::memory_order_acq_rel);
+    }
+  }
+
+  int threads_;
+  std::vector<std::thread> workers_;
+  std::atomic<unsigned> generation_{0};
+  std::atomic<int> pending_{0};
+  std::atomic<bool> stop_{false};
+  const std::function<void(int, int)>* fn_ = nullptr;
+  int n_ = 0;
+};
+
+}  // namespace idmpc
