@@ -5,6 +5,7 @@
 #include <fstream>
 #include <iomanip>
 #include <memory>
+#include <sstream>
 
 #include <nlohmann/json.hpp>
 
@@ -15,6 +16,7 @@
 #include "idmpc/rbd/configuration.hpp"
 #include "idmpc/rbd/kinematics.hpp"
 #include "idmpc/rbd/rnea.hpp"
+#include "idmpc/sim/mujoco_render.hpp"
 #include "idmpc/sim/mujoco_sim.hpp"
 
 namespace idmpc::apps {
@@ -58,7 +60,6 @@ double yawReference(const TwistSettings& s, double t, double* rate) {
 
 TwistSummary runTwist(const TwistSettings& s, std::vector<TwistRow>* log, std::ostream* progress,
                       const std::string& snapshot_dir) {
-  (void)snapshot_dir;
   const Model model = loadModel("anymal");
   const int nq = model.nq, nv = model.nv;
   MujocoSim sim(model, modelDirectory() + "/anymal/anymal.xml", s.sim_timestep);
@@ -220,6 +221,21 @@ TwistSummary runTwist(const TwistSettings& s, std::vector<TwistRow>* log, std::o
                 << "), height " << q[2] << " m, slip " << slip << " m, update "
                 << std::setprecision(1) << out.update_ms << " ms, ||F|| " << std::scientific
                 << std::setprecision(2) << out.residual_norm << std::defaultfloat << "\n";
+    }
+    // Snapshots like the paper's Fig. 3: at rest, then at the quarter periods of the twist.
+    if (!snapshot_dir.empty()) {
+      for (double ts : {0.0, s.t1 + 0.25 * s.period, s.t1 + 0.5 * s.period, s.t1 + 0.75 * s.period}) {
+        if (std::abs(t - ts) < 0.5 * s.sampling_period && ts < s.duration) {
+          std::ostringstream name;
+          name << snapshot_dir << "/snapshot_t" << std::fixed << std::setprecision(2) << ts << ".png";
+          std::string why;
+          if (!renderMujocoPng(sim.mjModel(), sim.mjData(), name.str(), 640, 480, Vec3(0, 0, 0.3), 1.8,
+                               150.0, -25.0, &why) &&
+              progress) {
+            *progress << "twist: no snapshot: " << why << "\n";
+          }
+        }
+      }
     }
     sim.step(*out.torque, s.sampling_period);
   }

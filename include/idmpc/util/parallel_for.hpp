@@ -40,7 +40,15 @@ class ParallelFor {
     pending_.store(threads_ - 1, std::memory_order_release);
     generation_.fetch_add(1, std::memory_order_acq_rel);
     for (int k = 0; k < n; k += threads_) fn(k, 0);
-    while (pending_.load(std::memory_order_acquire) != 0) spinPause();
+    int spins = 0;
+    while (pending_.load(std::memory_order_acquire) != 0) {
+      // Yield when the workers are late: on a busy machine they may not be running.
+      if (++spins < kSpins) {
+        spinPause();
+      } else {
+        std::this_thread::yield();
+      }
+    }
   }
 
  private:
@@ -56,7 +64,7 @@ class ParallelFor {
       int spins = 0;
       unsigned g;
       while ((g = generation_.load(std::memory_order_acquire)) == seen) {
-        if (++spins < 20000) {
+        if (++spins < kSpins) {
           spinPause();
         } else {
           std::this_thread::yield();
@@ -69,6 +77,7 @@ class ParallelFor {
     }
   }
 
+  static constexpr int kSpins = 2000;  // about 10-50 us of spinning before yielding
   int threads_;
   std::vector<std::thread> workers_;
   std::atomic<unsigned> generation_{0};
