@@ -48,13 +48,6 @@ if [ "$mode" = test ]; then
   exit 0
 fi
 
-# The main job: the models, then the dynamics benchmark table (written to out/bench/).
-out=${IDMPC_OUT_DIR:-out}
-mkdir -p "$out/bench"
-"$build/idmpc" info arm anymal
-echo "Running the dynamics benchmarks (about a minute)..."
-"$build/bench/bench_rbd" --benchmark_min_time=0.1 --benchmark_repetitions=3 \
-  --benchmark_report_aggregates_only=true \
-  --benchmark_out="$out/bench/rbd.json" --benchmark_out_format=json >/dev/null
-/usr/bin/python3 tools/bench_table.py "$out/bench/rbd.json" "$out/bench/rbd.md"
-echo "Wrote $out/bench/rbd.json and $out/bench/rbd.md"
+# The main job: the swing-up of the four-link arm by C/GMRES (ID), C/GMRES (FD) and Ipopt,
+# written to out/swingup-*/, ending with a comparison table.
+"$build/idmpc" main --out "${IDMPC_OUT_DIR:-out}"
