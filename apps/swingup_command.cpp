@@ -54,6 +54,7 @@ void applyYaml(const std::string& path, SwingUpOptions& o) {
       else if (key == "q0") s.q0 = v.as<std::vector<double>>();
       else if (key == "ipopt_tol") s.ipopt_tol = v.as<double>();
       else if (key == "derivatives") o.derivatives = v.as<std::string>();
+      else if (key == "plant") s.plant = v.as<std::string>();
       else fail("swingup: unknown key '", key, "' in config '", path, "'");
     } catch (const YAML::Exception& e) {
       fail("swingup: config '", path, "': key '", key, "': ", e.what());
@@ -110,6 +111,7 @@ void addSwingUpCommand(CLI::App& app) {
   cmd->add_option("--q0", o->s.q0, "initial configuration (4 angles from upright)");
   cmd->add_option("--ipopt-tol", o->s.ipopt_tol, "Ipopt tolerance")->capture_default_str();
   cmd->add_option("--derivatives", o->derivatives, "vjp or matrix")->capture_default_str();
+  cmd->add_option("--plant", o->s.plant, "rbd (ABA + RK4) or mujoco")->capture_default_str();
   cmd->add_flag("--no-plot", o->no_plot, "do not draw swingup.png");
   cmd->callback([o, cmd] {
     if (!o->config.empty()) {
@@ -135,6 +137,7 @@ void addSwingUpCommand(CLI::App& app) {
       if (given("--q0")) merged.s.q0 = o->s.q0;
       if (given("--ipopt-tol")) merged.s.ipopt_tol = o->s.ipopt_tol;
       if (given("--derivatives")) merged.derivatives = o->derivatives;
+      if (given("--plant")) merged.s.plant = o->s.plant;
       *o = merged;
     }
     if (o->derivatives != "vjp" && o->derivatives != "matrix") {

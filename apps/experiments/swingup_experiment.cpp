@@ -14,6 +14,7 @@
 #include "idmpc/ocp/forward_dynamics_ocp.hpp"
 #include "idmpc/ocp/inverse_dynamics_ocp.hpp"
 #include "idmpc/rbd/builders.hpp"
+#include "idmpc/sim/mujoco_sim.hpp"
 #include "idmpc/sim/rigid_body_sim.hpp"
 #ifdef IDMPC_HAVE_IPOPT
 #include "idmpc/baselines/ipopt_nmpc.hpp"
@@ -127,8 +128,35 @@ SwingUpSummary runSwingUp(const SwingUpSettings& s, std::vector<SwingUpRow>* log
 #endif
   if (s.formulation != Formulation::Ipopt) controller.initialize(0.0, q0, v0, U0);
 
-  RigidBodySim plant(model, s.sampling_period / 10.0);
-  plant.reset(q0, v0);
+  // The plant: idmpc's ABA + RK4 (sub-steps of a tenth of the period), or MuJoCo.
+  if (s.plant != "rbd" && s.plant != "mujoco") {
+    fail("swingup: unknown plant '", s.plant, "' (use rbd or mujoco)");
+  }
+  RigidBodySim rbd_plant(model, s.sampling_period / 10.0);
+  std::unique_ptr<MujocoSim> mujoco_plant;
+  if (s.plant == "mujoco") {
+    mujoco_plant = std::make_unique<MujocoSim>(model, modelDirectory() + "/arm/arm.xml",
+                                               std::min(1e-4, s.sampling_period / 10.0));
+    mujoco_plant->reset(q0, v0);
+  }
+  rbd_plant.reset(q0, v0);
+  VectorX plant_q = q0, plant_v = v0;
+  struct Plant {
+    RigidBodySim& rbd;
+    MujocoSim* mj;
+    VectorX& q;
+    VectorX& v;
+    void step(const VectorX& tau, double dt) {
+      if (mj) {
+        mj->step(tau, dt);
+        mj->state(q, v);
+      } else {
+        rbd.step(tau, dt);
+        q = rbd.q();
+        v = rbd.v();
+      }
+    }
+  } plant{rbd_plant, mujoco_plant.get(), plant_q, plant_v};
   const int steps = static_cast<int>(std::round(s.duration / s.sampling_period));
   std::vector<double> times;
   times.reserve(steps);
@@ -145,7 +173,7 @@ SwingUpSummary runSwingUp(const SwingUpSettings& s, std::vector<SwingUpRow>* log
     int status = 0;
     if (s.formulation == Formulation::Ipopt) {
 #ifdef IDMPC_HAVE_IPOPT
-      x << plant.q(), plant.v();
+      x << plant.q, plant.v;
       const double T = s.Tf * (1.0 - std::exp(-s.alpha * t));
       const IpoptNmpcResult r = ipopt->solve(t, x, std::max(T, 1e-6));
       ms = r.wall_ms;
@@ -154,7 +182,7 @@ SwingUpSummary runSwingUp(const SwingUpSettings& s, std::vector<SwingUpRow>* log
       tau = status == 0 ? ipopt->torque() : VectorX(VectorX::Zero(model.nv));
 #endif
     } else {
-      const ControlOutput out = controller.update(t, plant.q(), plant.v());
+      const ControlOutput out = controller.update(t, plant.q, plant.v);
       ms = out.update_ms;
       res = out.residual_norm;
       status = static_cast<int>(out.status);
@@ -170,10 +198,10 @@ SwingUpSummary runSwingUp(const SwingUpSettings& s, std::vector<SwingUpRow>* log
       times.push_back(ms);  // timing statistics over the updates that ran
       residual_sum += res;
     }
-    if (log) log->push_back({t, plant.q(), plant.v(), tau, res, ms, status});
+    if (log) log->push_back({t, plant.q, plant.v, tau, res, ms, status});
     plant.step(tau, s.sampling_period);
-    const double qerr = plant.q().cwiseAbs().maxCoeff();
-    const double verr = plant.v().cwiseAbs().maxCoeff();
+    const double qerr = plant.q.cwiseAbs().maxCoeff();
+    const double verr = plant.v.cwiseAbs().maxCoeff();
     const bool upright = std::isfinite(qerr) && qerr < s.success_q_tol && verr < s.success_v_tol;
     if (upright && upright_since < 0.0) upright_since = t + s.sampling_period;
     if (!upright) upright_since = -1.0;
@@ -185,7 +213,7 @@ SwingUpSummary runSwingUp(const SwingUpSettings& s, std::vector<SwingUpRow>* log
     }
   }
   summary.updates = static_cast<int>(times.size());
-  summary.final_q_error = plant.q().cwiseAbs().maxCoeff();
+  summary.final_q_error = plant.q.cwiseAbs().maxCoeff();
   summary.time_to_upright_s = upright_since;
   summary.success = upright_since >= 0.0 && upright_since <= s.duration - s.hold + 1e-9 &&
                     summary.failures == 0;

@@ -37,6 +37,15 @@ TEST(SwingUp, CGmresInverseDynamicsSwingsUpWithin10s) {
   RecordProperty("mean_update_ms", std::to_string(r.mean_update_ms));
 }
 
+// The same controller against the arm simulated by MuJoCo (models/arm/arm.xml).
+TEST(SwingUp, SwingsUpTheMujocoArmToo) {
+  apps::SwingUpSettings s;
+  s.plant = "mujoco";
+  const apps::SwingUpSummary r = apps::runSwingUp(s, nullptr, nullptr);
+  EXPECT_TRUE(r.success) << "upright from " << r.time_to_upright_s << ", " << r.status;
+  EXPECT_LT(r.final_q_error, 1e-2);
+}
+
 TEST(NmpcController, NonFiniteStateGivesSafeTorqueAndStatus) {
   OcpCase c = makeOcpCase("arm");
   InverseDynamicsOcpSettings s;
