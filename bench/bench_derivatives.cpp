@@ -90,6 +90,13 @@ void BM_rnea(benchmark::State& state, const std::string& name) {
   });
 }
 
+// One plain ABA call (what the forward-dynamics rollout pays per stage anyway).
+void BM_aba(benchmark::State& state, const std::string& name) {
+  runIdmpc(state, name, [](const Inputs& in, idmpc::Data& d, int k) {
+    benchmark::DoNotOptimize(idmpc::aba(in.model, d, in.q[k], in.v[k], in.tau[k]).data());
+  });
+}
+
 // Full nv x nv partials of inverse dynamics.
 void BM_rnea_derivatives(benchmark::State& state, const std::string& name) {
   runIdmpc(state, name, [](const Inputs& in, idmpc::Data& d, int k) {
@@ -202,6 +209,98 @@ void BM_aba_vjp_feet(benchmark::State& state, const std::string& name) {
     benchmark::DoNotOptimize(wdv.data());
     benchmark::DoNotOptimize(wdtau.data());
     benchmark::DoNotOptimize(wdf.data());
+  });
+}
+
+// The one-call local-frame inverse dynamics and its products (replaces rnea_vjp).
+void BM_rnea_with_vjp_local(benchmark::State& state, const std::string& name) {
+  const Extras& ex = extras(name);
+  const int nv = inputs(name).model.nv;
+  VectorX wdq(nv), wdv(nv), wda(nv);
+  runIdmpc(state, name, [&](const Inputs& in, idmpc::Data& d, int k) {
+    benchmark::DoNotOptimize(
+        idmpc::rneaWithVjpLocal(in.model, d, in.q[k], in.v[k], in.a[k], ex.w[k], wdq, wdv, wda)
+            .data());
+    benchmark::DoNotOptimize(wdq.data());
+    benchmark::DoNotOptimize(wdv.data());
+    benchmark::DoNotOptimize(wda.data());
+  });
+}
+void BM_rnea_with_vjp_local_feet(benchmark::State& state, const std::string& name) {
+  const Extras& ex = extras(name);
+  const int nv = inputs(name).model.nv;
+  VectorX wdq(nv), wdv(nv), wda(nv), wdf(idmpc::totalDim(ex.forces));
+  runIdmpc(state, name, [&](const Inputs& in, idmpc::Data& d, int k) {
+    benchmark::DoNotOptimize(idmpc::rneaWithVjpLocal(in.model, d, in.q[k], in.v[k], in.a[k],
+                                                     ex.forces, ex.f[k], ex.w[k], wdq, wdv, wda,
+                                                     wdf)
+                                 .data());
+    benchmark::DoNotOptimize(wdq.data());
+    benchmark::DoNotOptimize(wdv.data());
+    benchmark::DoNotOptimize(wda.data());
+    benchmark::DoNotOptimize(wdf.data());
+  });
+}
+
+// The FD products given the forward dynamics: abaVjpAfterAba on the aba pass of one fixed
+// state done before the loop (w still cycles), i.e. what a stage pays on top of its aba.
+void BM_aba_vjp_after_aba(benchmark::State& state, const std::string& name) {
+  const Inputs& in = inputs(name);
+  const Extras& ex = extras(name);
+  idmpc::Data d(in.model);
+  const int nv = in.model.nv;
+  VectorX wdq(nv), wdv(nv), wdtau(nv);
+  idmpc::aba(in.model, d, in.q[0], in.v[0], in.tau[0]);
+  int k = 0;
+  for (auto _ : state) {
+    idmpc::abaVjpAfterAba(in.model, d, ex.w[k], wdq, wdv, wdtau);
+    benchmark::DoNotOptimize(wdq.data());
+    benchmark::DoNotOptimize(wdv.data());
+    benchmark::DoNotOptimize(wdtau.data());
+    k = (k + 1) % kStates;
+  }
+  setCounters(state, in.model);
+}
+void BM_aba_vjp_after_aba_feet(benchmark::State& state, const std::string& name) {
+  const Inputs& in = inputs(name);
+  const Extras& ex = extras(name);
+  idmpc::Data d(in.model);
+  const int nv = in.model.nv;
+  VectorX wdq(nv), wdv(nv), wdtau(nv), wdf(idmpc::totalDim(ex.forces));
+  idmpc::aba(in.model, d, in.q[0], in.v[0], in.tau[0], ex.forces, ex.f[0]);
+  int k = 0;
+  for (auto _ : state) {
+    idmpc::abaVjpAfterAba(in.model, d, ex.forces, ex.f[0], ex.w[k], wdq, wdv, wdtau, wdf);
+    benchmark::DoNotOptimize(wdq.data());
+    benchmark::DoNotOptimize(wdv.data());
+    benchmark::DoNotOptimize(wdtau.data());
+    benchmark::DoNotOptimize(wdf.data());
+    k = (k + 1) % kStates;
+  }
+  setCounters(state, in.model);
+}
+
+// M^-1 w on the factorisation of one fixed aba pass done before the loop (w cycles).
+void BM_minv_times_after_aba(benchmark::State& state, const std::string& name) {
+  const Inputs& in = inputs(name);
+  const Extras& ex = extras(name);
+  idmpc::Data d(in.model);
+  idmpc::aba(in.model, d, in.q[0], in.v[0], in.tau[0]);
+  int k = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(idmpc::minvTimesAfterAba(in.model, d, ex.w[k]).data());
+    k = (k + 1) % kStates;
+  }
+  setCounters(state, in.model);
+}
+
+// FD and M^-1 w in one pass (the first half of abaVjp).
+void BM_aba_and_minv_times(benchmark::State& state, const std::string& name) {
+  const Extras& ex = extras(name);
+  runIdmpc(state, name, [&](const Inputs& in, idmpc::Data& d, int k) {
+    benchmark::DoNotOptimize(
+        idmpc::abaAndMinvTimes(in.model, d, in.q[k], in.v[k], in.tau[k], ex.w[k]).data());
+    benchmark::DoNotOptimize(d.minv_w.data());
   });
 }
 
@@ -349,6 +448,7 @@ int registerAll() {
       benchmark::RegisterBenchmark((bench + "/" + name).c_str(), fn, name);
     };
     reg("rnea", BM_rnea);
+    reg("aba", BM_aba);
     reg("rnea_derivatives", BM_rnea_derivatives);
     if (feet) reg("rnea_derivatives_feet", BM_rnea_derivatives_feet);
     reg("aba_derivatives", BM_aba_derivatives);
@@ -358,7 +458,13 @@ int registerAll() {
     reg("rnea_vjp_only", BM_rnea_vjp_only);
     reg("aba_vjp", BM_aba_vjp);
     if (feet) reg("aba_vjp_feet", BM_aba_vjp_feet);
+    reg("rnea_with_vjp_local", BM_rnea_with_vjp_local);
+    if (feet) reg("rnea_with_vjp_local_feet", BM_rnea_with_vjp_local_feet);
+    reg("aba_vjp_after_aba", BM_aba_vjp_after_aba);
+    if (feet) reg("aba_vjp_after_aba_feet", BM_aba_vjp_after_aba_feet);
     reg("minv_times", BM_minv_times);
+    reg("minv_times_after_aba", BM_minv_times_after_aba);
+    reg("aba_and_minv_times", BM_aba_and_minv_times);
     reg("frame_point_vjp", BM_frame_point_vjp);
     reg("frame_point_derivatives", BM_frame_point_derivatives);
 #ifdef IDMPC_HAVE_MUJOCO

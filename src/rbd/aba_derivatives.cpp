@@ -9,7 +9,9 @@
 #include "joint_kernels.hpp"
 
 // The hot sweeps are flattened: past a certain size of a translation unit GCC stops inlining
-// the small spatial-algebra functions (its unit-growth limit), which doubles their cost.
+// the small spatial-algebra functions (its unit-growth limit), which about doubles their cost.
+// (For the same reason the local-frame ID products live here, not in rnea_derivatives.cpp: there
+// they made GCC stop inlining inside the world-frame functions.)
 #if defined(__GNUC__)
 #define IDMPC_FLATTEN __attribute__((flatten))
 #else
@@ -53,25 +55,46 @@ void computeAbaDerivatives(const Model& model,
 }
 
 // ---------------------------------------------------------------------------------------------
-// The products of rneaVjp in local body frames. Every term of its per-column formulas
-// (rnea_derivatives.cpp) pairs a force with a motion, so it can be evaluated with all
-// quantities of body k in body k's
-// frame, where S_c is the constant joint column. Moving the crosses onto the force side
-// ((m x* f) . n = -f . (m x n)) turns each column into a projection S_c^T of one force per joint:
-//   w^T dtau/dq_c = S_c^T Q_k,  Q_k = omega_k - a_l x* eta_k + v_l x* (v_l x* eta_k - beta_k)
-//                                      - sigma_l x* F_k,
+// The products of rneaVjp (see the derivation atop rnea_derivatives.cpp) in local body frames.
+// Per column c of joint k, l = parent(k):
+//   w^T dtau/dq_c = eta_k . A_c + beta_k . D_c + omega_k . S_c + sigma_l . (S_c x* F_k),
+//   w^T dtau/dv_c = eta_k . E_c + beta_k . S_c,  w^T dtau/da_c = eta_k . S_c,
+// with D_c = v_l x S_c, A_c = a_l x S_c + v_l x D_c, E_c = (v_k + v_l) x S_c. Every term pairs a
+// force with a motion, so it may be evaluated with all quantities of body k in body k's frame,
+// where S_c is the constant joint column. Moving the crosses onto the force side,
+// f . (m x n) = -(m x* f) . n, leaves one projection S_c^T per joint:
+//   w^T dtau/dq_c = S_c^T Q_k,  Q_k = v_l x* (v_l x* eta_k - beta_k) - a_l x* eta_k
+//                                     - sigma_l x* F_k + omega_k,
 //   w^T dtau/dv_c = S_c^T P_k,  P_k = beta_k - (v_k + v_l) x* eta_k,
-//   w^T dtau/da_c = S_c^T eta_k,
-// with l = parent(k) and, in body k's frame, v_l = v_k - S_k qd_k, a_l = a_gf_k - S_k qdd_k - c_k
-// (c_k = v_k x S_k qd_k) and sigma_l = sigma_k - S_k z_k. The subtree sums are carried to the
-// parent by liMi.act. With an articulated-body factorisation at hand (aba() followed by
-// minvTimesAfterAba, z = M^-1 w) no sum but beta needs a sweep: the force a joint transmits is
-// IA a + pA, so F_k = IA_k a_gf_k + pA_k and eta_k = IA_k sigma_k + pB_k (sigma_k is the body
-// acceleration of qdd = z with v = 0 and g = 0, whose transmitted forces are the sums of Y sigma).
-// A world-aligned point force f at p on body b adds W^T sigma_b = (0, f x (velocity of p under
-// sigma_b)) to omega, a pure moment; in b's axes (0, fb x (sigma_v + sigma_w x p_b)), fb = R^T f.
+// and in body k's frame v_l = v_k - S_k qd_k, a_l = a_gf_k - S_k qdd_k - c_k (c_k = v_k x S_k qd_k)
+// and sigma_l = sigma_k - S_k z_k (z: the cotangent). beta (B^T sigma summed over the subtree,
+// see bodyBetaMoment) and omega (world-aligned point forces: W^T sigma_b = (0, fb x (sigma_v +
+// sigma_w x p_b)) in the axes of the contact body b, fb = R_b^T f) are pure moments, carried to
+// the parent by liMi.R. For 1-dof joints only the projected component of each cross is formed.
+//
+// Inverse dynamics (rneaWithVjpLocal) sums eta_k = sum Y_i sigma_i and F_k (the RNEA subtree
+// forces) over the subtree in the same sweep. Forward dynamics needs neither sum: after the ABA
+// the force a joint transmits to its subtree is IA a + pA, so F_k = IA_k a_gf_k + pA_k, and
+// eta_k = IA_k sigma_k + pB_k, because sigma is the body acceleration of qdd = z = M^-1 w at
+// v = 0 without gravity, whose transmitted forces are the subtree sums of Y_i sigma_i
+// (minvTimesAfterAba leaves sigma in lsigma and its bias forces in pB).
 
 namespace {
+
+// B^T sigma = v x* (Y sigma) - Y (v x sigma) - sigma x* (Y v) of one body. Its linear part
+// vanishes (expand with Y = (m, h, I) and use the Jacobi identity), leaving the moment
+// 2 (s_v x (h x v_w) + v_v x (m s_v - h x s_w)) + v_w x (I s_w) - I (v_w x s_w) - s_w x (I v_w).
+inline Vec3 bodyBetaMoment(const Inertia& Y, const Motion& v, const Motion& s) {
+  const Vec3 Ys_f = Y.m * s.v - Y.h.cross(s.w);
+  return 2.0 * (s.v.cross(Y.h.cross(v.w)) + v.v.cross(Ys_f)) + v.w.cross(Y.I * s.w) -
+         Y.I * v.w.cross(s.w) - s.w.cross(Y.I * v.w);
+}
+
+// S^T (m x* f) for a 1-dof joint: a . (m_w x f_n + m_v x f_f) (revolute) or a . (m_w x f_f).
+inline double projectCross(const JointModel& j, const Motion& m, const Force& f) {
+  if (j.kind == JointKind::Revolute) return j.axis.dot(m.w.cross(f.n) + m.v.cross(f.f));
+  return j.axis.dot(m.w.cross(f.f));
+}
 
 template <bool kArticulated, bool kPoint>
 IDMPC_FLATTEN void localVjpBackward(const Model& model,
@@ -86,42 +109,61 @@ IDMPC_FLATTEN void localVjpBackward(const Model& model,
   for (int k = model.nbodies - 1; k > 0; --k) {
     const int p = model.parents[k];
     const JointModel& j = model.joints[k];
-    const Inertia& Y = model.inertias[k];
     const Motion& vk = data.v[k];
     const Motion& sk = data.lsigma[k];
-    const Force Ys = Y * sk;
-    const Force h = Y * vk;
-    // beta_k: the body's own B^T sigma plus the children's sums.
-    const Force beta = data.lbeta[k] + crossDual(vk, Ys) - Y * vk.cross(sk) - crossDual(sk, h);
+    const Inertia& Y = model.inertias[k];
+    // beta_k (a pure moment): the body's own B^T sigma plus the children's sums.
+    const Vec3 beta = data.lbeta[k] + bodyBetaMoment(Y, vk, sk);
     Force eta, F;
     if constexpr (kArticulated) {
       eta = Force(data.Yaba[k] * sk.toVector() + data.pB[k].toVector());
       if (p > 0) F = Force(data.Yaba[k] * data.a_gf[k].toVector() + data.pA[k].toVector());
     } else {
-      eta = data.leta[k] + Ys;
+      eta = data.leta[k] + Y * sk;
       F = data.f[k];
       kernels::projectForce(j, F, tau);
       kernels::projectForce(j, eta, wda);
     }
     const Motion al = data.a_gf[k] - kernels::jointMotion(j, qdd) - data.c[k];
-    Force Q, P;
+    Motion vl, sl;
+    Force veta;
     if (p > 0) {
-      const Motion vl = vk - kernels::jointMotion(j, qd);
-      const Motion sl = sk - kernels::jointMotion(j, z);
-      const Force veta = crossDual(vl, eta);
-      Q = crossDual(vl, veta - beta) - crossDual(al, eta) - crossDual(sl, F);
-      P = beta - crossDual(vk, eta) - veta;
-    } else {
-      // The parent is the world: v_l = sigma_l = 0.
-      Q = -crossDual(al, eta);
-      P = beta - crossDual(vk, eta);
+      vl = vk - kernels::jointMotion(j, qd);
+      sl = sk - kernels::jointMotion(j, z);
+      veta = crossDual(vl, eta);
     }
-    if constexpr (kPoint) Q.n += data.lomega[k];
-    kernels::projectForce(j, Q, wdq);
-    kernels::projectForce(j, P, wdv);
+    // Q = vl x* (veta - (0, beta)) - al x* eta - sl x* F + (0, omega),
+    // P = (0, beta) - vk x* eta - veta (vl = sl = 0 below the world).
+    if (j.nv == 1) {
+      const bool revolute = j.kind == JointKind::Revolute;
+      double dq = -projectCross(j, al, eta);
+      double dv = -projectCross(j, vk, eta);
+      if (revolute) dv += j.axis.dot(beta);
+      if (p > 0) {
+        dq += projectCross(j, vl, veta) - projectCross(j, sl, F);
+        if (revolute) dq -= j.axis.dot(vl.w.cross(beta));
+        dv -= revolute ? j.axis.dot(veta.n) : j.axis.dot(veta.f);
+      }
+      if constexpr (kPoint) {
+        if (revolute) dq += j.axis.dot(data.lomega[k]);
+      }
+      wdq[j.idx_v] = dq;
+      wdv[j.idx_v] = dv;
+    } else {
+      Force Q = -crossDual(al, eta);
+      Force P = Force(Vec3::Zero(), beta) - crossDual(vk, eta);
+      if (p > 0) {
+        Q += crossDual(vl, veta) - crossDual(sl, F);
+        Q.n -= vl.w.cross(beta);
+        P -= veta;
+      }
+      if constexpr (kPoint) Q.n += data.lomega[k];
+      kernels::projectForce(j, Q, wdq);
+      kernels::projectForce(j, P, wdv);
+    }
     if (p > 0) {
       const SE3& X = data.liMi[k];
-      data.lbeta[p] += X.act(beta);
+      data.lbeta[p] += X.R * beta;
       if constexpr (!kArticulated) {
         data.leta[p] += X.act(eta);
         data.f[p] += X.act(F);
@@ -295,6 +337,7 @@ void abaVjpAfterAba(const Model& model,
   frameMotionsOfSigma(model, data, forces, 1.0, wdf);
 }
 
+// abaVjpAfterAba with the M^-1 w sweeps run inside the ABA passes (abaAndMinvTimes).
 void abaVjp(const Model& model,
             Data& data,
             ConstVecRef q,
@@ -304,8 +347,15 @@ void abaVjp(const Model& model,
             Eigen::Ref<VectorX> wdq,
             Eigen::Ref<VectorX> wdv,
             Eigen::Ref<VectorX> wdtau) {
-  aba(model, data, q, v, tau);
-  abaVjpAfterAba(model, data, w, wdq, wdv, wdtau);
+  assert(w.size() == model.nv && wdq.size() == model.nv && wdv.size() == model.nv &&
+         wdtau.size() == model.nv);
+  abaAndMinvTimes(model, data, q, v, tau, w);
+  for (int i = 1; i < model.nbodies; ++i) data.lbeta[i].setZero();
+  localVjpBackward<true, false>(model, data, data.aba_v.data(), data.ddq.data(),
+                                data.minv_w.data(), wdq.data(), wdv.data(), nullptr, nullptr);
+  wdq = -wdq;
+  wdv = -wdv;
+  wdtau = data.minv_w;
 }
 
 void abaVjp(const Model& model,
@@ -320,8 +370,17 @@ void abaVjp(const Model& model,
             Eigen::Ref<VectorX> wdv,
             Eigen::Ref<VectorX> wdtau,
             Eigen::Ref<VectorX> wdf) {
-  aba(model, data, q, v, tau, forces, f);
-  abaVjpAfterAba(model, data, forces, f, w, wdq, wdv, wdtau, wdf);
+  assert(w.size() == model.nv && wdq.size() == model.nv && wdv.size() == model.nv &&
+         wdtau.size() == model.nv && f.size() == totalDim(forces) && wdf.size() == f.size());
+  abaAndMinvTimes(model, data, q, v, tau, forces, f, w);
+  for (int i = 1; i < model.nbodies; ++i) data.lbeta[i].setZero();
+  pointForceMoments(model, data, forces, f);
+  localVjpBackward<true, true>(model, data, data.aba_v.data(), data.ddq.data(),
+                               data.minv_w.data(), wdq.data(), wdv.data(), nullptr, nullptr);
+  wdq = -wdq;
+  wdv = -wdv;
+  wdtau = data.minv_w;
+  frameMotionsOfSigma(model, data, forces, 1.0, wdf);
 }
 
 }  // namespace idmpc

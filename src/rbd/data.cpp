@@ -57,10 +57,11 @@ Data::Data(const Model& model)
       aba_v(VectorX::Zero(model.nv)),
       pB(model.nbodies),
       uB(VectorX::Zero(model.nv)),
+      Ubar(Matrix6X::Zero(6, model.nv)),
       minv_w(VectorX::Zero(model.nv)),
       lsigma(model.nbodies),
       leta(model.nbodies),
-      lbeta(model.nbodies),
+      lbeta(model.nbodies, Vec3::Zero()),
       lomega(model.nbodies, Vec3::Zero()) {}
 
 }  // namespace idmpc

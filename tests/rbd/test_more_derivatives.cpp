@@ -149,7 +149,15 @@ TEST_P(MoreDerivatives, AbaVjpEqualsFullMatrices) {
     ASSERT_LT(vjpError(wdq, data.ddq_dq, w), 1e-10) << "state " << s;
     ASSERT_LT(vjpError(wdv, data.ddq_dv, w), 1e-10);
     ASSERT_LT(vjpError(wdt, data.Minv, w), 1e-10);
+    ASSERT_LT(relativeError(vjp.ddq, data.ddq), 1e-10);
+    // abaVjp keeps the factorisation of its aba pass.
+    const VectorX w2 = randomVector(model.nv, rng);
+    ASSERT_LT(relativeError(minvTimesAfterAba(model, vjp, w2), data.Minv * w2), 1e-10);
+    abaVjpAfterAba(model, vjp, w2, wdq, wdv, wdt);
+    ASSERT_LT(vjpError(wdq, data.ddq_dq, w2), 1e-10);
     ASSERT_LT(relativeError(minvTimes(model, vjp, x.q, w), data.Minv * w), 1e-10);
+    // minvTimes leaves a factorisation at q too.
+    ASSERT_LT(relativeError(minvTimesAfterAba(model, vjp, w2), data.Minv * w2), 1e-10);
     const VectorX f = randomVector(nf, rng, 10.0);
     computeAbaDerivatives(model, data, x.q, x.v, x.tau, forces, f, ddq_df);
     abaVjp(model, vjp, x.q, x.v, x.tau, forces, f, w, wdq, wdv, wdt, wdf);
@@ -157,6 +165,157 @@ TEST_P(MoreDerivatives, AbaVjpEqualsFullMatrices) {
     ASSERT_LT(vjpError(wdv, data.ddq_dv, w), 1e-10);
     ASSERT_LT(vjpError(wdt, data.Minv, w), 1e-10);
     ASSERT_LT(vjpError(wdf, ddq_df, w), 1e-10);
+  }
+}
+
+// M^-1 w and the FD products on the factorisation of a preceding aba() call, against the dense
+// matrices; several cotangents on one aba pass, and data.ddq left as FD.
+TEST_P(MoreDerivatives, AfterAbaProductsEqualFullMatrices) {
+  const Model& model = *model_;
+  Data data(model), vjp(model);
+  const std::vector<FrameForce> forces = testForces(model);
+  const int nf = totalDim(forces);
+  MatrixX ddq_df(model.nv, nf);
+  VectorX wdq(model.nv), wdv(model.nv), wdt(model.nv), wdf(nf);
+  std::mt19937 rng(36);
+  for (int s = 0; s < kStates; ++s) {
+    const State x = randomState(model, rng);
+    computeAbaDerivatives(model, data, x.q, x.v, x.tau);
+    const VectorX w0 = randomVector(model.nv, rng);
+    // FD and M^-1 w in one pass, then the products on its factorisation.
+    ASSERT_LT(relativeError(abaAndMinvTimes(model, vjp, x.q, x.v, x.tau, w0), data.ddq), 1e-10);
+    ASSERT_LT(relativeError(vjp.minv_w, data.Minv * w0), 1e-10);
+    abaVjpAfterAba(model, vjp, w0, wdq, wdv, wdt);
+    ASSERT_LT(vjpError(wdq, data.ddq_dq, w0), 1e-10) << "state " << s;
+    ASSERT_LT(vjpError(wdv, data.ddq_dv, w0), 1e-10);
+    ASSERT_LT(vjpError(wdt, data.Minv, w0), 1e-10);
+    const VectorX ddq = aba(model, vjp, x.q, x.v, x.tau);
+    for (int r = 0; r < 2; ++r) {
+      const VectorX w = randomVector(model.nv, rng);
+      ASSERT_LT(relativeError(minvTimesAfterAba(model, vjp, w), data.Minv * w), 1e-10)
+          << "state " << s;
+      abaVjpAfterAba(model, vjp, w, wdq, wdv, wdt);
+      ASSERT_LT(vjpError(wdq, data.ddq_dq, w), 1e-10) << "state " << s;
+      ASSERT_LT(vjpError(wdv, data.ddq_dv, w), 1e-10);
+      ASSERT_LT(vjpError(wdt, data.Minv, w), 1e-10);
+      ASSERT_EQ(vjp.ddq, ddq);
+    }
+    const VectorX f = randomVector(nf, rng, 10.0);
+    computeAbaDerivatives(model, data, x.q, x.v, x.tau, forces, f, ddq_df);
+    ASSERT_LT(relativeError(abaAndMinvTimes(model, vjp, x.q, x.v, x.tau, forces, f, w0), data.ddq),
+              1e-10);
+    ASSERT_LT(relativeError(vjp.minv_w, data.Minv * w0), 1e-10);
+    abaVjpAfterAba(model, vjp, forces, f, w0, wdq, wdv, wdt, wdf);
+    ASSERT_LT(vjpError(wdq, data.ddq_dq, w0), 1e-10) << "state " << s;
+    ASSERT_LT(vjpError(wdv, data.ddq_dv, w0), 1e-10);
+    ASSERT_LT(vjpError(wdt, data.Minv, w0), 1e-10);
+    ASSERT_LT(vjpError(wdf, ddq_df, w0), 1e-10);
+    const VectorX ddqf = aba(model, vjp, x.q, x.v, x.tau, forces, f);
+    for (int r = 0; r < 2; ++r) {
+      const VectorX w = randomVector(model.nv, rng);
+      ASSERT_LT(relativeError(minvTimesAfterAba(model, vjp, w), data.Minv * w), 1e-10);
+      abaVjpAfterAba(model, vjp, forces, f, w, wdq, wdv, wdt, wdf);
+      ASSERT_LT(vjpError(wdq, data.ddq_dq, w), 1e-10) << "state " << s;
+      ASSERT_LT(vjpError(wdv, data.ddq_dv, w), 1e-10);
+      ASSERT_LT(vjpError(wdt, data.Minv, w), 1e-10);
+      ASSERT_LT(vjpError(wdf, ddq_df, w), 1e-10);
+      ASSERT_EQ(vjp.ddq, ddqf);
+    }
+  }
+}
+
+// A tree with the joint placements the test models lack: tilted axes under rotated placements,
+// a prismatic joint and a free-flyer below the root, and a branch; contact frames on three bodies.
+Model mixedJointsModel() {
+  Model m;
+  const auto inertia = [](double mass, const Vec3& com) {
+    return Inertia::FromMassComInertia(mass, com, Vec3(0.02, 0.03, 0.025).asDiagonal());
+  };
+  const auto rotation = [](double angle, const Vec3& axis) {
+    return Mat3(Eigen::AngleAxisd(angle, axis.normalized()).toRotationMatrix());
+  };
+  const int b1 = m.addBody(0, JointKind::Revolute, Vec3(0.6, 0.0, 0.8),
+                           SE3(rotation(0.4, Vec3(1, 2, 3)), Vec3(0.1, 0.0, 0.2)),
+                           inertia(1.5, Vec3(0.0, 0.05, 0.1)), "j1", "b1");
+  const int b2 = m.addBody(b1, JointKind::Prismatic, Vec3(0.0, 0.6, 0.8),
+                           SE3(rotation(-0.7, Vec3(0, 1, 1)), Vec3(0.0, 0.1, 0.3)),
+                           inertia(1.0, Vec3(0.02, 0.0, 0.05)), "j2", "b2");
+  const int b3 = m.addBody(b2, JointKind::FreeFlyer, Vec3::UnitZ(),
+                           SE3(rotation(0.3, Vec3(1, 0, 1)), Vec3(0.05, 0.0, 0.2)),
+                           inertia(0.8, Vec3(0.0, 0.03, 0.0)), "j3", "b3");
+  const int b4 = m.addBody(b3, JointKind::Revolute, Vec3::UnitX(),
+                           SE3(Mat3::Identity(), Vec3(0.0, 0.0, 0.25)),
+                           inertia(0.5, Vec3(0.0, 0.0, 0.1)), "j4", "b4");
+  const int b5 = m.addBody(b1, JointKind::Prismatic, Vec3::UnitZ(),
+                           SE3(Mat3::Identity(), Vec3(0.2, 0.0, 0.0)),
+                           inertia(0.7, Vec3(0.1, 0.0, 0.0)), "j5", "b5");
+  m.addFrame(
+      Frame{"tip4", b4, SE3(Mat3::Identity(), Vec3(0.0, 0.05, 0.2)), FrameKind::Operational});
+  m.addFrame(Frame{"pad3", b3, SE3(rotation(0.5, Vec3(0, 0, 1)), Vec3(0.1, 0.0, 0.0)),
+                   FrameKind::Operational});
+  m.addFrame(Frame{"tip5", b5, SE3(Mat3::Identity(), Vec3(0.0, 0.0, 0.1)), FrameKind::Operational});
+  return m;
+}
+
+TEST(MixedJoints, LocalProductsEqualFullMatrices) {
+  const Model model = mixedJointsModel();
+  Data data(model), vjp(model), fd(model);
+  const std::vector<FrameForce> forces = {{model.frameIndex("tip4"), ContactType::Point},
+                                          {model.frameIndex("pad3"), ContactType::Surface},
+                                          {model.frameIndex("tip5"), ContactType::Point}};
+  const int nf = totalDim(forces);
+  MatrixX ddq_df(model.nv, nf), dtau_df(model.nv, nf);
+  VectorX wdq(model.nv), wdv(model.nv), wdt(model.nv), wdf(nf);
+  std::mt19937 rng(37);
+  for (int s = 0; s < 20; ++s) {
+    const State x = randomState(model, rng);
+    const VectorX w = randomVector(model.nv, rng);
+    const VectorX f = randomVector(nf, rng, 10.0);
+    // The dense references on this model, against finite differences.
+    computeAbaDerivatives(model, data, x.q, x.v, x.tau, forces, f, ddq_df);
+    auto ddqf = [&](const VectorX& q, const VectorX& v, const VectorX& ff) -> VectorX {
+      return aba(model, fd, q, v, x.tau, forces, ff);
+    };
+    ASSERT_LT(relativeError(data.ddq_dq, fdConfiguration(model, x.q, [&](const VectorX& q) {
+                              return ddqf(q, x.v, f);
+                            })),
+              kFdTol);
+    ASSERT_LT(relativeError(data.ddq_dv,
+                            fdVector(x.v, [&](const VectorX& v) { return ddqf(x.q, v, f); })),
+              kFdTol);
+    ASSERT_LT(relativeError(ddq_df, fdVector(f, [&](const VectorX& ff) {
+                              return ddqf(x.q, x.v, ff);
+                            })),
+              kFdTol);
+    // FD products, with forces.
+    abaVjp(model, vjp, x.q, x.v, x.tau, forces, f, w, wdq, wdv, wdt, wdf);
+    ASSERT_LT(vjpError(wdq, data.ddq_dq, w), 1e-10) << "state " << s;
+    ASSERT_LT(vjpError(wdv, data.ddq_dv, w), 1e-10);
+    ASSERT_LT(vjpError(wdt, data.Minv, w), 1e-10);
+    ASSERT_LT(vjpError(wdf, ddq_df, w), 1e-10);
+    aba(model, vjp, x.q, x.v, x.tau, forces, f);
+    ASSERT_LT(relativeError(minvTimesAfterAba(model, vjp, w), data.Minv * w), 1e-10);
+    abaVjpAfterAba(model, vjp, forces, f, w, wdq, wdv, wdt, wdf);
+    ASSERT_LT(vjpError(wdq, data.ddq_dq, w), 1e-10);
+    ASSERT_LT(vjpError(wdv, data.ddq_dv, w), 1e-10);
+    ASSERT_LT(vjpError(wdf, ddq_df, w), 1e-10);
+    // Without forces.
+    computeAbaDerivatives(model, data, x.q, x.v, x.tau);
+    abaVjp(model, vjp, x.q, x.v, x.tau, w, wdq, wdv, wdt);
+    ASSERT_LT(vjpError(wdq, data.ddq_dq, w), 1e-10);
+    ASSERT_LT(vjpError(wdv, data.ddq_dv, w), 1e-10);
+    ASSERT_LT(vjpError(wdt, data.Minv, w), 1e-10);
+    // ID products, with and without forces.
+    computeRneaDerivatives(model, data, x.q, x.v, x.a, forces, f, dtau_df);
+    rneaWithVjpLocal(model, vjp, x.q, x.v, x.a, forces, f, w, wdq, wdv, wdt, wdf);
+    ASSERT_LT(vjpError(wdq, data.dtau_dq, w), 1e-10);
+    ASSERT_LT(vjpError(wdv, data.dtau_dv, w), 1e-10);
+    ASSERT_LT(vjpError(wdt, data.M, w), 1e-10);
+    ASSERT_LT(vjpError(wdf, dtau_df, w), 1e-10);
+    computeRneaDerivatives(model, data, x.q, x.v, x.a);
+    rneaWithVjpLocal(model, vjp, x.q, x.v, x.a, w, wdq, wdv, wdt);
+    ASSERT_LT(vjpError(wdq, data.dtau_dq, w), 1e-10);
+    ASSERT_LT(vjpError(wdv, data.dtau_dv, w), 1e-10);
   }
 }
 

@@ -87,6 +87,15 @@ TEST_P(NoMalloc, AlgorithmsDoNotAllocate) {
   abaVjp(model, data, s.q, s.v, s.tau, w, wdq, wdv, wda);
   abaVjp(model, data, s.q, s.v, s.tau, forces, f, w, wdq, wdv, wda, wdf);
   minvTimes(model, data, s.q, w);
+  aba(model, data, s.q, s.v, s.tau);
+  minvTimesAfterAba(model, data, w);
+  abaVjpAfterAba(model, data, w, wdq, wdv, wda);
+  aba(model, data, s.q, s.v, s.tau, forces, f);
+  abaVjpAfterAba(model, data, forces, f, w, wdq, wdv, wda, wdf);
+  abaAndMinvTimes(model, data, s.q, s.v, s.tau, w);
+  abaAndMinvTimes(model, data, s.q, s.v, s.tau, forces, f, w);
+  rneaWithVjpLocal(model, data, s.q, s.v, s.a, w, wdq, wdv, wda);
+  rneaWithVjpLocal(model, data, s.q, s.v, s.a, forces, f, w, wdq, wdv, wda, wdf);
   computeKinematicsWorld(model, data, s.q, s.v, s.a);
   framePointDerivatives(model, data, frame, d3a, d3b, d3c, d3d);
   framePointVjp(model, data, frame, Vec3(1.0, 2.0, 3.0), 400.0, 20.0, 1.0, wdq, wdv, wda);

@@ -146,6 +146,40 @@ TEST_P(RneaDerivatives, VectorJacobianProductsEqualFullMatrices) {
   }
 }
 
+// The one-call local-frame ID products against the dense matrices, and tau against rnea().
+TEST_P(RneaDerivatives, LocalVectorJacobianProductsEqualFullMatrices) {
+  const Model& model = *model_;
+  Data data(model), vjp_data(model), ref(model);
+  const std::vector<FrameForce> forces = testForces(model);
+  const int nf = totalDim(forces);
+  MatrixX dtau_df(model.nv, nf);
+  VectorX wdq(model.nv), wdv(model.nv), wda(model.nv), wdf(nf);
+  std::mt19937 rng(24);
+  for (int s = 0; s < kStates; ++s) {
+    const State x = randomState(model, rng);
+    const VectorX w = randomVector(model.nv, rng);
+    // |vjp - A^T w| / (1 + |w|) against 1e-10 (1 + |A|), as above.
+    auto error = [&](const VectorX& vjp, const MatrixX& A) {
+      return (vjp - A.transpose() * w).norm() / (1.0 + w.norm()) / (1.0 + A.norm());
+    };
+    computeRneaDerivatives(model, data, x.q, x.v, x.a);
+    const VectorX& tau = rneaWithVjpLocal(model, vjp_data, x.q, x.v, x.a, w, wdq, wdv, wda);
+    ASSERT_LT(relativeError(tau, rnea(model, ref, x.q, x.v, x.a)), 1e-12);
+    ASSERT_LT(error(wdq, data.dtau_dq), 1e-10) << "state " << s;
+    ASSERT_LT(error(wdv, data.dtau_dv), 1e-10);
+    ASSERT_LT(error(wda, data.M), 1e-10);
+    const VectorX f = randomVector(nf, rng, 30.0);
+    computeRneaDerivatives(model, data, x.q, x.v, x.a, forces, f, dtau_df);
+    const VectorX& tauf =
+        rneaWithVjpLocal(model, vjp_data, x.q, x.v, x.a, forces, f, w, wdq, wdv, wda, wdf);
+    ASSERT_LT(relativeError(tauf, rnea(model, ref, x.q, x.v, x.a, forces, f)), 1e-12);
+    ASSERT_LT(error(wdq, data.dtau_dq), 1e-10) << "state " << s;
+    ASSERT_LT(error(wdv, data.dtau_dv), 1e-10);
+    ASSERT_LT(error(wda, data.M), 1e-10);
+    ASSERT_LT(error(wdf, dtau_df), 1e-10);
+  }
+}
+
 std::string paramName(const ::testing::TestParamInfo<std::string>& info) {
   std::string n = info.param;
   for (char& c : n) {

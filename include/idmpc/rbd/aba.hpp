@@ -26,13 +26,31 @@ const VectorX& aba(const Model& model,
 /// Returns data.ddq (overwritten). q: nq, w: nv.
 const VectorX& minvTimes(const Model& model, Data& data, ConstVecRef q, ConstVecRef w);
 
-/// M(q)^-1 w on the articulated-body factorisation already in data, for about a third of the
-/// cost of minvTimes: only the bias and acceleration sweeps, without velocity and gravity.
-/// Precondition: the last algorithm that wrote data.liMi, Yaba, U, Dinv was aba() (either
-/// overload) or minvTimes() at the q of interest (abaVjp and abaVjpAfterAba keep them too;
-/// crba, computeMinverse, the derivative routines and the kinematics do not).
-/// Returns data.minv_w (nv); leaves data.ddq alone. Also writes data.pB, uB and lsigma (the body
-/// accelerations of qdd = M^-1 w at v = 0, g = 0). w: nv.
+/// M(q)^-1 w on the articulated-body factorisation already in data (liMi, U, Dinv), for a
+/// quarter to a third of the cost of minvTimes: only the bias and acceleration sweeps, without
+/// velocity and gravity. Precondition: the last call on data among the other algorithms was
+/// aba(), abaAndMinvTimes(), abaVjp() or minvTimes() at the q of interest (minvTimesAfterAba and
+/// abaVjpAfterAba read the factorisation and keep it, so any number of them may follow).
+/// Returns data.minv_w (nv) and leaves data.ddq alone; also writes data.pB, uB, Ubar and lsigma
+/// (the body accelerations of qdd = M^-1 w at v = 0 without gravity). w: nv.
 const VectorX& minvTimesAfterAba(const Model& model, Data& data, ConstVecRef w);
+
+/// aba() and minvTimesAfterAba() in one pass, for less than their sum (the M^-1 w sweeps run
+/// inside the second and third ABA passes): returns data.ddq (= aba()) and leaves M^-1 w in
+/// data.minv_w and the factorisation and local quantities aba() leaves. w: nv.
+const VectorX& abaAndMinvTimes(const Model& model,
+                               Data& data,
+                               ConstVecRef q,
+                               ConstVecRef v,
+                               ConstVecRef tau,
+                               ConstVecRef w);
+const VectorX& abaAndMinvTimes(const Model& model,
+                               Data& data,
+                               ConstVecRef q,
+                               ConstVecRef v,
+                               ConstVecRef tau,
+                               const std::vector<FrameForce>& forces,
+                               ConstVecRef f,
+                               ConstVecRef w);
 
 }  // namespace idmpc

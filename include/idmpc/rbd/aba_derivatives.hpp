@@ -28,6 +28,9 @@ void computeAbaDerivatives(const Model& model,
 
 /// O(n) vector-Jacobian products of forward dynamics: w^T d FD/dq, w^T d FD/dv, w^T d FD/dtau
 /// (= (M^-1 w)^T), through z = M^-1 w and the RNEA products at a = FD. Also fills data.ddq.
+/// It runs abaAndMinvTimes and the local-frame products of abaVjpAfterAba, so it leaves what
+/// aba() leaves (the factorisation for minvTimesAfterAba and abaVjpAfterAba included), not the
+/// world-frame quantities of computeRneaWorld.
 void abaVjp(const Model& model,
             Data& data,
             ConstVecRef q,
@@ -50,10 +53,13 @@ void abaVjp(const Model& model,
             Eigen::Ref<VectorX> wdtau,
             Eigen::Ref<VectorX> wdf);
 
-/// The same products given the forward dynamics: on the local quantities and the
-/// articulated-body factorisation that aba(model, data, q, v, tau[, forces, f]) left in data
-/// (precondition: that aba call was the last one on data; pass the same forces and f), without
-/// recomputing FD. w: nv. data.ddq keeps FD; data.minv_w = wdtau = M^-1 w.
+/// The same products given the forward dynamics, for what a stage of an FD rollout pays on top
+/// of its aba() (about 1.5 rnea calls): on the articulated-body factorisation and the local
+/// quantities the last aba(model, data, q, v, tau[, forces, f]), abaAndMinvTimes() or abaVjp()
+/// call left in data, without recomputing FD. Precondition: that call was the last one on data
+/// apart from minvTimesAfterAba and abaVjpAfterAba; pass the same forces and f (the forces
+/// overload also needs the oMi that call leaves). w: nv. data.ddq keeps FD;
+/// data.minv_w = wdtau = M^-1 w.
 void abaVjpAfterAba(const Model& model,
                     Data& data,
                     ConstVecRef w,

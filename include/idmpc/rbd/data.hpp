@@ -73,15 +73,16 @@ struct Data {
   std::vector<Force> omega;      // subtree sums of the point-force correction W^T sigma
   VectorX vjp_dq, vjp_dv, vjp_da;
   VectorX tmp2_nv;
-  // Local-frame products on the articulated-body factorisation of the last aba() call
-  // (minvTimesAfterAba, abaVjpAfterAba) and rneaWithVjpLocal, each quantity in its body's frame.
+  // M^-1 w on the articulated-body factorisation of aba() (minvTimesAfterAba, abaAndMinvTimes)
+  // and the local-frame products (abaVjpAfterAba, abaVjp, rneaWithVjpLocal), in body frames.
   VectorX aba_v;                 // the v of the last aba() call
   std::vector<Force> pB;         // articulated bias forces of the M^-1 w sweep
   VectorX uB;                    // w - S^T pB per v
-  VectorX minv_w;                // M^-1 w (minvTimesAfterAba)
+  Matrix6X Ubar;                 // U of each 1-dof joint in its parent's frame (liMi.act(U))
+  VectorX minv_w;                // M^-1 w
   std::vector<Motion> lsigma;    // sum over ancestors-or-self of S_j z_j (z: the cotangent)
   std::vector<Force> leta;       // subtree sums of Y_i sigma_i (rneaWithVjpLocal)
-  std::vector<Force> lbeta;      // subtree sums of B_i^T sigma_i
+  std::vector<Vec3> lbeta;       // subtree sums of B_i^T sigma_i (pure moments)
   std::vector<Vec3> lomega;      // subtree sums of the point-force moments W^T sigma
 };
 

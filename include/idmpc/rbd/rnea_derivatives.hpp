@@ -65,12 +65,13 @@ void rneaVjp(const Model& model,
              Eigen::Ref<VectorX> wda,
              Eigen::Ref<VectorX> wdf);
 
-/// Inverse dynamics and its vector-Jacobian products in one call, in local body frames:
-/// returns tau (data.tau, the value of rnea()) and writes w^T d tau/dq, w^T d tau/dv, w^T M
-/// (each nv; the values of computeRneaWorld + rneaVjp) for less than their cost. It fills the
-/// local quantities of rnea() (liMi, v, a_gf; data.f becomes the subtree forces) and oMi with
-/// forces, not the world quantities of computeRneaWorld. The forces overload also writes
-/// w^T d tau/d f into wdf (dim f). w: nv.
+/// Inverse dynamics and its vector-Jacobian products in one call, in local body frames, for
+/// about half the cost of computeRneaWorld + rneaVjp: returns tau (data.tau, the value of rnea())
+/// and writes w^T d tau/dq, w^T d tau/dv, w^T M (each nv, the values of rneaVjp). It fills
+/// the local quantities of rnea() (liMi, v, a_gf; data.f ends as the subtree forces), and oMi
+/// in the forces overload, not the world quantities of computeRneaWorld that the frame
+/// derivatives read. The forces overload also writes w^T d tau/d f into wdf (dim f). w: nv.
+/// (Defined in aba_derivatives.cpp, with the local-frame FD products it shares its sweep with.)
 const VectorX& rneaWithVjpLocal(const Model& model,
                                 Data& data,
                                 ConstVecRef q,
