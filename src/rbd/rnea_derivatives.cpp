@@ -75,8 +75,10 @@ void worldPass(const Model& model,
       const Motion D = vp.cross(S);
       const Motion vD = vp.cross(D);
       data.dVdq.col(c) = vec(D);
-      data.dAdq_nog.col(c) = vec(ap.cross(S) + vD);
-      data.dAdq.col(c) = vec((ap + a0).cross(S) + vD);
+      const Motion A = ap.cross(S) + vD;
+      data.dAdq_nog.col(c) = vec(A);
+      // a0 x S with a0 = (-g, 0) is (-g x S_w, 0).
+      data.dAdq.col(c) = vec(Motion(A.v + a0.v.cross(S.w), A.w));
       data.dAdv.col(c) = vec(vsum.cross(S));
     }
     const Inertia& Y = data.oY[i] = model.inertias[i].transformedBy(oMi);
