@@ -15,7 +15,7 @@ void printSwingUpTable(const std::vector<SwingUpSummary>& rows, std::ostream& os
 void addMainCommand(CLI::App& app) {
   auto out = std::make_shared<std::string>("out");
   auto duration = std::make_shared<double>(10.0);
-  auto ipopt_duration = std::make_shared<double>(1.0);
+  auto ipopt_duration = std::make_shared<double>(2.0);
   CLI::App* cmd = app.add_subcommand(
       "main", "The main job: the swing-up by C/GMRES (ID), C/GMRES (FD) and Ipopt, compared");
   cmd->add_option("--out", *out, "output directory")->capture_default_str();
