@@ -2,7 +2,8 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 # Test support: random states and the MuJoCo reference (an independent engine).
-add_library(idmpc_test_support STATIC support/random_state.cpp ocp/ocp_fixtures.cpp)
+add_library(idmpc_test_support STATIC support/random_state.cpp support/finite_differences.cpp
+  ocp/ocp_fixtures.cpp)
 target_include_directories(idmpc_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(idmpc_test_support PUBLIC idmpc GTest::gtest)
 if(mujoco_FOUND)

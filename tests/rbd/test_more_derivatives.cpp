@@ -15,59 +15,14 @@
 #include "idmpc/rbd/kinematics.hpp"
 #include "idmpc/rbd/minv.hpp"
 #include "idmpc/rbd/rnea_derivatives.hpp"
+#include "support/finite_differences.hpp"
 #include "support/random_state.hpp"
 
 namespace idmpc::test {
 namespace {
 
 constexpr int kStates = 50;
-// Fourth-order central differences (five-point stencil): truncation ~ h^4, round-off
-// ~ 1e-16 |g| / h, both far below the tolerance even where accelerations are large.
-constexpr double kEps = 1e-4;
 constexpr double kFdTol = 1e-6;
-
-using Fn = std::function<VectorX(const VectorX&)>;
-
-MatrixX fdConfiguration(const Model& model, const VectorX& q, const Fn& g) {
-  const VectorX g0 = g(q);
-  MatrixX J(g0.size(), model.nv);
-  for (int k = 0; k < model.nv; ++k) {
-    VectorX dv = VectorX::Zero(model.nv);
-    dv[k] = kEps;
-    J.col(k) = (8.0 * (g(integrate(model, q, dv)) - g(integrate(model, q, -dv))) -
-                (g(integrate(model, q, 2.0 * dv)) - g(integrate(model, q, -2.0 * dv)))) /
-               (12.0 * kEps);
-  }
-  return J;
-}
-
-MatrixX fdVector(const VectorX& x, const Fn& g) {
-  const VectorX g0 = g(x);
-  MatrixX J(g0.size(), x.size());
-  for (Eigen::Index k = 0; k < x.size(); ++k) {
-    VectorX xp = x, xm = x, xpp = x, xmm = x;
-    xp[k] += kEps;
-    xm[k] -= kEps;
-    xpp[k] += 2.0 * kEps;
-    xmm[k] -= 2.0 * kEps;
-    J.col(k) = (8.0 * (g(xp) - g(xm)) - (g(xpp) - g(xmm))) / (12.0 * kEps);
-  }
-  return J;
-}
-
-std::vector<FrameForce> testForces(const Model& model) {
-  std::vector<FrameForce> forces;
-  if (model.hasFrame("LF_FOOT")) {
-    for (const char* foot : {"LF_FOOT", "LH_FOOT", "RF_FOOT", "RH_FOOT"}) {
-      forces.push_back({model.frameIndex(foot), ContactType::Point});
-    }
-    return forces;
-  }
-  forces.push_back({static_cast<int>(model.frames.size()) - 1, ContactType::Point});
-  forces.push_back({model.frameIndex(model.body_names[std::max(1, model.nbodies / 2)]),
-                    ContactType::Surface});
-  return forces;
-}
 
 // Frames to check kinematics on: the feet, or the last frame and a mid body.
 std::vector<int> testFrames(const Model& model) {

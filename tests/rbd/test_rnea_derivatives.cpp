@@ -11,59 +11,14 @@
 #include "idmpc/rbd/crba.hpp"
 #include "idmpc/rbd/rnea.hpp"
 #include "idmpc/rbd/rnea_derivatives.hpp"
+#include "support/finite_differences.hpp"
 #include "support/random_state.hpp"
 
 namespace idmpc::test {
 namespace {
 
 constexpr int kStates = 50;
-constexpr double kEps = 1e-6;
 constexpr double kFdTol = 1e-6;
-
-// Central differences of g along q (+) eps e_k.
-MatrixX fdConfiguration(const Model& model, const VectorX& q,
-                        const std::function<VectorX(const VectorX&)>& g) {
-  const VectorX g0 = g(q);
-  MatrixX J(g0.size(), model.nv);
-  for (int k = 0; k < model.nv; ++k) {
-    VectorX dv = VectorX::Zero(model.nv);
-    dv[k] = kEps;
-    const VectorX gp = g(integrate(model, q, dv));
-    const VectorX gm = g(integrate(model, q, -dv));
-    J.col(k) = (gp - gm) / (2.0 * kEps);
-  }
-  return J;
-}
-
-// Central differences of g in a vector space.
-MatrixX fdVector(const VectorX& x, const std::function<VectorX(const VectorX&)>& g) {
-  const VectorX g0 = g(x);
-  MatrixX J(g0.size(), x.size());
-  for (Eigen::Index k = 0; k < x.size(); ++k) {
-    VectorX xp = x, xm = x;
-    xp[k] += kEps;
-    xm[k] -= kEps;
-    J.col(k) = (g(xp) - g(xm)) / (2.0 * kEps);
-  }
-  return J;
-}
-
-// The test's external forces: point forces at the feet for ANYmal; for the other models a
-// point force at the last frame and a surface wrench at a frame on another body.
-std::vector<FrameForce> testForces(const Model& model) {
-  std::vector<FrameForce> forces;
-  if (model.hasFrame("LF_FOOT")) {
-    for (const char* foot : {"LF_FOOT", "LH_FOOT", "RF_FOOT", "RH_FOOT"}) {
-      forces.push_back({model.frameIndex(foot), ContactType::Point});
-    }
-    return forces;
-  }
-  const int last = static_cast<int>(model.frames.size()) - 1;
-  forces.push_back({last, ContactType::Point});
-  forces.push_back({model.frameIndex(model.body_names[std::max(1, model.nbodies / 2)]),
-                    ContactType::Surface});
-  return forces;
-}
 
 class RneaDerivatives : public ::testing::TestWithParam<std::string> {
  protected:
