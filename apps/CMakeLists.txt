@@ -3,6 +3,7 @@ find_package(nlohmann_json 3 REQUIRED)
 
 # The experiments and commands, as a library the tests link too.
 add_library(idmpc_apps STATIC
+  experiments/chain_problem.cpp
   experiments/swingup_experiment.cpp
   experiments/sweep_experiment.cpp
   sweep_command.cpp

@@ -9,10 +9,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include "experiments/chain_problem.hpp"
 #include "idmpc/error.hpp"
 #include "idmpc/mpc/nmpc_controller.hpp"
-#include "idmpc/ocp/forward_dynamics_ocp.hpp"
-#include "idmpc/ocp/inverse_dynamics_ocp.hpp"
 #include "idmpc/rbd/builders.hpp"
 #include "idmpc/sim/rigid_body_sim.hpp"
 
@@ -45,37 +44,8 @@ SweepCell runCell(const SweepSettings& s, int nj, int np, bool fd) {
   const Model model = buildChain(nj, np);
   VectorX qref = VectorX::Zero(model.nq);
   qref[0] = -M_PI;
-  CostSum stage, terminal;
-  auto q = std::make_shared<ConfigurationCost>(model, Weight::scaledIdentity(model.nq, s.Qq),
-                                               Reference(qref));
-  auto v = std::make_shared<QuadraticCost>(KnotVariable::Velocity,
-                                           Weight::scaledIdentity(model.nv, s.Qv));
-  stage.add("configuration", q);
-  stage.add("velocity", v);
-  if (!fd) {
-    stage.add("acceleration", std::make_shared<QuadraticCost>(
-                                  KnotVariable::Acceleration, Weight::scaledIdentity(model.nv, s.Qa)));
-  }
-  const int nu = fd ? model.nactuated() : model.nv;
-  stage.add("torque", std::make_shared<QuadraticCost>(KnotVariable::Torque,
-                                                      Weight::scaledIdentity(nu, s.R)));
-  terminal.add("configuration", q);
-  terminal.add("velocity", v);
-  const DerivativeMode mode =
-      s.derivatives_vjp ? DerivativeMode::VectorJacobian : DerivativeMode::FullMatrix;
-  std::unique_ptr<OcpProblem> ocp;
-  if (fd) {
-    ForwardDynamicsOcpSettings fs;
-    fs.N = s.N;
-    fs.acceleration_weight = Weight::scaledIdentity(model.nv, s.Qa);
-    fs.derivatives = mode;
-    ocp = std::make_unique<ForwardDynamicsOcp>(model, stage, terminal, fs);
-  } else {
-    InverseDynamicsOcpSettings is;
-    is.N = s.N;
-    is.derivatives = mode;
-    ocp = std::make_unique<InverseDynamicsOcp>(model, stage, terminal, is);
-  }
+  const std::unique_ptr<OcpProblem> ocp =
+      makeChainProblem(model, qref, {s.N, s.Qq, s.Qv, s.Qa, s.R, fd, s.derivatives_vjp});
   NmpcSettings ns;
   ns.solver.sampling_period = s.sampling_period;
   ns.solver.h = s.h;

@@ -9,6 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "experiments/chain_problem.hpp"
 #include "idmpc/error.hpp"
 #include "idmpc/mpc/nmpc_controller.hpp"
 #include "idmpc/ocp/forward_dynamics_ocp.hpp"
@@ -52,28 +53,6 @@ double percentile(std::vector<double> x, double p) {
   return k + 1 < x.size() ? x[k] * (1 - f) + x[k + 1] * f : x[k];
 }
 
-// Costs (38), (39): the same configuration and velocity terms in both; (39) adds the
-// acceleration (ID only; FD uses eq. 40) and torque terms.
-void buildCosts(const Model& model, const SwingUpSettings& s, bool fd, CostSum& stage,
-                CostSum& terminal) {
-  const VectorX qref = VectorX::Zero(model.nq);
-  auto q = std::make_shared<ConfigurationCost>(model, Weight::scaledIdentity(model.nq, s.Qq),
-                                               Reference(qref));
-  auto v = std::make_shared<QuadraticCost>(KnotVariable::Velocity,
-                                           Weight::scaledIdentity(model.nv, s.Qv));
-  stage.add("configuration", q);
-  stage.add("velocity", v);
-  if (!fd) {
-    stage.add("acceleration", std::make_shared<QuadraticCost>(
-                                  KnotVariable::Acceleration, Weight::scaledIdentity(model.nv, s.Qa)));
-  }
-  const int nu = fd ? model.nactuated() : model.nv;
-  stage.add("torque", std::make_shared<QuadraticCost>(KnotVariable::Torque,
-                                                      Weight::scaledIdentity(nu, s.R)));
-  terminal.add("configuration", q);
-  terminal.add("velocity", v);
-}
-
 }  // namespace
 
 SwingUpSummary runSwingUp(const SwingUpSettings& s, std::vector<SwingUpRow>* log,
@@ -82,24 +61,8 @@ SwingUpSummary runSwingUp(const SwingUpSettings& s, std::vector<SwingUpRow>* log
   if (!(s.duration > 0.0)) fail("swingup: duration must be > 0, got ", s.duration);
   const Model model = buildChain(4, 1);
   const bool fd = s.formulation != Formulation::InverseDynamics;
-  CostSum stage, terminal;
-  buildCosts(model, s, fd, stage, terminal);
-  const DerivativeMode mode =
-      s.derivatives_vjp ? DerivativeMode::VectorJacobian : DerivativeMode::FullMatrix;
-
-  std::unique_ptr<OcpProblem> ocp;
-  if (fd) {
-    ForwardDynamicsOcpSettings fs;
-    fs.N = s.N;
-    fs.acceleration_weight = Weight::scaledIdentity(model.nv, s.Qa);
-    fs.derivatives = mode;
-    ocp = std::make_unique<ForwardDynamicsOcp>(model, stage, terminal, fs);
-  } else {
-    InverseDynamicsOcpSettings is;
-    is.N = s.N;
-    is.derivatives = mode;
-    ocp = std::make_unique<InverseDynamicsOcp>(model, stage, terminal, is);
-  }
+  const std::unique_ptr<OcpProblem> ocp = makeChainProblem(
+      model, VectorX::Zero(model.nq), {s.N, s.Qq, s.Qv, s.Qa, s.R, fd, s.derivatives_vjp});
 
   NmpcSettings ns;
   ns.solver.sampling_period = s.sampling_period;

@@ -1,0 +1,42 @@
+#include "experiments/chain_problem.hpp"
+
+#include "idmpc/ocp/forward_dynamics_ocp.hpp"
+#include "idmpc/ocp/inverse_dynamics_ocp.hpp"
+
+namespace idmpc::apps {
+
+std::unique_ptr<OcpProblem> makeChainProblem(const Model& model, const VectorX& q_ref,
+                                             const ChainProblemSettings& s) {
+  const bool fd = s.forward_dynamics;
+  auto q = std::make_shared<ConfigurationCost>(model, Weight::scaledIdentity(model.nq, s.Qq),
+                                               Reference(q_ref));
+  auto v = std::make_shared<QuadraticCost>(KnotVariable::Velocity,
+                                           Weight::scaledIdentity(model.nv, s.Qv));
+  CostSum stage, terminal;
+  stage.add("configuration", q);
+  stage.add("velocity", v);
+  if (!fd) {
+    stage.add("acceleration", std::make_shared<QuadraticCost>(
+                                  KnotVariable::Acceleration, Weight::scaledIdentity(model.nv, s.Qa)));
+  }
+  const int nu = fd ? model.nactuated() : model.nv;
+  stage.add("torque", std::make_shared<QuadraticCost>(KnotVariable::Torque,
+                                                      Weight::scaledIdentity(nu, s.R)));
+  terminal.add("configuration", q);
+  terminal.add("velocity", v);
+  const DerivativeMode mode =
+      s.derivatives_vjp ? DerivativeMode::VectorJacobian : DerivativeMode::FullMatrix;
+  if (fd) {
+    ForwardDynamicsOcpSettings fs;
+    fs.N = s.N;
+    fs.acceleration_weight = Weight::scaledIdentity(model.nv, s.Qa);
+    fs.derivatives = mode;
+    return std::make_unique<ForwardDynamicsOcp>(model, stage, terminal, fs);
+  }
+  InverseDynamicsOcpSettings is;
+  is.N = s.N;
+  is.derivatives = mode;
+  return std::make_unique<InverseDynamicsOcp>(model, stage, terminal, is);
+}
+
+}  // namespace idmpc::apps

@@ -1,0 +1,25 @@
+#pragma once
+
+// The optimal control problem of the paper's chain experiments (sections 4.1 and 4.2): the
+// terminal cost (38) and stage cost (39) around q_ref, with the acceleration penalised
+// directly in the ID formulation and through eq. (40) in the FD one.
+
+#include <memory>
+
+#include "idmpc/ocp/ocp_problem.hpp"
+#include "idmpc/rbd/model.hpp"
+
+namespace idmpc::apps {
+
+struct ChainProblemSettings {
+  int N = 30;
+  double Qq = 1.0, Qv = 0.1, Qa = 0.005, R = 1e-4;
+  bool forward_dynamics = false;
+  bool derivatives_vjp = true;
+};
+
+/// The model must outlive the problem.
+std::unique_ptr<OcpProblem> makeChainProblem(const Model& model, const VectorX& q_ref,
+                                             const ChainProblemSettings& s);
+
+}  // namespace idmpc::apps
