@@ -29,6 +29,9 @@ void addTwistCommand(CLI::App& app) {
   cmd->add_option("--Tf", o->s.Tf, "final horizon length [s]")->capture_default_str();
   cmd->add_option("--alpha", o->s.alpha, "horizon growth rate [1/s]")->capture_default_str();
   cmd->add_option("--dt", o->s.sampling_period, "sampling period [s]")->capture_default_str();
+  cmd->add_option("--terminal-weight", o->s.terminal_weight,
+                  "terminal cost = the stage cost's q and v terms times this")
+      ->capture_default_str();
   cmd->add_option("--kv", o->s.k_v, "Baumgarte velocity gain")->capture_default_str();
   cmd->add_option("--kq", o->s.k_q, "Baumgarte position gain")->capture_default_str();
   cmd->add_option("--sim-dt", o->s.sim_timestep, "MuJoCo time step [s]")->capture_default_str();

@@ -25,8 +25,10 @@ namespace {
 
 const char* kFeet[4] = {"LF_FOOT", "LH_FOOT", "RF_FOOT", "RH_FOOT"};
 
+}  // namespace
+
 // Table 3's joint references, by name.
-VectorX standing(const Model& model, double height) {
+VectorX twistStandingConfiguration(const Model& model, double height) {
   VectorX q = neutralConfiguration(model);
   q[2] = height;
   const std::pair<const char*, double> joints[] = {
@@ -36,6 +38,8 @@ VectorX standing(const Model& model, double height) {
   for (const auto& [name, value] : joints) q[model.joints[model.jointIndex(name)].idx_q] = value;
   return q;
 }
+
+namespace {
 
 double yawOf(const VectorX& q) {
   const Quat quat(q[6], q[3], q[4], q[5]);
@@ -58,6 +62,78 @@ double yawReference(const TwistSettings& s, double t, double* rate) {
   return on ? s.yaw_amplitude * std::sin(w * (t - s.t1)) : 0.0;
 }
 
+TwistProblem makeTwistProblem(const Model& model, const TwistSettings& s, const VectorX& q0) {
+  const int nq = model.nq, nv = model.nv;
+  TwistProblem problem;
+  // The contact references: the feet where they are at q0.
+  Data data(model);
+  forwardKinematics(model, data, q0);
+  updateFramePlacements(model, data);
+  InverseDynamicsOcpSettings os;
+  os.N = s.N;
+  os.baumgarte = {s.k_v, s.k_q};
+  os.derivatives = s.derivatives_vjp ? DerivativeMode::VectorJacobian : DerivativeMode::FullMatrix;
+  os.threads = s.threads;
+  for (const char* foot : kFeet) {
+    Contact c;
+    c.frame = foot;
+    c.p_ref = data.oMf[model.frameIndex(foot)].p;
+    problem.feet.push_back(c.p_ref);
+    os.contacts.push_back(c);
+  }
+
+  // Costs (44) with Table 3.
+  const VectorX qref0 = twistStandingConfiguration(model, s.base_height);
+  const TwistSettings settings = s;
+  const Reference qref = Reference::function(nq, [qref0, settings](double t, Eigen::Ref<VectorX> out) {
+    out = qref0;
+    const double th = yawReference(settings, t);
+    out[5] = std::sin(0.5 * th);
+    out[6] = std::cos(0.5 * th);
+  });
+  const Reference vref = Reference::function(nv, [settings, nv](double t, Eigen::Ref<VectorX> out) {
+    out.setZero();
+    double rate = 0.0;
+    yawReference(settings, t, &rate);
+    out[5] = rate;
+  });
+  VectorX qw = VectorX::Constant(nq, 0.1);
+  qw.head<7>() << 1, 1, 10, 100, 100, 100, 100;
+  VectorX vw = VectorX::Constant(nv, 0.1);
+  vw.head<6>().setConstant(10.0);
+  VectorX aw = VectorX::Constant(nv, 0.01);
+  aw.head<6>().setConstant(0.1);
+  CostSum stage, terminal;
+  stage.add("configuration", std::make_shared<ConfigurationCost>(model, Weight::diagonal(qw), qref));
+  stage.add("velocity", std::make_shared<QuadraticCost>(KnotVariable::Velocity, Weight::diagonal(vw), vref));
+  stage.add("acceleration", std::make_shared<QuadraticCost>(KnotVariable::Acceleration, Weight::diagonal(aw)));
+  // Table 3 prints Q_u = 1e-4 I_16; u has nv = 18 entries here.
+  stage.add("torque", std::make_shared<QuadraticCost>(KnotVariable::Torque, Weight::scaledIdentity(nv, 1e-4)));
+  stage.add("force", std::make_shared<QuadraticCost>(KnotVariable::Force, Weight::scaledIdentity(12, 1e-4)));
+  terminal.add("configuration", std::make_shared<ConfigurationCost>(
+                                    model, Weight::diagonal(s.terminal_weight * qw), qref));
+  terminal.add("velocity", std::make_shared<QuadraticCost>(
+                               KnotVariable::Velocity, Weight::diagonal(s.terminal_weight * vw), vref));
+  problem.ocp = std::make_unique<InverseDynamicsOcp>(model, stage, terminal, os);
+
+  problem.solver.sampling_period = s.sampling_period;
+  problem.solver.h = s.h;
+  problem.solver.kmax = s.kmax;
+  problem.solver.Tf = s.Tf;
+  problem.solver.alpha = s.alpha;
+  problem.solver.newton_max_iterations = 20;
+  problem.solver.newton_tolerance = 1e-6;
+
+  // Initial guess: at rest, a quarter of the weight on each foot.
+  const StageLayout& L = problem.ocp->layout();
+  problem.U0 = VectorX::Zero(problem.ocp->dimU());
+  const double fz = model.totalMass() * -model.gravity.z() / 4.0;
+  for (int i = 0; i < s.N; ++i) {
+    for (int c = 0; c < 4; ++c) problem.U0[i * L.size + L.f + 3 * c + 2] = fz;
+  }
+  return problem;
+}
+
 TwistSummary runTwist(const TwistSettings& s, std::vector<TwistRow>* log, std::ostream* progress,
                       const std::string& snapshot_dir) {
   const Model model = loadModel("anymal");
@@ -65,7 +141,7 @@ TwistSummary runTwist(const TwistSettings& s, std::vector<TwistRow>* log, std::o
   MujocoSim sim(model, modelDirectory() + "/anymal/anymal.xml", s.sim_timestep);
 
   // Start at rest in the standing reference, the foot spheres touching the floor.
-  VectorX q0 = standing(model, s.base_height);
+  VectorX q0 = twistStandingConfiguration(model, s.base_height);
   const VectorX v0 = VectorX::Zero(nv);
   sim.reset(q0, v0);
   q0[2] -= sim.lowestCollisionPoint();
@@ -92,75 +168,14 @@ TwistSummary runTwist(const TwistSettings& s, std::vector<TwistRow>* log, std::o
     sim.reset(q0, v0);
   }
 
-  // The contact references: the feet where they start.
+  TwistProblem problem = makeTwistProblem(model, s, q0);
+  InverseDynamicsOcp& ocp = *problem.ocp;
+  const std::vector<Vec3>& foot0 = problem.feet;
   Data data(model);
-  forwardKinematics(model, data, q0);
-  updateFramePlacements(model, data);
-  InverseDynamicsOcpSettings os;
-  os.N = s.N;
-  os.baumgarte = {s.k_v, s.k_q};
-  os.derivatives = s.derivatives_vjp ? DerivativeMode::VectorJacobian : DerivativeMode::FullMatrix;
-  os.threads = s.threads;
-  std::vector<Vec3> foot0;
-  for (const char* foot : kFeet) {
-    Contact c;
-    c.frame = foot;
-    c.p_ref = data.oMf[model.frameIndex(foot)].p;
-    foot0.push_back(c.p_ref);
-    os.contacts.push_back(c);
-  }
-
-  // Costs (44) with Table 3.
-  const VectorX qref0 = standing(model, s.base_height);
-  const TwistSettings settings = s;
-  const Reference qref = Reference::function(nq, [qref0, settings](double t, Eigen::Ref<VectorX> out) {
-    out = qref0;
-    const double th = yawReference(settings, t);
-    out[5] = std::sin(0.5 * th);
-    out[6] = std::cos(0.5 * th);
-  });
-  const Reference vref = Reference::function(nv, [settings, nv](double t, Eigen::Ref<VectorX> out) {
-    out.setZero();
-    double rate = 0.0;
-    yawReference(settings, t, &rate);
-    out[5] = rate;
-  });
-  VectorX qw = VectorX::Constant(nq, 0.1);
-  qw.head<7>() << 1, 1, 10, 100, 100, 100, 100;
-  VectorX vw = VectorX::Constant(nv, 0.1);
-  vw.head<6>().setConstant(10.0);
-  VectorX aw = VectorX::Constant(nv, 0.01);
-  aw.head<6>().setConstant(0.1);
-  auto qcost = std::make_shared<ConfigurationCost>(model, Weight::diagonal(qw), qref);
-  auto vcost = std::make_shared<QuadraticCost>(KnotVariable::Velocity, Weight::diagonal(vw), vref);
-  CostSum stage, terminal;
-  stage.add("configuration", qcost);
-  stage.add("velocity", vcost);
-  stage.add("acceleration", std::make_shared<QuadraticCost>(KnotVariable::Acceleration, Weight::diagonal(aw)));
-  // Table 3 prints Q_u = 1e-4 I_16; u has nv = 18 entries here.
-  stage.add("torque", std::make_shared<QuadraticCost>(KnotVariable::Torque, Weight::scaledIdentity(nv, 1e-4)));
-  stage.add("force", std::make_shared<QuadraticCost>(KnotVariable::Force, Weight::scaledIdentity(12, 1e-4)));
-  terminal.add("configuration", qcost);
-  terminal.add("velocity", vcost);
-  InverseDynamicsOcp ocp(model, stage, terminal, os);
-
   NmpcSettings ns;
-  ns.solver.sampling_period = s.sampling_period;
-  ns.solver.h = s.h;
-  ns.solver.kmax = s.kmax;
-  ns.solver.Tf = s.Tf;
-  ns.solver.alpha = s.alpha;
-  ns.solver.newton_max_iterations = 20;
-  ns.solver.newton_tolerance = 1e-6;
+  ns.solver = problem.solver;
   NmpcController controller(ocp, nq, nv, ns);
-
-  // Initial guess: at rest, a quarter of the weight on each foot.
-  const StageLayout& L = ocp.layout();
-  VectorX U0 = VectorX::Zero(ocp.dimU());
-  const double fz = model.totalMass() * -model.gravity.z() / 4.0;
-  for (int i = 0; i < s.N; ++i) {
-    for (int c = 0; c < 4; ++c) U0[i * L.size + L.f + 3 * c + 2] = fz;
-  }
+  const VectorX& U0 = problem.U0;
   const SolverStatus init = controller.initialize(0.0, q0, v0, U0);
   if (progress) {
     *progress << "twist: Newton-GMRES initialisation: " << solverStatusName(init) << ", ||F|| = "
@@ -212,8 +227,11 @@ TwistSummary runTwist(const TwistSettings& s, std::vector<TwistRow>* log, std::o
       summary.yaw_amplitude_rad = std::max(summary.yaw_amplitude_rad, std::abs(yaw));
     }
     if (log) {
+      const double T = controller.solver().horizon(t);
       log->push_back({t, q.head<3>(), q.segment<4>(3), yaw, yaw_ref, norms.total, norms.baumgarte,
-                      norms.without_baumgarte, psi, out.update_ms, slip, status});
+                      norms.without_baumgarte, psi, out.update_ms,
+                      controller.solver().lastGmresRelativeResidual(), yawOf(ocp.q(s.N)),
+                      yawReference(s, t + T), slip, status});
     }
     if (progress && (k + 1) % 200 == 0) {
       *progress << "twist: t = " << std::fixed << std::setprecision(2) << t + s.sampling_period
@@ -264,7 +282,8 @@ void writeTwist(const std::string& dir, const TwistSettings& s, const TwistSumma
     std::ofstream csv(dir + "/log.csv");
     if (!csv) fail("twist: cannot write ", dir, "/log.csv");
     csv << "t,x,y,z,qx,qy,qz,qw,yaw,yaw_ref,qz_ref,qw_ref,residual_norm,residual_baumgarte,"
-           "residual_without_baumgarte,contact_error,update_ms,max_slip,status\n";
+           "residual_without_baumgarte,contact_error,update_ms,gmres_relres,plan_yaw_end,"
+           "plan_yaw_end_ref,max_slip,status\n";
     csv << std::setprecision(9);
     for (const TwistRow& row : log) {
       csv << row.t << "," << row.base_pos.x() << "," << row.base_pos.y() << "," << row.base_pos.z()
@@ -272,7 +291,8 @@ void writeTwist(const std::string& dir, const TwistSettings& s, const TwistSumma
           << row.base_quat[3] << "," << row.yaw << "," << row.yaw_ref << ","
           << std::sin(0.5 * row.yaw_ref) << "," << std::cos(0.5 * row.yaw_ref) << ","
           << row.residual << "," << row.residual_baumgarte << "," << row.residual_without_baumgarte
-          << "," << row.contact_error << "," << row.update_ms << "," << row.max_slip << ","
+          << "," << row.contact_error << "," << row.update_ms << "," << row.gmres_relres << ","
+          << row.plan_yaw_end << "," << row.plan_yaw_end_ref << "," << row.max_slip << ","
           << row.status << "\n";
     }
   }
@@ -294,6 +314,7 @@ void writeTwist(const std::string& dir, const TwistSettings& s, const TwistSumma
   j["status"] = r.status;
   j["settings"] = {{"N", s.N},          {"kmax", s.kmax},        {"Tf", s.Tf},
                    {"alpha", s.alpha},  {"sampling_period", s.sampling_period},
+                   {"terminal_weight", s.terminal_weight},
                    {"k_v", s.k_v},      {"k_q", s.k_q},          {"sim_timestep", s.sim_timestep},
                    {"duration", s.duration}, {"threads", s.threads},
                    {"derivatives", s.derivatives_vjp ? "vjp" : "matrix"}};

@@ -140,15 +140,44 @@ void framePointVjp(const Model& model,
                    Eigen::Ref<VectorX> out_dq,
                    Eigen::Ref<VectorX> out_dv,
                    Eigen::Ref<VectorX> out_da) {
+  // The rows of framePointDerivatives, paired with w, written as S_c . G + D_c . G1 +
+  // Aq_c . G2 (+ E_c . G2 for the velocity rows), with the columns of pointColumn: D_c =
+  // v_lambda x S_c, Aq_c = a_lambda x S_c + v_lambda x D_c, E_c = (v_k + v_lambda) x S_c. For
+  // a 3-vector u let P(u) = (u, p x u), so that u . (S.v + S.w x p) = S . P(u); with
+  // P = P(w), w1 = w x V.w and Fn = (0, pdot x w):
+  //   w . jp = S . P
+  //   w . dpdot/dq = S . (V x* P + P(w1)) + D . P
+  //   w . dpddot/dq = S . Q + D . K + Aq . P,   w . dpddot/dv = S . K + E . P
+  //   K = V x* P + Fn + P(w1),
+  //   Q = A x* P + P(w x A.w) + V x* (Fn + P(w1)) + P(w1 x V.w).
+  // Then y . (x cross S) = -(x x* y) . S turns each column into S_c paired with a force of
+  // the body, so the products cost a few cross products per body on the path.
   const PointState s = pointState(model, data, frame);
+  auto atPoint = [&s](const Vec3& u) { return Force(u, s.p.cross(u)); };
+  const Force P = atPoint(w);
+  const Vec3 w1 = w.cross(s.V.w);
+  const Force Pw1 = atPoint(w1);
+  const Force Fn(Vec3::Zero(), s.pdot.cross(w));
+  const Force K = crossDual(s.V, P) + Fn + Pw1;
+  const Force Q = crossDual(s.A, P) + atPoint(w.cross(s.A.w)) + crossDual(s.V, Fn + Pw1) +
+                  atPoint(w1.cross(s.V.w));
+  const Force g0 = P * cp + (K - Fn) * cv + Q * ca;  // pairs with S
+  const Force g1 = P * cv + K * ca;                  // pairs with D (and S in the v rows)
+  const Force g2 = P * ca;                           // pairs with Aq, E (and S in the a rows)
+  const Motion zero;
   for (int b = model.frames[frame].body; b > 0; b = model.parents[b]) {
+    const int p = model.parents[b];
+    const Motion& vp = p > 0 ? data.ov[p] : zero;
+    const Motion& ap = p > 0 ? data.oa[p] : zero;
+    const Force vp_g2 = crossDual(vp, g2);
+    const Force gq = g0 - crossDual(vp, g1) - crossDual(ap, g2) + crossDual(vp, vp_g2);
+    const Force gv = g1 - crossDual(data.ov[b], g2) - vp_g2;
     const JointModel& j = model.joints[b];
     for (int c = j.idx_v; c < j.idx_v + j.nv; ++c) {
-      const PointColumn col = pointColumn(data, s, c);
-      const double wj = w.dot(col.jp);
-      out_dq[c] += cp * wj + cv * w.dot(col.dpdot_dq) + ca * w.dot(col.dpddot_dq);
-      out_dv[c] += cv * wj + ca * w.dot(col.dpddot_dv);
-      out_da[c] += ca * wj;
+      const Motion S(data.J.col(c));
+      out_dq[c] += gq.dot(S);
+      out_dv[c] += gv.dot(S);
+      out_da[c] += g2.dot(S);
     }
   }
 }

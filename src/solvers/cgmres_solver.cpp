@@ -42,14 +42,13 @@ CGmresSolver::CGmresSolver(OcpProblem& ocp, CGmresSettings settings)
     : ocp_(ocp),
       settings_(checked(settings, ocp.dimU())),
       n_(ocp.dimU()),
-      gmres_(n_, settings_.kmax),
-      newton_gmres_(n_, settings_.newton_kmax),
+      gmres_(n_, settings_.kmax, settings_.orthogonalization),
+      newton_gmres_(n_, settings_.newton_kmax, settings_.orthogonalization),
       U_(VectorX::Zero(n_)),
       Udot_(VectorX::Zero(n_)),
       U_backup_(VectorX::Zero(n_)),
       F_(VectorX::Zero(n_)),
       Fxh_(VectorX::Zero(n_)),
-      Fuh_(VectorX::Zero(n_)),
       b_(VectorX::Zero(n_)),
       Utmp_(VectorX::Zero(n_)),
       xh_(VectorX::Zero(ocp.dimX())),
@@ -115,14 +114,13 @@ SolverStatus CGmresSolver::update(double t, const VectorX& x) {
   const double T = horizon(t);
   const double Th = horizon(t + h);
   U_backup_ = U_;
-  // F(U, x, t), F(U, x + h xdot, t + h), F(U + h Udot, x + h xdot, t + h).
+  // F(U, x, t) and F(U, x + h xdot, t + h); GMRES evaluates F(U + h Udot, x + h xdot, t + h)
+  // itself, for its initial residual.
   ocp_.residual(t, x, T, U_, F_);
   residual_norm_ = F_.norm();
   ocp_.predictState(x, U_, h, xh_);
   ocp_.residual(t + h, xh_, Th, U_, Fxh_);
-  Utmp_ = U_ + h * Udot_;
-  ocp_.residual(t + h, xh_, Th, Utmp_, Fuh_);
-  if (!std::isfinite(residual_norm_) || !finite(Fxh_) || !finite(Fuh_)) {
+  if (!std::isfinite(residual_norm_) || !finite(Fxh_)) {
     return SolverStatus::NonFinite;
   }
   // b - A Udot_prev = -zeta F - (Fuh - F) / h; GMRES solves from Udot_prev with
@@ -136,6 +134,8 @@ SolverStatus CGmresSolver::update(double t, const VectorX& x) {
         out = (Ftmp_ - Fxh_) / h;
       },
       b_, Udot_, res);
+  const double bnorm = b_.norm();
+  last_gmres_relres_ = bnorm > 0.0 ? res / bnorm : 0.0;
   if (!finite(Udot_)) {
     Udot_.setZero();
     return SolverStatus::NonFinite;

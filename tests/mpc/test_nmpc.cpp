@@ -88,15 +88,43 @@ TEST(NmpcController, NonFiniteStateGivesSafeTorqueAndStatus) {
 
 TEST(Gmres, SolvesSmallSystemsExactlyWithFullKrylovSpace) {
   std::mt19937 rng(71);
-  for (int n : {1, 5, 20}) {
-    const MatrixX A = MatrixX::Identity(n, n) * 3.0 + randomVector(n * n, rng).reshaped(n, n);
-    const VectorX b = randomVector(n, rng);
-    Gmres gmres(n, n);
-    VectorX x = randomVector(n, rng);  // any initial guess
-    double res = 0.0;
-    gmres.solve([&](const Eigen::Ref<const VectorX>& v, VectorX& out) { out = A * v; }, b, x, res);
-    EXPECT_LT((A * x - b).norm(), 1e-9 * (1.0 + b.norm())) << n;
-    EXPECT_LT(res, 1e-9 * (1.0 + b.norm()));
+  for (Orthogonalization o : {Orthogonalization::Modified, Orthogonalization::ClassicalTwice}) {
+    for (int n : {1, 5, 20, 37}) {
+      const MatrixX A = MatrixX::Identity(n, n) * 3.0 + randomVector(n * n, rng).reshaped(n, n);
+      const VectorX b = randomVector(n, rng);
+      Gmres gmres(n, n, o);
+      VectorX x = randomVector(n, rng);  // any initial guess
+      double res = 0.0;
+      gmres.solve([&](const Eigen::Ref<const VectorX>& v, VectorX& out) { out = A * v; }, b, x, res);
+      EXPECT_LT((A * x - b).norm(), 1e-9 * (1.0 + b.norm())) << n;
+      EXPECT_LT(res, 1e-9 * (1.0 + b.norm()));
+    }
+  }
+}
+
+// Both orthogonalisations minimise ||b - A x|| over the same Krylov space: on an
+// ill-conditioned non-symmetric system (singular values 1 .. 1e-6) with fewer steps than
+// unknowns they agree, and the residual they report is the true one.
+TEST(Gmres, OrthogonalisationsAgreeOnIllConditionedSystems) {
+  std::mt19937 rng(72);
+  const int n = 150;
+  const MatrixX Q1 = Eigen::HouseholderQR<MatrixX>(randomVector(n * n, rng).reshaped(n, n)).householderQ();
+  const MatrixX Q2 = Eigen::HouseholderQR<MatrixX>(randomVector(n * n, rng).reshaped(n, n)).householderQ();
+  VectorX s(n);
+  for (int i = 0; i < n; ++i) s[i] = std::pow(10.0, -6.0 * i / (n - 1));
+  const MatrixX A = Q1 * s.asDiagonal() * Q2.transpose();
+  const VectorX b = randomVector(n, rng);
+  const VectorX x0 = randomVector(n, rng);
+  for (int k : {10, 60, 120}) {
+    VectorX xm = x0, xc = x0;
+    double rm = 0.0, rc = 0.0;
+    auto apply = [&](const Eigen::Ref<const VectorX>& v, VectorX& out) { out = A * v; };
+    Gmres(n, k, Orthogonalization::Modified).solve(apply, b, xm, rm);
+    Gmres(n, k, Orthogonalization::ClassicalTwice).solve(apply, b, xc, rc);
+    EXPECT_NEAR(rm, (b - A * xm).norm(), 1e-8 * b.norm()) << k;
+    EXPECT_NEAR(rc, (b - A * xc).norm(), 1e-8 * b.norm()) << k;
+    EXPECT_NEAR(rm, rc, 1e-8 * b.norm()) << k;
+    EXPECT_LT(rm, (b - A * x0).norm()) << k;
   }
 }
 

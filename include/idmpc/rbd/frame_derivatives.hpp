@@ -33,7 +33,7 @@ void framePointDerivatives(const Model& model,
 
 /// Accumulates the vector-Jacobian products of cp p + cv pdot + ca pddot (a Baumgarte
 /// combination) with w (3): out_dq += w^T d(.)/dq, out_dv += w^T d(.)/dv, out_da += ...,
-/// in O(depth of the frame).
+/// in O(depth of the frame), a few cross products per body on the path.
 void framePointVjp(const Model& model,
                    const Data& data,
                    int frame,

@@ -3,8 +3,8 @@
 // The continuation/GMRES method (Ohtsuka, 2004) for NMPC. It tracks the solution U(t) of
 // F(U, x, t) = 0 by solving, at every sampling time,
 //   F_U Udot = -F_x xdot - F_t - zeta F                          (35)
-// with forward differences of step h for the products (three residual evaluations plus one
-// per GMRES step), warm-started from the previous Udot, and then U += Udot dt (36). The
+// with forward differences of step h for the products (two residual evaluations, one for the
+// warm start and one per GMRES step), warm-started from the previous Udot, and then U += Udot dt (36). The
 // horizon grows smoothly as T(t) = Tf (1 - exp(-alpha t)) (37). The solver sees only F and
 // sizes (OcpProblem).
 
@@ -20,6 +20,7 @@ struct CGmresSettings {
   int kmax = 5;                   // GMRES iterations per update
   double Tf = 1.0;                // final horizon length, s
   double alpha = 1.0;             // horizon growth rate, 1/s (0: fixed horizon Tf)
+  Orthogonalization orthogonalization = Orthogonalization::Modified;  // of the Krylov basis
   // Newton-GMRES initialisation.
   int newton_max_iterations = 50;
   double newton_tolerance = 1e-8;
@@ -60,6 +61,8 @@ class CGmresSolver {
   /// The residual vector of the last update (at its start).
   const VectorX& residual() const { return F_; }
   int lastGmresIterations() const { return last_iterations_; }
+  /// ||b - A Udot|| / ||b|| of the last update's GMRES solve (how well Udot satisfies (35)).
+  double lastGmresRelativeResidual() const { return last_gmres_relres_; }
   bool initialized() const { return initialized_; }
 
  private:
@@ -69,9 +72,10 @@ class CGmresSolver {
   bool initialized_ = false;
   Gmres gmres_;
   Gmres newton_gmres_;
-  VectorX U_, Udot_, U_backup_, F_, Fxh_, Fuh_, b_, Utmp_, xh_, Ftmp_, dU_;
+  VectorX U_, Udot_, U_backup_, F_, Fxh_, b_, Utmp_, xh_, Ftmp_, dU_;
   double residual_norm_ = 0.0;
   int last_iterations_ = 0;
+  double last_gmres_relres_ = 0.0;
 };
 
 }  // namespace idmpc

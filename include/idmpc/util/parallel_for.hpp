@@ -3,7 +3,8 @@
 // A fixed team of worker threads for short, regular parallel loops (the stage evaluations of
 // one residual, some 10-100 us each): the caller takes part, the workers spin briefly on an
 // atomic generation counter and then yield, so starting a loop costs about a microsecond.
-// Work item k goes to thread k % threads (thread 0 is the caller).
+// Thread w takes the contiguous block of items [w n / threads, (w + 1) n / threads) (thread 0
+// is the caller): neighbouring items, whose outputs often share cache lines, stay on one core.
 
 #include <atomic>
 #include <functional>
@@ -39,7 +40,7 @@ class ParallelFor {
     n_ = n;
     pending_.store(threads_ - 1, std::memory_order_release);
     generation_.fetch_add(1, std::memory_order_acq_rel);
-    for (int k = 0; k < n; k += threads_) fn(k, 0);
+    for (int k = begin(0), e = begin(1); k < e; ++k) fn(k, 0);
     int spins = 0;
     while (pending_.load(std::memory_order_acquire) != 0) {
       // Yield when the workers are late: on a busy machine they may not be running.
@@ -52,6 +53,8 @@ class ParallelFor {
   }
 
  private:
+  int begin(int w) const { return static_cast<int>(static_cast<long>(w) * n_ / threads_); }
+
   static void spinPause() {
 #if defined(__x86_64__) || defined(__i386__)
     __builtin_ia32_pause();
@@ -72,7 +75,7 @@ class ParallelFor {
       }
       seen = g;
       if (stop_.load(std::memory_order_acquire)) return;
-      for (int k = w; k < n_; k += threads_) (*fn_)(k, w);
+      for (int k = begin(w), e = begin(w + 1); k < e; ++k) (*fn_)(k, w);
       pending_.fetch_sub(1, std::memory_order_acq_rel);
     }
   }
