@@ -68,6 +68,11 @@ InverseDynamicsOcp::InverseDynamicsOcp(const Model& model,
   psi_.assign(N_, VectorX::Zero(nc_));
   C_.assign(N_, VectorX::Zero(m_));
   g_.assign(N_, KnotGradient(nv, nv, nc_));
+  tangent_maps_.resize(N_);
+  for (int i = 0; i < N_; ++i) {  // size the blocks now: residual() does not allocate
+    computeDifferenceTangentMaps(model, neutralConfiguration(model), neutralConfiguration(model),
+                                 tangent_maps_[i]);
+  }
   terminal_g_ = KnotGradient(nv, nv, nc_);
   lambda_ = gamma_ = next_lambda_ = tmp_nv_ = VectorX::Zero(nv);
   applied_ = VectorX::Zero(nv);
@@ -230,6 +235,9 @@ void InverseDynamicsOcp::evaluateStage(int i, double ti, const VectorX& U, Works
     if (nc_ > 0) g.f.noalias() += w.dtau_df.transpose() * beta;
   }
   if (nc_ > 0) contactTerms(i, U, w);
+  // The costate recursion's products over the interval (q_i, q_{i+1}), here where the stages
+  // run in parallel rather than in the sequential recursion.
+  computeDifferenceTangentMaps(model_, q_[i], q_[i + 1], tangent_maps_[i]);
 }
 
 void InverseDynamicsOcp::residual(double t, const VectorX& x, double horizon, const VectorX& U,
@@ -247,7 +255,7 @@ void InverseDynamicsOcp::residual(double t, const VectorX& x, double horizon, co
   terminal_g_.setZero();
   const KnotPoint xN{t + horizon, q_[N_], v_[N_], empty_, empty_, empty_};
   terminal_cost_.addGradient(xN, terminal_g_);
-  dDifferenceDq1InverseTransposeTimes(model_, q_[N_ - 1], q_[N_], terminal_g_.q, lambda_);
+  applyDq1InverseTranspose(model_, tangent_maps_[N_ - 1], terminal_g_.q, lambda_);
   gamma_ = terminal_g_.v;
 
   F.resize(dimU());
@@ -264,9 +272,9 @@ void InverseDynamicsOcp::residual(double t, const VectorX& x, double horizon, co
     // gamma_i = gamma_{i+1} + dtau (lambda_{i+1} + g_v);
     // lambda_i = Dp(q_i, q_{i-1})^-T [ -Dm(q_{i+1}, q_i)^T lambda_{i+1} + dtau g_q ].
     gamma_ += dtau * (lambda_ + g.v);
-    dDifferenceDq0TransposeTimes(model_, q_[i], q_[i + 1], lambda_, tmp_nv_);
+    applyDq0Transpose(model_, tangent_maps_[i], lambda_, tmp_nv_);
     tmp_nv_ = dtau * g.q - tmp_nv_;
-    dDifferenceDq1InverseTransposeTimes(model_, q_[i - 1], q_[i], tmp_nv_, lambda_);
+    applyDq1InverseTranspose(model_, tangent_maps_[i - 1], tmp_nv_, lambda_);
   }
 }
 

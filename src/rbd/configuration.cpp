@@ -223,4 +223,48 @@ void dDifferenceDq0TransposeTimes(const Model& model,
   }
 }
 
+void computeDifferenceTangentMaps(const Model& model, ConstVecRef q0, ConstVecRef q1,
+                                  DifferenceTangentMaps& maps) {
+  size_t k = 0;
+  for (int i = 1; i < model.nbodies; ++i) {
+    const JointModel& j = model.joints[i];
+    if (j.kind != JointKind::FreeFlyer) continue;
+    if (maps.dm_t.size() <= k) {  // sized once: the same maps object serves many intervals
+      maps.dm_t.resize(k + 1);
+      maps.dp_inv_t.resize(k + 1);
+    }
+    const Motion nu = freeFlyerDifference(q0, q1, j.idx_q);
+    maps.dm_t[k] = -Jlog6(-nu).transpose();
+    maps.dp_inv_t[k] = Jexp6(nu).transpose();
+    ++k;
+  }
+}
+
+namespace {
+template <typename Blocks>
+void applyBlocks(const Model& model, const Blocks& blocks, double scalar, ConstVecRef x,
+                 Eigen::Ref<VectorX> out) {
+  size_t k = 0;
+  for (int i = 1; i < model.nbodies; ++i) {
+    const JointModel& j = model.joints[i];
+    if (j.kind != JointKind::FreeFlyer) {
+      out[j.idx_v] = scalar * x[j.idx_v];
+      continue;
+    }
+    const Vec6 xi = x.segment<6>(j.idx_v);
+    out.segment<6>(j.idx_v).noalias() = blocks[k++] * xi;
+  }
+}
+}  // namespace
+
+void applyDq0Transpose(const Model& model, const DifferenceTangentMaps& maps, ConstVecRef x,
+                       Eigen::Ref<VectorX> out) {
+  applyBlocks(model, maps.dm_t, -1.0, x, out);
+}
+
+void applyDq1InverseTranspose(const Model& model, const DifferenceTangentMaps& maps,
+                              ConstVecRef x, Eigen::Ref<VectorX> out) {
+  applyBlocks(model, maps.dp_inv_t, 1.0, x, out);
+}
+
 }  // namespace idmpc

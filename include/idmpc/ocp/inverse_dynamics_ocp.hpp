@@ -15,6 +15,7 @@
 #include "idmpc/ocp/constraints.hpp"
 #include "idmpc/ocp/cost.hpp"
 #include "idmpc/ocp/ocp_problem.hpp"
+#include "idmpc/rbd/configuration.hpp"
 #include "idmpc/rbd/data.hpp"
 #include "idmpc/rbd/model.hpp"
 #include "idmpc/util/parallel_for.hpp"
@@ -127,6 +128,7 @@ class InverseDynamicsOcp : public OcpProblem {
   std::vector<FrameForce> forces_;
   std::vector<int> contact_frames_;
   std::vector<std::unique_ptr<Workspace>> ws_;
+  std::vector<DifferenceTangentMaps> tangent_maps_;  // interval i = (q_i, q_{i+1})
   std::unique_ptr<ParallelFor> pool_;
 
   // Per knot.

@@ -2,6 +2,7 @@
 
 #include <cstdint>
 #include <random>
+#include <vector>
 
 #include "idmpc/rbd/kinematics.hpp"
 #include "idmpc/rbd/model.hpp"
@@ -71,5 +72,19 @@ void dDifferenceDq0TransposeTimes(const Model& model,
                                   ConstVecRef q1,
                                   ConstVecRef x,
                                   Eigen::Ref<VectorX> out);
+
+/// Dm^T and Dp^-T of one interval (q0, q1), computed once and applied many times (the
+/// costate recursion applies them after stage evaluations that can run in parallel): the
+/// 6x6 blocks of the free-flyer joints, in joint order; the other joints' blocks are -1 and 1.
+struct DifferenceTangentMaps {
+  std::vector<Mat6> dm_t, dp_inv_t;
+};
+void computeDifferenceTangentMaps(const Model& model, ConstVecRef q0, ConstVecRef q1,
+                                  DifferenceTangentMaps& maps);
+/// out = Dm^T x and out = Dp^-T x with the maps of an interval (x, out: nv; may alias).
+void applyDq0Transpose(const Model& model, const DifferenceTangentMaps& maps, ConstVecRef x,
+                       Eigen::Ref<VectorX> out);
+void applyDq1InverseTranspose(const Model& model, const DifferenceTangentMaps& maps,
+                              ConstVecRef x, Eigen::Ref<VectorX> out);
 
 }  // namespace idmpc
