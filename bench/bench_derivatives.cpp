@@ -166,6 +166,24 @@ void BM_rnea_vjp_feet(benchmark::State& state, const std::string& name) {
     benchmark::DoNotOptimize(wdf.data());
   });
 }
+// The inverse-dynamics OCP's stage kernel with feet: tau first, then the products, plus the
+// world motions the contact terms read (computeRneaLocal, worldMotionsFromLocal,
+// rneaVjpLocalAfterRnea), to set beside rnea_vjp_feet (the world pass and its products).
+void BM_rnea_two_step_feet(benchmark::State& state, const std::string& name) {
+  const Extras& ex = extras(name);
+  const int nv = inputs(name).model.nv;
+  VectorX wdq(nv), wdv(nv), wda(nv), wdf(idmpc::totalDim(ex.forces));
+  runIdmpc(state, name, [&](const Inputs& in, idmpc::Data& d, int k) {
+    idmpc::computeRneaLocal(in.model, d, in.q[k], in.v[k], in.a[k], ex.forces, ex.f[k]);
+    idmpc::worldMotionsFromLocal(in.model, d);
+    idmpc::rneaVjpLocalAfterRnea(in.model, d, in.v[k], in.a[k], ex.forces, ex.f[k], ex.w[k], wdq,
+                                 wdv, wda, wdf);
+    benchmark::DoNotOptimize(wdq.data());
+    benchmark::DoNotOptimize(wdv.data());
+    benchmark::DoNotOptimize(wda.data());
+    benchmark::DoNotOptimize(wdf.data());
+  });
+}
 
 // rneaVjp alone, on the world pass of one fixed state done before the loop (w still cycles).
 void BM_rnea_vjp_only(benchmark::State& state, const std::string& name) {
@@ -455,6 +473,7 @@ int registerAll() {
     if (feet) reg("aba_derivatives_feet", BM_aba_derivatives_feet);
     reg("rnea_vjp", BM_rnea_vjp);
     if (feet) reg("rnea_vjp_feet", BM_rnea_vjp_feet);
+    if (feet) reg("rnea_two_step_feet", BM_rnea_two_step_feet);
     reg("rnea_vjp_only", BM_rnea_vjp_only);
     reg("aba_vjp", BM_aba_vjp);
     if (feet) reg("aba_vjp_feet", BM_aba_vjp_feet);

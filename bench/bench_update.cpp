@@ -48,18 +48,22 @@ void BM_orthogonalisation(benchmark::State& state) {
   const int n = 960, kmax = 400;
   const auto method = static_cast<Orthogonalization>(state.range(0));
   Gmres gmres(n, kmax, method);
+  // A cheap non-normal operator (a diagonal plus a cyclic shift) whose Krylov space does not
+  // close before kmax steps: out_i = d_i v_i + v_{i+1}.
   VectorX d(n), b(n);
   for (int i = 0; i < n; ++i) {
-    d[i] = 1.0 + std::pow(10.0, -6.0 * i / (n - 1));  // distinct eigenvalues: no early stop
+    d[i] = 1.0 + 0.5 * std::sin(0.37 * i);
     b[i] = std::cos(0.1 * i);
   }
+  auto apply = [&](const Eigen::Ref<const VectorX>& v, VectorX& out) {
+    out.head(n - 1) = d.head(n - 1).cwiseProduct(v.head(n - 1)) + v.tail(n - 1);
+    out[n - 1] = d[n - 1] * v[n - 1] + v[0];
+  };
   VectorX x(n);
   double res = 0.0;
   for (auto _ : state) {
     x.setZero();
-    const int steps = gmres.solve(
-        [&](const Eigen::Ref<const VectorX>& v, VectorX& out) { out = d.cwiseProduct(v); }, b, x,
-        res);
+    const int steps = gmres.solve(apply, b, x, res);
     benchmark::DoNotOptimize(x.data());
     state.counters["steps"] = steps;
   }

@@ -30,6 +30,7 @@ InverseDynamicsOcp::InverseDynamicsOcp(const Model& model,
     fail("InverseDynamicsOcp: Baumgarte gains must be finite and non-negative (k_v = ", b.k_v,
          ", k_q = ", b.k_q, ")");
   }
+  bool surface_contact = false;
   for (const Contact& c : settings_.contacts) {
     const int frame = model.frameIndex(c.frame);  // throws, naming the frame, if unknown
     if (model.frames[frame].body == 0) {
@@ -37,8 +38,12 @@ InverseDynamicsOcp::InverseDynamicsOcp(const Model& model,
     }
     forces_.push_back({frame, c.type});
     contact_frames_.push_back(frame);
+    if (c.type == ContactType::Surface) surface_contact = true;
   }
   nc_ = totalDim(forces_);
+  // The vector-Jacobian path runs RNEA and its products in local frames (computeRneaLocal,
+  // rneaVjpLocalAfterRnea), unless a surface contact needs the world pass's per-dof columns.
+  local_vjp_ = settings_.derivatives == DerivativeMode::VectorJacobian && !surface_contact;
   for (const auto& c : constraints_) {
     if (!c) fail("InverseDynamicsOcp: a user constraint is null");
     m_ += c->dim();
@@ -189,7 +194,15 @@ void InverseDynamicsOcp::evaluateStage(int i, double ti, const VectorX& U, Works
   KnotGradient& g = g_[i];
   g.setZero();
   // u_i = ID(q_i, v_i, a_i, f_i), keeping the world pass for the products below.
-  if (settings_.derivatives == DerivativeMode::VectorJacobian) {
+  if (local_vjp_) {
+    // The local-frame pass, and for the contact terms the world motions it implies.
+    if (nc_ > 0) {
+      u_[i] = computeRneaLocal(model_, data_, q_[i], v_[i], a_[i], forces_, f_[i]);
+      worldMotionsFromLocal(model_, data_);
+    } else {
+      u_[i] = computeRneaLocal(model_, data_, q_[i], v_[i], a_[i]);
+    }
+  } else if (settings_.derivatives == DerivativeMode::VectorJacobian) {
     if (nc_ > 0) {
       u_[i] = computeRneaWorld(model_, data_, q_[i], v_[i], a_[i], forces_, f_[i]);
     } else {
@@ -217,7 +230,19 @@ void InverseDynamicsOcp::evaluateStage(int i, double ti, const VectorX& U, Works
   beta = g.u;
   for (int p = 0; p < L.nnu; ++p) beta[model_.passive_dofs[p]] += U[off + L.nu + p];
   // ID_x^T beta.
-  if (settings_.derivatives == DerivativeMode::VectorJacobian) {
+  if (local_vjp_) {
+    if (nc_ > 0) {
+      rneaVjpLocalAfterRnea(model_, data_, v_[i], a_[i], forces_, f_[i], beta, data_.vjp_dq,
+                            data_.vjp_dv, data_.vjp_da, w.tmp_f);
+      g.f += w.tmp_f;
+    } else {
+      rneaVjpLocalAfterRnea(model_, data_, v_[i], a_[i], beta, data_.vjp_dq, data_.vjp_dv,
+                            data_.vjp_da);
+    }
+    g.q += data_.vjp_dq;
+    g.v += data_.vjp_dv;
+    g.a += data_.vjp_da;
+  } else if (settings_.derivatives == DerivativeMode::VectorJacobian) {
     if (nc_ > 0) {
       rneaVjp(model_, data_, forces_, f_[i], beta, data_.vjp_dq, data_.vjp_dv, data_.vjp_da,
               w.tmp_f);

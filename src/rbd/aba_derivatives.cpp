@@ -96,7 +96,9 @@ inline double projectCross(const JointModel& j, const Motion& m, const Force& f)
   return j.axis.dot(m.w.cross(f.f));
 }
 
-template <bool kArticulated, bool kPoint>
+// kSummed: data.f already holds the RNEA subtree forces and data.tau the torques (a
+// computeRneaLocal pass came first), so the sweep only forms the products.
+template <bool kArticulated, bool kPoint, bool kSummed = false>
 IDMPC_FLATTEN void localVjpBackward(const Model& model,
                                     Data& data,
                                     const double* qd,
@@ -121,7 +123,7 @@ IDMPC_FLATTEN void localVjpBackward(const Model& model,
     } else {
       eta = data.leta[k] + Y * sk;
       F = data.f[k];
-      kernels::projectForce(j, F, tau);
+      if constexpr (!kSummed) kernels::projectForce(j, F, tau);
       kernels::projectForce(j, eta, wda);
     }
     const Motion al = data.a_gf[k] - kernels::jointMotion(j, qdd) - data.c[k];
@@ -166,7 +168,7 @@ IDMPC_FLATTEN void localVjpBackward(const Model& model,
       data.lbeta[p] += X.R * beta;
       if constexpr (!kArticulated) {
         data.leta[p] += X.act(eta);
-        data.f[p] += X.act(F);
+        if constexpr (!kSummed) data.f[p] += X.act(F);
       }
       if constexpr (kPoint) data.lomega[p] += X.R * data.lomega[k];
     }
@@ -217,7 +219,7 @@ void frameMotionsOfSigma(const Model& model,
 
 // The RNEA forward pass in local frames (rnea's, plus c_i = v_i x S_i qd_i and sigma_i), with
 // the sums of the backward pass zeroed. With kWorld it also fills oMi.
-template <bool kWorld>
+template <bool kWorld, bool kSigma = true>
 IDMPC_FLATTEN void localForwardPass(
     const Model& model, Data& data, ConstVecRef q, ConstVecRef v, ConstVecRef a, ConstVecRef w) {
   const Motion minus_gravity(-model.gravity, Vec3::Zero());
@@ -235,12 +237,12 @@ IDMPC_FLATTEN void localForwardPass(
       vi = liMi.actInv(data.v[p]) + vj;
       data.c[i] = vi.cross(vj);
       ai = liMi.actInv(data.a_gf[p]) + kernels::jointMotion(j, a.data()) + data.c[i];
-      si = liMi.actInv(data.lsigma[p]) + kernels::jointMotion(j, w.data());
+      if constexpr (kSigma) si = liMi.actInv(data.lsigma[p]) + kernels::jointMotion(j, w.data());
     } else {
       vi = vj;
       data.c[i].setZero();
       ai = liMi.actInv(minus_gravity) + kernels::jointMotion(j, a.data());
-      si = kernels::jointMotion(j, w.data());
+      if constexpr (kSigma) si = kernels::jointMotion(j, w.data());
     }
     const Inertia& Y = model.inertias[i];
     data.f[i] = Y * ai + crossDual(vi, Y * vi);
@@ -291,6 +293,108 @@ const VectorX& rneaWithVjpLocal(const Model& model,
   // w^T d tau / d f_k = -(J_k w)^T.
   frameMotionsOfSigma(model, data, forces, -1.0, wdf);
   return data.tau;
+}
+
+namespace {
+
+// RNEA in local frames for rneaVjpLocalAfterRnea: the forward pass without sigma, then the
+// subtree forces and torques.
+template <bool kForces>
+void rneaLocalPass(const Model& model, Data& data, ConstVecRef q, ConstVecRef v, ConstVecRef a,
+                   const std::vector<FrameForce>* forces, const Eigen::Ref<const VectorX>* f) {
+  localForwardPass<kForces, false>(model, data, q, v, a, v);
+  if constexpr (kForces) {
+    frameForcesToBodies(model, data, *forces, *f);
+    for (int i = 1; i < model.nbodies; ++i) data.f[i] -= data.fext[i];
+  }
+  for (int k = model.nbodies - 1; k > 0; --k) {
+    const JointModel& j = model.joints[k];
+    kernels::projectForce(j, data.f[k], data.tau.data());
+    const int p = model.parents[k];
+    if (p > 0) data.f[p] += data.liMi[k].act(data.f[k]);
+  }
+}
+
+// sigma_i = J_i w in body axes, with the sums of the products' sweep zeroed.
+void sigmaPass(const Model& model, Data& data, ConstVecRef w) {
+  for (int i = 1; i < model.nbodies; ++i) {
+    const int p = model.parents[i];
+    const JointModel& j = model.joints[i];
+    const Motion wj = kernels::jointMotion(j, w.data());
+    data.lsigma[i] = p > 0 ? data.liMi[i].actInv(data.lsigma[p]) + wj : wj;
+    data.leta[i].setZero();
+    data.lbeta[i].setZero();
+  }
+}
+
+}  // namespace
+
+const VectorX& computeRneaLocal(const Model& model, Data& data, ConstVecRef q, ConstVecRef v,
+                                ConstVecRef a) {
+  assert(q.size() == model.nq && v.size() == model.nv && a.size() == model.nv);
+  rneaLocalPass<false>(model, data, q, v, a, nullptr, nullptr);
+  return data.tau;
+}
+
+const VectorX& computeRneaLocal(const Model& model,
+                                Data& data,
+                                ConstVecRef q,
+                                ConstVecRef v,
+                                ConstVecRef a,
+                                const std::vector<FrameForce>& forces,
+                                ConstVecRef f) {
+  assert(q.size() == model.nq && v.size() == model.nv && a.size() == model.nv &&
+         f.size() == totalDim(forces));
+  rneaLocalPass<true>(model, data, q, v, a, &forces, &f);
+  return data.tau;
+}
+
+void rneaVjpLocalAfterRnea(const Model& model,
+                           Data& data,
+                           ConstVecRef v,
+                           ConstVecRef a,
+                           ConstVecRef w,
+                           Eigen::Ref<VectorX> wdq,
+                           Eigen::Ref<VectorX> wdv,
+                           Eigen::Ref<VectorX> wda) {
+  assert(w.size() == model.nv && wdq.size() == model.nv && wdv.size() == model.nv &&
+         wda.size() == model.nv);
+  sigmaPass(model, data, w);
+  localVjpBackward<false, false, true>(model, data, v.data(), a.data(), w.data(), wdq.data(),
+                                       wdv.data(), wda.data(), nullptr);
+}
+
+void rneaVjpLocalAfterRnea(const Model& model,
+                           Data& data,
+                           ConstVecRef v,
+                           ConstVecRef a,
+                           const std::vector<FrameForce>& forces,
+                           ConstVecRef f,
+                           ConstVecRef w,
+                           Eigen::Ref<VectorX> wdq,
+                           Eigen::Ref<VectorX> wdv,
+                           Eigen::Ref<VectorX> wda,
+                           Eigen::Ref<VectorX> wdf) {
+  assert(w.size() == model.nv && wdf.size() == totalDim(forces));
+  sigmaPass(model, data, w);
+  pointForceMoments(model, data, forces, f);
+  localVjpBackward<false, true, true>(model, data, v.data(), a.data(), w.data(), wdq.data(),
+                                      wdv.data(), wda.data(), nullptr);
+  frameMotionsOfSigma(model, data, forces, -1.0, wdf);
+}
+
+void worldMotionsFromLocal(const Model& model, Data& data) {
+  const Motion a0(-model.gravity, Vec3::Zero());
+  for (int i = 1; i < model.nbodies; ++i) {
+    const SE3& oMi = data.oMi[i];
+    const JointModel& j = model.joints[i];
+    data.ov[i] = oMi.act(data.v[i]);
+    data.oa_gf[i] = oMi.act(data.a_gf[i]);
+    data.oa[i] = data.oa_gf[i] - a0;
+    for (int c = j.idx_v; c < j.idx_v + j.nv; ++c) {
+      data.J.col(c) = oMi.act(Motion(model.motion_subspace.col(c))).toVector();
+    }
+  }
 }
 
 // With a = FD(q, v, tau, f) and z = M^-1 w: w^T dFD/dx = -z^T dID/dx for x in (q, v, f) and

@@ -96,6 +96,11 @@ TEST_P(NoMalloc, AlgorithmsDoNotAllocate) {
   abaAndMinvTimes(model, data, s.q, s.v, s.tau, forces, f, w);
   rneaWithVjpLocal(model, data, s.q, s.v, s.a, w, wdq, wdv, wda);
   rneaWithVjpLocal(model, data, s.q, s.v, s.a, forces, f, w, wdq, wdv, wda, wdf);
+  computeRneaLocal(model, data, s.q, s.v, s.a);
+  rneaVjpLocalAfterRnea(model, data, s.v, s.a, w, wdq, wdv, wda);
+  computeRneaLocal(model, data, s.q, s.v, s.a, forces, f);
+  worldMotionsFromLocal(model, data);
+  rneaVjpLocalAfterRnea(model, data, s.v, s.a, forces, f, w, wdq, wdv, wda, wdf);
   computeKinematicsWorld(model, data, s.q, s.v, s.a);
   framePointDerivatives(model, data, frame, d3a, d3b, d3c, d3d);
   framePointVjp(model, data, frame, Vec3(1.0, 2.0, 3.0), 400.0, 20.0, 1.0, wdq, wdv, wda);

@@ -101,7 +101,9 @@ TEST_P(RneaDerivatives, VectorJacobianProductsEqualFullMatrices) {
   }
 }
 
-// The one-call local-frame ID products against the dense matrices, and tau against rnea().
+// The local-frame ID products against the dense matrices, and tau against rnea(): in one call
+// (rneaWithVjpLocal) and in two steps (computeRneaLocal, then rneaVjpLocalAfterRnea), whose
+// world motions for the frame derivatives (worldMotionsFromLocal) must equal the world pass's.
 TEST_P(RneaDerivatives, LocalVectorJacobianProductsEqualFullMatrices) {
   const Model& model = *model_;
   Data data(model), vjp_data(model), ref(model);
@@ -118,20 +120,48 @@ TEST_P(RneaDerivatives, LocalVectorJacobianProductsEqualFullMatrices) {
       return (vjp - A.transpose() * w).norm() / (1.0 + w.norm()) / (1.0 + A.norm());
     };
     computeRneaDerivatives(model, data, x.q, x.v, x.a);
-    const VectorX& tau = rneaWithVjpLocal(model, vjp_data, x.q, x.v, x.a, w, wdq, wdv, wda);
-    ASSERT_LT(relativeError(tau, rnea(model, ref, x.q, x.v, x.a)), 1e-12);
-    ASSERT_LT(error(wdq, data.dtau_dq), 1e-10) << "state " << s;
-    ASSERT_LT(error(wdv, data.dtau_dv), 1e-10);
-    ASSERT_LT(error(wda, data.M), 1e-10);
+    const VectorX tau = rnea(model, ref, x.q, x.v, x.a);
+    for (bool two_step : {false, true}) {
+      if (two_step) {
+        ASSERT_LT(relativeError(computeRneaLocal(model, vjp_data, x.q, x.v, x.a), tau), 1e-12);
+        rneaVjpLocalAfterRnea(model, vjp_data, x.v, x.a, w, wdq, wdv, wda);
+      } else {
+        ASSERT_LT(relativeError(rneaWithVjpLocal(model, vjp_data, x.q, x.v, x.a, w, wdq, wdv, wda), tau),
+                  1e-12);
+      }
+      ASSERT_LT(error(wdq, data.dtau_dq), 1e-10) << "state " << s << " two-step " << two_step;
+      ASSERT_LT(error(wdv, data.dtau_dv), 1e-10);
+      ASSERT_LT(error(wda, data.M), 1e-10);
+    }
     const VectorX f = randomVector(nf, rng, 30.0);
     computeRneaDerivatives(model, data, x.q, x.v, x.a, forces, f, dtau_df);
-    const VectorX& tauf =
-        rneaWithVjpLocal(model, vjp_data, x.q, x.v, x.a, forces, f, w, wdq, wdv, wda, wdf);
-    ASSERT_LT(relativeError(tauf, rnea(model, ref, x.q, x.v, x.a, forces, f)), 1e-12);
-    ASSERT_LT(error(wdq, data.dtau_dq), 1e-10) << "state " << s;
-    ASSERT_LT(error(wdv, data.dtau_dv), 1e-10);
-    ASSERT_LT(error(wda, data.M), 1e-10);
-    ASSERT_LT(error(wdf, dtau_df), 1e-10);
+    const VectorX tauf = rnea(model, ref, x.q, x.v, x.a, forces, f);
+    for (bool two_step : {false, true}) {
+      if (two_step) {
+        ASSERT_LT(relativeError(computeRneaLocal(model, vjp_data, x.q, x.v, x.a, forces, f), tauf), 1e-12);
+        rneaVjpLocalAfterRnea(model, vjp_data, x.v, x.a, forces, f, w, wdq, wdv, wda, wdf);
+      } else {
+        ASSERT_LT(relativeError(rneaWithVjpLocal(model, vjp_data, x.q, x.v, x.a, forces, f, w, wdq,
+                                                 wdv, wda, wdf),
+                                tauf),
+                  1e-12);
+      }
+      ASSERT_LT(error(wdq, data.dtau_dq), 1e-10) << "state " << s << " two-step " << two_step;
+      ASSERT_LT(error(wdv, data.dtau_dv), 1e-10);
+      ASSERT_LT(error(wda, data.M), 1e-10);
+      ASSERT_LT(error(wdf, dtau_df), 1e-10);
+    }
+    // computeRneaDerivatives left the world pass in data; the two-step pass with forces is
+    // the last in vjp_data.
+    worldMotionsFromLocal(model, vjp_data);
+    for (int i = 1; i < model.nbodies; ++i) {
+      const double scale_v = 1.0 + data.ov[i].toVector().norm();
+      const double scale_a = 1.0 + data.oa[i].toVector().norm();
+      ASSERT_LT((vjp_data.ov[i].toVector() - data.ov[i].toVector()).norm(), 1e-11 * scale_v);
+      ASSERT_LT((vjp_data.oa[i].toVector() - data.oa[i].toVector()).norm(), 1e-11 * scale_a);
+      ASSERT_LT((vjp_data.oMi[i].p - data.oMi[i].p).norm(), 1e-12);
+    }
+    ASSERT_LT((vjp_data.J - data.J).norm(), 1e-12 * (1.0 + data.J.norm()));
   }
 }
 

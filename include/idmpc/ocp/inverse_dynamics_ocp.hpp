@@ -129,6 +129,7 @@ class InverseDynamicsOcp : public OcpProblem {
   std::vector<int> contact_frames_;
   std::vector<std::unique_ptr<Workspace>> ws_;
   std::vector<DifferenceTangentMaps> tangent_maps_;  // interval i = (q_i, q_{i+1})
+  bool local_vjp_ = false;
   std::unique_ptr<ParallelFor> pool_;
 
   // Per knot.

@@ -94,4 +94,43 @@ const VectorX& rneaWithVjpLocal(const Model& model,
                                 Eigen::Ref<VectorX> wda,
                                 Eigen::Ref<VectorX> wdf);
 
+/// rneaWithVjpLocal in two steps, for a cotangent w that depends on tau (a torque cost: the
+/// inverse-dynamics OCP's beta = L_u + Sbar^T nu): computeRneaLocal returns tau (the value of
+/// rnea()) and keeps the local pass (liMi, v, a_gf, c, subtree forces f; oMi with forces);
+/// rneaVjpLocalAfterRnea then writes the products of rneaWithVjpLocal at that state (pass the
+/// same v, a, forces and f). (Defined in aba_derivatives.cpp.)
+const VectorX& computeRneaLocal(const Model& model, Data& data, ConstVecRef q, ConstVecRef v,
+                                ConstVecRef a);
+const VectorX& computeRneaLocal(const Model& model,
+                                Data& data,
+                                ConstVecRef q,
+                                ConstVecRef v,
+                                ConstVecRef a,
+                                const std::vector<FrameForce>& forces,
+                                ConstVecRef f);
+void rneaVjpLocalAfterRnea(const Model& model,
+                           Data& data,
+                           ConstVecRef v,
+                           ConstVecRef a,
+                           ConstVecRef w,
+                           Eigen::Ref<VectorX> wdq,
+                           Eigen::Ref<VectorX> wdv,
+                           Eigen::Ref<VectorX> wda);
+void rneaVjpLocalAfterRnea(const Model& model,
+                           Data& data,
+                           ConstVecRef v,
+                           ConstVecRef a,
+                           const std::vector<FrameForce>& forces,
+                           ConstVecRef f,
+                           ConstVecRef w,
+                           Eigen::Ref<VectorX> wdq,
+                           Eigen::Ref<VectorX> wdv,
+                           Eigen::Ref<VectorX> wda,
+                           Eigen::Ref<VectorX> wdf);
+
+/// After computeRneaLocal with forces (which fills oMi): the world quantities framePointVjp
+/// and the frame values read (ov, oa without gravity, oa_gf, J). The per-dof columns of
+/// computeKinematicsWorld are not filled.
+void worldMotionsFromLocal(const Model& model, Data& data);
+
 }  // namespace idmpc
