@@ -28,7 +28,7 @@ struct TwistSettings {
   // The paper gives no terminal cost for this experiment: phi is the stage cost's
   // configuration and velocity terms (44) with their weights times this factor. With 1 the
   // yaw lags the reference (Table 3's acceleration weights let a horizon of 0.09-0.2 s
-  // correct only a few per cent of a yaw error: yaw RMS 0.028 rad); 10 tracks it (README);
+  // correct only about a tenth of a yaw error: yaw RMS 0.028 rad); 10 tracks it (README);
   // 40 loses the solution at the start, where the horizon is still short.
   double terminal_weight = 10.0;
   int threads = 2;  // stage evaluations in parallel (0: hardware threads)
