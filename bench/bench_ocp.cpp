@@ -1,6 +1,6 @@
-// One residual evaluation F(U, x, t) per model and formulation: the paper's chains at N = 50
-// (the sweep's costs) and ANYmal on four feet at N = 20 (Table 3), with the vector-Jacobian
-// and the full-matrix derivative paths side by side.
+// One residual evaluation F(U, x, t) per formulation on the paper's chains at N = 50 (the
+// sweep's costs), with the vector-Jacobian and the full-matrix derivative paths side by side.
+// ANYmal's residual (the twist's problem) is in bench_update.
 
 #include <benchmark/benchmark.h>
 
@@ -77,58 +77,6 @@ void BM_chain(benchmark::State& state, int nj, bool fd, DerivativeMode mode) {
   state.counters["N"] = 50;
 }
 
-void BM_anymal(benchmark::State& state, DerivativeMode mode) {
-  const Model model = loadModel("anymal");
-  VectorX qref = neutralConfiguration(model);
-  qref[2] = 0.48;
-  const double legs[4][3] = {{0.0315, 0.4, -0.806}, {-0.0315, 0.4, -0.806}, {0.0315, -0.4, 0.806},
-                             {-0.0315, -0.4, 0.806}};
-  const char* prefixes[4] = {"LF", "RF", "LH", "RH"};
-  const char* joints[3] = {"_HAA", "_HFE", "_KFE"};
-  for (int l = 0; l < 4; ++l) {
-    for (int j = 0; j < 3; ++j) {
-      qref[model.joints[model.jointIndex(std::string(prefixes[l]) + joints[j])].idx_q] = legs[l][j];
-    }
-  }
-  VectorX qw = VectorX::Constant(model.nq, 0.1);
-  qw.head<7>() << 1, 1, 10, 100, 100, 100, 100;
-  VectorX vw = VectorX::Constant(model.nv, 0.1);
-  vw.head<6>().setConstant(10.0);
-  VectorX aw = VectorX::Constant(model.nv, 0.01);
-  aw.head<6>().setConstant(0.1);
-  auto qc = std::make_shared<ConfigurationCost>(model, Weight::diagonal(qw), Reference(qref));
-  auto vc = std::make_shared<QuadraticCost>(KnotVariable::Velocity, Weight::diagonal(vw));
-  CostSum stage, terminal;
-  stage.add("q", qc);
-  stage.add("v", vc);
-  stage.add("a", std::make_shared<QuadraticCost>(KnotVariable::Acceleration, Weight::diagonal(aw)));
-  stage.add("u", std::make_shared<QuadraticCost>(KnotVariable::Torque, Weight::scaledIdentity(model.nv, 1e-4)));
-  stage.add("f", std::make_shared<QuadraticCost>(KnotVariable::Force, Weight::scaledIdentity(12, 1e-4)));
-  terminal.add("q", qc);
-  terminal.add("v", vc);
-  InverseDynamicsOcpSettings s;
-  s.N = 20;
-  s.baumgarte = {20.0, 400.0};
-  s.derivatives = mode;
-  for (const char* foot : {"LF_FOOT", "LH_FOOT", "RF_FOOT", "RH_FOOT"}) {
-    Contact c;
-    c.frame = foot;
-    s.contacts.push_back(c);
-  }
-  InverseDynamicsOcp ocp(model, stage, terminal, s);
-  std::mt19937 rng(6);
-  VectorX x(ocp.dimX());
-  x << qref, randomVec(model.nv, rng, 0.1);
-  const VectorX U = randomVec(ocp.dimU(), rng, 1.0);
-  VectorX F;
-  for (auto _ : state) {
-    ocp.residual(0.1, x, 0.2, U, F);
-    benchmark::DoNotOptimize(F.data());
-  }
-  state.counters["nv"] = model.nv;
-  state.counters["N"] = 20;
-}
-
 int registerAll() {
   for (int nj : {4, 8, 16, 24, 32}) {
     const std::string m = "chain:" + std::to_string(nj);
@@ -137,8 +85,6 @@ int registerAll() {
     benchmark::RegisterBenchmark(("fd_vjp/" + m).c_str(), BM_chain, nj, true, DerivativeMode::VectorJacobian)->Unit(benchmark::kMicrosecond);
     benchmark::RegisterBenchmark(("fd_matrix/" + m).c_str(), BM_chain, nj, true, DerivativeMode::FullMatrix)->Unit(benchmark::kMicrosecond);
   }
-  benchmark::RegisterBenchmark("id_vjp/anymal", BM_anymal, DerivativeMode::VectorJacobian)->Unit(benchmark::kMicrosecond);
-  benchmark::RegisterBenchmark("id_matrix/anymal", BM_anymal, DerivativeMode::FullMatrix)->Unit(benchmark::kMicrosecond);
   return 0;
 }
 const int kRegistered = registerAll();

@@ -21,8 +21,9 @@ struct Fixture {
   VectorX q0, x;
   apps::TwistProblem problem;
 
-  explicit Fixture(int threads) {
+  explicit Fixture(int threads, bool vjp = true) {
     settings.threads = threads;
+    settings.derivatives_vjp = vjp;
     q0 = apps::twistStandingConfiguration(model, settings.base_height);
     problem = apps::makeTwistProblem(model, settings, q0);
     x = VectorX::Zero(model.nq + model.nv);
@@ -30,8 +31,9 @@ struct Fixture {
   }
 };
 
+// range(1) = 0: the full derivative matrices instead of the vector-Jacobian products.
 void BM_residual(benchmark::State& state) {
-  Fixture fx(static_cast<int>(state.range(0)));
+  Fixture fx(static_cast<int>(state.range(0)), state.range(1) != 0);
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> u(-0.1, 0.1);
   VectorX U = fx.problem.U0;
@@ -91,7 +93,13 @@ void BM_update(benchmark::State& state) {
 const int kMgs = static_cast<int>(Orthogonalization::Modified);
 const int kCgs2 = static_cast<int>(Orthogonalization::ClassicalTwice);
 
-BENCHMARK(BM_residual)->ArgName("threads")->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond)->UseRealTime();
+BENCHMARK(BM_residual)
+    ->ArgNames({"threads", "vjp"})
+    ->Args({1, 1})
+    ->Args({2, 1})
+    ->Args({1, 0})
+    ->Unit(benchmark::kMicrosecond)
+    ->UseRealTime();
 BENCHMARK(BM_orthogonalisation)->ArgName("method")->Arg(kMgs)->Arg(kCgs2)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_update)
     ->ArgNames({"threads", "method"})
