@@ -1,5 +1,5 @@
 // Where the time of one C/GMRES update goes, on the paper's ANYmal problem (section 4.3,
-// N = 20, kmax = 400, n = dim U = 960): one residual evaluation F (an update makes kmax + 2 of
+// N = 20, kmax = 400, n = dim U = 960): one residual evaluation F (an update makes kmax + 3 of
 // them), the GMRES orthogonalisation alone (400 Krylov steps with an operator that costs next
 // to nothing), and the whole update, with one and two threads for the stage evaluations.
 
@@ -85,7 +85,7 @@ void BM_update(benchmark::State& state) {
     t += cs.sampling_period;
     benchmark::DoNotOptimize(solver.solution().data());
   }
-  state.counters["residuals"] = cs.kmax + 2;
+  state.counters["residuals"] = cs.kmax + 3;
   state.SetLabel(cs.orthogonalization == Orthogonalization::Modified ? "modified Gram-Schmidt"
                                                                      : "classical Gram-Schmidt twice");
 }

@@ -129,7 +129,8 @@ void InverseDynamicsOcp::rollout(const VectorX& x, double dtau, const VectorX& U
   }
 }
 
-// Psi_i and psi_i from the world pass in data_, and (with U) eta_i^T dPsi/dx into g_[i].
+// Psi_i and psi_i from the world quantities in data_ (the world pass, or the local pass with
+// worldMotionsFromLocal), and (with U) eta_i^T dPsi/dx into g_[i].
 void InverseDynamicsOcp::contactTerms(int i, const VectorX& U, Workspace& w) {
   Data& data_ = w.data;
   const double kv = settings_.baumgarte.k_v, kq = settings_.baumgarte.k_q;
@@ -193,7 +194,7 @@ void InverseDynamicsOcp::evaluateStage(int i, double ti, const VectorX& U, Works
   const int off = i * L.size;
   KnotGradient& g = g_[i];
   g.setZero();
-  // u_i = ID(q_i, v_i, a_i, f_i), keeping the world pass for the products below.
+  // u_i = ID(q_i, v_i, a_i, f_i), keeping the pass the products below need.
   if (local_vjp_) {
     // The local-frame pass, and for the contact terms the world motions it implies.
     if (nc_ > 0) {

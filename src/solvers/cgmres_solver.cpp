@@ -123,8 +123,8 @@ SolverStatus CGmresSolver::update(double t, const VectorX& x) {
   if (!std::isfinite(residual_norm_) || !finite(Fxh_)) {
     return SolverStatus::NonFinite;
   }
-  // b - A Udot_prev = -zeta F - (Fuh - F) / h; GMRES solves from Udot_prev with
-  // b = -zeta F - (Fxh - F) / h and A v = (F(U + h v, xh, t + h) - Fxh) / h.
+  // GMRES solves A Udot = b from Udot_prev with b = -zeta F - (Fxh - F) / h and
+  // A v = (F(U + h v, xh, t + h) - Fxh) / h; its initial residual is b - A Udot_prev.
   b_ = -settings_.zeta * F_ - (Fxh_ - F_) / h;
   double res = 0.0;
   last_iterations_ = gmres_.solve(
@@ -136,7 +136,7 @@ SolverStatus CGmresSolver::update(double t, const VectorX& x) {
       b_, Udot_, res);
   const double bnorm = b_.norm();
   last_gmres_relres_ = bnorm > 0.0 ? res / bnorm : 0.0;
-  if (!finite(Udot_)) {
+  if (!std::isfinite(res) || !finite(Udot_)) {  // res is NaN when F(U + h Udot) was
     Udot_.setZero();
     return SolverStatus::NonFinite;
   }

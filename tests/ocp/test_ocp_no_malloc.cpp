@@ -1,5 +1,6 @@
-// The residual evaluations of both formulations allocate nothing once built (compiled into
-// test_no_malloc, whose library copy checks every Eigen heap allocation).
+// The residual evaluations of both formulations allocate nothing once built, with one thread
+// and with two (compiled into test_no_malloc, whose library copy checks every Eigen heap
+// allocation and which counts every operator new).
 
 #include <gtest/gtest.h>
 
@@ -8,12 +9,15 @@
 #include "ocp/ocp_fixtures.hpp"
 #include "support/random_state.hpp"
 
+long operatorNewCount();  // test_no_malloc.cpp
+
 namespace idmpc::test {
 namespace {
 
 class OcpNoMalloc : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(OcpNoMalloc, ResidualsDoNotAllocate) {
+  for (int threads : {1, 2})
   for (DerivativeMode mode : {DerivativeMode::VectorJacobian, DerivativeMode::FullMatrix}) {
     OcpCase c = makeOcpCase(GetParam());
     const Model& model = *c.model;
@@ -22,6 +26,7 @@ TEST_P(OcpNoMalloc, ResidualsDoNotAllocate) {
     s.contacts = c.contacts;
     s.baumgarte = {20.0, 400.0};
     s.derivatives = mode;
+    s.threads = threads;
     InverseDynamicsOcp id(model, c.stage, c.terminal, s, c.constraints);
     std::mt19937 rng(61);
     const State st = randomState(model, rng, 0.5);
@@ -29,12 +34,15 @@ TEST_P(OcpNoMalloc, ResidualsDoNotAllocate) {
     x << st.q, st.v;
     const VectorX U = randomVector(id.dimU(), rng);
     VectorX F(id.dimU());
+    const long news = operatorNewCount();
     Eigen::internal::set_is_malloc_allowed(false);
     id.residual(0.2, x, 0.5, U, F);
     id.predictState(x, U, 1e-3, x_next);
     id.torque(st.q, st.v, U);
     id.residualNorms(F);
     Eigen::internal::set_is_malloc_allowed(true);
+    EXPECT_EQ(operatorNewCount(), news) << "operator new in the residual, threads " << threads;
+    if (threads > 1) continue;
 
     if (!c.contacts.empty()) continue;
     OcpCase cf = makeOcpCase(GetParam(), true);

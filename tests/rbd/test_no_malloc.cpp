@@ -24,6 +24,7 @@
 namespace {
 std::atomic<long> g_news{0};
 }
+long operatorNewCount() { return g_news.load(); }
 
 void* operator new(std::size_t n) {
   ++g_news;

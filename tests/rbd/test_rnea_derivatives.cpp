@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include <functional>
 #include <random>
 
@@ -119,9 +121,15 @@ TEST_P(RneaDerivatives, LocalVectorJacobianProductsEqualFullMatrices) {
     auto error = [&](const VectorX& vjp, const MatrixX& A) {
       return (vjp - A.transpose() * w).norm() / (1.0 + w.norm()) / (1.0 + A.norm());
     };
+    // Each way on fresh data and outputs, so that neither can pass on what the other left.
+    auto fresh = [&] {
+      vjp_data = Data(model);
+      for (VectorX* o : {&wdq, &wdv, &wda, &wdf}) o->setConstant(std::nan(""));
+    };
     computeRneaDerivatives(model, data, x.q, x.v, x.a);
     const VectorX tau = rnea(model, ref, x.q, x.v, x.a);
-    for (bool two_step : {false, true}) {
+    for (bool two_step : {true, false}) {
+      fresh();
       if (two_step) {
         ASSERT_LT(relativeError(computeRneaLocal(model, vjp_data, x.q, x.v, x.a), tau), 1e-12);
         rneaVjpLocalAfterRnea(model, vjp_data, x.v, x.a, w, wdq, wdv, wda);
@@ -136,7 +144,8 @@ TEST_P(RneaDerivatives, LocalVectorJacobianProductsEqualFullMatrices) {
     const VectorX f = randomVector(nf, rng, 30.0);
     computeRneaDerivatives(model, data, x.q, x.v, x.a, forces, f, dtau_df);
     const VectorX tauf = rnea(model, ref, x.q, x.v, x.a, forces, f);
-    for (bool two_step : {false, true}) {
+    for (bool two_step : {false, true}) {  // the two-step pass last: its world motions below
+      fresh();
       if (two_step) {
         ASSERT_LT(relativeError(computeRneaLocal(model, vjp_data, x.q, x.v, x.a, forces, f), tauf), 1e-12);
         rneaVjpLocalAfterRnea(model, vjp_data, x.v, x.a, forces, f, w, wdq, wdv, wda, wdf);
@@ -159,7 +168,9 @@ TEST_P(RneaDerivatives, LocalVectorJacobianProductsEqualFullMatrices) {
       const double scale_a = 1.0 + data.oa[i].toVector().norm();
       ASSERT_LT((vjp_data.ov[i].toVector() - data.ov[i].toVector()).norm(), 1e-11 * scale_v);
       ASSERT_LT((vjp_data.oa[i].toVector() - data.oa[i].toVector()).norm(), 1e-11 * scale_a);
+      ASSERT_LT((vjp_data.oa_gf[i].toVector() - data.oa_gf[i].toVector()).norm(), 1e-11 * scale_a);
       ASSERT_LT((vjp_data.oMi[i].p - data.oMi[i].p).norm(), 1e-12);
+      ASSERT_LT((vjp_data.oMi[i].R - data.oMi[i].R).norm(), 1e-12);
     }
     ASSERT_LT((vjp_data.J - data.J).norm(), 1e-12 * (1.0 + data.J.norm()));
   }

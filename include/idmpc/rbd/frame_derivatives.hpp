@@ -3,7 +3,9 @@
 // Derivatives of frame kinematics, for contact constraints. A point frame (3-D contact) has
 // position p, velocity pdot and classical acceleration pddot, world-aligned; a surface frame
 // (6-D contact) has its spatial velocity and acceleration in its own axes. All derivatives
-// are in tangent coordinates and need computeKinematicsWorld (or computeRneaWorld) first.
+// are in tangent coordinates and need a world pass first: computeKinematicsWorld (or
+// computeRneaWorld) for all of them; framePointVjp and the point values read only oMi, ov, oa
+// and J, which worldMotionsFromLocal also provides after computeRneaLocal with forces.
 
 #include "idmpc/rbd/data.hpp"
 #include "idmpc/rbd/kinematics.hpp"

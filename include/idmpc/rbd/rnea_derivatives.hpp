@@ -95,8 +95,8 @@ const VectorX& rneaWithVjpLocal(const Model& model,
                                 Eigen::Ref<VectorX> wdf);
 
 /// rneaWithVjpLocal in two steps, for a cotangent w that depends on tau (a torque cost: the
-/// inverse-dynamics OCP's beta = L_u + Sbar^T nu): computeRneaLocal returns tau (the value of
-/// rnea()) and keeps the local pass (liMi, v, a_gf, c, subtree forces f; oMi with forces);
+/// inverse-dynamics OCP's beta = L_u + Sbar nu + C_u^T mu): computeRneaLocal returns tau (the
+/// value of rnea()) and keeps the local pass (liMi, v, a_gf, c, subtree forces f; oMi with forces);
 /// rneaVjpLocalAfterRnea then writes the products of rneaWithVjpLocal at that state (pass the
 /// same v, a, forces and f). (Defined in aba_derivatives.cpp.)
 const VectorX& computeRneaLocal(const Model& model, Data& data, ConstVecRef q, ConstVecRef v,

@@ -3,8 +3,9 @@
 // The continuation/GMRES method (Ohtsuka, 2004) for NMPC. It tracks the solution U(t) of
 // F(U, x, t) = 0 by solving, at every sampling time,
 //   F_U Udot = -F_x xdot - F_t - zeta F                          (35)
-// with forward differences of step h for the products (two residual evaluations, one for the
-// warm start and one per GMRES step), warm-started from the previous Udot, and then U += Udot dt (36). The
+// with forward differences of step h for the products (kmax + 3 residual evaluations per
+// update: F, F at x + h xdot, the warm start and one per GMRES step), warm-started from the
+// previous Udot, and then U += Udot dt (36). The
 // horizon grows smoothly as T(t) = Tf (1 - exp(-alpha t)) (37). The solver sees only F and
 // sizes (OcpProblem).
 

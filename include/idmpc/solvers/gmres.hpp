@@ -31,11 +31,13 @@ inline double subtractThenDot(int n, double d, const double* __restrict a,
   int r = 0;
   for (; r + kLanes <= n; r += kLanes) {
     // The next basis vector streams from L3 with a non-temporal hint, so that it does not push
-    // the residual evaluation's working set out of L2.
-    __builtin_prefetch(b + r + 4 * kLanes, 0, 0);
-    __builtin_prefetch(b + r + 4 * kLanes + 8, 0, 0);
-    __builtin_prefetch(b + r + 4 * kLanes + 16, 0, 0);
-    __builtin_prefetch(b + r + 4 * kLanes + 24, 0, 0);
+    // the residual evaluation's working set out of L2 (only inside the vector).
+    if (r + 5 * kLanes <= n) {
+      __builtin_prefetch(b + r + 4 * kLanes, 0, 0);
+      __builtin_prefetch(b + r + 4 * kLanes + 8, 0, 0);
+      __builtin_prefetch(b + r + 4 * kLanes + 16, 0, 0);
+      __builtin_prefetch(b + r + 4 * kLanes + 24, 0, 0);
+    }
     for (int l = 0; l < kLanes; ++l) {
       const double x = w[r + l] - d * a[r + l];
       w[r + l] = x;

@@ -7,7 +7,6 @@
 // is the caller): neighbouring items, whose outputs often share cache lines, stay on one core.
 
 #include <atomic>
-#include <functional>
 #include <thread>
 #include <vector>
 
@@ -30,13 +29,16 @@ class ParallelFor {
   int threads() const { return threads_; }
 
   /// Calls fn(item, thread) for item = 0 .. n-1 and returns when all are done. fn must not
-  /// throw.
-  void run(int n, const std::function<void(int, int)>& fn) {
+  /// throw. fn is called through a plain function pointer (no std::function, so no heap
+  /// allocation however much it captures).
+  template <typename Fn>
+  void run(int n, const Fn& fn) {
     if (threads_ == 1 || n <= 1) {
       for (int k = 0; k < n; ++k) fn(k, 0);
       return;
     }
     fn_ = &fn;
+    call_ = [](const void* f, int item, int thread) { (*static_cast<const Fn*>(f))(item, thread); };
     n_ = n;
     pending_.store(threads_ - 1, std::memory_order_release);
     generation_.fetch_add(1, std::memory_order_acq_rel);
@@ -75,7 +77,7 @@ class ParallelFor {
       }
       seen = g;
       if (stop_.load(std::memory_order_acquire)) return;
-      for (int k = begin(w), e = begin(w + 1); k < e; ++k) (*fn_)(k, w);
+      for (int k = begin(w), e = begin(w + 1); k < e; ++k) call_(fn_, k, w);
       pending_.fetch_sub(1, std::memory_order_acq_rel);
     }
   }
@@ -86,7 +88,8 @@ class ParallelFor {
   std::atomic<unsigned> generation_{0};
   std::atomic<int> pending_{0};
   std::atomic<bool> stop_{false};
-  const std::function<void(int, int)>* fn_ = nullptr;
+  const void* fn_ = nullptr;
+  void (*call_)(const void*, int, int) = nullptr;
   int n_ = 0;
 };
 
