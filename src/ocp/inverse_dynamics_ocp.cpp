@@ -231,26 +231,20 @@ void InverseDynamicsOcp::evaluateStage(int i, double ti, const VectorX& U, Works
   beta = g.u;
   for (int p = 0; p < L.nnu; ++p) beta[model_.passive_dofs[p]] += U[off + L.nu + p];
   // ID_x^T beta.
-  if (local_vjp_) {
-    if (nc_ > 0) {
+  if (settings_.derivatives == DerivativeMode::VectorJacobian) {
+    if (local_vjp_ && nc_ > 0) {
       rneaVjpLocalAfterRnea(model_, data_, v_[i], a_[i], forces_, f_[i], beta, data_.vjp_dq,
                             data_.vjp_dv, data_.vjp_da, w.tmp_f);
-      g.f += w.tmp_f;
-    } else {
+    } else if (local_vjp_) {
       rneaVjpLocalAfterRnea(model_, data_, v_[i], a_[i], beta, data_.vjp_dq, data_.vjp_dv,
                             data_.vjp_da);
-    }
-    g.q += data_.vjp_dq;
-    g.v += data_.vjp_dv;
-    g.a += data_.vjp_da;
-  } else if (settings_.derivatives == DerivativeMode::VectorJacobian) {
-    if (nc_ > 0) {
+    } else if (nc_ > 0) {
       rneaVjp(model_, data_, forces_, f_[i], beta, data_.vjp_dq, data_.vjp_dv, data_.vjp_da,
               w.tmp_f);
-      g.f += w.tmp_f;
     } else {
       rneaVjp(model_, data_, beta, data_.vjp_dq, data_.vjp_dv, data_.vjp_da);
     }
+    if (nc_ > 0) g.f += w.tmp_f;
     g.q += data_.vjp_dq;
     g.v += data_.vjp_dv;
     g.a += data_.vjp_da;

@@ -173,21 +173,41 @@ void dDifferenceDq1(const Model& model, ConstVecRef q0, ConstVecRef q1, Eigen::R
   });
 }
 
+namespace {
+
+// out = B x for a block-diagonal B: `scalar` on 1-dof joints and block(k, j) (6x6) on the k-th
+// free-flyer j. out may alias x.
+template <typename Block>
+void applyBlockDiagonal(const Model& model, double scalar, ConstVecRef x, Eigen::Ref<VectorX> out,
+                        Block&& block) {
+  int k = 0;
+  for (int i = 1; i < model.nbodies; ++i) {
+    const JointModel& j = model.joints[i];
+    if (j.kind != JointKind::FreeFlyer) {
+      out[j.idx_v] = scalar * x[j.idx_v];
+      continue;
+    }
+    const Vec6 xi = x.segment<6>(j.idx_v);
+    out.segment<6>(j.idx_v).noalias() = block(k++, j) * xi;
+  }
+}
+
+// The free-flyer blocks of Dp^-T, Dp^T and Dm^T at nu = q1 (-) q0: Dp = Jlog6(nu) =
+// Jexp6(nu)^-1 and Dm = -Jlog6(-nu).
+Mat6 dq1InverseTransposeBlock(const Motion& nu) { return Jexp6(nu).transpose(); }
+Mat6 dq1TransposeBlock(const Motion& nu) { return Jlog6(nu).transpose(); }
+Mat6 dq0TransposeBlock(const Motion& nu) { return -Jlog6(-nu).transpose(); }
+
+}  // namespace
+
 void dDifferenceDq1InverseTransposeTimes(const Model& model,
                                          ConstVecRef q0,
                                          ConstVecRef q1,
                                          ConstVecRef x,
                                          Eigen::Ref<VectorX> out) {
-  for (int i = 1; i < model.nbodies; ++i) {
-    const JointModel& j = model.joints[i];
-    if (j.kind != JointKind::FreeFlyer) {
-      out[j.idx_v] = x[j.idx_v];
-      continue;
-    }
-    // Dp = Jlog6(nu) = Jexp6(nu)^-1, so Dp^-T x = Jexp6(nu)^T x.
-    const Vec6 xi = x.segment<6>(j.idx_v);
-    out.segment<6>(j.idx_v) = Jexp6(freeFlyerDifference(q0, q1, j.idx_q)).transpose() * xi;
-  }
+  applyBlockDiagonal(model, 1.0, x, out, [&](int, const JointModel& j) {
+    return dq1InverseTransposeBlock(freeFlyerDifference(q0, q1, j.idx_q));
+  });
 }
 
 void dDifferenceDq1TransposeTimes(const Model& model,
@@ -195,15 +215,9 @@ void dDifferenceDq1TransposeTimes(const Model& model,
                                   ConstVecRef q1,
                                   ConstVecRef x,
                                   Eigen::Ref<VectorX> out) {
-  for (int i = 1; i < model.nbodies; ++i) {
-    const JointModel& j = model.joints[i];
-    if (j.kind != JointKind::FreeFlyer) {
-      out[j.idx_v] = x[j.idx_v];
-      continue;
-    }
-    const Vec6 xi = x.segment<6>(j.idx_v);
-    out.segment<6>(j.idx_v) = Jlog6(freeFlyerDifference(q0, q1, j.idx_q)).transpose() * xi;
-  }
+  applyBlockDiagonal(model, 1.0, x, out, [&](int, const JointModel& j) {
+    return dq1TransposeBlock(freeFlyerDifference(q0, q1, j.idx_q));
+  });
 }
 
 void dDifferenceDq0TransposeTimes(const Model& model,
@@ -211,16 +225,9 @@ void dDifferenceDq0TransposeTimes(const Model& model,
                                   ConstVecRef q1,
                                   ConstVecRef x,
                                   Eigen::Ref<VectorX> out) {
-  for (int i = 1; i < model.nbodies; ++i) {
-    const JointModel& j = model.joints[i];
-    if (j.kind != JointKind::FreeFlyer) {
-      out[j.idx_v] = -x[j.idx_v];
-      continue;
-    }
-    const Vec6 xi = x.segment<6>(j.idx_v);
-    out.segment<6>(j.idx_v) =
-        -(Jlog6(-freeFlyerDifference(q0, q1, j.idx_q)).transpose() * xi);
-  }
+  applyBlockDiagonal(model, -1.0, x, out, [&](int, const JointModel& j) {
+    return dq0TransposeBlock(freeFlyerDifference(q0, q1, j.idx_q));
+  });
 }
 
 void computeDifferenceTangentMaps(const Model& model, ConstVecRef q0, ConstVecRef q1,
@@ -234,37 +241,22 @@ void computeDifferenceTangentMaps(const Model& model, ConstVecRef q0, ConstVecRe
       maps.dp_inv_t.resize(k + 1);
     }
     const Motion nu = freeFlyerDifference(q0, q1, j.idx_q);
-    maps.dm_t[k] = -Jlog6(-nu).transpose();
-    maps.dp_inv_t[k] = Jexp6(nu).transpose();
+    maps.dm_t[k] = dq0TransposeBlock(nu);
+    maps.dp_inv_t[k] = dq1InverseTransposeBlock(nu);
     ++k;
   }
 }
 
-namespace {
-template <typename Blocks>
-void applyBlocks(const Model& model, const Blocks& blocks, double scalar, ConstVecRef x,
-                 Eigen::Ref<VectorX> out) {
-  size_t k = 0;
-  for (int i = 1; i < model.nbodies; ++i) {
-    const JointModel& j = model.joints[i];
-    if (j.kind != JointKind::FreeFlyer) {
-      out[j.idx_v] = scalar * x[j.idx_v];
-      continue;
-    }
-    const Vec6 xi = x.segment<6>(j.idx_v);
-    out.segment<6>(j.idx_v).noalias() = blocks[k++] * xi;
-  }
-}
-}  // namespace
-
 void applyDq0Transpose(const Model& model, const DifferenceTangentMaps& maps, ConstVecRef x,
                        Eigen::Ref<VectorX> out) {
-  applyBlocks(model, maps.dm_t, -1.0, x, out);
+  applyBlockDiagonal(model, -1.0, x, out,
+                     [&](int k, const JointModel&) -> const Mat6& { return maps.dm_t[k]; });
 }
 
 void applyDq1InverseTranspose(const Model& model, const DifferenceTangentMaps& maps,
                               ConstVecRef x, Eigen::Ref<VectorX> out) {
-  applyBlocks(model, maps.dp_inv_t, 1.0, x, out);
+  applyBlockDiagonal(model, 1.0, x, out,
+                     [&](int k, const JointModel&) -> const Mat6& { return maps.dp_inv_t[k]; });
 }
 
 }  // namespace idmpc
