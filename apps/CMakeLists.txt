@@ -9,7 +9,8 @@ add_library(idmpc_apps STATIC
   sweep_command.cpp
   experiments/twist_experiment.cpp
   twist_command.cpp
-  plotting.cpp
+  output.cpp
+  process.cpp
   info_command.cpp
   swingup_command.cpp
   main_command.cpp)
@@ -18,7 +19,8 @@ target_link_libraries(idmpc_apps PUBLIC idmpc CLI11::CLI11 nlohmann_json::nlohma
   PRIVATE idmpc_warnings)
 target_compile_definitions(idmpc_apps PRIVATE
   IDMPC_SOURCE_TOOLS_DIR="${PROJECT_SOURCE_DIR}/tools"
-  IDMPC_INSTALL_TOOLS_DIR="${CMAKE_INSTALL_FULL_DATADIR}/idmpc/tools")
+  IDMPC_INSTALL_TOOLS_DIR="${CMAKE_INSTALL_FULL_DATADIR}/idmpc/tools"
+  IDMPC_PLOT_PYTHON="${IDMPC_PLOT_PYTHON}")
 target_link_libraries(idmpc_apps PUBLIC idmpc_mujoco)
 if(TARGET idmpc_ipopt)
   target_link_libraries(idmpc_apps PUBLIC idmpc_ipopt)

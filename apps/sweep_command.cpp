@@ -1,13 +1,12 @@
 // `idmpc sweep`: the paper's Tables 1 and 2.
 
-#include <filesystem>
 #include <iostream>
 #include <memory>
 
 #include "commands.hpp"
 #include "experiments/sweep_experiment.hpp"
 #include "idmpc/error.hpp"
-#include "plotting.hpp"
+#include "output.hpp"
 
 namespace idmpc::apps {
 
@@ -34,10 +33,13 @@ void addSweepCommand(CLI::App& app) {
       fail("sweep: --derivatives must be vjp or matrix, got '", o->derivatives, "'");
     }
     o->s.derivatives_vjp = o->derivatives == "vjp";
-    std::filesystem::create_directories(o->out);
+    prepareOutputDirectory(o->out);
     const SweepResult r = runSweep(o->s, &std::cerr);
     writeSweep(o->out, o->s, r);
-    if (!o->no_plot) plotFigure("plot_sweep.py", o->out + "/summary.json", o->out + "/sweep.png");
+    recordFigures(o->out + "/summary.json",
+                  o->no_plot ? std::vector<Figure>{{"sweep.png", false, "--no-plot"}}
+                             : plotFigures("plot_sweep.py", o->out + "/summary.json",
+                                           o->out + "/sweep.png", {"sweep.png"}));
     std::cout << sweepTables(o->s, r);
     std::cout << "\nWrote " << o->out << "/summary.json, tables.md"
               << (o->no_plot ? "" : ", sweep.png") << "\n";

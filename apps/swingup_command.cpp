@@ -2,7 +2,6 @@
 // a YAML file (keys as the option names, e.g. `kmax: 5`).
 
 #include <cstdlib>
-#include <filesystem>
 #include <iomanip>
 #include <iostream>
 #include <memory>
@@ -12,7 +11,7 @@
 #include "commands.hpp"
 #include "experiments/swingup_experiment.hpp"
 #include "idmpc/error.hpp"
-#include "plotting.hpp"
+#include "output.hpp"
 
 namespace idmpc::apps {
 
@@ -79,13 +78,16 @@ void printSwingUpTable(const std::vector<SwingUpSummary>& rows, std::ostream& os
 }
 
 SwingUpSummary runSwingUpCommand(SwingUpSettings s, const std::string& out, bool plot) {
-  std::filesystem::create_directories(out);
+  prepareOutputDirectory(out);
   std::vector<SwingUpRow> log;
   std::cerr << "swingup: " << formulationName(s.formulation) << ", " << s.duration
             << " s of simulated time, writing " << out << "\n";
   const SwingUpSummary r = runSwingUp(s, &log, &std::cerr);
   writeSwingUp(out, s, r, log);
-  if (plot) plotFigure("plot_swingup.py", out + "/log.csv", out + "/swingup.png");
+  recordFigures(out + "/summary.json",
+                plot ? plotFigures("plot_swingup.py", out + "/log.csv", out + "/swingup.png",
+                                   {"swingup.png"})
+                     : std::vector<Figure>{{"swingup.png", false, "--no-plot"}});
   return r;
 }
 

@@ -1,6 +1,5 @@
 // `idmpc twist`: the paper's third experiment, ANYmal twisting on four feet in MuJoCo.
 
-#include <filesystem>
 #include <iomanip>
 #include <iostream>
 #include <memory>
@@ -8,7 +7,7 @@
 #include "commands.hpp"
 #include "experiments/twist_experiment.hpp"
 #include "idmpc/error.hpp"
-#include "plotting.hpp"
+#include "output.hpp"
 
 namespace idmpc::apps {
 
@@ -49,13 +48,20 @@ void addTwistCommand(CLI::App& app) {
       fail("twist: --sim-dt must be in (0, 0.0005], got ", o->s.sim_timestep);
     }
     o->s.derivatives_vjp = o->derivatives == "vjp";
-    std::filesystem::create_directories(o->out);
+    prepareOutputDirectory(o->out);
     std::cerr << "twist: " << o->s.duration << " s of simulated time at "
               << 1.0 / o->s.sampling_period << " Hz, writing " << o->out << "\n";
     std::vector<TwistRow> log;
     const TwistSummary r = runTwist(o->s, &log, &std::cerr, o->no_render ? "" : o->out);
     writeTwist(o->out, o->s, r, log);
-    if (!o->no_plot) plotFigure("plot_twist.py", o->out + "/log.csv", o->out);
+    const std::vector<std::string> files = {"fig4.png", "fig5.png"};
+    std::vector<Figure> figures;
+    if (o->no_plot) {
+      for (const std::string& f : files) figures.push_back({f, false, "--no-plot"});
+    } else {
+      figures = plotFigures("plot_twist.py", o->out + "/log.csv", o->out, files);
+    }
+    recordFigures(o->out + "/summary.json", figures);
     std::cout << std::setprecision(4) << "\nANYmal twisting, " << o->s.duration << " s:\n"
               << "  success " << (r.success ? "yes" : "no") << " (" << r.status << ")\n"
               << "  yaw RMS error " << r.yaw_rms_error_rad << " rad, amplitude "

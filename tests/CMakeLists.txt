@@ -60,3 +60,19 @@ add_test(NAME install_and_find_package
   COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DBUILD_DIR=${PROJECT_BINARY_DIR}
           -P ${CMAKE_CURRENT_SOURCE_DIR}/install/check_install.cmake)
 set_tests_properties(install_and_find_package PROPERTIES TIMEOUT 600)
+
+# The command-line program as a user runs it: hostile output folders, a missing interpreter.
+if(TARGET idmpc_cli)
+  find_package(nlohmann_json 3 REQUIRED)
+  add_executable(test_output_paths apps/test_output_paths.cpp)
+  target_link_libraries(test_output_paths PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json
+    idmpc_warnings)
+  target_compile_definitions(test_output_paths PRIVATE IDMPC_CLI_PATH="$<TARGET_FILE:idmpc_cli>")
+  add_dependencies(test_output_paths idmpc_cli)
+  gtest_discover_tests(test_output_paths DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+endif()
+
+# No shell anywhere in the tree: every child process gets an argument vector.
+add_test(NAME no_shell_in_sources
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -P
+          ${CMAKE_CURRENT_SOURCE_DIR}/security/check_no_shell.cmake)

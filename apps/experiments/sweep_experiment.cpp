@@ -201,6 +201,7 @@ void writeSweep(const std::string& dir, const SweepSettings& s, const SweepResul
   if (!out) fail("sweep: cannot write ", dir, "/summary.json");
   out << j.dump(2) << "\n";
   std::ofstream md(dir + "/tables.md");
+  if (!md) fail("sweep: cannot write ", dir, "/tables.md");
   md << sweepTables(s, r);
 }
 

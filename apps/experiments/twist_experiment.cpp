@@ -319,6 +319,7 @@ void writeTwist(const std::string& dir, const TwistSettings& s, const TwistSumma
                    {"duration", s.duration}, {"threads", s.threads},
                    {"derivatives", s.derivatives_vjp ? "vjp" : "matrix"}};
   std::ofstream out(dir + "/summary.json");
+  if (!out) fail("twist: cannot write ", dir, "/summary.json");
   out << j.dump(2) << "\n";
 }
 

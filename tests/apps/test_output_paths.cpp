@@ -1,0 +1,173 @@
+// Output folders whose names are shell syntax produce exactly that folder and run nothing
+// else (the plots are drawn through an argument vector, never a shell); a missing plotting
+// interpreter leaves the data files written and the run successful.
+
+#include <spawn.h>
+#include <fcntl.h>
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+extern char** environ;
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct CliRun {
+  int exit_code = -1;
+  std::string err;
+};
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+/// Runs the idmpc binary in `cwd` with `args`, plus `extra_env` ("NAME=value") on top of this
+/// process's environment; stderr goes to a file that is returned.
+CliRun runIdmpc(const fs::path& cwd, const std::vector<std::string>& args,
+             const std::vector<std::string>& extra_env = {}) {
+  std::vector<std::string> argv = {IDMPC_CLI_PATH};
+  argv.insert(argv.end(), args.begin(), args.end());
+  std::vector<char*> cargv;
+  for (std::string& a : argv) cargv.push_back(a.data());
+  cargv.push_back(nullptr);
+  std::vector<std::string> env;
+  for (char** e = environ; *e != nullptr; ++e) env.emplace_back(*e);
+  env.insert(env.end(), extra_env.begin(), extra_env.end());
+  std::vector<char*> cenv;
+  for (std::string& e : env) cenv.push_back(e.data());
+  cenv.push_back(nullptr);
+
+  const fs::path err_file = cwd.parent_path() / (cwd.filename().string() + ".stderr");
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addchdir_np(&actions, cwd.c_str());
+  posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
+  posix_spawn_file_actions_addopen(&actions, 2, err_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC,
+                                   0644);
+  pid_t pid = 0;
+  CliRun run;
+  const int rc = posix_spawn(&pid, cargv[0], &actions, nullptr, cargv.data(), cenv.data());
+  posix_spawn_file_actions_destroy(&actions);
+  if (rc != 0) return run;
+  int status = 0;
+  waitpid(pid, &status, 0);
+  run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  run.err = slurp(err_file);
+  return run;
+}
+
+/// A fresh, empty working folder for one test.
+fs::path freshDir(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("idmpc_out_paths_" + name);
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+nlohmann::json summary(const fs::path& folder) {
+  return nlohmann::json::parse(slurp(folder / "summary.json"));
+}
+
+// Each name would run `touch pwned` (creating the marker in the working folder) if it reached
+// a shell, whatever the quoting around it.
+const std::vector<std::string> kHostileNames = {
+    "q'uote';touch pwned;'",
+    "d\"ouble\";touch pwned;\"",
+    "semi;touch pwned",
+    "sub$(touch pwned)",
+    "back`touch pwned`tick",
+    "with space & touch pwned",
+    "new\nline\ntouch pwned",
+    "-leading dash",
+    "--out",
+    "nested/x';touch pwned;'",
+    "$HOME|touch pwned>x",
+};
+
+class HostileOutputFolder : public ::testing::TestWithParam<int> {};
+
+TEST_P(HostileOutputFolder, ProducesExactlyThatFolderAndRunsNothingElse) {
+  const std::string name = kHostileNames[static_cast<size_t>(GetParam())];
+  const fs::path cwd = freshDir("hostile" + std::to_string(GetParam()));
+  const CliRun run = runIdmpc(cwd, {"swingup", "--duration", "0.005", "--out=" + name});
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const fs::path folder = cwd / name;
+  ASSERT_TRUE(fs::is_directory(folder)) << "no folder named exactly '" << name << "'";
+  EXPECT_TRUE(fs::is_regular_file(folder / "log.csv"));
+  ASSERT_TRUE(fs::is_regular_file(folder / "summary.json"));
+  // The plot ran with that folder in its arguments and wrote into it.
+  const nlohmann::json figures = summary(folder)["figures"];
+  ASSERT_EQ(figures.size(), 1u);
+  EXPECT_TRUE(figures[0]["written"].get<bool>()) << figures.dump() << "\n" << run.err;
+  EXPECT_TRUE(fs::is_regular_file(folder / "swingup.png"));
+  EXPECT_FALSE(fs::exists(cwd / "pwned")) << "a payload ran";
+  EXPECT_FALSE(fs::exists(cwd / "x")) << "a payload ran";
+  // Nothing but the one top-level entry the name begins with.
+  std::vector<std::string> entries;
+  for (const auto& e : fs::directory_iterator(cwd)) entries.push_back(e.path().filename().string());
+  ASSERT_EQ(entries.size(), 1u);
+  EXPECT_EQ(entries[0], fs::path(name).begin()->string());
+}
+
+INSTANTIATE_TEST_SUITE_P(Names, HostileOutputFolder,
+                         ::testing::Range(0, static_cast<int>(kHostileNames.size())));
+
+TEST(OutputFolder, RefusedByTheFilesystemIsAClearError) {
+  const fs::path cwd = freshDir("refused");
+  const std::string too_long(300, 'a');  // NAME_MAX is 255
+  CliRun run = runIdmpc(cwd, {"swingup", "--duration", "0.005", "--out", too_long + ";touch pwned"});
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find("idmpc: error: cannot create the output folder"), std::string::npos)
+      << run.err;
+  std::ofstream(cwd / "file").put('x');
+  run = runIdmpc(cwd, {"swingup", "--duration", "0.005", "--out", "file"});
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find("exists and is not a folder"), std::string::npos) << run.err;
+  run = runIdmpc(cwd, {"swingup", "--duration", "0.005", "--out="});
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find("idmpc: error:"), std::string::npos) << run.err;
+  EXPECT_FALSE(fs::exists(cwd / "pwned"));
+}
+
+TEST(OutputFolder, MissingInterpreterKeepsTheDataAndTheRun) {
+  const fs::path cwd = freshDir("nopython");
+  for (const std::string& python : {std::string("/nonexistent/python3"), std::string("python3")}) {
+    const CliRun run = runIdmpc(cwd, {"swingup", "--duration", "0.005", "--out", "run"},
+                             {"IDMPC_PYTHON=" + python});
+    EXPECT_EQ(run.exit_code, 0) << run.err;
+    EXPECT_NE(run.err.find("idmpc: error: cannot draw swingup.png"), std::string::npos) << run.err;
+    EXPECT_TRUE(fs::is_regular_file(cwd / "run" / "log.csv"));
+    EXPECT_FALSE(fs::exists(cwd / "run" / "swingup.png"));
+    const nlohmann::json j = summary(cwd / "run");
+    ASSERT_EQ(j["figures"].size(), 1u);
+    EXPECT_FALSE(j["figures"][0]["written"].get<bool>());
+    EXPECT_NE(j["figures"][0]["reason"].get<std::string>().find(python), std::string::npos);
+    EXPECT_TRUE(j.contains("success"));
+  }
+}
+
+TEST(OutputFolder, FailingPlotScriptIsReportedNotFatal) {
+  // An interpreter that exits with status 1 stands for a Python without matplotlib.
+  const fs::path cwd = freshDir("badplot");
+  const CliRun run = runIdmpc(cwd, {"swingup", "--duration", "0.005", "--out", "run"},
+                           {"IDMPC_PYTHON=/bin/false"});
+  EXPECT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_NE(run.err.find("exited with status 1"), std::string::npos) << run.err;
+  const nlohmann::json j = summary(cwd / "run");
+  EXPECT_FALSE(j["figures"][0]["written"].get<bool>());
+}
+
+}  // namespace
