@@ -24,79 +24,100 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(URDFDOM REQUIRED IMPORTED_TARGET urdfdom)
 pkg_check_modules(TINYXML REQUIRED IMPORTED_TARGET tinyxml)
 pkg_check_modules(CONSOLE_BRIDGE REQUIRED IMPORTED_TARGET console_bridge)
+find_package(Threads REQUIRED)
 
 add_library(idmpc_warnings INTERFACE)
 target_compile_options(idmpc_warnings INTERFACE -Wall -Wextra -Wpedantic -Wno-maybe-uninitialized)
 
 set(IDMPC_INSTALL_MODEL_DIR "${CMAKE_INSTALL_FULL_DATADIR}/idmpc/models")
 
-add_library(idmpc SHARED
-  src/spatial/lie.cpp
-  src/rbd/model.cpp
-  src/rbd/data.cpp
-  src/rbd/kinematics.cpp
-  src/rbd/rnea.cpp
-  src/rbd/aba.cpp
-  src/rbd/crba.cpp
-  src/rbd/minv.cpp
-  src/rbd/configuration.cpp
-  src/rbd/urdf.cpp
-  src/rbd/builders.cpp
-  src/rbd/rnea_derivatives.cpp
-  src/rbd/aba_derivatives.cpp
-  src/rbd/frame_derivatives.cpp
-  src/ocp/reference.cpp
-  src/ocp/cost.cpp
-  src/ocp/inverse_dynamics_ocp.cpp
-  src/ocp/forward_dynamics_ocp.cpp
-  src/solvers/cgmres_solver.cpp
-  src/mpc/nmpc_controller.cpp
-  src/sim/rigid_body_sim.cpp
-)
-add_library(idmpc::idmpc ALIAS idmpc)
-if(IDMPC_NATIVE)
-  # PUBLIC: Eigen's alignment (and so the ABI of every type holding Eigen members) follows
-  # the instruction set, so code that links idmpc must be compiled for the same one.
-  target_compile_options(idmpc PUBLIC -march=native)
-endif()
-target_include_directories(idmpc PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(idmpc
-  PUBLIC Eigen3::Eigen
-  PRIVATE PkgConfig::URDFDOM PkgConfig::TINYXML PkgConfig::CONSOLE_BRIDGE idmpc_warnings)
-target_compile_definitions(idmpc PRIVATE
-  IDMPC_SOURCE_MODEL_DIR="${CMAKE_CURRENT_SOURCE_DIR}/models"
-  IDMPC_INSTALL_MODEL_DIR="${IDMPC_INSTALL_MODEL_DIR}")
-set_target_properties(idmpc PROPERTIES
-  VERSION ${PROJECT_VERSION}
-  SOVERSION ${PROJECT_VERSION_MAJOR}
-  INSTALL_RPATH "${CMAKE_INSTALL_FULL_LIBDIR}")
-
-# The Ipopt baseline of the paper (sec. 4.1), built when Ipopt is found.
-pkg_check_modules(IPOPT QUIET IMPORTED_TARGET ipopt)
-set(IDMPC_IPOPT_TARGET "")
-if(IPOPT_FOUND)
-  message(STATUS "idmpc: Ipopt ${IPOPT_VERSION} found; building idmpc_ipopt")
-  add_library(idmpc_ipopt SHARED src/baselines/ipopt_nmpc.cpp)
-  add_library(idmpc::idmpc_ipopt ALIAS idmpc_ipopt)
-  target_link_libraries(idmpc_ipopt PUBLIC idmpc PRIVATE PkgConfig::IPOPT idmpc_warnings)
-  set_target_properties(idmpc_ipopt PROPERTIES
+# One shared library per layer (docs/layers.md). Each links only the layers below it, and
+# every library is linked with --no-undefined, so a call into a higher layer fails to link.
+function(idmpc_layer name)
+  cmake_parse_arguments(L "" "" "SOURCES;PUBLIC;PRIVATE" ${ARGN})
+  set(t idmpc_${name})
+  add_library(${t} SHARED ${L_SOURCES})
+  add_library(idmpc::${name} ALIAS ${t})
+  target_include_directories(${t} PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  target_link_libraries(${t} PUBLIC ${L_PUBLIC} PRIVATE ${L_PRIVATE} idmpc_warnings)
+  target_link_options(${t} PRIVATE -Wl,--no-undefined)
+  if(IDMPC_NATIVE)
+    # PUBLIC: Eigen's alignment (and so the ABI of every type holding Eigen members) follows
+    # the instruction set, so code that links idmpc must be compiled for the same one.
+    target_compile_options(${t} PUBLIC -march=native)
+  endif()
+  set_target_properties(${t} PROPERTIES
+    EXPORT_NAME ${name}
     VERSION ${PROJECT_VERSION}
     SOVERSION ${PROJECT_VERSION_MAJOR}
     INSTALL_RPATH "${CMAKE_INSTALL_FULL_LIBDIR}")
-  set(IDMPC_IPOPT_TARGET idmpc_ipopt)
+  set_property(GLOBAL APPEND PROPERTY IDMPC_LAYER_TARGETS ${t})
+endfunction()
+
+# spatial/ and rbd/: spatial algebra, Lie groups, models, dynamics and their derivatives.
+idmpc_layer(rbd
+  SOURCES
+    src/spatial/lie.cpp
+    src/rbd/model.cpp
+    src/rbd/data.cpp
+    src/rbd/kinematics.cpp
+    src/rbd/rnea.cpp
+    src/rbd/aba.cpp
+    src/rbd/crba.cpp
+    src/rbd/minv.cpp
+    src/rbd/configuration.cpp
+    src/rbd/urdf.cpp
+    src/rbd/builders.cpp
+    src/rbd/rnea_derivatives.cpp
+    src/rbd/aba_derivatives.cpp
+    src/rbd/frame_derivatives.cpp
+  PUBLIC Eigen3::Eigen
+  PRIVATE PkgConfig::URDFDOM PkgConfig::TINYXML PkgConfig::CONSOLE_BRIDGE)
+target_compile_definitions(idmpc_rbd PRIVATE
+  IDMPC_SOURCE_MODEL_DIR="${CMAKE_CURRENT_SOURCE_DIR}/models"
+  IDMPC_INSTALL_MODEL_DIR="${IDMPC_INSTALL_MODEL_DIR}")
+# ocp/: costs, contacts and the two formulations, each giving F(U, x, t).
+idmpc_layer(ocp
+  SOURCES src/ocp/reference.cpp src/ocp/cost.cpp src/ocp/inverse_dynamics_ocp.cpp
+          src/ocp/forward_dynamics_ocp.cpp
+  PUBLIC idmpc_rbd Threads::Threads)
+# solvers/: C/GMRES.
+idmpc_layer(solvers SOURCES src/solvers/cgmres_solver.cpp PUBLIC idmpc_ocp)
+# mpc/: the controller.
+idmpc_layer(mpc SOURCES src/mpc/nmpc_controller.cpp PUBLIC idmpc_solvers)
+# sim/: the plants (a leaf beside the optimal-control layers: it sees only rbd).
+idmpc_layer(sim SOURCES src/sim/rigid_body_sim.cpp PUBLIC idmpc_rbd)
+
+# Everything that needs no optional dependency, as one target.
+add_library(idmpc INTERFACE)
+add_library(idmpc::idmpc ALIAS idmpc)
+target_link_libraries(idmpc INTERFACE idmpc_rbd idmpc_ocp idmpc_solvers idmpc_mpc idmpc_sim)
+
+# The Ipopt baseline of the paper (sec. 4.1), built when Ipopt is found.
+option(IDMPC_WITH_IPOPT "Build the Ipopt baseline when Ipopt is found" ON)
+set(IPOPT_FOUND FALSE)
+if(IDMPC_WITH_IPOPT)
+  pkg_check_modules(IPOPT QUIET IMPORTED_TARGET ipopt)
+endif()
+if(IPOPT_FOUND)
+  message(STATUS "idmpc: Ipopt ${IPOPT_VERSION} found; building idmpc::ipopt")
+  idmpc_layer(ipopt SOURCES src/baselines/ipopt_nmpc.cpp PUBLIC idmpc_ocp PRIVATE PkgConfig::IPOPT)
 else()
-  message(STATUS "idmpc: Ipopt not found; the Ipopt baseline is skipped")
+  message(STATUS "idmpc: Ipopt not used; the Ipopt baseline (swingup --formulation ipopt) is skipped")
 endif()
 
-find_package(mujoco QUIET)
+# The MuJoCo plant (sim/ layer), built when MuJoCo is found.
+option(IDMPC_WITH_MUJOCO "Build the MuJoCo plant when MuJoCo is found" ON)
+set(mujoco_FOUND FALSE)
+if(IDMPC_WITH_MUJOCO)
+  find_package(mujoco QUIET)
+endif()
 if(mujoco_FOUND)
-  message(STATUS "idmpc: MuJoCo ${mujoco_VERSION} found; building idmpc_mujoco")
-  # The MuJoCo plant, a leaf library beside idmpc (sim/ layer).
-  add_library(idmpc_mujoco SHARED src/sim/mujoco_sim.cpp src/sim/mujoco_render.cpp)
-  add_library(idmpc::idmpc_mujoco ALIAS idmpc_mujoco)
-  target_link_libraries(idmpc_mujoco PUBLIC idmpc PRIVATE mujoco::mujoco idmpc_warnings)
+  message(STATUS "idmpc: MuJoCo ${mujoco_VERSION} found; building idmpc::mujoco")
+  idmpc_layer(mujoco SOURCES src/sim/mujoco_sim.cpp src/sim/mujoco_render.cpp
+    PUBLIC idmpc_sim PRIVATE mujoco::mujoco)
   # Headless PNG snapshots (renderMujocoPng) need OSMesa; without it they return false.
   pkg_check_modules(OSMESA QUIET IMPORTED_TARGET osmesa)
   if(OSMESA_FOUND)
@@ -105,13 +126,25 @@ if(mujoco_FOUND)
   else()
     message(STATUS "idmpc: OSMesa not found; renderMujocoPng is disabled")
   endif()
-  set_target_properties(idmpc_mujoco PROPERTIES
-    VERSION ${PROJECT_VERSION}
-    SOVERSION ${PROJECT_VERSION_MAJOR}
-    INSTALL_RPATH "${CMAKE_INSTALL_FULL_LIBDIR}")
-  set(IDMPC_MUJOCO_TARGET idmpc_mujoco)
 else()
-  message(STATUS "idmpc: MuJoCo not found; its tests and benchmarks are skipped")
+  message(STATUS "idmpc: MuJoCo not used; the twist experiment and the MuJoCo tests are skipped")
+endif()
+
+# experiments/: the paper's three experiments as library code (closed loops, summaries).
+find_package(nlohmann_json 3 REQUIRED)
+idmpc_layer(experiments
+  SOURCES src/experiments/statistics.cpp src/experiments/chain_problem.cpp
+          src/experiments/swingup_experiment.cpp src/experiments/sweep_experiment.cpp
+  PUBLIC idmpc_mpc idmpc_sim
+  PRIVATE nlohmann_json::nlohmann_json)
+if(TARGET idmpc_mujoco)
+  target_sources(idmpc_experiments PRIVATE src/experiments/twist_experiment.cpp)
+  target_link_libraries(idmpc_experiments PUBLIC idmpc_mujoco)
+  target_compile_definitions(idmpc_experiments PUBLIC IDMPC_HAVE_MUJOCO=1)
+endif()
+if(TARGET idmpc_ipopt)
+  target_link_libraries(idmpc_experiments PUBLIC idmpc_ipopt)
+  target_compile_definitions(idmpc_experiments PUBLIC IDMPC_HAVE_IPOPT=1)
 endif()
 
 if(IDMPC_BUILD_APPS)
@@ -128,7 +161,8 @@ endif()
 
 # Installation: headers, the library, models, and an idmpcConfig.cmake for find_package(idmpc).
 install(DIRECTORY include/idmpc DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(TARGETS idmpc ${IDMPC_IPOPT_TARGET} ${IDMPC_MUJOCO_TARGET} EXPORT idmpcTargets
+get_property(IDMPC_LAYER_TARGETS GLOBAL PROPERTY IDMPC_LAYER_TARGETS)
+install(TARGETS idmpc ${IDMPC_LAYER_TARGETS} EXPORT idmpcTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -5,9 +5,11 @@
 #include <memory>
 
 #include "commands.hpp"
-#include "experiments/swingup_experiment.hpp"
+#include "idmpc/experiments/swingup_experiment.hpp"
 
 namespace idmpc::apps {
+
+using namespace idmpc::experiments;
 
 SwingUpSummary runSwingUpCommand(SwingUpSettings s, const std::string& out, bool plot);
 void printSwingUpTable(const std::vector<SwingUpSummary>& rows, std::ostream& os);

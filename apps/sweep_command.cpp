@@ -4,11 +4,13 @@
 #include <memory>
 
 #include "commands.hpp"
-#include "experiments/sweep_experiment.hpp"
+#include "idmpc/experiments/sweep_experiment.hpp"
 #include "idmpc/error.hpp"
 #include "output.hpp"
 
 namespace idmpc::apps {
+
+using namespace idmpc::experiments;
 
 void addSweepCommand(CLI::App& app) {
   struct Options {

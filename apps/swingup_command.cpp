@@ -9,11 +9,13 @@
 #include <yaml-cpp/yaml.h>
 
 #include "commands.hpp"
-#include "experiments/swingup_experiment.hpp"
+#include "idmpc/experiments/swingup_experiment.hpp"
 #include "idmpc/error.hpp"
 #include "output.hpp"
 
 namespace idmpc::apps {
+
+using namespace idmpc::experiments;
 
 namespace {
 struct SwingUpOptions {

@@ -5,12 +5,27 @@
 #include <memory>
 
 #include "commands.hpp"
-#include "experiments/twist_experiment.hpp"
+#ifdef IDMPC_HAVE_MUJOCO
+#include "idmpc/experiments/twist_experiment.hpp"
+#endif
 #include "idmpc/error.hpp"
 #include "output.hpp"
 
 namespace idmpc::apps {
 
+using namespace idmpc::experiments;
+
+#ifndef IDMPC_HAVE_MUJOCO
+void addTwistCommand(CLI::App& app) {
+  CLI::App* cmd = app.add_subcommand(
+      "twist", "Whole-body twisting of ANYmal on four feet, simulated in MuJoCo (paper 4.3)");
+  cmd->allow_extras();
+  cmd->callback([] {
+    fail("twist needs MuJoCo, and this idmpc was built without it (install libmujoco-dev and "
+         "libqhull-dev, then rebuild)");
+  });
+}
+#else
 void addTwistCommand(CLI::App& app) {
   struct Options {
     std::string out = "out/twist";
@@ -74,5 +89,6 @@ void addTwistCommand(CLI::App& app) {
               << r.mean_contact_error_m << " m, " << r.updates << " updates\n";
   });
 }
+#endif
 
 }  // namespace idmpc::apps

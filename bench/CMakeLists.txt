@@ -20,9 +20,9 @@ add_executable(bench_ocp bench_ocp.cpp)
 target_link_libraries(bench_ocp PRIVATE idmpc benchmark::benchmark idmpc_warnings)
 set_target_properties(bench_ocp PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)
 
-# The update profile uses the experiment's problem set-up from the apps library.
-if(TARGET idmpc_apps)
+# The update profile uses the twist experiment's problem set-up (which needs MuJoCo).
+if(TARGET idmpc_mujoco)
   add_executable(bench_update bench_update.cpp)
-  target_link_libraries(bench_update PRIVATE idmpc_apps benchmark::benchmark idmpc_warnings)
+  target_link_libraries(bench_update PRIVATE idmpc_experiments benchmark::benchmark idmpc_warnings)
   set_target_properties(bench_update PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)
 endif()

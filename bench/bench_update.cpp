@@ -7,7 +7,7 @@
 
 #include <random>
 
-#include "experiments/twist_experiment.hpp"
+#include "idmpc/experiments/twist_experiment.hpp"
 #include "idmpc/rbd/builders.hpp"
 #include "idmpc/solvers/gmres.hpp"
 
@@ -17,15 +17,15 @@ using namespace idmpc;
 
 struct Fixture {
   Model model = loadModel("anymal");
-  apps::TwistSettings settings;
+  experiments::TwistSettings settings;
   VectorX q0, x;
-  apps::TwistProblem problem;
+  experiments::TwistProblem problem;
 
   explicit Fixture(int threads, bool vjp = true) {
     settings.threads = threads;
     settings.derivatives_vjp = vjp;
-    q0 = apps::twistStandingConfiguration(model, settings.base_height);
-    problem = apps::makeTwistProblem(model, settings, q0);
+    q0 = experiments::twistStandingConfiguration(model, settings.base_height);
+    problem = experiments::makeTwistProblem(model, settings, q0);
     x = VectorX::Zero(model.nq + model.nv);
     x.head(model.nq) = q0;
   }

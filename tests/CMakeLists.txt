@@ -27,10 +27,10 @@ idmpc_add_test(test_more_derivatives rbd/test_more_derivatives.cpp)
 idmpc_add_test(test_inverse_dynamics_ocp ocp/test_inverse_dynamics_ocp.cpp)
 idmpc_add_test(test_forward_dynamics_ocp ocp/test_forward_dynamics_ocp.cpp)
 idmpc_add_test(test_nmpc mpc/test_nmpc.cpp)
-target_link_libraries(test_nmpc PRIVATE idmpc_apps)
+target_link_libraries(test_nmpc PRIVATE idmpc_experiments)
 if(mujoco_FOUND)
   idmpc_add_test(test_twist sim/test_twist.cpp)
-  target_link_libraries(test_twist PRIVATE idmpc_apps idmpc_mujoco)
+  target_link_libraries(test_twist PRIVATE idmpc_experiments)
 endif()
 if(TARGET idmpc_ipopt)
   idmpc_add_test(test_ipopt_nmpc baselines/test_ipopt_nmpc.cpp)
@@ -42,7 +42,9 @@ endif()
 
 # The allocation test needs the library compiled with EIGEN_RUNTIME_NO_MALLOC, so that every
 # Eigen heap allocation inside the algorithms is checked.
-get_target_property(IDMPC_LIB_SOURCES idmpc SOURCES)
+get_target_property(IDMPC_RBD_SOURCES idmpc_rbd SOURCES)
+get_target_property(IDMPC_OCP_SOURCES idmpc_ocp SOURCES)
+set(IDMPC_LIB_SOURCES ${IDMPC_RBD_SOURCES} ${IDMPC_OCP_SOURCES})
 list(TRANSFORM IDMPC_LIB_SOURCES PREPEND ${PROJECT_SOURCE_DIR}/)
 add_executable(test_no_malloc rbd/test_no_malloc.cpp ocp/test_ocp_no_malloc.cpp support/random_state.cpp
   ocp/ocp_fixtures.cpp ${IDMPC_LIB_SOURCES})
@@ -51,7 +53,7 @@ target_include_directories(test_no_malloc PRIVATE ${PROJECT_SOURCE_DIR}/include 
 target_compile_options(test_no_malloc PRIVATE -UNDEBUG $<$<BOOL:${IDMPC_NATIVE}>:-march=native>)
 target_compile_definitions(test_no_malloc PRIVATE EIGEN_RUNTIME_NO_MALLOC
   IDMPC_SOURCE_MODEL_DIR="${PROJECT_SOURCE_DIR}/models" IDMPC_INSTALL_MODEL_DIR="${IDMPC_INSTALL_MODEL_DIR}")
-target_link_libraries(test_no_malloc PRIVATE Eigen3::Eigen PkgConfig::URDFDOM PkgConfig::TINYXML
+target_link_libraries(test_no_malloc PRIVATE Eigen3::Eigen Threads::Threads PkgConfig::URDFDOM PkgConfig::TINYXML
   PkgConfig::CONSOLE_BRIDGE GTest::gtest_main)
 gtest_discover_tests(test_no_malloc DISCOVERY_TIMEOUT 60)
 
@@ -63,7 +65,6 @@ set_tests_properties(install_and_find_package PROPERTIES TIMEOUT 600)
 
 # The command-line program as a user runs it: hostile output folders, a missing interpreter.
 if(TARGET idmpc_cli)
-  find_package(nlohmann_json 3 REQUIRED)
   add_executable(test_output_paths apps/test_output_paths.cpp)
   target_link_libraries(test_output_paths PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json
     idmpc_warnings)
@@ -71,6 +72,11 @@ if(TARGET idmpc_cli)
   add_dependencies(test_output_paths idmpc_cli)
   gtest_discover_tests(test_output_paths DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endif()
+
+# The layers: no header or source includes a header of a higher layer (docs/layers.md).
+add_test(NAME layers_point_down
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -P
+          ${CMAKE_CURRENT_SOURCE_DIR}/layers/check_layers.cmake)
 
 # No shell anywhere in the tree: every child process gets an argument vector.
 add_test(NAME no_shell_in_sources

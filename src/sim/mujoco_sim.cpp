@@ -17,6 +17,19 @@ MujocoSim::MujocoSim(const Model& model, const std::string& mjcf_path, double ti
   if (m_ == nullptr) fail("MujocoSim: cannot load '", mjcf_path, "': ", error);
   if (timestep > 0.0) m_->opt.timestep = timestep;
   d_ = mj_makeData(m_);
+  try {
+    mapJoints(mjcf_path);
+  } catch (...) {
+    // The destructor does not run for a constructor that throws.
+    mj_deleteData(d_);
+    mj_deleteModel(m_);
+    throw;
+  }
+  fromMujoco(q_, v_);
+}
+
+void MujocoSim::mapJoints(const std::string& mjcf_path) {
+  const Model& model = model_;
   if (m_->nv != model.nv || m_->nq != model.nq) {
     fail("MujocoSim: '", mjcf_path, "' has nq = ", m_->nq, ", nv = ", m_->nv,
          " but the model has nq = ", model.nq, ", nv = ", model.nv);
@@ -92,11 +105,19 @@ void MujocoSim::reset(const VectorX& q, const VectorX& v) {
   mj_resetData(m_, d_);
   toMujoco(q, v);
   mj_forward(m_, d_);
+  fromMujoco(q_, v_);
 }
 
-void MujocoSim::forward() { mj_forward(m_, d_); }
+void MujocoSim::forward() {
+  mj_forward(m_, d_);
+  fromMujoco(q_, v_);
+}
 
 void MujocoSim::step(const VectorX& tau, double dt) {
+  if (tau.size() != model_.nv) {
+    fail("MujocoSim::step: tau has ", tau.size(), " entries, nv = ", model_.nv);
+  }
+  if (!(dt > 0.0) || !std::isfinite(dt)) fail("MujocoSim::step: dt must be > 0, got ", dt);
   for (int k = 0; k < m_->nv; ++k) d_->qfrc_applied[k] = 0.0;
   for (const JointMap& j : map_) {
     if (j.free || j.passive) continue;
@@ -104,6 +125,7 @@ void MujocoSim::step(const VectorX& tau, double dt) {
   }
   const int n = std::max(1, static_cast<int>(std::round(dt / m_->opt.timestep)));
   for (int k = 0; k < n; ++k) mj_step(m_, d_);
+  fromMujoco(q_, v_);
 }
 
 void MujocoSim::state(VectorX& q, VectorX& v) const { fromMujoco(q, v); }

@@ -17,7 +17,8 @@ RigidBodySim::RigidBodySim(const Model& model, double max_substep)
   }
   if (!(max_substep > 0.0)) fail("RigidBodySim: max_substep must be > 0, got ", max_substep);
   const int n = model.nv;
-  q_ = v_ = k1q_ = k1v_ = k2q_ = k2v_ = k3q_ = k3v_ = k4q_ = k4v_ = qt_ = vt_ = VectorX::Zero(n);
+  q_ = v_ = k1q_ = k1v_ = k2q_ = k2v_ = k3q_ = k3v_ = k4q_ = k4v_ = qt_ = vt_ = tau_ =
+      VectorX::Zero(n);
 }
 
 void RigidBodySim::reset(const VectorX& q, const VectorX& v) {
@@ -25,12 +26,20 @@ void RigidBodySim::reset(const VectorX& q, const VectorX& v) {
     fail("RigidBodySim::reset: sizes ", q.size(), ", ", v.size(), " for nq = ", model_.nq,
          ", nv = ", model_.nv);
   }
+  if (!q.allFinite() || !v.allFinite()) fail("RigidBodySim::reset: q or v is not finite");
   q_ = q;
   v_ = v;
   t_ = 0.0;
 }
 
-void RigidBodySim::step(const VectorX& tau, double dt) {
+void RigidBodySim::step(const VectorX& tau_in, double dt) {
+  if (tau_in.size() != model_.nv) {
+    fail("RigidBodySim::step: tau has ", tau_in.size(), " entries, nv = ", model_.nv);
+  }
+  if (!(dt > 0.0) || !std::isfinite(dt)) fail("RigidBodySim::step: dt must be > 0, got ", dt);
+  tau_ = tau_in;
+  for (int k : model_.passive_dofs) tau_[k] = 0.0;  // no actuator (see Plant)
+  const VectorX& tau = tau_;
   const int n = std::max(1, static_cast<int>(std::ceil(dt / max_substep_ - 1e-9)));
   const double h = dt / n;
   for (int s = 0; s < n; ++s) {

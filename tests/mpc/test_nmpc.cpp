@@ -6,7 +6,7 @@
 #include <cmath>
 #include <limits>
 
-#include "experiments/swingup_experiment.hpp"
+#include "idmpc/experiments/swingup_experiment.hpp"
 #include "idmpc/error.hpp"
 #include "idmpc/mpc/nmpc_controller.hpp"
 #include "idmpc/ocp/inverse_dynamics_ocp.hpp"
@@ -22,9 +22,9 @@ namespace idmpc::test {
 namespace {
 
 TEST(SwingUp, CGmresInverseDynamicsSwingsUpWithin10s) {
-  apps::SwingUpSettings s;  // the paper's settings
-  std::vector<apps::SwingUpRow> log;
-  const apps::SwingUpSummary r = apps::runSwingUp(s, &log, nullptr);
+  experiments::SwingUpSettings s;  // the paper's settings
+  std::vector<experiments::SwingUpRow> log;
+  const experiments::SwingUpSummary r = experiments::runSwingUp(s, &log, nullptr);
   EXPECT_TRUE(r.success) << "upright from " << r.time_to_upright_s << ", final error "
                          << r.final_q_error << ", " << r.status;
   EXPECT_EQ(r.failures, 0);
@@ -39,9 +39,9 @@ TEST(SwingUp, CGmresInverseDynamicsSwingsUpWithin10s) {
 
 // The same controller against the arm simulated by MuJoCo (models/arm/arm.xml).
 TEST(SwingUp, SwingsUpTheMujocoArmToo) {
-  apps::SwingUpSettings s;
+  experiments::SwingUpSettings s;
   s.plant = "mujoco";
-  const apps::SwingUpSummary r = apps::runSwingUp(s, nullptr, nullptr);
+  const experiments::SwingUpSummary r = experiments::runSwingUp(s, nullptr, nullptr);
   EXPECT_TRUE(r.success) << "upright from " << r.time_to_upright_s << ", " << r.status;
   EXPECT_LT(r.final_q_error, 1e-2);
 }

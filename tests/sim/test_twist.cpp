@@ -5,7 +5,7 @@
 
 #include <random>
 
-#include "experiments/twist_experiment.hpp"
+#include "idmpc/experiments/twist_experiment.hpp"
 #include "idmpc/rbd/builders.hpp"
 #include "idmpc/rbd/configuration.hpp"
 #include "idmpc/rbd/kinematics.hpp"
@@ -47,10 +47,10 @@ TEST(MujocoSim, StateMapRoundTripsAndAgreesOnKinematics) {
 }
 
 TEST(Twist, ShortTwistStaysUpAndFollowsTheYaw) {
-  apps::TwistSettings s;
+  experiments::TwistSettings s;
   s.duration = 4.0;
-  std::vector<apps::TwistRow> log;
-  const apps::TwistSummary r = apps::runTwist(s, &log, nullptr);
+  std::vector<experiments::TwistRow> log;
+  const experiments::TwistSummary r = experiments::runTwist(s, &log, nullptr);
   EXPECT_EQ(r.failures, 0) << r.status;
   EXPECT_LT(std::abs(r.min_base_height_m - s.base_height), s.height_tol);
   EXPECT_LT(std::abs(r.max_base_height_m - s.base_height), s.height_tol);

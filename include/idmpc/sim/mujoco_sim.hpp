@@ -13,13 +13,14 @@
 #include <vector>
 
 #include "idmpc/rbd/model.hpp"
+#include "idmpc/sim/plant.hpp"
 
 struct mjModel_;
 struct mjData_;
 
 namespace idmpc {
 
-class MujocoSim {
+class MujocoSim final : public Plant {
  public:
   /// Throws idmpc::Error if the file cannot be loaded, sizes disagree or a joint is missing.
   /// timestep > 0 overrides the MJCF's.
@@ -29,13 +30,15 @@ class MujocoSim {
   MujocoSim& operator=(const MujocoSim&) = delete;
 
   /// Sets the state (idmpc layout) and zeroes the time.
-  void reset(const VectorX& q, const VectorX& v);
+  void reset(const VectorX& q, const VectorX& v) override;
   /// Advances by dt under the generalized torque tau (nv; passive entries are ignored).
-  void step(const VectorX& tau, double dt);
+  void step(const VectorX& tau, double dt) override;
 
-  /// The state in idmpc's layout.
+  /// The state in idmpc's layout, as of the last reset, step or forward.
+  const VectorX& q() const override { return q_; }
+  const VectorX& v() const override { return v_; }
   void state(VectorX& q, VectorX& v) const;
-  double time() const;
+  double time() const override;
   double timestep() const;
 
   /// idmpc (q, v) <-> MuJoCo (qpos, qvel), on this simulator's data.
@@ -57,10 +60,13 @@ class MujocoSim {
     int idx_q, idx_v, nv, mj_qpos, mj_dof;
     bool free, passive;
   };
+  void mapJoints(const std::string& mjcf_path);
+
   const Model& model_;
   mjModel_* m_ = nullptr;
   mjData_* d_ = nullptr;
   std::vector<JointMap> map_;
+  VectorX q_, v_;
 };
 
 }  // namespace idmpc

@@ -9,7 +9,7 @@
 
 #include "idmpc/spatial/fwd.hpp"
 
-namespace idmpc::apps {
+namespace idmpc::experiments {
 
 enum class Formulation { InverseDynamics, ForwardDynamics, Ipopt };
 const char* formulationName(Formulation f);
@@ -56,6 +56,9 @@ struct SwingUpSummary {
   int updates = 0;   // successful updates (the timing statistics are over these)
   int failures = 0;  // control periods with a failure status
   std::string status;  // "ok" or the first failure
+  /// The Newton-GMRES initialisation's status (solverStatusName; "-" for Ipopt). A run whose
+  /// initialisation did not converge is reported so, whatever the closed loop did after.
+  std::string initialization = "-";
 };
 
 /// Runs the closed loop. `progress` (may be null) gets a line now and then.
@@ -66,4 +69,4 @@ SwingUpSummary runSwingUp(const SwingUpSettings& s, std::vector<SwingUpRow>* log
 void writeSwingUp(const std::string& dir, const SwingUpSettings& s, const SwingUpSummary& summary,
                   const std::vector<SwingUpRow>& log);
 
-}  // namespace idmpc::apps
+}  // namespace idmpc::experiments

@@ -1,4 +1,6 @@
-#include "experiments/swingup_experiment.hpp"
+#include "idmpc/experiments/swingup_experiment.hpp"
+
+#include "idmpc/experiments/statistics.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -9,19 +11,21 @@
 
 #include <nlohmann/json.hpp>
 
-#include "experiments/chain_problem.hpp"
+#include "idmpc/experiments/chain_problem.hpp"
 #include "idmpc/error.hpp"
 #include "idmpc/mpc/nmpc_controller.hpp"
 #include "idmpc/ocp/forward_dynamics_ocp.hpp"
 #include "idmpc/ocp/inverse_dynamics_ocp.hpp"
 #include "idmpc/rbd/builders.hpp"
+#ifdef IDMPC_HAVE_MUJOCO
 #include "idmpc/sim/mujoco_sim.hpp"
+#endif
 #include "idmpc/sim/rigid_body_sim.hpp"
 #ifdef IDMPC_HAVE_IPOPT
 #include "idmpc/baselines/ipopt_nmpc.hpp"
 #endif
 
-namespace idmpc::apps {
+namespace idmpc::experiments {
 
 const char* formulationName(Formulation f) {
   switch (f) {
@@ -41,19 +45,6 @@ Formulation parseFormulation(const std::string& s) {
   if (s == "ipopt") return Formulation::Ipopt;
   fail("unknown formulation '", s, "' (use id, fd or ipopt)");
 }
-
-namespace {
-
-double percentile(std::vector<double> x, double p) {
-  if (x.empty()) return 0.0;
-  std::sort(x.begin(), x.end());
-  const double pos = p * (x.size() - 1);
-  const size_t k = static_cast<size_t>(pos);
-  const double f = pos - k;
-  return k + 1 < x.size() ? x[k] * (1 - f) + x[k + 1] * f : x[k];
-}
-
-}  // namespace
 
 SwingUpSummary runSwingUp(const SwingUpSettings& s, std::vector<SwingUpRow>* log,
                           std::ostream* progress) {
@@ -89,37 +80,27 @@ SwingUpSummary runSwingUp(const SwingUpSettings& s, std::vector<SwingUpRow>* log
 #else
   if (s.formulation == Formulation::Ipopt) fail("swingup: idmpc was built without Ipopt");
 #endif
-  if (s.formulation != Formulation::Ipopt) controller.initialize(0.0, q0, v0, U0);
+  SolverStatus init = SolverStatus::Ok;
+  if (s.formulation != Formulation::Ipopt) init = controller.initialize(0.0, q0, v0, U0);
 
   // The plant: idmpc's ABA + RK4 (sub-steps of a tenth of the period), or MuJoCo.
   if (s.plant != "rbd" && s.plant != "mujoco") {
     fail("swingup: unknown plant '", s.plant, "' (use rbd or mujoco)");
   }
-  RigidBodySim rbd_plant(model, s.sampling_period / 10.0);
-  std::unique_ptr<MujocoSim> mujoco_plant;
+  std::unique_ptr<Plant> plant_owner;
   if (s.plant == "mujoco") {
-    mujoco_plant = std::make_unique<MujocoSim>(model, modelDirectory() + "/arm/arm.xml",
-                                               std::min(1e-4, s.sampling_period / 10.0));
-    mujoco_plant->reset(q0, v0);
+#ifdef IDMPC_HAVE_MUJOCO
+    plant_owner = std::make_unique<MujocoSim>(model, modelDirectory() + "/arm/arm.xml",
+                                              std::min(1e-4, s.sampling_period / 10.0));
+#else
+    fail("swingup: --plant mujoco needs MuJoCo, and this idmpc was built without it "
+         "(install libmujoco-dev and libqhull-dev, then rebuild)");
+#endif
+  } else {
+    plant_owner = std::make_unique<RigidBodySim>(model, s.sampling_period / 10.0);
   }
-  rbd_plant.reset(q0, v0);
-  VectorX plant_q = q0, plant_v = v0;
-  struct Plant {
-    RigidBodySim& rbd;
-    MujocoSim* mj;
-    VectorX& q;
-    VectorX& v;
-    void step(const VectorX& tau, double dt) {
-      if (mj) {
-        mj->step(tau, dt);
-        mj->state(q, v);
-      } else {
-        rbd.step(tau, dt);
-        q = rbd.q();
-        v = rbd.v();
-      }
-    }
-  } plant{rbd_plant, mujoco_plant.get(), plant_q, plant_v};
+  Plant& plant = *plant_owner;
+  plant.reset(q0, v0);
   const int steps = static_cast<int>(std::round(s.duration / s.sampling_period));
   std::vector<double> times;
   times.reserve(steps);
@@ -127,6 +108,13 @@ SwingUpSummary runSwingUp(const SwingUpSettings& s, std::vector<SwingUpRow>* log
   SwingUpSummary summary;
   summary.formulation = formulationName(s.formulation);
   summary.status = "ok";
+  if (s.formulation != Formulation::Ipopt) {
+    summary.initialization = solverStatusName(init);
+    if (init != SolverStatus::Ok) {
+      summary.status = std::string("initialization: ") + solverStatusName(init);
+      if (progress) *progress << "swingup: Newton-GMRES initialisation " << solverStatusName(init) << "\n";
+    }
+  }
   double upright_since = -1.0;
   VectorX tau = VectorX::Zero(model.nv);
   VectorX x(model.nq + model.nv);
@@ -136,7 +124,7 @@ SwingUpSummary runSwingUp(const SwingUpSettings& s, std::vector<SwingUpRow>* log
     int status = 0;
     if (s.formulation == Formulation::Ipopt) {
 #ifdef IDMPC_HAVE_IPOPT
-      x << plant.q, plant.v;
+      x << plant.q(), plant.v();
       const double T = s.Tf * (1.0 - std::exp(-s.alpha * t));
       const IpoptNmpcResult r = ipopt->solve(t, x, std::max(T, 1e-6));
       ms = r.wall_ms;
@@ -145,7 +133,7 @@ SwingUpSummary runSwingUp(const SwingUpSettings& s, std::vector<SwingUpRow>* log
       tau = status == 0 ? ipopt->torque() : VectorX(VectorX::Zero(model.nv));
 #endif
     } else {
-      const ControlOutput out = controller.update(t, plant.q, plant.v);
+      const ControlOutput out = controller.update(t, plant.q(), plant.v());
       ms = out.update_ms;
       res = out.residual_norm;
       status = static_cast<int>(out.status);
@@ -161,10 +149,10 @@ SwingUpSummary runSwingUp(const SwingUpSettings& s, std::vector<SwingUpRow>* log
       times.push_back(ms);  // timing statistics over the updates that ran
       residual_sum += res;
     }
-    if (log) log->push_back({t, plant.q, plant.v, tau, res, ms, status});
+    if (log) log->push_back({t, plant.q(), plant.v(), tau, res, ms, status});
     plant.step(tau, s.sampling_period);
-    const double qerr = plant.q.cwiseAbs().maxCoeff();
-    const double verr = plant.v.cwiseAbs().maxCoeff();
+    const double qerr = plant.q().cwiseAbs().maxCoeff();
+    const double verr = plant.v().cwiseAbs().maxCoeff();
     const bool upright = std::isfinite(qerr) && qerr < s.success_q_tol && verr < s.success_v_tol;
     if (upright && upright_since < 0.0) upright_since = t + s.sampling_period;
     if (!upright) upright_since = -1.0;
@@ -176,16 +164,15 @@ SwingUpSummary runSwingUp(const SwingUpSettings& s, std::vector<SwingUpRow>* log
     }
   }
   summary.updates = static_cast<int>(times.size());
-  summary.final_q_error = plant.q.cwiseAbs().maxCoeff();
+  summary.final_q_error = plant.q().cwiseAbs().maxCoeff();
   summary.time_to_upright_s = upright_since;
   summary.success = upright_since >= 0.0 && upright_since <= s.duration - s.hold + 1e-9 &&
                     summary.failures == 0;
-  double sum = 0.0;
-  for (double ms : times) sum += ms;
-  summary.mean_update_ms = times.empty() ? 0.0 : sum / times.size();
-  summary.median_update_ms = percentile(times, 0.5);
-  summary.p99_update_ms = percentile(times, 0.99);
-  summary.max_update_ms = times.empty() ? 0.0 : *std::max_element(times.begin(), times.end());
+  const TimingStats stats = timingStats(times);
+  summary.mean_update_ms = stats.mean;
+  summary.median_update_ms = stats.median;
+  summary.p99_update_ms = stats.p99;
+  summary.max_update_ms = stats.max;
   summary.mean_residual_norm = times.empty() ? 0.0 : residual_sum / times.size();
   return summary;
 }
@@ -219,6 +206,7 @@ void writeSwingUp(const std::string& dir, const SwingUpSettings& s, const SwingU
   j["updates"] = r.updates;
   j["failures"] = r.failures;
   j["status"] = r.status;
+  j["initialization"] = r.initialization;
   j["settings"] = {{"N", s.N},         {"kmax", s.kmax},       {"Tf", s.Tf},
                    {"alpha", s.alpha}, {"sampling_period", s.sampling_period},
                    {"h", s.h},         {"duration", s.duration}, {"plant", s.plant},
@@ -228,4 +216,4 @@ void writeSwingUp(const std::string& dir, const SwingUpSettings& s, const SwingU
   out << j.dump(2) << "\n";
 }
 
-}  // namespace idmpc::apps
+}  // namespace idmpc::experiments

@@ -9,7 +9,7 @@
 #include "idmpc/ocp/ocp_problem.hpp"
 #include "idmpc/rbd/model.hpp"
 
-namespace idmpc::apps {
+namespace idmpc::experiments {
 
 struct ChainProblemSettings {
   int N = 30;
@@ -22,4 +22,4 @@ struct ChainProblemSettings {
 std::unique_ptr<OcpProblem> makeChainProblem(const Model& model, const VectorX& q_ref,
                                              const ChainProblemSettings& s);
 
-}  // namespace idmpc::apps
+}  // namespace idmpc::experiments

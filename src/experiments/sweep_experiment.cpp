@@ -1,4 +1,6 @@
-#include "experiments/sweep_experiment.hpp"
+#include "idmpc/experiments/sweep_experiment.hpp"
+
+#include "idmpc/experiments/statistics.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -9,13 +11,13 @@
 
 #include <nlohmann/json.hpp>
 
-#include "experiments/chain_problem.hpp"
+#include "idmpc/experiments/chain_problem.hpp"
 #include "idmpc/error.hpp"
 #include "idmpc/mpc/nmpc_controller.hpp"
 #include "idmpc/rbd/builders.hpp"
 #include "idmpc/sim/rigid_body_sim.hpp"
 
-namespace idmpc::apps {
+namespace idmpc::experiments {
 
 namespace {
 
@@ -54,13 +56,13 @@ SweepCell runCell(const SweepSettings& s, int nj, int np, bool fd) {
   ns.solver.alpha = s.alpha;
   NmpcController controller(*ocp, model.nq, model.nv, ns);
   const VectorX v0 = VectorX::Zero(model.nv);
-  controller.initialize(0.0, qref, v0, VectorX::Zero(ocp->dimU()));
+  SweepCell cell;
+  cell.initialization = solverStatusName(controller.initialize(0.0, qref, v0, VectorX::Zero(ocp->dimU())));
   RigidBodySim plant(model, s.sampling_period / 10.0);
   plant.reset(qref, v0);
   const int steps = static_cast<int>(std::round(s.duration / s.sampling_period));
   std::vector<double> times;
   times.reserve(steps);
-  SweepCell cell;
   for (int k = 0; k < steps; ++k) {
     const ControlOutput out = controller.update(k * s.sampling_period, plant.q(), plant.v());
     if (out.status != ControlStatus::Ok || !plant.q().allFinite() ||
@@ -71,13 +73,9 @@ SweepCell runCell(const SweepSettings& s, int nj, int np, bool fd) {
     times.push_back(out.update_ms);
     plant.step(*out.torque, s.sampling_period);
   }
-  if (!times.empty()) {
-    double sum = 0.0;
-    for (double t : times) sum += t;
-    cell.mean_ms = sum / times.size();
-    std::sort(times.begin(), times.end());
-    cell.median_ms = times[times.size() / 2];
-  }
+  const TimingStats stats = timingStats(times);
+  cell.mean_ms = stats.mean;
+  cell.median_ms = stats.median;
   cell.updates = static_cast<int>(times.size());
   return cell;
 }
@@ -174,6 +172,7 @@ void writeSweep(const std::string& dir, const SweepSettings& s, const SweepResul
       for (const auto& [np, c] : by_np) {
         j[f][std::to_string(nj)][std::to_string(np)] =
             c.diverged ? nlohmann::json("diverged") : nlohmann::json(c.mean_ms);
+        j["initialization"][f][std::to_string(nj)][std::to_string(np)] = c.initialization;
         if (f == "id" && r.cells.count("fd")) {
           const SweepCell& b = r.cells.at("fd").at(nj).at(np);
           j["ratio"][std::to_string(nj)][std::to_string(np)] =
@@ -205,4 +204,4 @@ void writeSweep(const std::string& dir, const SweepSettings& s, const SweepResul
   md << sweepTables(s, r);
 }
 
-}  // namespace idmpc::apps
+}  // namespace idmpc::experiments

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-namespace idmpc::apps {
+namespace idmpc::experiments {
 
 struct SweepSettings {
   std::vector<int> joints = {4, 8, 16, 24, 32};
@@ -27,6 +27,7 @@ bool isPaperCell(int nj, int np);
 
 struct SweepCell {
   bool diverged = false;
+  std::string initialization;  ///< the Newton-GMRES initialisation's status (solverStatusName)
   double mean_ms = 0.0, median_ms = 0.0;
   int updates = 0;
 };
@@ -43,4 +44,4 @@ void writeSweep(const std::string& dir, const SweepSettings& s, const SweepResul
 /// The three tables (ID, FD, ratio) beside the paper's, as markdown.
 std::string sweepTables(const SweepSettings& s, const SweepResult& r);
 
-}  // namespace idmpc::apps
+}  // namespace idmpc::experiments

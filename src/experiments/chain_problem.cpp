@@ -1,9 +1,9 @@
-#include "experiments/chain_problem.hpp"
+#include "idmpc/experiments/chain_problem.hpp"
 
 #include "idmpc/ocp/forward_dynamics_ocp.hpp"
 #include "idmpc/ocp/inverse_dynamics_ocp.hpp"
 
-namespace idmpc::apps {
+namespace idmpc::experiments {
 
 std::unique_ptr<OcpProblem> makeChainProblem(const Model& model, const VectorX& q_ref,
                                              const ChainProblemSettings& s) {
@@ -39,4 +39,4 @@ std::unique_ptr<OcpProblem> makeChainProblem(const Model& model, const VectorX& 
   return std::make_unique<InverseDynamicsOcp>(model, stage, terminal, is);
 }
 
-}  // namespace idmpc::apps
+}  // namespace idmpc::experiments

@@ -13,7 +13,7 @@
 #include "idmpc/solvers/cgmres_solver.hpp"
 #include "idmpc/spatial/fwd.hpp"
 
-namespace idmpc::apps {
+namespace idmpc::experiments {
 
 struct TwistSettings {
   double duration = 14.0;
@@ -59,6 +59,7 @@ struct TwistSummary {
   double mean_residual_norm = 0.0, mean_contact_error_m = 0.0;
   int updates = 0, failures = 0;
   std::string status = "ok";
+  std::string initialization;  ///< the Newton-GMRES initialisation's status (solverStatusName)
 };
 
 /// theta_ref(t) and its derivative (42), (43).
@@ -83,4 +84,4 @@ TwistSummary runTwist(const TwistSettings& s, std::vector<TwistRow>* log, std::o
 void writeTwist(const std::string& dir, const TwistSettings& s, const TwistSummary& r,
                 const std::vector<TwistRow>& log);
 
-}  // namespace idmpc::apps
+}  // namespace idmpc::experiments

@@ -1,4 +1,6 @@
-#include "experiments/twist_experiment.hpp"
+#include "idmpc/experiments/twist_experiment.hpp"
+
+#include "idmpc/experiments/statistics.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -19,7 +21,7 @@
 #include "idmpc/sim/mujoco_render.hpp"
 #include "idmpc/sim/mujoco_sim.hpp"
 
-namespace idmpc::apps {
+namespace idmpc::experiments {
 
 namespace {
 
@@ -45,12 +47,6 @@ double yawOf(const VectorX& q) {
   const Quat quat(q[6], q[3], q[4], q[5]);
   const Mat3 R = quat.toRotationMatrix();
   return std::atan2(R(1, 0), R(0, 0));
-}
-
-double percentile(std::vector<double> x, double p) {
-  if (x.empty()) return 0.0;
-  std::sort(x.begin(), x.end());
-  return x[std::min(x.size() - 1, static_cast<size_t>(p * (x.size() - 1) + 0.5))];
 }
 
 }  // namespace
@@ -183,6 +179,8 @@ TwistSummary runTwist(const TwistSettings& s, std::vector<TwistRow>* log, std::o
   }
 
   TwistSummary summary;
+  summary.initialization = solverStatusName(init);
+  if (init != SolverStatus::Ok) summary.status = std::string("initialization: ") + solverStatusName(init);
   std::vector<double> times;
   double res_sum = 0.0, psi_sum = 0.0, yaw_sq = 0.0;
   int yaw_n = 0;
@@ -258,15 +256,12 @@ TwistSummary runTwist(const TwistSettings& s, std::vector<TwistRow>* log, std::o
     sim.step(*out.torque, s.sampling_period);
   }
   summary.updates = static_cast<int>(times.size());
-  if (!times.empty()) {
-    double sum = 0.0;
-    for (double ms : times) sum += ms;
-    summary.mean_update_ms = sum / times.size();
-    summary.median_update_ms = percentile(times, 0.5);
-    summary.p99_update_ms = percentile(times, 0.99);
-    summary.max_update_ms = *std::max_element(times.begin(), times.end());
-    summary.mean_residual_norm = res_sum / times.size();
-  }
+  const TimingStats stats = timingStats(times);
+  summary.mean_update_ms = stats.mean;
+  summary.median_update_ms = stats.median;
+  summary.p99_update_ms = stats.p99;
+  summary.max_update_ms = stats.max;
+  if (!times.empty()) summary.mean_residual_norm = res_sum / times.size();
   summary.mean_contact_error_m = steps > 0 ? psi_sum / steps : 0.0;
   summary.yaw_rms_error_rad = yaw_n > 0 ? std::sqrt(yaw_sq / yaw_n) : 0.0;
   summary.success = summary.failures == 0 &&
@@ -312,6 +307,7 @@ void writeTwist(const std::string& dir, const TwistSettings& s, const TwistSumma
   j["updates"] = r.updates;
   j["failures"] = r.failures;
   j["status"] = r.status;
+  j["initialization"] = r.initialization;
   j["settings"] = {{"N", s.N},          {"kmax", s.kmax},        {"Tf", s.Tf},
                    {"alpha", s.alpha},  {"sampling_period", s.sampling_period},
                    {"terminal_weight", s.terminal_weight},
@@ -323,4 +319,4 @@ void writeTwist(const std::string& dir, const TwistSettings& s, const TwistSumma
   out << j.dump(2) << "\n";
 }
 
-}  // namespace idmpc::apps
+}  // namespace idmpc::experiments

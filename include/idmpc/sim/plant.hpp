@@ -1,0 +1,27 @@
+#pragma once
+
+// What a closed loop acts on: a simulated (or real) robot that takes a generalized torque and
+// reports its state in idmpc's layout (docs/conventions.md). Every plant applies the same
+// passive-joint semantics: the entries of tau on passive dofs (and on a free-flyer's six) are
+// ignored, since no actuator can apply them.
+
+#include "idmpc/spatial/fwd.hpp"
+
+namespace idmpc {
+
+class Plant {
+ public:
+  virtual ~Plant() = default;
+  /// Sets the state (q: nq, v: nv) and zeroes the time. Throws idmpc::Error on wrong sizes or
+  /// non-finite entries.
+  virtual void reset(const VectorX& q, const VectorX& v) = 0;
+  /// Advances by dt > 0 under tau (nv), held constant (zero-order hold). Throws idmpc::Error on
+  /// a wrong size or dt.
+  virtual void step(const VectorX& tau, double dt) = 0;
+  /// The state after the last reset or step.
+  virtual const VectorX& q() const = 0;
+  virtual const VectorX& v() const = 0;
+  virtual double time() const = 0;
+};
+
+}  // namespace idmpc
