@@ -13,8 +13,6 @@
 
 namespace idmpc::apps {
 
-using namespace idmpc::experiments;
-
 #ifndef IDMPC_HAVE_MUJOCO
 void addTwistCommand(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
@@ -26,6 +24,8 @@ void addTwistCommand(CLI::App& app) {
   });
 }
 #else
+using namespace idmpc::experiments;
+
 void addTwistCommand(CLI::App& app) {
   struct Options {
     std::string out = "out/twist";

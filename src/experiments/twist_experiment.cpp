@@ -73,8 +73,6 @@ TwistProblem makeTwistProblem(const Model& model, const TwistSettings& s, const 
   for (const char* foot : kFeet) {
     Contact c;
     c.frame = foot;
-    c.p_ref = data.oMf[model.frameIndex(foot)].p;
-    problem.feet.push_back(c.p_ref);
     os.contacts.push_back(c);
   }
 
@@ -111,6 +109,13 @@ TwistProblem makeTwistProblem(const Model& model, const TwistSettings& s, const 
   terminal.add("velocity", std::make_shared<QuadraticCost>(
                                KnotVariable::Velocity, Weight::diagonal(s.terminal_weight * vw), vref));
   problem.ocp = std::make_unique<InverseDynamicsOcp>(model, stage, terminal, os);
+  // Four stance feet at every stage, held where they are at q0 (the contact schedule).
+  ContactSchedule& schedule = problem.ocp->contactSchedule();
+  for (const char* foot : kFeet) {
+    const Vec3 p = data.oMf[model.frameIndex(foot)].p;
+    schedule.setPointReference(schedule.index(foot), p);
+    problem.feet.push_back(p);
+  }
 
   problem.solver.sampling_period = s.sampling_period;
   problem.solver.h = s.h;
@@ -121,11 +126,11 @@ TwistProblem makeTwistProblem(const Model& model, const TwistSettings& s, const 
   problem.solver.newton_tolerance = 1e-6;
 
   // Initial guess: at rest, a quarter of the weight on each foot.
-  const StageLayout& L = problem.ocp->layout();
   problem.U0 = VectorX::Zero(problem.ocp->dimU());
   const double fz = model.totalMass() * -model.gravity.z() / 4.0;
+  IdBlocks<VectorX> U0 = problem.ocp->blocks(problem.U0);
   for (int i = 0; i < s.N; ++i) {
-    for (int c = 0; c < 4; ++c) problem.U0[i * L.size + L.f + 3 * c + 2] = fz;
+    for (const char* foot : kFeet) U0.f(i, foot)[2] = fz;
   }
   return problem;
 }

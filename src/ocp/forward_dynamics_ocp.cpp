@@ -4,6 +4,7 @@
 #include "idmpc/rbd/aba.hpp"
 #include "idmpc/rbd/aba_derivatives.hpp"
 #include "idmpc/rbd/configuration.hpp"
+#include "idmpc/ocp/horizon.hpp"
 
 namespace idmpc {
 
@@ -35,16 +36,22 @@ ForwardDynamicsOcp::ForwardDynamicsOcp(const Model& model,
   stage_cost_.check(model, nu_, 0, false);
   terminal_cost_.check(model, nu_, 0, true);
   const int nv = model.nv;
-  q_.assign(N_ + 1, VectorX::Zero(model.nq));
-  v_.assign(N_ + 1, VectorX::Zero(nv));
-  a_.assign(N_, VectorX::Zero(nv));
+  traj_ = StateTrajectory(model, N_);
+  costates_ = CostateRecursion(nv);
+  stage_data_.assign(N_, Data(model));
   tau_.assign(N_, VectorX::Zero(nv));
   u_.assign(N_, VectorX::Zero(nu_));
   C_.assign(N_, VectorX::Zero(m_));
   g_ = KnotGradient(nv, nu_, 0);
   terminal_g_ = KnotGradient(nv, nu_, 0);
-  lambda_ = gamma_ = gamma_next_ = tmp_nv_ = wdq_ = wdv_ = wdtau_ = Qa_a_ = Qa_a_prev_ =
-      torque_ = VectorX::Zero(nv);
+  gamma_next_ = tmp_nv_ = wdq_ = wdv_ = wdtau_ = Qa_a_ = Qa_a_prev_ = hq_ = hv_ = torque_ =
+      VectorX::Zero(nv);
+}
+
+int ForwardDynamicsOcp::stageOffset(const VectorX& U, int i) const {
+  if (U.size() != dimU()) fail("ForwardDynamicsOcp: the vector has ", U.size(), " entries, dimU = ", dimU());
+  if (i < 0 || i >= N_) fail("ForwardDynamicsOcp: stage ", i, " out of range (N = ", N_, ")");
+  return i * stage_size_;
 }
 
 void ForwardDynamicsOcp::checkInputs(const VectorX& x, const VectorX& U) const {
@@ -52,19 +59,20 @@ void ForwardDynamicsOcp::checkInputs(const VectorX& x, const VectorX& U) const {
   checkVector(U, dimU(), "ForwardDynamicsOcp: decision vector U");
 }
 
+// The rollout (31)-(32) with a_i = FD(q_i, v_i, S^T u_i) by ABA, each stage on its own Data
+// so that the residual's vector-Jacobian products reuse its factorisation.
 void ForwardDynamicsOcp::rollout(const VectorX& x, double dtau, const VectorX& U) {
-  q_[0] = x.head(model_.nq);
-  v_[0] = x.tail(model_.nv);
-  for (int i = 0; i < N_; ++i) {
+  auto acceleration = [&](int i, const VectorX& q, const VectorX& v) -> const VectorX& {
     u_[i] = U.segment(i * stage_size_, nu_);
     tau_[i].setZero();
     for (int k = 0; k < nu_; ++k) tau_[i][model_.actuated_dofs[k]] = u_[i][k];
-    a_[i] = aba(model_, data_, q_[i], v_[i], tau_[i]);
-    v_[i + 1] = v_[i] + dtau * a_[i];
-    tmp_nv_ = dtau * v_[i];
-    integrate(model_, q_[i], tmp_nv_, q_[i + 1]);
-  }
+    return aba(model_, stage_data_[i], q, v, tau_[i]);
+  };
+  idmpc::rollout(model_, x, dtau, acceleration, traj_, tmp_nv_);
+  for (int i = 0; i < N_; ++i) computeIntervalMaps(model_, i, traj_);
 }
+
+const VectorX& ForwardDynamicsOcp::a(int i) const { return stage_data_[i].ddq; }
 
 void ForwardDynamicsOcp::residual(double t, const VectorX& x, double horizon, const VectorX& U,
                                   VectorX& F) {
@@ -74,20 +82,21 @@ void ForwardDynamicsOcp::residual(double t, const VectorX& x, double horizon, co
   rollout(x, dtau, U);
   F.resize(dimU());
 
+  // Terminal conditions; the acceleration penalty (40) of the last interval adds
+  // dtau dLa/dv_N = Q_a a_{N-1} to gamma_N.
   terminal_g_.setZero();
-  const KnotPoint xN{t + horizon, q_[N_], v_[N_], empty_, empty_, empty_};
+  const KnotPoint xN{t + horizon, traj_.q[N_], traj_.v[N_], empty_, empty_, empty_};
   terminal_cost_.addGradient(xN, terminal_g_);
-  dDifferenceDq1InverseTransposeTimes(model_, q_[N_ - 1], q_[N_], terminal_g_.q, lambda_);
-  // gamma_N = phi_v + dtau dLa/dv+ (v_{N-1}, v_N) = phi_v + Q_a a_{N-1}.
-  gamma_ = terminal_g_.v;
+  costates_.terminal(model_, traj_, terminal_g_.q, terminal_g_.v);
   if (penalty) {
-    Qa.apply(a_[N_ - 1], Qa_a_);
-    gamma_ += Qa_a_;
+    Qa.apply(a(N_ - 1), Qa_a_);
+    costates_.gamma() += Qa_a_;
   }
   for (int i = N_ - 1; i >= 0; --i) {
     const int off = i * stage_size_;
+    Data& data = stage_data_[i];
     g_.setZero();
-    const KnotPoint xi{t + i * dtau, q_[i], v_[i], a_[i], u_[i], empty_};
+    const KnotPoint xi{t + i * dtau, traj_.q[i], traj_.v[i], data.ddq, u_[i], empty_};
     stage_cost_.addGradient(xi, g_);
     int k = 0;
     for (const auto& c : constraints_) {
@@ -98,31 +107,30 @@ void ForwardDynamicsOcp::residual(double t, const VectorX& x, double horizon, co
     }
     // FD_x^T (gamma_{i+1} + g_a): a_i = FD(q_i, v_i, S^T u_i) enters the next velocity
     // (through gamma_{i+1}) and any cost or constraint that reads it (through g_a).
-    gamma_next_ = gamma_ + g_.a;
+    gamma_next_ = costates_.gamma() + g_.a;
     if (settings_.derivatives == DerivativeMode::VectorJacobian) {
-      abaVjp(model_, data_, q_[i], v_[i], tau_[i], gamma_next_, wdq_, wdv_, wdtau_);
+      abaVjpAfterAba(model_, data, gamma_next_, wdq_, wdv_, wdtau_);
     } else {
-      computeAbaDerivatives(model_, data_, q_[i], v_[i], tau_[i]);
-      wdq_.noalias() = data_.ddq_dq.transpose() * gamma_next_;
-      wdv_.noalias() = data_.ddq_dv.transpose() * gamma_next_;
-      wdtau_.noalias() = data_.Minv.transpose() * gamma_next_;
+      computeAbaDerivatives(model_, data, traj_.q[i], traj_.v[i], tau_[i]);
+      wdq_.noalias() = data.ddq_dq.transpose() * gamma_next_;
+      wdv_.noalias() = data.ddq_dv.transpose() * gamma_next_;
+      wdtau_.noalias() = data.Minv.transpose() * gamma_next_;
     }
+    // The u row of stage i (Appendix B, with gamma_{i+1}), then the constraint rows.
     for (int j = 0; j < nu_; ++j) F[off + j] = g_.u[j] + wdtau_[model_.actuated_dofs[j]];
     F.segment(off + nu_, m_) = C_[i];
     if (i == 0) break;
-    // gamma_i = gamma_{i+1} + dtau (lambda_{i+1} + L_v + FD_v^T gamma_{i+1})
-    //           + dtau (dLa/dv-(v_i, v_{i+1}) + dLa/dv+(v_{i-1}, v_i))
-    //         = ... - Q_a a_i + Q_a a_{i-1};
-    // lambda_i = Dp^-T [ -Dm^T lambda_{i+1} + dtau (L_q + FD_q^T gamma_{i+1}) ].
-    gamma_ += dtau * (lambda_ + g_.v + wdv_);
+    // The costates with h_x = L_x + FD_x^T gamma_{i+1}, and the penalty (40) of the two
+    // intervals around v_i: dtau (dLa/dv-(v_i, v_{i+1}) + dLa/dv+(v_{i-1}, v_i))
+    // = Q_a a_{i-1} - Q_a a_i.
+    hq_ = g_.q + wdq_;
+    hv_ = g_.v + wdv_;
+    costates_.step(model_, traj_, i, dtau, hq_, hv_);
     if (penalty) {
-      Qa.apply(a_[i], Qa_a_);
-      Qa.apply(a_[i - 1], Qa_a_prev_);
-      gamma_ += Qa_a_prev_ - Qa_a_;
+      Qa.apply(data.ddq, Qa_a_);
+      Qa.apply(a(i - 1), Qa_a_prev_);
+      costates_.gamma() += Qa_a_prev_ - Qa_a_;
     }
-    dDifferenceDq0TransposeTimes(model_, q_[i], q_[i + 1], lambda_, tmp_nv_);
-    tmp_nv_ = dtau * (g_.q + wdq_) - tmp_nv_;
-    dDifferenceDq1InverseTransposeTimes(model_, q_[i - 1], q_[i], tmp_nv_, lambda_);
   }
 }
 
@@ -132,10 +140,10 @@ double ForwardDynamicsOcp::augmentedCost(double t, const VectorX& x, double hori
   rollout(x, dtau, U);
   double J = 0.0;
   for (int i = 0; i < N_; ++i) {
-    const KnotPoint xi{t + i * dtau, q_[i], v_[i], a_[i], u_[i], empty_};
+    const KnotPoint xi{t + i * dtau, traj_.q[i], traj_.v[i], a(i), u_[i], empty_};
     double Ji = stage_cost_.value(xi);
     if (settings_.acceleration_weight.size() != 0) {
-      Ji += settings_.acceleration_weight.halfQuadratic(a_[i]);
+      Ji += settings_.acceleration_weight.halfQuadratic(a(i));
     }
     int k = 0;
     for (const auto& c : constraints_) {
@@ -146,7 +154,7 @@ double ForwardDynamicsOcp::augmentedCost(double t, const VectorX& x, double hori
     }
     J += Ji * dtau;
   }
-  const KnotPoint xN{t + horizon, q_[N_], v_[N_], empty_, empty_, empty_};
+  const KnotPoint xN{t + horizon, traj_.q[N_], traj_.v[N_], empty_, empty_, empty_};
   return J + terminal_cost_.value(xN);
 }
 

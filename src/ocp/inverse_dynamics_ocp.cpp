@@ -5,6 +5,7 @@
 #include <thread>
 
 #include "idmpc/error.hpp"
+#include "idmpc/ocp/horizon.hpp"
 #include "idmpc/rbd/configuration.hpp"
 #include "idmpc/rbd/frame_derivatives.hpp"
 #include "idmpc/rbd/rnea.hpp"
@@ -30,17 +31,15 @@ InverseDynamicsOcp::InverseDynamicsOcp(const Model& model,
     fail("InverseDynamicsOcp: Baumgarte gains must be finite and non-negative (k_v = ", b.k_v,
          ", k_q = ", b.k_q, ")");
   }
+  // Every declared contact active at every stage until the user changes the schedule.
+  schedule_ = ContactSchedule(model, settings_.contacts, N_);
+  forces_ = schedule_.frameForces();
   bool surface_contact = false;
-  for (const Contact& c : settings_.contacts) {
-    const int frame = model.frameIndex(c.frame);  // throws, naming the frame, if unknown
-    if (model.frames[frame].body == 0) {
-      fail("InverseDynamicsOcp: contact frame '", c.frame, "' is fixed to the world");
-    }
-    forces_.push_back({frame, c.type});
-    contact_frames_.push_back(frame);
+  for (const FrameForce& c : forces_) {
+    contact_frames_.push_back(c.frame);
     if (c.type == ContactType::Surface) surface_contact = true;
   }
-  nc_ = totalDim(forces_);
+  nc_ = schedule_.dim();
   // The vector-Jacobian path runs RNEA and its products in local frames (computeRneaLocal,
   // rneaVjpLocalAfterRnea), unless a surface contact needs the world pass's per-dof columns.
   local_vjp_ = settings_.derivatives == DerivativeMode::VectorJacobian && !surface_contact;
@@ -64,8 +63,8 @@ InverseDynamicsOcp::InverseDynamicsOcp(const Model& model,
   terminal_cost_.check(model, model.nv, nc_, true);
 
   const int nv = model.nv;
-  q_.assign(N_ + 1, VectorX::Zero(model.nq));
-  v_.assign(N_ + 1, VectorX::Zero(nv));
+  traj_ = StateTrajectory(model, N_);
+  costates_ = CostateRecursion(nv);
   a_.assign(N_, VectorX::Zero(nv));
   f_.assign(N_, VectorX::Zero(nc_));
   u_.assign(N_, VectorX::Zero(nv));
@@ -73,13 +72,8 @@ InverseDynamicsOcp::InverseDynamicsOcp(const Model& model,
   psi_.assign(N_, VectorX::Zero(nc_));
   C_.assign(N_, VectorX::Zero(m_));
   g_.assign(N_, KnotGradient(nv, nv, nc_));
-  tangent_maps_.resize(N_);
-  for (int i = 0; i < N_; ++i) {  // size the blocks now: residual() does not allocate
-    computeDifferenceTangentMaps(model, neutralConfiguration(model), neutralConfiguration(model),
-                                 tangent_maps_[i]);
-  }
   terminal_g_ = KnotGradient(nv, nv, nc_);
-  lambda_ = gamma_ = next_lambda_ = tmp_nv_ = VectorX::Zero(nv);
+  tmp_nv_ = VectorX::Zero(nv);
   applied_ = VectorX::Zero(nv);
 
   int threads = settings_.threads;
@@ -115,22 +109,28 @@ void InverseDynamicsOcp::checkInputs(const VectorX& x, const VectorX& U) const {
   checkVector(U, dimU(), "InverseDynamicsOcp: decision vector U");
 }
 
+// The rollout (31)-(32) with a_i from U; f_i from U with the inactive contacts' slots zeroed.
 void InverseDynamicsOcp::rollout(const VectorX& x, double dtau, const VectorX& U) {
   const StageLayout& L = layout_;
-  q_[0] = x.head(model_.nq);
-  v_[0] = x.tail(model_.nv);
-  for (int i = 0; i < N_; ++i) {
+  auto acceleration = [&](int i, const VectorX&, const VectorX&) -> const VectorX& {
     const int off = i * L.size;
     a_[i] = U.segment(off + L.a, L.na);
     f_[i] = U.segment(off + L.f, L.nf);
-    v_[i + 1] = v_[i] + dtau * a_[i];
-    tmp_nv_ = dtau * v_[i];
-    integrate(model_, q_[i], tmp_nv_, q_[i + 1]);
-  }
+    // An inactive contact applies no force: its slot of f is zero for RNEA and the costs.
+    for (int c = 0; c < schedule_.numContacts(); ++c) {
+      if (!schedule_.active(i, c)) {
+        f_[i].segment(schedule_.offset(c), contactDim(forces_[c].type)).setZero();
+      }
+    }
+    return a_[i];
+  };
+  idmpc::rollout(model_, x, dtau, acceleration, traj_, tmp_nv_);
 }
 
-// Psi_i and psi_i from the world quantities in data_ (the world pass, or the local pass with
-// worldMotionsFromLocal), and (with U) eta_i^T dPsi/dx into g_[i].
+// Baumgarte's stabilised contact constraint (20) with (12): Psi_i and psi_i from the world
+// quantities in data_ (the world pass, or the local pass with worldMotionsFromLocal), and
+// (with U) eta_i^T dPsi/dx into g_[i]. An inactive contact's slots are zero here; its rows of
+// F are eta_c itself (see residual()).
 void InverseDynamicsOcp::contactTerms(int i, const VectorX& U, Workspace& w) {
   Data& data_ = w.data;
   const double kv = settings_.baumgarte.k_v, kq = settings_.baumgarte.k_q;
@@ -138,10 +138,17 @@ void InverseDynamicsOcp::contactTerms(int i, const VectorX& U, Workspace& w) {
   KnotGradient& g = g_[i];
   int k = 0;
   for (size_t c = 0; c < forces_.size(); ++c) {
-    const Contact& contact = settings_.contacts[c];
+    const int ci = static_cast<int>(c);
     const int frame = contact_frames_[c];
-    if (contact.type == ContactType::Point) {
-      const Vec3 psi = framePointPosition(model_, data_, frame) - contact.p_ref;
+    if (!schedule_.active(i, ci)) {
+      const int d = contactDim(forces_[c].type);
+      psi_[i].segment(k, d).setZero();
+      Psi_[i].segment(k, d).setZero();
+      k += d;
+      continue;
+    }
+    if (forces_[c].type == ContactType::Point) {
+      const Vec3 psi = framePointPosition(model_, data_, frame) - schedule_.pointReference(i, ci);
       psi_[i].segment<3>(k) = psi;
       Psi_[i].segment<3>(k) = framePointAcceleration(model_, data_, frame) +
                               kv * framePointVelocity(model_, data_, frame) + kq * psi;
@@ -161,7 +168,7 @@ void InverseDynamicsOcp::contactTerms(int i, const VectorX& U, Workspace& w) {
     } else {
       const Frame& fr = model_.frames[frame];
       const SE3 oMf = data_.oMi[fr.body] * fr.placement;
-      const Motion psi = log6(contact.M_ref.actInv(oMf));
+      const Motion psi = log6(schedule_.surfaceReference(i, ci).actInv(oMf));
       const Vec6 psi6 = psi.toVector();
       psi_[i].segment<6>(k) = psi6;
       Psi_[i].segment<6>(k) = frameSurfaceAcceleration(model_, data_, frame).toVector() +
@@ -198,26 +205,26 @@ void InverseDynamicsOcp::evaluateStage(int i, double ti, const VectorX& U, Works
   if (local_vjp_) {
     // The local-frame pass, and for the contact terms the world motions it implies.
     if (nc_ > 0) {
-      u_[i] = computeRneaLocal(model_, data_, q_[i], v_[i], a_[i], forces_, f_[i]);
+      u_[i] = computeRneaLocal(model_, data_, traj_.q[i], traj_.v[i], a_[i], forces_, f_[i]);
       worldMotionsFromLocal(model_, data_);
     } else {
-      u_[i] = computeRneaLocal(model_, data_, q_[i], v_[i], a_[i]);
+      u_[i] = computeRneaLocal(model_, data_, traj_.q[i], traj_.v[i], a_[i]);
     }
   } else if (settings_.derivatives == DerivativeMode::VectorJacobian) {
     if (nc_ > 0) {
-      u_[i] = computeRneaWorld(model_, data_, q_[i], v_[i], a_[i], forces_, f_[i]);
+      u_[i] = computeRneaWorld(model_, data_, traj_.q[i], traj_.v[i], a_[i], forces_, f_[i]);
     } else {
-      u_[i] = computeRneaWorld(model_, data_, q_[i], v_[i], a_[i]);
+      u_[i] = computeRneaWorld(model_, data_, traj_.q[i], traj_.v[i], a_[i]);
     }
   } else {
     if (nc_ > 0) {
-      computeRneaDerivatives(model_, data_, q_[i], v_[i], a_[i], forces_, f_[i], w.dtau_df);
+      computeRneaDerivatives(model_, data_, traj_.q[i], traj_.v[i], a_[i], forces_, f_[i], w.dtau_df);
     } else {
-      computeRneaDerivatives(model_, data_, q_[i], v_[i], a_[i]);
+      computeRneaDerivatives(model_, data_, traj_.q[i], traj_.v[i], a_[i]);
     }
     u_[i] = data_.tau;
   }
-  const KnotPoint x{ti, q_[i], v_[i], a_[i], u_[i], f_[i]};
+  const KnotPoint x{ti, traj_.q[i], traj_.v[i], a_[i], u_[i], f_[i]};
   w.cost.addGradient(x, g);
   int k = 0;
   for (const auto& c : constraints_) {
@@ -233,10 +240,10 @@ void InverseDynamicsOcp::evaluateStage(int i, double ti, const VectorX& U, Works
   // ID_x^T beta.
   if (settings_.derivatives == DerivativeMode::VectorJacobian) {
     if (local_vjp_ && nc_ > 0) {
-      rneaVjpLocalAfterRnea(model_, data_, v_[i], a_[i], forces_, f_[i], beta, data_.vjp_dq,
+      rneaVjpLocalAfterRnea(model_, data_, traj_.v[i], a_[i], forces_, f_[i], beta, data_.vjp_dq,
                             data_.vjp_dv, data_.vjp_da, w.tmp_f);
     } else if (local_vjp_) {
-      rneaVjpLocalAfterRnea(model_, data_, v_[i], a_[i], beta, data_.vjp_dq, data_.vjp_dv,
+      rneaVjpLocalAfterRnea(model_, data_, traj_.v[i], a_[i], beta, data_.vjp_dq, data_.vjp_dv,
                             data_.vjp_da);
     } else if (nc_ > 0) {
       rneaVjp(model_, data_, forces_, f_[i], beta, data_.vjp_dq, data_.vjp_dv, data_.vjp_da,
@@ -257,7 +264,7 @@ void InverseDynamicsOcp::evaluateStage(int i, double ti, const VectorX& U, Works
   if (nc_ > 0) contactTerms(i, U, w);
   // The costate recursion's products over the interval (q_i, q_{i+1}), here where the stages
   // run in parallel rather than in the sequential recursion.
-  computeDifferenceTangentMaps(model_, q_[i], q_[i + 1], tangent_maps_[i]);
+  computeIntervalMaps(model_, i, traj_);
 }
 
 void InverseDynamicsOcp::residual(double t, const VectorX& x, double horizon, const VectorX& U,
@@ -271,30 +278,32 @@ void InverseDynamicsOcp::residual(double t, const VectorX& x, double horizon, co
     for (int i = 0; i < N_; ++i) evaluateStage(i, t + i * dtau, U, *ws_[0]);
   }
 
-  // Terminal conditions: lambda_N = Dp(q_N, q_{N-1})^-T phi_q, gamma_N = phi_v.
+  // Terminal conditions of the costate recursion.
   terminal_g_.setZero();
-  const KnotPoint xN{t + horizon, q_[N_], v_[N_], empty_, empty_, empty_};
+  const KnotPoint xN{t + horizon, traj_.q[N_], traj_.v[N_], empty_, empty_, empty_};
   terminal_cost_.addGradient(xN, terminal_g_);
-  applyDq1InverseTranspose(model_, tangent_maps_[N_ - 1], terminal_g_.q, lambda_);
-  gamma_ = terminal_g_.v;
+  costates_.terminal(model_, traj_, terminal_g_.q, terminal_g_.v);
 
   F.resize(dimU());
   for (int i = N_ - 1; i >= 0; --i) {
-    // Rows of stage i use gamma_{i+1} (held in gamma_ now).
+    // The rows of stage i (28), (30), (20), (21), (22) read gamma_{i+1}.
     const int off = i * L.size;
     const KnotGradient& g = g_[i];
-    F.segment(off + L.a, L.na) = g.a + gamma_;
+    F.segment(off + L.a, L.na) = g.a + costates_.gamma();
     F.segment(off + L.f, L.nf) = g.f;
     F.segment(off + L.eta, L.neta) = Psi_[i];
+    // An inactive contact's rows pin its force and multiplier to zero: f_c = 0, eta_c = 0.
+    for (int c = 0; c < schedule_.numContacts(); ++c) {
+      if (schedule_.active(i, c)) continue;
+      const int o = schedule_.offset(c), d = contactDim(forces_[c].type);
+      F.segment(off + L.f + o, d) = U.segment(off + L.f + o, d);
+      F.segment(off + L.eta + o, d) = U.segment(off + L.eta + o, d);
+    }
     for (int p = 0; p < L.nnu; ++p) F[off + L.nu + p] = u_[i][model_.passive_dofs[p]];
     F.segment(off + L.mu, L.nmu) = C_[i];
     if (i == 0) break;
-    // gamma_i = gamma_{i+1} + dtau (lambda_{i+1} + g_v);
-    // lambda_i = Dp(q_i, q_{i-1})^-T [ -Dm(q_{i+1}, q_i)^T lambda_{i+1} + dtau g_q ].
-    gamma_ += dtau * (lambda_ + g.v);
-    applyDq0Transpose(model_, tangent_maps_[i], lambda_, tmp_nv_);
-    tmp_nv_ = dtau * g.q - tmp_nv_;
-    applyDq1InverseTranspose(model_, tangent_maps_[i - 1], tmp_nv_, lambda_);
+    // g.q, g.v hold L_x + ID_x^T beta_i + Psi_x^T eta_i + C_x^T mu_i.
+    costates_.step(model_, traj_, i, dtau, g.q, g.v);
   }
 }
 
@@ -310,17 +319,24 @@ double InverseDynamicsOcp::augmentedCost(double t, const VectorX& x, double hori
     const int off = i * L.size;
     const double ti = t + i * dtau;
     if (nc_ > 0) {
-      u_[i] = computeRneaWorld(model_, data_, q_[i], v_[i], a_[i], forces_, f_[i]);
+      u_[i] = computeRneaWorld(model_, data_, traj_.q[i], traj_.v[i], a_[i], forces_, f_[i]);
     } else {
-      u_[i] = computeRneaWorld(model_, data_, q_[i], v_[i], a_[i]);
+      u_[i] = computeRneaWorld(model_, data_, traj_.q[i], traj_.v[i], a_[i]);
     }
-    const KnotPoint xi{ti, q_[i], v_[i], a_[i], u_[i], f_[i]};
+    const KnotPoint xi{ti, traj_.q[i], traj_.v[i], a_[i], u_[i], f_[i]};
     double Ji = stage_cost_.value(xi);
     if (nc_ > 0) {
       // Psi_i from the same world pass (the VJP part of contactTerms is not needed here).
       g_[i].setZero();
       contactTerms(i, U, w);
-      Ji += U.segment(off + L.eta, L.neta).dot(Psi_[i]);
+      Ji += U.segment(off + L.eta, L.neta).dot(Psi_[i]);  // zero on inactive slots
+      // The inactive slots' rows f_c and eta_c are the gradient of this term.
+      for (int c = 0; c < schedule_.numContacts(); ++c) {
+        if (schedule_.active(i, c)) continue;
+        const int o = schedule_.offset(c), d = contactDim(forces_[c].type);
+        Ji += 0.5 * (U.segment(off + L.f + o, d).squaredNorm() +
+                     U.segment(off + L.eta + o, d).squaredNorm());
+      }
     }
     for (int p = 0; p < L.nnu; ++p) Ji += U[off + L.nu + p] * u_[i][model_.passive_dofs[p]];
     int k = 0;
@@ -332,7 +348,7 @@ double InverseDynamicsOcp::augmentedCost(double t, const VectorX& x, double hori
     }
     J += Ji * dtau;
   }
-  const KnotPoint xN{t + horizon, q_[N_], v_[N_], empty_, empty_, empty_};
+  const KnotPoint xN{t + horizon, traj_.q[N_], traj_.v[N_], empty_, empty_, empty_};
   return J + terminal_cost_.value(xN);
 }
 

@@ -1,5 +1,5 @@
 // The Ipopt baseline (sec. 4.1) on the paper's four-link arm with a passive tip joint, FD
-// formulation with the swing-up settings of DESIGN.md 4.1 (N = 30, horizon 1.5 s).
+// formulation with the swing-up settings of docs/experiments.md, swing-up (N = 30, horizon 1.5 s).
 
 #include <gtest/gtest.h>
 

@@ -1,5 +1,5 @@
 // The optimality conditions of the inverse-dynamics formulation against the cost they come
-// from (DESIGN.md section 5), and its other properties.
+// from (docs/optimality_conditions.md, gradient test), and its other properties.
 
 #include <gtest/gtest.h>
 

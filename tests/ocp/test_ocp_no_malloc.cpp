@@ -40,6 +40,17 @@ TEST_P(OcpNoMalloc, ResidualsDoNotAllocate) {
     id.predictState(x, U, 1e-3, x_next);
     id.torque(st.q, st.v, U);
     id.residualNorms(F);
+    if (!c.contacts.empty()) {
+      // A contact lifts off and lands elsewhere: changing the schedule allocates nothing.
+      ContactSchedule& sched = id.contactSchedule();
+      sched.setActive(2, 0, false);
+      if (sched.contact(0).type == ContactType::Point) {
+        sched.setPointReference(3, 0, Vec3(0.1, 0.2, 0.0));
+      } else {
+        sched.setSurfaceReference(3, 0, SE3::Identity());
+      }
+      id.residual(0.2, x, 0.5, U, F);
+    }
     Eigen::internal::set_is_malloc_allowed(true);
     EXPECT_EQ(operatorNewCount(), news) << "operator new in the residual, threads " << threads;
     if (threads > 1) continue;

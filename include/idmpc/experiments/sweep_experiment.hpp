@@ -1,6 +1,6 @@
 #pragma once
 
-// The paper's second experiment (section 4.2, DESIGN.md 4.2): the time per C/GMRES update of
+// The paper's second experiment (section 4.2, docs/experiments.md): the time per C/GMRES update of
 // the inverse- and forward-dynamics formulations on chains of nJ joints with nP passive tip
 // joints, in closed loop, the two formulations alternating cell by cell in one process.
 

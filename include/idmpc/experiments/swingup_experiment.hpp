@@ -1,6 +1,6 @@
 #pragma once
 
-// The paper's first experiment (section 4.1, DESIGN.md 4.1): swing-up of the four-link arm
+// The paper's first experiment (section 4.1, docs/experiments.md): swing-up of the four-link arm
 // with a passive tip joint, in closed loop at 1 kHz, by C/GMRES on the inverse-dynamics
 // formulation, C/GMRES on the forward-dynamics formulation, or the Ipopt baseline.
 
@@ -18,7 +18,7 @@ Formulation parseFormulation(const std::string& s);
 struct SwingUpSettings {
   Formulation formulation = Formulation::InverseDynamics;
   double duration = 10.0;  // s
-  // Horizon and solver (DESIGN.md 4.1).
+  // Horizon and solver (docs/experiments.md).
   int N = 30;
   int kmax = 5;
   double Tf = 1.5;

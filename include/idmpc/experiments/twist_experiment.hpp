@@ -1,6 +1,6 @@
 #pragma once
 
-// The paper's third experiment (section 4.3, DESIGN.md 4.3): whole-body twisting of ANYmal
+// The paper's third experiment (section 4.3, docs/experiments.md): whole-body twisting of ANYmal
 // standing on four point feet, C/GMRES on the inverse-dynamics formulation at 400 Hz, the
 // plant simulated in MuJoCo.
 

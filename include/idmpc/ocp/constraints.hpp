@@ -23,7 +23,7 @@ struct Contact {
   SE3 M_ref = SE3::Identity();
 };
 
-/// Baumgarte's stabilisation: Psi = psi_a + k_v psi_v + k_q psi (DESIGN.md section 3).
+/// Baumgarte's stabilisation: Psi = psi_a + k_v psi_v + k_q psi (docs/conventions.md, Baumgarte).
 struct Baumgarte {
   double k_v = 0.0;
   double k_q = 0.0;

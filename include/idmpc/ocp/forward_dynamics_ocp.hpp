@@ -14,6 +14,7 @@
 
 #include "idmpc/ocp/constraints.hpp"
 #include "idmpc/ocp/cost.hpp"
+#include "idmpc/ocp/horizon.hpp"
 #include "idmpc/ocp/inverse_dynamics_ocp.hpp"
 #include "idmpc/ocp/ocp_problem.hpp"
 #include "idmpc/rbd/data.hpp"
@@ -57,13 +58,27 @@ class ForwardDynamicsOcp : public OcpProblem {
   /// S^T u_0: the generalized torque (nv) to apply.
   const VectorX& torque(const VectorX& U);
 
-  const VectorX& q(int i) const { return q_[i]; }
-  const VectorX& v(int i) const { return v_[i]; }
-  const VectorX& a(int i) const { return a_[i]; }
+  const VectorX& q(int i) const { return traj_.q[i]; }
+  const VectorX& v(int i) const { return traj_.v[i]; }
+  const VectorX& a(int i) const;
 
   void checkInputs(const VectorX& x, const VectorX& U) const;
 
+  /// Named blocks of U (or F): u_i (nu actuated torques) and mu_i (user-constraint
+  /// multipliers). Throws idmpc::Error on a wrong size or stage.
+  Eigen::VectorBlock<VectorX> u(VectorX& U, int i) const { return U.segment(stageOffset(U, i), nu_); }
+  Eigen::VectorBlock<const VectorX> u(const VectorX& U, int i) const {
+    return U.segment(stageOffset(U, i), nu_);
+  }
+  Eigen::VectorBlock<VectorX> mu(VectorX& U, int i) const {
+    return U.segment(stageOffset(U, i) + nu_, m_);
+  }
+  Eigen::VectorBlock<const VectorX> mu(const VectorX& U, int i) const {
+    return U.segment(stageOffset(U, i) + nu_, m_);
+  }
+
  private:
+  int stageOffset(const VectorX& U, int i) const;
   void rollout(const VectorX& x, double dtau, const VectorX& U);
 
   const Model& model_;
@@ -71,11 +86,13 @@ class ForwardDynamicsOcp : public OcpProblem {
   ForwardDynamicsOcpSettings settings_;
   EqualityConstraints constraints_;
   int N_, nu_, m_ = 0, stage_size_;
-  Data data_;
-  std::vector<VectorX> q_, v_, a_, tau_, u_, C_;
+  Data data_;                     // predictState
+  std::vector<Data> stage_data_;  // per stage: its ABA pass, reused by the residual's products
+  StateTrajectory traj_;
+  CostateRecursion costates_;
+  std::vector<VectorX> tau_, u_, C_;
   KnotGradient g_, terminal_g_;
-  VectorX lambda_, gamma_, gamma_next_, tmp_nv_, wdq_, wdv_, wdtau_, Qa_a_, Qa_a_prev_, empty_,
-      torque_;
+  VectorX gamma_next_, tmp_nv_, wdq_, wdv_, wdtau_, Qa_a_, Qa_a_prev_, hq_, hv_, empty_, torque_;
 };
 
 }  // namespace idmpc

@@ -1,7 +1,8 @@
 #pragma once
 
 // The inverse-dynamics formulation of the discretised optimal control problem (the paper's
-// section 3.1, eqs. 15-32, with the conventions of DESIGN.md sections 3 and 3b).
+// section 3.1, eqs. 15-32, with the conventions of docs/conventions.md and the conditions of
+// docs/optimality_conditions.md).
 //
 // Per stage i = 0 .. N-1 the decision variables are U_i = [a_i, f_i, eta_i, nu_i, mu_i]:
 // accelerations (nv), contact forces (nc), Baumgarte multipliers (nc), passive-torque
@@ -12,8 +13,11 @@
 #include <string>
 #include <vector>
 
+#include "idmpc/error.hpp"
 #include "idmpc/ocp/constraints.hpp"
+#include "idmpc/ocp/contact_schedule.hpp"
 #include "idmpc/ocp/cost.hpp"
+#include "idmpc/ocp/horizon.hpp"
 #include "idmpc/ocp/ocp_problem.hpp"
 #include "idmpc/rbd/configuration.hpp"
 #include "idmpc/rbd/data.hpp"
@@ -42,7 +46,9 @@ struct ResidualNorms {
 
 struct InverseDynamicsOcpSettings {
   int N = 20;                        // stages
-  std::vector<Contact> contacts;     // held along the whole horizon
+  /// The contacts the problem may use, each with its initial reference. All are active at
+  /// every stage until changed through InverseDynamicsOcp::contactSchedule().
+  std::vector<Contact> contacts;
   Baumgarte baumgarte;
   DerivativeMode derivatives = DerivativeMode::VectorJacobian;
   /// Threads for the stage evaluations of one residual (0: all hardware threads). Stages are
@@ -50,6 +56,9 @@ struct InverseDynamicsOcpSettings {
   /// constraints must then be safe to call concurrently.
   int threads = 1;
 };
+
+template <class Vector>
+class IdBlocks;
 
 class InverseDynamicsOcp : public OcpProblem {
  public:
@@ -79,7 +88,7 @@ class InverseDynamicsOcp : public OcpProblem {
   /// The augmented cost of eq. (23) with the state eliminated by the rollout (31)-(32) and u
   /// by inverse dynamics, the multipliers held: phi + sum_i (L_i + eta_i^T Psi_i +
   /// nu_i^T Sbar^T u_i + mu_i^T C_i) dtau. Its gradient in a_i, f_i is dtau times rows
-  /// (28), (30): the test of DESIGN.md section 5.
+  /// (28), (30): the test of docs/optimality_conditions.md (gradient test).
   double augmentedCost(double t, const VectorX& x, double horizon, const VectorX& U);
 
   /// Eq. (33): u = ID(q, v, a_0, f_0), all nv entries (the passive ones ~ 0 at a solution).
@@ -90,8 +99,8 @@ class InverseDynamicsOcp : public OcpProblem {
   ResidualNorms residualNorms(const VectorX& F) const;
 
   // After residual() or augmentedCost(): the rollout and what each stage computed.
-  const VectorX& q(int i) const { return q_[i]; }       // i = 0 .. N
-  const VectorX& v(int i) const { return v_[i]; }
+  const VectorX& q(int i) const { return traj_.q[i]; }  // i = 0 .. N
+  const VectorX& v(int i) const { return traj_.v[i]; }
   const VectorX& u(int i) const { return u_[i]; }       // i = 0 .. N-1
   /// The original contact error psi (10) of stage i (nc entries).
   const VectorX& contactError(int i) const { return psi_[i]; }
@@ -99,8 +108,17 @@ class InverseDynamicsOcp : public OcpProblem {
   double maxContactError() const;
   const std::vector<FrameForce>& frameForces() const { return forces_; }
 
+  /// Which contacts are active at each stage and their references. Change it between
+  /// residual evaluations (not during one); nothing is reallocated.
+  ContactSchedule& contactSchedule() { return schedule_; }
+  const ContactSchedule& contactSchedule() const { return schedule_; }
+
   /// Throws idmpc::Error if x, U have the wrong size or a non-finite entry.
   void checkInputs(const VectorX& x, const VectorX& U) const;
+
+  /// Named access to U, or to F (same layout): blocks(U).a(i), blocks(U).f(i, "LF_FOOT"), ...
+  IdBlocks<VectorX> blocks(VectorX& U) const;
+  IdBlocks<const VectorX> blocks(const VectorX& U) const;
 
  private:
   // What one thread needs to evaluate stages.
@@ -124,20 +142,64 @@ class InverseDynamicsOcp : public OcpProblem {
   EqualityConstraints constraints_;
   int N_;
   int nc_ = 0, m_ = 0;
+  ContactSchedule schedule_;
   StageLayout layout_;
   std::vector<FrameForce> forces_;
   std::vector<int> contact_frames_;
   std::vector<std::unique_ptr<Workspace>> ws_;
-  std::vector<DifferenceTangentMaps> tangent_maps_;  // interval i = (q_i, q_{i+1})
   bool local_vjp_ = false;
   std::unique_ptr<ParallelFor> pool_;
 
   // Per knot.
-  std::vector<VectorX> q_, v_, a_, f_, u_;
+  StateTrajectory traj_;  // q_i, v_i and the intervals' tangent maps
+  CostateRecursion costates_;
+  std::vector<VectorX> a_, f_, u_;
   std::vector<VectorX> Psi_, psi_, C_;
   std::vector<KnotGradient> g_;  // L_x + multiplier products, per stage
-  VectorX lambda_, gamma_, next_lambda_, tmp_nv_, applied_, empty_;
+  VectorX tmp_nv_, applied_, empty_;
   KnotGradient terminal_g_;
 };
+
+/// The blocks of one stage of U (or F) by name, for Vector = VectorX (writable) or const
+/// VectorX. Every index is checked (idmpc::Error); the blocks are Eigen segments of U.
+template <class Vector>
+class IdBlocks {
+ public:
+  IdBlocks(const InverseDynamicsOcp& ocp, Vector& U) : ocp_(ocp), U_(U) {
+    if (U.size() != ocp.dimU()) {
+      fail("InverseDynamicsOcp::blocks: the vector has ", U.size(), " entries, dimU = ", ocp.dimU());
+    }
+  }
+  /// a_i (nv).
+  auto a(int i) const { return U_.segment(offset(i) + layout().a, layout().na); }
+  /// f_i of all declared contacts (ContactSchedule::dim()), or of contact c / on a frame.
+  auto f(int i) const { return U_.segment(offset(i) + layout().f, layout().nf); }
+  auto f(int i, int c) const { return U_.segment(offset(i) + layout().f + contactOffset(c), contactSize(c)); }
+  auto f(int i, const std::string& frame) const { return f(i, ocp_.contactSchedule().index(frame)); }
+  /// eta_i, the Baumgarte multipliers, the same way.
+  auto eta(int i) const { return U_.segment(offset(i) + layout().eta, layout().neta); }
+  auto eta(int i, int c) const { return U_.segment(offset(i) + layout().eta + contactOffset(c), contactSize(c)); }
+  /// nu_i (the passive-torque multipliers) and mu_i (the user constraints').
+  auto nu(int i) const { return U_.segment(offset(i) + layout().nu, layout().nnu); }
+  auto mu(int i) const { return U_.segment(offset(i) + layout().mu, layout().nmu); }
+
+ private:
+  const StageLayout& layout() const { return ocp_.layout(); }
+  int offset(int i) const {
+    if (i < 0 || i >= ocp_.N()) fail("InverseDynamicsOcp::blocks: stage ", i, " out of range (N = ", ocp_.N(), ")");
+    return i * layout().size;
+  }
+  int contactOffset(int c) const { return ocp_.contactSchedule().offset(c); }
+  int contactSize(int c) const { return contactDim(ocp_.contactSchedule().contact(c).type); }
+  const InverseDynamicsOcp& ocp_;
+  Vector& U_;
+};
+
+using ConstIdBlocks = IdBlocks<const VectorX>;
+
+inline IdBlocks<VectorX> InverseDynamicsOcp::blocks(VectorX& U) const { return {*this, U}; }
+inline IdBlocks<const VectorX> InverseDynamicsOcp::blocks(const VectorX& U) const {
+  return {*this, U};
+}
 
 }  // namespace idmpc
