@@ -9,6 +9,7 @@
 #include "idmpc/ocp/inverse_dynamics_ocp.hpp"
 #include "idmpc/rbd/aba.hpp"
 #include "idmpc/rbd/configuration.hpp"
+#include "idmpc/rbd/kinematics.hpp"
 #include "idmpc/rbd/rnea.hpp"
 #include "ocp/ocp_fixtures.hpp"
 #include "support/random_state.hpp"
@@ -162,6 +163,74 @@ TEST(InverseDynamicsOcp, BaumgarteResidualVanishesWhenFeetStayStill) {
   moved.residual(0.0, x, 0.5, U, F);
   EXPECT_NEAR(moved.maxContactError(), 0.01, 1e-12);
   EXPECT_GT(moved.residualNorms(F).baumgarte, 1.0);
+}
+
+// Rows (20) are Psi = psi_a + k_v psi_v + k_q psi (DESIGN.md section 3) with psi, psi_v and
+// psi_a all nonzero, against an independent computation: along the curve
+// c(s) = p(q_i (+) (s v_i + s^2 / 2 a_i)), which agrees with the motion of stage i (constant
+// acceleration a_i from (q_i, v_i)) to second order in s, psi = c(0) - p_ref and psi_v, psi_a
+// are the first and second derivatives of c at 0, taken by five-point differences of the
+// foot positions of forward kinematics. The rollout is recomputed here too (eqs. 31-32).
+// Several gain pairs: a wrong gain or a swapped term fails.
+TEST(InverseDynamicsOcp, BaumgarteResidualIsPsiAPlusKvPsiVPlusKqPsi) {
+  OcpCase c = makeOcpCase("anymal");
+  const Model& model = *c.model;
+  std::mt19937 rng(46);
+  VectorX q0 = integrate(model, anymalStanding(model), randomVector(model.nv, rng, 0.1));
+  Data data(model);
+  auto footPosition = [&](const VectorX& q, int frame) {
+    forwardKinematics(model, data, q);
+    updateFramePlacements(model, data);
+    return Vec3(data.oMf[frame].p);
+  };
+  // The references: the feet at q0, moved by a few centimetres, so psi is not zero.
+  for (Contact& ct : c.contacts) {
+    ct.p_ref = footPosition(q0, model.frameIndex(ct.frame)) + randomVector(3, rng, 0.05);
+  }
+  const std::pair<double, double> gains[] = {{20.0, 400.0}, {3.0, 0.0}, {0.0, 50.0}, {7.0, 2.0}};
+  for (const auto& [kv, kq] : gains) {
+    InverseDynamicsOcpSettings s;
+    s.N = 5;
+    s.contacts = c.contacts;
+    s.baumgarte = {kv, kq};
+    InverseDynamicsOcp ocp(model, c.stage, c.terminal, s);
+    const StageLayout& L = ocp.layout();
+    VectorX x(ocp.dimX());
+    x << q0, randomVector(model.nv, rng, 0.5);
+    const VectorX U = randomVector(ocp.dimU(), rng);
+    const double T = 0.4, dtau = T / s.N;
+    VectorX F;
+    ocp.residual(0.2, x, T, U, F);
+    VectorX q = x.head(model.nq), v = x.tail(model.nv);
+    for (int i = 0; i < s.N; ++i) {
+      const VectorX a = U.segment(i * L.size + L.a, L.na);
+      auto curve = [&](double sv, int frame) {
+        return footPosition(integrate(model, q, sv * v + 0.5 * sv * sv * a), frame);
+      };
+      const double e = 1e-3;
+      for (size_t k = 0; k < c.contacts.size(); ++k) {
+        const int frame = model.frameIndex(c.contacts[k].frame);
+        const Vec3 c0 = curve(0.0, frame), cp = curve(e, frame), cm = curve(-e, frame);
+        const Vec3 cpp = curve(2 * e, frame), cmm = curve(-2 * e, frame);
+        const Vec3 psi = c0 - c.contacts[k].p_ref;
+        const Vec3 psi_v = (8.0 * (cp - cm) - (cpp - cmm)) / (12.0 * e);
+        const Vec3 psi_a = (-cpp + 16.0 * cp - 30.0 * c0 + 16.0 * cm - cmm) / (12.0 * e * e);
+        ASSERT_GT(psi.norm(), 1e-2);
+        ASSERT_GT(psi_v.norm(), 1e-2);
+        ASSERT_GT(psi_a.norm(), 1e-2);
+        const Vec3 expected = psi_a + kv * psi_v + kq * psi;
+        const Vec3 row = F.segment<3>(i * L.size + L.eta + 3 * static_cast<int>(k));
+        EXPECT_LT((row - expected).norm(), 1e-6 * (1.0 + expected.norm()))
+            << "k_v " << kv << ", k_q " << kq << ", stage " << i << ", " << c.contacts[k].frame
+            << ": Psi " << row.transpose() << ", expected " << expected.transpose();
+        EXPECT_LT((ocp.contactError(i).segment<3>(3 * k) - psi).norm(), 1e-12);
+      }
+      // The next knot (31)-(32).
+      q = integrate(model, q, dtau * v);
+      v += dtau * a;
+      EXPECT_LT(difference(model, ocp.q(i + 1), q).norm(), 1e-12);
+    }
+  }
 }
 
 // Eq. (33) gives back the torque that produced a simulated motion.
