@@ -5,14 +5,20 @@
 
 #include <cmath>
 #include <limits>
+#include <memory>
+#include <random>
 
+#include "experiments/chain_problem.hpp"
 #include "experiments/swingup_experiment.hpp"
 #include "idmpc/error.hpp"
 #include "idmpc/mpc/nmpc_controller.hpp"
 #include "idmpc/ocp/inverse_dynamics_ocp.hpp"
+#include "idmpc/rbd/aba.hpp"
 #include "idmpc/rbd/builders.hpp"
+#include "idmpc/rbd/configuration.hpp"
 #include "idmpc/rbd/crba.hpp"
 #include "idmpc/rbd/kinematics.hpp"
+#include "idmpc/rbd/rnea.hpp"
 #include "idmpc/sim/rigid_body_sim.hpp"
 #include "idmpc/solvers/gmres.hpp"
 #include "ocp/ocp_fixtures.hpp"
@@ -30,7 +36,8 @@ TEST(SwingUp, CGmresInverseDynamicsSwingsUpWithin10s) {
   EXPECT_EQ(r.failures, 0);
   EXPECT_LT(r.final_q_error, 1e-2);
   ASSERT_EQ(log.size(), 10000u);
-  // Joint 4 is passive: nothing is applied to it.
+  // Joint 4 is passive: nothing is applied to it (appliedTorque zeroes the entry; that the
+  // plan needs no torque there, eq. 33 with row (21), is PassiveTorqueOfEq33Vanishes...).
   double max_passive = 0.0;
   for (const auto& row : log) max_passive = std::max(max_passive, std::abs(row.u[3]));
   EXPECT_EQ(max_passive, 0.0);
@@ -44,6 +51,241 @@ TEST(SwingUp, SwingsUpTheMujocoArmToo) {
   const apps::SwingUpSummary r = apps::runSwingUp(s, nullptr, nullptr);
   EXPECT_TRUE(r.success) << "upright from " << r.time_to_upright_s << ", " << r.status;
   EXPECT_LT(r.final_q_error, 1e-2);
+}
+
+// Eq. (33) at converged solutions of the swing-up problem (the passive tip joint): the full
+// torque ID(q, v, a_0, f_0) has a passive entry ~ 0 because row (21) of stage 0 is that entry
+// and Newton-GMRES drove F to ~ 0; the actuated entries are not small, and the plant's forward
+// dynamics under the applied torque (passive entry zero) gives back the planned a_0. The
+// states are taken from 1.5 s of the closed-loop swing-up (the paper's settings), where
+// C/GMRES only tracks the solution: there the passive entry must stay small beside the
+// actuated ones; at three of them Newton-GMRES converges from the tracked solution.
+TEST(SwingUp, PassiveTorqueOfEq33VanishesAtAConvergedSolution) {
+  const Model model = buildChain(4, 1);
+  ASSERT_EQ(model.passive_dofs, std::vector<int>{3});
+  const std::unique_ptr<OcpProblem> problem =
+      apps::makeChainProblem(model, VectorX::Zero(model.nq), apps::ChainProblemSettings());
+  auto& ocp = dynamic_cast<InverseDynamicsOcp&>(*problem);
+  NmpcSettings ns;  // the paper's: Tf = 1.5, alpha = 1, kmax = 5, 1 ms
+  ns.solver.Tf = 1.5;
+  ns.solver.newton_tolerance = 1e-10;
+  NmpcController controller(ocp, 4, 4, ns);
+  CGmresSolver newton(ocp, ns.solver);
+  RigidBodySim plant(model, 1e-4);
+  Data data(model);
+  VectorX q0(4);
+  q0 << M_PI, 0.0, 0.0, 0.0;
+  plant.reset(q0, VectorX::Zero(4));
+  ASSERT_EQ(controller.initialize(0.0, q0, VectorX::Zero(4), VectorX::Zero(ocp.dimU())),
+            SolverStatus::Ok);
+  double max_passive = 0.0, max_actuated = 0.0;
+  int checked = 0;
+  for (int k = 0; k < 1500; ++k) {
+    const double t = 1e-3 * k;
+    const VectorX q = plant.q(), v = plant.v();
+    const ControlOutput out = controller.update(t, q, v);
+    ASSERT_EQ(out.status, ControlStatus::Ok) << t;
+    const VectorX tau_tracked = ocp.torque(q, v, controller.solver().solution());
+    max_passive = std::max(max_passive, std::abs(tau_tracked[3]));
+    max_actuated = std::max(max_actuated, tau_tracked.head(3).cwiseAbs().maxCoeff());
+    if (k == 500 || k == 1000 || k == 1499) {
+      VectorX x(8);
+      x << q, v;
+      ASSERT_GT(std::abs(rnea(model, data, q, v, VectorX::Zero(4))[3]), 0.1)
+          << "at rest (a = 0) the arm would need a passive torque here";
+      ASSERT_EQ(newton.initialize(t, x, controller.solver().solution()), SolverStatus::Ok)
+          << t << ": " << newton.residualNorm();
+      const VectorX& U = newton.solution();
+      VectorX F;
+      ocp.residual(t, x, newton.horizon(t), U, F);
+      ASSERT_LT(F.norm(), 1e-9);
+      const VectorX tau = ocp.torque(q, v, U);  // all nv entries
+      // Row (21) of stage 0 is the passive entry of eq. (33).
+      EXPECT_NEAR(tau[3], F[ocp.layout().nu], 1e-12);
+      EXPECT_LT(std::abs(tau[3]), 1e-9) << t << ": " << tau.transpose();
+      EXPECT_GT(tau.head(3).norm(), 1.0) << t << ": " << tau.transpose();
+      // Eq. (33) is RNEA at (q, v, a_0).
+      const VectorX a0 = U.head(4);
+      EXPECT_LT((tau - rnea(model, data, q, v, a0)).norm(), 1e-12 * (1.0 + tau.norm()));
+      // What the actuators can apply moves the arm as planned.
+      const VectorX applied = ocp.appliedTorque(x, U);
+      EXPECT_EQ(applied[3], 0.0);
+      EXPECT_EQ(applied.head(3), tau.head(3));
+      EXPECT_LT((aba(model, data, q, v, applied) - a0).norm(), 1e-7 * (1.0 + a0.norm()));
+      ++checked;
+    }
+    plant.step(*out.torque, 1e-3);
+  }
+  EXPECT_EQ(checked, 3);
+  // Tracking (kmax = 5) is not converging: the bound is 2 % of the tip link's own gravity
+  // torque m g l / 2 (1 kg, 1 m), against actuated torques of tens of N m.
+  const double tip_gravity_torque = 1.0 * 9.81 * 0.5;
+  EXPECT_LT(max_passive, 0.02 * tip_gravity_torque) << max_passive << " vs " << max_actuated;
+  EXPECT_GT(max_actuated, 10.0);
+  RecordProperty("closed_loop_max_passive_torque", std::to_string(max_passive));
+  RecordProperty("closed_loop_max_actuated_torque", std::to_string(max_actuated));
+}
+
+// Eq. (34): with a delay d the controller applies eq. (33) at the state predicted over d,
+// q~ = q (+) d v, v~ = v + d a_0, with a_0, f_0 from the solution of this update (the code's
+// choice: the paper's print takes a_0 from the previous sampling time). Checked on the arm and
+// on ANYmal (SE(3) base, contact forces); the delay changes the torque, the solution is the
+// same with and without it.
+TEST(NmpcController, DelayAppliesEq33AtTheStatePredictedOverTheDelay) {
+  for (const char* name : {"arm", "anymal"}) {
+    OcpCase c = makeOcpCase(name);
+    const Model& model = *c.model;
+    const int nq = model.nq, nv = model.nv;
+    InverseDynamicsOcpSettings s;
+    s.N = 10;
+    s.contacts = c.contacts;
+    s.baumgarte = {20.0, 400.0};
+    InverseDynamicsOcp ocp(model, c.stage, c.terminal, s, c.constraints);
+    std::mt19937 rng(74);
+    const VectorX q = std::string(name) == "anymal" ? anymalStanding(model)
+                                                    : VectorX(VectorX::Constant(nq, 0.3));
+    const VectorX v = randomVector(nv, rng, 0.5);
+    VectorX U0 = VectorX::Zero(ocp.dimU());
+    const StageLayout& L = ocp.layout();
+    for (int i = 0; i < s.N; ++i) {
+      U0.segment(i * L.size + L.a, L.na) = randomVector(nv, rng, 0.5);
+      for (int k = 0; k < L.nf / 3; ++k) U0[i * L.size + L.f + 3 * k + 2] = 100.0;
+    }
+    const double delay = 0.02;
+    NmpcSettings ns;
+    ns.solver.kmax = 10;
+    ns.solver.Tf = 0.5;
+    NmpcController plain(ocp, nq, nv, ns);
+    ns.delay = delay;
+    NmpcController delayed(ocp, nq, nv, ns);
+    plain.solver().setSolution(U0);
+    delayed.solver().setSolution(U0);
+    const double t = 0.4;
+    const ControlOutput o1 = plain.update(t, q, v);
+    const VectorX tau_plain = *o1.torque;
+    const ControlOutput o2 = delayed.update(t, q, v);
+    ASSERT_EQ(o1.status, ControlStatus::Ok) << name;
+    ASSERT_EQ(o2.status, ControlStatus::Ok) << name;
+    const VectorX& U = delayed.solver().solution();
+    ASSERT_EQ(U, plain.solver().solution()) << name;  // the delay does not change the solve
+    // Eq. (34) written out, then eq. (33) with the passive entries removed.
+    const VectorX q_app = integrate(model, q, delay * v);
+    const VectorX v_app = v + delay * U.segment(L.a, nv);
+    VectorX expected = ocp.torque(q_app, v_app, U);
+    VectorX expected_plain = ocp.torque(q, v, U);
+    for (int k : model.passive_dofs) expected[k] = expected_plain[k] = 0.0;
+    EXPECT_LT((*o2.torque - expected).norm(), 1e-10 * (1.0 + expected.norm())) << name;
+    EXPECT_LT((tau_plain - expected_plain).norm(), 1e-10 * (1.0 + expected.norm())) << name;
+    EXPECT_GT((*o2.torque - tau_plain).norm(), 1e-3) << name << ": the delay changed nothing";
+  }
+}
+
+// A measurement far from what the solution was computed for (joint velocities of 300 rad/s):
+// ||F|| at the start of the update is finite and above the divergence threshold, so the solver
+// must report Diverged (cgmres_solver.cpp: residual_norm_ > divergence_threshold), and the
+// controller outputs its safe torque and stays failed.
+TEST(NmpcController, DivergedSolverGivesSafeTorque) {
+  OcpCase c = makeOcpCase("arm");
+  InverseDynamicsOcpSettings s;
+  s.N = 10;
+  InverseDynamicsOcp ocp(*c.model, c.stage, c.terminal, s);
+  NmpcSettings ns;
+  ns.solver.kmax = 5;
+  ns.solver.divergence_threshold = 1e3;
+  NmpcController controller(ocp, 4, 4, ns);
+  const VectorX q0 = VectorX::Constant(4, 0.1), v0 = VectorX::Zero(4);
+  ASSERT_EQ(controller.initialize(0.5, q0, v0, VectorX::Zero(ocp.dimU())), SolverStatus::Ok);
+  VectorX safe(4);
+  safe << 1.0, -2.0, 3.0, 0.0;
+  controller.setSafeTorque(safe);
+  ControlOutput out = controller.update(0.5, q0, v0);
+  ASSERT_EQ(out.status, ControlStatus::Ok);
+  ASSERT_LT(out.residual_norm, 1e-3 * ns.solver.divergence_threshold);
+  // The residual the next update starts from, computed here: finite and far above the threshold.
+  const VectorX v_bad = VectorX::Constant(4, 300.0);
+  VectorX x_bad(8), F;
+  x_bad << q0, v_bad;
+  ocp.residual(0.501, x_bad, controller.solver().horizon(0.501), controller.solver().solution(), F);
+  ASSERT_TRUE(F.allFinite());
+  ASSERT_GT(F.norm(), 10.0 * ns.solver.divergence_threshold);
+  out = controller.update(0.501, q0, v_bad);
+  EXPECT_EQ(out.solver_status, SolverStatus::Diverged) << solverStatusName(out.solver_status);
+  EXPECT_EQ(out.status, ControlStatus::SolverFailure);
+  EXPECT_NEAR(out.residual_norm, F.norm(), 1e-9 * F.norm());
+  EXPECT_EQ(*out.torque, safe);
+  EXPECT_TRUE(controller.failed());
+  // Latched: a good measurement still gets the safe torque.
+  out = controller.update(0.502, q0, v0);
+  EXPECT_EQ(out.status, ControlStatus::SolverFailure);
+  EXPECT_EQ(*out.torque, safe);
+}
+
+// BUG (src/solvers/cgmres_solver.cpp, CGmresSolver::update): on Diverged the solver has
+// already applied U += Udot dt (eq. 36) from the lost solution before it compares ||F|| with
+// the threshold, and returns without restoring U_backup_; the header promises "keeps the last
+// finite solution" and STYLE.md 9 "every failure status leaves the last good solution in
+// place". Enable when fixed.
+TEST(NmpcController, DISABLED_DivergedSolverKeepsTheLastGoodSolution) {
+  OcpCase c = makeOcpCase("arm");
+  InverseDynamicsOcpSettings s;
+  s.N = 10;
+  InverseDynamicsOcp ocp(*c.model, c.stage, c.terminal, s);
+  NmpcSettings ns;
+  ns.solver.kmax = 5;
+  ns.solver.divergence_threshold = 1e3;
+  NmpcController controller(ocp, 4, 4, ns);
+  const VectorX q0 = VectorX::Constant(4, 0.1), v0 = VectorX::Zero(4);
+  ASSERT_EQ(controller.initialize(0.5, q0, v0, VectorX::Zero(ocp.dimU())), SolverStatus::Ok);
+  ASSERT_EQ(controller.update(0.5, q0, v0).status, ControlStatus::Ok);
+  const VectorX good = controller.solver().solution();
+  const ControlOutput out = controller.update(0.501, q0, VectorX::Constant(4, 300.0));
+  ASSERT_EQ(out.solver_status, SolverStatus::Diverged);
+  EXPECT_EQ(controller.solver().solution(), good)
+      << "moved by " << (controller.solver().solution() - good).norm();
+}
+
+// reset() clears a latched failure: from a finite state the next update is Ok again, from the
+// solution the failed update kept, with the torque of eq. (33), not the safe torque.
+TEST(NmpcController, ResetAfterALatchedFailureGivesOkAgain) {
+  OcpCase c = makeOcpCase("arm");
+  InverseDynamicsOcpSettings s;
+  s.N = 10;
+  InverseDynamicsOcp ocp(*c.model, c.stage, c.terminal, s);
+  NmpcSettings ns;
+  ns.solver.kmax = 5;
+  NmpcController controller(ocp, 4, 4, ns);
+  const VectorX q0 = VectorX::Constant(4, 0.1), v0 = VectorX::Zero(4);
+  VectorX x0(8);
+  x0 << q0, v0;
+  ASSERT_EQ(controller.initialize(0.5, q0, v0, VectorX::Zero(ocp.dimU())), SolverStatus::Ok);
+  VectorX safe(4);
+  safe << 1.0, -2.0, 3.0, 0.0;
+  controller.setSafeTorque(safe);
+  ASSERT_EQ(controller.update(0.5, q0, v0).status, ControlStatus::Ok);
+  const VectorX kept = controller.solver().solution();
+  ControlOutput out = controller.update(0.501, q0, VectorX::Constant(4, 1e200));
+  ASSERT_EQ(out.status, ControlStatus::SolverFailure);
+  ASSERT_TRUE(controller.failed());
+  for (int k = 0; k < 3; ++k) {
+    out = controller.update(0.502 + 1e-3 * k, q0, v0);
+    ASSERT_EQ(out.status, ControlStatus::SolverFailure) << "not latched";
+  }
+  // The failed update (a non-finite residual) and the latched ones kept the solution.
+  EXPECT_EQ(controller.solver().solution(), kept);
+  controller.reset();
+  EXPECT_FALSE(controller.failed());
+  for (int k = 0; k < 5; ++k) {
+    const double t = 0.505 + 1e-3 * k;
+    VectorX F;
+    ocp.residual(t, x0, controller.solver().horizon(t), controller.solver().solution(), F);
+    out = controller.update(t, q0, v0);
+    ASSERT_EQ(out.status, ControlStatus::Ok) << k;
+    EXPECT_EQ(out.solver_status, SolverStatus::Ok);
+    EXPECT_NEAR(out.residual_norm, F.norm(), 1e-12 * F.norm());  // from the kept solution on
+    ASSERT_TRUE(out.torque->allFinite());
+    EXPECT_LT((*out.torque - ocp.appliedTorque(x0, controller.solver().solution())).norm(), 1e-12);
+    EXPECT_GT((*out.torque - safe).norm(), 0.1);
+  }
 }
 
 TEST(NmpcController, NonFiniteStateGivesSafeTorqueAndStatus) {
