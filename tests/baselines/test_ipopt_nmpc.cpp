@@ -6,11 +6,13 @@
 #include <cmath>
 #include <iostream>
 #include <memory>
+#include <utility>
 
 #include "idmpc/baselines/ipopt_nmpc.hpp"
 #include "idmpc/error.hpp"
 #include "idmpc/ocp/forward_dynamics_ocp.hpp"
 #include "idmpc/rbd/builders.hpp"
+#include "idmpc/solvers/cgmres_solver.hpp"
 #include "ocp/ocp_fixtures.hpp"
 
 namespace idmpc::test {
@@ -119,22 +121,71 @@ TEST_F(IpoptSwingUp, SolvesTheHorizonProblem) {
   EXPECT_EQ(tau_cold_.head(3), U_cold_.head(3));
 }
 
+// The next horizon problem (one 1 ms step of the plant later), solved twice by Ipopt: warm,
+// from the previous solution with the default NMPC settings (max_iter = 100), and cold, from
+// U = 0 (warm_start = false, max_iter raised as for the first problem). The warm solve must
+// need fewer iterations than the cold solve of the same problem (comparing with the cold solve
+// of the first problem, as this test once did, compares different problems), and both must
+// reach the same optimum. That optimum comes from Newton-GMRES on the optimality conditions
+// F = dJ/dU / dtau = 0 (C/GMRES's initialisation, independent of Ipopt; 20 Krylov steps per
+// Newton step keep it out of the near-singular directions of single shooting, with all 90 it
+// overshoots): started from either Ipopt solution it must converge to one point U*. Ipopt's
+// tol = 0.005 on the scaled gradient leaves J a few per cent above J* on this badly
+// conditioned problem (and u_0 off by much more), so J is checked against J* to 5 %, and the
+// warm solution may not be worse than the cold one by more than 0.1 % of J*.
 TEST_F(IpoptSwingUp, WarmStartNeedsFewerIterations) {
   ForwardDynamicsOcp& ocp = *problem_->ocp;
   ASSERT_EQ(cold_.status, IpoptNmpcStatus::Solved);
-  // One 1 ms step of the plant under the first torque, then the next horizon problem, started
-  // from the cold solution with the default NMPC settings (max_iter = 100).
   const double dt = 1e-3;
   VectorX x1;
   ocp.predictState(x0_, U_cold_, dt, x1);
-  IpoptNmpc solver(ocp);
-  solver.setSolution(U_cold_);
+  IpoptNmpc warm_solver(ocp);
+  warm_solver.setSolution(U_cold_);
   const double g_start = problem_->gradientNorm(dt, x1, U_cold_);
-  const IpoptNmpcResult warm = solver.solve(dt, x1, kHorizon);
+  const IpoptNmpcResult warm = warm_solver.solve(dt, x1, kHorizon);
   print("warm", warm);
+  IpoptNmpcSettings cs;
+  cs.max_iter = kColdMaxIter;
+  cs.warm_start = false;
+  IpoptNmpc cold_solver(ocp, cs);
+  cold_solver.setSolution(U_cold_);  // ignored: warm_start = false starts from U = 0
+  const IpoptNmpcResult cold = cold_solver.solve(dt, x1, kHorizon);
+  print("cold, same problem", cold);
   ASSERT_EQ(warm.status, IpoptNmpcStatus::Solved);
-  EXPECT_LT(warm.iterations, cold_.iterations);
-  EXPECT_LE(problem_->gradientNorm(dt, x1, solver.solution()), unscaledBound(0.005, g_start));
+  ASSERT_EQ(cold.status, IpoptNmpcStatus::Solved);
+  EXPECT_LT(warm.iterations, cold.iterations);
+  const VectorX& U_warm = warm_solver.solution();
+  const VectorX& U_cold = cold_solver.solution();
+  EXPECT_LE(problem_->gradientNorm(dt, x1, U_warm), unscaledBound(0.005, g_start));
+  EXPECT_LE(problem_->gradientNorm(dt, x1, U_cold),
+            unscaledBound(0.005, problem_->gradientNorm(dt, x1, VectorX::Zero(ocp.dimU()))));
+
+  // The optimum of the shifted problem by Newton-GMRES on F = 0 (fixed horizon kHorizon).
+  CGmresSettings ns;
+  ns.alpha = 0.0;
+  ns.Tf = kHorizon;
+  ns.newton_tolerance = 1e-6;
+  ns.newton_kmax = 20;
+  ns.newton_max_iterations = 200;
+  CGmresSolver newton(ocp, ns);
+  ASSERT_EQ(newton.initialize(dt, x1, U_warm), SolverStatus::Ok) << newton.residualNorm();
+  const VectorX U_star = newton.solution();
+  ASSERT_EQ(newton.initialize(dt, x1, U_cold), SolverStatus::Ok) << newton.residualNorm();
+  EXPECT_LT((newton.solution() - U_star).lpNorm<Eigen::Infinity>(),
+            1e-3 * U_star.lpNorm<Eigen::Infinity>())
+      << "the warm and the cold solution lie near different optima";
+  const double J_star = ocp.augmentedCost(dt, x1, kHorizon, U_star);
+  const double J_warm = ocp.augmentedCost(dt, x1, kHorizon, U_warm);
+  const double J_cold = ocp.augmentedCost(dt, x1, kHorizon, U_cold);
+  std::cout << "[ipopt] J* = " << J_star << ", J(warm) - J* = " << J_warm - J_star
+            << ", J(cold) - J* = " << J_cold - J_star << "; u_0*: " << ocp.torque(U_star).transpose()
+            << ", warm: " << ocp.torque(U_warm).transpose() << "\n";
+  EXPECT_NEAR(warm.objective, J_warm, 1e-9 * J_warm);
+  for (double J : {J_warm, J_cold}) {
+    EXPECT_GE(J, J_star - 1e-9 * J_star);
+    EXPECT_LT(J - J_star, 0.05 * J_star);
+  }
+  EXPECT_LT(J_warm, J_cold + 1e-3 * J_star);
 }
 
 // With max_iter = 0 Ipopt returns its starting point: the previous solution when warm
