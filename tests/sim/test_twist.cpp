@@ -1,5 +1,5 @@
 // ANYmal in MuJoCo: the state map round-trips, and a shortened twist stays up and follows the
-// yaw reference in sign and phase.
+// yaw reference in sign and phase, with a bounded RMS error.
 
 #include <gtest/gtest.h>
 
@@ -69,6 +69,31 @@ TEST(Twist, ShortTwistStaysUpAndFollowsTheYaw) {
   const double correlation = sxy / std::sqrt(sxx * syy);
   EXPECT_GT(correlation, 0.8);
   EXPECT_GT(yaw_at_peak, 0.3 * s.yaw_amplitude);
+  // Tracking, not only sign and phase: the RMS yaw error over the same window (where the
+  // reference moves), from the log. A yaw that lags the reference A sin(w (t - t1)) by a time
+  // lag is off by about A w lag cos(w (t - t1)): its RMS over the window is A w lag times the
+  // RMS of the cosine there (0.64 for 2 s .. 4 s). The bound allows a lag of 3/4 of the final
+  // horizon Tf, 0.15 s: 0.0144 rad = 0.12 A. (A yaw that stays at zero is off by the
+  // reference's RMS, 0.77 A; with the paper's terminal weight 1 the yaw lags by about 0.3 s,
+  // RMS error 0.029 rad, and this fails.)
+  double se = 0.0, sr = 0.0;
+  int n = 0;
+  for (const auto& row : log) {
+    if (row.t < s.t1 || row.t > s.duration) continue;
+    se += (row.yaw - row.yaw_ref) * (row.yaw - row.yaw_ref);
+    sr += row.yaw_ref * row.yaw_ref;
+    ++n;
+  }
+  ASSERT_GT(n, 0);
+  const double rms_error = std::sqrt(se / n), rms_reference = std::sqrt(sr / n);
+  const double w = 2.0 * M_PI / s.period, theta = w * (s.duration - s.t1);
+  const double rms_cos = std::sqrt(0.5 + std::sin(2.0 * theta) / (4.0 * theta));
+  const double max_lag = 0.75 * s.Tf;
+  const double bound = s.yaw_amplitude * w * max_lag * rms_cos;
+  EXPECT_GT(rms_reference, 0.7 * s.yaw_amplitude);  // the window is where the reference moves
+  EXPECT_LT(rms_error, bound) << "reference RMS " << rms_reference;
+  EXPECT_NEAR(r.yaw_rms_error_rad, rms_error, 1e-12);  // the summary says the same
+  RecordProperty("yaw_rms_error_rad", std::to_string(rms_error));
   RecordProperty("correlation", std::to_string(correlation));
   RecordProperty("mean_update_ms", std::to_string(r.mean_update_ms));
 }
