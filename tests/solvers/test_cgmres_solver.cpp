@@ -100,7 +100,9 @@ TEST_P(CGmresEq35Test, UdotSatisfiesTheContinuationEquation) {
   EXPECT_NEAR(rnorm / bnorm, solver.lastGmresRelativeResidual(), 1e-4)
       << "||r|| " << rnorm << ", ||b|| " << bnorm;
   EXPECT_LT(rnorm, 0.9 * bnorm);
-  if (p.kmax >= ocp->dimU()) EXPECT_LT(rnorm, 1e-4 * bnorm);  // FD noise ~ 1e-6
+  if (p.kmax >= ocp->dimU()) {
+    EXPECT_LT(rnorm, 1e-4 * bnorm);  // the whole space: only the differences' noise, ~ 1e-6
+  }
   EXPECT_LT((solver.solution() - (U + dt * Udot)).norm(), 1e-12 * (1.0 + U.norm()));
   RecordProperty("relative_residual", std::to_string(rnorm / bnorm));
 }
