@@ -135,10 +135,10 @@ find_package(nlohmann_json 3 REQUIRED)
 idmpc_layer(experiments
   SOURCES src/experiments/statistics.cpp src/experiments/chain_problem.cpp
           src/experiments/swingup_experiment.cpp src/experiments/sweep_experiment.cpp
+          src/experiments/twist_experiment.cpp
   PUBLIC idmpc_mpc idmpc_sim
   PRIVATE nlohmann_json::nlohmann_json)
 if(TARGET idmpc_mujoco)
-  target_sources(idmpc_experiments PRIVATE src/experiments/twist_experiment.cpp)
   target_link_libraries(idmpc_experiments PUBLIC idmpc_mujoco)
   target_compile_definitions(idmpc_experiments PUBLIC IDMPC_HAVE_MUJOCO=1)
 endif()

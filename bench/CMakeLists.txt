@@ -20,8 +20,8 @@ add_executable(bench_ocp bench_ocp.cpp)
 target_link_libraries(bench_ocp PRIVATE idmpc benchmark::benchmark idmpc_warnings)
 set_target_properties(bench_ocp PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)
 
-# The update profile uses the twist experiment's problem set-up (which needs MuJoCo).
-if(TARGET idmpc_mujoco)
+# The update profile uses the twist experiment's problem set-up.
+if(TARGET idmpc_experiments)
   add_executable(bench_update bench_update.cpp)
   target_link_libraries(bench_update PRIVATE idmpc_experiments benchmark::benchmark idmpc_warnings)
   set_target_properties(bench_update PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)

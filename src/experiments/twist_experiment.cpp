@@ -18,8 +18,10 @@
 #include "idmpc/rbd/configuration.hpp"
 #include "idmpc/rbd/kinematics.hpp"
 #include "idmpc/rbd/rnea.hpp"
+#ifdef IDMPC_HAVE_MUJOCO
 #include "idmpc/sim/mujoco_render.hpp"
 #include "idmpc/sim/mujoco_sim.hpp"
+#endif
 
 namespace idmpc::experiments {
 
@@ -135,6 +137,7 @@ TwistProblem makeTwistProblem(const Model& model, const TwistSettings& s, const 
   return problem;
 }
 
+#ifdef IDMPC_HAVE_MUJOCO
 TwistSummary runTwist(const TwistSettings& s, std::vector<TwistRow>* log, std::ostream* progress,
                       const std::string& snapshot_dir) {
   const Model model = loadModel("anymal");
@@ -275,6 +278,12 @@ TwistSummary runTwist(const TwistSettings& s, std::vector<TwistRow>* log, std::o
                     summary.max_foot_slip_m <= s.slip_tol;
   return summary;
 }
+#else
+TwistSummary runTwist(const TwistSettings&, std::vector<TwistRow>*, std::ostream*, const std::string&) {
+  fail("twist: the closed loop needs MuJoCo, and this idmpc was built without it (install "
+       "libmujoco-dev and libqhull-dev, then rebuild)");
+}
+#endif
 
 void writeTwist(const std::string& dir, const TwistSettings& s, const TwistSummary& r,
                 const std::vector<TwistRow>& log) {

@@ -120,8 +120,14 @@ SolverStatus CGmresSolver::update(double t, const VectorX& x) {
   residual_norm_ = F_.norm();
   ocp_.predictState(x, U_, h, xh_);
   ocp_.residual(t + h, xh_, Th, U_, Fxh_);
+  // A failure leaves U as it was (the last good solution) and restarts GMRES from Udot = 0.
   if (!std::isfinite(residual_norm_) || !finite(Fxh_)) {
+    Udot_.setZero();
     return SolverStatus::NonFinite;
+  }
+  if (residual_norm_ > settings_.divergence_threshold) {
+    Udot_.setZero();
+    return SolverStatus::Diverged;
   }
   // GMRES solves A Udot = b from Udot_prev with b = -zeta F - (Fxh - F) / h and
   // A v = (F(U + h v, xh, t + h) - Fxh) / h; its initial residual is b - A Udot_prev.
@@ -146,7 +152,6 @@ SolverStatus CGmresSolver::update(double t, const VectorX& x) {
     Udot_.setZero();
     return SolverStatus::NonFinite;
   }
-  if (residual_norm_ > settings_.divergence_threshold) return SolverStatus::Diverged;
   return SolverStatus::Ok;
 }
 

@@ -78,6 +78,7 @@ struct TwistProblem {
 };
 TwistProblem makeTwistProblem(const Model& model, const TwistSettings& s, const VectorX& q0);
 
+/// The closed loop in MuJoCo; in a build without MuJoCo it throws idmpc::Error saying so.
 TwistSummary runTwist(const TwistSettings& s, std::vector<TwistRow>* log, std::ostream* progress,
                       const std::string& snapshot_dir = "");
 

@@ -51,8 +51,10 @@ class CGmresSolver {
   void setSolution(const VectorX& U);
 
   /// One continuation step at the measured state x at time t: U(t + dt) = U + Udot dt.
-  /// Never throws for numerical failure: returns NonFinite or Diverged and keeps the last
-  /// finite solution.
+  /// Never throws for numerical failure. On every failure status (NonFinite: F, Udot or the
+  /// new U not finite; Diverged: ||F(U, x, t)|| above divergence_threshold at the start of the
+  /// update) the solution is left as it was before the update, the last good one, and Udot
+  /// is set to zero.
   SolverStatus update(double t, const VectorX& x);
 
   const VectorX& solution() const { return U_; }
