@@ -4,6 +4,7 @@
 #include <memory>
 
 #include "commands.hpp"
+#include "options.hpp"
 #include "idmpc/experiments/sweep_experiment.hpp"
 #include "idmpc/error.hpp"
 #include "output.hpp"
@@ -22,15 +23,17 @@ void addSweepCommand(CLI::App& app) {
   auto o = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand(
       "sweep", "ID versus FD time per update against the number of joints (paper section 4.2)");
-  cmd->add_option("--out", o->out, "output directory")->capture_default_str();
-  cmd->add_option("--duration", o->s.duration, "simulated time per cell [s]")->capture_default_str();
-  cmd->add_option("--derivatives", o->derivatives, "vjp or matrix")->capture_default_str();
-  cmd->add_option("--joints", o->s.joints, "the nJ values")->capture_default_str();
-  cmd->add_option("--passive", o->s.passive, "the nP values")->capture_default_str();
-  cmd->add_option("--N", o->s.N, "horizon stages")->capture_default_str();
-  cmd->add_option("--kmax", o->s.kmax, "GMRES iterations per update")->capture_default_str();
+  auto t = std::make_shared<OptionTable>(cmd, "sweep");
+  t->add("--out", "out", o->out, "output directory");
+  t->add("--duration", "duration", o->s.duration, "simulated time per cell [s]");
+  t->add("--derivatives", "derivatives", o->derivatives, "vjp or matrix");
+  t->add("--joints", "joints", o->s.joints, "the nJ values");
+  t->add("--passive", "passive", o->s.passive, "the nP values");
+  t->add("--N", "N", o->s.N, "horizon stages");
+  t->add("--kmax", "kmax", o->s.kmax, "GMRES iterations per update");
   cmd->add_flag("--no-plot", o->no_plot, "do not draw sweep.png");
-  cmd->callback([o] {
+  cmd->callback([o, t] {
+    t->applyConfig();
     if (o->derivatives != "vjp" && o->derivatives != "matrix") {
       fail("sweep: --derivatives must be vjp or matrix, got '", o->derivatives, "'");
     }

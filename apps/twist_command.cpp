@@ -5,6 +5,7 @@
 #include <memory>
 
 #include "commands.hpp"
+#include "options.hpp"
 #ifdef IDMPC_HAVE_MUJOCO
 #include "idmpc/experiments/twist_experiment.hpp"
 #endif
@@ -36,26 +37,26 @@ void addTwistCommand(CLI::App& app) {
   auto o = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand(
       "twist", "Whole-body twisting of ANYmal on four feet, simulated in MuJoCo (paper 4.3)");
-  cmd->add_option("--duration", o->s.duration, "simulated time [s]")->capture_default_str();
-  cmd->add_option("--out", o->out, "output directory")->capture_default_str();
-  cmd->add_option("--N", o->s.N, "horizon stages")->capture_default_str();
-  cmd->add_option("--kmax", o->s.kmax, "GMRES iterations per update")->capture_default_str();
-  cmd->add_option("--Tf", o->s.Tf, "final horizon length [s]")->capture_default_str();
-  cmd->add_option("--alpha", o->s.alpha, "horizon growth rate [1/s]")->capture_default_str();
-  cmd->add_option("--dt", o->s.sampling_period, "sampling period [s]")->capture_default_str();
-  cmd->add_option("--terminal-weight", o->s.terminal_weight,
-                  "terminal cost = the stage cost's q and v terms times this")
-      ->capture_default_str();
-  cmd->add_option("--kv", o->s.k_v, "Baumgarte velocity gain")->capture_default_str();
-  cmd->add_option("--kq", o->s.k_q, "Baumgarte position gain")->capture_default_str();
-  cmd->add_option("--sim-dt", o->s.sim_timestep, "MuJoCo time step [s]")->capture_default_str();
-  cmd->add_option("--yaw-amplitude", o->s.yaw_amplitude, "yaw amplitude [rad]")->capture_default_str();
-  cmd->add_option("--threads", o->s.threads, "threads for the stage evaluations (0: all cores)")
-      ->capture_default_str();
-  cmd->add_option("--derivatives", o->derivatives, "vjp or matrix")->capture_default_str();
+  auto t = std::make_shared<OptionTable>(cmd, "twist");
+  t->add("--duration", "duration", o->s.duration, "simulated time [s]");
+  t->add("--out", "out", o->out, "output directory");
+  t->add("--N", "N", o->s.N, "horizon stages");
+  t->add("--kmax", "kmax", o->s.kmax, "GMRES iterations per update");
+  t->add("--Tf", "Tf", o->s.Tf, "final horizon length [s]");
+  t->add("--alpha", "alpha", o->s.alpha, "horizon growth rate [1/s]");
+  t->add("--dt", "sampling_period", o->s.sampling_period, "sampling period [s]");
+  t->add("--terminal-weight", "terminal_weight", o->s.terminal_weight,
+         "terminal cost = the stage cost's q and v terms times this");
+  t->add("--kv", "k_v", o->s.k_v, "Baumgarte velocity gain");
+  t->add("--kq", "k_q", o->s.k_q, "Baumgarte position gain");
+  t->add("--sim-dt", "sim_timestep", o->s.sim_timestep, "MuJoCo time step [s]");
+  t->add("--yaw-amplitude", "yaw_amplitude", o->s.yaw_amplitude, "yaw amplitude [rad]");
+  t->add("--threads", "threads", o->s.threads, "threads for the stage evaluations (0: all cores)");
+  t->add("--derivatives", "derivatives", o->derivatives, "vjp or matrix");
   cmd->add_flag("--no-plot", o->no_plot, "do not draw fig4.png and fig5.png");
   cmd->add_flag("--no-render", o->no_render, "do not render snapshots");
-  cmd->callback([o] {
+  cmd->callback([o, t] {
+    t->applyConfig();
     if (o->derivatives != "vjp" && o->derivatives != "matrix") {
       fail("twist: --derivatives must be vjp or matrix, got '", o->derivatives, "'");
     }

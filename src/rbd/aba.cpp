@@ -1,6 +1,7 @@
 #include "idmpc/rbd/aba.hpp"
 
-#include <cassert>
+#include "checks.hpp"
+
 
 #include <Eigen/Cholesky>
 
@@ -174,7 +175,9 @@ IDMPC_FLATTEN void abaImpl(const Model& model,
 }  // namespace
 
 const VectorX& aba(const Model& model, Data& data, ConstVecRef q, ConstVecRef v, ConstVecRef tau) {
-  assert(q.size() == model.nq && v.size() == model.nv && tau.size() == model.nv);
+  detail::checkSize(__func__, "q", q.size(), model.nq);
+  detail::checkSize(__func__, "v", v.size(), model.nv);
+  detail::checkSize(__func__, "tau", tau.size(), model.nv);
   abaImpl<true, false>(model, data, q, v, tau);
   data.aba_v = v;
   return data.ddq;
@@ -187,14 +190,17 @@ const VectorX& aba(const Model& model,
                    ConstVecRef tau,
                    const std::vector<FrameForce>& forces,
                    ConstVecRef f) {
-  assert(q.size() == model.nq && v.size() == model.nv && tau.size() == model.nv);
+  detail::checkSize(__func__, "q", q.size(), model.nq);
+  detail::checkSize(__func__, "v", v.size(), model.nv);
+  detail::checkSize(__func__, "tau", tau.size(), model.nv);
   abaImpl<true, true>(model, data, q, v, tau, &forces, &f);
   data.aba_v = v;
   return data.ddq;
 }
 
 const VectorX& minvTimes(const Model& model, Data& data, ConstVecRef q, ConstVecRef w) {
-  assert(q.size() == model.nq && w.size() == model.nv);
+  detail::checkSize(__func__, "q", q.size(), model.nq);
+  detail::checkSize(__func__, "w", w.size(), model.nv);
   data.tmp2_nv.setZero();
   abaImpl<false, false>(model, data, q, data.tmp2_nv, w);
   return data.ddq;
@@ -206,8 +212,10 @@ const VectorX& abaAndMinvTimes(const Model& model,
                                ConstVecRef v,
                                ConstVecRef tau,
                                ConstVecRef w) {
-  assert(q.size() == model.nq && v.size() == model.nv && tau.size() == model.nv &&
-         w.size() == model.nv);
+  detail::checkSize(__func__, "q", q.size(), model.nq);
+  detail::checkSize(__func__, "v", v.size(), model.nv);
+  detail::checkSize(__func__, "tau", tau.size(), model.nv);
+  detail::checkSize(__func__, "w", w.size(), model.nv);
   abaImpl<true, false, true>(model, data, q, v, tau, nullptr, nullptr, w.data());
   data.aba_v = v;
   return data.ddq;
@@ -221,8 +229,10 @@ const VectorX& abaAndMinvTimes(const Model& model,
                                const std::vector<FrameForce>& forces,
                                ConstVecRef f,
                                ConstVecRef w) {
-  assert(q.size() == model.nq && v.size() == model.nv && tau.size() == model.nv &&
-         w.size() == model.nv);
+  detail::checkSize(__func__, "q", q.size(), model.nq);
+  detail::checkSize(__func__, "v", v.size(), model.nv);
+  detail::checkSize(__func__, "tau", tau.size(), model.nv);
+  detail::checkSize(__func__, "w", w.size(), model.nv);
   abaImpl<true, true, true>(model, data, q, v, tau, &forces, &f, w.data());
   data.aba_v = v;
   return data.ddq;
@@ -236,7 +246,7 @@ const VectorX& abaAndMinvTimes(const Model& model,
 // transform of pB or a is not on the chain of dependencies from body to body:
 // pB_parent += liMi.act(pB) + Ubar D^-1 u and z = D^-1 (u - Ubar . a_parent).
 IDMPC_FLATTEN const VectorX& minvTimesAfterAba(const Model& model, Data& data, ConstVecRef w) {
-  assert(w.size() == model.nv);
+  detail::checkSize(__func__, "w", w.size(), model.nv);
   for (int i = 1; i < model.nbodies; ++i) data.pB[i].setZero();
   for (int i = model.nbodies - 1; i > 0; --i) {
     const int p = model.parents[i];

@@ -1,6 +1,7 @@
 #include "idmpc/rbd/aba_derivatives.hpp"
 
-#include <cassert>
+#include "checks.hpp"
+
 
 #include "idmpc/rbd/aba.hpp"
 #include "idmpc/rbd/minv.hpp"
@@ -22,6 +23,9 @@ namespace idmpc {
 
 void computeAbaDerivatives(const Model& model, Data& data, ConstVecRef q, ConstVecRef v,
                            ConstVecRef tau) {
+  detail::checkSize(__func__, "q", q.size(), model.nq);
+  detail::checkSize(__func__, "v", v.size(), model.nv);
+  detail::checkSize(__func__, "tau", tau.size(), model.nv);
   aba(model, data, q, v, tau);
   data.tmp_nv = data.ddq;
   computeRneaDerivatives(model, data, q, v, data.tmp_nv);
@@ -39,6 +43,9 @@ void computeAbaDerivatives(const Model& model,
                            const std::vector<FrameForce>& forces,
                            ConstVecRef f,
                            Eigen::Ref<MatrixX> ddq_df) {
+  detail::checkSize(__func__, "q", q.size(), model.nq);
+  detail::checkSize(__func__, "v", v.size(), model.nv);
+  detail::checkSize(__func__, "tau", tau.size(), model.nv);
   aba(model, data, q, v, tau, forces, f);
   data.tmp_nv = data.ddq;
   // ddq_df first holds d tau / d f = -J^T.
@@ -262,8 +269,10 @@ const VectorX& rneaWithVjpLocal(const Model& model,
                                 Eigen::Ref<VectorX> wdq,
                                 Eigen::Ref<VectorX> wdv,
                                 Eigen::Ref<VectorX> wda) {
-  assert(q.size() == model.nq && v.size() == model.nv && a.size() == model.nv &&
-         w.size() == model.nv);
+  detail::checkSize(__func__, "q", q.size(), model.nq);
+  detail::checkSize(__func__, "v", v.size(), model.nv);
+  detail::checkSize(__func__, "a", a.size(), model.nv);
+  detail::checkSize(__func__, "w", w.size(), model.nv);
   localForwardPass<false>(model, data, q, v, a, w);
   localVjpBackward<false, false>(model, data, v.data(), a.data(), w.data(), wdq.data(),
                                  wdv.data(), wda.data(), data.tau.data());
@@ -282,8 +291,12 @@ const VectorX& rneaWithVjpLocal(const Model& model,
                                 Eigen::Ref<VectorX> wdv,
                                 Eigen::Ref<VectorX> wda,
                                 Eigen::Ref<VectorX> wdf) {
-  assert(q.size() == model.nq && v.size() == model.nv && a.size() == model.nv &&
-         w.size() == model.nv && f.size() == totalDim(forces) && wdf.size() == f.size());
+  detail::checkSize(__func__, "q", q.size(), model.nq);
+  detail::checkSize(__func__, "v", v.size(), model.nv);
+  detail::checkSize(__func__, "a", a.size(), model.nv);
+  detail::checkSize(__func__, "w", w.size(), model.nv);
+  detail::checkSize(__func__, "f", f.size(), totalDim(forces));
+  detail::checkSize(__func__, "wdf", wdf.size(), f.size());
   localForwardPass<true>(model, data, q, v, a, w);
   frameForcesToBodies(model, data, forces, f);
   for (int i = 1; i < model.nbodies; ++i) data.f[i] -= data.fext[i];
@@ -331,7 +344,9 @@ void sigmaPass(const Model& model, Data& data, ConstVecRef w) {
 
 const VectorX& computeRneaLocal(const Model& model, Data& data, ConstVecRef q, ConstVecRef v,
                                 ConstVecRef a) {
-  assert(q.size() == model.nq && v.size() == model.nv && a.size() == model.nv);
+  detail::checkSize(__func__, "q", q.size(), model.nq);
+  detail::checkSize(__func__, "v", v.size(), model.nv);
+  detail::checkSize(__func__, "a", a.size(), model.nv);
   rneaLocalPass<false>(model, data, q, v, a, nullptr, nullptr);
   return data.tau;
 }
@@ -343,8 +358,10 @@ const VectorX& computeRneaLocal(const Model& model,
                                 ConstVecRef a,
                                 const std::vector<FrameForce>& forces,
                                 ConstVecRef f) {
-  assert(q.size() == model.nq && v.size() == model.nv && a.size() == model.nv &&
-         f.size() == totalDim(forces));
+  detail::checkSize(__func__, "q", q.size(), model.nq);
+  detail::checkSize(__func__, "v", v.size(), model.nv);
+  detail::checkSize(__func__, "a", a.size(), model.nv);
+  detail::checkSize(__func__, "f", f.size(), totalDim(forces));
   rneaLocalPass<true>(model, data, q, v, a, &forces, &f);
   return data.tau;
 }
@@ -357,8 +374,10 @@ void rneaVjpLocalAfterRnea(const Model& model,
                            Eigen::Ref<VectorX> wdq,
                            Eigen::Ref<VectorX> wdv,
                            Eigen::Ref<VectorX> wda) {
-  assert(w.size() == model.nv && wdq.size() == model.nv && wdv.size() == model.nv &&
-         wda.size() == model.nv);
+  detail::checkSize(__func__, "w", w.size(), model.nv);
+  detail::checkSize(__func__, "wdq", wdq.size(), model.nv);
+  detail::checkSize(__func__, "wdv", wdv.size(), model.nv);
+  detail::checkSize(__func__, "wda", wda.size(), model.nv);
   sigmaPass(model, data, w);
   localVjpBackward<false, false, true>(model, data, v.data(), a.data(), w.data(), wdq.data(),
                                        wdv.data(), wda.data(), nullptr);
@@ -375,7 +394,8 @@ void rneaVjpLocalAfterRnea(const Model& model,
                            Eigen::Ref<VectorX> wdv,
                            Eigen::Ref<VectorX> wda,
                            Eigen::Ref<VectorX> wdf) {
-  assert(w.size() == model.nv && wdf.size() == totalDim(forces));
+  detail::checkSize(__func__, "w", w.size(), model.nv);
+  detail::checkSize(__func__, "wdf", wdf.size(), totalDim(forces));
   sigmaPass(model, data, w);
   pointForceMoments(model, data, forces, f);
   localVjpBackward<false, true, true>(model, data, v.data(), a.data(), w.data(), wdq.data(),
@@ -407,8 +427,10 @@ void abaVjpAfterAba(const Model& model,
                     Eigen::Ref<VectorX> wdq,
                     Eigen::Ref<VectorX> wdv,
                     Eigen::Ref<VectorX> wdtau) {
-  assert(w.size() == model.nv && wdq.size() == model.nv && wdv.size() == model.nv &&
-         wdtau.size() == model.nv);
+  detail::checkSize(__func__, "w", w.size(), model.nv);
+  detail::checkSize(__func__, "wdq", wdq.size(), model.nv);
+  detail::checkSize(__func__, "wdv", wdv.size(), model.nv);
+  detail::checkSize(__func__, "wdtau", wdtau.size(), model.nv);
   minvTimesAfterAba(model, data, w);
   for (int i = 1; i < model.nbodies; ++i) data.lbeta[i].setZero();
   localVjpBackward<true, false>(model, data, data.aba_v.data(), data.ddq.data(),
@@ -427,8 +449,12 @@ void abaVjpAfterAba(const Model& model,
                     Eigen::Ref<VectorX> wdv,
                     Eigen::Ref<VectorX> wdtau,
                     Eigen::Ref<VectorX> wdf) {
-  assert(w.size() == model.nv && wdq.size() == model.nv && wdv.size() == model.nv &&
-         wdtau.size() == model.nv && f.size() == totalDim(forces) && wdf.size() == f.size());
+  detail::checkSize(__func__, "w", w.size(), model.nv);
+  detail::checkSize(__func__, "wdq", wdq.size(), model.nv);
+  detail::checkSize(__func__, "wdv", wdv.size(), model.nv);
+  detail::checkSize(__func__, "wdtau", wdtau.size(), model.nv);
+  detail::checkSize(__func__, "f", f.size(), totalDim(forces));
+  detail::checkSize(__func__, "wdf", wdf.size(), f.size());
   minvTimesAfterAba(model, data, w);
   for (int i = 1; i < model.nbodies; ++i) data.lbeta[i].setZero();
   pointForceMoments(model, data, forces, f);
@@ -451,8 +477,10 @@ void abaVjp(const Model& model,
             Eigen::Ref<VectorX> wdq,
             Eigen::Ref<VectorX> wdv,
             Eigen::Ref<VectorX> wdtau) {
-  assert(w.size() == model.nv && wdq.size() == model.nv && wdv.size() == model.nv &&
-         wdtau.size() == model.nv);
+  detail::checkSize(__func__, "w", w.size(), model.nv);
+  detail::checkSize(__func__, "wdq", wdq.size(), model.nv);
+  detail::checkSize(__func__, "wdv", wdv.size(), model.nv);
+  detail::checkSize(__func__, "wdtau", wdtau.size(), model.nv);
   abaAndMinvTimes(model, data, q, v, tau, w);
   for (int i = 1; i < model.nbodies; ++i) data.lbeta[i].setZero();
   localVjpBackward<true, false>(model, data, data.aba_v.data(), data.ddq.data(),
@@ -474,8 +502,12 @@ void abaVjp(const Model& model,
             Eigen::Ref<VectorX> wdv,
             Eigen::Ref<VectorX> wdtau,
             Eigen::Ref<VectorX> wdf) {
-  assert(w.size() == model.nv && wdq.size() == model.nv && wdv.size() == model.nv &&
-         wdtau.size() == model.nv && f.size() == totalDim(forces) && wdf.size() == f.size());
+  detail::checkSize(__func__, "w", w.size(), model.nv);
+  detail::checkSize(__func__, "wdq", wdq.size(), model.nv);
+  detail::checkSize(__func__, "wdv", wdv.size(), model.nv);
+  detail::checkSize(__func__, "wdtau", wdtau.size(), model.nv);
+  detail::checkSize(__func__, "f", f.size(), totalDim(forces));
+  detail::checkSize(__func__, "wdf", wdf.size(), f.size());
   abaAndMinvTimes(model, data, q, v, tau, forces, f, w);
   for (int i = 1; i < model.nbodies; ++i) data.lbeta[i].setZero();
   pointForceMoments(model, data, forces, f);

@@ -1,5 +1,7 @@
 #include "idmpc/rbd/configuration.hpp"
 
+#include "checks.hpp"
+
 #include <cmath>
 
 #include "idmpc/error.hpp"
@@ -15,6 +17,9 @@ void checkVector(ConstVecRef x, Eigen::Index size, const char* what) {
 }
 
 void integrate(const Model& model, ConstVecRef q, ConstVecRef v, Eigen::Ref<VectorX> out) {
+  detail::checkSize(__func__, "q", q.size(), model.nq);
+  detail::checkSize(__func__, "v", v.size(), model.nv);
+  detail::checkSize(__func__, "out", out.size(), model.nq);
   for (int i = 1; i < model.nbodies; ++i) {
     const JointModel& j = model.joints[i];
     if (j.kind != JointKind::FreeFlyer) {
@@ -39,6 +44,9 @@ VectorX integrate(const Model& model, ConstVecRef q, ConstVecRef v) {
 }
 
 void difference(const Model& model, ConstVecRef q0, ConstVecRef q1, Eigen::Ref<VectorX> out) {
+  detail::checkSize(__func__, "q0", q0.size(), model.nq);
+  detail::checkSize(__func__, "q1", q1.size(), model.nq);
+  detail::checkSize(__func__, "out", out.size(), model.nv);
   for (int i = 1; i < model.nbodies; ++i) {
     const JointModel& j = model.joints[i];
     if (j.kind != JointKind::FreeFlyer) {
@@ -63,6 +71,9 @@ VectorX difference(const Model& model, ConstVecRef q0, ConstVecRef q1) {
 
 void coordinateGradientToTangent(const Model& model, ConstVecRef q, ConstVecRef g,
                                  Eigen::Ref<VectorX> out) {
+  detail::checkSize(__func__, "q", q.size(), model.nq);
+  detail::checkSize(__func__, "g", g.size(), model.nq);
+  detail::checkSize(__func__, "out", out.size(), model.nv);
   for (int i = 1; i < model.nbodies; ++i) {
     const JointModel& j = model.joints[i];
     if (j.kind != JointKind::FreeFlyer) {
@@ -111,6 +122,7 @@ VectorX randomConfiguration(const Model& model, std::mt19937& rng) {
 }
 
 void normalizeConfiguration(const Model& model, Eigen::Ref<VectorX> q) {
+  detail::checkSize(__func__, "q", q.size(), model.nq);
   for (int i = 1; i < model.nbodies; ++i) {
     const JointModel& j = model.joints[i];
     if (j.kind == JointKind::FreeFlyer) q.segment<4>(j.idx_q + 3).normalize();
@@ -136,6 +148,8 @@ Motion freeFlyerDifference(ConstVecRef q0, ConstVecRef q1, int idx_q) {
 // block(j) (6x6) on free-flyers.
 template <typename Block>
 void blockDiagonal(const Model& model, double scalar, Eigen::Ref<MatrixX> J, Block&& block) {
+  detail::checkSize(__func__, "J rows", J.rows(), model.nv);
+  detail::checkSize(__func__, "J cols", J.cols(), model.nv);
   J.setZero();
   for (int i = 1; i < model.nbodies; ++i) {
     const JointModel& j = model.joints[i];
@@ -150,24 +164,30 @@ void blockDiagonal(const Model& model, double scalar, Eigen::Ref<MatrixX> J, Blo
 }  // namespace
 
 void dIntegrateDq(const Model& model, ConstVecRef, ConstVecRef v, Eigen::Ref<MatrixX> J) {
+  detail::checkSize(__func__, "v", v.size(), model.nv);
   blockDiagonal(model, 1.0, J, [&](const JointModel& j) {
     return exp6(-v.segment<6>(j.idx_v)).toActionMatrix();
   });
 }
 
 void dIntegrateDv(const Model& model, ConstVecRef, ConstVecRef v, Eigen::Ref<MatrixX> J) {
+  detail::checkSize(__func__, "v", v.size(), model.nv);
   blockDiagonal(model, 1.0, J, [&](const JointModel& j) {
     return Jexp6(Vec6(v.segment<6>(j.idx_v)));
   });
 }
 
 void dDifferenceDq0(const Model& model, ConstVecRef q0, ConstVecRef q1, Eigen::Ref<MatrixX> J) {
+  detail::checkSize(__func__, "q0", q0.size(), model.nq);
+  detail::checkSize(__func__, "q1", q1.size(), model.nq);
   blockDiagonal(model, -1.0, J, [&](const JointModel& j) {
     return Mat6(-Jlog6(-freeFlyerDifference(q0, q1, j.idx_q)));
   });
 }
 
 void dDifferenceDq1(const Model& model, ConstVecRef q0, ConstVecRef q1, Eigen::Ref<MatrixX> J) {
+  detail::checkSize(__func__, "q0", q0.size(), model.nq);
+  detail::checkSize(__func__, "q1", q1.size(), model.nq);
   blockDiagonal(model, 1.0, J, [&](const JointModel& j) {
     return Jlog6(freeFlyerDifference(q0, q1, j.idx_q));
   });
@@ -180,6 +200,8 @@ namespace {
 template <typename Block>
 void applyBlockDiagonal(const Model& model, double scalar, ConstVecRef x, Eigen::Ref<VectorX> out,
                         Block&& block) {
+  detail::checkSize(__func__, "x", x.size(), model.nv);
+  detail::checkSize(__func__, "out", out.size(), model.nv);
   int k = 0;
   for (int i = 1; i < model.nbodies; ++i) {
     const JointModel& j = model.joints[i];
@@ -205,6 +227,8 @@ void dDifferenceDq1InverseTransposeTimes(const Model& model,
                                          ConstVecRef q1,
                                          ConstVecRef x,
                                          Eigen::Ref<VectorX> out) {
+  detail::checkSize(__func__, "q0", q0.size(), model.nq);
+  detail::checkSize(__func__, "q1", q1.size(), model.nq);
   applyBlockDiagonal(model, 1.0, x, out, [&](int, const JointModel& j) {
     return dq1InverseTransposeBlock(freeFlyerDifference(q0, q1, j.idx_q));
   });
@@ -215,6 +239,8 @@ void dDifferenceDq1TransposeTimes(const Model& model,
                                   ConstVecRef q1,
                                   ConstVecRef x,
                                   Eigen::Ref<VectorX> out) {
+  detail::checkSize(__func__, "q0", q0.size(), model.nq);
+  detail::checkSize(__func__, "q1", q1.size(), model.nq);
   applyBlockDiagonal(model, 1.0, x, out, [&](int, const JointModel& j) {
     return dq1TransposeBlock(freeFlyerDifference(q0, q1, j.idx_q));
   });
@@ -225,6 +251,8 @@ void dDifferenceDq0TransposeTimes(const Model& model,
                                   ConstVecRef q1,
                                   ConstVecRef x,
                                   Eigen::Ref<VectorX> out) {
+  detail::checkSize(__func__, "q0", q0.size(), model.nq);
+  detail::checkSize(__func__, "q1", q1.size(), model.nq);
   applyBlockDiagonal(model, -1.0, x, out, [&](int, const JointModel& j) {
     return dq0TransposeBlock(freeFlyerDifference(q0, q1, j.idx_q));
   });
@@ -232,6 +260,8 @@ void dDifferenceDq0TransposeTimes(const Model& model,
 
 void computeDifferenceTangentMaps(const Model& model, ConstVecRef q0, ConstVecRef q1,
                                   DifferenceTangentMaps& maps) {
+  detail::checkSize(__func__, "q0", q0.size(), model.nq);
+  detail::checkSize(__func__, "q1", q1.size(), model.nq);
   size_t k = 0;
   for (int i = 1; i < model.nbodies; ++i) {
     const JointModel& j = model.joints[i];

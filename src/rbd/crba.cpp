@@ -1,6 +1,7 @@
 #include "idmpc/rbd/crba.hpp"
 
-#include <cassert>
+#include "checks.hpp"
+
 
 #include "joint_kernels.hpp"
 
@@ -11,7 +12,7 @@ namespace idmpc {
 //   F_i = oYcrb_i oS_i,   M(i, subtree(i)) = oS_i^T [F_k]_{k in subtree(i)}.
 // Composite inertias add without transforms because they all live in the world frame.
 const MatrixX& crba(const Model& model, Data& data, ConstVecRef q) {
-  assert(q.size() == model.nq);
+  detail::checkSize(__func__, "q", q.size(), model.nq);
   computeJointJacobians(model, data, q);
   for (int i = 1; i < model.nbodies; ++i) {
     data.Ycrb[i] = model.inertias[i].transformedBy(data.oMi[i]);

@@ -1,5 +1,7 @@
 #include "idmpc/rbd/frame_derivatives.hpp"
 
+#include "checks.hpp"
+
 #include "joint_kernels.hpp"
 
 namespace idmpc {
@@ -13,6 +15,8 @@ namespace idmpc {
 
 void computeKinematicsWorld(const Model& model, Data& data, ConstVecRef q, ConstVecRef v,
                             ConstVecRef a) {
+  detail::checkSize(__func__, "q", q.size(), model.nq);
+  detail::checkSize(__func__, "v", v.size(), model.nv);
   const Motion a0(-model.gravity, Vec3::Zero());
   const Motion zero;
   for (int i = 1; i < model.nbodies; ++i) {
@@ -55,6 +59,7 @@ struct PointState {
 };
 
 PointState pointState(const Model& model, const Data& data, int frame) {
+  detail::checkFrame(__func__, frame, static_cast<int>(model.frames.size()));
   const Frame& fr = model.frames[frame];
   PointState s;
   if (fr.body == 0) {
@@ -94,14 +99,17 @@ PointColumn pointColumn(const Data& data, const PointState& s, int c) {
 }  // namespace
 
 Vec3 framePointPosition(const Model& model, const Data& data, int frame) {
+  detail::checkFrame(__func__, frame, static_cast<int>(model.frames.size()));
   return pointState(model, data, frame).p;
 }
 
 Vec3 framePointVelocity(const Model& model, const Data& data, int frame) {
+  detail::checkFrame(__func__, frame, static_cast<int>(model.frames.size()));
   return pointState(model, data, frame).pdot;
 }
 
 Vec3 framePointAcceleration(const Model& model, const Data& data, int frame) {
+  detail::checkFrame(__func__, frame, static_cast<int>(model.frames.size()));
   const PointState s = pointState(model, data, frame);
   return s.A.v + s.A.w.cross(s.p) + s.V.w.cross(s.pdot);
 }
@@ -113,6 +121,7 @@ void framePointDerivatives(const Model& model,
                            Eigen::Ref<Matrix3X> dpdot_dq,
                            Eigen::Ref<Matrix3X> dpddot_dq,
                            Eigen::Ref<Matrix3X> dpddot_dv) {
+  detail::checkFrame(__func__, frame, static_cast<int>(model.frames.size()));
   dp_dq.setZero();
   dpdot_dq.setZero();
   dpddot_dq.setZero();
@@ -140,6 +149,7 @@ void framePointVjp(const Model& model,
                    Eigen::Ref<VectorX> out_dq,
                    Eigen::Ref<VectorX> out_dv,
                    Eigen::Ref<VectorX> out_da) {
+  detail::checkFrame(__func__, frame, static_cast<int>(model.frames.size()));
   // The rows of framePointDerivatives, paired with w, written as S_c . G + D_c . G1 +
   // Aq_c . G2 (+ E_c . G2 for the velocity rows), with the columns of pointColumn: D_c =
   // v_lambda x S_c, Aq_c = a_lambda x S_c + v_lambda x D_c, E_c = (v_k + v_lambda) x S_c. For
@@ -183,12 +193,14 @@ void framePointVjp(const Model& model,
 }
 
 Motion frameSurfaceVelocity(const Model& model, const Data& data, int frame) {
+  detail::checkFrame(__func__, frame, static_cast<int>(model.frames.size()));
   const Frame& fr = model.frames[frame];
   if (fr.body == 0) return Motion();
   return (data.oMi[fr.body] * fr.placement).actInv(data.ov[fr.body]);
 }
 
 Motion frameSurfaceAcceleration(const Model& model, const Data& data, int frame) {
+  detail::checkFrame(__func__, frame, static_cast<int>(model.frames.size()));
   const Frame& fr = model.frames[frame];
   if (fr.body == 0) return Motion();
   return (data.oMi[fr.body] * fr.placement).actInv(data.oa[fr.body]);
@@ -217,6 +229,7 @@ void frameSurfaceDerivatives(const Model& model,
                              Eigen::Ref<Matrix6X> dV_dv,
                              Eigen::Ref<Matrix6X> dA_dq,
                              Eigen::Ref<Matrix6X> dA_dv) {
+  detail::checkFrame(__func__, frame, static_cast<int>(model.frames.size()));
   dV_dq.setZero();
   dV_dv.setZero();
   dA_dq.setZero();
@@ -247,6 +260,7 @@ void frameSurfaceVjp(const Model& model,
                      Eigen::Ref<VectorX> out_dq,
                      Eigen::Ref<VectorX> out_dv,
                      Eigen::Ref<VectorX> out_da) {
+  detail::checkFrame(__func__, frame, static_cast<int>(model.frames.size()));
   const Frame& fr = model.frames[frame];
   if (fr.body == 0) return;
   const SE3 oMf = data.oMi[fr.body] * fr.placement;

@@ -1,13 +1,14 @@
 #include "idmpc/rbd/kinematics.hpp"
 
-#include <cassert>
+#include "checks.hpp"
+
 
 #include "joint_kernels.hpp"
 
 namespace idmpc {
 
 void forwardKinematics(const Model& model, Data& data, ConstVecRef q) {
-  assert(q.size() == model.nq);
+  detail::checkSize(__func__, "q", q.size(), model.nq);
   for (int i = 1; i < model.nbodies; ++i) {
     const int p = model.parents[i];
     data.liMi[i] = kernels::bodyPlacement(model.joints[i], model.joint_placements[i], q.data());
@@ -16,7 +17,8 @@ void forwardKinematics(const Model& model, Data& data, ConstVecRef q) {
 }
 
 void forwardKinematics(const Model& model, Data& data, ConstVecRef q, ConstVecRef v) {
-  assert(q.size() == model.nq && v.size() == model.nv);
+  detail::checkSize(__func__, "q", q.size(), model.nq);
+  detail::checkSize(__func__, "v", v.size(), model.nv);
   for (int i = 1; i < model.nbodies; ++i) {
     const int p = model.parents[i];
     const JointModel& j = model.joints[i];
@@ -28,7 +30,9 @@ void forwardKinematics(const Model& model, Data& data, ConstVecRef q, ConstVecRe
 }
 
 void forwardKinematics(const Model& model, Data& data, ConstVecRef q, ConstVecRef v, ConstVecRef a) {
-  assert(q.size() == model.nq && v.size() == model.nv && a.size() == model.nv);
+  detail::checkSize(__func__, "q", q.size(), model.nq);
+  detail::checkSize(__func__, "v", v.size(), model.nv);
+  detail::checkSize(__func__, "a", a.size(), model.nv);
   for (int i = 1; i < model.nbodies; ++i) {
     const int p = model.parents[i];
     const JointModel& j = model.joints[i];
@@ -52,6 +56,7 @@ void updateFramePlacements(const Model& model, Data& data) {
 }
 
 SE3 framePlacement(const Model& model, const Data& data, int frame) {
+  detail::checkFrame(__func__, frame, static_cast<int>(model.frames.size()));
   const Frame& fr = model.frames[frame];
   return fr.body > 0 ? data.oMi[fr.body] * fr.placement : fr.placement;
 }
@@ -60,6 +65,7 @@ namespace {
 // A motion of the body (in body axes) re-expressed for the frame in the requested axes.
 Motion expressBodyMotion(const Model& model, const Data& data, int frame, const Motion& m_body,
                          ReferenceFrame rf) {
+  detail::checkFrame(__func__, frame, static_cast<int>(model.frames.size()));
   const Frame& fr = model.frames[frame];
   if (fr.body == 0) return Motion();
   const SE3& oMi = data.oMi[fr.body];
@@ -79,15 +85,18 @@ Motion expressBodyMotion(const Model& model, const Data& data, int frame, const 
 }  // namespace
 
 Motion frameVelocity(const Model& model, const Data& data, int frame, ReferenceFrame rf) {
+  detail::checkFrame(__func__, frame, static_cast<int>(model.frames.size()));
   return expressBodyMotion(model, data, frame, data.v[model.frames[frame].body], rf);
 }
 
 Motion frameAcceleration(const Model& model, const Data& data, int frame, ReferenceFrame rf) {
+  detail::checkFrame(__func__, frame, static_cast<int>(model.frames.size()));
   return expressBodyMotion(model, data, frame, data.a[model.frames[frame].body], rf);
 }
 
 Motion frameClassicalAcceleration(const Model& model, const Data& data, int frame,
                                   ReferenceFrame rf) {
+  detail::checkFrame(__func__, frame, static_cast<int>(model.frames.size()));
   const Frame& fr = model.frames[frame];
   if (fr.body == 0) return Motion();
   // In the frame's own axes: classical = spatial linear + w x v.
@@ -123,7 +132,8 @@ void getFrameJacobian(const Model& model,
                       int frame,
                       ReferenceFrame rf,
                       Eigen::Ref<Matrix6X> J) {
-  assert(J.cols() == model.nv);
+  detail::checkFrame(__func__, frame, static_cast<int>(model.frames.size()));
+  detail::checkSize(__func__, "J cols", J.cols(), model.nv);
   J.setZero();
   const Frame& fr = model.frames[frame];
   if (fr.body == 0) return;
@@ -157,6 +167,7 @@ void computeFrameJacobian(const Model& model,
                           int frame,
                           ReferenceFrame rf,
                           Eigen::Ref<Matrix6X> J) {
+  detail::checkFrame(__func__, frame, static_cast<int>(model.frames.size()));
   computeJointJacobians(model, data, q);
   getFrameJacobian(model, data, frame, rf, J);
 }

@@ -1,6 +1,7 @@
 #include "idmpc/rbd/minv.hpp"
 
-#include <cassert>
+#include "checks.hpp"
+
 
 #include <Eigen/Cholesky>
 
@@ -18,7 +19,7 @@ namespace idmpc {
 //   Minv(I, :) -= D_i^-1 U_i^T P_parent,   P_i = P_parent + S_i Minv(I, :).
 // The upper triangle is computed, then mirrored.
 const MatrixX& computeMinverse(const Model& model, Data& data, ConstVecRef q) {
-  assert(q.size() == model.nq);
+  detail::checkSize(__func__, "q", q.size(), model.nq);
   const int nv = model.nv;
   computeJointJacobians(model, data, q);
   data.Minv.setZero();  // entries outside a body's subtree start at zero in the forward pass

@@ -1,6 +1,7 @@
 #include "idmpc/rbd/rnea.hpp"
 
-#include <cassert>
+#include "checks.hpp"
+
 
 #include "joint_kernels.hpp"
 
@@ -46,7 +47,9 @@ void rneaBackwardPass(const Model& model, Data& data) {
 }  // namespace
 
 const VectorX& rnea(const Model& model, Data& data, ConstVecRef q, ConstVecRef v, ConstVecRef a) {
-  assert(q.size() == model.nq && v.size() == model.nv && a.size() == model.nv);
+  detail::checkSize(__func__, "q", q.size(), model.nq);
+  detail::checkSize(__func__, "v", v.size(), model.nv);
+  detail::checkSize(__func__, "a", a.size(), model.nv);
   rneaForwardPass<false>(model, data, q, v, a);
   rneaBackwardPass(model, data);
   return data.tau;
@@ -56,6 +59,7 @@ void frameForcesToBodies(const Model& model,
                          Data& data,
                          const std::vector<FrameForce>& forces,
                          ConstVecRef f) {
+  detail::checkSize(__func__, "f", f.size(), totalDim(forces));
   for (int i = 0; i < model.nbodies; ++i) data.fext[i].setZero();
   int k = 0;
   for (const FrameForce& c : forces) {
@@ -70,7 +74,6 @@ void frameForcesToBodies(const Model& model,
       k += 6;
     }
   }
-  assert(k == f.size());
 }
 
 const VectorX& rnea(const Model& model,
@@ -80,7 +83,9 @@ const VectorX& rnea(const Model& model,
                     ConstVecRef a,
                     const std::vector<FrameForce>& forces,
                     ConstVecRef f) {
-  assert(q.size() == model.nq && v.size() == model.nv && a.size() == model.nv);
+  detail::checkSize(__func__, "q", q.size(), model.nq);
+  detail::checkSize(__func__, "v", v.size(), model.nv);
+  detail::checkSize(__func__, "a", a.size(), model.nv);
   rneaForwardPass<true>(model, data, q, v, a);
   frameForcesToBodies(model, data, forces, f);
   for (int i = 1; i < model.nbodies; ++i) data.f[i] -= data.fext[i];

@@ -1,6 +1,7 @@
 #include "idmpc/rbd/rnea_derivatives.hpp"
 
-#include <cassert>
+#include "checks.hpp"
+
 
 #include "idmpc/rbd/rnea.hpp"
 #include "joint_kernels.hpp"
@@ -198,7 +199,9 @@ void derivativesBackward(const Model& model, Data& data, bool with_point_forces)
 
 const VectorX& computeRneaWorld(const Model& model, Data& data, ConstVecRef q, ConstVecRef v,
                                 ConstVecRef a) {
-  assert(q.size() == model.nq && v.size() == model.nv && a.size() == model.nv);
+  detail::checkSize(__func__, "q", q.size(), model.nq);
+  detail::checkSize(__func__, "v", v.size(), model.nv);
+  detail::checkSize(__func__, "a", a.size(), model.nv);
   worldPass<false>(model, data, q, v, a, nullptr, nullptr);
   return data.tau;
 }
@@ -210,13 +213,18 @@ const VectorX& computeRneaWorld(const Model& model,
                                 ConstVecRef a,
                                 const std::vector<FrameForce>& forces,
                                 ConstVecRef f) {
-  assert(q.size() == model.nq && v.size() == model.nv && a.size() == model.nv);
+  detail::checkSize(__func__, "q", q.size(), model.nq);
+  detail::checkSize(__func__, "v", v.size(), model.nv);
+  detail::checkSize(__func__, "a", a.size(), model.nv);
   worldPass<true>(model, data, q, v, a, &forces, &f);
   return data.tau;
 }
 
 void computeRneaDerivatives(const Model& model, Data& data, ConstVecRef q, ConstVecRef v,
                             ConstVecRef a) {
+  detail::checkSize(__func__, "q", q.size(), model.nq);
+  detail::checkSize(__func__, "v", v.size(), model.nv);
+  detail::checkSize(__func__, "a", a.size(), model.nv);
   computeRneaWorld(model, data, q, v, a);
   derivativesBackward(model, data, false);
 }
@@ -229,7 +237,11 @@ void computeRneaDerivatives(const Model& model,
                             const std::vector<FrameForce>& forces,
                             ConstVecRef f,
                             Eigen::Ref<MatrixX> dtau_df) {
-  assert(dtau_df.rows() == model.nv && dtau_df.cols() == totalDim(forces));
+  detail::checkSize(__func__, "q", q.size(), model.nq);
+  detail::checkSize(__func__, "v", v.size(), model.nv);
+  detail::checkSize(__func__, "a", a.size(), model.nv);
+  detail::checkSize(__func__, "dtau_df rows", dtau_df.rows(), model.nv);
+  detail::checkSize(__func__, "dtau_df cols", dtau_df.cols(), totalDim(forces));
   computeRneaWorld(model, data, q, v, a, forces, f);
   for (int i = 0; i < model.nbodies; ++i) data.oWc[i].setZero();
   pointForceCorrections(model, data, forces, f);

@@ -171,3 +171,32 @@ TEST(OutputFolder, FailingPlotScriptIsReportedNotFatal) {
 }
 
 }  // namespace
+
+namespace {
+
+// One option table for the command line and YAML: a file sets what the command line does not
+// give, the command line wins, and a bad file is a clear error.
+TEST(Config, YamlSetsOptionsAndTheCommandLineWins) {
+  const fs::path cwd = freshDir("config");
+  std::ofstream(cwd / "run.yaml") << "duration: 0.005\nkmax: 4\nN: 12\nout: from_yaml\n";
+  CliRun run = runIdmpc(cwd, {"swingup", "--config", "run.yaml", "--N", "15"});
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const nlohmann::json j = summary(cwd / "from_yaml");
+  EXPECT_EQ(j["settings"]["kmax"].get<int>(), 4);
+  EXPECT_EQ(j["settings"]["N"].get<int>(), 15);
+  EXPECT_DOUBLE_EQ(j["settings"]["duration"].get<double>(), 0.005);
+
+  std::ofstream(cwd / "bad_key.yaml") << "kmaxx: 4\n";
+  run = runIdmpc(cwd, {"swingup", "--config", "bad_key.yaml"});
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find("unknown key 'kmaxx'"), std::string::npos) << run.err;
+  std::ofstream(cwd / "bad_type.yaml") << "kmax: many\n";
+  run = runIdmpc(cwd, {"swingup", "--config", "bad_type.yaml"});
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find("key 'kmax'"), std::string::npos) << run.err;
+  run = runIdmpc(cwd, {"sweep", "--config", "missing.yaml"});
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find("cannot read config 'missing.yaml'"), std::string::npos) << run.err;
+}
+
+}  // namespace
