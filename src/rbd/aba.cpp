@@ -175,6 +175,7 @@ IDMPC_FLATTEN void abaImpl(const Model& model,
 }  // namespace
 
 const VectorX& aba(const Model& model, Data& data, ConstVecRef q, ConstVecRef v, ConstVecRef tau) {
+  const detail::PassTag pass_tag(data, Data::Pass::Aba);
   detail::checkSize(__func__, "q", q.size(), model.nq);
   detail::checkSize(__func__, "v", v.size(), model.nv);
   detail::checkSize(__func__, "tau", tau.size(), model.nv);
@@ -190,6 +191,7 @@ const VectorX& aba(const Model& model,
                    ConstVecRef tau,
                    const std::vector<FrameForce>& forces,
                    ConstVecRef f) {
+  const detail::PassTag pass_tag(data, Data::Pass::Aba);
   detail::checkSize(__func__, "q", q.size(), model.nq);
   detail::checkSize(__func__, "v", v.size(), model.nv);
   detail::checkSize(__func__, "tau", tau.size(), model.nv);
@@ -199,6 +201,7 @@ const VectorX& aba(const Model& model,
 }
 
 const VectorX& minvTimes(const Model& model, Data& data, ConstVecRef q, ConstVecRef w) {
+  const detail::PassTag pass_tag(data, Data::Pass::Aba);
   detail::checkSize(__func__, "q", q.size(), model.nq);
   detail::checkSize(__func__, "w", w.size(), model.nv);
   data.tmp2_nv.setZero();
@@ -212,6 +215,7 @@ const VectorX& abaAndMinvTimes(const Model& model,
                                ConstVecRef v,
                                ConstVecRef tau,
                                ConstVecRef w) {
+  const detail::PassTag pass_tag(data, Data::Pass::Aba);
   detail::checkSize(__func__, "q", q.size(), model.nq);
   detail::checkSize(__func__, "v", v.size(), model.nv);
   detail::checkSize(__func__, "tau", tau.size(), model.nv);
@@ -229,6 +233,7 @@ const VectorX& abaAndMinvTimes(const Model& model,
                                const std::vector<FrameForce>& forces,
                                ConstVecRef f,
                                ConstVecRef w) {
+  const detail::PassTag pass_tag(data, Data::Pass::Aba);
   detail::checkSize(__func__, "q", q.size(), model.nq);
   detail::checkSize(__func__, "v", v.size(), model.nv);
   detail::checkSize(__func__, "tau", tau.size(), model.nv);
@@ -246,6 +251,7 @@ const VectorX& abaAndMinvTimes(const Model& model,
 // transform of pB or a is not on the chain of dependencies from body to body:
 // pB_parent += liMi.act(pB) + Ubar D^-1 u and z = D^-1 (u - Ubar . a_parent).
 IDMPC_FLATTEN const VectorX& minvTimesAfterAba(const Model& model, Data& data, ConstVecRef w) {
+  detail::checkAfterAba(__func__, data);
   detail::checkSize(__func__, "w", w.size(), model.nv);
   for (int i = 1; i < model.nbodies; ++i) data.pB[i].setZero();
   for (int i = model.nbodies - 1; i > 0; --i) {

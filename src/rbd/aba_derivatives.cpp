@@ -23,6 +23,7 @@ namespace idmpc {
 
 void computeAbaDerivatives(const Model& model, Data& data, ConstVecRef q, ConstVecRef v,
                            ConstVecRef tau) {
+  const detail::PassTag pass_tag(data, Data::Pass::Other);
   detail::checkSize(__func__, "q", q.size(), model.nq);
   detail::checkSize(__func__, "v", v.size(), model.nv);
   detail::checkSize(__func__, "tau", tau.size(), model.nv);
@@ -43,6 +44,7 @@ void computeAbaDerivatives(const Model& model,
                            const std::vector<FrameForce>& forces,
                            ConstVecRef f,
                            Eigen::Ref<MatrixX> ddq_df) {
+  const detail::PassTag pass_tag(data, Data::Pass::Other);
   detail::checkSize(__func__, "q", q.size(), model.nq);
   detail::checkSize(__func__, "v", v.size(), model.nv);
   detail::checkSize(__func__, "tau", tau.size(), model.nv);
@@ -269,6 +271,7 @@ const VectorX& rneaWithVjpLocal(const Model& model,
                                 Eigen::Ref<VectorX> wdq,
                                 Eigen::Ref<VectorX> wdv,
                                 Eigen::Ref<VectorX> wda) {
+  const detail::PassTag pass_tag(data, Data::Pass::Other);
   detail::checkSize(__func__, "q", q.size(), model.nq);
   detail::checkSize(__func__, "v", v.size(), model.nv);
   detail::checkSize(__func__, "a", a.size(), model.nv);
@@ -291,6 +294,7 @@ const VectorX& rneaWithVjpLocal(const Model& model,
                                 Eigen::Ref<VectorX> wdv,
                                 Eigen::Ref<VectorX> wda,
                                 Eigen::Ref<VectorX> wdf) {
+  const detail::PassTag pass_tag(data, Data::Pass::Other);
   detail::checkSize(__func__, "q", q.size(), model.nq);
   detail::checkSize(__func__, "v", v.size(), model.nv);
   detail::checkSize(__func__, "a", a.size(), model.nv);
@@ -344,6 +348,7 @@ void sigmaPass(const Model& model, Data& data, ConstVecRef w) {
 
 const VectorX& computeRneaLocal(const Model& model, Data& data, ConstVecRef q, ConstVecRef v,
                                 ConstVecRef a) {
+  const detail::PassTag pass_tag(data, Data::Pass::Other);
   detail::checkSize(__func__, "q", q.size(), model.nq);
   detail::checkSize(__func__, "v", v.size(), model.nv);
   detail::checkSize(__func__, "a", a.size(), model.nv);
@@ -358,6 +363,7 @@ const VectorX& computeRneaLocal(const Model& model,
                                 ConstVecRef a,
                                 const std::vector<FrameForce>& forces,
                                 ConstVecRef f) {
+  const detail::PassTag pass_tag(data, Data::Pass::Other);
   detail::checkSize(__func__, "q", q.size(), model.nq);
   detail::checkSize(__func__, "v", v.size(), model.nv);
   detail::checkSize(__func__, "a", a.size(), model.nv);
@@ -374,6 +380,7 @@ void rneaVjpLocalAfterRnea(const Model& model,
                            Eigen::Ref<VectorX> wdq,
                            Eigen::Ref<VectorX> wdv,
                            Eigen::Ref<VectorX> wda) {
+  const detail::PassTag pass_tag(data, Data::Pass::Other);
   detail::checkSize(__func__, "w", w.size(), model.nv);
   detail::checkSize(__func__, "wdq", wdq.size(), model.nv);
   detail::checkSize(__func__, "wdv", wdv.size(), model.nv);
@@ -394,6 +401,7 @@ void rneaVjpLocalAfterRnea(const Model& model,
                            Eigen::Ref<VectorX> wdv,
                            Eigen::Ref<VectorX> wda,
                            Eigen::Ref<VectorX> wdf) {
+  const detail::PassTag pass_tag(data, Data::Pass::Other);
   detail::checkSize(__func__, "w", w.size(), model.nv);
   detail::checkSize(__func__, "wdf", wdf.size(), totalDim(forces));
   sigmaPass(model, data, w);
@@ -404,6 +412,7 @@ void rneaVjpLocalAfterRnea(const Model& model,
 }
 
 void worldMotionsFromLocal(const Model& model, Data& data) {
+  const detail::PassTag pass_tag(data, Data::Pass::Other);
   const Motion a0(-model.gravity, Vec3::Zero());
   for (int i = 1; i < model.nbodies; ++i) {
     const SE3& oMi = data.oMi[i];
@@ -427,6 +436,7 @@ void abaVjpAfterAba(const Model& model,
                     Eigen::Ref<VectorX> wdq,
                     Eigen::Ref<VectorX> wdv,
                     Eigen::Ref<VectorX> wdtau) {
+  detail::checkAfterAba(__func__, data);
   detail::checkSize(__func__, "w", w.size(), model.nv);
   detail::checkSize(__func__, "wdq", wdq.size(), model.nv);
   detail::checkSize(__func__, "wdv", wdv.size(), model.nv);
@@ -449,6 +459,7 @@ void abaVjpAfterAba(const Model& model,
                     Eigen::Ref<VectorX> wdv,
                     Eigen::Ref<VectorX> wdtau,
                     Eigen::Ref<VectorX> wdf) {
+  detail::checkAfterAba(__func__, data);
   detail::checkSize(__func__, "w", w.size(), model.nv);
   detail::checkSize(__func__, "wdq", wdq.size(), model.nv);
   detail::checkSize(__func__, "wdv", wdv.size(), model.nv);
@@ -477,6 +488,7 @@ void abaVjp(const Model& model,
             Eigen::Ref<VectorX> wdq,
             Eigen::Ref<VectorX> wdv,
             Eigen::Ref<VectorX> wdtau) {
+  const detail::PassTag pass_tag(data, Data::Pass::Aba);
   detail::checkSize(__func__, "w", w.size(), model.nv);
   detail::checkSize(__func__, "wdq", wdq.size(), model.nv);
   detail::checkSize(__func__, "wdv", wdv.size(), model.nv);
@@ -502,6 +514,7 @@ void abaVjp(const Model& model,
             Eigen::Ref<VectorX> wdv,
             Eigen::Ref<VectorX> wdtau,
             Eigen::Ref<VectorX> wdf) {
+  const detail::PassTag pass_tag(data, Data::Pass::Aba);
   detail::checkSize(__func__, "w", w.size(), model.nv);
   detail::checkSize(__func__, "wdq", wdq.size(), model.nv);
   detail::checkSize(__func__, "wdv", wdv.size(), model.nv);

@@ -15,6 +15,7 @@ namespace idmpc {
 
 void computeKinematicsWorld(const Model& model, Data& data, ConstVecRef q, ConstVecRef v,
                             ConstVecRef a) {
+  const detail::PassTag pass_tag(data, Data::Pass::Other);
   detail::checkSize(__func__, "q", q.size(), model.nq);
   detail::checkSize(__func__, "v", v.size(), model.nv);
   const Motion a0(-model.gravity, Vec3::Zero());

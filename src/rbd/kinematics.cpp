@@ -8,6 +8,7 @@
 namespace idmpc {
 
 void forwardKinematics(const Model& model, Data& data, ConstVecRef q) {
+  const detail::PassTag pass_tag(data, Data::Pass::Other);
   detail::checkSize(__func__, "q", q.size(), model.nq);
   for (int i = 1; i < model.nbodies; ++i) {
     const int p = model.parents[i];
@@ -17,6 +18,7 @@ void forwardKinematics(const Model& model, Data& data, ConstVecRef q) {
 }
 
 void forwardKinematics(const Model& model, Data& data, ConstVecRef q, ConstVecRef v) {
+  const detail::PassTag pass_tag(data, Data::Pass::Other);
   detail::checkSize(__func__, "q", q.size(), model.nq);
   detail::checkSize(__func__, "v", v.size(), model.nv);
   for (int i = 1; i < model.nbodies; ++i) {
@@ -30,6 +32,7 @@ void forwardKinematics(const Model& model, Data& data, ConstVecRef q, ConstVecRe
 }
 
 void forwardKinematics(const Model& model, Data& data, ConstVecRef q, ConstVecRef v, ConstVecRef a) {
+  const detail::PassTag pass_tag(data, Data::Pass::Other);
   detail::checkSize(__func__, "q", q.size(), model.nq);
   detail::checkSize(__func__, "v", v.size(), model.nv);
   detail::checkSize(__func__, "a", a.size(), model.nv);
@@ -49,6 +52,7 @@ void forwardKinematics(const Model& model, Data& data, ConstVecRef q, ConstVecRe
 }
 
 void updateFramePlacements(const Model& model, Data& data) {
+  const detail::PassTag pass_tag(data, Data::Pass::Other);
   for (size_t k = 0; k < model.frames.size(); ++k) {
     const Frame& fr = model.frames[k];
     data.oMf[k] = fr.body > 0 ? data.oMi[fr.body] * fr.placement : fr.placement;
@@ -109,6 +113,7 @@ Motion frameClassicalAcceleration(const Model& model, const Data& data, int fram
 }
 
 void computeJointJacobians(const Model& model, Data& data, ConstVecRef q) {
+  const detail::PassTag pass_tag(data, Data::Pass::Other);
   forwardKinematics(model, data, q);
   for (int i = 1; i < model.nbodies; ++i) {
     const JointModel& j = model.joints[i];
@@ -167,6 +172,7 @@ void computeFrameJacobian(const Model& model,
                           int frame,
                           ReferenceFrame rf,
                           Eigen::Ref<Matrix6X> J) {
+  const detail::PassTag pass_tag(data, Data::Pass::Other);
   detail::checkFrame(__func__, frame, static_cast<int>(model.frames.size()));
   computeJointJacobians(model, data, q);
   getFrameJacobian(model, data, frame, rf, J);

@@ -19,6 +19,7 @@ namespace idmpc {
 //   Minv(I, :) -= D_i^-1 U_i^T P_parent,   P_i = P_parent + S_i Minv(I, :).
 // The upper triangle is computed, then mirrored.
 const MatrixX& computeMinverse(const Model& model, Data& data, ConstVecRef q) {
+  const detail::PassTag pass_tag(data, Data::Pass::Other);
   detail::checkSize(__func__, "q", q.size(), model.nq);
   const int nv = model.nv;
   computeJointJacobians(model, data, q);

@@ -47,6 +47,7 @@ void rneaBackwardPass(const Model& model, Data& data) {
 }  // namespace
 
 const VectorX& rnea(const Model& model, Data& data, ConstVecRef q, ConstVecRef v, ConstVecRef a) {
+  const detail::PassTag pass_tag(data, Data::Pass::Other);
   detail::checkSize(__func__, "q", q.size(), model.nq);
   detail::checkSize(__func__, "v", v.size(), model.nv);
   detail::checkSize(__func__, "a", a.size(), model.nv);
@@ -59,6 +60,7 @@ void frameForcesToBodies(const Model& model,
                          Data& data,
                          const std::vector<FrameForce>& forces,
                          ConstVecRef f) {
+  const detail::PassTag pass_tag(data, Data::Pass::Other);
   detail::checkSize(__func__, "f", f.size(), totalDim(forces));
   for (int i = 0; i < model.nbodies; ++i) data.fext[i].setZero();
   int k = 0;
@@ -83,6 +85,7 @@ const VectorX& rnea(const Model& model,
                     ConstVecRef a,
                     const std::vector<FrameForce>& forces,
                     ConstVecRef f) {
+  const detail::PassTag pass_tag(data, Data::Pass::Other);
   detail::checkSize(__func__, "q", q.size(), model.nq);
   detail::checkSize(__func__, "v", v.size(), model.nv);
   detail::checkSize(__func__, "a", a.size(), model.nv);
@@ -94,6 +97,7 @@ const VectorX& rnea(const Model& model,
 }
 
 const VectorX& nonLinearEffects(const Model& model, Data& data, ConstVecRef q, ConstVecRef v) {
+  const detail::PassTag pass_tag(data, Data::Pass::Other);
   data.tmp_nv.setZero();
   rnea(model, data, q, v, data.tmp_nv);
   data.nle = data.tau;
@@ -101,6 +105,7 @@ const VectorX& nonLinearEffects(const Model& model, Data& data, ConstVecRef q, C
 }
 
 const VectorX& computeGravity(const Model& model, Data& data, ConstVecRef q) {
+  const detail::PassTag pass_tag(data, Data::Pass::Other);
   data.tmp_nv.setZero();
   rnea(model, data, q, data.tmp_nv, data.tmp_nv);
   data.g = data.tau;

@@ -199,6 +199,7 @@ void derivativesBackward(const Model& model, Data& data, bool with_point_forces)
 
 const VectorX& computeRneaWorld(const Model& model, Data& data, ConstVecRef q, ConstVecRef v,
                                 ConstVecRef a) {
+  const detail::PassTag pass_tag(data, Data::Pass::Other);
   detail::checkSize(__func__, "q", q.size(), model.nq);
   detail::checkSize(__func__, "v", v.size(), model.nv);
   detail::checkSize(__func__, "a", a.size(), model.nv);
@@ -213,6 +214,7 @@ const VectorX& computeRneaWorld(const Model& model,
                                 ConstVecRef a,
                                 const std::vector<FrameForce>& forces,
                                 ConstVecRef f) {
+  const detail::PassTag pass_tag(data, Data::Pass::Other);
   detail::checkSize(__func__, "q", q.size(), model.nq);
   detail::checkSize(__func__, "v", v.size(), model.nv);
   detail::checkSize(__func__, "a", a.size(), model.nv);
@@ -222,6 +224,7 @@ const VectorX& computeRneaWorld(const Model& model,
 
 void computeRneaDerivatives(const Model& model, Data& data, ConstVecRef q, ConstVecRef v,
                             ConstVecRef a) {
+  const detail::PassTag pass_tag(data, Data::Pass::Other);
   detail::checkSize(__func__, "q", q.size(), model.nq);
   detail::checkSize(__func__, "v", v.size(), model.nv);
   detail::checkSize(__func__, "a", a.size(), model.nv);
@@ -237,6 +240,7 @@ void computeRneaDerivatives(const Model& model,
                             const std::vector<FrameForce>& forces,
                             ConstVecRef f,
                             Eigen::Ref<MatrixX> dtau_df) {
+  const detail::PassTag pass_tag(data, Data::Pass::Other);
   detail::checkSize(__func__, "q", q.size(), model.nq);
   detail::checkSize(__func__, "v", v.size(), model.nv);
   detail::checkSize(__func__, "a", a.size(), model.nv);
@@ -337,6 +341,7 @@ void rneaVjp(const Model& model,
              Eigen::Ref<VectorX> wdq,
              Eigen::Ref<VectorX> wdv,
              Eigen::Ref<VectorX> wda) {
+  const detail::PassTag pass_tag(data, Data::Pass::Other);
   vjpBackward(model, data, nullptr, nullptr, w, wdq, wdv, wda);
 }
 
@@ -349,6 +354,7 @@ void rneaVjp(const Model& model,
              Eigen::Ref<VectorX> wdv,
              Eigen::Ref<VectorX> wda,
              Eigen::Ref<VectorX> wdf) {
+  const detail::PassTag pass_tag(data, Data::Pass::Other);
   vjpBackward(model, data, &forces, &f, w, wdq, wdv, wda);
   // w^T d tau / d f_k = -(J_k w)^T: the motion sigma of the frame's body, seen at the frame.
   int k = 0;

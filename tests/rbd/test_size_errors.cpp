@@ -65,5 +65,28 @@ TEST(SizeErrors, EveryAlgorithmRefusesWrongSizes) {
               "framePointVjp", "frame");
 }
 
+// The *AfterAba products read the factorisation aba() leaves; a wrong call order throws
+// instead of giving a silently wrong product (computeAbaDerivatives keeps the factorisation in
+// world axes, rnea overwrites the local quantities).
+TEST(CallOrder, AfterAbaNeedsTheAbaFactorisation) {
+  const Model model = loadModel("anymal");
+  Data data(model);
+  const VectorX q = neutralConfiguration(model), v = VectorX::Constant(model.nv, 0.1);
+  const VectorX tau = VectorX::Constant(model.nv, 0.5), w = VectorX::Constant(model.nv, 1.0);
+  VectorX a(model.nv), b(model.nv), c(model.nv);
+  expectError([&] { minvTimesAfterAba(model, data, w); }, "minvTimesAfterAba", "none of them");
+  aba(model, data, q, v, tau);
+  const VectorX minv_w = minvTimesAfterAba(model, data, w);
+  EXPECT_NO_THROW(abaVjpAfterAba(model, data, w, a, b, c));  // they keep the factorisation
+  EXPECT_LT((minvTimesAfterAba(model, data, w) - minv_w).norm(), 1e-12);
+  computeAbaDerivatives(model, data, q, v, tau);
+  expectError([&] { minvTimesAfterAba(model, data, w); }, "minvTimesAfterAba", "another algorithm");
+  aba(model, data, q, v, tau);
+  rnea(model, data, q, v, tau);
+  expectError([&] { abaVjpAfterAba(model, data, w, a, b, c); }, "abaVjpAfterAba", "another algorithm");
+  abaVjp(model, data, q, v, tau, w, a, b, c);
+  EXPECT_LT((minvTimesAfterAba(model, data, w) - minv_w).norm(), 1e-12);
+}
+
 }  // namespace
 }  // namespace idmpc::test

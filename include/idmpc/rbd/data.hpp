@@ -84,6 +84,14 @@ struct Data {
   std::vector<Force> leta;       // subtree sums of Y_i sigma_i (rneaWithVjpLocal)
   std::vector<Vec3> lbeta;       // subtree sums of B_i^T sigma_i (pure moments)
   std::vector<Vec3> lomega;      // subtree sums of the point-force moments W^T sigma
+
+  /// Which kind of algorithm wrote this data last. minvTimesAfterAba and abaVjpAfterAba read
+  /// the articulated-body factorisation (local axes) and the local quantities that aba(),
+  /// minvTimes(), abaAndMinvTimes() and abaVjp() leave; any other algorithm in between
+  /// (computeMinverse and computeAbaDerivatives keep the factorisation in world axes) makes
+  /// them throw idmpc::Error instead of returning a silently wrong product.
+  enum class Pass : unsigned char { None, Aba, Other };
+  Pass last_pass = Pass::None;
 };
 
 }  // namespace idmpc
