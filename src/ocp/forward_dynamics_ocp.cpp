@@ -54,6 +54,13 @@ int ForwardDynamicsOcp::stageOffset(const VectorX& U, int i) const {
   return i * stage_size_;
 }
 
+void ForwardDynamicsOcp::checkSizes(const VectorX& x, const VectorX& U, const char* function) const {
+  if (x.size() != dimX() || U.size() != dimU()) {
+    fail("ForwardDynamicsOcp::", function, ": x has ", x.size(), " entries (nq + nv = ", dimX(), "), U has ",
+         U.size(), " (dimU = ", dimU(), ")");
+  }
+}
+
 void ForwardDynamicsOcp::checkInputs(const VectorX& x, const VectorX& U) const {
   checkVector(x, dimX(), "ForwardDynamicsOcp: state x = [q; v]");
   checkVector(U, dimU(), "ForwardDynamicsOcp: decision vector U");
@@ -76,6 +83,7 @@ const VectorX& ForwardDynamicsOcp::a(int i) const { return stage_data_[i].ddq; }
 
 void ForwardDynamicsOcp::residual(double t, const VectorX& x, double horizon, const VectorX& U,
                                   VectorX& F) {
+  checkSizes(x, U, "residual");
   const double dtau = horizon / N_;
   const Weight& Qa = settings_.acceleration_weight;
   const bool penalty = Qa.size() != 0;
@@ -136,6 +144,7 @@ void ForwardDynamicsOcp::residual(double t, const VectorX& x, double horizon, co
 
 double ForwardDynamicsOcp::augmentedCost(double t, const VectorX& x, double horizon,
                                          const VectorX& U) {
+  checkSizes(x, U, "augmentedCost");
   const double dtau = horizon / N_;
   rollout(x, dtau, U);
   double J = 0.0;
@@ -160,6 +169,7 @@ double ForwardDynamicsOcp::augmentedCost(double t, const VectorX& x, double hori
 
 void ForwardDynamicsOcp::predictState(const VectorX& x, const VectorX& U, double h,
                                       VectorX& x_next) {
+  checkSizes(x, U, "predictState");
   const int nq = model_.nq, nv = model_.nv;
   x_next.resize(nq + nv);
   const VectorX& tau = torque(U);
@@ -171,6 +181,7 @@ void ForwardDynamicsOcp::predictState(const VectorX& x, const VectorX& U, double
 }
 
 const VectorX& ForwardDynamicsOcp::torque(const VectorX& U) {
+  if (U.size() != dimU()) fail("ForwardDynamicsOcp::torque: U has ", U.size(), " entries, dimU = ", dimU());
   torque_.setZero();
   for (int k = 0; k < nu_; ++k) torque_[model_.actuated_dofs[k]] = U[k];
   return torque_;

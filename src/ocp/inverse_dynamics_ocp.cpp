@@ -104,6 +104,13 @@ InverseDynamicsOcp::Workspace::Workspace(const Model& model, int nc)
       d6d(Matrix6X::Zero(6, model.nv)),
       Jl(Matrix6X::Zero(6, model.nv)) {}
 
+void InverseDynamicsOcp::checkSizes(const VectorX& x, const VectorX& U, const char* function) const {
+  if (x.size() != dimX() || U.size() != dimU()) {
+    fail("InverseDynamicsOcp::", function, ": x has ", x.size(), " entries (nq + nv = ", dimX(), "), U has ",
+         U.size(), " (dimU = ", dimU(), ")");
+  }
+}
+
 void InverseDynamicsOcp::checkInputs(const VectorX& x, const VectorX& U) const {
   checkVector(x, dimX(), "InverseDynamicsOcp: state x = [q; v]");
   checkVector(U, dimU(), "InverseDynamicsOcp: decision vector U");
@@ -269,6 +276,7 @@ void InverseDynamicsOcp::evaluateStage(int i, double ti, const VectorX& U, Works
 
 void InverseDynamicsOcp::residual(double t, const VectorX& x, double horizon, const VectorX& U,
                                   VectorX& F) {
+  checkSizes(x, U, "residual");
   const StageLayout& L = layout_;
   const double dtau = horizon / N_;
   rollout(x, dtau, U);
@@ -309,6 +317,7 @@ void InverseDynamicsOcp::residual(double t, const VectorX& x, double horizon, co
 
 double InverseDynamicsOcp::augmentedCost(double t, const VectorX& x, double horizon,
                                          const VectorX& U) {
+  checkSizes(x, U, "augmentedCost");
   Workspace& w = *ws_[0];
   Data& data_ = w.data;
   const StageLayout& L = layout_;
@@ -354,6 +363,7 @@ double InverseDynamicsOcp::augmentedCost(double t, const VectorX& x, double hori
 
 void InverseDynamicsOcp::predictState(const VectorX& x, const VectorX& U, double h,
                                       VectorX& x_next) {
+  checkSizes(x, U, "predictState");
   const int nq = model_.nq, nv = model_.nv;
   x_next.resize(nq + nv);
   tmp_nv_ = h * x.tail(nv);
@@ -363,6 +373,10 @@ void InverseDynamicsOcp::predictState(const VectorX& x, const VectorX& U, double
 
 const VectorX& InverseDynamicsOcp::torque(const Eigen::Ref<const VectorX>& q,
                                           const Eigen::Ref<const VectorX>& v, const VectorX& U) {
+  if (q.size() != model_.nq || v.size() != model_.nv || U.size() != dimU()) {
+    fail("InverseDynamicsOcp::torque: q, v, U have ", q.size(), ", ", v.size(), ", ", U.size(),
+         " entries (expected ", model_.nq, ", ", model_.nv, ", ", dimU(), ")");
+  }
   Data& data_ = ws_[0]->data;
   a_[0] = U.segment(layout_.a, layout_.na);
   f_[0] = U.segment(layout_.f, layout_.nf);
@@ -371,6 +385,7 @@ const VectorX& InverseDynamicsOcp::torque(const Eigen::Ref<const VectorX>& q,
 }
 
 const VectorX& InverseDynamicsOcp::appliedTorque(const VectorX& x, const VectorX& U) {
+  checkSizes(x, U, "appliedTorque");
   applied_ = torque(x.head(model_.nq), x.tail(model_.nv), U);
   for (int k : model_.passive_dofs) applied_[k] = 0.0;
   return applied_;

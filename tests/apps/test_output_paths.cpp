@@ -5,6 +5,7 @@
 #include <spawn.h>
 #include <fcntl.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -69,9 +70,11 @@ CliRun runIdmpc(const fs::path& cwd, const std::vector<std::string>& args,
   return run;
 }
 
-/// A fresh, empty working folder for one test.
+/// A fresh, empty working folder for one test, unique to this process (two builds' suites may
+/// run at once on one machine).
 fs::path freshDir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("idmpc_out_paths_" + name);
+  const fs::path dir = fs::temp_directory_path() /
+                       ("idmpc_out_paths_" + name + "_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;

@@ -297,6 +297,16 @@ TEST(InverseDynamicsOcp, BadInputsAreErrors) {
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("entry 3"), std::string::npos) << e.what();
   }
+  // Every evaluation refuses wrong sizes (a NaN is the solver's to report, not an error).
+  const VectorX short_U = VectorX::Zero(ocp.dimU() - 1), short_x = VectorX::Zero(ocp.dimX() - 1);
+  VectorX F, x_next;
+  EXPECT_THROW(ocp.residual(0.0, x, 0.5, short_U, F), Error);
+  EXPECT_THROW(ocp.residual(0.0, short_x, 0.5, U, F), Error);
+  EXPECT_THROW(ocp.augmentedCost(0.0, x, 0.5, short_U), Error);
+  EXPECT_THROW(ocp.predictState(short_x, U, 1e-3, x_next), Error);
+  EXPECT_THROW(ocp.appliedTorque(x, short_U), Error);
+  EXPECT_THROW(ocp.torque(x.head(model.nq - 1), x.tail(model.nv), U), Error);
+  EXPECT_NO_THROW(ocp.residual(0.0, x, 0.5, U, F));
 }
 
 }  // namespace

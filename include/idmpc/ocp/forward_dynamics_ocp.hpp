@@ -63,6 +63,8 @@ class ForwardDynamicsOcp : public OcpProblem {
   const VectorX& a(int i) const;
 
   void checkInputs(const VectorX& x, const VectorX& U) const;
+  // residual(), augmentedCost(), predictState() and the torques check the sizes of x and U
+  // (idmpc::Error); finiteness is the solver's to judge, as a status.
 
   /// Named blocks of U (or F): u_i (nu actuated torques) and mu_i (user-constraint
   /// multipliers). Throws idmpc::Error on a wrong size or stage.
@@ -78,6 +80,7 @@ class ForwardDynamicsOcp : public OcpProblem {
   }
 
  private:
+  void checkSizes(const VectorX& x, const VectorX& U, const char* function) const;
   int stageOffset(const VectorX& U, int i) const;
   void rollout(const VectorX& x, double dtau, const VectorX& U);
 

@@ -115,12 +115,15 @@ class InverseDynamicsOcp : public OcpProblem {
 
   /// Throws idmpc::Error if x, U have the wrong size or a non-finite entry.
   void checkInputs(const VectorX& x, const VectorX& U) const;
+  // residual(), augmentedCost(), predictState() and the torques check the sizes of x and U
+  // (idmpc::Error); finiteness is the solver's to judge, as a status.
 
   /// Named access to U, or to F (same layout): blocks(U).a(i), blocks(U).f(i, "LF_FOOT"), ...
   IdBlocks<VectorX> blocks(VectorX& U) const;
   IdBlocks<const VectorX> blocks(const VectorX& U) const;
 
  private:
+  void checkSizes(const VectorX& x, const VectorX& U, const char* function) const;
   // What one thread needs to evaluate stages.
   struct Workspace {
     Workspace(const Model& model, int nc);
