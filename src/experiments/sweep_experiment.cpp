@@ -1,5 +1,6 @@
 #include "idmpc/experiments/sweep_experiment.hpp"
 
+#include "idmpc/experiments/closed_loop.hpp"
 #include "idmpc/experiments/statistics.hpp"
 
 #include <algorithm>
@@ -61,18 +62,18 @@ SweepCell runCell(const SweepSettings& s, int nj, int np, bool fd) {
   RigidBodySim plant(model, s.sampling_period / 10.0);
   plant.reset(qref, v0);
   const int steps = static_cast<int>(std::round(s.duration / s.sampling_period));
-  std::vector<double> times;
-  times.reserve(steps);
-  for (int k = 0; k < steps; ++k) {
-    const ControlOutput out = controller.update(k * s.sampling_period, plant.q(), plant.v());
-    if (out.status != ControlStatus::Ok || !plant.q().allFinite() ||
-        plant.q().cwiseAbs().maxCoeff() > 1e3) {
-      cell.diverged = true;
-      break;
-    }
-    times.push_back(out.update_ms);
-    plant.step(*out.torque, s.sampling_period);
-  }
+  auto control = [&](double t, const VectorX& q, const VectorX& v) {
+    const ControlOutput out = controller.update(t, q, v);
+    return ControlSample{out.torque, out.update_ms, out.residual_norm, static_cast<int>(out.status)};
+  };
+  auto observe = [&](const LoopPeriod& p, const Plant& sim) {
+    // A cell diverges when an update fails (its time is not counted) or the arm runs away.
+    cell.diverged = p.control.status != 0 || !sim.q().allFinite() ||
+                    sim.q().cwiseAbs().maxCoeff() > 1e3;
+    return !cell.diverged;
+  };
+  const LoopStats loop = runClosedLoop(plant, 0.0, s.sampling_period, steps, control, observe);
+  const std::vector<double>& times = loop.update_ms;
   const TimingStats stats = timingStats(times);
   cell.mean_ms = stats.mean;
   cell.median_ms = stats.median;

@@ -1,5 +1,6 @@
 #include "idmpc/experiments/swingup_experiment.hpp"
 
+#include "idmpc/experiments/closed_loop.hpp"
 #include "idmpc/experiments/statistics.hpp"
 
 #include <algorithm>
@@ -46,6 +47,55 @@ Formulation parseFormulation(const std::string& s) {
   fail("unknown formulation '", s, "' (use id, fd or ipopt)");
 }
 
+namespace {
+
+// The plant: idmpc's ABA + RK4 (sub-steps of a tenth of the period), or MuJoCo.
+std::unique_ptr<Plant> makeSwingUpPlant(const Model& model, const SwingUpSettings& s) {
+  if (s.plant != "rbd" && s.plant != "mujoco") {
+    fail("swingup: unknown plant '", s.plant, "' (use rbd or mujoco)");
+  }
+  if (s.plant == "mujoco") {
+#ifdef IDMPC_HAVE_MUJOCO
+    return std::make_unique<MujocoSim>(model, modelDirectory() + "/arm/arm.xml",
+                                       std::min(1e-4, s.sampling_period / 10.0));
+#else
+    fail("swingup: --plant mujoco needs MuJoCo, and this idmpc was built without it "
+         "(install libmujoco-dev and libqhull-dev, then rebuild)");
+#endif
+  }
+  return std::make_unique<RigidBodySim>(model, s.sampling_period / 10.0);
+}
+
+// What the swing-up records of each control period: the log row, whether the arm is upright
+// (and since when), and a progress line each second.
+struct SwingUpRecorder {
+  const SwingUpSettings& s;
+  const std::string& formulation;
+  std::vector<SwingUpRow>* log;
+  std::ostream* progress;
+  double upright_since = -1.0;
+
+  bool operator()(const LoopPeriod& p, const Plant& plant) {
+    const ControlSample& c = p.control;
+    if (log) log->push_back({p.t, p.q, p.v, *c.torque, c.residual_norm, c.update_ms, c.status});
+    const double qerr = plant.q().cwiseAbs().maxCoeff();
+    const double verr = plant.v().cwiseAbs().maxCoeff();
+    const bool upright = std::isfinite(qerr) && qerr < s.success_q_tol && verr < s.success_v_tol;
+    if (upright && upright_since < 0.0) upright_since = p.t + s.sampling_period;
+    if (!upright) upright_since = -1.0;
+    if (progress && (p.k + 1) % 1000 == 0) {
+      *progress << "swingup[" << formulation << "] t = " << std::fixed << std::setprecision(1)
+                << p.t + s.sampling_period << " s, |q|max = " << std::setprecision(3) << qerr
+                << " rad, update " << std::setprecision(3) << c.update_ms << " ms, ||F|| = "
+                << std::scientific << std::setprecision(2) << c.residual_norm << std::defaultfloat
+                << "\n";
+    }
+    return true;
+  }
+};
+
+}  // namespace
+
 SwingUpSummary runSwingUp(const SwingUpSettings& s, std::vector<SwingUpRow>* log,
                           std::ostream* progress) {
   if (s.q0.size() != 4) fail("swingup: q0 must have 4 entries, got ", s.q0.size());
@@ -83,28 +133,10 @@ SwingUpSummary runSwingUp(const SwingUpSettings& s, std::vector<SwingUpRow>* log
   SolverStatus init = SolverStatus::Ok;
   if (s.formulation != Formulation::Ipopt) init = controller.initialize(0.0, q0, v0, U0);
 
-  // The plant: idmpc's ABA + RK4 (sub-steps of a tenth of the period), or MuJoCo.
-  if (s.plant != "rbd" && s.plant != "mujoco") {
-    fail("swingup: unknown plant '", s.plant, "' (use rbd or mujoco)");
-  }
-  std::unique_ptr<Plant> plant_owner;
-  if (s.plant == "mujoco") {
-#ifdef IDMPC_HAVE_MUJOCO
-    plant_owner = std::make_unique<MujocoSim>(model, modelDirectory() + "/arm/arm.xml",
-                                              std::min(1e-4, s.sampling_period / 10.0));
-#else
-    fail("swingup: --plant mujoco needs MuJoCo, and this idmpc was built without it "
-         "(install libmujoco-dev and libqhull-dev, then rebuild)");
-#endif
-  } else {
-    plant_owner = std::make_unique<RigidBodySim>(model, s.sampling_period / 10.0);
-  }
+  const std::unique_ptr<Plant> plant_owner = makeSwingUpPlant(model, s);
   Plant& plant = *plant_owner;
   plant.reset(q0, v0);
   const int steps = static_cast<int>(std::round(s.duration / s.sampling_period));
-  std::vector<double> times;
-  times.reserve(steps);
-  double residual_sum = 0.0;
   SwingUpSummary summary;
   summary.formulation = formulationName(s.formulation);
   summary.status = "ok";
@@ -115,65 +147,36 @@ SwingUpSummary runSwingUp(const SwingUpSettings& s, std::vector<SwingUpRow>* log
       if (progress) *progress << "swingup: Newton-GMRES initialisation " << solverStatusName(init) << "\n";
     }
   }
-  double upright_since = -1.0;
-  VectorX tau = VectorX::Zero(model.nv);
+  VectorX ipopt_tau = VectorX::Zero(model.nv);
   VectorX x(model.nq + model.nv);
-  for (int k = 0; k < steps; ++k) {
-    const double t = k * s.sampling_period;
-    double ms = 0.0, res = 0.0;
-    int status = 0;
+  auto control = [&](double t, const VectorX& q, const VectorX& v) {
+    ControlSample c;
     if (s.formulation == Formulation::Ipopt) {
 #ifdef IDMPC_HAVE_IPOPT
-      x << plant.q(), plant.v();
+      x << q, v;
       const double T = s.Tf * (1.0 - std::exp(-s.alpha * t));
       const IpoptNmpcResult r = ipopt->solve(t, x, std::max(T, 1e-6));
-      ms = r.wall_ms;
-      res = r.gradient_norm;
-      status = r.status == IpoptNmpcStatus::Failed ? 1 : 0;
-      tau = status == 0 ? ipopt->torque() : VectorX(VectorX::Zero(model.nv));
+      c.update_ms = r.wall_ms;
+      c.residual_norm = r.gradient_norm;
+      c.status = r.status == IpoptNmpcStatus::Failed ? 1 : 0;
+      if (c.status == 0) ipopt_tau = ipopt->torque(); else ipopt_tau.setZero();
 #endif
+      c.torque = &ipopt_tau;
     } else {
-      const ControlOutput out = controller.update(t, plant.q(), plant.v());
-      ms = out.update_ms;
-      res = out.residual_norm;
-      status = static_cast<int>(out.status);
-      tau = *out.torque;
+      const ControlOutput out = controller.update(t, q, v);
+      c = {out.torque, out.update_ms, out.residual_norm, static_cast<int>(out.status)};
     }
-    if (status != 0) {
-      ++summary.failures;
-      if (summary.status == "ok") {
-        summary.status = std::string("failure at t = ") + std::to_string(t);
-      }
-    }
-    if (status == 0) {
-      times.push_back(ms);  // timing statistics over the updates that ran
-      residual_sum += res;
-    }
-    if (log) log->push_back({t, plant.q(), plant.v(), tau, res, ms, status});
-    plant.step(tau, s.sampling_period);
-    const double qerr = plant.q().cwiseAbs().maxCoeff();
-    const double verr = plant.v().cwiseAbs().maxCoeff();
-    const bool upright = std::isfinite(qerr) && qerr < s.success_q_tol && verr < s.success_v_tol;
-    if (upright && upright_since < 0.0) upright_since = t + s.sampling_period;
-    if (!upright) upright_since = -1.0;
-    if (progress && (k + 1) % 1000 == 0) {
-      *progress << "swingup[" << summary.formulation << "] t = " << std::fixed << std::setprecision(1)
-                << t + s.sampling_period << " s, |q|max = " << std::setprecision(3) << qerr
-                << " rad, update " << std::setprecision(3) << ms << " ms, ||F|| = "
-                << std::scientific << std::setprecision(2) << res << std::defaultfloat << "\n";
-    }
-  }
-  summary.updates = static_cast<int>(times.size());
+    return c;
+  };
+  SwingUpRecorder observe{s, summary.formulation, log, progress};
+  const LoopStats stats = runClosedLoop(plant, 0.0, s.sampling_period, steps, control, observe);
+  summary.failures = stats.failures;
+  if (summary.status == "ok") summary.status = stats.status();
+  setTimings(stats, summary);
   summary.final_q_error = plant.q().cwiseAbs().maxCoeff();
-  summary.time_to_upright_s = upright_since;
-  summary.success = upright_since >= 0.0 && upright_since <= s.duration - s.hold + 1e-9 &&
-                    summary.failures == 0;
-  const TimingStats stats = timingStats(times);
-  summary.mean_update_ms = stats.mean;
-  summary.median_update_ms = stats.median;
-  summary.p99_update_ms = stats.p99;
-  summary.max_update_ms = stats.max;
-  summary.mean_residual_norm = times.empty() ? 0.0 : residual_sum / times.size();
+  summary.time_to_upright_s = observe.upright_since;
+  summary.success = observe.upright_since >= 0.0 &&
+                    observe.upright_since <= s.duration - s.hold + 1e-9 && summary.failures == 0;
   return summary;
 }
 

@@ -1,5 +1,6 @@
 #include "idmpc/experiments/twist_experiment.hpp"
 
+#include "idmpc/experiments/closed_loop.hpp"
 #include "idmpc/experiments/statistics.hpp"
 
 #include <algorithm>
@@ -138,44 +139,145 @@ TwistProblem makeTwistProblem(const Model& model, const TwistSettings& s, const 
 }
 
 #ifdef IDMPC_HAVE_MUJOCO
+namespace {
+
+// Snapshots like the paper's Fig. 3, at rest and at the quarter periods of the twist, when t
+// is the control period closest to one of them.
+void renderSnapshots(const TwistSettings& s, double t, MujocoSim& sim, const std::string& dir,
+                     std::ostream* progress) {
+  for (double ts : {0.0, s.t1 + 0.25 * s.period, s.t1 + 0.5 * s.period, s.t1 + 0.75 * s.period}) {
+    if (std::abs(t - ts) >= 0.5 * s.sampling_period || ts >= s.duration) continue;
+    std::ostringstream name;
+    name << dir << "/snapshot_t" << std::fixed << std::setprecision(2) << ts << ".png";
+    std::string why;
+    if (!renderMujocoPng(sim.mjModel(), sim.mjData(), name.str(), 640, 480, Vec3(0, 0, 0.3), 1.8,
+                         150.0, -25.0, &why) &&
+        progress) {
+      *progress << "twist: no snapshot: " << why << "\n";
+    }
+  }
+}
+
+// The standing reference with the foot spheres touching the floor, after MuJoCo's soft
+// contacts settled under a static hold (the standing torques of a quarter of the weight on
+// each foot, plus a joint PD) for 0.5 s; the plant is left at rest there.
+VectorX settleOnFeet(const Model& model, const TwistSettings& s, MujocoSim& sim) {
+  const int nq = model.nq, nv = model.nv;
+  VectorX q0 = twistStandingConfiguration(model, s.base_height);
+  const VectorX v0 = VectorX::Zero(nv);
+  sim.reset(q0, v0);
+  q0[2] -= sim.lowestCollisionPoint();
+  sim.reset(q0, v0);
+  Data d(model);
+  std::vector<FrameForce> feet;
+  for (const char* foot : kFeet) feet.push_back({model.frameIndex(foot), ContactType::Point});
+  VectorX f = VectorX::Zero(12);
+  for (int c = 0; c < 4; ++c) f[3 * c + 2] = model.totalMass() * -model.gravity.z() / 4.0;
+  const VectorX tau_static = rnea(model, d, q0, v0, v0, feet, f);
+  VectorX tau(nv);
+  for (int k = 0; k < static_cast<int>(0.5 / s.sampling_period); ++k) {
+    tau = tau_static;
+    tau.tail(nv - 6) += 200.0 * (q0.tail(nq - 7) - sim.q().tail(nq - 7)) - 5.0 * sim.v().tail(nv - 6);
+    tau.head<6>().setZero();
+    sim.step(tau, s.sampling_period);
+  }
+  q0 = sim.q();
+  sim.reset(q0, v0);
+  return q0;
+}
+
+// What the twist records of each control period: the residual blocks and the contact error
+// at the updated solution (Fig. 5), foot slip, base height, the yaw against its reference,
+// the log row and the progress line.
+class TwistRecorder {
+ public:
+  TwistRecorder(const Model& model, const TwistSettings& s, InverseDynamicsOcp& ocp,
+                const NmpcController& controller, const std::vector<Vec3>& feet,
+                TwistSummary& summary, std::vector<TwistRow>* log, std::ostream* progress)
+      : model_(model), s_(s), ocp_(ocp), controller_(controller), feet_(feet),
+        summary_(summary), log_(log), progress_(progress), data_(model),
+        x_(model.nq + model.nv) {}
+
+  bool operator()(const LoopPeriod& p, const Plant&) {
+    const double t = p.t;
+    const VectorX& q = p.q;
+    x_ << p.q, p.v;
+    ocp_.residual(t, x_, controller_.solver().horizon(t), controller_.solver().solution(), F_);
+    const ResidualNorms norms = ocp_.residualNorms(F_);
+    double psi = 0.0;
+    for (int i = 0; i < s_.N; ++i) psi += ocp_.contactError(i).squaredNorm();
+    psi = std::sqrt(psi);
+    psi_sum_ += psi;
+    // Feet slip: horizontal motion of the feet from where they started.
+    forwardKinematics(model_, data_, q);
+    updateFramePlacements(model_, data_);
+    double slip = 0.0;
+    for (int c = 0; c < 4; ++c) {
+      const Vec3 d = data_.oMf[model_.frameIndex(kFeet[c])].p - feet_[c];
+      slip = std::max(slip, d.head<2>().norm());
+    }
+    summary_.max_foot_slip_m = std::max(summary_.max_foot_slip_m, slip);
+    summary_.min_base_height_m = std::min(summary_.min_base_height_m, q[2]);
+    summary_.max_base_height_m = std::max(summary_.max_base_height_m, q[2]);
+    const double yaw = yawOf(q), yaw_ref = yawReference(s_, t);
+    if (t >= s_.t1 && t <= s_.t1 + s_.t2) {
+      yaw_sq_ += (yaw - yaw_ref) * (yaw - yaw_ref);
+      ++yaw_n_;
+      summary_.yaw_amplitude_rad = std::max(summary_.yaw_amplitude_rad, std::abs(yaw));
+    }
+    if (log_) {
+      const double T = controller_.solver().horizon(t);
+      log_->push_back({t, q.head<3>(), q.segment<4>(3), yaw, yaw_ref, norms.total,
+                       norms.baumgarte, norms.without_baumgarte, psi, p.control.update_ms,
+                       controller_.solver().lastGmresRelativeResidual(), yawOf(ocp_.q(s_.N)),
+                       yawReference(s_, t + T), slip, p.control.status});
+    }
+    if (progress_ && (p.k + 1) % 200 == 0) {
+      *progress_ << "twist: t = " << std::fixed << std::setprecision(2) << t + s_.sampling_period
+                 << " s, yaw " << std::setprecision(4) << yaw << " (ref " << yaw_ref
+                 << "), height " << q[2] << " m, slip " << slip << " m, update "
+                 << std::setprecision(1) << p.control.update_ms << " ms, ||F|| "
+                 << std::scientific << std::setprecision(2) << p.control.residual_norm
+                 << std::defaultfloat << "\n";
+    }
+    return true;
+  }
+
+  /// The means over the run of `periods` control periods.
+  void finish(int periods) {
+    summary_.mean_contact_error_m = periods > 0 ? psi_sum_ / periods : 0.0;
+    summary_.yaw_rms_error_rad = yaw_n_ > 0 ? std::sqrt(yaw_sq_ / yaw_n_) : 0.0;
+  }
+
+ private:
+  const Model& model_;
+  const TwistSettings& s_;
+  InverseDynamicsOcp& ocp_;
+  const NmpcController& controller_;
+  const std::vector<Vec3>& feet_;
+  TwistSummary& summary_;
+  std::vector<TwistRow>* log_;
+  std::ostream* progress_;
+  Data data_;
+  VectorX x_, F_;
+  double psi_sum_ = 0.0, yaw_sq_ = 0.0;
+  int yaw_n_ = 0;
+};
+
+}  // namespace
+
 TwistSummary runTwist(const TwistSettings& s, std::vector<TwistRow>* log, std::ostream* progress,
                       const std::string& snapshot_dir) {
   const Model model = loadModel("anymal");
   const int nq = model.nq, nv = model.nv;
   MujocoSim sim(model, modelDirectory() + "/anymal/anymal.xml", s.sim_timestep);
 
-  // Start at rest in the standing reference, the foot spheres touching the floor.
-  VectorX q0 = twistStandingConfiguration(model, s.base_height);
+  // Start at rest in the standing reference, the foot spheres touching the floor, settled.
   const VectorX v0 = VectorX::Zero(nv);
-  sim.reset(q0, v0);
-  q0[2] -= sim.lowestCollisionPoint();
-  sim.reset(q0, v0);
-  // Let the soft contacts of MuJoCo settle under a static hold (the standing torques of a
-  // quarter of the weight on each foot, plus a joint PD), then start at rest from there.
-  {
-    Data d(model);
-    std::vector<FrameForce> feet;
-    for (const char* foot : kFeet) feet.push_back({model.frameIndex(foot), ContactType::Point});
-    VectorX f = VectorX::Zero(12);
-    for (int c = 0; c < 4; ++c) f[3 * c + 2] = model.totalMass() * -model.gravity.z() / 4.0;
-    const VectorX tau_static = rnea(model, d, q0, v0, v0, feet, f);
-    VectorX q(nq), v(nv), tau(nv);
-    for (int k = 0; k < static_cast<int>(0.5 / s.sampling_period); ++k) {
-      sim.state(q, v);
-      tau = tau_static;
-      tau.tail(nv - 6) += 200.0 * (q0.tail(nq - 7) - q.tail(nq - 7)) - 5.0 * v.tail(nv - 6);
-      tau.head<6>().setZero();
-      sim.step(tau, s.sampling_period);
-    }
-    sim.state(q, v);
-    q0 = q;
-    sim.reset(q0, v0);
-  }
+  const VectorX q0 = settleOnFeet(model, s, sim);
 
   TwistProblem problem = makeTwistProblem(model, s, q0);
   InverseDynamicsOcp& ocp = *problem.ocp;
-  const std::vector<Vec3>& foot0 = problem.feet;
-  Data data(model);
   NmpcSettings ns;
   ns.solver = problem.solver;
   NmpcController controller(ocp, nq, nv, ns);
@@ -189,89 +291,21 @@ TwistSummary runTwist(const TwistSettings& s, std::vector<TwistRow>* log, std::o
   TwistSummary summary;
   summary.initialization = solverStatusName(init);
   if (init != SolverStatus::Ok) summary.status = std::string("initialization: ") + solverStatusName(init);
-  std::vector<double> times;
-  double res_sum = 0.0, psi_sum = 0.0, yaw_sq = 0.0;
-  int yaw_n = 0;
   summary.min_base_height_m = summary.max_base_height_m = q0[2];
   const int steps = static_cast<int>(std::round(s.duration / s.sampling_period));
-  VectorX q(nq), v(nv), x(nq + nv), F;
-  for (int k = 0; k < steps; ++k) {
-    const double t = k * s.sampling_period;
-    sim.state(q, v);
+  auto control = [&](double t, const VectorX& q, const VectorX& v) {
     const ControlOutput out = controller.update(t, q, v);
-    const int status = static_cast<int>(out.status);
-    if (out.status == ControlStatus::Ok) {
-      times.push_back(out.update_ms);
-      res_sum += out.residual_norm;
-    } else {
-      ++summary.failures;
-      if (summary.status == "ok") summary.status = std::string("failure at t = ") + std::to_string(t);
-    }
-    // For the figures: the residual blocks and the contact error at the updated solution.
-    x << q, v;
-    ocp.residual(t, x, controller.solver().horizon(t), controller.solver().solution(), F);
-    const ResidualNorms norms = ocp.residualNorms(F);
-    double psi = 0.0;
-    for (int i = 0; i < s.N; ++i) psi += ocp.contactError(i).squaredNorm();
-    psi = std::sqrt(psi);
-    psi_sum += psi;
-    // Feet slip: horizontal motion of the feet from where they started.
-    forwardKinematics(model, data, q);
-    updateFramePlacements(model, data);
-    double slip = 0.0;
-    for (int c = 0; c < 4; ++c) {
-      const Vec3 d = data.oMf[model.frameIndex(kFeet[c])].p - foot0[c];
-      slip = std::max(slip, d.head<2>().norm());
-    }
-    summary.max_foot_slip_m = std::max(summary.max_foot_slip_m, slip);
-    summary.min_base_height_m = std::min(summary.min_base_height_m, q[2]);
-    summary.max_base_height_m = std::max(summary.max_base_height_m, q[2]);
-    const double yaw = yawOf(q), yaw_ref = yawReference(s, t);
-    if (t >= s.t1 && t <= s.t1 + s.t2) {
-      yaw_sq += (yaw - yaw_ref) * (yaw - yaw_ref);
-      ++yaw_n;
-      summary.yaw_amplitude_rad = std::max(summary.yaw_amplitude_rad, std::abs(yaw));
-    }
-    if (log) {
-      const double T = controller.solver().horizon(t);
-      log->push_back({t, q.head<3>(), q.segment<4>(3), yaw, yaw_ref, norms.total, norms.baumgarte,
-                      norms.without_baumgarte, psi, out.update_ms,
-                      controller.solver().lastGmresRelativeResidual(), yawOf(ocp.q(s.N)),
-                      yawReference(s, t + T), slip, status});
-    }
-    if (progress && (k + 1) % 200 == 0) {
-      *progress << "twist: t = " << std::fixed << std::setprecision(2) << t + s.sampling_period
-                << " s, yaw " << std::setprecision(4) << yaw << " (ref " << yaw_ref
-                << "), height " << q[2] << " m, slip " << slip << " m, update "
-                << std::setprecision(1) << out.update_ms << " ms, ||F|| " << std::scientific
-                << std::setprecision(2) << out.residual_norm << std::defaultfloat << "\n";
-    }
-    // Snapshots like the paper's Fig. 3: at rest, then at the quarter periods of the twist.
-    if (!snapshot_dir.empty()) {
-      for (double ts : {0.0, s.t1 + 0.25 * s.period, s.t1 + 0.5 * s.period, s.t1 + 0.75 * s.period}) {
-        if (std::abs(t - ts) < 0.5 * s.sampling_period && ts < s.duration) {
-          std::ostringstream name;
-          name << snapshot_dir << "/snapshot_t" << std::fixed << std::setprecision(2) << ts << ".png";
-          std::string why;
-          if (!renderMujocoPng(sim.mjModel(), sim.mjData(), name.str(), 640, 480, Vec3(0, 0, 0.3), 1.8,
-                               150.0, -25.0, &why) &&
-              progress) {
-            *progress << "twist: no snapshot: " << why << "\n";
-          }
-        }
-      }
-    }
-    sim.step(*out.torque, s.sampling_period);
-  }
-  summary.updates = static_cast<int>(times.size());
-  const TimingStats stats = timingStats(times);
-  summary.mean_update_ms = stats.mean;
-  summary.median_update_ms = stats.median;
-  summary.p99_update_ms = stats.p99;
-  summary.max_update_ms = stats.max;
-  if (!times.empty()) summary.mean_residual_norm = res_sum / times.size();
-  summary.mean_contact_error_m = steps > 0 ? psi_sum / steps : 0.0;
-  summary.yaw_rms_error_rad = yaw_n > 0 ? std::sqrt(yaw_sq / yaw_n) : 0.0;
+    // Snapshots like the paper's Fig. 3, of the state at t (before this period's step): at
+    // rest, then at the quarter periods of the twist.
+    if (!snapshot_dir.empty()) renderSnapshots(s, t, sim, snapshot_dir, progress);
+    return ControlSample{out.torque, out.update_ms, out.residual_norm, static_cast<int>(out.status)};
+  };
+  TwistRecorder observe(model, s, ocp, controller, problem.feet, summary, log, progress);
+  const LoopStats loop = runClosedLoop(sim, 0.0, s.sampling_period, steps, control, observe);
+  summary.failures = loop.failures;
+  if (summary.status == "ok") summary.status = loop.status();
+  setTimings(loop, summary);
+  observe.finish(steps);
   summary.success = summary.failures == 0 &&
                     std::abs(summary.min_base_height_m - s.base_height) <= s.height_tol &&
                     std::abs(summary.max_base_height_m - s.base_height) <= s.height_tol &&
