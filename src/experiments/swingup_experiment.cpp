@@ -66,6 +66,18 @@ std::unique_ptr<Plant> makeSwingUpPlant(const Model& model, const SwingUpSetting
   return std::make_unique<RigidBodySim>(model, s.sampling_period / 10.0);
 }
 
+// The C/GMRES settings of the experiment (docs/experiments.md, swing-up).
+NmpcSettings nmpcSettings(const SwingUpSettings& s) {
+  NmpcSettings ns;
+  ns.solver.sampling_period = s.sampling_period;
+  ns.solver.h = s.h;
+  ns.solver.zeta = s.zeta;
+  ns.solver.kmax = s.kmax;
+  ns.solver.Tf = s.Tf;
+  ns.solver.alpha = s.alpha;
+  return ns;
+}
+
 // What the swing-up records of each control period: the log row, whether the arm is upright
 // (and since when), and a progress line each second.
 struct SwingUpRecorder {
@@ -105,14 +117,7 @@ SwingUpSummary runSwingUp(const SwingUpSettings& s, std::vector<SwingUpRow>* log
   const std::unique_ptr<OcpProblem> ocp = makeChainProblem(
       model, VectorX::Zero(model.nq), {s.N, s.Qq, s.Qv, s.Qa, s.R, fd, s.derivatives_vjp});
 
-  NmpcSettings ns;
-  ns.solver.sampling_period = s.sampling_period;
-  ns.solver.h = s.h;
-  ns.solver.zeta = s.zeta;
-  ns.solver.kmax = s.kmax;
-  ns.solver.Tf = s.Tf;
-  ns.solver.alpha = s.alpha;
-  NmpcController controller(*ocp, model.nq, model.nv, ns);
+  NmpcController controller(*ocp, model.nq, model.nv, nmpcSettings(s));
 
   VectorX q0(4);
   for (int k = 0; k < 4; ++k) q0[k] = s.q0[k];
