@@ -96,19 +96,15 @@ int Model::addBody(int parent,
     passive_v.push_back(kind == JointKind::FreeFlyer);
     v_to_body.push_back(id);
   }
-  // Subtree ends: this body's subtree ends at nv for now, and so do its ancestors' (bodies
-  // are appended depth-first in a valid order only if each new body's ancestors are the
-  // latest; recompute for all to stay correct for any insertion order).
+  // Bodies are added depth-first: the parent's subtree must reach the end so far (it is the
+  // latest body or one of its ancestors); then this body's subtree, and its ancestors', end
+  // at nv. O(depth) per body.
+  if (parent > 0 && subtree_end_v[parent] != j.idx_v) {
+    fail("Model::addBody: joint '", joint_name,
+         "' breaks the depth-first order of the tree (add each subtree contiguously)");
+  }
   subtree_end_v.push_back(nv);
   for (int b = parent; b > 0; b = parents[b]) subtree_end_v[b] = nv;
-  for (int b = 1; b < id; ++b) {
-    bool ancestor = false;
-    for (int a = parent; a > 0; a = parents[a]) ancestor |= (a == b);
-    if (!ancestor && b != parent && subtree_end_v[b] > joints[id].idx_v) {
-      fail("Model::addBody: joint '", joint_name,
-           "' breaks the depth-first order of the tree (add each subtree contiguously)");
-    }
-  }
 
   passive_dofs.clear();
   actuated_dofs.clear();

@@ -1,6 +1,8 @@
 #include "idmpc/rbd/urdf.hpp"
 
 #include <cmath>
+#include <cstdlib>
+#include <limits>
 #include <fstream>
 #include <map>
 #include <set>
@@ -42,7 +44,85 @@ struct XmlStructure {
   std::vector<XmlJoint> joints;  // document order
 };
 
+// The nesting depth of the elements, by a linear scan (tinyxml parses recursively, so a
+// deeply nested document would overflow the stack before it could be refused).
+constexpr int kMaxXmlDepth = 200;
+
+void checkNesting(const std::string& xml, const std::string& source) {
+  int depth = 0;
+  for (size_t k = 0; k < xml.size(); ++k) {
+    if (xml[k] != '<') continue;
+    if (xml.compare(k, 4, "<!--") == 0) {  // comments may hold '<'
+      const size_t end = xml.find("-->", k + 4);
+      if (end == std::string::npos) return;  // tinyxml reports it
+      k = end + 2;
+      continue;
+    }
+    const char next = k + 1 < xml.size() ? xml[k + 1] : '\0';
+    if (next == '?' || next == '!') continue;
+    if (next == '/') {
+      --depth;
+      continue;
+    }
+    const size_t close = xml.find('>', k);
+    if (close == std::string::npos) return;
+    if (xml[close - 1] != '/' && ++depth > kMaxXmlDepth) {
+      fail("URDF '", source, "': elements nested deeper than ", kMaxXmlDepth, " levels");
+    }
+    k = close;
+  }
+}
+
+// A number attribute, read strictly: the whole text must be one finite number.
+double strictNumber(const char* text, const std::string& where, const std::string& source) {
+  if (text == nullptr) fail("URDF '", source, "': ", where, " is missing");
+  char* end = nullptr;
+  const double x = std::strtod(text, &end);
+  while (end && (*end == ' ' || *end == '\t' || *end == '\n')) ++end;
+  if (end == text || (end && *end != '\0') || !std::isfinite(x)) {
+    fail("URDF '", source, "': ", where, " = '", text, "' is not a finite number");
+  }
+  return x;
+}
+
+// A triple "x y z", read strictly.
+void strictTriple(const char* text, const std::string& where, const std::string& source) {
+  if (text == nullptr) return;  // optional (an origin defaults to zero)
+  std::istringstream in(text);
+  std::string token;
+  int n = 0;
+  while (in >> token) {
+    char* end = nullptr;
+    const double x = std::strtod(token.c_str(), &end);
+    if (end == token.c_str() || *end != '\0' || !std::isfinite(x)) n = -100;
+    ++n;
+  }
+  if (n != 3) fail("URDF '", source, "': ", where, " = '", text, "' is not three finite numbers");
+}
+
+// The inertial of a link, checked before urdfdom reads it (urdfdom zeroes an inertial it
+// cannot parse and only logs it).
+void checkInertialText(const TiXmlElement* link, const std::string& name,
+                       const std::string& source) {
+  const TiXmlElement* in = link->FirstChildElement("inertial");
+  if (in == nullptr) return;
+  const std::string at = "link '" + name + "' <inertial>";
+  const TiXmlElement* mass = in->FirstChildElement("mass");
+  if (mass == nullptr) fail("URDF '", source, "': ", at, " has no <mass>");
+  strictNumber(mass->Attribute("value"), at + " <mass value>", source);
+  const TiXmlElement* inertia = in->FirstChildElement("inertia");
+  if (inertia == nullptr) fail("URDF '", source, "': ", at, " has no <inertia>");
+  for (const char* a : {"ixx", "ixy", "ixz", "iyy", "iyz", "izz"}) {
+    strictNumber(inertia->Attribute(a), at + " <inertia " + a + ">", source);
+  }
+  if (const TiXmlElement* origin = in->FirstChildElement("origin")) {
+    strictTriple(origin->Attribute("xyz"), at + " <origin xyz>", source);
+    strictTriple(origin->Attribute("rpy"), at + " <origin rpy>", source);
+  }
+}
+
 XmlStructure readStructure(const std::string& xml, const std::string& source) {
+  checkNesting(xml, source);
   TiXmlDocument doc;
   doc.Parse(xml.c_str());
   if (doc.Error()) {
@@ -60,9 +140,11 @@ XmlStructure readStructure(const std::string& xml, const std::string& source) {
     if (!link_names.insert(name).second) {
       fail("URDF '", source, "': link '", name, "' is defined twice (line ", e->Row(), ")");
     }
+    checkInertialText(e, name, source);
     s.links.push_back(name);
   }
   if (s.links.empty()) fail("URDF '", source, "': the robot has no <link>");
+  std::set<std::string> joint_names;
   static const std::set<std::string> kKnown = {"revolute", "continuous", "prismatic",
                                                "fixed",    "floating",   "planar"};
   for (const TiXmlElement* e = robot->FirstChildElement("joint"); e;
@@ -73,6 +155,14 @@ XmlStructure readStructure(const std::string& xml, const std::string& source) {
     const char* type = e->Attribute("type");
     if (name == nullptr) fail("URDF '", source, "': <joint> at line ", j.line, " has no name");
     j.name = name;
+    if (link_names.count(j.name) != 0) {
+      fail("URDF '", source, "': joint '", j.name, "' has the name of a link; idmpc keeps a "
+           "frame for every joint and link, so their names must differ");
+    }
+    if (e->FirstChildElement("mimic") != nullptr) {
+      fail("URDF '", source, "': joint '", j.name, "' has a <mimic> element, which idmpc does "
+           "not support (it would couple two coordinates); model the pair as one joint");
+    }
     if (type == nullptr) fail("URDF '", source, "': joint '", j.name, "' has no type");
     j.type = type;
     if (kKnown.count(j.type) == 0) {
@@ -101,6 +191,9 @@ XmlStructure readStructure(const std::string& xml, const std::string& source) {
       fail("URDF '", source, "': joint '", j.name, "' names an unknown child link '", j.child,
            "'");
     }
+    if (!joint_names.insert(j.name).second) {
+      fail("URDF '", source, "': joint '", j.name, "' is defined twice (line ", j.line, ")");
+    }
     s.joints.push_back(j);
   }
   return s;
@@ -125,22 +218,28 @@ std::string findRoot(const XmlStructure& s, const std::string& source) {
     for (const std::string& r : roots) os << " '" << r << "'";
     fail("URDF '", source, "': several root links (links without a parent joint):", os.str());
   }
-  // With one parent per link, a link that cannot reach a root lies on a loop.
+  // With one parent per link, a link that cannot reach a root lies on a loop. Each link is
+  // walked once: a walk stops at a link already known to reach a root (O(n) in all).
+  std::set<std::string> reaches_root;
   for (const std::string& l : s.links) {
-    std::vector<std::string> path{l};
-    std::set<std::string> seen{l};
+    std::vector<std::string> path;
+    std::set<std::string> on_path;
     std::string cur = l;
-    while (parent_joint.count(cur)) {
-      cur = parent_joint.at(cur)->parent;
-      path.push_back(cur);
-      if (!seen.insert(cur).second) {
+    while (reaches_root.count(cur) == 0) {
+      if (!on_path.insert(cur).second) {
         std::ostringstream os;
         size_t start = 0;
         while (path[start] != cur) ++start;
         for (size_t k = start; k < path.size(); ++k) os << (k > start ? " <- " : "") << path[k];
+        os << " <- " << cur;
         fail("URDF '", source, "': the joints form a kinematic loop: ", os.str());
       }
+      path.push_back(cur);
+      const auto it = parent_joint.find(cur);
+      if (it == parent_joint.end()) break;  // a root
+      cur = it->second->parent;
     }
+    reaches_root.insert(path.begin(), path.end());
   }
   if (roots.empty()) fail("URDF '", source, "': no root link");
   return roots.front();
@@ -153,7 +252,10 @@ SE3 toSE3(const urdf::Pose& pose) {
 }
 
 // The link's inertia in its own frame; checks mass and positive definiteness.
-Inertia linkInertia(const urdf::Link& link, const std::string& source) {
+// A point mass (zero inertia) is allowed on a link attached by a fixed joint: it merges into
+// its parent.
+Inertia linkInertia(const urdf::Link& link, const std::string& source,
+                    bool point_mass_allowed = false) {
   if (!link.inertial) return Inertia::Zero();
   const urdf::Inertial& in = *link.inertial;
   if (!std::isfinite(in.mass) || in.mass < 0.0) {
@@ -164,13 +266,29 @@ Inertia linkInertia(const urdf::Link& link, const std::string& source) {
   I << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
   if (!I.allFinite()) fail("URDF '", source, "': link '", link.name, "' has a non-finite inertia");
   if (in.mass == 0.0 && I.isZero(0.0)) return Inertia::Zero();
-  const Eigen::SelfAdjointEigenSolver<Mat3> eig(I);
-  if (in.mass == 0.0 || eig.eigenvalues().minCoeff() <= 0.0) {
-    fail("URDF '", source, "': link '", link.name, "' has mass ", in.mass,
-         " and an inertia that is not positive definite (eigenvalues ",
-         eig.eigenvalues().transpose(), ")");
+  if (in.mass == 0.0) {
+    fail("URDF '", source, "': link '", link.name, "' has mass 0 but a non-zero inertia; a "
+         "rotational inertia needs a mass");
+  }
+  if (!I.isZero(0.0) || !point_mass_allowed) {
+    const Eigen::SelfAdjointEigenSolver<Mat3> eig(I);
+    const Vec3 l = eig.eigenvalues();  // ascending
+    if (l.minCoeff() <= 0.0) {
+      fail("URDF '", source, "': link '", link.name, "' has mass ", in.mass,
+           " and an inertia that is not positive definite (principal moments ", l.transpose(),
+           ")", point_mass_allowed ? "" : "; a point mass is allowed only on a fixed joint");
+    }
+    // A rigid body's principal moments satisfy the triangle inequality I1 + I2 >= I3.
+    if (l[0] + l[1] < l[2] * (1.0 - 1e-9)) {
+      fail("URDF '", source, "': link '", link.name, "' has principal moments of inertia ",
+           l.transpose(), " that violate the triangle inequality (", l[0], " + ", l[1], " < ",
+           l[2], "): no rigid body has them");
+    }
   }
   const SE3 lMc = toSE3(in.origin);
+  if (!lMc.p.allFinite() || !lMc.R.allFinite()) {
+    fail("URDF '", source, "': link '", link.name, "' has a non-finite inertial origin");
+  }
   return Inertia::FromMassComInertia(in.mass, lMc.p, lMc.R * I * lMc.R.transpose());
 }
 
@@ -190,6 +308,9 @@ Model loadUrdfFromString(const std::string& xml,
       fail("URDF '", source, "': urdfdom rejected the file: ",
            log.text().empty() ? std::string("no reason given") : log.text());
     }
+    // urdfdom reads on after some errors (an inertial it cannot parse is zeroed): every
+    // warning or error it reports about the file is an error here.
+    if (!log.text().empty()) fail("URDF '", source, "': ", log.text());
   }
 
   Model model;
@@ -225,7 +346,7 @@ Model loadUrdfFromString(const std::string& xml,
     const urdf::LinkConstSharedPtr child = urdf_model->getLink(xj.child);
     const auto [parent_body, bMp] = link_body.at(xj.parent);
     const SE3 bMj = bMp * toSE3(joint->parent_to_joint_origin_transform);
-    const Inertia Y = linkInertia(*child, source);
+    const Inertia Y = linkInertia(*child, source, xj.type == "fixed");
     if (xj.type == "fixed") {
       if (parent_body == 0 && Y.m > 0.0 && options.root == RootJoint::Fixed) {
         // Mass fixed to the world plays no role in the dynamics.
@@ -242,17 +363,26 @@ Model loadUrdfFromString(const std::string& xml,
       }
       const JointKind kind = xj.type == "prismatic" ? JointKind::Prismatic : JointKind::Revolute;
       const int b = model.addBody(parent_body, kind, axis, bMj, Y, xj.name, xj.child);
-      if (joint->limits && xj.type != "continuous") {
+      if (joint->limits) {
         const urdf::JointLimits& lim = *joint->limits;
         const double inf = std::numeric_limits<double>::infinity();
-        const bool has_range = lim.lower < lim.upper;
+        if (!std::isfinite(lim.lower) || !std::isfinite(lim.upper) ||
+            !std::isfinite(lim.velocity) || !std::isfinite(lim.effort)) {
+          fail("URDF '", source, "': joint '", xj.name, "' has a non-finite <limit>");
+        }
+        if (lim.lower > lim.upper) {
+          fail("URDF '", source, "': joint '", xj.name, "' has <limit lower=", lim.lower,
+               " upper=", lim.upper, ">: lower is above upper");
+        }
+        if (lim.effort < 0.0 || lim.velocity < 0.0) {
+          fail("URDF '", source, "': joint '", xj.name, "' has a negative <limit> (effort ",
+               lim.effort, ", velocity ", lim.velocity, ")");
+        }
+        // Continuous joints have no position limits; lower = upper (urdfdom's 0 when not
+        // given) means none; effort or velocity 0 means not given.
+        const bool has_range = xj.type != "continuous" && lim.lower < lim.upper;
         model.setLimits(xj.name, has_range ? lim.lower : -inf, has_range ? lim.upper : inf,
                         lim.velocity > 0.0 ? lim.velocity : inf,
-                        lim.effort > 0.0 ? lim.effort : inf);
-      } else if (joint->limits) {
-        const urdf::JointLimits& lim = *joint->limits;
-        const double inf = std::numeric_limits<double>::infinity();
-        model.setLimits(xj.name, -inf, inf, lim.velocity > 0.0 ? lim.velocity : inf,
                         lim.effort > 0.0 ? lim.effort : inf);
       }
       link_body[xj.child] = {b, SE3::Identity()};
@@ -260,18 +390,13 @@ Model loadUrdfFromString(const std::string& xml,
     pushChildren(xj.child);
   }
 
-  // Every moving body must carry mass somewhere in its subtree, else M is singular.
+  // Every moving body must carry mass somewhere in its subtree, else M is singular. Bodies
+  // come after their parents, so one backward sweep sums the subtrees (O(n)).
+  std::vector<double> subtree_mass(static_cast<size_t>(model.nbodies), 0.0);
   for (int i = model.nbodies - 1; i > 0; --i) {
-    double m = 0.0;
-    for (int k = i; k < model.nbodies; ++k) {
-      for (int b = k; b > 0; b = model.parents[b]) {
-        if (b == i) {
-          m += model.inertias[k].m;
-          break;
-        }
-      }
-    }
-    if (!(m > 0.0)) {
+    subtree_mass[i] += model.inertias[i].m;
+    subtree_mass[model.parents[i]] += subtree_mass[i];
+    if (!(subtree_mass[i] > 0.0)) {
       fail("URDF '", source, "': the moving body '", model.body_names[i], "' (joint '",
            model.joint_names[i], "') and its subtree have no mass; the mass matrix would be singular");
     }

@@ -469,3 +469,121 @@ TEST(UrdfValid, FileAndStringLoadTheSame) {
 
 }  // namespace
 }  // namespace idmpc
+
+namespace idmpc {
+namespace {
+
+// ------------------------------------------------------------------ hostile inputs, by table
+
+std::string inertialLink(const std::string& name, const std::string& mass,
+                         const std::string& inertia, const std::string& origin = "") {
+  return "  <link name=\"" + name + "\">\n    <inertial>\n" + origin + "      <mass value=\"" +
+         mass + "\"/>\n      <inertia " + inertia + "/>\n    </inertial>\n  </link>\n";
+}
+const std::string kUnit = "ixx=\"0.01\" ixy=\"0\" ixz=\"0\" iyy=\"0.01\" iyz=\"0\" izz=\"0.01\"";
+
+struct BadUrdf {
+  std::string name, xml;
+  std::vector<std::string> pieces;  // the message must name each
+};
+
+std::vector<BadUrdf> badUrdfs() {
+  const std::string base = link("base");
+  auto arm = [&](const std::string& child_link, const std::string& type = "revolute",
+                 const std::string& extra = "") {
+    return robot(base + child_link + joint("j1", type, "base", "arm", extra));
+  };
+  return {
+      {"comma_mass", arm(inertialLink("arm", "2,5", kUnit)), {"arm", "mass", "2,5"}},
+      {"nan_mass", arm(inertialLink("arm", "nan", kUnit)), {"arm", "mass", "nan"}},
+      {"text_mass", arm(inertialLink("arm", "abc", kUnit)), {"arm", "mass", "abc"}},
+      {"nan_inertia",
+       arm(inertialLink("arm", "1", "ixx=\"nan\" ixy=\"0\" ixz=\"0\" iyy=\"0.01\" iyz=\"0\" izz=\"0.01\"")),
+       {"arm", "ixx", "nan"}},
+      {"nan_com", arm(inertialLink("arm", "1", kUnit, "      <origin xyz=\"nan 0 0\"/>\n")),
+       {"arm", "origin xyz", "nan 0 0"}},
+      {"joint_named_as_link",
+       robot(base + link("arm") + joint("arm", "revolute", "base", "arm")),
+       {"joint 'arm'", "name of a link"}},
+      {"triangle_inequality",
+       arm(inertialLink("arm", "1", "ixx=\"0.01\" ixy=\"0\" ixz=\"0\" iyy=\"0.01\" iyz=\"0\" izz=\"0.05\"")),
+       {"arm", "triangle inequality"}},
+      {"massless_with_inertia", arm(inertialLink("arm", "0", kUnit)),
+       {"arm", "mass 0", "non-zero inertia"}},
+      {"mimic", arm(link("arm"), "revolute", "    <mimic joint=\"j0\"/>\n"), {"j1", "mimic"}},
+      {"limit_lower_above_upper",
+       robot(base + link("arm") +
+             "  <joint name=\"j1\" type=\"revolute\">\n    <parent link=\"base\"/>\n"
+             "    <child link=\"arm\"/>\n    <axis xyz=\"0 0 1\"/>\n"
+             "    <limit lower=\"1\" upper=\"-1\" effort=\"10\" velocity=\"2\"/>\n  </joint>\n"),
+       {"j1", "lower is above upper"}},
+      {"limit_negative_effort",
+       robot(base + link("arm") +
+             "  <joint name=\"j1\" type=\"revolute\">\n    <parent link=\"base\"/>\n"
+             "    <child link=\"arm\"/>\n    <axis xyz=\"0 0 1\"/>\n"
+             "    <limit lower=\"-1\" upper=\"1\" effort=\"-10\" velocity=\"2\"/>\n  </joint>\n"),
+       {"j1", "negative", "-10"}},
+      {"deep_nesting",
+       robot(base + [] {
+         std::string open, close;
+         for (int k = 0; k < 40000; ++k) open += "<a>", close += "</a>";
+         return open + close;
+       }()),
+       {"nested deeper than"}},
+  };
+}
+
+TEST(UrdfHostile, EveryBadFileIsAnErrorNamingWhatIsWrong) {
+  for (const BadUrdf& c : badUrdfs()) {
+    SCOPED_TRACE(c.name);
+    const std::string msg = errorMessage([&] { load(c.xml); });
+    for (const std::string& piece : c.pieces) EXPECT_MESSAGE_HAS(msg, piece);
+  }
+}
+
+TEST(UrdfHostile, PointMassOnAFixedJointMergesIntoItsParent) {
+  // A 2 kg payload with no rotational inertia, 0.3 m out on the arm.
+  const std::string xml = robot(
+      link("base") + link("arm") + joint("j1", "revolute", "base", "arm") +
+      inertialLink("payload", "2", "ixx=\"0\" ixy=\"0\" ixz=\"0\" iyy=\"0\" iyz=\"0\" izz=\"0\"") +
+      "  <joint name=\"mount\" type=\"fixed\">\n    <parent link=\"arm\"/>\n"
+      "    <child link=\"payload\"/>\n    <origin xyz=\"0.3 0 0\"/>\n  </joint>\n");
+  const Model m = load(xml);
+  ASSERT_EQ(m.nv, 1);
+  EXPECT_NEAR(m.inertias[1].m, 3.0, 1e-12);  // the arm's 1 kg and the payload's 2
+  EXPECT_NEAR(m.inertias[1].com().x(), 0.2, 1e-12);  // (1 * 0 + 2 * 0.3) / 3
+  // On a moving joint the same point mass is refused: its body would have no rotational
+  // inertia of its own.
+  const std::string moving = robot(
+      link("base") + inertialLink("arm", "2", "ixx=\"0\" ixy=\"0\" ixz=\"0\" iyy=\"0\" iyz=\"0\" izz=\"0\"") +
+      joint("j1", "revolute", "base", "arm"));
+  EXPECT_MESSAGE_HAS(errorMessage([&] { load(moving); }), "point mass is allowed only on a fixed joint");
+}
+
+TEST(UrdfHostile, BodiesOutOfDepthFirstOrderAreRefused) {
+  Model m;
+  const Inertia Y = Inertia::FromMassComInertia(1.0, Vec3::Zero(), Mat3::Identity() * 0.01);
+  const int b1 = m.addBody(0, JointKind::Revolute, Vec3::UnitZ(), SE3::Identity(), Y, "j1", "l1");
+  const int b2 = m.addBody(b1, JointKind::Revolute, Vec3::UnitZ(), SE3::Identity(), Y, "j2", "l2");
+  m.addBody(b2, JointKind::Revolute, Vec3::UnitZ(), SE3::Identity(), Y, "j3", "l3");
+  m.addBody(b1, JointKind::Revolute, Vec3::UnitZ(), SE3::Identity(), Y, "j4", "l4");  // fine
+  m.addBody(0, JointKind::Revolute, Vec3::UnitZ(), SE3::Identity(), Y, "j5", "l5");   // fine
+  EXPECT_MESSAGE_HAS(errorMessage([&] {
+                       m.addBody(b2, JointKind::Revolute, Vec3::UnitZ(), SE3::Identity(), Y, "j6", "l6");
+                     }),
+                     "depth-first");
+}
+
+TEST(UrdfHostile, LongChainsLoadInLinearTime) {
+  // 3000 links in a chain: the loop and subtree-mass checks used to be quadratic or worse.
+  std::string body = link("l0");
+  for (int k = 1; k < 3000; ++k) {
+    body += link("l" + std::to_string(k)) +
+            joint("j" + std::to_string(k), "revolute", "l" + std::to_string(k - 1), "l" + std::to_string(k));
+  }
+  const Model m = load(robot(body));
+  EXPECT_EQ(m.nv, 2999);
+}
+
+}  // namespace
+}  // namespace idmpc
