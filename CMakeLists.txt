@@ -133,7 +133,7 @@ endif()
 # experiments/: the paper's three experiments as library code (closed loops, summaries).
 find_package(nlohmann_json 3 REQUIRED)
 idmpc_layer(experiments
-  SOURCES src/experiments/statistics.cpp src/experiments/closed_loop.cpp src/experiments/chain_problem.cpp
+  SOURCES src/experiments/statistics.cpp src/experiments/closed_loop.cpp src/experiments/settings_checks.cpp src/experiments/chain_problem.cpp
           src/experiments/swingup_experiment.cpp src/experiments/sweep_experiment.cpp
           src/experiments/twist_experiment.cpp
   PUBLIC idmpc_mpc idmpc_sim

@@ -5,6 +5,7 @@
 #include <memory>
 
 #include "commands.hpp"
+#include "idmpc/error.hpp"
 #include "idmpc/experiments/swingup_experiment.hpp"
 
 namespace idmpc::apps {
@@ -27,6 +28,8 @@ void addMainCommand(CLI::App& app) {
                   "simulated time of the Ipopt run [s] (its updates take 10-1000x longer)")
       ->capture_default_str();
   cmd->callback([out, duration, ipopt_duration] {
+    // An empty --out would put the runs at the filesystem root ("/swingup-id").
+    if (out->empty()) fail("main: the output folder (--out) must not be empty");
     std::vector<SwingUpSummary> rows;
     for (Formulation f : {Formulation::InverseDynamics, Formulation::ForwardDynamics,
                           Formulation::Ipopt}) {

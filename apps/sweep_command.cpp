@@ -5,6 +5,7 @@
 
 #include "commands.hpp"
 #include "options.hpp"
+#include "idmpc/experiments/settings_checks.hpp"
 #include "idmpc/experiments/sweep_experiment.hpp"
 #include "idmpc/error.hpp"
 #include "output.hpp"
@@ -38,6 +39,7 @@ void addSweepCommand(CLI::App& app) {
       fail("sweep: --derivatives must be vjp or matrix, got '", o->derivatives, "'");
     }
     o->s.derivatives_vjp = o->derivatives == "vjp";
+    validate(o->s);  // before anything is written
     prepareOutputDirectory(o->out);
     const SweepResult r = runSweep(o->s, &std::cerr);
     writeSweep(o->out, o->s, r);

@@ -8,6 +8,7 @@
 
 #include "commands.hpp"
 #include "options.hpp"
+#include "idmpc/experiments/settings_checks.hpp"
 #include "idmpc/experiments/swingup_experiment.hpp"
 #include "idmpc/error.hpp"
 #include "output.hpp"
@@ -43,6 +44,7 @@ void printSwingUpTable(const std::vector<SwingUpSummary>& rows, std::ostream& os
 }
 
 SwingUpSummary runSwingUpCommand(SwingUpSettings s, const std::string& out, bool plot) {
+  validate(s);  // before anything is written
   prepareOutputDirectory(out);
   std::vector<SwingUpRow> log;
   std::cerr << "swingup: " << formulationName(s.formulation) << ", " << s.duration

@@ -7,6 +7,7 @@
 #include "commands.hpp"
 #include "options.hpp"
 #ifdef IDMPC_HAVE_MUJOCO
+#include "idmpc/experiments/settings_checks.hpp"
 #include "idmpc/experiments/twist_experiment.hpp"
 #endif
 #include "idmpc/error.hpp"
@@ -60,10 +61,8 @@ void addTwistCommand(CLI::App& app) {
     if (o->derivatives != "vjp" && o->derivatives != "matrix") {
       fail("twist: --derivatives must be vjp or matrix, got '", o->derivatives, "'");
     }
-    if (!(o->s.sim_timestep > 0.0 && o->s.sim_timestep <= 5e-4 + 1e-12)) {
-      fail("twist: --sim-dt must be in (0, 0.0005], got ", o->s.sim_timestep);
-    }
     o->s.derivatives_vjp = o->derivatives == "vjp";
+    validate(o->s);  // before anything is written
     prepareOutputDirectory(o->out);
     std::cerr << "twist: " << o->s.duration << " s of simulated time at "
               << 1.0 / o->s.sampling_period << " Hz, writing " << o->out << "\n";

@@ -1,6 +1,7 @@
 #include "idmpc/experiments/sweep_experiment.hpp"
 
 #include "idmpc/experiments/closed_loop.hpp"
+#include "idmpc/experiments/settings_checks.hpp"
 #include "idmpc/experiments/statistics.hpp"
 
 #include <algorithm>
@@ -86,6 +87,7 @@ SweepCell runCell(const SweepSettings& s, int nj, int np, bool fd) {
 bool isPaperCell(int nj, int np) { return paper(kPaperId, nj, np) > 0.0; }
 
 SweepResult runSweep(const SweepSettings& s, std::ostream* progress) {
+  validate(s);
   SweepResult r;
   for (int nj : s.joints) {
     if (nj < 1) fail("sweep: nJ must be >= 1, got ", nj);

@@ -1,6 +1,7 @@
 #include "idmpc/experiments/swingup_experiment.hpp"
 
 #include "idmpc/experiments/closed_loop.hpp"
+#include "idmpc/experiments/settings_checks.hpp"
 #include "idmpc/experiments/statistics.hpp"
 
 #include <algorithm>
@@ -110,8 +111,7 @@ struct SwingUpRecorder {
 
 SwingUpSummary runSwingUp(const SwingUpSettings& s, std::vector<SwingUpRow>* log,
                           std::ostream* progress) {
-  if (s.q0.size() != 4) fail("swingup: q0 must have 4 entries, got ", s.q0.size());
-  if (!(s.duration > 0.0)) fail("swingup: duration must be > 0, got ", s.duration);
+  validate(s);
   const Model model = buildChain(4, 1);
   const bool fd = s.formulation != Formulation::InverseDynamics;
   const std::unique_ptr<OcpProblem> ocp = makeChainProblem(

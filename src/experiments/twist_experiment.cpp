@@ -1,6 +1,7 @@
 #include "idmpc/experiments/twist_experiment.hpp"
 
 #include "idmpc/experiments/closed_loop.hpp"
+#include "idmpc/experiments/settings_checks.hpp"
 #include "idmpc/experiments/statistics.hpp"
 
 #include <algorithm>
@@ -268,6 +269,7 @@ class TwistRecorder {
 
 TwistSummary runTwist(const TwistSettings& s, std::vector<TwistRow>* log, std::ostream* progress,
                       const std::string& snapshot_dir) {
+  validate(s);
   const Model model = loadModel("anymal");
   const int nq = model.nq, nv = model.nv;
   MujocoSim sim(model, modelDirectory() + "/anymal/anymal.xml", s.sim_timestep);

@@ -7,6 +7,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -200,6 +201,51 @@ TEST(Config, YamlSetsOptionsAndTheCommandLineWins) {
   run = runIdmpc(cwd, {"sweep", "--config", "missing.yaml"});
   EXPECT_EQ(run.exit_code, 2);
   EXPECT_NE(run.err.find("cannot read config 'missing.yaml'"), std::string::npos) << run.err;
+}
+
+}  // namespace
+
+namespace {
+
+// Every numeric option is checked before anything runs or is written: each of these command
+// lines ends with `idmpc: error:` naming the setting, exit 2, and no output folder.
+TEST(BadOptions, EveryBadNumberIsRefusedBeforeTheRun) {
+  const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
+      {{"swingup", "--duration", "0"}, "duration"},
+      {{"swingup", "--duration", "-1"}, "duration"},
+      {{"swingup", "--duration", "nan"}, "duration"},
+      {{"swingup", "--duration", "inf"}, "duration"},
+      {{"swingup", "--dt", "1e-12"}, "control periods"},
+      {{"swingup", "--dt", "1e9"}, "sampling period"},
+      {{"swingup", "--h", "inf"}, "h (the forward-difference step)"},
+      {{"swingup", "--Tf", "inf"}, "Tf"},
+      {{"swingup", "--alpha", "inf"}, "alpha"},
+      {{"swingup", "--zeta", "inf"}, "zeta"},
+      {{"swingup", "--Qq", "inf"}, "Qq"},
+      {{"swingup", "--N", "0"}, "N"},
+      {{"swingup", "--N", "1.5"}, "--N"},
+      {{"swingup", "--kmax", "-3"}, "kmax"},
+      {{"twist", "--threads", "-5"}, "threads"},
+      {{"twist", "--duration", "inf"}, "duration"},
+      {{"twist", "--sim-dt", "0.01"}, "MuJoCo time step"},
+      {{"sweep", "--joints", "4", "--passive", "9"}, "nP = 9"},
+      {{"sweep", "--joints", "4", "--passive", "-1"}, "nP value"},
+      {{"sweep", "--duration", "0"}, "duration"},
+      {{"main", "--out", ""}, "must not be empty"},
+  };
+  const fs::path cwd = freshDir("badoptions");
+  for (const auto& [args, piece] : cases) {
+    std::vector<std::string> argv = args;
+    if (std::find(args.begin(), args.end(), "--out") == args.end()) argv.push_back("--out=run");
+    const CliRun run = runIdmpc(cwd, argv);
+    std::string line;
+    for (const std::string& a : args) line += a + " ";
+    if (run.err.find("needs MuJoCo") != std::string::npos) continue;  // a build without it
+    EXPECT_EQ(run.exit_code, 2) << line << "\n" << run.err;
+    EXPECT_NE(run.err.find("idmpc: error:"), std::string::npos) << line << "\n" << run.err;
+    EXPECT_NE(run.err.find(piece), std::string::npos) << line << "\n" << run.err;
+    EXPECT_FALSE(fs::exists(cwd / "run")) << line << ": an output folder was written";
+  }
 }
 
 }  // namespace

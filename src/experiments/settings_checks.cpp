@@ -1,0 +1,101 @@
+#include "idmpc/experiments/settings_checks.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "idmpc/error.hpp"
+#include "idmpc/experiments/sweep_experiment.hpp"
+#include "idmpc/experiments/swingup_experiment.hpp"
+#include "idmpc/experiments/twist_experiment.hpp"
+
+namespace idmpc::experiments {
+
+namespace checks {
+
+void range(const char* experiment, const char* name, double x, double lo, double hi,
+           bool lo_open) {
+  const bool ok = std::isfinite(x) && (lo_open ? x > lo : x >= lo) && x <= hi;
+  if (!ok) {
+    fail(experiment, ": ", name, " must be finite and in ", lo_open ? "(" : "[", lo, ", ", hi,
+         "], got ", x);
+  }
+}
+
+void count(const char* experiment, const char* name, long long x, long long lo, long long hi) {
+  if (x < lo || x > hi) fail(experiment, ": ", name, " must be in [", lo, ", ", hi, "], got ", x);
+}
+
+void loop(const char* experiment, double duration, double sampling_period) {
+  range(experiment, "the sampling period (--dt)", sampling_period, 0.0, 1.0, true);
+  range(experiment, "the duration", duration, 0.0, 1e6, true);
+  const double periods = duration / sampling_period;
+  if (periods > 1e7) {
+    fail(experiment, ": ", duration, " s at a period of ", sampling_period, " s is ", periods,
+         " control periods (at most 1e7)");
+  }
+}
+
+void horizon(const char* experiment, int N, int kmax, double Tf, double alpha, double h) {
+  count(experiment, "N", N, 1, 10000);
+  count(experiment, "kmax", kmax, 1, 100000);
+  range(experiment, "Tf", Tf, 0.0, 1e3, true);
+  range(experiment, "alpha", alpha, 0.0, 1e6, true);
+  range(experiment, "h (the forward-difference step)", h, 0.0, 1e-2, true);
+}
+
+}  // namespace checks
+
+void validate(const SwingUpSettings& s) {
+  const char* e = "swingup";
+  checks::loop(e, s.duration, s.sampling_period);
+  checks::horizon(e, s.N, s.kmax, s.Tf, s.alpha, s.h);
+  checks::range(e, "zeta", s.zeta, 0.0, 1e9, false);
+  checks::range(e, "Qq", s.Qq, 0.0, 1e12, false);
+  checks::range(e, "Qv", s.Qv, 0.0, 1e12, false);
+  checks::range(e, "Qa", s.Qa, 0.0, 1e12, false);
+  checks::range(e, "R", s.R, 0.0, 1e12, false);
+  checks::range(e, "ipopt_tol", s.ipopt_tol, 0.0, 1e6, true);
+  if (s.q0.size() != 4) fail("swingup: q0 must have 4 entries, got ", s.q0.size());
+  for (double q : s.q0) checks::range(e, "an entry of q0", q, -1e3, 1e3, false);
+}
+
+void validate(const SweepSettings& s) {
+  const char* e = "sweep";
+  checks::loop(e, s.duration, s.sampling_period);
+  checks::horizon(e, s.N, s.kmax, s.Tf, s.alpha, s.h);
+  if (s.joints.empty()) fail("sweep: no nJ values (--joints)");
+  int max_joints = 0;
+  for (int nj : s.joints) {
+    checks::count(e, "an nJ value (--joints)", nj, 1, 256);
+    max_joints = std::max(max_joints, nj);
+  }
+  for (int np : s.passive) {
+    checks::count(e, "an nP value (--passive)", np, 0, 255);
+    if (np >= max_joints) {
+      fail("sweep: nP = ", np, " passive joints leave no actuated joint in any of the chains "
+           "(nJ at most ", max_joints, ")");
+    }
+  }
+  checks::range(e, "Qq", s.Qq, 0.0, 1e12, false);
+  checks::range(e, "Qv", s.Qv, 0.0, 1e12, false);
+  checks::range(e, "Qa", s.Qa, 0.0, 1e12, false);
+  checks::range(e, "R", s.R, 0.0, 1e12, false);
+}
+
+void validate(const TwistSettings& s) {
+  const char* e = "twist";
+  checks::loop(e, s.duration, s.sampling_period);
+  checks::horizon(e, s.N, s.kmax, s.Tf, s.alpha, s.h);
+  checks::range(e, "k_v (--kv)", s.k_v, 0.0, 1e6, false);
+  checks::range(e, "k_q (--kq)", s.k_q, 0.0, 1e9, false);
+  checks::range(e, "the MuJoCo time step (--sim-dt)", s.sim_timestep, 0.0, 5e-4, true);
+  if (s.sim_timestep > s.sampling_period) {
+    fail("twist: the MuJoCo time step ", s.sim_timestep, " s exceeds the sampling period ",
+         s.sampling_period, " s");
+  }
+  checks::range(e, "the yaw amplitude", s.yaw_amplitude, -1.5, 1.5, false);
+  checks::range(e, "the terminal weight", s.terminal_weight, 0.0, 1e6, false);
+  checks::count(e, "threads (0: all cores)", s.threads, 0, 256);
+}
+
+}  // namespace idmpc::experiments
