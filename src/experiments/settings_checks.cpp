@@ -43,6 +43,14 @@ void horizon(const char* experiment, int N, int kmax, double Tf, double alpha, d
   range(experiment, "h (the forward-difference step)", h, 0.0, 1e-2, true);
 }
 
+/// The chain experiments' cost weights (38)-(40): finite and non-negative.
+void weights(const char* experiment, double Qq, double Qv, double Qa, double R) {
+  range(experiment, "Qq", Qq, 0.0, 1e12, false);
+  range(experiment, "Qv", Qv, 0.0, 1e12, false);
+  range(experiment, "Qa", Qa, 0.0, 1e12, false);
+  range(experiment, "R", R, 0.0, 1e12, false);
+}
+
 }  // namespace checks
 
 void validate(const SwingUpSettings& s) {
@@ -50,10 +58,7 @@ void validate(const SwingUpSettings& s) {
   checks::loop(e, s.duration, s.sampling_period);
   checks::horizon(e, s.N, s.kmax, s.Tf, s.alpha, s.h);
   checks::range(e, "zeta", s.zeta, 0.0, 1e9, false);
-  checks::range(e, "Qq", s.Qq, 0.0, 1e12, false);
-  checks::range(e, "Qv", s.Qv, 0.0, 1e12, false);
-  checks::range(e, "Qa", s.Qa, 0.0, 1e12, false);
-  checks::range(e, "R", s.R, 0.0, 1e12, false);
+  checks::weights(e, s.Qq, s.Qv, s.Qa, s.R);
   checks::range(e, "ipopt_tol", s.ipopt_tol, 0.0, 1e6, true);
   if (s.q0.size() != 4) fail("swingup: q0 must have 4 entries, got ", s.q0.size());
   for (double q : s.q0) checks::range(e, "an entry of q0", q, -1e3, 1e3, false);
@@ -76,10 +81,7 @@ void validate(const SweepSettings& s) {
            "(nJ at most ", max_joints, ")");
     }
   }
-  checks::range(e, "Qq", s.Qq, 0.0, 1e12, false);
-  checks::range(e, "Qv", s.Qv, 0.0, 1e12, false);
-  checks::range(e, "Qa", s.Qa, 0.0, 1e12, false);
-  checks::range(e, "R", s.R, 0.0, 1e12, false);
+  checks::weights(e, s.Qq, s.Qv, s.Qa, s.R);
 }
 
 void validate(const TwistSettings& s) {

@@ -50,13 +50,8 @@ SweepCell runCell(const SweepSettings& s, int nj, int np, bool fd) {
   qref[0] = -M_PI;
   const std::unique_ptr<OcpProblem> ocp =
       makeChainProblem(model, qref, {s.N, s.Qq, s.Qv, s.Qa, s.R, fd, s.derivatives_vjp});
-  NmpcSettings ns;
-  ns.solver.sampling_period = s.sampling_period;
-  ns.solver.h = s.h;
-  ns.solver.kmax = s.kmax;
-  ns.solver.Tf = s.Tf;
-  ns.solver.alpha = s.alpha;
-  NmpcController controller(*ocp, model.nq, model.nv, ns);
+  NmpcController controller(*ocp, model.nq, model.nv,
+                            chainNmpcSettings(s.sampling_period, s.h, s.kmax, s.Tf, s.alpha));
   const VectorX v0 = VectorX::Zero(model.nv);
   SweepCell cell;
   cell.initialization = solverStatusName(controller.initialize(0.0, qref, v0, VectorX::Zero(ocp->dimU())));

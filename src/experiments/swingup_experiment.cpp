@@ -3,6 +3,7 @@
 #include "idmpc/experiments/closed_loop.hpp"
 #include "idmpc/experiments/settings_checks.hpp"
 #include "idmpc/experiments/statistics.hpp"
+#include "summary_json.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -67,18 +68,6 @@ std::unique_ptr<Plant> makeSwingUpPlant(const Model& model, const SwingUpSetting
   return std::make_unique<RigidBodySim>(model, s.sampling_period / 10.0);
 }
 
-// The C/GMRES settings of the experiment (docs/experiments.md, swing-up).
-NmpcSettings nmpcSettings(const SwingUpSettings& s) {
-  NmpcSettings ns;
-  ns.solver.sampling_period = s.sampling_period;
-  ns.solver.h = s.h;
-  ns.solver.zeta = s.zeta;
-  ns.solver.kmax = s.kmax;
-  ns.solver.Tf = s.Tf;
-  ns.solver.alpha = s.alpha;
-  return ns;
-}
-
 // What the swing-up records of each control period: the log row, whether the arm is upright
 // (and since when), and a progress line each second.
 struct SwingUpRecorder {
@@ -117,7 +106,9 @@ SwingUpSummary runSwingUp(const SwingUpSettings& s, std::vector<SwingUpRow>* log
   const std::unique_ptr<OcpProblem> ocp = makeChainProblem(
       model, VectorX::Zero(model.nq), {s.N, s.Qq, s.Qv, s.Qa, s.R, fd, s.derivatives_vjp});
 
-  NmpcController controller(*ocp, model.nq, model.nv, nmpcSettings(s));
+  NmpcController controller(
+      *ocp, model.nq, model.nv,
+      chainNmpcSettings(s.sampling_period, s.h, s.kmax, s.Tf, s.alpha, s.zeta));
 
   VectorX q0(4);
   for (int k = 0; k < 4; ++k) q0[k] = s.q0[k];
@@ -206,15 +197,7 @@ void writeSwingUp(const std::string& dir, const SwingUpSettings& s, const SwingU
   j["time_to_upright_s"] = r.time_to_upright_s >= 0.0 ? nlohmann::json(r.time_to_upright_s)
                                                       : nlohmann::json(nullptr);
   j["final_q_error"] = r.final_q_error;
-  j["mean_update_ms"] = r.mean_update_ms;
-  j["median_update_ms"] = r.median_update_ms;
-  j["p99_update_ms"] = r.p99_update_ms;
-  j["max_update_ms"] = r.max_update_ms;
-  j["mean_residual_norm"] = r.mean_residual_norm;
-  j["updates"] = r.updates;
-  j["failures"] = r.failures;
-  j["status"] = r.status;
-  j["initialization"] = r.initialization;
+  writeTimings(r, j);
   j["settings"] = {{"N", s.N},         {"kmax", s.kmax},       {"Tf", s.Tf},
                    {"alpha", s.alpha}, {"sampling_period", s.sampling_period},
                    {"h", s.h},         {"duration", s.duration}, {"plant", s.plant},

@@ -3,6 +3,7 @@
 #include "idmpc/experiments/closed_loop.hpp"
 #include "idmpc/experiments/settings_checks.hpp"
 #include "idmpc/experiments/statistics.hpp"
+#include "summary_json.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -348,16 +349,8 @@ void writeTwist(const std::string& dir, const TwistSettings& s, const TwistSumma
   j["max_foot_slip_m"] = r.max_foot_slip_m;
   j["min_base_height_m"] = r.min_base_height_m;
   j["max_base_height_m"] = r.max_base_height_m;
-  j["mean_update_ms"] = r.mean_update_ms;
-  j["median_update_ms"] = r.median_update_ms;
-  j["p99_update_ms"] = r.p99_update_ms;
-  j["max_update_ms"] = r.max_update_ms;
-  j["mean_residual_norm"] = r.mean_residual_norm;
+  writeTimings(r, j);
   j["mean_contact_error_m"] = r.mean_contact_error_m;
-  j["updates"] = r.updates;
-  j["failures"] = r.failures;
-  j["status"] = r.status;
-  j["initialization"] = r.initialization;
   j["settings"] = {{"N", s.N},          {"kmax", s.kmax},        {"Tf", s.Tf},
                    {"alpha", s.alpha},  {"sampling_period", s.sampling_period},
                    {"terminal_weight", s.terminal_weight},

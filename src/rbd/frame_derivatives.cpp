@@ -60,7 +60,6 @@ struct PointState {
 };
 
 PointState pointState(const Model& model, const Data& data, int frame) {
-  detail::checkFrame(__func__, frame, static_cast<int>(model.frames.size()));
   const Frame& fr = model.frames[frame];
   PointState s;
   if (fr.body == 0) {

@@ -69,7 +69,6 @@ namespace {
 // A motion of the body (in body axes) re-expressed for the frame in the requested axes.
 Motion expressBodyMotion(const Model& model, const Data& data, int frame, const Motion& m_body,
                          ReferenceFrame rf) {
-  detail::checkFrame(__func__, frame, static_cast<int>(model.frames.size()));
   const Frame& fr = model.frames[frame];
   if (fr.body == 0) return Motion();
   const SE3& oMi = data.oMi[fr.body];

@@ -6,6 +6,7 @@
 
 #include <memory>
 
+#include "idmpc/mpc/nmpc_controller.hpp"
 #include "idmpc/ocp/ocp_problem.hpp"
 #include "idmpc/rbd/model.hpp"
 
@@ -17,6 +18,10 @@ struct ChainProblemSettings {
   bool forward_dynamics = false;
   bool derivatives_vjp = true;
 };
+
+/// The C/GMRES settings both chain experiments (swing-up, sweep) use.
+NmpcSettings chainNmpcSettings(double sampling_period, double h, int kmax, double Tf,
+                               double alpha, double zeta = 0.0);
 
 /// The model must outlive the problem.
 std::unique_ptr<OcpProblem> makeChainProblem(const Model& model, const VectorX& q_ref,

@@ -1,0 +1,23 @@
+#pragma once
+
+// The fields every experiment's summary.json shares (the twin of setTimings in
+// closed_loop.hpp, which fills them).
+
+#include <nlohmann/json.hpp>
+
+namespace idmpc::experiments {
+
+template <class Summary>
+void writeTimings(const Summary& r, nlohmann::json& j) {
+  j["mean_update_ms"] = r.mean_update_ms;
+  j["median_update_ms"] = r.median_update_ms;
+  j["p99_update_ms"] = r.p99_update_ms;
+  j["max_update_ms"] = r.max_update_ms;
+  j["mean_residual_norm"] = r.mean_residual_norm;
+  j["updates"] = r.updates;
+  j["failures"] = r.failures;
+  j["status"] = r.status;
+  j["initialization"] = r.initialization;
+}
+
+}  // namespace idmpc::experiments
