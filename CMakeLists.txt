@@ -52,7 +52,8 @@ function(idmpc_layer name)
     EXPORT_NAME ${name}
     VERSION ${PROJECT_VERSION}
     SOVERSION ${PROJECT_VERSION_MAJOR}
-    INSTALL_RPATH "${CMAKE_INSTALL_FULL_LIBDIR}")
+    # Relative: the installed libraries find each other from any prefix, even a moved one.
+    INSTALL_RPATH "$ORIGIN")
   set_property(GLOBAL APPEND PROPERTY IDMPC_LAYER_TARGETS ${t})
 endfunction()
 
@@ -88,7 +89,7 @@ idmpc_layer(solvers SOURCES src/solvers/cgmres_solver.cpp PUBLIC idmpc_ocp)
 # mpc/: the controller.
 idmpc_layer(mpc SOURCES src/mpc/nmpc_controller.cpp PUBLIC idmpc_solvers)
 # sim/: the plants (a leaf beside the optimal-control layers: it sees only rbd).
-idmpc_layer(sim SOURCES src/sim/rigid_body_sim.cpp PUBLIC idmpc_rbd)
+idmpc_layer(sim SOURCES src/sim/rigid_body_sim.cpp src/sim/measurement.cpp PUBLIC idmpc_rbd)
 
 # Everything that needs no optional dependency, as one target.
 add_library(idmpc INTERFACE)

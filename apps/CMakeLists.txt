@@ -7,6 +7,7 @@ add_library(idmpc_apps STATIC
   sweep_command.cpp
   twist_command.cpp
   main_command.cpp
+  options.cpp
   output.cpp
   process.cpp)
 target_include_directories(idmpc_apps PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
@@ -18,7 +19,10 @@ target_compile_definitions(idmpc_apps PRIVATE
   IDMPC_PLOT_PYTHON="${IDMPC_PLOT_PYTHON}")
 
 add_executable(idmpc_cli main.cpp)
-set_target_properties(idmpc_cli PROPERTIES OUTPUT_NAME idmpc RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+# <prefix>/bin/idmpc finds <prefix>/lib/libidmpc_*.so wherever the prefix is.
+file(RELATIVE_PATH IDMPC_BIN_TO_LIB ${CMAKE_INSTALL_FULL_BINDIR} ${CMAKE_INSTALL_FULL_LIBDIR})
+set_target_properties(idmpc_cli PROPERTIES OUTPUT_NAME idmpc RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}
+  INSTALL_RPATH "$ORIGIN/${IDMPC_BIN_TO_LIB}")
 target_link_libraries(idmpc_cli PRIVATE idmpc_apps idmpc_warnings)
 install(TARGETS idmpc_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/tools/ DESTINATION ${CMAKE_INSTALL_DATADIR}/idmpc/tools

@@ -17,6 +17,7 @@ void addInfoCommand(CLI::App& app) {
                   "free-flyer root)")
       ->required();
   cmd->callback([models] {
+    std::cout << "model directory " << modelDirectory() << "\n";
     for (const std::string& spec : *models) {
       const Model model = loadModel(spec);
       std::cout << "model " << spec << "\n" << model.describe() << "\n";

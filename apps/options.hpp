@@ -3,64 +3,92 @@
 // Every option of a command declared once, for the command line and for a YAML file at the
 // same time: the flag, the YAML key, the field it sets and the help. A YAML file (--config)
 // sets the fields whose options the command line did not give; command-line values win.
+//
+// A config file is one YAML document holding one map of distinct scalar keys to scalar
+// values, at most kMaxConfigBytes long; anything else is an idmpc::Error naming the file, the
+// key and the line (docs/layers.md, "Checks").
 
+#include <cstddef>
 #include <functional>
 #include <map>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include <CLI/CLI.hpp>
 #include <yaml-cpp/yaml.h>
 
-#include "idmpc/error.hpp"
-
 namespace idmpc::apps {
 
 class OptionTable {
  public:
+  /// Config files longer than this are refused before they are parsed.
+  static constexpr std::size_t kMaxConfigBytes = 256 * 1024;
+  /// A list value holds at most this many entries.
+  static constexpr std::size_t kMaxListLength = 1000;
+
   /// `command` names the command in error messages ("swingup").
-  OptionTable(CLI::App* cmd, std::string command) : cmd_(cmd), command_(std::move(command)) {
-    cmd_->add_option("--config", config_, "YAML file with settings (command-line options win)");
-  }
+  OptionTable(CLI::App* cmd, std::string command);
 
   /// Declares `flag` (e.g. "--dt") with YAML key `key` (e.g. "sampling_period") for `field`.
   template <class T>
   CLI::Option* add(const std::string& flag, const std::string& key, T& field,
                    const std::string& help) {
+    static_assert(std::is_same_v<T, int> || std::is_same_v<T, double> ||
+                      std::is_same_v<T, bool> || std::is_same_v<T, std::string> ||
+                      std::is_same_v<T, std::vector<int>> ||
+                      std::is_same_v<T, std::vector<double>>,
+                  "OptionTable: options are int, double, bool, std::string or a vector of "
+                  "int or double");
     CLI::Option* opt = cmd_->add_option(flag, field, help)->capture_default_str();
-    entries_[key] = {opt, [&field](const YAML::Node& n) { field = n.as<T>(); }};
+    constexpr bool list = std::is_same_v<T, std::vector<int>> || std::is_same_v<T, std::vector<double>>;
+    declare(key, {opt, typeName<T>(), list, [&field](const YAML::Node& n, bool assign) {
+                   // Converted (and so checked) even when the command line wins.
+                   T value;
+                   if constexpr (list) {
+                     if (n.IsScalar()) {
+                       value = {n.as<typename T::value_type>()};
+                     } else {
+                       for (const YAML::Node& item : n) value.push_back(item.as<typename T::value_type>());
+                     }
+                   } else {
+                     value = n.as<T>();
+                   }
+                   if (assign) field = value;
+                 }});
     return opt;
   }
 
-  /// Applies the --config file, if one was given. Throws idmpc::Error for an unreadable
-  /// file, an unknown key or a value of the wrong type, naming the file and the key.
-  void applyConfig() const {
-    if (config_.empty()) return;
-    YAML::Node y;
-    try {
-      y = YAML::LoadFile(config_);
-    } catch (const std::exception& e) {
-      fail(command_, ": cannot read config '", config_, "': ", e.what());
-    }
-    if (!y.IsMap() && !y.IsNull()) fail(command_, ": config '", config_, "' is not a YAML map");
-    for (const auto& kv : y) {
-      const std::string key = kv.first.as<std::string>();
-      const auto it = entries_.find(key);
-      if (it == entries_.end()) fail(command_, ": unknown key '", key, "' in config '", config_, "'");
-      if (it->second.option->count() > 0) continue;  // given on the command line: it wins
-      try {
-        it->second.set(kv.second);
-      } catch (const YAML::Exception& e) {
-        fail(command_, ": config '", config_, "': key '", key, "': ", e.what());
-      }
-    }
-  }
+  /// Applies the --config file, if one was given. Throws idmpc::Error for an unreadable or
+  /// oversized file and for everything applyConfigText refuses.
+  void applyConfig() const;
+
+  /// Applies config text; `source` names it in messages (the file name). Throws idmpc::Error
+  /// for a YAML syntax error, more than one document, a top level that is not a map, a key
+  /// that is not a scalar, a duplicated or unknown key, a value that is missing, a sequence or
+  /// a map (for a list option: anything but a flat sequence of at most kMaxListLength
+  /// scalars, or one scalar), and a value of the wrong type.
+  void applyConfigText(const std::string& text, const std::string& source) const;
 
  private:
   struct Entry {
     CLI::Option* option = nullptr;
-    std::function<void(const YAML::Node&)> set;
+    const char* type = "";  // "an integer", ... for messages
+    bool list = false;      // a sequence of scalars (or one scalar) is expected
+    std::function<void(const YAML::Node&, bool)> set;
   };
+  template <class T>
+  static const char* typeName() {
+    if constexpr (std::is_same_v<T, int>) return "an integer";
+    if constexpr (std::is_same_v<T, double>) return "a number";
+    if constexpr (std::is_same_v<T, bool>) return "true or false";
+    if constexpr (std::is_same_v<T, std::vector<int>>) return "a list of integers";
+    if constexpr (std::is_same_v<T, std::vector<double>>) return "a list of numbers";
+    return "a string";
+  }
+  void declare(const std::string& key, Entry entry);
+  void applyEntry(const YAML::Node& key, const YAML::Node& value, const std::string& source) const;
+
   CLI::App* cmd_;
   std::string command_;
   std::string config_;

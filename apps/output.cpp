@@ -43,6 +43,14 @@ std::string plotInterpreter() {
 
 std::string toolsDirectory() {
   if (const char* env = std::getenv("IDMPC_TOOLS_DIR"); env != nullptr && *env != '\0') return env;
+  // An installed program finds the scripts beside it, wherever the prefix was moved:
+  // <prefix>/bin/idmpc and <prefix>/share/idmpc/tools.
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    const fs::path beside = exe.parent_path().parent_path() / "share" / "idmpc" / "tools";
+    if (fs::exists(beside / "plot_swingup.py", ec)) return beside.string();
+  }
   const std::string source = IDMPC_SOURCE_TOOLS_DIR;
   if (!source.empty() && fs::exists(source + "/plot_swingup.py")) return source;
   return IDMPC_INSTALL_TOOLS_DIR;

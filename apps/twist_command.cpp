@@ -28,10 +28,39 @@ void addTwistCommand(CLI::App& app) {
 #else
 using namespace idmpc::experiments;
 
+namespace {
+
+// "Q,P,V" (three numbers) into the noise of `m`; the ranges are checked by validate().
+void parseNoise(const std::string& text, MeasurementSettings& m) {
+  double x[3];
+  std::size_t pos = 0;
+  for (int k = 0; k < 3; ++k) {
+    const std::size_t end = k < 2 ? text.find(',', pos) : text.size();
+    const std::string item = end == std::string::npos ? "" : text.substr(pos, end - pos);
+    std::size_t used = 0;
+    try {
+      x[k] = std::stod(item, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (item.empty() || used != item.size()) {
+      fail("twist: --noise must be three numbers Q,P,V (e.g. 0.001,0.001,0.01), got '", text, "'");
+    }
+    pos = end + 1;
+  }
+  m.sigma_angle = x[0];
+  m.sigma_position = x[1];
+  m.sigma_velocity = x[2];
+}
+
+}  // namespace
+
 void addTwistCommand(CLI::App& app) {
   struct Options {
     std::string out = "out/twist";
     std::string derivatives = "vjp";
+    std::string noise = "0,0,0";
+    int noise_seed = 1;
     bool no_plot = false, no_render = false;
     TwistSettings s;
   };
@@ -48,12 +77,25 @@ void addTwistCommand(CLI::App& app) {
   t->add("--dt", "sampling_period", o->s.sampling_period, "sampling period [s]");
   t->add("--terminal-weight", "terminal_weight", o->s.terminal_weight,
          "terminal cost = the stage cost's q and v terms times this");
+  t->add("--terminal-ramp", "terminal_ramp", o->s.terminal_ramp,
+         "the terminal cost grows with the horizon up to this length [s] (0: off)");
   t->add("--kv", "k_v", o->s.k_v, "Baumgarte velocity gain");
   t->add("--kq", "k_q", o->s.k_q, "Baumgarte position gain");
   t->add("--sim-dt", "sim_timestep", o->s.sim_timestep, "MuJoCo time step [s]");
   t->add("--yaw-amplitude", "yaw_amplitude", o->s.yaw_amplitude, "yaw amplitude [rad]");
   t->add("--threads", "threads", o->s.threads, "threads for the stage evaluations (0: all cores)");
   t->add("--derivatives", "derivatives", o->derivatives, "vjp or matrix");
+  t->add("--noise", "noise", o->noise,
+         "measurement noise Q,P,V: joint and base angles [rad], base position [m], velocities");
+  t->add("--noise-seed", "noise_seed", o->noise_seed, "seed of the measurement noise");
+  t->add("--delay", "delay", o->s.measurement.delay_periods,
+         "measurement delay [control periods]");
+  t->add("--mass-scale", "mass_scale", o->s.mass_scale,
+         "the simulated base's mass times this (the controller's model keeps 1)");
+  t->add("--push", "push", o->s.push_force, "lateral push on the base [N] for 0.1 s");
+  t->add("--push-time", "push_time", o->s.push_time, "start of the push [s]");
+  t->add("--height-gain", "height_integral_gain", o->s.height_integral_gain,
+         "integral action on the base height [N/(m s)] (0: off)");
   cmd->add_flag("--no-plot", o->no_plot, "do not draw fig4.png and fig5.png");
   cmd->add_flag("--no-render", o->no_render, "do not render snapshots");
   cmd->callback([o, t] {
@@ -62,6 +104,9 @@ void addTwistCommand(CLI::App& app) {
       fail("twist: --derivatives must be vjp or matrix, got '", o->derivatives, "'");
     }
     o->s.derivatives_vjp = o->derivatives == "vjp";
+    parseNoise(o->noise, o->s.measurement);
+    if (o->noise_seed < 0) fail("twist: --noise-seed must be >= 0, got ", o->noise_seed);
+    o->s.measurement.seed = static_cast<unsigned>(o->noise_seed);
     validate(o->s);  // before anything is written
     prepareOutputDirectory(o->out);
     std::cerr << "twist: " << o->s.duration << " s of simulated time at "
@@ -86,7 +131,10 @@ void addTwistCommand(CLI::App& app) {
               << "  update: mean " << r.mean_update_ms << " ms, median " << r.median_update_ms
               << ", p99 " << r.p99_update_ms << ", max " << r.max_update_ms << " (paper: 83 ms)\n"
               << "  mean ||F|| " << r.mean_residual_norm << ", mean contact error "
-              << r.mean_contact_error_m << " m, " << r.updates << " updates\n";
+              << r.mean_contact_error_m << " m, " << r.updates << " updates\n"
+              << "  final base height " << r.final_base_height_m << " m, max |tau| "
+              << r.max_torque_nm << " N m, " << r.torque_limit_periods
+              << " periods past the torque limit\n";
   });
 }
 #endif

@@ -97,7 +97,20 @@ void validate(const TwistSettings& s) {
   }
   checks::range(e, "the yaw amplitude", s.yaw_amplitude, -1.5, 1.5, false);
   checks::range(e, "the terminal weight", s.terminal_weight, 0.0, 1e6, false);
+  checks::range(e, "the terminal ramp (--terminal-ramp)", s.terminal_ramp, 0.0, 1e3, false);
   checks::count(e, "threads (0: all cores)", s.threads, 0, 256);
+  const MeasurementSettings& m = s.measurement;
+  checks::range(e, "the angle noise (--noise Q,P,V: Q)", m.sigma_angle, 0.0, 1.0, false);
+  checks::range(e, "the position noise (--noise Q,P,V: P)", m.sigma_position, 0.0, 1.0, false);
+  checks::range(e, "the velocity noise (--noise Q,P,V: V)", m.sigma_velocity, 0.0, 100.0, false);
+  checks::count(e, "the measurement delay (--delay, control periods)", m.delay_periods, 0, 1000);
+  checks::range(e, "the base mass scale (--mass-scale)", s.mass_scale, 0.0, 10.0, true);
+  checks::range(e, "the push force (--push)", s.push_force, -1e4, 1e4, false);
+  checks::range(e, "the push time (--push-time)", s.push_time, 0.0, 1e6, false);
+  checks::range(e, "the push duration", s.push_duration, 0.0, 1e6, false);
+  checks::range(e, "the height integral gain (--height-gain)", s.height_integral_gain, 0.0, 1e6,
+                false);
+  checks::range(e, "the height integral limit", s.height_integral_limit, 0.0, 1e4, false);
 }
 
 }  // namespace idmpc::experiments

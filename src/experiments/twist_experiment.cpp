@@ -9,6 +9,7 @@
 #include <cmath>
 #include <fstream>
 #include <iomanip>
+#include <limits>
 #include <memory>
 #include <sstream>
 
@@ -75,6 +76,7 @@ TwistProblem makeTwistProblem(const Model& model, const TwistSettings& s, const 
   os.baumgarte = {s.k_v, s.k_q};
   os.derivatives = s.derivatives_vjp ? DerivativeMode::VectorJacobian : DerivativeMode::FullMatrix;
   os.threads = s.threads;
+  os.terminal_ramp = s.terminal_ramp;
   for (const char* foot : kFeet) {
     Contact c;
     c.frame = foot;
@@ -160,6 +162,19 @@ void renderSnapshots(const TwistSettings& s, double t, MujocoSim& sim, const std
   }
 }
 
+// The torque that holds the robot at rest at q, a quarter of its weight on each foot.
+VectorX standingTorque(const Model& model, const VectorX& q) {
+  Data d(model);
+  std::vector<FrameForce> feet;
+  for (const char* foot : kFeet) feet.push_back({model.frameIndex(foot), ContactType::Point});
+  VectorX f = VectorX::Zero(12);
+  for (int c = 0; c < 4; ++c) f[3 * c + 2] = model.totalMass() * -model.gravity.z() / 4.0;
+  const VectorX zero = VectorX::Zero(model.nv);
+  VectorX tau = rnea(model, d, q, zero, zero, feet, f);
+  tau.head<6>().setZero();
+  return tau;
+}
+
 // The standing reference with the foot spheres touching the floor, after MuJoCo's soft
 // contacts settled under a static hold (the standing torques of a quarter of the weight on
 // each foot, plus a joint PD) for 0.5 s; the plant is left at rest there.
@@ -170,17 +185,11 @@ VectorX settleOnFeet(const Model& model, const TwistSettings& s, MujocoSim& sim)
   sim.reset(q0, v0);
   q0[2] -= sim.lowestCollisionPoint();
   sim.reset(q0, v0);
-  Data d(model);
-  std::vector<FrameForce> feet;
-  for (const char* foot : kFeet) feet.push_back({model.frameIndex(foot), ContactType::Point});
-  VectorX f = VectorX::Zero(12);
-  for (int c = 0; c < 4; ++c) f[3 * c + 2] = model.totalMass() * -model.gravity.z() / 4.0;
-  const VectorX tau_static = rnea(model, d, q0, v0, v0, feet, f);
+  const VectorX tau_static = standingTorque(model, q0);
   VectorX tau(nv);
   for (int k = 0; k < static_cast<int>(0.5 / s.sampling_period); ++k) {
     tau = tau_static;
     tau.tail(nv - 6) += 200.0 * (q0.tail(nq - 7) - sim.q().tail(nq - 7)) - 5.0 * sim.v().tail(nv - 6);
-    tau.head<6>().setZero();
     sim.step(tau, s.sampling_period);
   }
   q0 = sim.q();
@@ -221,6 +230,11 @@ class TwistRecorder {
     summary_.max_foot_slip_m = std::max(summary_.max_foot_slip_m, slip);
     summary_.min_base_height_m = std::min(summary_.min_base_height_m, q[2]);
     summary_.max_base_height_m = std::max(summary_.max_base_height_m, q[2]);
+    summary_.final_base_height_m = q[2];
+    if (t >= s_.duration - 1.0) {  // the last second: the steady state
+      height_error_sum_ += std::abs(q[2] - s_.base_height);
+      ++height_n_;
+    }
     const double yaw = yawOf(q), yaw_ref = yawReference(s_, t);
     if (t >= s_.t1 && t <= s_.t1 + s_.t2) {
       yaw_sq_ += (yaw - yaw_ref) * (yaw - yaw_ref);
@@ -249,6 +263,7 @@ class TwistRecorder {
   void finish(int periods) {
     summary_.mean_contact_error_m = periods > 0 ? psi_sum_ / periods : 0.0;
     summary_.yaw_rms_error_rad = yaw_n_ > 0 ? std::sqrt(yaw_sq_ / yaw_n_) : 0.0;
+    summary_.steady_height_error_m = height_n_ > 0 ? height_error_sum_ / height_n_ : 0.0;
   }
 
  private:
@@ -262,9 +277,22 @@ class TwistRecorder {
   std::ostream* progress_;
   Data data_;
   VectorX x_, F_;
-  double psi_sum_ = 0.0, yaw_sq_ = 0.0;
-  int yaw_n_ = 0;
+  double psi_sum_ = 0.0, yaw_sq_ = 0.0, height_error_sum_ = 0.0;
+  int yaw_n_ = 0, height_n_ = 0;
 };
+
+}  // namespace
+
+namespace {
+
+// The perturbations of TwistSettings that act on the plant: a heavier base, a push.
+void perturbPlant(const TwistSettings& s, MujocoSim& sim) {
+  if (s.mass_scale != 1.0) sim.scaleBodyMass("base", s.mass_scale);
+  if (s.push_force != 0.0) {
+    sim.addExternalWrench({"base", Vec3(0.0, s.push_force, 0.0), Vec3::Zero(), s.push_time,
+                           s.push_time + s.push_duration});
+  }
+}
 
 }  // namespace
 
@@ -278,14 +306,16 @@ TwistSummary runTwist(const TwistSettings& s, std::vector<TwistRow>* log, std::o
   // Start at rest in the standing reference, the foot spheres touching the floor, settled.
   const VectorX v0 = VectorX::Zero(nv);
   const VectorX q0 = settleOnFeet(model, s, sim);
+  perturbPlant(s, sim);
 
   TwistProblem problem = makeTwistProblem(model, s, q0);
   InverseDynamicsOcp& ocp = *problem.ocp;
   NmpcSettings ns;
   ns.solver = problem.solver;
-  NmpcController controller(ocp, nq, nv, ns);
-  const VectorX& U0 = problem.U0;
-  const SolverStatus init = controller.initialize(0.0, q0, v0, U0);
+  if (!s.bound_torque) ns.torque_limit = VectorX::Constant(nv, std::numeric_limits<double>::infinity());
+  NmpcController controller(ocp, model, ns);
+  if (s.bound_torque) controller.setSafeTorque(standingTorque(model, q0));
+  const SolverStatus init = controller.initialize(0.0, q0, v0, problem.U0);
   if (progress) {
     *progress << "twist: Newton-GMRES initialisation: " << solverStatusName(init) << ", ||F|| = "
               << controller.solver().residualNorm() << "\n";
@@ -296,8 +326,27 @@ TwistSummary runTwist(const TwistSettings& s, std::vector<TwistRow>* log, std::o
   if (init != SolverStatus::Ok) summary.status = std::string("initialization: ") + solverStatusName(init);
   summary.min_base_height_m = summary.max_base_height_m = q0[2];
   const int steps = static_cast<int>(std::round(s.duration / s.sampling_period));
+  Measurement sensor(model, s.measurement);
+  VectorX q_meas(nq), v_meas(nv);
+  // Integral action on the base height (TwistSettings::height_integral_gain): the problem is
+  // told of an extra weight on the base (InverseDynamicsOcp::setDisturbance), which grows
+  // while the base is low.
+  double extra_weight = 0.0;
+  VectorX disturbance = VectorX::Zero(nv);
   auto control = [&](double t, const VectorX& q, const VectorX& v) {
-    const ControlOutput out = controller.update(t, q, v);
+    sensor.measure(q, v, q_meas, v_meas);
+    if (s.height_integral_gain > 0.0 && q_meas.allFinite()) {
+      extra_weight += s.height_integral_gain * (s.base_height - q_meas[2]) * s.sampling_period;
+      extra_weight = std::clamp(extra_weight, -s.height_integral_limit, s.height_integral_limit);
+      // The free-flyer's generalized force of a world force on the base: R^T F (conventions).
+      const Quat quat(q_meas[6], q_meas[3], q_meas[4], q_meas[5]);
+      disturbance.head<3>() =
+          quat.normalized().toRotationMatrix().transpose() * Vec3(0.0, 0.0, -extra_weight);
+      ocp.setDisturbance(disturbance);
+    }
+    const ControlOutput out = controller.update(t, q_meas, v_meas);
+    if (out.status == ControlStatus::TorqueLimit) ++summary.torque_limit_periods;
+    summary.max_torque_nm = std::max(summary.max_torque_nm, out.torque->tail(nv - 6).cwiseAbs().maxCoeff());
     // Snapshots like the paper's Fig. 3, of the state at t (before this period's step): at
     // rest, then at the quarter periods of the twist.
     if (!snapshot_dir.empty()) renderSnapshots(s, t, sim, snapshot_dir, progress);
@@ -308,7 +357,7 @@ TwistSummary runTwist(const TwistSettings& s, std::vector<TwistRow>* log, std::o
   summary.failures = loop.failures;
   if (summary.status == "ok") summary.status = loop.status();
   setTimings(loop, summary);
-  observe.finish(steps);
+  observe.finish(loop.periods);
   summary.success = summary.failures == 0 &&
                     std::abs(summary.min_base_height_m - s.base_height) <= s.height_tol &&
                     std::abs(summary.max_base_height_m - s.base_height) <= s.height_tol &&
@@ -351,9 +400,23 @@ void writeTwist(const std::string& dir, const TwistSettings& s, const TwistSumma
   j["max_base_height_m"] = r.max_base_height_m;
   writeTimings(r, j);
   j["mean_contact_error_m"] = r.mean_contact_error_m;
+  j["final_base_height_m"] = r.final_base_height_m;
+  j["steady_height_error_m"] = r.steady_height_error_m;
+  j["max_torque_nm"] = r.max_torque_nm;
+  j["torque_limit_periods"] = r.torque_limit_periods;
+  j["perturbations"] = {{"noise_angle_rad", s.measurement.sigma_angle},
+                        {"noise_position_m", s.measurement.sigma_position},
+                        {"noise_velocity", s.measurement.sigma_velocity},
+                        {"noise_seed", s.measurement.seed},
+                        {"delay_periods", s.measurement.delay_periods},
+                        {"mass_scale", s.mass_scale},
+                        {"push_force_n", s.push_force},
+                        {"push_time_s", s.push_time},
+                        {"push_duration_s", s.push_duration}};
+  j["height_integral_gain"] = s.height_integral_gain;
   j["settings"] = {{"N", s.N},          {"kmax", s.kmax},        {"Tf", s.Tf},
                    {"alpha", s.alpha},  {"sampling_period", s.sampling_period},
-                   {"terminal_weight", s.terminal_weight},
+                   {"terminal_weight", s.terminal_weight}, {"terminal_ramp", s.terminal_ramp},
                    {"k_v", s.k_v},      {"k_q", s.k_q},          {"sim_timestep", s.sim_timestep},
                    {"duration", s.duration}, {"threads", s.threads},
                    {"derivatives", s.derivatives_vjp ? "vjp" : "matrix"}};

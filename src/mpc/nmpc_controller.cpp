@@ -1,6 +1,8 @@
 #include "idmpc/mpc/nmpc_controller.hpp"
 
 #include <cmath>
+#include <limits>
+#include <utility>
 
 #include "idmpc/error.hpp"
 
@@ -16,6 +18,8 @@ const char* controlStatusName(ControlStatus s) {
       return "non-finite input";
     case ControlStatus::SolverFailure:
       return "solver failure";
+    case ControlStatus::TorqueLimit:
+      return "torque beyond the limit";
   }
   return "?";
 }
@@ -34,11 +38,39 @@ NmpcController::NmpcController(OcpProblem& ocp, int nq, int nv, NmpcSettings set
     fail("NmpcController: the problem's state has size ", ocp.dimX(), ", but nq + nv = ", nq + nv);
   }
   if (!(settings.delay >= 0.0)) fail("NmpcController: delay must be >= 0, got ", settings.delay);
+  if (settings_.torque_limit.size() == 0) {
+    settings_.torque_limit = VectorX::Constant(nv, std::numeric_limits<double>::infinity());
+  }
+  if (settings_.torque_limit.size() != nv) {
+    fail("NmpcController: torque_limit has ", settings_.torque_limit.size(), " entries, nv = ", nv);
+  }
+  for (int k = 0; k < nv; ++k) {
+    if (!(settings_.torque_limit[k] > 0.0)) {
+      fail("NmpcController: torque_limit[", k, "] must be > 0 (+inf for none), got ",
+           settings_.torque_limit[k]);
+    }
+  }
 }
+
+namespace {
+NmpcSettings withEffortLimits(const Model& model, NmpcSettings settings) {
+  if (settings.torque_limit.size() == 0) settings.torque_limit = model.effort_limit;
+  return settings;
+}
+}  // namespace
+
+NmpcController::NmpcController(OcpProblem& ocp, const Model& model, NmpcSettings settings)
+    : NmpcController(ocp, model.nq, model.nv, withEffortLimits(model, std::move(settings))) {}
 
 void NmpcController::setSafeTorque(const VectorX& tau) {
   if (tau.size() != nv_ || !tau.allFinite()) {
     fail("NmpcController::setSafeTorque: need ", nv_, " finite entries, got ", tau.size());
+  }
+  for (int k = 0; k < nv_; ++k) {
+    if (std::abs(tau[k]) > settings_.torque_limit[k]) {
+      fail("NmpcController::setSafeTorque: entry ", k, " = ", tau[k], " exceeds the torque limit ",
+           settings_.torque_limit[k]);
+    }
   }
   safe_torque_ = tau;
 }
@@ -97,6 +129,11 @@ ControlOutput NmpcController::update(double t, const VectorX& q, const VectorX& 
   if (!tau->allFinite()) {
     failed_ = true;
     out.status = ControlStatus::SolverFailure;
+    return finish(out);
+  }
+  // The bound: |tau| > limit (NaN-safe: a comparison with NaN is false, and tau is finite).
+  if (((tau->array().abs() - settings_.torque_limit.array()) > 0.0).any()) {
+    out.status = ControlStatus::TorqueLimit;
     return finish(out);
   }
   torque_ = *tau;

@@ -1,5 +1,7 @@
 #include "idmpc/ocp/forward_dynamics_ocp.hpp"
 
+#include <cmath>
+
 #include "idmpc/error.hpp"
 #include "idmpc/rbd/aba.hpp"
 #include "idmpc/rbd/aba_derivatives.hpp"
@@ -22,6 +24,9 @@ ForwardDynamicsOcp::ForwardDynamicsOcp(const Model& model,
       nu_(model.nactuated()),
       data_(model) {
   if (N_ < 1) fail("ForwardDynamicsOcp: the number of stages N must be at least 1, got ", N_);
+  if (!(settings_.terminal_ramp >= 0.0) || !std::isfinite(settings_.terminal_ramp)) {
+    fail("ForwardDynamicsOcp: terminal_ramp must be finite and >= 0 (0: off), got ", settings_.terminal_ramp);
+  }
   if (settings_.acceleration_weight.size() != 0 &&
       settings_.acceleration_weight.size() != model.nv) {
     fail("ForwardDynamicsOcp: acceleration weight has size ", settings_.acceleration_weight.size(),
@@ -95,6 +100,11 @@ void ForwardDynamicsOcp::residual(double t, const VectorX& x, double horizon, co
   terminal_g_.setZero();
   const KnotPoint xN{t + horizon, traj_.q[N_], traj_.v[N_], empty_, empty_, empty_};
   terminal_cost_.addGradient(xN, terminal_g_);
+  const double w_phi = terminalWeight(horizon, settings_.terminal_ramp);
+  if (w_phi != 1.0) {
+    terminal_g_.q *= w_phi;
+    terminal_g_.v *= w_phi;
+  }
   costates_.terminal(model_, traj_, terminal_g_.q, terminal_g_.v);
   if (penalty) {
     Qa.apply(a(N_ - 1), Qa_a_);
@@ -164,7 +174,7 @@ double ForwardDynamicsOcp::augmentedCost(double t, const VectorX& x, double hori
     J += Ji * dtau;
   }
   const KnotPoint xN{t + horizon, traj_.q[N_], traj_.v[N_], empty_, empty_, empty_};
-  return J + terminal_cost_.value(xN);
+  return J + terminalWeight(horizon, settings_.terminal_ramp) * terminal_cost_.value(xN);
 }
 
 void ForwardDynamicsOcp::predictState(const VectorX& x, const VectorX& U, double h,

@@ -26,6 +26,9 @@ InverseDynamicsOcp::InverseDynamicsOcp(const Model& model,
       constraints_(std::move(constraints)),
       N_(settings_.N) {
   if (N_ < 1) fail("InverseDynamicsOcp: the number of stages N must be at least 1, got ", N_);
+  if (!(settings_.terminal_ramp >= 0.0) || !std::isfinite(settings_.terminal_ramp)) {
+    fail("InverseDynamicsOcp: terminal_ramp must be finite and >= 0 (0: off), got ", settings_.terminal_ramp);
+  }
   const Baumgarte& b = settings_.baumgarte;
   if (!(b.k_v >= 0.0) || !(b.k_q >= 0.0) || !std::isfinite(b.k_v) || !std::isfinite(b.k_q)) {
     fail("InverseDynamicsOcp: Baumgarte gains must be finite and non-negative (k_v = ", b.k_v,
@@ -87,6 +90,8 @@ InverseDynamicsOcp::InverseDynamicsOcp(const Model& model,
     ws_.push_back(std::move(w));
   }
   if (ws_.size() > 1) pool_ = std::make_unique<ParallelFor>(static_cast<int>(ws_.size()));
+  disturbance_ = VectorX::Zero(nv);
+  torque_ = VectorX::Zero(nv);
 }
 
 InverseDynamicsOcp::Workspace::Workspace(const Model& model, int nc)
@@ -231,6 +236,7 @@ void InverseDynamicsOcp::evaluateStage(int i, double ti, const VectorX& U, Works
     }
     u_[i] = data_.tau;
   }
+  if (has_disturbance_) u_[i] -= disturbance_;  // u = ID - d: see setDisturbance
   const KnotPoint x{ti, traj_.q[i], traj_.v[i], a_[i], u_[i], f_[i]};
   w.cost.addGradient(x, g);
   int k = 0;
@@ -290,6 +296,11 @@ void InverseDynamicsOcp::residual(double t, const VectorX& x, double horizon, co
   terminal_g_.setZero();
   const KnotPoint xN{t + horizon, traj_.q[N_], traj_.v[N_], empty_, empty_, empty_};
   terminal_cost_.addGradient(xN, terminal_g_);
+  const double w_phi = terminalWeight(horizon, settings_.terminal_ramp);
+  if (w_phi != 1.0) {
+    terminal_g_.q *= w_phi;
+    terminal_g_.v *= w_phi;
+  }
   costates_.terminal(model_, traj_, terminal_g_.q, terminal_g_.v);
 
   F.resize(dimU());
@@ -332,6 +343,7 @@ double InverseDynamicsOcp::augmentedCost(double t, const VectorX& x, double hori
     } else {
       u_[i] = computeRneaWorld(model_, data_, traj_.q[i], traj_.v[i], a_[i]);
     }
+    if (has_disturbance_) u_[i] -= disturbance_;
     const KnotPoint xi{ti, traj_.q[i], traj_.v[i], a_[i], u_[i], f_[i]};
     double Ji = stage_cost_.value(xi);
     if (nc_ > 0) {
@@ -358,7 +370,7 @@ double InverseDynamicsOcp::augmentedCost(double t, const VectorX& x, double hori
     J += Ji * dtau;
   }
   const KnotPoint xN{t + horizon, traj_.q[N_], traj_.v[N_], empty_, empty_, empty_};
-  return J + terminal_cost_.value(xN);
+  return J + terminalWeight(horizon, settings_.terminal_ramp) * terminal_cost_.value(xN);
 }
 
 void InverseDynamicsOcp::predictState(const VectorX& x, const VectorX& U, double h,
@@ -380,8 +392,17 @@ const VectorX& InverseDynamicsOcp::torque(const Eigen::Ref<const VectorX>& q,
   Data& data_ = ws_[0]->data;
   a_[0] = U.segment(layout_.a, layout_.na);
   f_[0] = U.segment(layout_.f, layout_.nf);
-  if (nc_ > 0) return rnea(model_, data_, q, v, a_[0], forces_, f_[0]);
-  return rnea(model_, data_, q, v, a_[0]);
+  torque_ = nc_ > 0 ? rnea(model_, data_, q, v, a_[0], forces_, f_[0]) : rnea(model_, data_, q, v, a_[0]);
+  if (has_disturbance_) torque_ -= disturbance_;
+  return torque_;
+}
+
+void InverseDynamicsOcp::setDisturbance(const VectorX& d) {
+  if (d.size() != model_.nv || !d.allFinite()) {
+    fail("InverseDynamicsOcp::setDisturbance: need ", model_.nv, " finite entries, got ", d.size());
+  }
+  disturbance_ = d;
+  has_disturbance_ = !d.isZero(0.0);
 }
 
 const VectorX& InverseDynamicsOcp::appliedTorque(const VectorX& x, const VectorX& U) {

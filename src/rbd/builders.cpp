@@ -1,6 +1,8 @@
 #include "idmpc/rbd/builders.hpp"
 
 #include <cstdlib>
+#include <dlfcn.h>
+
 #include <fstream>
 #include <sstream>
 #include <vector>
@@ -50,6 +52,17 @@ bool isDirectory(const std::string& path) {
 std::string modelDirectory() {
   if (const char* env = std::getenv("IDMPC_MODEL_DIR"); env != nullptr && *env != '\0') {
     return env;
+  }
+  // An installed library finds the models beside it, wherever the prefix was moved:
+  // <prefix>/lib/libidmpc_rbd.so and <prefix>/share/idmpc/models.
+  Dl_info info;
+  if (dladdr(reinterpret_cast<void*>(&modelDirectory), &info) != 0 && info.dli_fname != nullptr) {
+    std::string lib = info.dli_fname;
+    const std::size_t slash = lib.find_last_of('/');
+    if (slash != std::string::npos) {
+      const std::string beside = lib.substr(0, slash) + "/../share/idmpc/models";
+      if (isDirectory(beside)) return beside;
+    }
   }
   const std::string source = IDMPC_SOURCE_MODEL_DIR;
   if (!source.empty() && isDirectory(source)) return source;

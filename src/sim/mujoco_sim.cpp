@@ -1,7 +1,10 @@
 #include "idmpc/sim/mujoco_sim.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <string>
+#include <utility>
 
 #include <mujoco/mujoco.h>
 
@@ -103,6 +106,7 @@ void MujocoSim::reset(const VectorX& q, const VectorX& v) {
     fail("MujocoSim::reset: need ", model_.nq, " + ", model_.nv, " finite entries");
   }
   mj_resetData(m_, d_);
+  failure_.clear();
   toMujoco(q, v);
   mj_forward(m_, d_);
   fromMujoco(q_, v_);
@@ -124,9 +128,80 @@ void MujocoSim::step(const VectorX& tau, double dt) {
     d_->qfrc_applied[j.mj_dof] = tau[j.idx_v];
   }
   const int n = std::max(1, static_cast<int>(std::round(dt / m_->opt.timestep)));
-  for (int k = 0; k < n; ++k) mj_step(m_, d_);
+  for (int k = 0; k < n && failure_.empty(); ++k) {
+    const double t = d_->time;  // MuJoCo's reset after a bad step zeroes the time
+    applyWrenches();
+    mj_step(m_, d_);
+    checkWarnings(t);
+  }
   fromMujoco(q_, v_);
 }
+
+void MujocoSim::applyWrenches() {
+  for (int k = 0; k < 6 * m_->nbody; ++k) d_->xfrc_applied[k] = 0.0;
+  for (const Window& w : wrenches_) {
+    if (d_->time < w.wrench.t_begin || d_->time >= w.wrench.t_end) continue;
+    for (int k = 0; k < 3; ++k) {
+      d_->xfrc_applied[6 * w.body + k] += w.wrench.force[k];
+      d_->xfrc_applied[6 * w.body + 3 + k] += w.wrench.torque[k];
+    }
+  }
+}
+
+void MujocoSim::checkWarnings(double t) {
+  // MuJoCo counts each warning in mjData::warning; the ones below mean it has reset or
+  // clamped the state, so nothing after them is the robot's motion.
+  const std::pair<int, const char*> fatal[] = {
+      {mjWARN_BADQACC, "MuJoCo: unstable simulation (bad acceleration), state reset by MuJoCo"},
+      {mjWARN_BADQVEL, "MuJoCo: unstable simulation (bad velocity)"},
+      {mjWARN_BADQPOS, "MuJoCo: unstable simulation (bad position)"},
+      {mjWARN_BADCTRL, "MuJoCo: bad control input"},
+  };
+  for (const auto& [id, what] : fatal) {
+    if (failure_.empty() && d_->warning[id].number > 0) {
+      failure_ = std::string(what) + " in the step from t = " + std::to_string(t) + " s";
+    }
+  }
+}
+
+int MujocoSim::bodyId(const std::string& body) const {
+  const int id = mj_name2id(m_, mjOBJ_BODY, body.c_str());
+  if (id < 0) fail("MujocoSim: no body named '", body, "'");
+  return id;
+}
+
+void MujocoSim::addExternalWrench(const ExternalWrench& wrench) {
+  const int id = bodyId(wrench.body);
+  if (!wrench.force.allFinite() || !wrench.torque.allFinite() || !std::isfinite(wrench.t_begin) ||
+      !std::isfinite(wrench.t_end) || wrench.t_end < wrench.t_begin) {
+    fail("MujocoSim::addExternalWrench on '", wrench.body,
+         "': the force, torque and times must be finite and t_end >= t_begin");
+  }
+  wrenches_.push_back({id, wrench});
+}
+
+void MujocoSim::clearExternalWrenches() { wrenches_.clear(); }
+
+void MujocoSim::scaleBodyMass(const std::string& body, double scale) {
+  const int id = bodyId(body);
+  if (!(scale > 0.0) || !std::isfinite(scale)) {
+    fail("MujocoSim::scaleBodyMass of '", body, "': the scale must be finite and > 0, got ", scale);
+  }
+  m_->body_mass[id] *= scale;
+  for (int k = 0; k < 3; ++k) m_->body_inertia[3 * id + k] *= scale;
+  // mj_setConst recomputes what MuJoCo derives from the masses (subtree masses, ...) at the
+  // model's reference pose, and leaves that pose in the data: keep the state around it.
+  const std::vector<double> qpos(d_->qpos, d_->qpos + m_->nq), qvel(d_->qvel, d_->qvel + m_->nv);
+  const double time = d_->time;
+  mj_setConst(m_, d_);
+  std::copy(qpos.begin(), qpos.end(), d_->qpos);
+  std::copy(qvel.begin(), qvel.end(), d_->qvel);
+  d_->time = time;
+  mj_forward(m_, d_);
+  fromMujoco(q_, v_);
+}
+
+double MujocoSim::bodyMass(const std::string& body) const { return m_->body_mass[bodyId(body)]; }
 
 void MujocoSim::state(VectorX& q, VectorX& v) const { fromMujoco(q, v); }
 double MujocoSim::time() const { return d_->time; }

@@ -203,6 +203,26 @@ TEST(Config, YamlSetsOptionsAndTheCommandLineWins) {
   EXPECT_NE(run.err.find("cannot read config 'missing.yaml'"), std::string::npos) << run.err;
 }
 
+
+// The twist's perturbation options reach the run and its summary.
+TEST(Config, TwistPerturbationOptionsAreRecorded) {
+  const fs::path cwd = freshDir("twistperturb");
+  const CliRun run = runIdmpc(cwd, {"twist", "--duration", "0.02", "--noise", "0.002,0.001,0.01",
+                                    "--noise-seed", "5", "--delay", "2", "--mass-scale", "1.1",
+                                    "--push", "25", "--push-time", "0.01", "--threads", "1",
+                                    "--no-plot", "--no-render", "--out", "p"});
+  if (run.err.find("needs MuJoCo") != std::string::npos) GTEST_SKIP() << "built without MuJoCo";
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const nlohmann::json p = summary(cwd / "p")["perturbations"];
+  EXPECT_DOUBLE_EQ(p["noise_angle_rad"].get<double>(), 0.002);
+  EXPECT_DOUBLE_EQ(p["noise_position_m"].get<double>(), 0.001);
+  EXPECT_DOUBLE_EQ(p["noise_velocity"].get<double>(), 0.01);
+  EXPECT_EQ(p["noise_seed"].get<int>(), 5);
+  EXPECT_EQ(p["delay_periods"].get<int>(), 2);
+  EXPECT_DOUBLE_EQ(p["mass_scale"].get<double>(), 1.1);
+  EXPECT_DOUBLE_EQ(p["push_force_n"].get<double>(), 25.0);
+}
+
 }  // namespace
 
 namespace {
@@ -232,6 +252,20 @@ TEST(BadOptions, EveryBadNumberIsRefusedBeforeTheRun) {
       {{"sweep", "--joints", "4", "--passive", "-1"}, "nP value"},
       {{"sweep", "--duration", "0"}, "duration"},
       {{"main", "--out", ""}, "must not be empty"},
+      {{"swingup", "--no-such-option", "1"}, "--no-such-option"},
+      {{"twist", "--noise", "0.001,0.001"}, "--noise must be three numbers"},
+      {{"twist", "--noise", "a,b,c"}, "--noise must be three numbers"},
+      {{"twist", "--noise", "1,2,3,4"}, "--noise must be three numbers"},
+      {{"twist", "--noise", "-1,0,0"}, "angle noise"},
+      {{"twist", "--noise", "0,0,nan"}, "velocity noise"},
+      {{"twist", "--delay", "-1"}, "measurement delay"},
+      {{"twist", "--mass-scale", "0"}, "mass scale"},
+      {{"twist", "--push", "inf"}, "push force"},
+      {{"twist", "--terminal-ramp", "-0.1"}, "terminal ramp"},
+      {{"swingup", "--N"}, "--N"},
+      {{"swingup", "--N", "10", "--N", "12"}, "--N"},
+      {{"swingup", "--out", "/dev/null"}, "/dev/null"},
+      {{"swingup", "--out", "/proc/idmpc"}, "/proc/idmpc"},
   };
   const fs::path cwd = freshDir("badoptions");
   for (const auto& [args, piece] : cases) {

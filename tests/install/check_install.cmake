@@ -29,3 +29,28 @@ if(NOT rc EQUAL 0)
   message(FATAL_ERROR "consumer run failed:\n${out}\n${err}")
 endif()
 message(STATUS "consumer: ${out}")
+
+# The installed program runs from its prefix, and still after the prefix is moved (relative
+# RPATH; models and plotting scripts found beside the binary), with no help from the
+# environment or the source tree's paths.
+set(moved ${BUILD_DIR}/install-check/moved)
+file(RENAME ${prefix} ${moved})
+execute_process(COMMAND ${CMAKE_COMMAND} -E env --unset=IDMPC_MODEL_DIR ${moved}/bin/idmpc info anymal
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+string(FIND "${out}" "model directory ${moved}/" found)
+if(NOT rc EQUAL 0 OR found EQUAL -1)
+  message(FATAL_ERROR "installed idmpc info anymal did not use the moved prefix's models (${rc}):\n${out}\n${err}")
+endif()
+foreach(args "swingup;--duration;0.005;--out;${BUILD_DIR}/install-check/run")
+  execute_process(COMMAND ${CMAKE_COMMAND} -E env --unset=IDMPC_MODEL_DIR --unset=IDMPC_TOOLS_DIR
+                  --unset=LD_LIBRARY_PATH ${moved}/bin/idmpc ${args}
+                  WORKING_DIRECTORY ${BUILD_DIR}/install-check
+                  RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "installed idmpc ${args} failed (${rc}):\n${out}\n${err}")
+  endif()
+endforeach()
+if(NOT EXISTS ${BUILD_DIR}/install-check/run/swingup.png)
+  message(FATAL_ERROR "installed idmpc swingup drew no swingup.png:\n${err}")
+endif()
+message(STATUS "installed idmpc ran from a moved prefix")

@@ -29,10 +29,13 @@ foreach(layer IN LISTS layers)
   endforeach()
 endforeach()
 
-# Tests and benchmarks see the libraries only, never apps/ (the program's own code).
+# Tests and benchmarks see the libraries only, never apps/ (the program's own code); the
+# program's own tests (tests/apps/, and the fuzz harness of its settings reader in
+# tests/fuzz/) are the exception.
 file(GLOB app_headers RELATIVE "${SOURCE_DIR}/apps" "${SOURCE_DIR}/apps/*.hpp")
 file(GLOB_RECURSE clients "${SOURCE_DIR}/tests/*.cpp" "${SOURCE_DIR}/tests/*.hpp"
      "${SOURCE_DIR}/bench/*.cpp" "${SOURCE_DIR}/bench/*.hpp")
+list(FILTER clients EXCLUDE REGEX "/tests/(apps|fuzz)/")
 foreach(f IN LISTS clients)
   foreach(h IN LISTS app_headers)
     file(STRINGS "${f}" hits REGEX "#[ \t]*include[ \t]*\"${h}\"")

@@ -222,6 +222,74 @@ TEST(NmpcController, DivergedSolverGivesSafeTorque) {
   EXPECT_EQ(*out.torque, safe);
 }
 
+// The torque bound: a plan whose torque exceeds the limit on one dof gives the safe torque and
+// TorqueLimit, the solver keeps running (not latched), and the same plan under a limit just
+// above it passes unchanged. The bound is checked against the torque eq. (33) computes, so the
+// test first takes that torque from an unbounded controller.
+TEST(NmpcController, TorqueBeyondTheLimitGivesSafeTorqueAndStatus) {
+  OcpCase c = makeOcpCase("arm");
+  InverseDynamicsOcpSettings s;
+  s.N = 10;
+  InverseDynamicsOcp ocp(*c.model, c.stage, c.terminal, s);
+  NmpcSettings ns;
+  ns.solver.kmax = 5;
+  const VectorX q0 = VectorX::Constant(4, 0.3), v0 = VectorX::Constant(4, 0.2);
+  NmpcController free_controller(ocp, 4, 4, ns);
+  ASSERT_EQ(free_controller.initialize(0.5, q0, v0, VectorX::Zero(ocp.dimU())), SolverStatus::Ok);
+  ControlOutput out = free_controller.update(0.5, q0, v0);
+  ASSERT_EQ(out.status, ControlStatus::Ok);
+  const VectorX tau = *out.torque;
+  int k_max = 0;
+  tau.cwiseAbs().maxCoeff(&k_max);
+  ASSERT_GT(std::abs(tau[k_max]), 1e-6);
+
+  for (const double factor : {0.5, 1.001}) {
+    NmpcSettings bounded = ns;
+    bounded.torque_limit = VectorX::Constant(4, std::numeric_limits<double>::infinity());
+    bounded.torque_limit[k_max] = factor * std::abs(tau[k_max]);
+    NmpcController controller(ocp, 4, 4, bounded);
+    VectorX safe = VectorX::Zero(4);
+    safe[k_max] = 0.25 * std::abs(tau[k_max]);
+    controller.setSafeTorque(safe);
+    ASSERT_EQ(controller.initialize(0.5, q0, v0, VectorX::Zero(ocp.dimU())), SolverStatus::Ok);
+    out = controller.update(0.5, q0, v0);
+    if (factor < 1.0) {
+      EXPECT_EQ(out.status, ControlStatus::TorqueLimit);
+      EXPECT_EQ(*out.torque, safe);
+      EXPECT_FALSE(controller.failed());
+      // Not latched: the next update solves again (and is still past the bound here).
+      out = controller.update(0.501, q0, v0);
+      EXPECT_EQ(out.solver_status, SolverStatus::Ok);
+    } else {
+      EXPECT_EQ(out.status, ControlStatus::Ok);
+      EXPECT_LT((*out.torque - tau).norm(), 1e-12);
+    }
+  }
+  // A bound that cannot hold is refused, and so is a safe torque beyond it.
+  NmpcSettings bad = ns;
+  bad.torque_limit = VectorX::Constant(4, 1.0);
+  bad.torque_limit[2] = 0.0;
+  EXPECT_THROW(NmpcController(ocp, 4, 4, bad), Error);
+  bad.torque_limit = VectorX::Constant(3, 1.0);
+  EXPECT_THROW(NmpcController(ocp, 4, 4, bad), Error);
+  bad.torque_limit = VectorX::Constant(4, 1.0);
+  NmpcController bounded(ocp, 4, 4, bad);
+  EXPECT_THROW(bounded.setSafeTorque(VectorX::Constant(4, 2.0)), Error);
+}
+
+// With a Model, the controller takes the model's effort limits as its bound.
+TEST(NmpcController, ModelEffortLimitsAreTheDefaultBound) {
+  OcpCase c = makeOcpCase("arm");
+  Model model = *c.model;
+  model.setLimits(model.joint_names[2], -1.0, 1.0, 10.0, 7.5);
+  InverseDynamicsOcpSettings s;
+  s.N = 10;
+  InverseDynamicsOcp ocp(*c.model, c.stage, c.terminal, s);
+  const NmpcController controller(ocp, model, NmpcSettings{});
+  EXPECT_EQ(controller.torqueLimit()[model.joints[2].idx_v], 7.5);
+  EXPECT_EQ(controller.torqueLimit()[model.joints[1].idx_v], std::numeric_limits<double>::infinity());
+}
+
 // A diverged update leaves the last good solution in place (and Udot zero), as the solver
 // header says: the next update after reset() starts from it.
 TEST(NmpcController, DivergedSolverKeepsTheLastGoodSolution) {

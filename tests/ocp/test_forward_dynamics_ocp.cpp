@@ -97,6 +97,34 @@ INSTANTIATE_TEST_SUITE_P(
              (info.param.mode == DerivativeMode::VectorJacobian ? "_vjp" : "_matrix");
     });
 
+// The terminal ramp in the FD formulation: cost and rows weighted alike below the ramp.
+TEST(ForwardDynamicsOcp, TerminalRampWeighsCostAndRowsAlike) {
+  OcpCase c = makeOcpCase("arm", true);
+  const Model& model = *c.model;
+  ForwardDynamicsOcpSettings s;
+  s.N = 5;
+  ForwardDynamicsOcp plain(model, c.stage, c.terminal, s, c.constraints);
+  s.terminal_ramp = 1.5;
+  ForwardDynamicsOcp ramped(model, c.stage, c.terminal, s, c.constraints);
+  std::mt19937 rng(53);
+  const State st = randomState(model, rng, 0.5);
+  VectorX x(ramped.dimX());
+  x << st.q, st.v;
+  const VectorX U = randomVector(ramped.dimU(), rng, 2.0);
+  const double t = 0.3, T = 0.6, dtau = T / s.N, eps = 1e-6;
+  VectorX F, F_plain;
+  ramped.residual(t, x, T, U, F);
+  plain.residual(t, x, T, U, F_plain);
+  EXPECT_GT((F - F_plain).norm(), 1e-6 * F_plain.norm());
+  for (int k = 0; k < ramped.dimU(); ++k) {
+    VectorX Up = U, Um = U;
+    Up[k] += eps;
+    Um[k] -= eps;
+    const double fd = (ramped.augmentedCost(t, x, T, Up) - ramped.augmentedCost(t, x, T, Um)) / (2 * eps);
+    ASSERT_LT(std::abs(fd - dtau * F[k]), 1e-6 * std::max(1.0, std::abs(fd))) << "row " << k;
+  }
+}
+
 TEST(ForwardDynamicsOcp, BadInputsAreErrors) {
   OcpCase c = makeOcpCase("arm", true);
   const Model& model = *c.model;

@@ -86,6 +86,82 @@ INSTANTIATE_TEST_SUITE_P(
              (info.param.mode == DerivativeMode::VectorJacobian ? "_vjp" : "_matrix");
     });
 
+// The terminal ramp (docs/optimality_conditions.md): with T below the ramp the terminal cost
+// is weighted by T / ramp in the cost and in the rows alike (the gradient test holds), and
+// the rows differ from the unramped problem's; at T above the ramp nothing changes.
+TEST(InverseDynamicsOcp, TerminalRampWeighsCostAndRowsAlike) {
+  for (const char* name : {"arm", "anymal"}) {
+    OcpCase c = makeOcpCase(name);
+    const Model& model = *c.model;
+    InverseDynamicsOcpSettings s;
+    s.N = 5;
+    s.contacts = c.contacts;
+    s.baumgarte = {20.0, 400.0};
+    InverseDynamicsOcp plain(model, c.stage, c.terminal, s, c.constraints);
+    s.terminal_ramp = 1.5;
+    InverseDynamicsOcp ramped(model, c.stage, c.terminal, s, c.constraints);
+    std::mt19937 rng(43);
+    const State st = randomState(model, rng, 0.5);
+    VectorX x(ramped.dimX());
+    x << (std::string(name) == "anymal" ? anymalStanding(model) : st.q), st.v;
+    VectorX U = randomVector(ramped.dimU(), rng);
+    const double t = 0.2, T = 0.6, dtau = T / s.N, eps = 1e-6;
+    VectorX F, F_plain;
+    ramped.residual(t, x, T, U, F);
+    plain.residual(t, x, T, U, F_plain);
+    EXPECT_GT((F - F_plain).norm(), 1e-6 * F_plain.norm()) << name;
+    for (int k = 0; k < ramped.dimU(); k += 7) {
+      VectorX Up = U, Um = U;
+      Up[k] += eps;
+      Um[k] -= eps;
+      const double fd = (ramped.augmentedCost(t, x, T, Up) - ramped.augmentedCost(t, x, T, Um)) / (2 * eps);
+      ASSERT_LT(std::abs(fd - dtau * F[k]), 1e-6 * std::max(1.0, std::abs(fd))) << name << " row " << k;
+    }
+    ramped.residual(t, x, 2.0, U, F);
+    plain.residual(t, x, 2.0, U, F_plain);
+    EXPECT_EQ(F, F_plain) << name;
+  }
+  InverseDynamicsOcpSettings bad;
+  bad.terminal_ramp = -1.0;
+  OcpCase c = makeOcpCase("arm");
+  EXPECT_THROW(InverseDynamicsOcp(*c.model, c.stage, c.terminal, bad), Error);
+}
+
+// A known disturbance d: the torques become ID - d everywhere (eq. (33) and the rows), and
+// the rows stay the gradient of the augmented cost.
+TEST(InverseDynamicsOcp, DisturbanceShiftsEveryTorqueAndKeepsTheGradientTest) {
+  OcpCase c = makeOcpCase("anymal");
+  const Model& model = *c.model;
+  InverseDynamicsOcpSettings s;
+  s.N = 4;
+  s.contacts = c.contacts;
+  InverseDynamicsOcp ocp(model, c.stage, c.terminal, s, c.constraints);
+  std::mt19937 rng(47);
+  VectorX x(ocp.dimX());
+  x << anymalStanding(model), randomVector(model.nv, rng, 0.1);
+  VectorX U = randomVector(ocp.dimU(), rng);
+  const VectorX d = randomVector(model.nv, rng, 20.0);
+  const VectorX tau0 = ocp.appliedTorque(x, U);
+  VectorX F0;
+  ocp.residual(0.1, x, 0.4, U, F0);
+  ocp.setDisturbance(d);
+  VectorX expected = tau0 - d;
+  for (int k : model.passive_dofs) expected[k] = 0.0;
+  EXPECT_LT((ocp.appliedTorque(x, U) - expected).norm(), 1e-12 * expected.norm());
+  VectorX F;
+  ocp.residual(0.1, x, 0.4, U, F);
+  EXPECT_GT((F - F0).norm(), 1e-3);
+  const double dtau = 0.4 / s.N, eps = 1e-6;
+  for (int k = 0; k < ocp.dimU(); k += 5) {
+    VectorX Up = U, Um = U;
+    Up[k] += eps;
+    Um[k] -= eps;
+    const double fd = (ocp.augmentedCost(0.1, x, 0.4, Up) - ocp.augmentedCost(0.1, x, 0.4, Um)) / (2 * eps);
+    ASSERT_LT(std::abs(fd - dtau * F[k]), 1e-6 * std::max(1.0, std::abs(fd))) << "row " << k;
+  }
+  EXPECT_THROW(ocp.setDisturbance(VectorX::Zero(3)), Error);
+}
+
 TEST(InverseDynamicsOcp, VjpAndMatrixPathsAgree) {
   for (const char* name : {"arm", "anymal", "odd"}) {
     OcpCase c = makeOcpCase(name);

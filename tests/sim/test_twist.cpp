@@ -12,6 +12,10 @@
 #include "idmpc/sim/mujoco_sim.hpp"
 #include "support/random_state.hpp"
 
+#include <mujoco/mujoco.h>
+
+#include "idmpc/error.hpp"
+
 namespace idmpc::test {
 namespace {
 
@@ -44,6 +48,55 @@ TEST(MujocoSim, StateMapRoundTripsAndAgreesOnKinematics) {
   sim.fromMujoco(q2, v2);
   EXPECT_LT((q - q2).norm(), 1e-14);
   EXPECT_LT((v - v2).norm(), 1e-14);
+}
+
+// The centre-of-mass velocity of the whole robot, from MuJoCo (body 1 is the base; its
+// subtree is every moving body).
+Vec3 comVelocity(MujocoSim& sim) {
+  sim.forward();  // after mj_step, MuJoCo's derived velocities are still the previous step's
+  mj_subtreeVel(sim.mjModel(), sim.mjData());
+  return Vec3(sim.mjData()->subtree_linvel[3], sim.mjData()->subtree_linvel[4],
+              sim.mjData()->subtree_linvel[5]);
+}
+
+// In the air (no contact), a push changes the robot's momentum by force x duration, only
+// inside its window; a heavier base adds exactly its mass; MuJoCo's instability warning is
+// reported as the plant's failure instead of a silent reset.
+TEST(MujocoSim, PushMassScaleAndInstabilityAreWhatTheySay) {
+  const Model model = loadModel("anymal");
+  const std::string xml = modelDirectory() + "/anymal/anymal.xml";
+  MujocoSim sim(model, xml, 5e-4);
+  VectorX q = neutralConfiguration(model);
+  q[2] = 50.0;  // far above the floor
+  const VectorX v = VectorX::Zero(model.nv), tau = VectorX::Zero(model.nv);
+  sim.reset(q, v);
+  const double mass = mj_getTotalmass(sim.mjModel());
+  const Vec3 force(3.0, -30.0, 5.0);
+  sim.addExternalWrench({"base", force, Vec3::Zero(), 0.05, 0.15});
+  sim.step(tau, 0.05);
+  EXPECT_LT(std::abs(comVelocity(sim).y()), 1e-9);  // not yet
+  sim.step(tau, 0.2);
+  const Vec3 dv = comVelocity(sim) - Vec3(0.0, 0.0, model.gravity.z() * 0.25);
+  EXPECT_LT((mass * dv - 0.1 * force).norm(), 2e-3 * force.norm()) << dv.transpose();
+  EXPECT_TRUE(sim.failure().empty());
+  EXPECT_THROW(sim.addExternalWrench({"no_such_body", force, Vec3::Zero(), 0.0, 1.0}), Error);
+  EXPECT_THROW(sim.addExternalWrench({"base", force, Vec3::Zero(), 1.0, 0.5}), Error);
+
+  const double base = sim.bodyMass("base");
+  const VectorX q_before = sim.q(), v_before = sim.v();
+  sim.scaleBodyMass("base", 1.2);
+  EXPECT_NEAR(mj_getTotalmass(sim.mjModel()) - mass, 0.2 * base, 1e-12);
+  EXPECT_EQ(sim.q(), q_before);  // the state is kept (MuJoCo's mj_setConst resets it)
+  EXPECT_EQ(sim.v(), v_before);
+  EXPECT_THROW(sim.scaleBodyMass("base", 0.0), Error);
+
+  // A torque MuJoCo cannot integrate: its bad-acceleration warning resets the state; the
+  // plant says so.
+  sim.reset(q, v);
+  sim.step(VectorX::Constant(model.nv, 1e300), 0.01);
+  EXPECT_NE(sim.failure().find("unstable"), std::string::npos) << sim.failure();
+  sim.reset(q, v);
+  EXPECT_TRUE(sim.failure().empty());
 }
 
 TEST(Twist, ShortTwistStaysUpAndFollowsTheYaw) {
@@ -96,6 +149,62 @@ TEST(Twist, ShortTwistStaysUpAndFollowsTheYaw) {
   RecordProperty("yaw_rms_error_rad", std::to_string(rms_error));
   RecordProperty("correlation", std::to_string(correlation));
   RecordProperty("mean_update_ms", std::to_string(r.mean_update_ms));
+}
+
+// Perturbations the controller's model does not know (docs/experiments.md, "Perturbed
+// twists"). Each run uses one thread so that ctest can run two of them at once.
+
+// Measurement noise of 1 mrad / 1 mm / 0.01 from t = 0: survived with the terminal ramp; the
+// same noise without it diverges in the first control periods (the short-horizon problems
+// act as a velocity feedback too stiff for 400 Hz), and the torque bound then holds the
+// controller's output to the safe torque instead of the plan's.
+TEST(TwistPerturbed, NoiseFromTheStartIsSurvivedThanksToTheTerminalRamp) {
+  experiments::TwistSettings s;
+  s.threads = 1;
+  s.duration = 1.0;
+  s.measurement.sigma_angle = 1e-3;
+  s.measurement.sigma_position = 1e-3;
+  s.measurement.sigma_velocity = 1e-2;
+  s.measurement.seed = 3;
+  const experiments::TwistSummary r = experiments::runTwist(s, nullptr, nullptr);
+  EXPECT_TRUE(r.success) << r.status << ", height " << r.min_base_height_m << " .. "
+                         << r.max_base_height_m << ", slip " << r.max_foot_slip_m;
+  EXPECT_EQ(r.torque_limit_periods, 0);
+  EXPECT_LE(r.max_torque_nm, 80.0);
+
+  s.terminal_ramp = 0.0;
+  s.duration = 0.1;
+  const experiments::TwistSummary without = experiments::runTwist(s, nullptr, nullptr);
+  EXPECT_GT(without.failures, 0) << "the ramp is not what keeps the loop stable";
+  EXPECT_LE(without.max_torque_nm, 80.0);  // bounded even while it fails
+}
+
+// A base 20 % heavier than the model: the integral action on the base height (an estimated
+// extra weight the problem is told of) brings the height error over the last second under
+// 3 cm (without it the base is 5 cm low at 4 s and still sinking).
+TEST(TwistPerturbed, HeavierBaseSettlesWithin3cmOfTheReference) {
+  experiments::TwistSettings s;
+  s.threads = 1;
+  s.duration = 4.0;
+  s.mass_scale = 1.2;
+  s.height_tol = 1.0;  // the transient sag is not the point here
+  const experiments::TwistSummary r = experiments::runTwist(s, nullptr, nullptr);
+  EXPECT_EQ(r.failures, 0) << r.status;
+  EXPECT_LT(r.steady_height_error_m, 0.03) << "final height " << r.final_base_height_m;
+  EXPECT_LT(r.max_foot_slip_m, s.slip_tol);
+}
+
+// A 30 N lateral push for 0.1 s, measured through a delay of four control periods.
+TEST(TwistPerturbed, PushUnderFourPeriodsOfDelayIsSurvived) {
+  experiments::TwistSettings s;
+  s.threads = 1;
+  s.duration = 1.5;
+  s.push_force = 30.0;
+  s.push_time = 0.5;
+  s.measurement.delay_periods = 4;
+  const experiments::TwistSummary r = experiments::runTwist(s, nullptr, nullptr);
+  EXPECT_TRUE(r.success) << r.status << ", height " << r.min_base_height_m << " .. "
+                         << r.max_base_height_m << ", slip " << r.max_foot_slip_m;
 }
 
 }  // namespace

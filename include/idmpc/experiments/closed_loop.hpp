@@ -40,8 +40,9 @@ struct LoopStats {
   double first_failure_t = -1.0;     ///< the time of the first, or -1
   std::vector<double> update_ms;     ///< of the periods that succeeded
   double residual_sum = 0.0;         ///< over the periods that succeeded
+  std::string plant_failure;         ///< the plant's failure() that stopped the loop, if any
   double meanResidual() const { return update_ms.empty() ? 0.0 : residual_sum / update_ms.size(); }
-  /// "ok" or "failure at t = ..." (for summaries).
+  /// "ok", "failure at t = ..." or "plant failure: ..." (for summaries).
   std::string status() const;
 };
 
@@ -67,6 +68,13 @@ LoopStats runClosedLoop(Plant& plant, double t0, double dt, int periods, Control
       stats.residual_sum += sample.residual_norm;
     }
     plant.step(*sample.torque, dt);
+    if (!plant.failure().empty()) {
+      // The plant's state is no longer the robot's motion: stop before observing it, and
+      // say why.
+      stats.plant_failure = plant.failure();
+      if (stats.failures++ == 0) stats.first_failure_t = t;
+      break;
+    }
     if (!observe(LoopPeriod{k, t, q, v, sample}, static_cast<const Plant&>(plant))) break;
   }
   return stats;

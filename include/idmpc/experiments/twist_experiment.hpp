@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "idmpc/ocp/inverse_dynamics_ocp.hpp"
+#include "idmpc/sim/measurement.hpp"
 #include "idmpc/solvers/cgmres_solver.hpp"
 #include "idmpc/spatial/fwd.hpp"
 
@@ -31,10 +32,29 @@ struct TwistSettings {
   // correct only about a tenth of a yaw error: yaw RMS 0.028 rad); 10 tracks it (README);
   // 40 loses the solution at the start, where the horizon is still short.
   double terminal_weight = 10.0;
+  /// The terminal cost grows with the horizon up to this length (InverseDynamicsOcpSettings::
+  /// terminal_ramp): without it, the first control periods (T(t) of eq. (37) near 0) act as
+  /// a velocity feedback too stiff for 400 Hz, and measurement noise makes the loop diverge.
+  double terminal_ramp = 0.02;
   int threads = 2;  // stage evaluations in parallel (0: hardware threads)
   bool derivatives_vjp = true;
   // Success: base height within this of base_height, feet slip less than this.
   double height_tol = 0.05, slip_tol = 0.02;
+
+  // Perturbations the controller's model does not know (docs/experiments.md, "Perturbed
+  // twists"), all off by default.
+  MeasurementSettings measurement;  ///< sensor noise and delay (the control periods' states)
+  double mass_scale = 1.0;          ///< the plant's base mass and inertia times this
+  double push_force = 0.0;          ///< N, a lateral (world y) push on the base ...
+  double push_time = 3.0, push_duration = 0.1;  ///< ... from push_time for push_duration s
+  /// Integral action on the base height: the problem is told of a vertical force on the base
+  /// (InverseDynamicsOcp::setDisturbance) of height_integral_gain * integral of (base_height -
+  /// measured height) dt [N / (m s)], at most height_integral_limit [N] either way; 0 turns
+  /// it off. It stands for the weight the model lacks (docs/experiments.md).
+  double height_integral_gain = 1000.0, height_integral_limit = 150.0;
+  /// Safe torque at the standing configuration (gravity and a quarter of the weight on each
+  /// foot) instead of zero, and ANYmal's effort limits as the torque bound.
+  bool bound_torque = true;
 };
 
 struct TwistRow {
@@ -57,6 +77,10 @@ struct TwistSummary {
   double min_base_height_m = 0.0, max_base_height_m = 0.0;
   double mean_update_ms = 0.0, median_update_ms = 0.0, p99_update_ms = 0.0, max_update_ms = 0.0;
   double mean_residual_norm = 0.0, mean_contact_error_m = 0.0;
+  double final_base_height_m = 0.0;       ///< at the end of the run
+  double steady_height_error_m = 0.0;     ///< mean |height - base_height| over the last second
+  double max_torque_nm = 0.0;             ///< largest |tau| applied to an actuated joint
+  int torque_limit_periods = 0;           ///< periods whose plan exceeded the torque bound
   int updates = 0, failures = 0;
   std::string status = "ok";
   std::string initialization;  ///< the Newton-GMRES initialisation's status (solverStatusName)

@@ -1,12 +1,14 @@
 #pragma once
 
 // The NMPC controller: measured (q, v) at time t in, one C/GMRES update, torque out. It never
-// throws inside the control loop and never outputs NaN: on a non-finite measurement or a
-// lost solution it returns a status and the safe torque.
+// throws inside the control loop, never outputs NaN and never a torque beyond its bound: on a
+// non-finite measurement, a lost solution or a planned torque past the bound it returns a
+// status and the safe torque.
 
 #include <chrono>
 
 #include "idmpc/ocp/ocp_problem.hpp"
+#include "idmpc/rbd/model.hpp"
 #include "idmpc/solvers/cgmres_solver.hpp"
 
 namespace idmpc {
@@ -16,6 +18,7 @@ enum class ControlStatus {
   NotInitialized,      // initialize() was not called: safe torque
   NonFiniteInput,      // q, v or t not finite (or wrong size): safe torque, solution kept
   SolverFailure,       // the solver lost the solution (non-finite or diverged): safe torque
+  TorqueLimit,         // the planned torque exceeds the bound on some dof: safe torque
 };
 
 const char* controlStatusName(ControlStatus s);
@@ -36,12 +39,18 @@ struct NmpcSettings {
   /// After a solver failure, keep outputting the safe torque until reset (true), or try to
   /// continue from the last finite solution (false).
   bool latch_failure = true;
+  /// |tau_k| <= torque_limit_k for every dof (nv entries, +inf for none); past it the
+  /// controller outputs the safe torque with status TorqueLimit and keeps solving (the plan
+  /// may come back). Empty: the model's effort limits with the Model constructor, else none.
+  VectorX torque_limit;
 };
 
 class NmpcController {
  public:
   /// nq, nv: the model's sizes (x = [q; v]). The safe torque defaults to zero.
   NmpcController(OcpProblem& ocp, int nq, int nv, NmpcSettings settings);
+  /// The same for `model`, bounding the torque by its effort limits unless settings gives one.
+  NmpcController(OcpProblem& ocp, const Model& model, NmpcSettings settings);
 
   /// Newton-GMRES initialisation at t0 from the guess U0 (see CGmresSolver::initialize).
   SolverStatus initialize(double t0, const VectorX& q0, const VectorX& v0, const VectorX& U0);
@@ -50,6 +59,7 @@ class NmpcController {
 
   void setSafeTorque(const VectorX& tau);
   const VectorX& safeTorque() const { return safe_torque_; }
+  const VectorX& torqueLimit() const { return settings_.torque_limit; }
   const CGmresSolver& solver() const { return solver_; }
   CGmresSolver& solver() { return solver_; }
   bool failed() const { return failed_; }

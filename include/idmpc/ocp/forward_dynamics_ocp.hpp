@@ -26,6 +26,9 @@ struct ForwardDynamicsOcpSettings {
   int N = 20;
   Weight acceleration_weight;  // Q_a of eq. (40), nv (empty: no penalty)
   DerivativeMode derivatives = DerivativeMode::VectorJacobian;
+  /// The terminal cost is weighted by min(1, T / terminal_ramp) for a horizon T (0: always
+  /// 1, the paper's problem); see terminalWeight in ocp/horizon.hpp.
+  double terminal_ramp = 0.0;
 };
 
 class ForwardDynamicsOcp : public OcpProblem {

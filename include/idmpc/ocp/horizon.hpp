@@ -40,6 +40,16 @@ void rollout(const Model& model, const VectorX& x, double dtau, Acceleration&& a
   }
 }
 
+/// The weight of the terminal cost for the horizon T: min(1, T / ramp), or 1 when ramp is 0.
+/// As T -> 0 a full terminal cost turns the problem's optimum into a feedback of gain about
+/// w_phi / w_a on the velocity error (w_phi the terminal velocity weight, w_a the acceleration
+/// weight: the only way to meet phi in a vanishing time), far above what a controller sampled
+/// at dt can apply stably (about 2 / dt); the ramp bounds it by sqrt(w_phi / (w_a ramp)) / 2.
+/// docs/optimality_conditions.md, "Terminal cost at short horizons".
+inline double terminalWeight(double horizon, double ramp) {
+  return ramp > 0.0 && horizon < ramp ? horizon / ramp : 1.0;
+}
+
 /// The tangent maps of interval i, from q_i and q_{i+1} (after the rollout).
 inline void computeIntervalMaps(const Model& model, int i, StateTrajectory& traj) {
   computeDifferenceTangentMaps(model, traj.q[i], traj.q[i + 1], traj.maps[i]);

@@ -51,6 +51,9 @@ struct InverseDynamicsOcpSettings {
   std::vector<Contact> contacts;
   Baumgarte baumgarte;
   DerivativeMode derivatives = DerivativeMode::VectorJacobian;
+  /// The terminal cost is weighted by min(1, T / terminal_ramp) for a horizon T (0: always
+  /// 1, the paper's problem); see terminalWeight in ocp/horizon.hpp.
+  double terminal_ramp = 0.0;
   /// Threads for the stage evaluations of one residual (0: all hardware threads). Stages are
   /// independent once the rollout is done; cost terms are cloned per thread, and user
   /// constraints must then be safe to call concurrently.
@@ -78,6 +81,14 @@ class InverseDynamicsOcp : public OcpProblem {
   const InverseDynamicsOcpSettings& settings() const { return settings_; }
   /// The number of threads the stage evaluations use.
   int threads() const { return pool_ ? pool_->threads() : 1; }
+
+  /// A known generalized force d (nv) acting on the robot besides the torques and the contact
+  /// forces, for example an estimate of an unmodelled weight: the dynamics become
+  /// M a + h = S^T u + J^T f + d, so every stage's torque is u = ID(q, v, a, f) - d, in the
+  /// passive rows (21), the costs and eq. (33). Zero by default. Throws idmpc::Error for a
+  /// wrong size or a non-finite entry.
+  void setDisturbance(const VectorX& d);
+  const VectorX& disturbance() const { return disturbance_; }
 
   void residual(double t, const VectorX& x, double horizon, const VectorX& U,
                 VectorX& F) override;
@@ -152,6 +163,8 @@ class InverseDynamicsOcp : public OcpProblem {
   std::vector<std::unique_ptr<Workspace>> ws_;
   bool local_vjp_ = false;
   std::unique_ptr<ParallelFor> pool_;
+  VectorX disturbance_, torque_;
+  bool has_disturbance_ = false;
 
   // Per knot.
   StateTrajectory traj_;  // q_i, v_i and the intervals' tangent maps

@@ -8,6 +8,11 @@
 // Torques on the actuated joints are applied as generalized forces (qfrc_applied), held
 // constant over each control period (zero-order hold), with simulation steps of the MJCF's
 // timestep or less.
+//
+// Perturbations the controller's model does not know: external wrenches on a body for a time
+// window (a push), and body mass changes (a payload). MuJoCo's instability warnings (it resets
+// the state itself when accelerations blow up) are caught after every step: failure() says
+// which, and the state is no longer trusted.
 
 #include <string>
 #include <vector>
@@ -19,6 +24,15 @@ struct mjModel_;
 struct mjData_;
 
 namespace idmpc {
+
+/// A wrench on a body, in world axes at the body's centre of mass, from t_begin (inclusive)
+/// to t_end (exclusive) of simulated time.
+struct ExternalWrench {
+  std::string body;
+  Vec3 force = Vec3::Zero();   ///< N
+  Vec3 torque = Vec3::Zero();  ///< N m
+  double t_begin = 0.0, t_end = 0.0;
+};
 
 class MujocoSim final : public Plant {
  public:
@@ -45,6 +59,17 @@ class MujocoSim final : public Plant {
   void toMujoco(const VectorX& q, const VectorX& v);
   void fromMujoco(VectorX& q, VectorX& v) const;
 
+  /// Adds a wrench window (see ExternalWrench). Throws idmpc::Error for an unknown body, a
+  /// non-finite entry or t_end < t_begin.
+  void addExternalWrench(const ExternalWrench& wrench);
+  void clearExternalWrenches();
+  /// Multiplies the mass and rotational inertia of a MuJoCo body by scale > 0 (the centre of
+  /// mass stays), e.g. 1.2 for a base 20 % heavier than the controller's model.
+  void scaleBodyMass(const std::string& body, double scale);
+  double bodyMass(const std::string& body) const;
+  /// Empty, or MuJoCo's warning that made the simulation untrustworthy (the first one).
+  const std::string& failure() const override { return failure_; }
+
   /// World position of a MuJoCo site or body by name.
   Vec3 position(const std::string& name) const;
   /// Recomputes positions after a reset (mj_forward).
@@ -61,12 +86,21 @@ class MujocoSim final : public Plant {
     bool free, passive;
   };
   void mapJoints(const std::string& mjcf_path);
+  int bodyId(const std::string& body) const;
+  void applyWrenches();
+  void checkWarnings(double t);
+  struct Window {
+    int body;
+    ExternalWrench wrench;
+  };
 
   const Model& model_;
   mjModel_* m_ = nullptr;
   mjData_* d_ = nullptr;
   std::vector<JointMap> map_;
   VectorX q_, v_;
+  std::vector<Window> wrenches_;
+  std::string failure_;
 };
 
 }  // namespace idmpc

@@ -5,6 +5,8 @@
 // passive-joint semantics: the entries of tau on passive dofs (and on a free-flyer's six) are
 // ignored, since no actuator can apply them.
 
+#include <string>
+
 #include "idmpc/spatial/fwd.hpp"
 
 namespace idmpc {
@@ -22,6 +24,12 @@ class Plant {
   virtual const VectorX& q() const = 0;
   virtual const VectorX& v() const = 0;
   virtual double time() const = 0;
+  /// Empty while the simulation is trustworthy; otherwise what went wrong (for example
+  /// MuJoCo's own instability warnings), and the state must not be used as a result.
+  virtual const std::string& failure() const { return no_failure_; }
+
+ private:
+  std::string no_failure_;
 };
 
 }  // namespace idmpc

@@ -1,12 +1,20 @@
 #pragma once
 
 // A fixed team of worker threads for short, regular parallel loops (the stage evaluations of
-// one residual, some 10-100 us each): the caller takes part, the workers spin briefly on an
-// atomic generation counter and then yield, so starting a loop costs about a microsecond.
-// Thread w takes the contiguous block of items [w n / threads, (w + 1) n / threads) (thread 0
-// is the caller): neighbouring items, whose outputs often share cache lines, stay on one core.
+// one residual, some 10-100 us each).
+//
+// Items are claimed one at a time from a shared counter by the caller and by the workers, so
+// the caller never waits for a worker that has not started: on a loaded machine, where a
+// worker may not be scheduled for milliseconds, the caller simply runs the items itself and
+// the loop costs what one thread costs (plus at most the one item a preempted worker holds).
+// Idle workers spin briefly (a loop started within that time costs about a microsecond to
+// hand out), then sleep on a condition variable, so they take no CPU from other processes.
+// docs/layers.md, "Threads".
 
 #include <atomic>
+#include <condition_variable>
+#include <cstdint>
+#include <mutex>
 #include <thread>
 #include <vector>
 
@@ -19,8 +27,12 @@ class ParallelFor {
     for (int w = 1; w < threads_; ++w) workers_.emplace_back([this, w] { workerLoop(w); });
   }
   ~ParallelFor() {
-    stop_.store(true, std::memory_order_release);
-    generation_.fetch_add(1, std::memory_order_acq_rel);
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      stop_ = true;
+      generation_.fetch_add(1, std::memory_order_acq_rel);
+    }
+    wake_.notify_all();
     for (std::thread& t : workers_) t.join();
   }
   ParallelFor(const ParallelFor&) = delete;
@@ -28,9 +40,10 @@ class ParallelFor {
 
   int threads() const { return threads_; }
 
-  /// Calls fn(item, thread) for item = 0 .. n-1 and returns when all are done. fn must not
-  /// throw. fn is called through a plain function pointer (no std::function, so no heap
-  /// allocation however much it captures).
+  /// Calls fn(item, thread) for item = 0 .. n-1 and returns when all are done; `thread`
+  /// (0 .. threads-1, 0 the caller) names the thread so that fn can use per-thread scratch.
+  /// fn must not throw. It is called through a plain function pointer (no std::function, so
+  /// no heap allocation however much it captures). Not reentrant: one run at a time.
   template <typename Fn>
   void run(int n, const Fn& fn) {
     if (threads_ == 1 || n <= 1) {
@@ -39,13 +52,21 @@ class ParallelFor {
     }
     fn_ = &fn;
     call_ = [](const void* f, int item, int thread) { (*static_cast<const Fn*>(f))(item, thread); };
-    n_ = n;
-    pending_.store(threads_ - 1, std::memory_order_release);
-    generation_.fetch_add(1, std::memory_order_acq_rel);
-    for (int k = begin(0), e = begin(1); k < e; ++k) fn(k, 0);
+    n_.store(n, std::memory_order_relaxed);
+    done_.store(0, std::memory_order_relaxed);
+    // The claim word of the new loop (index 0) releases fn_, call_ and n_; it is published
+    // before the generation, so a worker that sees the generation finds the items.
+    const std::uint64_t g = generation_.load(std::memory_order_relaxed) + 1;
+    claim_.store(tag(g) << 32, std::memory_order_release);
+    generation_.store(g);  // seq_cst, with the load of sleepers_: see workerLoop
+    if (sleepers_.load() > 0) {
+      std::lock_guard<std::mutex> lock(mutex_);  // a sleeper between its check and its wait
+      wake_.notify_all();
+    }
+    const int mine = work(g, 0);
+    // Wait only for items other threads have claimed and are running.
     int spins = 0;
-    while (pending_.load(std::memory_order_acquire) != 0) {
-      // Yield when the workers are late: on a busy machine they may not be running.
+    while (done_.load(std::memory_order_acquire) + mine < n) {
       if (++spins < kSpins) {
         spinPause();
       } else {
@@ -55,42 +76,76 @@ class ParallelFor {
   }
 
  private:
-  int begin(int w) const { return static_cast<int>(static_cast<long>(w) * n_ / threads_); }
-
   static void spinPause() {
 #if defined(__x86_64__) || defined(__i386__)
     __builtin_ia32_pause();
 #endif
   }
 
+  static std::uint64_t tag(std::uint64_t generation) { return generation & 0xffffffffu; }
+
+  // Claims and runs items of generation g until none is left; returns how many it ran. A
+  // claim is a compare-and-swap on (generation << 32 | next item), so a thread that woke late
+  // can never claim an item of a loop that has already moved on; fn_ and call_ are read only
+  // after a successful claim, when they cannot change until that item is done.
+  int work(std::uint64_t g, int thread) {
+    int count = 0;
+    std::uint64_t c = claim_.load(std::memory_order_acquire);
+    for (;;) {
+      if ((c >> 32) != tag(g)) break;
+      const int item = static_cast<int>(c & 0xffffffffu);
+      if (item >= n_.load(std::memory_order_relaxed)) break;
+      if (!claim_.compare_exchange_weak(c, c + 1, std::memory_order_acq_rel,
+                                        std::memory_order_acquire)) {
+        continue;
+      }
+      call_(fn_, item, thread);
+      ++count;
+      if (thread != 0) done_.fetch_add(1, std::memory_order_release);  // the caller waits on it
+      c = claim_.load(std::memory_order_acquire);
+    }
+    return count;
+  }
+
   void workerLoop(int w) {
-    unsigned seen = 0;  // the generation the team was created with; never missed
+    std::uint64_t seen = 0;  // the generation the team was created with; never missed
     for (;;) {
       int spins = 0;
-      unsigned g;
+      std::uint64_t g;
       while ((g = generation_.load(std::memory_order_acquire)) == seen) {
         if (++spins < kSpins) {
           spinPause();
-        } else {
-          std::this_thread::yield();
+          continue;
         }
+        // Nothing for a while: sleep until the next loop (or the destructor). The increment of
+        // sleepers_ and the caller's store of the generation are both sequentially
+        // consistent, so either the caller sees a sleeper and notifies under the mutex, or
+        // this thread sees the new generation before it waits: no wake-up is lost.
+        std::unique_lock<std::mutex> lock(mutex_);
+        sleepers_.fetch_add(1);
+        wake_.wait(lock, [&] { return generation_.load() != seen; });
+        sleepers_.fetch_sub(1);
+        spins = 0;
       }
       seen = g;
-      if (stop_.load(std::memory_order_acquire)) return;
-      for (int k = begin(w), e = begin(w + 1); k < e; ++k) call_(fn_, k, w);
-      pending_.fetch_sub(1, std::memory_order_acq_rel);
+      if (stop_) return;
+      work(g, w);
     }
   }
 
-  static constexpr int kSpins = 2000;  // about 10-50 us of spinning before yielding
+  static constexpr int kSpins = 4000;  // about 20-100 us of spinning before sleeping
   int threads_;
   std::vector<std::thread> workers_;
-  std::atomic<unsigned> generation_{0};
-  std::atomic<int> pending_{0};
-  std::atomic<bool> stop_{false};
+  std::atomic<std::uint64_t> generation_{0};
+  std::atomic<std::uint64_t> claim_{0};  // generation << 32 | next item
+  std::atomic<int> done_{0};             // items finished by the workers in this loop
+  std::atomic<int> sleepers_{0};
+  std::mutex mutex_;
+  std::condition_variable wake_;
+  bool stop_ = false;  // written under mutex_ before the last generation
   const void* fn_ = nullptr;
   void (*call_)(const void*, int, int) = nullptr;
-  int n_ = 0;
+  std::atomic<int> n_{0};
 };
 
 }  // namespace idmpc
