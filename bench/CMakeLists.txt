@@ -20,6 +20,10 @@ add_executable(bench_ocp bench_ocp.cpp)
 target_link_libraries(bench_ocp PRIVATE idmpc benchmark::benchmark idmpc_warnings)
 set_target_properties(bench_ocp PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)
 
+add_executable(bench_parallel_for bench_parallel_for.cpp)
+target_link_libraries(bench_parallel_for PRIVATE idmpc benchmark::benchmark idmpc_warnings)
+set_target_properties(bench_parallel_for PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)
+
 # The update profile uses the twist experiment's problem set-up.
 if(TARGET idmpc_experiments)
   add_executable(bench_update bench_update.cpp)

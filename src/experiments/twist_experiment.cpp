@@ -358,6 +358,7 @@ TwistSummary runTwist(const TwistSettings& s, std::vector<TwistRow>* log, std::o
   if (summary.status == "ok") summary.status = loop.status();
   setTimings(loop, summary);
   observe.finish(loop.periods);
+  summary.extra_weight_n = extra_weight;
   summary.success = summary.failures == 0 &&
                     std::abs(summary.min_base_height_m - s.base_height) <= s.height_tol &&
                     std::abs(summary.max_base_height_m - s.base_height) <= s.height_tol &&
@@ -404,6 +405,7 @@ void writeTwist(const std::string& dir, const TwistSettings& s, const TwistSumma
   j["steady_height_error_m"] = r.steady_height_error_m;
   j["max_torque_nm"] = r.max_torque_nm;
   j["torque_limit_periods"] = r.torque_limit_periods;
+  j["extra_weight_n"] = r.extra_weight_n;
   j["perturbations"] = {{"noise_angle_rad", s.measurement.sigma_angle},
                         {"noise_position_m", s.measurement.sigma_position},
                         {"noise_velocity", s.measurement.sigma_velocity},

@@ -81,6 +81,7 @@ struct TwistSummary {
   double steady_height_error_m = 0.0;     ///< mean |height - base_height| over the last second
   double max_torque_nm = 0.0;             ///< largest |tau| applied to an actuated joint
   int torque_limit_periods = 0;           ///< periods whose plan exceeded the torque bound
+  double extra_weight_n = 0.0;            ///< the integral action's final estimate
   int updates = 0, failures = 0;
   std::string status = "ok";
   std::string initialization;  ///< the Newton-GMRES initialisation's status (solverStatusName)
