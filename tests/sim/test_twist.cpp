@@ -5,6 +5,7 @@
 
 #include <random>
 
+#include "idmpc/experiments/closed_loop.hpp"
 #include "idmpc/experiments/twist_experiment.hpp"
 #include "idmpc/rbd/builders.hpp"
 #include "idmpc/rbd/configuration.hpp"
@@ -97,6 +98,30 @@ TEST(MujocoSim, PushMassScaleAndInstabilityAreWhatTheySay) {
   EXPECT_NE(sim.failure().find("unstable"), std::string::npos) << sim.failure();
   sim.reset(q, v);
   EXPECT_TRUE(sim.failure().empty());
+}
+
+// The closed-loop runner stops at a plant failure and says why, instead of going on from the
+// state MuJoCo reset itself to.
+TEST(MujocoSim, RunnerStopsAtMujocosInstabilityAndReportsIt) {
+  const Model model = loadModel("anymal");
+  MujocoSim sim(model, modelDirectory() + "/anymal/anymal.xml", 5e-4);
+  VectorX q = neutralConfiguration(model);
+  q[2] = 50.0;
+  sim.reset(q, VectorX::Zero(model.nv));
+  const VectorX calm = VectorX::Zero(model.nv), wild = VectorX::Constant(model.nv, 1e300);
+  int observed = 0;
+  auto control = [&](double t, const VectorX&, const VectorX&) {
+    return experiments::ControlSample{t < 0.0124 ? &calm : &wild, 0.0, 0.0, 0};
+  };
+  auto observe = [&](const experiments::LoopPeriod&, const Plant&) { return ++observed > 0; };
+  const experiments::LoopStats loop =
+      experiments::runClosedLoop(sim, 0.0, 2.5e-3, 100, control, observe);
+  EXPECT_EQ(loop.periods, 6);        // the sixth period's step failed ...
+  EXPECT_EQ(observed, 5);            // ... and was not observed
+  EXPECT_EQ(loop.failures, 1);
+  EXPECT_NEAR(loop.first_failure_t, 0.0125, 1e-12);
+  EXPECT_NE(loop.status().find("plant failure: MuJoCo: unstable"), std::string::npos)
+      << loop.status();
 }
 
 TEST(Twist, ShortTwistStaysUpAndFollowsTheYaw) {
