@@ -1,6 +1,7 @@
 // The stage-evaluation thread team against the one it replaced (a static split of the items
 // with a spin-then-yield wait for every worker), quiet and on a loaded machine: a loop of 20
-// items of about 30 us, like one residual of the twist. Run it twice: quietly, and with two
+// items of 5 us or 30 us (a twist residual's stages take about 5 us each, a chain:32
+// residual's stages about 30 us). Run it twice: quietly, and with two
 // busy processes on the two cores (for example `yes > /dev/null &` twice):
 //   build/bench/bench_parallel_for --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 
@@ -107,10 +108,11 @@ void spinFor(std::chrono::microseconds d) {
 template <class Team>
 void loops(benchmark::State& state) {
   Team team(static_cast<int>(state.range(0)));
+  const std::chrono::microseconds item_time(state.range(1));
   std::vector<double> out(20);
   for (auto _ : state) {
     team.run(20, [&](int item, int) {
-      spinFor(std::chrono::microseconds(30));
+      spinFor(item_time);
       out[static_cast<size_t>(item)] = item;
     });
     benchmark::DoNotOptimize(out.data());
@@ -122,6 +124,8 @@ void BM_previous_team(benchmark::State& state) { loops<SpinTeam>(state); }
 
 }  // namespace
 
-BENCHMARK(BM_new_team)->ArgName("threads")->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond)->UseRealTime();
-BENCHMARK(BM_previous_team)->ArgName("threads")->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond)->UseRealTime();
+BENCHMARK(BM_new_team)->ArgNames({"threads", "item_us"})->ArgsProduct({{1, 2}, {5, 30}})
+    ->Unit(benchmark::kMicrosecond)->UseRealTime();
+BENCHMARK(BM_previous_team)->ArgNames({"threads", "item_us"})->ArgsProduct({{1, 2}, {5, 30}})
+    ->Unit(benchmark::kMicrosecond)->UseRealTime();
 BENCHMARK_MAIN();

@@ -9,9 +9,12 @@
 // the loop costs what one thread costs (plus at most the one item a preempted worker holds).
 // Idle workers spin briefly (a loop started within that time costs about a microsecond to
 // hand out), then sleep on a condition variable, so they take no CPU from other processes.
+// And when the team still makes loops slower than the caller alone would be (a worker
+// preempted while it holds an item), the caller runs the next loops by itself for a while.
 // docs/layers.md, "Threads".
 
 #include <atomic>
+#include <chrono>
 #include <condition_variable>
 #include <cstdint>
 #include <mutex>
@@ -46,10 +49,12 @@ class ParallelFor {
   /// no heap allocation however much it captures). Not reentrant: one run at a time.
   template <typename Fn>
   void run(int n, const Fn& fn) {
-    if (threads_ == 1 || n <= 1) {
+    if (threads_ == 1 || n <= 1 || serial_loops_ > 0) {
+      if (serial_loops_ > 0) --serial_loops_;
       for (int k = 0; k < n; ++k) fn(k, 0);
       return;
     }
+    const auto start = std::chrono::steady_clock::now();
     fn_ = &fn;
     call_ = [](const void* f, int item, int thread) { (*static_cast<const Fn*>(f))(item, thread); };
     n_.store(n, std::memory_order_relaxed);
@@ -64,18 +69,37 @@ class ParallelFor {
       wake_.notify_all();
     }
     const int mine = work(g, 0);
-    // Wait only for items other threads have claimed and are running.
+    const auto mine_done = std::chrono::steady_clock::now();
+    // Wait only for items other threads have claimed and are running: about one item's time
+    // if they run; if one was preempted, give the core away at once rather than spin.
     int spins = 0;
     while (done_.load(std::memory_order_acquire) + mine < n) {
-      if (++spins < kSpins) {
+      if (++spins < kWaitSpins) {
         spinPause();
       } else {
         std::this_thread::yield();
       }
     }
+    judge(start, mine_done, mine, n);
   }
 
  private:
+  // Whether the team helps: the loop's wall time against what the caller alone would have
+  // taken (its own items' time per item, times n). A team slower than that, as on a machine
+  // with more runnable threads than cores where a worker holding an item is preempted, runs
+  // the next kSerialLoops loops on the caller alone, then tries again.
+  void judge(std::chrono::steady_clock::time_point start,
+             std::chrono::steady_clock::time_point mine_done, int mine, int n) {
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (mine <= 0) return;
+    const double alone = std::chrono::duration<double>(mine_done - start).count() / mine * n;
+    slow_ = 0.9 * slow_ + 0.1 * (wall > alone ? 1.0 : 0.0);
+    if (slow_ > 0.5) {
+      serial_loops_ = kSerialLoops;
+      slow_ = 0.0;
+    }
+  }
+
   static void spinPause() {
 #if defined(__x86_64__) || defined(__i386__)
     __builtin_ia32_pause();
@@ -133,7 +157,11 @@ class ParallelFor {
     }
   }
 
-  static constexpr int kSpins = 4000;  // about 20-100 us of spinning before sleeping
+  static constexpr int kSpins = 4000;     // about 20-100 us of spinning before sleeping
+  static constexpr int kWaitSpins = 200;  // about 1-5 us, a short item, before yielding
+  static constexpr int kSerialLoops = 200;  // loops on the caller alone once the team is slow
+  double slow_ = 0.0;     // moving share of recent loops in which the team was slower
+  int serial_loops_ = 0;  // loops left to run on the caller alone
   int threads_;
   std::vector<std::thread> workers_;
   std::atomic<std::uint64_t> generation_{0};
