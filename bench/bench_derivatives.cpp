@@ -139,45 +139,32 @@ void BM_aba_derivatives_feet(benchmark::State& state, const std::string& name) {
   });
 }
 
-// What a stage pays for the inverse-dynamics costate: the world-frame RNEA pass and the O(n)
-// vector-Jacobian products.
-void BM_rnea_vjp(benchmark::State& state, const std::string& name) {
+// What a stage pays for the inverse-dynamics costate: rnea() and the O(n) vector-Jacobian
+// products on its pass (rneaVjp).
+void BM_rnea_two_step(benchmark::State& state, const std::string& name) {
   const Extras& ex = extras(name);
   const int nv = inputs(name).model.nv;
   VectorX wdq(nv), wdv(nv), wda(nv);
   runIdmpc(state, name, [&](const Inputs& in, idmpc::Data& d, int k) {
-    idmpc::computeRneaWorld(in.model, d, in.q[k], in.v[k], in.a[k]);
-    idmpc::rneaVjp(in.model, d, ex.w[k], wdq, wdv, wda);
+    benchmark::DoNotOptimize(idmpc::rnea(in.model, d, in.q[k], in.v[k], in.a[k]).data());
+    idmpc::rneaVjp(in.model, d, in.v[k], in.a[k], ex.w[k], wdq, wdv, wda);
     benchmark::DoNotOptimize(wdq.data());
     benchmark::DoNotOptimize(wdv.data());
     benchmark::DoNotOptimize(wda.data());
-  });
-}
-void BM_rnea_vjp_feet(benchmark::State& state, const std::string& name) {
-  const Extras& ex = extras(name);
-  const int nv = inputs(name).model.nv;
-  VectorX wdq(nv), wdv(nv), wda(nv), wdf(idmpc::totalDim(ex.forces));
-  runIdmpc(state, name, [&](const Inputs& in, idmpc::Data& d, int k) {
-    idmpc::computeRneaWorld(in.model, d, in.q[k], in.v[k], in.a[k], ex.forces, ex.f[k]);
-    idmpc::rneaVjp(in.model, d, ex.forces, ex.f[k], ex.w[k], wdq, wdv, wda, wdf);
-    benchmark::DoNotOptimize(wdq.data());
-    benchmark::DoNotOptimize(wdv.data());
-    benchmark::DoNotOptimize(wda.data());
-    benchmark::DoNotOptimize(wdf.data());
   });
 }
 // The inverse-dynamics OCP's stage kernel with feet: tau first, then the products, plus the
-// world motions the contact terms read (computeRneaLocal, worldMotionsFromLocal,
-// rneaVjpLocalAfterRnea), to set beside rnea_vjp_feet (the world pass and its products).
+// world motions the contact terms read (rnea, worldMotionsFromLocal, rneaVjp).
 void BM_rnea_two_step_feet(benchmark::State& state, const std::string& name) {
   const Extras& ex = extras(name);
   const int nv = inputs(name).model.nv;
   VectorX wdq(nv), wdv(nv), wda(nv), wdf(idmpc::totalDim(ex.forces));
   runIdmpc(state, name, [&](const Inputs& in, idmpc::Data& d, int k) {
-    idmpc::computeRneaLocal(in.model, d, in.q[k], in.v[k], in.a[k], ex.forces, ex.f[k]);
+    benchmark::DoNotOptimize(
+        idmpc::rnea(in.model, d, in.q[k], in.v[k], in.a[k], ex.forces, ex.f[k]).data());
     idmpc::worldMotionsFromLocal(in.model, d);
-    idmpc::rneaVjpLocalAfterRnea(in.model, d, in.v[k], in.a[k], ex.forces, ex.f[k], ex.w[k], wdq,
-                                 wdv, wda, wdf);
+    idmpc::rneaVjp(in.model, d, in.v[k], in.a[k], ex.forces, ex.f[k], ex.w[k], wdq, wdv, wda,
+                   wdf);
     benchmark::DoNotOptimize(wdq.data());
     benchmark::DoNotOptimize(wdv.data());
     benchmark::DoNotOptimize(wda.data());
@@ -185,17 +172,17 @@ void BM_rnea_two_step_feet(benchmark::State& state, const std::string& name) {
   });
 }
 
-// rneaVjp alone, on the world pass of one fixed state done before the loop (w still cycles).
-void BM_rnea_vjp_only(benchmark::State& state, const std::string& name) {
+// rneaVjp alone, on the rnea() pass of one fixed state done before the loop (w still cycles).
+void BM_rnea_vjp_after_rnea(benchmark::State& state, const std::string& name) {
   const Inputs& in = inputs(name);
   const Extras& ex = extras(name);
   idmpc::Data d(in.model);
   const int nv = in.model.nv;
   VectorX wdq(nv), wdv(nv), wda(nv);
-  idmpc::computeRneaWorld(in.model, d, in.q[0], in.v[0], in.a[0]);
+  idmpc::rnea(in.model, d, in.q[0], in.v[0], in.a[0]);
   int k = 0;
   for (auto _ : state) {
-    idmpc::rneaVjp(in.model, d, ex.w[k], wdq, wdv, wda);
+    idmpc::rneaVjp(in.model, d, in.v[0], in.a[0], ex.w[k], wdq, wdv, wda);
     benchmark::DoNotOptimize(wdq.data());
     benchmark::DoNotOptimize(wdv.data());
     benchmark::DoNotOptimize(wda.data());
@@ -204,58 +191,31 @@ void BM_rnea_vjp_only(benchmark::State& state, const std::string& name) {
   setCounters(state, in.model);
 }
 
-// Vector-Jacobian products of forward dynamics (M^-1 w, ABA and the RNEA products at ddq).
-void BM_aba_vjp(benchmark::State& state, const std::string& name) {
+// Vector-Jacobian products of forward dynamics, as an FD stage pays them: aba(), then M^-1 w
+// and the RNEA products at ddq on its factorisation (abaVjpAfterAba).
+void BM_aba_then_vjp(benchmark::State& state, const std::string& name) {
   const Extras& ex = extras(name);
   const int nv = inputs(name).model.nv;
   VectorX wdq(nv), wdv(nv), wdtau(nv);
   runIdmpc(state, name, [&](const Inputs& in, idmpc::Data& d, int k) {
-    idmpc::abaVjp(in.model, d, in.q[k], in.v[k], in.tau[k], ex.w[k], wdq, wdv, wdtau);
+    benchmark::DoNotOptimize(idmpc::aba(in.model, d, in.q[k], in.v[k], in.tau[k]).data());
+    idmpc::abaVjpAfterAba(in.model, d, ex.w[k], wdq, wdv, wdtau);
     benchmark::DoNotOptimize(wdq.data());
     benchmark::DoNotOptimize(wdv.data());
     benchmark::DoNotOptimize(wdtau.data());
   });
 }
-void BM_aba_vjp_feet(benchmark::State& state, const std::string& name) {
+void BM_aba_then_vjp_feet(benchmark::State& state, const std::string& name) {
   const Extras& ex = extras(name);
   const int nv = inputs(name).model.nv;
   VectorX wdq(nv), wdv(nv), wdtau(nv), wdf(idmpc::totalDim(ex.forces));
   runIdmpc(state, name, [&](const Inputs& in, idmpc::Data& d, int k) {
-    idmpc::abaVjp(in.model, d, in.q[k], in.v[k], in.tau[k], ex.forces, ex.f[k], ex.w[k], wdq,
-                  wdv, wdtau, wdf);
+    benchmark::DoNotOptimize(
+        idmpc::aba(in.model, d, in.q[k], in.v[k], in.tau[k], ex.forces, ex.f[k]).data());
+    idmpc::abaVjpAfterAba(in.model, d, ex.forces, ex.f[k], ex.w[k], wdq, wdv, wdtau, wdf);
     benchmark::DoNotOptimize(wdq.data());
     benchmark::DoNotOptimize(wdv.data());
     benchmark::DoNotOptimize(wdtau.data());
-    benchmark::DoNotOptimize(wdf.data());
-  });
-}
-
-// The one-call local-frame inverse dynamics and its products (replaces rnea_vjp).
-void BM_rnea_with_vjp_local(benchmark::State& state, const std::string& name) {
-  const Extras& ex = extras(name);
-  const int nv = inputs(name).model.nv;
-  VectorX wdq(nv), wdv(nv), wda(nv);
-  runIdmpc(state, name, [&](const Inputs& in, idmpc::Data& d, int k) {
-    benchmark::DoNotOptimize(
-        idmpc::rneaWithVjpLocal(in.model, d, in.q[k], in.v[k], in.a[k], ex.w[k], wdq, wdv, wda)
-            .data());
-    benchmark::DoNotOptimize(wdq.data());
-    benchmark::DoNotOptimize(wdv.data());
-    benchmark::DoNotOptimize(wda.data());
-  });
-}
-void BM_rnea_with_vjp_local_feet(benchmark::State& state, const std::string& name) {
-  const Extras& ex = extras(name);
-  const int nv = inputs(name).model.nv;
-  VectorX wdq(nv), wdv(nv), wda(nv), wdf(idmpc::totalDim(ex.forces));
-  runIdmpc(state, name, [&](const Inputs& in, idmpc::Data& d, int k) {
-    benchmark::DoNotOptimize(idmpc::rneaWithVjpLocal(in.model, d, in.q[k], in.v[k], in.a[k],
-                                                     ex.forces, ex.f[k], ex.w[k], wdq, wdv, wda,
-                                                     wdf)
-                                 .data());
-    benchmark::DoNotOptimize(wdq.data());
-    benchmark::DoNotOptimize(wdv.data());
-    benchmark::DoNotOptimize(wda.data());
     benchmark::DoNotOptimize(wdf.data());
   });
 }
@@ -310,16 +270,6 @@ void BM_minv_times_after_aba(benchmark::State& state, const std::string& name) {
     k = (k + 1) % kStates;
   }
   setCounters(state, in.model);
-}
-
-// FD and M^-1 w in one pass (the first half of abaVjp).
-void BM_aba_and_minv_times(benchmark::State& state, const std::string& name) {
-  const Extras& ex = extras(name);
-  runIdmpc(state, name, [&](const Inputs& in, idmpc::Data& d, int k) {
-    benchmark::DoNotOptimize(
-        idmpc::abaAndMinvTimes(in.model, d, in.q[k], in.v[k], in.tau[k], ex.w[k]).data());
-    benchmark::DoNotOptimize(d.minv_w.data());
-  });
 }
 
 void BM_minv_times(benchmark::State& state, const std::string& name) {
@@ -471,19 +421,15 @@ int registerAll() {
     if (feet) reg("rnea_derivatives_feet", BM_rnea_derivatives_feet);
     reg("aba_derivatives", BM_aba_derivatives);
     if (feet) reg("aba_derivatives_feet", BM_aba_derivatives_feet);
-    reg("rnea_vjp", BM_rnea_vjp);
-    if (feet) reg("rnea_vjp_feet", BM_rnea_vjp_feet);
+    reg("rnea_two_step", BM_rnea_two_step);
     if (feet) reg("rnea_two_step_feet", BM_rnea_two_step_feet);
-    reg("rnea_vjp_only", BM_rnea_vjp_only);
-    reg("aba_vjp", BM_aba_vjp);
-    if (feet) reg("aba_vjp_feet", BM_aba_vjp_feet);
-    reg("rnea_with_vjp_local", BM_rnea_with_vjp_local);
-    if (feet) reg("rnea_with_vjp_local_feet", BM_rnea_with_vjp_local_feet);
+    reg("rnea_vjp_after_rnea", BM_rnea_vjp_after_rnea);
+    reg("aba_then_vjp", BM_aba_then_vjp);
+    if (feet) reg("aba_then_vjp_feet", BM_aba_then_vjp_feet);
     reg("aba_vjp_after_aba", BM_aba_vjp_after_aba);
     if (feet) reg("aba_vjp_after_aba_feet", BM_aba_vjp_after_aba_feet);
     reg("minv_times", BM_minv_times);
     reg("minv_times_after_aba", BM_minv_times_after_aba);
-    reg("aba_and_minv_times", BM_aba_and_minv_times);
     reg("frame_point_vjp", BM_frame_point_vjp);
     reg("frame_point_derivatives", BM_frame_point_derivatives);
 #ifdef IDMPC_HAVE_MUJOCO

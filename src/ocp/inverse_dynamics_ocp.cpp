@@ -40,8 +40,9 @@ InverseDynamicsOcp::InverseDynamicsOcp(const Model& model,
     if (c.type == ContactType::Surface) surface_contact = true;
   }
   nc_ = schedule_.dim();
-  // The vector-Jacobian path runs RNEA and its products in local frames (computeRneaLocal,
-  // rneaVjpLocalAfterRnea), unless a surface contact needs the world pass's per-dof columns.
+  // The vector-Jacobian path runs RNEA and its products in local frames (rnea, rneaVjp); the
+  // contact terms then read the world motions of that pass, unless a surface contact needs the
+  // per-dof columns of a world pass.
   local_vjp_ = settings_.derivatives == DerivativeMode::VectorJacobian && !surface_contact;
   for (const auto& c : constraints_) {
     if (!c) fail("InverseDynamicsOcp: a user constraint is null");
@@ -209,19 +210,11 @@ void InverseDynamicsOcp::evaluateStage(int i, double ti, const VectorX& U, Works
   KnotGradient& g = g_[i];
   g.setZero();
   // u_i = ID(q_i, v_i, a_i, f_i), keeping the pass the products below need.
-  if (local_vjp_) {
-    // The local-frame pass, and for the contact terms the world motions it implies.
+  if (settings_.derivatives == DerivativeMode::VectorJacobian) {
     if (nc_ > 0) {
-      u_[i] = computeRneaLocal(model_, data_, traj_.q[i], traj_.v[i], a_[i], forces_, f_[i]);
-      worldMotionsFromLocal(model_, data_);
+      u_[i] = rnea(model_, data_, traj_.q[i], traj_.v[i], a_[i], forces_, f_[i]);
     } else {
-      u_[i] = computeRneaLocal(model_, data_, traj_.q[i], traj_.v[i], a_[i]);
-    }
-  } else if (settings_.derivatives == DerivativeMode::VectorJacobian) {
-    if (nc_ > 0) {
-      u_[i] = computeRneaWorld(model_, data_, traj_.q[i], traj_.v[i], a_[i], forces_, f_[i]);
-    } else {
-      u_[i] = computeRneaWorld(model_, data_, traj_.q[i], traj_.v[i], a_[i]);
+      u_[i] = rnea(model_, data_, traj_.q[i], traj_.v[i], a_[i]);
     }
   } else {
     if (nc_ > 0) {
@@ -246,17 +239,11 @@ void InverseDynamicsOcp::evaluateStage(int i, double ti, const VectorX& U, Works
   for (int p = 0; p < L.nnu; ++p) beta[model_.passive_dofs[p]] += U[off + L.nu + p];
   // ID_x^T beta.
   if (settings_.derivatives == DerivativeMode::VectorJacobian) {
-    if (local_vjp_ && nc_ > 0) {
-      rneaVjpLocalAfterRnea(model_, data_, traj_.v[i], a_[i], forces_, f_[i], beta, data_.vjp_dq,
-                            data_.vjp_dv, data_.vjp_da, w.tmp_f);
-    } else if (local_vjp_) {
-      rneaVjpLocalAfterRnea(model_, data_, traj_.v[i], a_[i], beta, data_.vjp_dq, data_.vjp_dv,
-                            data_.vjp_da);
-    } else if (nc_ > 0) {
-      rneaVjp(model_, data_, forces_, f_[i], beta, data_.vjp_dq, data_.vjp_dv, data_.vjp_da,
-              w.tmp_f);
+    if (nc_ > 0) {
+      rneaVjp(model_, data_, traj_.v[i], a_[i], forces_, f_[i], beta, data_.vjp_dq, data_.vjp_dv,
+              data_.vjp_da, w.tmp_f);
     } else {
-      rneaVjp(model_, data_, beta, data_.vjp_dq, data_.vjp_dv, data_.vjp_da);
+      rneaVjp(model_, data_, traj_.v[i], a_[i], beta, data_.vjp_dq, data_.vjp_dv, data_.vjp_da);
     }
     if (nc_ > 0) g.f += w.tmp_f;
     g.q += data_.vjp_dq;
@@ -268,7 +255,16 @@ void InverseDynamicsOcp::evaluateStage(int i, double ti, const VectorX& U, Works
     g.a.noalias() += data_.M.transpose() * beta;
     if (nc_ > 0) g.f.noalias() += w.dtau_df.transpose() * beta;
   }
-  if (nc_ > 0) contactTerms(i, U, w);
+  if (nc_ > 0) {
+    // The world motions of the local pass for the contact terms, or the world pass when a
+    // surface contact needs its per-dof columns.
+    if (local_vjp_) {
+      worldMotionsFromLocal(model_, data_);
+    } else if (settings_.derivatives == DerivativeMode::VectorJacobian) {
+      computeKinematicsWorld(model_, data_, traj_.q[i], traj_.v[i], a_[i]);
+    }
+    contactTerms(i, U, w);
+  }
   // The costate recursion's products over the interval (q_i, q_{i+1}), here where the stages
   // run in parallel rather than in the sequential recursion.
   computeIntervalMaps(model_, i, traj_);

@@ -1,20 +1,9 @@
 #include "idmpc/rbd/aba.hpp"
 
-#include "checks.hpp"
-
-
 #include <Eigen/Cholesky>
 
-#include "idmpc/rbd/rnea.hpp"
-#include "joint_kernels.hpp"
-
-// The sweeps are flattened: GCC otherwise leaves the small spatial-algebra functions (SE3::act,
-// actInv, ...) out of line in this translation unit, which makes aba about 20% slower.
-#if defined(__GNUC__)
-#define IDMPC_FLATTEN __attribute__((flatten))
-#else
-#define IDMPC_FLATTEN
-#endif
+#include "checks.hpp"
+#include "forward_pass.hpp"
 
 namespace idmpc {
 namespace {
@@ -46,46 +35,29 @@ inline void addArticulatedInertia(const SE3& X, const Mat6& Ia, Mat6& Yp) {
   Yp.bottomRightCorner<3, 3>() += D;
 }
 
-// Featherstone's articulated-body algorithm in local body frames, with the symbols of the book:
-// IA (data.Yaba), pA, c, U, D^-1, u. With kExternal the first pass also fills oMi, and the
-// frame forces (forces, f) go into data.fext and the bias forces before the second pass. With
-// kMinv it also computes z = M^-1 w into data.minv_w by running the two sweeps of
-// minvTimesAfterAba inside passes 2 and 3 (bias forces pB, uB, accelerations lsigma): they need
-// U and D^-1 of a body as soon as pass 2 has them, and the two chains of dependencies overlap.
-template <bool kGravity, bool kExternal, bool kMinv = false>
-IDMPC_FLATTEN void abaImpl(const Model& model,
-                           Data& data,
-                           ConstVecRef q,
-                           ConstVecRef v,
-                           ConstVecRef tau,
-                           const std::vector<FrameForce>* forces = nullptr,
-                           const Eigen::Ref<const VectorX>* f = nullptr,
-                           const double* w = nullptr) {
-  // Pass 1: kinematics, velocity-product terms, rigid-body inertias and bias forces.
-  for (int i = 1; i < model.nbodies; ++i) {
-    const int p = model.parents[i];
-    const JointModel& j = model.joints[i];
-    const SE3& liMi = data.liMi[i] =
-        kernels::bodyPlacement(j, model.joint_placements[i], q.data());
-    if constexpr (kExternal) data.oMi[i] = p > 0 ? data.oMi[p] * liMi : liMi;
-    const Motion vj = kernels::jointMotion(j, v.data());
-    if (p > 0) {
-      data.v[i] = liMi.actInv(data.v[p]) + vj;
-      data.c[i] = data.v[i].cross(vj);
-    } else {
-      data.v[i] = vj;
-      data.c[i].setZero();
-    }
-    const Inertia& Y = model.inertias[i];
-    data.Yaba[i] = Y.matrix();
-    data.pA[i] = crossDual(data.v[i], Y * data.v[i]);
-    if constexpr (kMinv) data.pB[i].setZero();
-  }
-  if constexpr (kExternal) {
-    frameForcesToBodies(model, data, *forces, *f);
-    for (int i = 1; i < model.nbodies; ++i) data.pA[i] -= data.fext[i];
-  }
-  // Pass 2: articulated inertias and bias forces, leaves to root.
+// Featherstone's articulated-body algorithm (Featherstone 2008, Table 7.1) in local body
+// frames, with the symbols of the book: IA (data.Yaba), pA, c, U, D^-1, u.
+// Pass 1: the forward pass (forward_pass.hpp) with the velocity-product terms c_i = v_i x vj,
+// the rigid-body inertias and the bias forces.
+template <bool kExternal>
+IDMPC_ALWAYS_INLINE void abaForwardVelocities(const Model& model, Data& data, ConstVecRef q,
+                                              ConstVecRef v) {
+  kernels::localForwardPass<kernels::Order::Velocity, kExternal, false>(
+      model, data, q.data(), v.data(), nullptr, data.a_gf, [&](int i, const Motion& vj) {
+        const Motion& vi = data.v[i];
+        if (model.parents[i] > 0) {
+          data.c[i] = vi.cross(vj);
+        } else {
+          data.c[i].setZero();
+        }
+        const Inertia& Y = model.inertias[i];
+        data.Yaba[i] = Y.matrix();
+        data.pA[i] = crossDual(vi, Y * vi);
+      });
+}
+
+// Pass 2: articulated inertias and bias forces, leaves to root.
+IDMPC_ALWAYS_INLINE void abaBackwardPass(const Model& model, Data& data, ConstVecRef tau) {
   for (int i = model.nbodies - 1; i > 0; --i) {
     const int p = model.parents[i];
     const JointModel& j = model.joints[i];
@@ -99,8 +71,6 @@ IDMPC_FLATTEN void abaImpl(const Model& model,
       data.U.col(j.idx_v) = U;
       data.Dinv(0, j.idx_v) = Dinv;
       data.u[j.idx_v] = u;
-      double uB = 0.0;
-      if constexpr (kMinv) uB = data.uB[j.idx_v] = w[j.idx_v] - S.dot(data.pB[i].toVector());
       if (p > 0) {
         // Ia = IA - U D^-1 U^T.
         const Vec6 UDinv = U * Dinv;
@@ -109,9 +79,6 @@ IDMPC_FLATTEN void abaImpl(const Model& model,
         const Vec6 pa = pA.toVector() + Ia * data.c[i].toVector() + UDinv * u;
         addArticulatedInertia(data.liMi[i], Ia, data.Yaba[p]);
         data.pA[p] += data.liMi[i].act(Force(pa));
-        if constexpr (kMinv) {
-          data.pB[p] += data.liMi[i].act(Force(data.pB[i].toVector() + UDinv * uB));
-        }
       }
     } else {
       // Free-flyer: S = I, so U = IA, D = IA, and the articulated inertia passed on is zero.
@@ -119,66 +86,61 @@ IDMPC_FLATTEN void abaImpl(const Model& model,
       data.U.middleCols<6>(j.idx_v) = IA;
       data.Dinv.middleCols<6>(j.idx_v) = Dinv;
       data.u.segment<6>(j.idx_v) = tau.segment<6>(j.idx_v) - pA.toVector();
-      if constexpr (kMinv) {
-        data.uB.segment<6>(j.idx_v) = Eigen::Map<const Vec6>(w + j.idx_v) - data.pB[i].toVector();
-      }
       if (p > 0) {
         // pa = pA + U D^-1 u = pA + u = tau_i (in body axes).
         data.pA[p] += data.liMi[i].act(Force(Vec6(tau.segment<6>(j.idx_v))));
-        if constexpr (kMinv) {
-          data.pB[p] += data.liMi[i].act(Force(Vec6(Eigen::Map<const Vec6>(w + j.idx_v))));
-        }
       }
     }
   }
-  // Pass 3: accelerations, root to leaves.
+}
+
+// Pass 3: accelerations, root to leaves.
+template <bool kGravity>
+IDMPC_ALWAYS_INLINE void abaAccelerations(const Model& model, Data& data) {
   const Motion minus_gravity(kGravity ? Vec3(-model.gravity) : Vec3(Vec3::Zero()), Vec3::Zero());
   for (int i = 1; i < model.nbodies; ++i) {
     const int p = model.parents[i];
     const JointModel& j = model.joints[i];
     Motion& a = data.a_gf[i];
     a = data.liMi[i].actInv(p > 0 ? data.a_gf[p] : minus_gravity) + data.c[i];
-    Motion* s = nullptr;
-    if constexpr (kMinv) {
-      s = &data.lsigma[i];
-      if (p > 0) {
-        *s = data.liMi[i].actInv(data.lsigma[p]);
-      } else {
-        s->setZero();
-      }
-    }
     if (j.nv == 1) {
       const auto U = data.U.col(j.idx_v);
-      const double Dinv = data.Dinv(0, j.idx_v);
-      const double qdd = Dinv * (data.u[j.idx_v] - U.dot(a.toVector()));
+      const double qdd = data.Dinv(0, j.idx_v) * (data.u[j.idx_v] - U.dot(a.toVector()));
       data.ddq[j.idx_v] = qdd;
       a += kernels::jointMotion(j, data.ddq.data());
-      if constexpr (kMinv) {
-        data.minv_w[j.idx_v] = Dinv * (data.uB[j.idx_v] - U.dot(s->toVector()));
-        *s += kernels::jointMotion(j, data.minv_w.data());
-      }
     } else {
       const auto U = data.U.middleCols<6>(j.idx_v);
       const auto Dinv = data.Dinv.middleCols<6>(j.idx_v);
       const Vec6 qdd = Dinv * (data.u.segment<6>(j.idx_v) - U.transpose() * a.toVector());
       data.ddq.segment<6>(j.idx_v) = qdd;
       a += Motion(qdd);
-      if constexpr (kMinv) {
-        const Vec6 z = Dinv * (data.uB.segment<6>(j.idx_v) - U.transpose() * s->toVector());
-        data.minv_w.segment<6>(j.idx_v) = z;
-        *s += Motion(z);
-      }
     }
   }
 }
 
+// The three passes. With kExternal the first pass also fills oMi, and the frame forces
+// (forces, f) go into data.fext and the bias forces before the second pass.
+template <bool kGravity, bool kExternal>
+IDMPC_FLATTEN void abaImpl(const Model& model, Data& data, ConstVecRef q, ConstVecRef v,
+                           ConstVecRef tau, const std::vector<FrameForce>* forces = nullptr,
+                           const double* f = nullptr) {
+  abaForwardVelocities<kExternal>(model, data, q, v);
+  if constexpr (kExternal) {
+    detail::addFrameForcesToBodies(model, data, *forces, f);
+    for (int i = 1; i < model.nbodies; ++i) data.pA[i] -= data.fext[i];
+  }
+  abaBackwardPass(model, data, tau);
+  abaAccelerations<kGravity>(model, data);
+}
+
+// What aba() leaves (Data::holds).
+constexpr unsigned kAbaHolds = Data::kVelocities | Data::kAbaFactorisation | Data::kAbaDynamics;
+
 }  // namespace
 
 const VectorX& aba(const Model& model, Data& data, ConstVecRef q, ConstVecRef v, ConstVecRef tau) {
-  const detail::PassTag pass_tag(data, Data::Pass::Aba);
-  detail::checkSize(__func__, "q", q.size(), model.nq);
-  detail::checkSize(__func__, "v", v.size(), model.nv);
-  detail::checkSize(__func__, "tau", tau.size(), model.nv);
+  const detail::PassTag pass_tag(data, kAbaHolds);
+  detail::checkState(__func__, model, q, v, tau, "tau");
   abaImpl<true, false>(model, data, q, v, tau);
   data.aba_v = v;
   return data.ddq;
@@ -191,55 +153,21 @@ const VectorX& aba(const Model& model,
                    ConstVecRef tau,
                    const std::vector<FrameForce>& forces,
                    ConstVecRef f) {
-  const detail::PassTag pass_tag(data, Data::Pass::Aba);
-  detail::checkSize(__func__, "q", q.size(), model.nq);
-  detail::checkSize(__func__, "v", v.size(), model.nv);
-  detail::checkSize(__func__, "tau", tau.size(), model.nv);
-  abaImpl<true, true>(model, data, q, v, tau, &forces, &f);
+  const detail::PassTag pass_tag(
+      data, kAbaHolds | Data::kPlacements | (forces.empty() ? 0u : Data::kFrameForces));
+  detail::checkState(__func__, model, q, v, tau, "tau");
+  detail::checkFrameForces(__func__, model, forces, f.size());
+  abaImpl<true, true>(model, data, q, v, tau, &forces, f.data());
   data.aba_v = v;
   return data.ddq;
 }
 
 const VectorX& minvTimes(const Model& model, Data& data, ConstVecRef q, ConstVecRef w) {
-  const detail::PassTag pass_tag(data, Data::Pass::Aba);
+  const detail::PassTag pass_tag(data, Data::kAbaFactorisation);
   detail::checkSize(__func__, "q", q.size(), model.nq);
   detail::checkSize(__func__, "w", w.size(), model.nv);
   data.tmp2_nv.setZero();
   abaImpl<false, false>(model, data, q, data.tmp2_nv, w);
-  return data.ddq;
-}
-
-const VectorX& abaAndMinvTimes(const Model& model,
-                               Data& data,
-                               ConstVecRef q,
-                               ConstVecRef v,
-                               ConstVecRef tau,
-                               ConstVecRef w) {
-  const detail::PassTag pass_tag(data, Data::Pass::Aba);
-  detail::checkSize(__func__, "q", q.size(), model.nq);
-  detail::checkSize(__func__, "v", v.size(), model.nv);
-  detail::checkSize(__func__, "tau", tau.size(), model.nv);
-  detail::checkSize(__func__, "w", w.size(), model.nv);
-  abaImpl<true, false, true>(model, data, q, v, tau, nullptr, nullptr, w.data());
-  data.aba_v = v;
-  return data.ddq;
-}
-
-const VectorX& abaAndMinvTimes(const Model& model,
-                               Data& data,
-                               ConstVecRef q,
-                               ConstVecRef v,
-                               ConstVecRef tau,
-                               const std::vector<FrameForce>& forces,
-                               ConstVecRef f,
-                               ConstVecRef w) {
-  const detail::PassTag pass_tag(data, Data::Pass::Aba);
-  detail::checkSize(__func__, "q", q.size(), model.nq);
-  detail::checkSize(__func__, "v", v.size(), model.nv);
-  detail::checkSize(__func__, "tau", tau.size(), model.nv);
-  detail::checkSize(__func__, "w", w.size(), model.nv);
-  abaImpl<true, true, true>(model, data, q, v, tau, &forces, &f, w.data());
-  data.aba_v = v;
   return data.ddq;
 }
 
@@ -251,7 +179,7 @@ const VectorX& abaAndMinvTimes(const Model& model,
 // transform of pB or a is not on the chain of dependencies from body to body:
 // pB_parent += liMi.act(pB) + Ubar D^-1 u and z = D^-1 (u - Ubar . a_parent).
 IDMPC_FLATTEN const VectorX& minvTimesAfterAba(const Model& model, Data& data, ConstVecRef w) {
-  detail::checkAfterAba(__func__, data);
+  detail::requireHolds(__func__, data, Data::kAbaFactorisation);
   detail::checkSize(__func__, "w", w.size(), model.nv);
   for (int i = 1; i < model.nbodies; ++i) data.pB[i].setZero();
   for (int i = model.nbodies - 1; i > 0; --i) {

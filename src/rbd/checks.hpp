@@ -5,7 +5,10 @@
 
 #include <Eigen/Core>
 
+#include <vector>
+
 #include "idmpc/error.hpp"
+#include "idmpc/rbd/contact.hpp"
 #include "idmpc/rbd/data.hpp"
 
 namespace idmpc::detail {
@@ -17,27 +20,77 @@ inline void checkSize(const char* function, const char* argument, Eigen::Index g
   }
 }
 
-/// Records, when the algorithm that declares it returns (inner calls included), which kind of
-/// algorithm wrote the data last (Data::last_pass).
+/// The state arguments of an algorithm: q (nq), v (nv) and a third nv vector, a or tau.
+inline void checkState(const char* function, const Model& model,
+                       const Eigen::Ref<const VectorX>& q, const Eigen::Ref<const VectorX>& v,
+                       const Eigen::Ref<const VectorX>& x, const char* x_name = "a") {
+  checkSize(function, "q", q.size(), model.nq);
+  checkSize(function, "v", v.size(), model.nv);
+  checkSize(function, x_name, x.size(), model.nv);
+}
+
+/// Records, when the algorithm that declares it returns (after the inner calls it makes), what
+/// it has left valid in the data (Data::holds).
 class PassTag {
  public:
-  PassTag(Data& data, Data::Pass pass) : data_(data), pass_(pass) {}
-  ~PassTag() { data_.last_pass = pass_; }
+  PassTag(Data& data, unsigned holds) : data_(data), holds_(holds) {}
+  ~PassTag() { data_.holds = holds_; }
   PassTag(const PassTag&) = delete;
   PassTag& operator=(const PassTag&) = delete;
 
  private:
   Data& data_;
-  Data::Pass pass_;
+  unsigned holds_;
 };
 
-/// The precondition of the *AfterAba functions.
-inline void checkAfterAba(const char* function, const Data& data) {
-  if (data.last_pass != Data::Pass::Aba) {
-    fail(function, ": needs the articulated-body factorisation that aba(), minvTimes(), "
-         "abaAndMinvTimes() or abaVjp() leaves, but ",
-         data.last_pass == Data::Pass::None ? "none of them has run on this data"
-                                            : "another algorithm has written this data since");
+/// What leaves the quantities of one bit of Data::holds, for the message of requireHolds.
+inline const char* holdsMessage(unsigned bit) {
+  switch (bit) {
+    case Data::kPlacements:
+      return "the body placements oMi (forwardKinematics, computeJointJacobians, crba, "
+             "computeMinverse, a world pass, or rnea() or aba() with frame forces)";
+    case Data::kVelocities:
+      return "the body velocities v (forwardKinematics with v, rnea() or aba())";
+    case Data::kAccelerations:
+      return "the body accelerations a (forwardKinematics with v and a)";
+    case Data::kJointJacobians:
+      return "the joint Jacobian data.J (computeJointJacobians, crba, computeMinverse, a world "
+             "pass or worldMotionsFromLocal)";
+    case Data::kWorldMotions:
+      return "the world motions ov, oa (computeRneaWorld, computeRneaDerivatives, "
+             "computeKinematicsWorld, computeAbaDerivatives or worldMotionsFromLocal)";
+    case Data::kWorldColumns:
+      return "the per-dof derivative columns (computeRneaWorld, computeRneaDerivatives, "
+             "computeKinematicsWorld or computeAbaDerivatives)";
+    case Data::kRneaPass:
+      return "the pass of rnea()";
+    case Data::kAbaFactorisation:
+      return "the articulated-body factorisation (aba(), minvTimes() or computeAbaDerivatives)";
+    case Data::kAbaDynamics:
+      return "the forward dynamics of aba() or computeAbaDerivatives";
+    default:
+      return "an algorithm's results";
+  }
+}
+
+/// The precondition of a function that reads what another algorithm left ("after X"): every
+/// bit of `needs` must be held, in every build type.
+inline void requireHolds(const char* function, const Data& data, unsigned needs) {
+  const unsigned missing = needs & ~data.holds;
+  if (missing == 0) return;
+  const unsigned bit = missing & (~missing + 1u);  // the lowest missing bit
+  fail(function, ": needs ", holdsMessage(bit), ", but ",
+       data.holds == 0 ? "no algorithm has run on this data"
+                       : "the last algorithm on this data did not leave it");
+}
+
+/// The forces overloads of the *After* products: the pass they follow had the same frame forces
+/// (oMi and fext), and the plain overloads follow a pass without any.
+inline void requireSameForces(const char* function, const Data& data, bool with_forces) {
+  if (((data.holds & Data::kFrameForces) != 0) != with_forces) {
+    fail(function, with_forces ? ": has frame forces, but the pass it follows had none"
+                               : ": has no frame forces, but the pass it follows had some "
+                                 "(call the overload with the same forces)");
   }
 }
 
@@ -45,6 +98,15 @@ inline void checkAfterAba(const char* function, const Data& data) {
 inline void checkFrame(const char* function, int frame, int nframes) {
   if (frame < 0 || frame >= nframes) {
     fail(function, ": frame index ", frame, " out of range (the model has ", nframes, " frames)");
+  }
+}
+
+/// The frame forces of an algorithm: f stacks them (rnea.hpp), on frames of the model.
+inline void checkFrameForces(const char* function, const Model& model,
+                             const std::vector<FrameForce>& forces, Eigen::Index f_size) {
+  checkSize(function, "f", f_size, totalDim(forces));
+  for (const FrameForce& c : forces) {
+    checkFrame(function, c.frame, static_cast<int>(model.frames.size()));
   }
 }
 

@@ -1,8 +1,7 @@
 #include "idmpc/rbd/frame_derivatives.hpp"
 
 #include "checks.hpp"
-
-#include "joint_kernels.hpp"
+#include "forward_pass.hpp"
 
 namespace idmpc {
 
@@ -15,44 +14,19 @@ namespace idmpc {
 
 void computeKinematicsWorld(const Model& model, Data& data, ConstVecRef q, ConstVecRef v,
                             ConstVecRef a) {
-  const detail::PassTag pass_tag(data, Data::Pass::Other);
-  detail::checkSize(__func__, "q", q.size(), model.nq);
-  detail::checkSize(__func__, "v", v.size(), model.nv);
-  const Motion a0(-model.gravity, Vec3::Zero());
-  const Motion zero;
-  for (int i = 1; i < model.nbodies; ++i) {
-    const int p = model.parents[i];
-    const JointModel& j = model.joints[i];
-    data.liMi[i] = kernels::bodyPlacement(j, model.joint_placements[i], q.data());
-    const SE3& oMi = data.oMi[i] = p > 0 ? data.oMi[p] * data.liMi[i] : data.liMi[i];
-    const Motion& vp = p > 0 ? data.ov[p] : zero;
-    const Motion& ap = p > 0 ? data.oa[p] : zero;
-    Motion vJ, aJ;
-    for (int k = 0; k < j.nv; ++k) {
-      const int c = j.idx_v + k;
-      const Motion S = oMi.act(Motion(model.motion_subspace.col(c)));
-      data.J.col(c) = S.toVector();
-      vJ += S * v[c];
-      aJ += S * a[c];
-    }
-    data.ov[i] = vp + vJ;
-    data.oa[i] = ap + aJ + data.ov[i].cross(vJ);
-    data.oa_gf[i] = data.oa[i] + a0;
-    const Motion vsum = data.ov[i] + vp;
-    for (int k = 0; k < j.nv; ++k) {
-      const int c = j.idx_v + k;
-      const Motion S(data.J.col(c));
-      const Motion D = vp.cross(S);
-      const Motion vD = vp.cross(D);
-      data.dVdq.col(c) = D.toVector();
-      data.dAdq_nog.col(c) = (ap.cross(S) + vD).toVector();
-      data.dAdq.col(c) = ((ap + a0).cross(S) + vD).toVector();
-      data.dAdv.col(c) = vsum.cross(S).toVector();
-    }
-  }
+  const detail::PassTag pass_tag(data, Data::kPlacements | Data::kJointJacobians |
+                                           Data::kWorldMotions | Data::kWorldColumns);
+  detail::checkState(__func__, model, q, v, a);
+  kernels::worldForwardPass<kernels::Order::Acceleration>(model, data, q.data(), v.data(),
+                                                          a.data(), [](int) {});
 }
 
 namespace {
+
+// What the frame values read (oMi, ov, oa), and what the derivatives read besides (J and the
+// per-dof columns of the world pass).
+constexpr unsigned kFrameValues = Data::kPlacements | Data::kWorldMotions;
+constexpr unsigned kFrameDerivatives = kFrameValues | Data::kJointJacobians | Data::kWorldColumns;
 
 struct PointState {
   Vec3 p, pdot;
@@ -100,16 +74,19 @@ PointColumn pointColumn(const Data& data, const PointState& s, int c) {
 
 Vec3 framePointPosition(const Model& model, const Data& data, int frame) {
   detail::checkFrame(__func__, frame, static_cast<int>(model.frames.size()));
+  detail::requireHolds(__func__, data, Data::kPlacements);
   return pointState(model, data, frame).p;
 }
 
 Vec3 framePointVelocity(const Model& model, const Data& data, int frame) {
   detail::checkFrame(__func__, frame, static_cast<int>(model.frames.size()));
+  detail::requireHolds(__func__, data, kFrameValues);
   return pointState(model, data, frame).pdot;
 }
 
 Vec3 framePointAcceleration(const Model& model, const Data& data, int frame) {
   detail::checkFrame(__func__, frame, static_cast<int>(model.frames.size()));
+  detail::requireHolds(__func__, data, kFrameValues);
   const PointState s = pointState(model, data, frame);
   return s.A.v + s.A.w.cross(s.p) + s.V.w.cross(s.pdot);
 }
@@ -122,6 +99,7 @@ void framePointDerivatives(const Model& model,
                            Eigen::Ref<Matrix3X> dpddot_dq,
                            Eigen::Ref<Matrix3X> dpddot_dv) {
   detail::checkFrame(__func__, frame, static_cast<int>(model.frames.size()));
+  detail::requireHolds(__func__, data, kFrameDerivatives);
   dp_dq.setZero();
   dpdot_dq.setZero();
   dpddot_dq.setZero();
@@ -150,6 +128,7 @@ void framePointVjp(const Model& model,
                    Eigen::Ref<VectorX> out_dv,
                    Eigen::Ref<VectorX> out_da) {
   detail::checkFrame(__func__, frame, static_cast<int>(model.frames.size()));
+  detail::requireHolds(__func__, data, kFrameValues | Data::kJointJacobians);
   // The rows of framePointDerivatives, paired with w, written as S_c . G + D_c . G1 +
   // Aq_c . G2 (+ E_c . G2 for the velocity rows), with the columns of pointColumn: D_c =
   // v_lambda x S_c, Aq_c = a_lambda x S_c + v_lambda x D_c, E_c = (v_k + v_lambda) x S_c. For
@@ -194,6 +173,7 @@ void framePointVjp(const Model& model,
 
 Motion frameSurfaceVelocity(const Model& model, const Data& data, int frame) {
   detail::checkFrame(__func__, frame, static_cast<int>(model.frames.size()));
+  detail::requireHolds(__func__, data, kFrameValues);
   const Frame& fr = model.frames[frame];
   if (fr.body == 0) return Motion();
   return (data.oMi[fr.body] * fr.placement).actInv(data.ov[fr.body]);
@@ -201,6 +181,7 @@ Motion frameSurfaceVelocity(const Model& model, const Data& data, int frame) {
 
 Motion frameSurfaceAcceleration(const Model& model, const Data& data, int frame) {
   detail::checkFrame(__func__, frame, static_cast<int>(model.frames.size()));
+  detail::requireHolds(__func__, data, kFrameValues);
   const Frame& fr = model.frames[frame];
   if (fr.body == 0) return Motion();
   return (data.oMi[fr.body] * fr.placement).actInv(data.oa[fr.body]);
@@ -230,6 +211,7 @@ void frameSurfaceDerivatives(const Model& model,
                              Eigen::Ref<Matrix6X> dA_dq,
                              Eigen::Ref<Matrix6X> dA_dv) {
   detail::checkFrame(__func__, frame, static_cast<int>(model.frames.size()));
+  detail::requireHolds(__func__, data, kFrameDerivatives);
   dV_dq.setZero();
   dV_dv.setZero();
   dA_dq.setZero();
@@ -261,6 +243,7 @@ void frameSurfaceVjp(const Model& model,
                      Eigen::Ref<VectorX> out_dv,
                      Eigen::Ref<VectorX> out_da) {
   detail::checkFrame(__func__, frame, static_cast<int>(model.frames.size()));
+  detail::requireHolds(__func__, data, kFrameDerivatives);
   const Frame& fr = model.frames[frame];
   if (fr.body == 0) return;
   const SE3 oMf = data.oMi[fr.body] * fr.placement;

@@ -1,58 +1,37 @@
 #include "idmpc/rbd/kinematics.hpp"
 
 #include "checks.hpp"
-
-
-#include "joint_kernels.hpp"
+#include "forward_pass.hpp"
 
 namespace idmpc {
 
 void forwardKinematics(const Model& model, Data& data, ConstVecRef q) {
-  const detail::PassTag pass_tag(data, Data::Pass::Other);
+  const detail::PassTag pass_tag(data, Data::kPlacements);
   detail::checkSize(__func__, "q", q.size(), model.nq);
-  for (int i = 1; i < model.nbodies; ++i) {
-    const int p = model.parents[i];
-    data.liMi[i] = kernels::bodyPlacement(model.joints[i], model.joint_placements[i], q.data());
-    data.oMi[i] = p > 0 ? data.oMi[p] * data.liMi[i] : data.liMi[i];
-  }
+  kernels::localForwardPass<kernels::Order::Position, true, false>(
+      model, data, q.data(), nullptr, nullptr, data.a, kernels::NoStep());
 }
 
 void forwardKinematics(const Model& model, Data& data, ConstVecRef q, ConstVecRef v) {
-  const detail::PassTag pass_tag(data, Data::Pass::Other);
+  const detail::PassTag pass_tag(data, Data::kPlacements | Data::kVelocities);
   detail::checkSize(__func__, "q", q.size(), model.nq);
   detail::checkSize(__func__, "v", v.size(), model.nv);
-  for (int i = 1; i < model.nbodies; ++i) {
-    const int p = model.parents[i];
-    const JointModel& j = model.joints[i];
-    data.liMi[i] = kernels::bodyPlacement(j, model.joint_placements[i], q.data());
-    data.oMi[i] = p > 0 ? data.oMi[p] * data.liMi[i] : data.liMi[i];
-    data.v[i] = kernels::jointMotion(j, v.data());
-    if (p > 0) data.v[i] += data.liMi[i].actInv(data.v[p]);
-  }
+  kernels::localForwardPass<kernels::Order::Velocity, true, false>(
+      model, data, q.data(), v.data(), nullptr, data.a, kernels::NoStep());
 }
 
 void forwardKinematics(const Model& model, Data& data, ConstVecRef q, ConstVecRef v, ConstVecRef a) {
-  const detail::PassTag pass_tag(data, Data::Pass::Other);
+  const detail::PassTag pass_tag(data,
+                                 Data::kPlacements | Data::kVelocities | Data::kAccelerations);
   detail::checkSize(__func__, "q", q.size(), model.nq);
   detail::checkSize(__func__, "v", v.size(), model.nv);
   detail::checkSize(__func__, "a", a.size(), model.nv);
-  for (int i = 1; i < model.nbodies; ++i) {
-    const int p = model.parents[i];
-    const JointModel& j = model.joints[i];
-    data.liMi[i] = kernels::bodyPlacement(j, model.joint_placements[i], q.data());
-    data.oMi[i] = p > 0 ? data.oMi[p] * data.liMi[i] : data.liMi[i];
-    const Motion vj = kernels::jointMotion(j, v.data());
-    data.v[i] = vj;
-    data.a[i] = kernels::jointMotion(j, a.data());
-    if (p > 0) {
-      data.v[i] += data.liMi[i].actInv(data.v[p]);
-      data.a[i] += data.liMi[i].actInv(data.a[p]) + data.v[i].cross(vj);
-    }
-  }
+  kernels::localForwardPass<kernels::Order::Acceleration, true, false>(
+      model, data, q.data(), v.data(), a.data(), data.a, kernels::NoStep());
 }
 
 void updateFramePlacements(const Model& model, Data& data) {
-  const detail::PassTag pass_tag(data, Data::Pass::Other);
+  detail::requireHolds(__func__, data, Data::kPlacements);
   for (size_t k = 0; k < model.frames.size(); ++k) {
     const Frame& fr = model.frames[k];
     data.oMf[k] = fr.body > 0 ? data.oMi[fr.body] * fr.placement : fr.placement;
@@ -61,11 +40,15 @@ void updateFramePlacements(const Model& model, Data& data) {
 
 SE3 framePlacement(const Model& model, const Data& data, int frame) {
   detail::checkFrame(__func__, frame, static_cast<int>(model.frames.size()));
+  detail::requireHolds(__func__, data, Data::kPlacements);
   const Frame& fr = model.frames[frame];
   return fr.body > 0 ? data.oMi[fr.body] * fr.placement : fr.placement;
 }
 
 namespace {
+// What frameAcceleration and frameClassicalAcceleration read: forwardKinematics with v and a.
+constexpr unsigned kFrameMotions = Data::kPlacements | Data::kVelocities | Data::kAccelerations;
+
 // A motion of the body (in body axes) re-expressed for the frame in the requested axes.
 Motion expressBodyMotion(const Model& model, const Data& data, int frame, const Motion& m_body,
                          ReferenceFrame rf) {
@@ -89,17 +72,20 @@ Motion expressBodyMotion(const Model& model, const Data& data, int frame, const 
 
 Motion frameVelocity(const Model& model, const Data& data, int frame, ReferenceFrame rf) {
   detail::checkFrame(__func__, frame, static_cast<int>(model.frames.size()));
+  detail::requireHolds(__func__, data, Data::kPlacements | Data::kVelocities);
   return expressBodyMotion(model, data, frame, data.v[model.frames[frame].body], rf);
 }
 
 Motion frameAcceleration(const Model& model, const Data& data, int frame, ReferenceFrame rf) {
   detail::checkFrame(__func__, frame, static_cast<int>(model.frames.size()));
+  detail::requireHolds(__func__, data, kFrameMotions);
   return expressBodyMotion(model, data, frame, data.a[model.frames[frame].body], rf);
 }
 
 Motion frameClassicalAcceleration(const Model& model, const Data& data, int frame,
                                   ReferenceFrame rf) {
   detail::checkFrame(__func__, frame, static_cast<int>(model.frames.size()));
+  detail::requireHolds(__func__, data, kFrameMotions);
   const Frame& fr = model.frames[frame];
   if (fr.body == 0) return Motion();
   // In the frame's own axes: classical = spatial linear + w x v.
@@ -112,23 +98,10 @@ Motion frameClassicalAcceleration(const Model& model, const Data& data, int fram
 }
 
 void computeJointJacobians(const Model& model, Data& data, ConstVecRef q) {
-  const detail::PassTag pass_tag(data, Data::Pass::Other);
-  forwardKinematics(model, data, q);
-  for (int i = 1; i < model.nbodies; ++i) {
-    const JointModel& j = model.joints[i];
-    const SE3& oMi = data.oMi[i];
-    if (j.kind == JointKind::Revolute) {
-      const Vec3 w = oMi.R * j.axis;
-      data.J.col(j.idx_v).head<3>() = oMi.p.cross(w);
-      data.J.col(j.idx_v).tail<3>() = w;
-      continue;
-    }
-    for (int k = 0; k < j.nv; ++k) {
-      const Motion s(model.motion_subspace.col(j.idx_v + k));
-      const Motion os = oMi.act(s);
-      data.J.col(j.idx_v + k) << os.v, os.w;
-    }
-  }
+  const detail::PassTag pass_tag(data, Data::kPlacements | Data::kJointJacobians);
+  detail::checkSize(__func__, "q", q.size(), model.nq);
+  kernels::worldForwardPass<kernels::Order::Position>(model, data, q.data(), nullptr, nullptr,
+                                                      [](int) {});
 }
 
 void getFrameJacobian(const Model& model,
@@ -138,6 +111,7 @@ void getFrameJacobian(const Model& model,
                       Eigen::Ref<Matrix6X> J) {
   detail::checkFrame(__func__, frame, static_cast<int>(model.frames.size()));
   detail::checkSize(__func__, "J cols", J.cols(), model.nv);
+  detail::requireHolds(__func__, data, Data::kPlacements | Data::kJointJacobians);
   J.setZero();
   const Frame& fr = model.frames[frame];
   if (fr.body == 0) return;
@@ -171,7 +145,6 @@ void computeFrameJacobian(const Model& model,
                           int frame,
                           ReferenceFrame rf,
                           Eigen::Ref<Matrix6X> J) {
-  const detail::PassTag pass_tag(data, Data::Pass::Other);
   detail::checkFrame(__func__, frame, static_cast<int>(model.frames.size()));
   computeJointJacobians(model, data, q);
   getFrameJacobian(model, data, frame, rf, J);

@@ -1,10 +1,7 @@
 #include "idmpc/rbd/rnea_derivatives.hpp"
 
 #include "checks.hpp"
-
-
-#include "idmpc/rbd/rnea.hpp"
-#include "joint_kernels.hpp"
+#include "forward_pass.hpp"
 
 namespace idmpc {
 namespace {
@@ -35,70 +32,30 @@ Mat6 forceCrossOfMomentum(const Force& h) {
   return M;
 }
 
+// The world forward pass (forward_pass.hpp) with the body inertias, momenta and forces, the
+// external forces, and the subtree forces and torques of the backward pass.
 template <bool kExternal>
-void worldPass(const Model& model,
-               Data& data,
-               ConstVecRef q,
-               ConstVecRef v,
-               ConstVecRef a,
-               const std::vector<FrameForce>* forces,
-               const Eigen::Ref<const VectorX>* f) {
-  const Motion a0(-model.gravity, Vec3::Zero());
-  const Motion zero;
-  for (int i = 1; i < model.nbodies; ++i) {
-    const int p = model.parents[i];
-    const JointModel& j = model.joints[i];
-    data.liMi[i] = kernels::bodyPlacement(j, model.joint_placements[i], q.data());
-    const SE3& oMi = data.oMi[i] = p > 0 ? data.oMi[p] * data.liMi[i] : data.liMi[i];
-    const Motion& vp = p > 0 ? data.ov[p] : zero;
-    const Motion& ap = p > 0 ? data.oa[p] : zero;
-    Motion vJ, aJ;
-    for (int k = 0; k < j.nv; ++k) {
-      const int c = j.idx_v + k;
-      Motion S;
-      if (j.kind == JointKind::Revolute) {
-        S.w = oMi.R * j.axis;
-        S.v = oMi.p.cross(S.w);
-      } else {
-        S = oMi.act(Motion(model.motion_subspace.col(c)));
-      }
-      data.J.col(c) = vec(S);
-      vJ += S * v[c];
-      aJ += S * a[c];
-    }
-    data.ov[i] = vp + vJ;
-    data.oa[i] = ap + aJ + data.ov[i].cross(vJ);
-    data.oa_gf[i] = data.oa[i] + a0;
-    const Motion vsum = data.ov[i] + vp;
-    for (int k = 0; k < j.nv; ++k) {
-      const int c = j.idx_v + k;
-      const Motion S(data.J.col(c));
-      const Motion D = vp.cross(S);
-      const Motion vD = vp.cross(D);
-      data.dVdq.col(c) = vec(D);
-      const Motion A = ap.cross(S) + vD;
-      data.dAdq_nog.col(c) = vec(A);
-      // a0 x S with a0 = (-g, 0) is (-g x S_w, 0).
-      data.dAdq.col(c) = vec(Motion(A.v + a0.v.cross(S.w), A.w));
-      data.dAdv.col(c) = vec(vsum.cross(S));
-    }
-    const Inertia& Y = data.oY[i] = model.inertias[i].transformedBy(oMi);
-    data.oh[i] = Y * data.ov[i];
-    data.oF[i] = Y * data.oa_gf[i] + crossDual(data.ov[i], data.oh[i]);
-  }
+void worldPass(const Model& model, Data& data, ConstVecRef q, ConstVecRef v, ConstVecRef a,
+               const std::vector<FrameForce>* forces, const double* f) {
+  kernels::worldForwardPass<kernels::Order::Acceleration>(
+      model, data, q.data(), v.data(), a.data(), [&](int i) {
+        const Inertia& Y = data.oY[i] = model.inertias[i].transformedBy(data.oMi[i]);
+        data.oh[i] = Y * data.ov[i];
+        data.oF[i] = Y * data.oa_gf[i] + crossDual(data.ov[i], data.oh[i]);
+      });
   if constexpr (kExternal) {
     for (int i = 0; i < model.nbodies; ++i) data.ofext[i].setZero();
     int k = 0;
     for (const FrameForce& c : *forces) {
       const Frame& fr = model.frames[c.frame];
       const SE3 oMf = data.oMi[fr.body] * fr.placement;
+      const Eigen::Map<const Vec3> f_lin(f + k);
       Force fe;
       if (c.type == ContactType::Point) {
-        const Vec3 fw = f->segment<3>(k);
-        fe = Force(fw, oMf.p.cross(fw));
+        fe = Force(f_lin, oMf.p.cross(f_lin));
         k += 3;
       } else {
-        fe = oMf.act(Force(f->segment<3>(k), f->segment<3>(k + 3)));
+        fe = oMf.act(Force(f_lin, Eigen::Map<const Vec3>(f + k + 3)));
         k += 6;
       }
       data.ofext[fr.body] += fe;
@@ -195,14 +152,16 @@ void derivativesBackward(const Model& model, Data& data, bool with_point_forces)
   }
 }
 
+// What the world pass leaves (Data::holds).
+constexpr unsigned kWorldHolds =
+    Data::kPlacements | Data::kJointJacobians | Data::kWorldMotions | Data::kWorldColumns;
+
 }  // namespace
 
 const VectorX& computeRneaWorld(const Model& model, Data& data, ConstVecRef q, ConstVecRef v,
                                 ConstVecRef a) {
-  const detail::PassTag pass_tag(data, Data::Pass::Other);
-  detail::checkSize(__func__, "q", q.size(), model.nq);
-  detail::checkSize(__func__, "v", v.size(), model.nv);
-  detail::checkSize(__func__, "a", a.size(), model.nv);
+  const detail::PassTag pass_tag(data, kWorldHolds);
+  detail::checkState(__func__, model, q, v, a);
   worldPass<false>(model, data, q, v, a, nullptr, nullptr);
   return data.tau;
 }
@@ -214,20 +173,17 @@ const VectorX& computeRneaWorld(const Model& model,
                                 ConstVecRef a,
                                 const std::vector<FrameForce>& forces,
                                 ConstVecRef f) {
-  const detail::PassTag pass_tag(data, Data::Pass::Other);
-  detail::checkSize(__func__, "q", q.size(), model.nq);
-  detail::checkSize(__func__, "v", v.size(), model.nv);
-  detail::checkSize(__func__, "a", a.size(), model.nv);
-  worldPass<true>(model, data, q, v, a, &forces, &f);
+  const detail::PassTag pass_tag(data, kWorldHolds);
+  detail::checkState(__func__, model, q, v, a);
+  detail::checkFrameForces(__func__, model, forces, f.size());
+  worldPass<true>(model, data, q, v, a, &forces, f.data());
   return data.tau;
 }
 
 void computeRneaDerivatives(const Model& model, Data& data, ConstVecRef q, ConstVecRef v,
                             ConstVecRef a) {
-  const detail::PassTag pass_tag(data, Data::Pass::Other);
-  detail::checkSize(__func__, "q", q.size(), model.nq);
-  detail::checkSize(__func__, "v", v.size(), model.nv);
-  detail::checkSize(__func__, "a", a.size(), model.nv);
+  const detail::PassTag pass_tag(data, kWorldHolds);
+  detail::checkState(__func__, model, q, v, a);
   computeRneaWorld(model, data, q, v, a);
   derivativesBackward(model, data, false);
 }
@@ -240,10 +196,9 @@ void computeRneaDerivatives(const Model& model,
                             const std::vector<FrameForce>& forces,
                             ConstVecRef f,
                             Eigen::Ref<MatrixX> dtau_df) {
-  const detail::PassTag pass_tag(data, Data::Pass::Other);
-  detail::checkSize(__func__, "q", q.size(), model.nq);
-  detail::checkSize(__func__, "v", v.size(), model.nv);
-  detail::checkSize(__func__, "a", a.size(), model.nv);
+  const detail::PassTag pass_tag(data, kWorldHolds);
+  detail::checkState(__func__, model, q, v, a);
+  detail::checkFrameForces(__func__, model, forces, f.size());
   detail::checkSize(__func__, "dtau_df rows", dtau_df.rows(), model.nv);
   detail::checkSize(__func__, "dtau_df cols", dtau_df.cols(), totalDim(forces));
   computeRneaWorld(model, data, q, v, a, forces, f);
@@ -268,106 +223,6 @@ void computeRneaDerivatives(const Model& model,
           dtau_df.row(col).segment<3>(k + 3) = -Sf.w.transpose();
         }
       }
-    }
-    k += contactDim(c.type);
-  }
-}
-
-namespace {
-
-// sigma_i = sum over ancestors-or-self j of S_j w_j; eta, beta, omega subtree sums (see top).
-void vjpBackward(const Model& model,
-                 Data& data,
-                 const std::vector<FrameForce>* forces,
-                 const Eigen::Ref<const VectorX>* f,
-                 ConstVecRef w,
-                 Eigen::Ref<VectorX> wdq,
-                 Eigen::Ref<VectorX> wdv,
-                 Eigen::Ref<VectorX> wda) {
-  for (int i = 1; i < model.nbodies; ++i) {
-    const int p = model.parents[i];
-    const JointModel& j = model.joints[i];
-    Motion s = p > 0 ? data.sigma[p] : Motion();
-    for (int c = j.idx_v; c < j.idx_v + j.nv; ++c) s += Motion(data.J.col(c)) * w[c];
-    data.sigma[i] = s;
-    const Inertia& Y = data.oY[i];
-    const Motion& vi = data.ov[i];
-    data.eta[i] = Y * s;
-    // B_i^T sigma = v x* (Y sigma) - Y (v x sigma) - sigma x* h.
-    data.beta[i] = crossDual(vi, data.eta[i]) - Y * vi.cross(s) - crossDual(s, data.oh[i]);
-    data.omega[i].setZero();
-  }
-  if (forces != nullptr) {
-    int k = 0;
-    for (const FrameForce& c : *forces) {
-      if (c.type == ContactType::Point) {
-        const Frame& fr = model.frames[c.frame];
-        const Vec3 p = data.oMi[fr.body].actPoint(fr.placement.p);
-        const Motion& s = data.sigma[fr.body];
-        const Vec3 fw = f->segment<3>(k);
-        // W^T sigma = (0, f x (sigma_v - p x sigma_w)).
-        data.omega[fr.body].n += fw.cross(s.v - p.cross(s.w));
-      }
-      k += contactDim(c.type);
-    }
-  }
-  for (int k = model.nbodies - 1; k > 0; --k) {
-    const JointModel& jk = model.joints[k];
-    const int p = model.parents[k];
-    const Motion sp = p > 0 ? data.sigma[p] : Motion();
-    const Vec6 eta = vec(data.eta[k]);
-    const Vec6 beta = vec(data.beta[k]);
-    const Vec6 omega = vec(data.omega[k]);
-    for (int c = jk.idx_v; c < jk.idx_v + jk.nv; ++c) {
-      const Motion S(data.J.col(c));
-      wdq[c] = eta.dot(data.dAdq.col(c)) + beta.dot(data.dVdq.col(c)) +
-               omega.dot(data.J.col(c)) + crossDual(S, data.oF[k]).dot(sp);
-      wdv[c] = eta.dot(data.dAdv.col(c)) + beta.dot(data.J.col(c));
-      wda[c] = eta.dot(data.J.col(c));
-    }
-    if (p > 0) {
-      data.eta[p] += data.eta[k];
-      data.beta[p] += data.beta[k];
-      data.omega[p] += data.omega[k];
-    }
-  }
-}
-
-}  // namespace
-
-void rneaVjp(const Model& model,
-             Data& data,
-             ConstVecRef w,
-             Eigen::Ref<VectorX> wdq,
-             Eigen::Ref<VectorX> wdv,
-             Eigen::Ref<VectorX> wda) {
-  const detail::PassTag pass_tag(data, Data::Pass::Other);
-  vjpBackward(model, data, nullptr, nullptr, w, wdq, wdv, wda);
-}
-
-void rneaVjp(const Model& model,
-             Data& data,
-             const std::vector<FrameForce>& forces,
-             ConstVecRef f,
-             ConstVecRef w,
-             Eigen::Ref<VectorX> wdq,
-             Eigen::Ref<VectorX> wdv,
-             Eigen::Ref<VectorX> wda,
-             Eigen::Ref<VectorX> wdf) {
-  const detail::PassTag pass_tag(data, Data::Pass::Other);
-  vjpBackward(model, data, &forces, &f, w, wdq, wdv, wda);
-  // w^T d tau / d f_k = -(J_k w)^T: the motion sigma of the frame's body, seen at the frame.
-  int k = 0;
-  for (const FrameForce& c : forces) {
-    const Frame& fr = model.frames[c.frame];
-    const Motion& s = data.sigma[fr.body];  // sigma is the world motion J w of the body
-    const SE3 oMf = data.oMi[fr.body] * fr.placement;
-    if (c.type == ContactType::Point) {
-      wdf.segment<3>(k) = -(s.v + s.w.cross(oMf.p));
-    } else {
-      const Motion sf = oMf.actInv(s);
-      wdf.segment<3>(k) = -sf.v;
-      wdf.segment<3>(k + 3) = -sf.w;
     }
     k += contactDim(c.type);
   }

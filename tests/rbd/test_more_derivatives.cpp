@@ -7,6 +7,7 @@
 #include <functional>
 #include <random>
 
+#include "idmpc/error.hpp"
 #include "idmpc/rbd/aba.hpp"
 #include "idmpc/rbd/aba_derivatives.hpp"
 #include "idmpc/rbd/builders.hpp"
@@ -14,6 +15,7 @@
 #include "idmpc/rbd/frame_derivatives.hpp"
 #include "idmpc/rbd/kinematics.hpp"
 #include "idmpc/rbd/minv.hpp"
+#include "idmpc/rbd/rnea.hpp"
 #include "idmpc/rbd/rnea_derivatives.hpp"
 #include "support/finite_differences.hpp"
 #include "support/random_state.hpp"
@@ -100,12 +102,13 @@ TEST_P(MoreDerivatives, AbaVjpEqualsFullMatrices) {
     const State x = randomState(model, rng);
     const VectorX w = randomVector(model.nv, rng);
     computeAbaDerivatives(model, data, x.q, x.v, x.tau);
-    abaVjp(model, vjp, x.q, x.v, x.tau, w, wdq, wdv, wdt);
+    aba(model, vjp, x.q, x.v, x.tau);
+    abaVjpAfterAba(model, vjp, w, wdq, wdv, wdt);
     ASSERT_LT(vjpError(wdq, data.ddq_dq, w), 1e-10) << "state " << s;
     ASSERT_LT(vjpError(wdv, data.ddq_dv, w), 1e-10);
     ASSERT_LT(vjpError(wdt, data.Minv, w), 1e-10);
     ASSERT_LT(relativeError(vjp.ddq, data.ddq), 1e-10);
-    // abaVjp keeps the factorisation of its aba pass.
+    // abaVjpAfterAba keeps the factorisation of the aba pass.
     const VectorX w2 = randomVector(model.nv, rng);
     ASSERT_LT(relativeError(minvTimesAfterAba(model, vjp, w2), data.Minv * w2), 1e-10);
     abaVjpAfterAba(model, vjp, w2, wdq, wdv, wdt);
@@ -115,11 +118,48 @@ TEST_P(MoreDerivatives, AbaVjpEqualsFullMatrices) {
     ASSERT_LT(relativeError(minvTimesAfterAba(model, vjp, w2), data.Minv * w2), 1e-10);
     const VectorX f = randomVector(nf, rng, 10.0);
     computeAbaDerivatives(model, data, x.q, x.v, x.tau, forces, f, ddq_df);
-    abaVjp(model, vjp, x.q, x.v, x.tau, forces, f, w, wdq, wdv, wdt, wdf);
+    aba(model, vjp, x.q, x.v, x.tau, forces, f);
+    abaVjpAfterAba(model, vjp, forces, f, w, wdq, wdv, wdt, wdf);
     ASSERT_LT(vjpError(wdq, data.ddq_dq, w), 1e-10) << "state " << s;
     ASSERT_LT(vjpError(wdv, data.ddq_dv, w), 1e-10);
     ASSERT_LT(vjpError(wdt, data.Minv, w), 1e-10);
     ASSERT_LT(vjpError(wdf, ddq_df, w), 1e-10);
+  }
+}
+
+// computeAbaDerivatives leaves aba()'s factorisation in body axes (computeMinverse works in its
+// own world-axes workspace), so the products after aba() also follow it, on the same data:
+// before, computeMinverse overwrote Yaba, U and Dinv with world-axes values.
+TEST_P(MoreDerivatives, AfterAbaProductsFollowAbaDerivatives) {
+  const Model& model = *model_;
+  Data data(model), ref(model);
+  const std::vector<FrameForce> forces = testForces(model);
+  const int nf = totalDim(forces);
+  MatrixX ddq_df(model.nv, nf);
+  VectorX wdq(model.nv), wdv(model.nv), wdt(model.nv), wdf(nf);
+  std::mt19937 rng(38);
+  for (int s = 0; s < kStates; ++s) {
+    const State x = randomState(model, rng);
+    const VectorX w = randomVector(model.nv, rng);
+    computeAbaDerivatives(model, data, x.q, x.v, x.tau);
+    const VectorX minv_w = minvTimes(model, ref, x.q, w);
+    ASSERT_LT(relativeError(minvTimesAfterAba(model, data, w), minv_w), 1e-12) << "state " << s;
+    abaVjpAfterAba(model, data, w, wdq, wdv, wdt);
+    ASSERT_LT(vjpError(wdq, data.ddq_dq, w), 1e-10) << "state " << s;
+    ASSERT_LT(vjpError(wdv, data.ddq_dv, w), 1e-10);
+    ASSERT_LT(vjpError(wdt, data.Minv, w), 1e-10);
+    const VectorX f = randomVector(nf, rng, 10.0);
+    computeAbaDerivatives(model, data, x.q, x.v, x.tau, forces, f, ddq_df);
+    ASSERT_LT(relativeError(minvTimesAfterAba(model, data, w), minv_w), 1e-12);
+    abaVjpAfterAba(model, data, forces, f, w, wdq, wdv, wdt, wdf);
+    ASSERT_LT(vjpError(wdq, data.ddq_dq, w), 1e-10) << "state " << s;
+    ASSERT_LT(vjpError(wdv, data.ddq_dv, w), 1e-10);
+    ASSERT_LT(vjpError(wdf, ddq_df, w), 1e-10);
+    // And computeMinverse between aba() and the products leaves them alone.
+    aba(model, data, x.q, x.v, x.tau);
+    computeMinverse(model, ref, x.q);
+    ASSERT_LT(relativeError(computeMinverse(model, data, x.q), ref.Minv), 1e-12);
+    EXPECT_THROW(minvTimesAfterAba(model, data, w), Error);  // computeMinverse ran last
   }
 }
 
@@ -137,9 +177,9 @@ TEST_P(MoreDerivatives, AfterAbaProductsEqualFullMatrices) {
     const State x = randomState(model, rng);
     computeAbaDerivatives(model, data, x.q, x.v, x.tau);
     const VectorX w0 = randomVector(model.nv, rng);
-    // FD and M^-1 w in one pass, then the products on its factorisation.
-    ASSERT_LT(relativeError(abaAndMinvTimes(model, vjp, x.q, x.v, x.tau, w0), data.ddq), 1e-10);
-    ASSERT_LT(relativeError(vjp.minv_w, data.Minv * w0), 1e-10);
+    // FD, then M^-1 w and the products on its factorisation.
+    ASSERT_LT(relativeError(aba(model, vjp, x.q, x.v, x.tau), data.ddq), 1e-10);
+    ASSERT_LT(relativeError(minvTimesAfterAba(model, vjp, w0), data.Minv * w0), 1e-10);
     abaVjpAfterAba(model, vjp, w0, wdq, wdv, wdt);
     ASSERT_LT(vjpError(wdq, data.ddq_dq, w0), 1e-10) << "state " << s;
     ASSERT_LT(vjpError(wdv, data.ddq_dv, w0), 1e-10);
@@ -157,9 +197,8 @@ TEST_P(MoreDerivatives, AfterAbaProductsEqualFullMatrices) {
     }
     const VectorX f = randomVector(nf, rng, 10.0);
     computeAbaDerivatives(model, data, x.q, x.v, x.tau, forces, f, ddq_df);
-    ASSERT_LT(relativeError(abaAndMinvTimes(model, vjp, x.q, x.v, x.tau, forces, f, w0), data.ddq),
-              1e-10);
-    ASSERT_LT(relativeError(vjp.minv_w, data.Minv * w0), 1e-10);
+    ASSERT_LT(relativeError(aba(model, vjp, x.q, x.v, x.tau, forces, f), data.ddq), 1e-10);
+    ASSERT_LT(relativeError(minvTimesAfterAba(model, vjp, w0), data.Minv * w0), 1e-10);
     abaVjpAfterAba(model, vjp, forces, f, w0, wdq, wdv, wdt, wdf);
     ASSERT_LT(vjpError(wdq, data.ddq_dq, w0), 1e-10) << "state " << s;
     ASSERT_LT(vjpError(wdv, data.ddq_dv, w0), 1e-10);
@@ -243,32 +282,31 @@ TEST(MixedJoints, LocalProductsEqualFullMatrices) {
                             })),
               kFdTol);
     // FD products, with forces.
-    abaVjp(model, vjp, x.q, x.v, x.tau, forces, f, w, wdq, wdv, wdt, wdf);
+    aba(model, vjp, x.q, x.v, x.tau, forces, f);
+    ASSERT_LT(relativeError(minvTimesAfterAba(model, vjp, w), data.Minv * w), 1e-10);
+    abaVjpAfterAba(model, vjp, forces, f, w, wdq, wdv, wdt, wdf);
     ASSERT_LT(vjpError(wdq, data.ddq_dq, w), 1e-10) << "state " << s;
     ASSERT_LT(vjpError(wdv, data.ddq_dv, w), 1e-10);
     ASSERT_LT(vjpError(wdt, data.Minv, w), 1e-10);
     ASSERT_LT(vjpError(wdf, ddq_df, w), 1e-10);
-    aba(model, vjp, x.q, x.v, x.tau, forces, f);
-    ASSERT_LT(relativeError(minvTimesAfterAba(model, vjp, w), data.Minv * w), 1e-10);
-    abaVjpAfterAba(model, vjp, forces, f, w, wdq, wdv, wdt, wdf);
-    ASSERT_LT(vjpError(wdq, data.ddq_dq, w), 1e-10);
-    ASSERT_LT(vjpError(wdv, data.ddq_dv, w), 1e-10);
-    ASSERT_LT(vjpError(wdf, ddq_df, w), 1e-10);
     // Without forces.
     computeAbaDerivatives(model, data, x.q, x.v, x.tau);
-    abaVjp(model, vjp, x.q, x.v, x.tau, w, wdq, wdv, wdt);
+    aba(model, vjp, x.q, x.v, x.tau);
+    abaVjpAfterAba(model, vjp, w, wdq, wdv, wdt);
     ASSERT_LT(vjpError(wdq, data.ddq_dq, w), 1e-10);
     ASSERT_LT(vjpError(wdv, data.ddq_dv, w), 1e-10);
     ASSERT_LT(vjpError(wdt, data.Minv, w), 1e-10);
     // ID products, with and without forces.
     computeRneaDerivatives(model, data, x.q, x.v, x.a, forces, f, dtau_df);
-    rneaWithVjpLocal(model, vjp, x.q, x.v, x.a, forces, f, w, wdq, wdv, wdt, wdf);
+    rnea(model, vjp, x.q, x.v, x.a, forces, f);
+    rneaVjp(model, vjp, x.v, x.a, forces, f, w, wdq, wdv, wdt, wdf);
     ASSERT_LT(vjpError(wdq, data.dtau_dq, w), 1e-10);
     ASSERT_LT(vjpError(wdv, data.dtau_dv, w), 1e-10);
     ASSERT_LT(vjpError(wdt, data.M, w), 1e-10);
     ASSERT_LT(vjpError(wdf, dtau_df, w), 1e-10);
     computeRneaDerivatives(model, data, x.q, x.v, x.a);
-    rneaWithVjpLocal(model, vjp, x.q, x.v, x.a, w, wdq, wdv, wdt);
+    rnea(model, vjp, x.q, x.v, x.a);
+    rneaVjp(model, vjp, x.v, x.a, w, wdq, wdv, wdt);
     ASSERT_LT(vjpError(wdq, data.dtau_dq, w), 1e-10);
     ASSERT_LT(vjpError(wdv, data.dtau_dv, w), 1e-10);
   }

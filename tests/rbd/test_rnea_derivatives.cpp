@@ -71,42 +71,10 @@ TEST_P(RneaDerivatives, WithFrameForcesMatchFiniteDifferences) {
   }
 }
 
+// The ID products after rnea() against the dense matrices, with and without frame forces,
+// and the world motions of that pass for the frame derivatives (worldMotionsFromLocal) against
+// the world pass's.
 TEST_P(RneaDerivatives, VectorJacobianProductsEqualFullMatrices) {
-  const Model& model = *model_;
-  Data data(model), vjp_data(model);
-  const std::vector<FrameForce> forces = testForces(model);
-  const int nf = totalDim(forces);
-  MatrixX dtau_df(model.nv, nf);
-  VectorX wdq(model.nv), wdv(model.nv), wda(model.nv), wdf(nf);
-  std::mt19937 rng(23);
-  for (int s = 0; s < kStates; ++s) {
-    const State x = randomState(model, rng);
-    const VectorX w = randomVector(model.nv, rng);
-    // Without external forces.
-    computeRneaDerivatives(model, data, x.q, x.v, x.a);
-    computeRneaWorld(model, vjp_data, x.q, x.v, x.a);
-    rneaVjp(model, vjp_data, w, wdq, wdv, wda);
-    const double scale = 1.0 + w.norm();
-    ASSERT_LT((wdq - data.dtau_dq.transpose() * w).norm() / scale, 1e-10 * (1 + data.dtau_dq.norm()));
-    ASSERT_LT((wdv - data.dtau_dv.transpose() * w).norm() / scale, 1e-10 * (1 + data.dtau_dv.norm()));
-    ASSERT_LT((wda - data.M.transpose() * w).norm() / scale, 1e-10 * (1 + data.M.norm()));
-    // With external forces.
-    const VectorX f = randomVector(nf, rng, 30.0);
-    computeRneaDerivatives(model, data, x.q, x.v, x.a, forces, f, dtau_df);
-    computeRneaWorld(model, vjp_data, x.q, x.v, x.a, forces, f);
-    rneaVjp(model, vjp_data, forces, f, w, wdq, wdv, wda, wdf);
-    ASSERT_LT((wdq - data.dtau_dq.transpose() * w).norm() / scale, 1e-10 * (1 + data.dtau_dq.norm()))
-        << "state " << s;
-    ASSERT_LT((wdv - data.dtau_dv.transpose() * w).norm() / scale, 1e-10 * (1 + data.dtau_dv.norm()));
-    ASSERT_LT((wda - data.M.transpose() * w).norm() / scale, 1e-10 * (1 + data.M.norm()));
-    ASSERT_LT((wdf - dtau_df.transpose() * w).norm() / scale, 1e-10 * (1 + dtau_df.norm()));
-  }
-}
-
-// The local-frame ID products against the dense matrices, and tau against rnea(): in one call
-// (rneaWithVjpLocal) and in two steps (computeRneaLocal, then rneaVjpLocalAfterRnea), whose
-// world motions for the frame derivatives (worldMotionsFromLocal) must equal the world pass's.
-TEST_P(RneaDerivatives, LocalVectorJacobianProductsEqualFullMatrices) {
   const Model& model = *model_;
   Data data(model), vjp_data(model), ref(model);
   const std::vector<FrameForce> forces = testForces(model);
@@ -117,51 +85,40 @@ TEST_P(RneaDerivatives, LocalVectorJacobianProductsEqualFullMatrices) {
   for (int s = 0; s < kStates; ++s) {
     const State x = randomState(model, rng);
     const VectorX w = randomVector(model.nv, rng);
-    // |vjp - A^T w| / (1 + |w|) against 1e-10 (1 + |A|), as above.
+    // |vjp - A^T w| / (1 + |w|) against 1e-10 (1 + |A|).
     auto error = [&](const VectorX& vjp, const MatrixX& A) {
       return (vjp - A.transpose() * w).norm() / (1.0 + w.norm()) / (1.0 + A.norm());
     };
-    // Each way on fresh data and outputs, so that neither can pass on what the other left.
+    // On fresh data and outputs, so that nothing passes on what an earlier call left.
     auto fresh = [&] {
       vjp_data = Data(model);
       for (VectorX* o : {&wdq, &wdv, &wda, &wdf}) o->setConstant(std::nan(""));
     };
     computeRneaDerivatives(model, data, x.q, x.v, x.a);
-    const VectorX tau = rnea(model, ref, x.q, x.v, x.a);
-    for (bool two_step : {true, false}) {
-      fresh();
-      if (two_step) {
-        ASSERT_LT(relativeError(computeRneaLocal(model, vjp_data, x.q, x.v, x.a), tau), 1e-12);
-        rneaVjpLocalAfterRnea(model, vjp_data, x.v, x.a, w, wdq, wdv, wda);
-      } else {
-        ASSERT_LT(relativeError(rneaWithVjpLocal(model, vjp_data, x.q, x.v, x.a, w, wdq, wdv, wda), tau),
-                  1e-12);
-      }
-      ASSERT_LT(error(wdq, data.dtau_dq), 1e-10) << "state " << s << " two-step " << two_step;
-      ASSERT_LT(error(wdv, data.dtau_dv), 1e-10);
-      ASSERT_LT(error(wda, data.M), 1e-10);
-    }
+    fresh();
+    ASSERT_LT(relativeError(rnea(model, vjp_data, x.q, x.v, x.a), data.tau), 1e-12);
+    rneaVjp(model, vjp_data, x.v, x.a, w, wdq, wdv, wda);
+    ASSERT_LT(error(wdq, data.dtau_dq), 1e-10) << "state " << s;
+    ASSERT_LT(error(wdv, data.dtau_dv), 1e-10);
+    ASSERT_LT(error(wda, data.M), 1e-10);
+    // Several cotangents on one pass.
+    const VectorX w2 = randomVector(model.nv, rng);
+    rneaVjp(model, vjp_data, x.v, x.a, w2, wdq, wdv, wda);
+    ASSERT_LT((wdq - data.dtau_dq.transpose() * w2).norm() / (1.0 + w2.norm()),
+              1e-10 * (1.0 + data.dtau_dq.norm()));
+
     const VectorX f = randomVector(nf, rng, 30.0);
     computeRneaDerivatives(model, data, x.q, x.v, x.a, forces, f, dtau_df);
-    const VectorX tauf = rnea(model, ref, x.q, x.v, x.a, forces, f);
-    for (bool two_step : {false, true}) {  // the two-step pass last: its world motions below
-      fresh();
-      if (two_step) {
-        ASSERT_LT(relativeError(computeRneaLocal(model, vjp_data, x.q, x.v, x.a, forces, f), tauf), 1e-12);
-        rneaVjpLocalAfterRnea(model, vjp_data, x.v, x.a, forces, f, w, wdq, wdv, wda, wdf);
-      } else {
-        ASSERT_LT(relativeError(rneaWithVjpLocal(model, vjp_data, x.q, x.v, x.a, forces, f, w, wdq,
-                                                 wdv, wda, wdf),
-                                tauf),
-                  1e-12);
-      }
-      ASSERT_LT(error(wdq, data.dtau_dq), 1e-10) << "state " << s << " two-step " << two_step;
-      ASSERT_LT(error(wdv, data.dtau_dv), 1e-10);
-      ASSERT_LT(error(wda, data.M), 1e-10);
-      ASSERT_LT(error(wdf, dtau_df), 1e-10);
-    }
-    // computeRneaDerivatives left the world pass in data; the two-step pass with forces is
-    // the last in vjp_data.
+    fresh();
+    ASSERT_LT(relativeError(rnea(model, vjp_data, x.q, x.v, x.a, forces, f),
+                            rnea(model, ref, x.q, x.v, x.a, forces, f)),
+              1e-12);
+    rneaVjp(model, vjp_data, x.v, x.a, forces, f, w, wdq, wdv, wda, wdf);
+    ASSERT_LT(error(wdq, data.dtau_dq), 1e-10) << "state " << s;
+    ASSERT_LT(error(wdv, data.dtau_dv), 1e-10);
+    ASSERT_LT(error(wda, data.M), 1e-10);
+    ASSERT_LT(error(wdf, dtau_df), 1e-10);
+    // computeRneaDerivatives left the world pass in data.
     worldMotionsFromLocal(model, vjp_data);
     for (int i = 1; i < model.nbodies; ++i) {
       const double scale_v = 1.0 + data.ov[i].toVector().norm();

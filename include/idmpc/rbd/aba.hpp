@@ -28,29 +28,11 @@ const VectorX& minvTimes(const Model& model, Data& data, ConstVecRef q, ConstVec
 
 /// M(q)^-1 w on the articulated-body factorisation already in data (liMi, U, Dinv), for a
 /// quarter to a third of the cost of minvTimes: only the bias and acceleration sweeps, without
-/// velocity and gravity. Precondition: the last call on data among the other algorithms was
-/// aba(), abaAndMinvTimes(), abaVjp() or minvTimes() at the q of interest (minvTimesAfterAba and
-/// abaVjpAfterAba read the factorisation and keep it, so any number of them may follow).
-/// Returns data.minv_w (nv) and leaves data.ddq alone; also writes data.pB, uB, Ubar and lsigma
-/// (the body accelerations of qdd = M^-1 w at v = 0 without gravity). w: nv.
+/// velocity and gravity. Precondition (checked: an idmpc::Error otherwise): the last algorithm
+/// on data was aba(), minvTimes() or computeAbaDerivatives() at the q of interest;
+/// minvTimesAfterAba and abaVjpAfterAba read the factorisation and keep it, so any number of
+/// them may follow. Returns data.minv_w (nv) and leaves data.ddq alone; also writes data.pB,
+/// uB, Ubar and lsigma (the body accelerations of qdd = M^-1 w at v = 0 without gravity). w: nv.
 const VectorX& minvTimesAfterAba(const Model& model, Data& data, ConstVecRef w);
-
-/// aba() and minvTimesAfterAba() in one pass, for less than their sum (the M^-1 w sweeps run
-/// inside the second and third ABA passes): returns data.ddq (= aba()) and leaves M^-1 w in
-/// data.minv_w and the factorisation and local quantities aba() leaves. w: nv.
-const VectorX& abaAndMinvTimes(const Model& model,
-                               Data& data,
-                               ConstVecRef q,
-                               ConstVecRef v,
-                               ConstVecRef tau,
-                               ConstVecRef w);
-const VectorX& abaAndMinvTimes(const Model& model,
-                               Data& data,
-                               ConstVecRef q,
-                               ConstVecRef v,
-                               ConstVecRef tau,
-                               const std::vector<FrameForce>& forces,
-                               ConstVecRef f,
-                               ConstVecRef w);
 
 }  // namespace idmpc

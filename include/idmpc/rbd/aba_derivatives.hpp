@@ -14,6 +14,8 @@
 namespace idmpc {
 
 /// data.ddq_dq, data.ddq_dv, data.Minv (= d ddq / d tau), and data.ddq. q: nq, v, tau: nv.
+/// It leaves what aba() leaves (so minvTimesAfterAba and abaVjpAfterAba may follow) and the
+/// world pass of computeRneaDerivatives at (q, v, ddq).
 void computeAbaDerivatives(const Model& model, Data& data, ConstVecRef q, ConstVecRef v,
                            ConstVecRef tau);
 /// The same with external forces at frames; also d ddq / d f (nv x dim f) into ddq_df.
@@ -26,40 +28,14 @@ void computeAbaDerivatives(const Model& model,
                            ConstVecRef f,
                            Eigen::Ref<MatrixX> ddq_df);
 
-/// O(n) vector-Jacobian products of forward dynamics: w^T d FD/dq, w^T d FD/dv, w^T d FD/dtau
-/// (= (M^-1 w)^T), through z = M^-1 w and the RNEA products at a = FD. Also fills data.ddq.
-/// It runs abaAndMinvTimes and the local-frame products of abaVjpAfterAba, so it leaves what
-/// aba() leaves (the factorisation for minvTimesAfterAba and abaVjpAfterAba included), not the
-/// world-frame quantities of computeRneaWorld.
-void abaVjp(const Model& model,
-            Data& data,
-            ConstVecRef q,
-            ConstVecRef v,
-            ConstVecRef tau,
-            ConstVecRef w,
-            Eigen::Ref<VectorX> wdq,
-            Eigen::Ref<VectorX> wdv,
-            Eigen::Ref<VectorX> wdtau);
-void abaVjp(const Model& model,
-            Data& data,
-            ConstVecRef q,
-            ConstVecRef v,
-            ConstVecRef tau,
-            const std::vector<FrameForce>& forces,
-            ConstVecRef f,
-            ConstVecRef w,
-            Eigen::Ref<VectorX> wdq,
-            Eigen::Ref<VectorX> wdv,
-            Eigen::Ref<VectorX> wdtau,
-            Eigen::Ref<VectorX> wdf);
-
-/// The same products given the forward dynamics, for what a stage of an FD rollout pays on top
-/// of its aba() (about 1.5 rnea calls): on the articulated-body factorisation and the local
-/// quantities the last aba(model, data, q, v, tau[, forces, f]), abaAndMinvTimes() or abaVjp()
-/// call left in data, without recomputing FD. Precondition: that call was the last one on data
-/// apart from minvTimesAfterAba and abaVjpAfterAba; pass the same forces and f (the forces
-/// overload also needs the oMi that call leaves). w: nv. data.ddq keeps FD;
-/// data.minv_w = wdtau = M^-1 w.
+/// The O(n) vector-Jacobian products of forward dynamics, given the forward dynamics: w^T dFD/dq,
+/// w^T dFD/dv and w^T dFD/dtau (= (M^-1 w)^T), through z = M^-1 w and the RNEA products at
+/// a = FD, for what a stage of an FD rollout pays on top of its aba() (about 1.5 rnea calls).
+/// They read the articulated-body factorisation and the local quantities the last
+/// aba(model, data, q, v, tau[, forces, f]) or computeAbaDerivatives() call left in data,
+/// without recomputing FD. Precondition (checked: an idmpc::Error otherwise): that call was the
+/// last algorithm on data apart from minvTimesAfterAba and abaVjpAfterAba, with the same frame
+/// forces as here (pass the same f). w: nv. data.ddq keeps FD; data.minv_w = wdtau = M^-1 w.
 void abaVjpAfterAba(const Model& model,
                     Data& data,
                     ConstVecRef w,

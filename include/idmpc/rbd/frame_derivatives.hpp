@@ -4,8 +4,9 @@
 // position p, velocity pdot and classical acceleration pddot, world-aligned; a surface frame
 // (6-D contact) has its spatial velocity and acceleration in its own axes. All derivatives
 // are in tangent coordinates and need a world pass first: computeKinematicsWorld (or
-// computeRneaWorld) for all of them; framePointVjp and the point values read only oMi, ov, oa
-// and J, which worldMotionsFromLocal also provides after computeRneaLocal with forces.
+// computeRneaWorld, computeRneaDerivatives) for all of them; framePointVjp and the frame values
+// read only oMi, ov, oa and J, which worldMotionsFromLocal also provides after rnea() with
+// forces. Each checks that the data holds what it reads (an idmpc::Error otherwise).
 
 #include "idmpc/rbd/data.hpp"
 #include "idmpc/rbd/kinematics.hpp"

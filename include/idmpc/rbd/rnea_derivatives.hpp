@@ -46,17 +46,27 @@ void computeRneaDerivatives(const Model& model,
                             ConstVecRef f,
                             Eigen::Ref<MatrixX> dtau_df);
 
-/// Vector-Jacobian products at the state of the last computeRneaWorld call, in O(n):
-/// w^T d tau/dq, w^T d tau/dv, w^T M (each nv). Pass the same forces and f as to
-/// computeRneaWorld (or none). w: nv.
+/// The vector-Jacobian products of inverse dynamics at the state of the last rnea() call on
+/// data, in O(n) and in local body frames: w^T d tau/dq, w^T d tau/dv and w^T M (each nv, the
+/// products with the matrices of computeRneaDerivatives), for about the cost of one more rnea
+/// call. rnea() comes first so that w may depend on tau (the inverse-dynamics OCP's
+/// beta = L_u + Sbar nu + C_u^T mu). Pass the v and a of that rnea() call. Precondition
+/// (checked: an idmpc::Error otherwise): the last algorithm on data was rnea() (or
+/// nonLinearEffects, computeGravity), with the same frame forces as here. The forces overload
+/// also writes w^T d tau/d f into wdf (dim f). w: nv. (Defined in aba_derivatives.cpp, with the
+/// forward-dynamics products it shares its sweep with.)
 void rneaVjp(const Model& model,
              Data& data,
+             ConstVecRef v,
+             ConstVecRef a,
              ConstVecRef w,
              Eigen::Ref<VectorX> wdq,
              Eigen::Ref<VectorX> wdv,
              Eigen::Ref<VectorX> wda);
 void rneaVjp(const Model& model,
              Data& data,
+             ConstVecRef v,
+             ConstVecRef a,
              const std::vector<FrameForce>& forces,
              ConstVecRef f,
              ConstVecRef w,
@@ -65,72 +75,9 @@ void rneaVjp(const Model& model,
              Eigen::Ref<VectorX> wda,
              Eigen::Ref<VectorX> wdf);
 
-/// Inverse dynamics and its vector-Jacobian products in one call, in local body frames, for
-/// about half the cost of computeRneaWorld + rneaVjp: returns tau (data.tau, the value of rnea())
-/// and writes w^T d tau/dq, w^T d tau/dv, w^T M (each nv, the values of rneaVjp). It fills
-/// the local quantities of rnea() (liMi, v, a_gf; data.f ends as the subtree forces), and oMi
-/// in the forces overload, not the world quantities of computeRneaWorld that the frame
-/// derivatives read. The forces overload also writes w^T d tau/d f into wdf (dim f). w: nv.
-/// (Defined in aba_derivatives.cpp, with the local-frame FD products it shares its sweep with.)
-const VectorX& rneaWithVjpLocal(const Model& model,
-                                Data& data,
-                                ConstVecRef q,
-                                ConstVecRef v,
-                                ConstVecRef a,
-                                ConstVecRef w,
-                                Eigen::Ref<VectorX> wdq,
-                                Eigen::Ref<VectorX> wdv,
-                                Eigen::Ref<VectorX> wda);
-const VectorX& rneaWithVjpLocal(const Model& model,
-                                Data& data,
-                                ConstVecRef q,
-                                ConstVecRef v,
-                                ConstVecRef a,
-                                const std::vector<FrameForce>& forces,
-                                ConstVecRef f,
-                                ConstVecRef w,
-                                Eigen::Ref<VectorX> wdq,
-                                Eigen::Ref<VectorX> wdv,
-                                Eigen::Ref<VectorX> wda,
-                                Eigen::Ref<VectorX> wdf);
-
-/// rneaWithVjpLocal in two steps, for a cotangent w that depends on tau (a torque cost: the
-/// inverse-dynamics OCP's beta = L_u + Sbar nu + C_u^T mu): computeRneaLocal returns tau (the
-/// value of rnea()) and keeps the local pass (liMi, v, a_gf, c, subtree forces f; oMi with forces);
-/// rneaVjpLocalAfterRnea then writes the products of rneaWithVjpLocal at that state (pass the
-/// same v, a, forces and f). (Defined in aba_derivatives.cpp.)
-const VectorX& computeRneaLocal(const Model& model, Data& data, ConstVecRef q, ConstVecRef v,
-                                ConstVecRef a);
-const VectorX& computeRneaLocal(const Model& model,
-                                Data& data,
-                                ConstVecRef q,
-                                ConstVecRef v,
-                                ConstVecRef a,
-                                const std::vector<FrameForce>& forces,
-                                ConstVecRef f);
-void rneaVjpLocalAfterRnea(const Model& model,
-                           Data& data,
-                           ConstVecRef v,
-                           ConstVecRef a,
-                           ConstVecRef w,
-                           Eigen::Ref<VectorX> wdq,
-                           Eigen::Ref<VectorX> wdv,
-                           Eigen::Ref<VectorX> wda);
-void rneaVjpLocalAfterRnea(const Model& model,
-                           Data& data,
-                           ConstVecRef v,
-                           ConstVecRef a,
-                           const std::vector<FrameForce>& forces,
-                           ConstVecRef f,
-                           ConstVecRef w,
-                           Eigen::Ref<VectorX> wdq,
-                           Eigen::Ref<VectorX> wdv,
-                           Eigen::Ref<VectorX> wda,
-                           Eigen::Ref<VectorX> wdf);
-
-/// After computeRneaLocal with forces (which fills oMi): the world quantities framePointVjp
-/// and the frame values read (ov, oa without gravity, oa_gf, J). The per-dof columns of
-/// computeKinematicsWorld are not filled.
+/// After rnea() with frame forces (which fills oMi) or aba(): the world quantities that
+/// framePointVjp and the frame values read (ov, oa without gravity, oa_gf, J), from the local
+/// ones. The per-dof columns of computeKinematicsWorld are not filled.
 void worldMotionsFromLocal(const Model& model, Data& data);
 
 }  // namespace idmpc
