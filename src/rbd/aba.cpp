@@ -139,22 +139,17 @@ constexpr unsigned kAbaHolds = Data::kVelocities | Data::kAbaFactorisation | Dat
 }  // namespace
 
 const VectorX& aba(const Model& model, Data& data, ConstVecRef q, ConstVecRef v, ConstVecRef tau) {
-  const detail::PassTag pass_tag(data, kAbaHolds);
+  const detail::PassTag pass_tag(data, kAbaHolds, q);
   detail::checkState(__func__, model, q, v, tau, "tau");
   abaImpl<true, false>(model, data, q, v, tau);
   data.aba_v = v;
   return data.ddq;
 }
 
-const VectorX& aba(const Model& model,
-                   Data& data,
-                   ConstVecRef q,
-                   ConstVecRef v,
-                   ConstVecRef tau,
-                   const std::vector<FrameForce>& forces,
-                   ConstVecRef f) {
+const VectorX& aba(const Model& model, Data& data, ConstVecRef q, ConstVecRef v, ConstVecRef tau,
+                   const std::vector<FrameForce>& forces, ConstVecRef f) {
   const detail::PassTag pass_tag(
-      data, kAbaHolds | Data::kPlacements | (forces.empty() ? 0u : Data::kFrameForces));
+      data, kAbaHolds | Data::kPlacements | (forces.empty() ? 0u : Data::kFrameForces), q);
   detail::checkState(__func__, model, q, v, tau, "tau");
   detail::checkFrameForces(__func__, model, forces, f.size());
   abaImpl<true, true>(model, data, q, v, tau, &forces, f.data());
@@ -163,7 +158,7 @@ const VectorX& aba(const Model& model,
 }
 
 const VectorX& minvTimes(const Model& model, Data& data, ConstVecRef q, ConstVecRef w) {
-  const detail::PassTag pass_tag(data, Data::kAbaFactorisation);
+  const detail::PassTag pass_tag(data, Data::kAbaFactorisation, q);
   detail::checkSize(__func__, "q", q.size(), model.nq);
   detail::checkSize(__func__, "w", w.size(), model.nv);
   data.tmp2_nv.setZero();

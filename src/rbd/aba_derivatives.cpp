@@ -33,7 +33,7 @@ void abaDerivativesFromRnea(const Model& model, Data& data, ConstVecRef q) {
 
 void computeAbaDerivatives(const Model& model, Data& data, ConstVecRef q, ConstVecRef v,
                            ConstVecRef tau) {
-  const detail::PassTag pass_tag(data, kAbaDerivativesHolds);
+  const detail::PassTag pass_tag(data, kAbaDerivativesHolds, q);
   detail::checkState(__func__, model, q, v, tau, "tau");
   aba(model, data, q, v, tau);
   data.tmp_nv = data.ddq;
@@ -41,16 +41,11 @@ void computeAbaDerivatives(const Model& model, Data& data, ConstVecRef q, ConstV
   abaDerivativesFromRnea(model, data, q);
 }
 
-void computeAbaDerivatives(const Model& model,
-                           Data& data,
-                           ConstVecRef q,
-                           ConstVecRef v,
-                           ConstVecRef tau,
-                           const std::vector<FrameForce>& forces,
-                           ConstVecRef f,
+void computeAbaDerivatives(const Model& model, Data& data, ConstVecRef q, ConstVecRef v,
+                           ConstVecRef tau, const std::vector<FrameForce>& forces, ConstVecRef f,
                            Eigen::Ref<MatrixX> ddq_df) {
   const detail::PassTag pass_tag(data, kAbaDerivativesHolds |
-                                           (forces.empty() ? 0u : Data::kFrameForces));
+                                           (forces.empty() ? 0u : Data::kFrameForces), q);
   detail::checkState(__func__, model, q, v, tau, "tau");
   aba(model, data, q, v, tau, forces, f);
   data.tmp_nv = data.ddq;
@@ -194,9 +189,7 @@ IDMPC_FLATTEN void localVjpBackward(const Model& model, Data& data, const double
   }
 }
 
-void pointForceMoments(const Model& model,
-                       Data& data,
-                       const std::vector<FrameForce>& forces,
+void pointForceMoments(const Model& model, Data& data, const std::vector<FrameForce>& forces,
                        ConstVecRef f) {
   for (int i = 0; i < model.nbodies; ++i) data.lomega[i].setZero();
   int k = 0;
@@ -215,10 +208,8 @@ void pointForceMoments(const Model& model,
 
 // out = scale J_k sigma per frame force: the world-aligned velocity of the frame origin (Point)
 // or the frame's twist in its own axes (Surface) under the body motions sigma.
-void frameMotionsOfSigma(const Model& model,
-                         const Data& data,
-                         const std::vector<FrameForce>& forces,
-                         double scale,
+void frameMotionsOfSigma(const Model& model, const Data& data,
+                         const std::vector<FrameForce>& forces, double scale,
                          Eigen::Ref<VectorX> out) {
   int k = 0;
   for (const FrameForce& c : forces) {
@@ -268,14 +259,8 @@ void checkProductForces(const char* function, const Model& model, const Data& da
 
 }  // namespace
 
-void rneaVjp(const Model& model,
-             Data& data,
-             ConstVecRef v,
-             ConstVecRef a,
-             ConstVecRef w,
-             Eigen::Ref<VectorX> wdq,
-             Eigen::Ref<VectorX> wdv,
-             Eigen::Ref<VectorX> wda) {
+void rneaVjp(const Model& model, Data& data, ConstVecRef v, ConstVecRef a, ConstVecRef w,
+             Eigen::Ref<VectorX> wdq, Eigen::Ref<VectorX> wdv, Eigen::Ref<VectorX> wda) {
   detail::requireHolds(__func__, data, Data::kRneaPass);
   detail::requireSameForces(__func__, data, false);
   detail::checkSize(__func__, "v", v.size(), model.nv);
@@ -286,16 +271,9 @@ void rneaVjp(const Model& model,
                                  wdv.data(), wda.data());
 }
 
-void rneaVjp(const Model& model,
-             Data& data,
-             ConstVecRef v,
-             ConstVecRef a,
-             const std::vector<FrameForce>& forces,
-             ConstVecRef f,
-             ConstVecRef w,
-             Eigen::Ref<VectorX> wdq,
-             Eigen::Ref<VectorX> wdv,
-             Eigen::Ref<VectorX> wda,
+void rneaVjp(const Model& model, Data& data, ConstVecRef v, ConstVecRef a,
+             const std::vector<FrameForce>& forces, ConstVecRef f, ConstVecRef w,
+             Eigen::Ref<VectorX> wdq, Eigen::Ref<VectorX> wdv, Eigen::Ref<VectorX> wda,
              Eigen::Ref<VectorX> wdf) {
   detail::requireHolds(__func__, data, Data::kRneaPass);
   detail::checkSize(__func__, "v", v.size(), model.nv);
@@ -347,27 +325,17 @@ void abaVjpAfterAbaImpl(const Model& model, Data& data, ConstVecRef w, Eigen::Re
   wdtau = data.minv_w;
 }
 
-void abaVjpAfterAba(const Model& model,
-                    Data& data,
-                    ConstVecRef w,
-                    Eigen::Ref<VectorX> wdq,
-                    Eigen::Ref<VectorX> wdv,
-                    Eigen::Ref<VectorX> wdtau) {
+void abaVjpAfterAba(const Model& model, Data& data, ConstVecRef w, Eigen::Ref<VectorX> wdq,
+                    Eigen::Ref<VectorX> wdv, Eigen::Ref<VectorX> wdtau) {
   detail::requireHolds(__func__, data, Data::kAbaFactorisation | Data::kAbaDynamics);
   detail::requireSameForces(__func__, data, false);
   checkProducts(__func__, model, w, wdq.size(), wdv.size(), wdtau.size(), "wdtau");
   abaVjpAfterAbaImpl<false>(model, data, w, wdq, wdv, wdtau, nullptr, nullptr);
 }
 
-void abaVjpAfterAba(const Model& model,
-                    Data& data,
-                    const std::vector<FrameForce>& forces,
-                    ConstVecRef f,
-                    ConstVecRef w,
-                    Eigen::Ref<VectorX> wdq,
-                    Eigen::Ref<VectorX> wdv,
-                    Eigen::Ref<VectorX> wdtau,
-                    Eigen::Ref<VectorX> wdf) {
+void abaVjpAfterAba(const Model& model, Data& data, const std::vector<FrameForce>& forces,
+                    ConstVecRef f, ConstVecRef w, Eigen::Ref<VectorX> wdq, Eigen::Ref<VectorX> wdv,
+                    Eigen::Ref<VectorX> wdtau, Eigen::Ref<VectorX> wdf) {
   detail::requireHolds(__func__, data, Data::kAbaFactorisation | Data::kAbaDynamics);
   checkProducts(__func__, model, w, wdq.size(), wdv.size(), wdtau.size(), "wdtau");
   checkProductForces(__func__, model, data, forces, f, wdf.size());

@@ -5,6 +5,7 @@
 
 #include <Eigen/Core>
 
+#include <exception>
 #include <vector>
 
 #include "idmpc/error.hpp"
@@ -30,17 +31,35 @@ inline void checkState(const char* function, const Model& model,
 }
 
 /// Records, when the algorithm that declares it returns (after the inner calls it makes), what
-/// it has left valid in the data (Data::holds).
+/// it has left valid in the data (Data::holds) and the q it was at. The passes that only write
+/// placements and Jacobians (keep_at_same_q) write the same values as any pass before at the
+/// same q, so what the data held then stays valid. A call that throws leaves nothing held.
 class PassTag {
  public:
-  PassTag(Data& data, unsigned holds) : data_(data), holds_(holds) {}
-  ~PassTag() { data_.holds = holds_; }
+  PassTag(Data& data, unsigned holds, const Eigen::Ref<const VectorX>& q,
+          bool keep_at_same_q = false)
+      : data_(data), holds_(holds), q_(q), exceptions_(std::uncaught_exceptions()) {
+    if (keep_at_same_q && data.holds != 0 && q.size() == data.placed_q.size() &&
+        q == data.placed_q) {
+      holds_ |= data.holds;
+    }
+  }
+  ~PassTag() {
+    if (std::uncaught_exceptions() > exceptions_) {
+      data_.holds = 0;
+      return;
+    }
+    data_.holds = holds_;
+    data_.placed_q = q_;
+  }
   PassTag(const PassTag&) = delete;
   PassTag& operator=(const PassTag&) = delete;
 
  private:
   Data& data_;
   unsigned holds_;
+  const Eigen::Ref<const VectorX>& q_;
+  int exceptions_;
 };
 
 /// What leaves the quantities of one bit of Data::holds, for the message of requireHolds.

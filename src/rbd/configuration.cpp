@@ -220,42 +220,33 @@ Mat6 dq1InverseTransposeBlock(const Motion& nu) { return Jexp6(nu).transpose(); 
 Mat6 dq1TransposeBlock(const Motion& nu) { return Jlog6(nu).transpose(); }
 Mat6 dq0TransposeBlock(const Motion& nu) { return -Jlog6(-nu).transpose(); }
 
+// out = B x for the block-diagonal B of a difference Jacobian at (q0, q1): `scalar` on 1-dof
+// joints and block(nu) on each free-flyer, nu = q1 (-) q0 (the size checks name `function`).
+template <typename Block>
+void applyDifferenceBlocks(const char* function, const Model& model, ConstVecRef q0, ConstVecRef q1,
+                           double scalar, ConstVecRef x, Eigen::Ref<VectorX> out, Block&& block) {
+  detail::checkSize(function, "q0", q0.size(), model.nq);
+  detail::checkSize(function, "q1", q1.size(), model.nq);
+  applyBlockDiagonal(model, scalar, x, out, [&](int, const JointModel& j) {
+    return block(freeFlyerDifference(q0, q1, j.idx_q));
+  });
+}
+
 }  // namespace
 
-void dDifferenceDq1InverseTransposeTimes(const Model& model,
-                                         ConstVecRef q0,
-                                         ConstVecRef q1,
-                                         ConstVecRef x,
-                                         Eigen::Ref<VectorX> out) {
-  detail::checkSize(__func__, "q0", q0.size(), model.nq);
-  detail::checkSize(__func__, "q1", q1.size(), model.nq);
-  applyBlockDiagonal(model, 1.0, x, out, [&](int, const JointModel& j) {
-    return dq1InverseTransposeBlock(freeFlyerDifference(q0, q1, j.idx_q));
-  });
+void dDifferenceDq1InverseTransposeTimes(const Model& model, ConstVecRef q0, ConstVecRef q1,
+                                         ConstVecRef x, Eigen::Ref<VectorX> out) {
+  applyDifferenceBlocks(__func__, model, q0, q1, 1.0, x, out, dq1InverseTransposeBlock);
 }
 
-void dDifferenceDq1TransposeTimes(const Model& model,
-                                  ConstVecRef q0,
-                                  ConstVecRef q1,
-                                  ConstVecRef x,
-                                  Eigen::Ref<VectorX> out) {
-  detail::checkSize(__func__, "q0", q0.size(), model.nq);
-  detail::checkSize(__func__, "q1", q1.size(), model.nq);
-  applyBlockDiagonal(model, 1.0, x, out, [&](int, const JointModel& j) {
-    return dq1TransposeBlock(freeFlyerDifference(q0, q1, j.idx_q));
-  });
+void dDifferenceDq1TransposeTimes(const Model& model, ConstVecRef q0, ConstVecRef q1,
+                                  ConstVecRef x, Eigen::Ref<VectorX> out) {
+  applyDifferenceBlocks(__func__, model, q0, q1, 1.0, x, out, dq1TransposeBlock);
 }
 
-void dDifferenceDq0TransposeTimes(const Model& model,
-                                  ConstVecRef q0,
-                                  ConstVecRef q1,
-                                  ConstVecRef x,
-                                  Eigen::Ref<VectorX> out) {
-  detail::checkSize(__func__, "q0", q0.size(), model.nq);
-  detail::checkSize(__func__, "q1", q1.size(), model.nq);
-  applyBlockDiagonal(model, -1.0, x, out, [&](int, const JointModel& j) {
-    return dq0TransposeBlock(freeFlyerDifference(q0, q1, j.idx_q));
-  });
+void dDifferenceDq0TransposeTimes(const Model& model, ConstVecRef q0, ConstVecRef q1,
+                                  ConstVecRef x, Eigen::Ref<VectorX> out) {
+  applyDifferenceBlocks(__func__, model, q0, q1, -1.0, x, out, dq0TransposeBlock);
 }
 
 void computeDifferenceTangentMaps(const Model& model, ConstVecRef q0, ConstVecRef q1,

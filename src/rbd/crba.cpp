@@ -9,7 +9,7 @@ namespace idmpc {
 //   F_i = oYcrb_i oS_i,   M(i, subtree(i)) = oS_i^T [F_k]_{k in subtree(i)}.
 // Composite inertias add without transforms because they all live in the world frame.
 const MatrixX& crba(const Model& model, Data& data, ConstVecRef q) {
-  const detail::PassTag pass_tag(data, Data::kPlacements | Data::kJointJacobians);
+  const detail::PassTag pass_tag(data, Data::kPlacements | Data::kJointJacobians, q, true);
   detail::checkSize(__func__, "q", q.size(), model.nq);
   computeJointJacobians(model, data, q);
   for (int i = 1; i < model.nbodies; ++i) {

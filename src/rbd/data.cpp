@@ -59,6 +59,7 @@ Data::Data(const Model& model)
       lsigma(model.nbodies),
       leta(model.nbodies),
       lbeta(model.nbodies, Vec3::Zero()),
-      lomega(model.nbodies, Vec3::Zero()) {}
+      lomega(model.nbodies, Vec3::Zero()),
+      placed_q(VectorX::Zero(model.nq)) {}
 
 }  // namespace idmpc

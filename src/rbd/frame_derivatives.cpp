@@ -15,7 +15,7 @@ namespace idmpc {
 void computeKinematicsWorld(const Model& model, Data& data, ConstVecRef q, ConstVecRef v,
                             ConstVecRef a) {
   const detail::PassTag pass_tag(data, Data::kPlacements | Data::kJointJacobians |
-                                           Data::kWorldMotions | Data::kWorldColumns);
+                                           Data::kWorldMotions | Data::kWorldColumns, q);
   detail::checkState(__func__, model, q, v, a);
   kernels::worldForwardPass<kernels::Order::Acceleration>(model, data, q.data(), v.data(),
                                                           a.data(), [](int) {});
@@ -91,13 +91,9 @@ Vec3 framePointAcceleration(const Model& model, const Data& data, int frame) {
   return s.A.v + s.A.w.cross(s.p) + s.V.w.cross(s.pdot);
 }
 
-void framePointDerivatives(const Model& model,
-                           const Data& data,
-                           int frame,
-                           Eigen::Ref<Matrix3X> dp_dq,
-                           Eigen::Ref<Matrix3X> dpdot_dq,
-                           Eigen::Ref<Matrix3X> dpddot_dq,
-                           Eigen::Ref<Matrix3X> dpddot_dv) {
+void framePointDerivatives(const Model& model, const Data& data, int frame,
+                           Eigen::Ref<Matrix3X> dp_dq, Eigen::Ref<Matrix3X> dpdot_dq,
+                           Eigen::Ref<Matrix3X> dpddot_dq, Eigen::Ref<Matrix3X> dpddot_dv) {
   detail::checkFrame(__func__, frame, static_cast<int>(model.frames.size()));
   detail::requireHolds(__func__, data, kFrameDerivatives);
   dp_dq.setZero();
@@ -105,27 +101,17 @@ void framePointDerivatives(const Model& model,
   dpddot_dq.setZero();
   dpddot_dv.setZero();
   const PointState s = pointState(model, data, frame);
-  for (int b = model.frames[frame].body; b > 0; b = model.parents[b]) {
-    const JointModel& j = model.joints[b];
-    for (int c = j.idx_v; c < j.idx_v + j.nv; ++c) {
-      const PointColumn col = pointColumn(data, s, c);
-      dp_dq.col(c) = col.jp;
-      dpdot_dq.col(c) = col.dpdot_dq;
-      dpddot_dq.col(c) = col.dpddot_dq;
-      dpddot_dv.col(c) = col.dpddot_dv;
-    }
-  }
+  kernels::forEachDofToRoot(model, model.frames[frame].body, [&](int c) {
+    const PointColumn col = pointColumn(data, s, c);
+    dp_dq.col(c) = col.jp;
+    dpdot_dq.col(c) = col.dpdot_dq;
+    dpddot_dq.col(c) = col.dpddot_dq;
+    dpddot_dv.col(c) = col.dpddot_dv;
+  });
 }
 
-void framePointVjp(const Model& model,
-                   const Data& data,
-                   int frame,
-                   const Vec3& w,
-                   double cp,
-                   double cv,
-                   double ca,
-                   Eigen::Ref<VectorX> out_dq,
-                   Eigen::Ref<VectorX> out_dv,
+void framePointVjp(const Model& model, const Data& data, int frame, const Vec3& w, double cp,
+                   double cv, double ca, Eigen::Ref<VectorX> out_dq, Eigen::Ref<VectorX> out_dv,
                    Eigen::Ref<VectorX> out_da) {
   detail::checkFrame(__func__, frame, static_cast<int>(model.frames.size()));
   detail::requireHolds(__func__, data, kFrameValues | Data::kJointJacobians);
@@ -203,13 +189,9 @@ SurfaceColumn surfaceColumn(const Data& data, const SE3& oMf, const Motion& V, i
 }
 }  // namespace
 
-void frameSurfaceDerivatives(const Model& model,
-                             const Data& data,
-                             int frame,
-                             Eigen::Ref<Matrix6X> dV_dq,
-                             Eigen::Ref<Matrix6X> dV_dv,
-                             Eigen::Ref<Matrix6X> dA_dq,
-                             Eigen::Ref<Matrix6X> dA_dv) {
+void frameSurfaceDerivatives(const Model& model, const Data& data, int frame,
+                             Eigen::Ref<Matrix6X> dV_dq, Eigen::Ref<Matrix6X> dV_dv,
+                             Eigen::Ref<Matrix6X> dA_dq, Eigen::Ref<Matrix6X> dA_dv) {
   detail::checkFrame(__func__, frame, static_cast<int>(model.frames.size()));
   detail::requireHolds(__func__, data, kFrameDerivatives);
   dV_dq.setZero();
@@ -220,27 +202,17 @@ void frameSurfaceDerivatives(const Model& model,
   if (fr.body == 0) return;
   const SE3 oMf = data.oMi[fr.body] * fr.placement;
   const Motion& V = data.ov[fr.body];
-  for (int b = fr.body; b > 0; b = model.parents[b]) {
-    const JointModel& j = model.joints[b];
-    for (int c = j.idx_v; c < j.idx_v + j.nv; ++c) {
-      const SurfaceColumn col = surfaceColumn(data, oMf, V, c);
-      dV_dq.col(c) = col.dV_dq.toVector();
-      dV_dv.col(c) = col.J.toVector();
-      dA_dq.col(c) = col.dA_dq.toVector();
-      dA_dv.col(c) = col.dA_dv.toVector();
-    }
-  }
+  kernels::forEachDofToRoot(model, fr.body, [&](int c) {
+    const SurfaceColumn col = surfaceColumn(data, oMf, V, c);
+    dV_dq.col(c) = col.dV_dq.toVector();
+    dV_dv.col(c) = col.J.toVector();
+    dA_dq.col(c) = col.dA_dq.toVector();
+    dA_dv.col(c) = col.dA_dv.toVector();
+  });
 }
 
-void frameSurfaceVjp(const Model& model,
-                     const Data& data,
-                     int frame,
-                     const Vec6& w,
-                     double cp,
-                     double cv,
-                     double ca,
-                     Eigen::Ref<VectorX> out_dq,
-                     Eigen::Ref<VectorX> out_dv,
+void frameSurfaceVjp(const Model& model, const Data& data, int frame, const Vec6& w, double cp,
+                     double cv, double ca, Eigen::Ref<VectorX> out_dq, Eigen::Ref<VectorX> out_dv,
                      Eigen::Ref<VectorX> out_da) {
   detail::checkFrame(__func__, frame, static_cast<int>(model.frames.size()));
   detail::requireHolds(__func__, data, kFrameDerivatives);
@@ -248,16 +220,13 @@ void frameSurfaceVjp(const Model& model,
   if (fr.body == 0) return;
   const SE3 oMf = data.oMi[fr.body] * fr.placement;
   const Motion& V = data.ov[fr.body];
-  for (int b = fr.body; b > 0; b = model.parents[b]) {
-    const JointModel& j = model.joints[b];
-    for (int c = j.idx_v; c < j.idx_v + j.nv; ++c) {
-      const SurfaceColumn col = surfaceColumn(data, oMf, V, c);
-      const double wj = w.dot(col.J.toVector());
-      out_dq[c] += cp * wj + cv * w.dot(col.dV_dq.toVector()) + ca * w.dot(col.dA_dq.toVector());
-      out_dv[c] += cv * wj + ca * w.dot(col.dA_dv.toVector());
-      out_da[c] += ca * wj;
-    }
-  }
+  kernels::forEachDofToRoot(model, fr.body, [&](int c) {
+    const SurfaceColumn col = surfaceColumn(data, oMf, V, c);
+    const double wj = w.dot(col.J.toVector());
+    out_dq[c] += cp * wj + cv * w.dot(col.dV_dq.toVector()) + ca * w.dot(col.dA_dq.toVector());
+    out_dv[c] += cv * wj + ca * w.dot(col.dA_dv.toVector());
+    out_da[c] += ca * wj;
+  });
 }
 
 }  // namespace idmpc

@@ -120,6 +120,16 @@ inline Vec6 jointColumn(const JointModel& j) {
   return s;
 }
 
+/// Calls column(c) for every dof c that moves `body`: those of its joint and of its ancestors'
+/// joints, the only columns a Jacobian of a frame on that body can have.
+template <class Column>
+inline void forEachDofToRoot(const Model& model, int body, Column&& column) {
+  for (int b = body; b > 0; b = model.parents[b]) {
+    const JointModel& j = model.joints[b];
+    for (int c = j.idx_v; c < j.idx_v + j.nv; ++c) column(c);
+  }
+}
+
 /// The 6x6 matrix of the motion transform parent -> child of liMi (the actInv action).
 inline Mat6 actInvMatrix(const SE3& liMi) {
   Mat6 A;

@@ -6,14 +6,14 @@
 namespace idmpc {
 
 void forwardKinematics(const Model& model, Data& data, ConstVecRef q) {
-  const detail::PassTag pass_tag(data, Data::kPlacements);
+  const detail::PassTag pass_tag(data, Data::kPlacements, q, true);
   detail::checkSize(__func__, "q", q.size(), model.nq);
   kernels::localForwardPass<kernels::Order::Position, true, false>(
       model, data, q.data(), nullptr, nullptr, data.a, kernels::NoStep());
 }
 
 void forwardKinematics(const Model& model, Data& data, ConstVecRef q, ConstVecRef v) {
-  const detail::PassTag pass_tag(data, Data::kPlacements | Data::kVelocities);
+  const detail::PassTag pass_tag(data, Data::kPlacements | Data::kVelocities, q);
   detail::checkSize(__func__, "q", q.size(), model.nq);
   detail::checkSize(__func__, "v", v.size(), model.nv);
   kernels::localForwardPass<kernels::Order::Velocity, true, false>(
@@ -22,7 +22,7 @@ void forwardKinematics(const Model& model, Data& data, ConstVecRef q, ConstVecRe
 
 void forwardKinematics(const Model& model, Data& data, ConstVecRef q, ConstVecRef v, ConstVecRef a) {
   const detail::PassTag pass_tag(data,
-                                 Data::kPlacements | Data::kVelocities | Data::kAccelerations);
+                                 Data::kPlacements | Data::kVelocities | Data::kAccelerations, q);
   detail::checkSize(__func__, "q", q.size(), model.nq);
   detail::checkSize(__func__, "v", v.size(), model.nv);
   detail::checkSize(__func__, "a", a.size(), model.nv);
@@ -98,16 +98,13 @@ Motion frameClassicalAcceleration(const Model& model, const Data& data, int fram
 }
 
 void computeJointJacobians(const Model& model, Data& data, ConstVecRef q) {
-  const detail::PassTag pass_tag(data, Data::kPlacements | Data::kJointJacobians);
+  const detail::PassTag pass_tag(data, Data::kPlacements | Data::kJointJacobians, q, true);
   detail::checkSize(__func__, "q", q.size(), model.nq);
   kernels::worldForwardPass<kernels::Order::Position>(model, data, q.data(), nullptr, nullptr,
                                                       [](int) {});
 }
 
-void getFrameJacobian(const Model& model,
-                      const Data& data,
-                      int frame,
-                      ReferenceFrame rf,
+void getFrameJacobian(const Model& model, const Data& data, int frame, ReferenceFrame rf,
                       Eigen::Ref<Matrix6X> J) {
   detail::checkFrame(__func__, frame, static_cast<int>(model.frames.size()));
   detail::checkSize(__func__, "J cols", J.cols(), model.nv);
@@ -139,12 +136,8 @@ void getFrameJacobian(const Model& model,
   }
 }
 
-void computeFrameJacobian(const Model& model,
-                          Data& data,
-                          ConstVecRef q,
-                          int frame,
-                          ReferenceFrame rf,
-                          Eigen::Ref<Matrix6X> J) {
+void computeFrameJacobian(const Model& model, Data& data, ConstVecRef q, int frame,
+                          ReferenceFrame rf, Eigen::Ref<Matrix6X> J) {
   detail::checkFrame(__func__, frame, static_cast<int>(model.frames.size()));
   computeJointJacobians(model, data, q);
   getFrameJacobian(model, data, frame, rf, J);

@@ -104,7 +104,7 @@ void minvForwardPass(const Model& model, Data& data) {
 }  // namespace
 
 const MatrixX& computeMinverse(const Model& model, Data& data, ConstVecRef q) {
-  const detail::PassTag pass_tag(data, Data::kPlacements | Data::kJointJacobians);
+  const detail::PassTag pass_tag(data, Data::kPlacements | Data::kJointJacobians, q, true);
   detail::checkSize(__func__, "q", q.size(), model.nq);
   computeJointJacobians(model, data, q);
   data.Minv.setZero();  // entries outside a body's subtree start at zero in the forward pass

@@ -33,18 +33,12 @@ Model::Model() {
   frames.push_back(Frame{"universe", 0, SE3::Identity(), FrameKind::Fixed});
 }
 
-int Model::addBody(int parent,
-                   JointKind kind,
-                   const Vec3& axis,
-                   const SE3& parent_body_M_joint,
-                   const Inertia& inertia,
-                   const std::string& joint_name,
-                   const std::string& body_name) {
-  if (parent < 0 || parent >= nbodies) {
-    fail("Model::addBody: joint '", joint_name, "': parent body index ", parent,
-         " out of range [0, ", nbodies, ")");
-  }
-  if (hasJoint(joint_name)) fail("Model::addBody: a joint named '", joint_name, "' exists");
+namespace {
+
+// The joint of a new body at the end of q and v (indices nq, nv), its axis checked and
+// normalised.
+JointModel makeJoint(JointKind kind, const Vec3& axis, const SE3& parent_body_M_joint,
+                     const std::string& joint_name, int nq, int nv) {
   JointModel j;
   j.kind = kind;
   j.idx_q = nq;
@@ -64,6 +58,42 @@ int Model::addBody(int parent,
     }
   }
   j.placement_rotation_identity = parent_body_M_joint.R == Mat3::Identity();
+  return j;
+}
+
+// The per-dof arrays of the model (limits, motion subspace) grown to its new nq, nv for joint j.
+void growDofArrays(Model& m, const JointModel& j) {
+  auto grow = [](VectorX& x, int n, double value) {
+    const Eigen::Index old = x.size();
+    x.conservativeResize(n);
+    x.tail(n - old).setConstant(value);
+  };
+  const double inf = std::numeric_limits<double>::infinity();
+  grow(m.lower_position_limit, m.nq, -inf);
+  grow(m.upper_position_limit, m.nq, inf);
+  grow(m.velocity_limit, m.nv, inf);
+  grow(m.effort_limit, m.nv, inf);
+  m.motion_subspace.conservativeResize(6, m.nv);
+  if (j.kind == JointKind::FreeFlyer) {
+    m.motion_subspace.rightCols<6>().setIdentity();
+  } else {
+    m.motion_subspace.col(m.nv - 1).setZero();
+    if (j.kind == JointKind::Revolute) m.motion_subspace.col(m.nv - 1).tail<3>() = j.axis;
+    if (j.kind == JointKind::Prismatic) m.motion_subspace.col(m.nv - 1).head<3>() = j.axis;
+  }
+}
+
+}  // namespace
+
+int Model::addBody(int parent, JointKind kind, const Vec3& axis, const SE3& parent_body_M_joint,
+                   const Inertia& inertia, const std::string& joint_name,
+                   const std::string& body_name) {
+  if (parent < 0 || parent >= nbodies) {
+    fail("Model::addBody: joint '", joint_name, "': parent body index ", parent,
+         " out of range [0, ", nbodies, ")");
+  }
+  if (hasJoint(joint_name)) fail("Model::addBody: a joint named '", joint_name, "' exists");
+  const JointModel j = makeJoint(kind, axis, parent_body_M_joint, joint_name, nq, nv);
   const int id = nbodies++;
   parents.push_back(parent);
   joints.push_back(j);
@@ -74,24 +104,7 @@ int Model::addBody(int parent,
   nq += j.nq;
   nv += j.nv;
 
-  auto grow = [](VectorX& x, int n, double value) {
-    const Eigen::Index old = x.size();
-    x.conservativeResize(n);
-    x.tail(n - old).setConstant(value);
-  };
-  const double inf = std::numeric_limits<double>::infinity();
-  grow(lower_position_limit, nq, -inf);
-  grow(upper_position_limit, nq, inf);
-  grow(velocity_limit, nv, inf);
-  grow(effort_limit, nv, inf);
-  motion_subspace.conservativeResize(6, nv);
-  if (kind == JointKind::FreeFlyer) {
-    motion_subspace.rightCols<6>().setIdentity();
-  } else {
-    motion_subspace.col(nv - 1).setZero();
-    if (kind == JointKind::Revolute) motion_subspace.col(nv - 1).tail<3>() = j.axis;
-    if (kind == JointKind::Prismatic) motion_subspace.col(nv - 1).head<3>() = j.axis;
-  }
+  growDofArrays(*this, j);
   for (int k = 0; k < j.nv; ++k) {
     passive_v.push_back(kind == JointKind::FreeFlyer);
     v_to_body.push_back(id);

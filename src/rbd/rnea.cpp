@@ -32,7 +32,7 @@ void rneaBackwardPass(const Model& model, Data& data) {
 }  // namespace
 
 const VectorX& rnea(const Model& model, Data& data, ConstVecRef q, ConstVecRef v, ConstVecRef a) {
-  const detail::PassTag pass_tag(data, Data::kVelocities | Data::kRneaPass);
+  const detail::PassTag pass_tag(data, Data::kVelocities | Data::kRneaPass, q);
   detail::checkState(__func__, model, q, v, a);
   rneaForwardPass<false>(model, data, q, v, a);
   rneaBackwardPass(model, data);
@@ -58,9 +58,7 @@ void detail::addFrameForcesToBodies(const Model& model, Data& data,
   }
 }
 
-void frameForcesToBodies(const Model& model,
-                         Data& data,
-                         const std::vector<FrameForce>& forces,
+void frameForcesToBodies(const Model& model, Data& data, const std::vector<FrameForce>& forces,
                          ConstVecRef f) {
   detail::checkFrameForces(__func__, model, forces, f.size());
   for (const FrameForce& c : forces) {
@@ -69,15 +67,10 @@ void frameForcesToBodies(const Model& model,
   detail::addFrameForcesToBodies(model, data, forces, f.data());
 }
 
-const VectorX& rnea(const Model& model,
-                    Data& data,
-                    ConstVecRef q,
-                    ConstVecRef v,
-                    ConstVecRef a,
-                    const std::vector<FrameForce>& forces,
-                    ConstVecRef f) {
+const VectorX& rnea(const Model& model, Data& data, ConstVecRef q, ConstVecRef v, ConstVecRef a,
+                    const std::vector<FrameForce>& forces, ConstVecRef f) {
   const detail::PassTag pass_tag(data, Data::kPlacements | Data::kVelocities | Data::kRneaPass |
-                                           (forces.empty() ? 0u : Data::kFrameForces));
+                                           (forces.empty() ? 0u : Data::kFrameForces), q);
   detail::checkState(__func__, model, q, v, a);
   detail::checkFrameForces(__func__, model, forces, f.size());
   rneaForwardPass<true>(model, data, q, v, a);

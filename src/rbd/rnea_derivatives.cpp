@@ -160,20 +160,16 @@ constexpr unsigned kWorldHolds =
 
 const VectorX& computeRneaWorld(const Model& model, Data& data, ConstVecRef q, ConstVecRef v,
                                 ConstVecRef a) {
-  const detail::PassTag pass_tag(data, kWorldHolds);
+  const detail::PassTag pass_tag(data, kWorldHolds, q);
   detail::checkState(__func__, model, q, v, a);
   worldPass<false>(model, data, q, v, a, nullptr, nullptr);
   return data.tau;
 }
 
-const VectorX& computeRneaWorld(const Model& model,
-                                Data& data,
-                                ConstVecRef q,
-                                ConstVecRef v,
-                                ConstVecRef a,
-                                const std::vector<FrameForce>& forces,
+const VectorX& computeRneaWorld(const Model& model, Data& data, ConstVecRef q, ConstVecRef v,
+                                ConstVecRef a, const std::vector<FrameForce>& forces,
                                 ConstVecRef f) {
-  const detail::PassTag pass_tag(data, kWorldHolds);
+  const detail::PassTag pass_tag(data, kWorldHolds, q);
   detail::checkState(__func__, model, q, v, a);
   detail::checkFrameForces(__func__, model, forces, f.size());
   worldPass<true>(model, data, q, v, a, &forces, f.data());
@@ -182,21 +178,16 @@ const VectorX& computeRneaWorld(const Model& model,
 
 void computeRneaDerivatives(const Model& model, Data& data, ConstVecRef q, ConstVecRef v,
                             ConstVecRef a) {
-  const detail::PassTag pass_tag(data, kWorldHolds);
+  const detail::PassTag pass_tag(data, kWorldHolds, q);
   detail::checkState(__func__, model, q, v, a);
   computeRneaWorld(model, data, q, v, a);
   derivativesBackward(model, data, false);
 }
 
-void computeRneaDerivatives(const Model& model,
-                            Data& data,
-                            ConstVecRef q,
-                            ConstVecRef v,
-                            ConstVecRef a,
-                            const std::vector<FrameForce>& forces,
-                            ConstVecRef f,
+void computeRneaDerivatives(const Model& model, Data& data, ConstVecRef q, ConstVecRef v,
+                            ConstVecRef a, const std::vector<FrameForce>& forces, ConstVecRef f,
                             Eigen::Ref<MatrixX> dtau_df) {
-  const detail::PassTag pass_tag(data, kWorldHolds);
+  const detail::PassTag pass_tag(data, kWorldHolds, q);
   detail::checkState(__func__, model, q, v, a);
   detail::checkFrameForces(__func__, model, forces, f.size());
   detail::checkSize(__func__, "dtau_df rows", dtau_df.rows(), model.nv);

@@ -292,43 +292,116 @@ Inertia linkInertia(const urdf::Link& link, const std::string& source,
   return Inertia::FromMassComInertia(in.mass, lMc.p, lMc.R * I * lMc.R.transpose());
 }
 
+// urdfdom's model of the file; any warning or error it reports is an error.
+urdf::ModelInterfaceSharedPtr parseWithUrdfdom(const std::string& xml, const std::string& source) {
+  CapturedLog log;
+  urdf::ModelInterfaceSharedPtr urdf_model = urdf::parseURDF(xml);
+  if (!urdf_model) {
+    fail("URDF '", source, "': urdfdom rejected the file: ",
+         log.text().empty() ? std::string("no reason given") : log.text());
+  }
+  // urdfdom reads on after some errors (an inertial it cannot parse is zeroed): every
+  // warning or error it reports about the file is an error here.
+  if (!log.text().empty()) fail("URDF '", source, "': ", log.text());
+  return urdf_model;
+}
+
+// The body and placement (bMl) of every link placed so far.
+using LinkBodies = std::map<std::string, std::pair<int, SE3>>;
+
+// The root link: a free-flyer body or a frame on the world.
+void addRootLink(Model& model, const urdf::ModelInterface& urdf_model, const std::string& root,
+                 const UrdfOptions& options, const std::string& source, LinkBodies& link_body) {
+  const urdf::LinkConstSharedPtr link = urdf_model.getLink(root);
+  const Inertia Y = linkInertia(*link, source);
+  if (options.root == RootJoint::FreeFlyer) {
+    const int b = model.addBody(0, JointKind::FreeFlyer, Vec3::Zero(), SE3::Identity(), Y,
+                                "root_joint", root);
+    link_body[root] = {b, SE3::Identity()};
+  } else {
+    model.addFrame(Frame{root, 0, SE3::Identity(), FrameKind::Fixed});
+    link_body[root] = {0, SE3::Identity()};
+  }
+}
+
+// The <limit> of a moving joint, checked.
+void setJointLimits(Model& model, const XmlJoint& xj, const urdf::JointLimits& lim,
+                    const std::string& source) {
+  const double inf = std::numeric_limits<double>::infinity();
+  if (!std::isfinite(lim.lower) || !std::isfinite(lim.upper) || !std::isfinite(lim.velocity) ||
+      !std::isfinite(lim.effort)) {
+    fail("URDF '", source, "': joint '", xj.name, "' has a non-finite <limit>");
+  }
+  if (lim.lower > lim.upper) {
+    fail("URDF '", source, "': joint '", xj.name, "' has <limit lower=", lim.lower,
+         " upper=", lim.upper, ">: lower is above upper");
+  }
+  if (lim.effort < 0.0 || lim.velocity < 0.0) {
+    fail("URDF '", source, "': joint '", xj.name, "' has a negative <limit> (effort ",
+         lim.effort, ", velocity ", lim.velocity, ")");
+  }
+  // Continuous joints have no position limits; lower = upper (urdfdom's 0 when not
+  // given) means none; effort or velocity 0 means not given.
+  const bool has_range = xj.type != "continuous" && lim.lower < lim.upper;
+  model.setLimits(xj.name, has_range ? lim.lower : -inf, has_range ? lim.upper : inf,
+                  lim.velocity > 0.0 ? lim.velocity : inf, lim.effort > 0.0 ? lim.effort : inf);
+}
+
+// One joint and its child link: a fixed joint merges the child into the parent body
+// (docs/conventions.md, "Models and URDF"), a moving one adds a body.
+void addJoint(Model& model, const urdf::ModelInterface& urdf_model, const XmlJoint& xj,
+              const UrdfOptions& options, const std::string& source, LinkBodies& link_body) {
+  const urdf::JointConstSharedPtr joint = urdf_model.getJoint(xj.name);
+  const urdf::LinkConstSharedPtr child = urdf_model.getLink(xj.child);
+  const auto [parent_body, bMp] = link_body.at(xj.parent);
+  const SE3 bMj = bMp * toSE3(joint->parent_to_joint_origin_transform);
+  const Inertia Y = linkInertia(*child, source, xj.type == "fixed");
+  if (xj.type == "fixed") {
+    if (parent_body == 0 && Y.m > 0.0 && options.root == RootJoint::Fixed) {
+      // Mass fixed to the world plays no role in the dynamics.
+    } else {
+      model.appendInertia(parent_body, Y.transformedBy(bMj));
+    }
+    model.addFrame(Frame{xj.name, parent_body, bMj, FrameKind::Fixed});
+    model.addFrame(Frame{xj.child, parent_body, bMj, FrameKind::Fixed});
+    link_body[xj.child] = {parent_body, bMj};
+    return;
+  }
+  const Vec3 axis(joint->axis.x, joint->axis.y, joint->axis.z);
+  if (!(axis.norm() > 1e-9)) {
+    fail("URDF '", source, "': joint '", xj.name, "' has a zero axis");
+  }
+  const JointKind kind = xj.type == "prismatic" ? JointKind::Prismatic : JointKind::Revolute;
+  const int b = model.addBody(parent_body, kind, axis, bMj, Y, xj.name, xj.child);
+  if (joint->limits) setJointLimits(model, xj, *joint->limits, source);
+  link_body[xj.child] = {b, SE3::Identity()};
+}
+
+// Every moving body must carry mass somewhere in its subtree, else M is singular. Bodies
+// come after their parents, so one backward sweep sums the subtrees (O(n)).
+void checkSubtreeMasses(const Model& model, const std::string& source) {
+  std::vector<double> subtree_mass(static_cast<size_t>(model.nbodies), 0.0);
+  for (int i = model.nbodies - 1; i > 0; --i) {
+    subtree_mass[i] += model.inertias[i].m;
+    subtree_mass[model.parents[i]] += subtree_mass[i];
+    if (!(subtree_mass[i] > 0.0)) {
+      fail("URDF '", source, "': the moving body '", model.body_names[i], "' (joint '",
+           model.joint_names[i], "') and its subtree have no mass; the mass matrix would be singular");
+    }
+  }
+}
+
 }  // namespace
 
-Model loadUrdfFromString(const std::string& xml,
-                         const UrdfOptions& options,
+Model loadUrdfFromString(const std::string& xml, const UrdfOptions& options,
                          const std::string& source) {
   const XmlStructure s = readStructure(xml, source);
   const std::string root = findRoot(s, source);
-
-  urdf::ModelInterfaceSharedPtr urdf_model;
-  {
-    CapturedLog log;
-    urdf_model = urdf::parseURDF(xml);
-    if (!urdf_model) {
-      fail("URDF '", source, "': urdfdom rejected the file: ",
-           log.text().empty() ? std::string("no reason given") : log.text());
-    }
-    // urdfdom reads on after some errors (an inertial it cannot parse is zeroed): every
-    // warning or error it reports about the file is an error here.
-    if (!log.text().empty()) fail("URDF '", source, "': ", log.text());
-  }
+  const urdf::ModelInterfaceSharedPtr urdf_model = parseWithUrdfdom(xml, source);
 
   Model model;
-  // body and placement (bMl) of every link placed so far
-  std::map<std::string, std::pair<int, SE3>> link_body;
-  {
-    const urdf::LinkConstSharedPtr link = urdf_model->getLink(root);
-    const Inertia Y = linkInertia(*link, source);
-    if (options.root == RootJoint::FreeFlyer) {
-      const int b = model.addBody(0, JointKind::FreeFlyer, Vec3::Zero(), SE3::Identity(), Y,
-                                  "root_joint", root);
-      link_body[root] = {b, SE3::Identity()};
-    } else {
-      model.addFrame(Frame{root, 0, SE3::Identity(), FrameKind::Fixed});
-      link_body[root] = {0, SE3::Identity()};
-    }
-  }
-
+  LinkBodies link_body;
+  addRootLink(model, *urdf_model, root, options, source, link_body);
   // Depth-first over the document order of the joints.
   std::map<std::string, std::vector<const XmlJoint*>> children;
   for (const XmlJoint& j : s.joints) children[j.parent].push_back(&j);
@@ -342,65 +415,11 @@ Model loadUrdfFromString(const std::string& xml,
   while (!stack.empty()) {
     const XmlJoint& xj = *stack.back();
     stack.pop_back();
-    const urdf::JointConstSharedPtr joint = urdf_model->getJoint(xj.name);
-    const urdf::LinkConstSharedPtr child = urdf_model->getLink(xj.child);
-    const auto [parent_body, bMp] = link_body.at(xj.parent);
-    const SE3 bMj = bMp * toSE3(joint->parent_to_joint_origin_transform);
-    const Inertia Y = linkInertia(*child, source, xj.type == "fixed");
-    if (xj.type == "fixed") {
-      if (parent_body == 0 && Y.m > 0.0 && options.root == RootJoint::Fixed) {
-        // Mass fixed to the world plays no role in the dynamics.
-      } else {
-        model.appendInertia(parent_body, Y.transformedBy(bMj));
-      }
-      model.addFrame(Frame{xj.name, parent_body, bMj, FrameKind::Fixed});
-      model.addFrame(Frame{xj.child, parent_body, bMj, FrameKind::Fixed});
-      link_body[xj.child] = {parent_body, bMj};
-    } else {
-      const Vec3 axis(joint->axis.x, joint->axis.y, joint->axis.z);
-      if (!(axis.norm() > 1e-9)) {
-        fail("URDF '", source, "': joint '", xj.name, "' has a zero axis");
-      }
-      const JointKind kind = xj.type == "prismatic" ? JointKind::Prismatic : JointKind::Revolute;
-      const int b = model.addBody(parent_body, kind, axis, bMj, Y, xj.name, xj.child);
-      if (joint->limits) {
-        const urdf::JointLimits& lim = *joint->limits;
-        const double inf = std::numeric_limits<double>::infinity();
-        if (!std::isfinite(lim.lower) || !std::isfinite(lim.upper) ||
-            !std::isfinite(lim.velocity) || !std::isfinite(lim.effort)) {
-          fail("URDF '", source, "': joint '", xj.name, "' has a non-finite <limit>");
-        }
-        if (lim.lower > lim.upper) {
-          fail("URDF '", source, "': joint '", xj.name, "' has <limit lower=", lim.lower,
-               " upper=", lim.upper, ">: lower is above upper");
-        }
-        if (lim.effort < 0.0 || lim.velocity < 0.0) {
-          fail("URDF '", source, "': joint '", xj.name, "' has a negative <limit> (effort ",
-               lim.effort, ", velocity ", lim.velocity, ")");
-        }
-        // Continuous joints have no position limits; lower = upper (urdfdom's 0 when not
-        // given) means none; effort or velocity 0 means not given.
-        const bool has_range = xj.type != "continuous" && lim.lower < lim.upper;
-        model.setLimits(xj.name, has_range ? lim.lower : -inf, has_range ? lim.upper : inf,
-                        lim.velocity > 0.0 ? lim.velocity : inf,
-                        lim.effort > 0.0 ? lim.effort : inf);
-      }
-      link_body[xj.child] = {b, SE3::Identity()};
-    }
+    addJoint(model, *urdf_model, xj, options, source, link_body);
     pushChildren(xj.child);
   }
 
-  // Every moving body must carry mass somewhere in its subtree, else M is singular. Bodies
-  // come after their parents, so one backward sweep sums the subtrees (O(n)).
-  std::vector<double> subtree_mass(static_cast<size_t>(model.nbodies), 0.0);
-  for (int i = model.nbodies - 1; i > 0; --i) {
-    subtree_mass[i] += model.inertias[i].m;
-    subtree_mass[model.parents[i]] += subtree_mass[i];
-    if (!(subtree_mass[i] > 0.0)) {
-      fail("URDF '", source, "': the moving body '", model.body_names[i], "' (joint '",
-           model.joint_names[i], "') and its subtree have no mass; the mass matrix would be singular");
-    }
-  }
+  checkSubtreeMasses(model, source);
   for (const std::string& name : options.passive_joints) {
     if (!model.hasJoint(name)) {
       fail("URDF '", source, "': passive joint '", name, "' is not a moving joint of the model");

@@ -155,11 +155,15 @@ TEST_P(MoreDerivatives, AfterAbaProductsFollowAbaDerivatives) {
     ASSERT_LT(vjpError(wdq, data.ddq_dq, w), 1e-10) << "state " << s;
     ASSERT_LT(vjpError(wdv, data.ddq_dv, w), 1e-10);
     ASSERT_LT(vjpError(wdf, ddq_df, w), 1e-10);
-    // And computeMinverse between aba() and the products leaves them alone.
+    // computeMinverse at the same q between aba() and the products leaves them alone; at
+    // another q it makes them throw.
     aba(model, data, x.q, x.v, x.tau);
     computeMinverse(model, ref, x.q);
     ASSERT_LT(relativeError(computeMinverse(model, data, x.q), ref.Minv), 1e-12);
-    EXPECT_THROW(minvTimesAfterAba(model, data, w), Error);  // computeMinverse ran last
+    ASSERT_LT(relativeError(minvTimesAfterAba(model, data, w), minv_w), 1e-12);
+    const VectorX q2 = randomState(model, rng).q;
+    computeMinverse(model, data, q2);
+    EXPECT_THROW(minvTimesAfterAba(model, data, w), Error);
   }
 }
 

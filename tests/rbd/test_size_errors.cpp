@@ -104,6 +104,24 @@ TEST(CallOrder, EveryPreconditionIsChecked) {
   };
   auto kin_world = [&](Data& d) { computeKinematicsWorld(model, d, q, v, tau); };
   auto jacobians = [&](Data& d) { computeJointJacobians(model, d, q); };
+  // A placement pass at the same q keeps what the data held; at another q it does not.
+  const VectorX q2 = integrate(model, q, VectorX::Constant(model.nv, 0.2));
+  auto fk_qv_jacobians = [&](Data& d) {
+    forwardKinematics(model, d, q, v);
+    computeJointJacobians(model, d, q);
+  };
+  auto fk_qv_jacobians_q2 = [&](Data& d) {
+    forwardKinematics(model, d, q, v);
+    computeJointJacobians(model, d, q2);
+  };
+  auto aba_minv = [&](Data& d) {
+    aba(model, d, q, v, tau);
+    computeMinverse(model, d, q);
+  };
+  auto aba_crba_q2 = [&](Data& d) {
+    aba(model, d, q, v, tau);
+    crba(model, d, q2);
+  };
 
   auto minv_after = [&](Data& d) { minvTimesAfterAba(model, d, w); };
   auto fd_vjp = [&](Data& d) { abaVjpAfterAba(model, d, w, a, b, c); };
@@ -141,6 +159,10 @@ TEST(CallOrder, EveryPreconditionIsChecked) {
       {"minvTimesAfterAba", "computeMinverse", minv, minv_after, true, "factorisation"},
       {"minvTimesAfterAba", "aba", aba_plain, minv_after, false, ""},
       {"minvTimesAfterAba", "minvTimes", minv_times, minv_after, false, ""},
+      {"minvTimesAfterAba", "aba + computeMinverse", aba_minv, minv_after, false, ""},
+      {"minvTimesAfterAba", "aba + crba at another q", aba_crba_q2, minv_after, true,
+       "factorisation"},
+      {"abaVjpAfterAba", "aba + computeMinverse", aba_minv, fd_vjp, false, ""},
       // The FD products need aba()'s forward dynamics: minvTimes() (v = 0, no gravity, the v
       // of an older aba) was accepted before and gave a wrong product.
       {"abaVjpAfterAba", "minvTimes", minv_times, fd_vjp, true, "forward dynamics"},
@@ -174,6 +196,10 @@ TEST(CallOrder, EveryPreconditionIsChecked) {
       // Local frame motions: forwardKinematics with v (and a).
       {"frameVelocity", "forwardKinematics(q)", fk_q, velocity, true, "velocities"},
       {"frameVelocity", "forwardKinematics(q, v)", fk_qv, velocity, false, ""},
+      {"frameVelocity", "forwardKinematics(q, v) + computeJointJacobians", fk_qv_jacobians,
+       velocity, false, ""},
+      {"frameVelocity", "forwardKinematics(q, v) + computeJointJacobians at another q",
+       fk_qv_jacobians_q2, velocity, true, "velocities"},
       {"frameAcceleration", "forwardKinematics(q, v)", fk_qv, acceleration, true, "accelerations"},
       {"frameAcceleration", "rnea with forces", rnea_feet, acceleration, true, "accelerations"},
       {"frameAcceleration", "forwardKinematics(q, v, a)", fk_qva, acceleration, false, ""},

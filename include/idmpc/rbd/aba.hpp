@@ -14,13 +14,8 @@ namespace idmpc {
 const VectorX& aba(const Model& model, Data& data, ConstVecRef q, ConstVecRef v, ConstVecRef tau);
 
 /// Forward dynamics with external forces at frames (see rnea for the layout of f).
-const VectorX& aba(const Model& model,
-                   Data& data,
-                   ConstVecRef q,
-                   ConstVecRef v,
-                   ConstVecRef tau,
-                   const std::vector<FrameForce>& forces,
-                   ConstVecRef f);
+const VectorX& aba(const Model& model, Data& data, ConstVecRef q, ConstVecRef v, ConstVecRef tau,
+                   const std::vector<FrameForce>& forces, ConstVecRef f);
 
 /// M(q)^-1 w in O(n), by the articulated-body recursions without velocity and gravity.
 /// Returns data.ddq (overwritten). q: nq, w: nv.

@@ -19,13 +19,8 @@ namespace idmpc {
 void computeAbaDerivatives(const Model& model, Data& data, ConstVecRef q, ConstVecRef v,
                            ConstVecRef tau);
 /// The same with external forces at frames; also d ddq / d f (nv x dim f) into ddq_df.
-void computeAbaDerivatives(const Model& model,
-                           Data& data,
-                           ConstVecRef q,
-                           ConstVecRef v,
-                           ConstVecRef tau,
-                           const std::vector<FrameForce>& forces,
-                           ConstVecRef f,
+void computeAbaDerivatives(const Model& model, Data& data, ConstVecRef q, ConstVecRef v,
+                           ConstVecRef tau, const std::vector<FrameForce>& forces, ConstVecRef f,
                            Eigen::Ref<MatrixX> ddq_df);
 
 /// The O(n) vector-Jacobian products of forward dynamics, given the forward dynamics: w^T dFD/dq,
@@ -36,20 +31,10 @@ void computeAbaDerivatives(const Model& model,
 /// without recomputing FD. Precondition (checked: an idmpc::Error otherwise): that call was the
 /// last algorithm on data apart from minvTimesAfterAba and abaVjpAfterAba, with the same frame
 /// forces as here (pass the same f). w: nv. data.ddq keeps FD; data.minv_w = wdtau = M^-1 w.
-void abaVjpAfterAba(const Model& model,
-                    Data& data,
-                    ConstVecRef w,
-                    Eigen::Ref<VectorX> wdq,
-                    Eigen::Ref<VectorX> wdv,
-                    Eigen::Ref<VectorX> wdtau);
-void abaVjpAfterAba(const Model& model,
-                    Data& data,
-                    const std::vector<FrameForce>& forces,
-                    ConstVecRef f,
-                    ConstVecRef w,
-                    Eigen::Ref<VectorX> wdq,
-                    Eigen::Ref<VectorX> wdv,
-                    Eigen::Ref<VectorX> wdtau,
-                    Eigen::Ref<VectorX> wdf);
+void abaVjpAfterAba(const Model& model, Data& data, ConstVecRef w, Eigen::Ref<VectorX> wdq,
+                    Eigen::Ref<VectorX> wdv, Eigen::Ref<VectorX> wdtau);
+void abaVjpAfterAba(const Model& model, Data& data, const std::vector<FrameForce>& forces,
+                    ConstVecRef f, ConstVecRef w, Eigen::Ref<VectorX> wdq, Eigen::Ref<VectorX> wdv,
+                    Eigen::Ref<VectorX> wdtau, Eigen::Ref<VectorX> wdf);
 
 }  // namespace idmpc

@@ -57,20 +57,11 @@ void dDifferenceDq1(const Model& model, ConstVecRef q0, ConstVecRef q1, Eigen::R
 // The products the costate recursion needs, block by block in O(nv), without nv x nv
 // matrices: with Dp = d (q1 (-) q0)/d q1 and Dm = d (q1 (-) q0)/d q0,
 //   out = Dp^-T x,  out = Dp^T x  and   out = Dm^T x.   x, out: nv (out may alias x).
-void dDifferenceDq1InverseTransposeTimes(const Model& model,
-                                         ConstVecRef q0,
-                                         ConstVecRef q1,
-                                         ConstVecRef x,
-                                         Eigen::Ref<VectorX> out);
-void dDifferenceDq1TransposeTimes(const Model& model,
-                                  ConstVecRef q0,
-                                  ConstVecRef q1,
-                                  ConstVecRef x,
+void dDifferenceDq1InverseTransposeTimes(const Model& model, ConstVecRef q0, ConstVecRef q1,
+                                         ConstVecRef x, Eigen::Ref<VectorX> out);
+void dDifferenceDq1TransposeTimes(const Model& model, ConstVecRef q0, ConstVecRef q1, ConstVecRef x,
                                   Eigen::Ref<VectorX> out);
-void dDifferenceDq0TransposeTimes(const Model& model,
-                                  ConstVecRef q0,
-                                  ConstVecRef q1,
-                                  ConstVecRef x,
+void dDifferenceDq0TransposeTimes(const Model& model, ConstVecRef q0, ConstVecRef q1, ConstVecRef x,
                                   Eigen::Ref<VectorX> out);
 
 /// Dm^T and Dp^-T of one interval (q0, q1), computed once and applied many times (the

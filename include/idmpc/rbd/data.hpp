@@ -106,6 +106,7 @@ struct Data {
     kFrameForces = 1u << 9,       // that rnea or aba pass had frame forces (fext)
   };
   unsigned holds = 0;
+  VectorX placed_q;  // the q of the last algorithm that set holds
 };
 
 }  // namespace idmpc

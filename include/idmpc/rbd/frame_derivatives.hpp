@@ -26,26 +26,15 @@ Vec3 framePointAcceleration(const Model& model, const Data& data, int frame);
 
 /// Partial derivatives of a point frame's p, pdot, pddot (each 3 x nv). d p/dq = d pdot/dv =
 /// d pddot/da = the point Jacobian, returned as dp_dq.
-void framePointDerivatives(const Model& model,
-                           const Data& data,
-                           int frame,
-                           Eigen::Ref<Matrix3X> dp_dq,
-                           Eigen::Ref<Matrix3X> dpdot_dq,
-                           Eigen::Ref<Matrix3X> dpddot_dq,
-                           Eigen::Ref<Matrix3X> dpddot_dv);
+void framePointDerivatives(const Model& model, const Data& data, int frame,
+                           Eigen::Ref<Matrix3X> dp_dq, Eigen::Ref<Matrix3X> dpdot_dq,
+                           Eigen::Ref<Matrix3X> dpddot_dq, Eigen::Ref<Matrix3X> dpddot_dv);
 
 /// Accumulates the vector-Jacobian products of cp p + cv pdot + ca pddot (a Baumgarte
 /// combination) with w (3): out_dq += w^T d(.)/dq, out_dv += w^T d(.)/dv, out_da += ...,
 /// in O(depth of the frame), a few cross products per body on the path.
-void framePointVjp(const Model& model,
-                   const Data& data,
-                   int frame,
-                   const Vec3& w,
-                   double cp,
-                   double cv,
-                   double ca,
-                   Eigen::Ref<VectorX> out_dq,
-                   Eigen::Ref<VectorX> out_dv,
+void framePointVjp(const Model& model, const Data& data, int frame, const Vec3& w, double cp,
+                   double cv, double ca, Eigen::Ref<VectorX> out_dq, Eigen::Ref<VectorX> out_dv,
                    Eigen::Ref<VectorX> out_da);
 
 /// The 6-D velocity and spatial acceleration of a frame in its own axes.
@@ -53,25 +42,14 @@ Motion frameSurfaceVelocity(const Model& model, const Data& data, int frame);
 Motion frameSurfaceAcceleration(const Model& model, const Data& data, int frame);
 
 /// Their partial derivatives (each 6 x nv); d V/dv = d A/da = the local frame Jacobian.
-void frameSurfaceDerivatives(const Model& model,
-                             const Data& data,
-                             int frame,
-                             Eigen::Ref<Matrix6X> dV_dq,
-                             Eigen::Ref<Matrix6X> dV_dv,
-                             Eigen::Ref<Matrix6X> dA_dq,
-                             Eigen::Ref<Matrix6X> dA_dv);
+void frameSurfaceDerivatives(const Model& model, const Data& data, int frame,
+                             Eigen::Ref<Matrix6X> dV_dq, Eigen::Ref<Matrix6X> dV_dv,
+                             Eigen::Ref<Matrix6X> dA_dq, Eigen::Ref<Matrix6X> dA_dv);
 
 /// Accumulates w^T of cv V + ca A (w: 6) into out_dq, out_dv, out_da, and cp w^T J_local into
 /// out_dq (the first-order change of the frame placement in local coordinates).
-void frameSurfaceVjp(const Model& model,
-                     const Data& data,
-                     int frame,
-                     const Vec6& w,
-                     double cp,
-                     double cv,
-                     double ca,
-                     Eigen::Ref<VectorX> out_dq,
-                     Eigen::Ref<VectorX> out_dv,
+void frameSurfaceVjp(const Model& model, const Data& data, int frame, const Vec6& w, double cp,
+                     double cv, double ca, Eigen::Ref<VectorX> out_dq, Eigen::Ref<VectorX> out_dv,
                      Eigen::Ref<VectorX> out_da);
 
 }  // namespace idmpc

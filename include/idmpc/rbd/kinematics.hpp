@@ -40,17 +40,10 @@ Motion frameClassicalAcceleration(const Model& model, const Data& data, int fram
 void computeJointJacobians(const Model& model, Data& data, ConstVecRef q);
 /// The 6 x nv Jacobian of a frame in rf, from data.J and data.oMi (computeJointJacobians
 /// first). Columns of dofs that do not move the frame are zero. J must be 6 x nv.
-void getFrameJacobian(const Model& model,
-                      const Data& data,
-                      int frame,
-                      ReferenceFrame rf,
+void getFrameJacobian(const Model& model, const Data& data, int frame, ReferenceFrame rf,
                       Eigen::Ref<Matrix6X> J);
 /// Convenience: computeJointJacobians then getFrameJacobian.
-void computeFrameJacobian(const Model& model,
-                          Data& data,
-                          ConstVecRef q,
-                          int frame,
-                          ReferenceFrame rf,
-                          Eigen::Ref<Matrix6X> J);
+void computeFrameJacobian(const Model& model, Data& data, ConstVecRef q, int frame,
+                          ReferenceFrame rf, Eigen::Ref<Matrix6X> J);
 
 }  // namespace idmpc

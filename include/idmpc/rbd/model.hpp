@@ -53,13 +53,8 @@ class Model {
   /// Appends a body moved by a joint. `parent_body_M_joint` places the joint frame in the
   /// parent body's frame; `inertia` is the body's spatial inertia in the joint frame.
   /// Returns the new body index. Throws idmpc::Error on a bad parent or axis.
-  int addBody(int parent,
-              JointKind kind,
-              const Vec3& axis,
-              const SE3& parent_body_M_joint,
-              const Inertia& inertia,
-              const std::string& joint_name,
-              const std::string& body_name);
+  int addBody(int parent, JointKind kind, const Vec3& axis, const SE3& parent_body_M_joint,
+              const Inertia& inertia, const std::string& joint_name, const std::string& body_name);
   /// Adds inertia (in the body's frame) to body i, e.g. a link merged through a fixed joint.
   void appendInertia(int body, const Inertia& inertia);
   /// Adds a frame; returns its index. Throws idmpc::Error if the name exists or the body not.

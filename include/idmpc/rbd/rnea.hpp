@@ -16,18 +16,11 @@ const VectorX& rnea(const Model& model, Data& data, ConstVecRef q, ConstVecRef v
 /// Inverse dynamics with external forces at frames: tau = M a + C v + g - sum_k J_k^T f_k,
 /// where f stacks the forces of `forces` in order (3 entries for a Point force, world-aligned at
 /// the frame origin; 6 for a Surface wrench in the frame's axes). Also fills data.oMi.
-const VectorX& rnea(const Model& model,
-                    Data& data,
-                    ConstVecRef q,
-                    ConstVecRef v,
-                    ConstVecRef a,
-                    const std::vector<FrameForce>& forces,
-                    ConstVecRef f);
+const VectorX& rnea(const Model& model, Data& data, ConstVecRef q, ConstVecRef v, ConstVecRef a,
+                    const std::vector<FrameForce>& forces, ConstVecRef f);
 
 /// Writes the body forces of frame forces into data.fext (needs data.oMi for Point forces).
-void frameForcesToBodies(const Model& model,
-                         Data& data,
-                         const std::vector<FrameForce>& forces,
+void frameForcesToBodies(const Model& model, Data& data, const std::vector<FrameForce>& forces,
                          ConstVecRef f);
 
 /// C(q, v) v + g(q), in data.nle.

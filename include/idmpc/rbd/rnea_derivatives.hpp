@@ -22,12 +22,8 @@ namespace idmpc {
 /// Returns data.tau (the same value as rnea()).
 const VectorX& computeRneaWorld(const Model& model, Data& data, ConstVecRef q, ConstVecRef v,
                                 ConstVecRef a);
-const VectorX& computeRneaWorld(const Model& model,
-                                Data& data,
-                                ConstVecRef q,
-                                ConstVecRef v,
-                                ConstVecRef a,
-                                const std::vector<FrameForce>& forces,
+const VectorX& computeRneaWorld(const Model& model, Data& data, ConstVecRef q, ConstVecRef v,
+                                ConstVecRef a, const std::vector<FrameForce>& forces,
                                 ConstVecRef f);
 
 /// d tau / d q in data.dtau_dq, d tau / d v in data.dtau_dv, d tau / d a = M in data.M
@@ -37,13 +33,8 @@ void computeRneaDerivatives(const Model& model, Data& data, ConstVecRef q, Const
 /// The same with external forces; also d tau / d f (nv x dim f) into dtau_df, which is
 /// -J_k^T per force (the world-aligned point Jacobian for Point, the local frame Jacobian
 /// for Surface).
-void computeRneaDerivatives(const Model& model,
-                            Data& data,
-                            ConstVecRef q,
-                            ConstVecRef v,
-                            ConstVecRef a,
-                            const std::vector<FrameForce>& forces,
-                            ConstVecRef f,
+void computeRneaDerivatives(const Model& model, Data& data, ConstVecRef q, ConstVecRef v,
+                            ConstVecRef a, const std::vector<FrameForce>& forces, ConstVecRef f,
                             Eigen::Ref<MatrixX> dtau_df);
 
 /// The vector-Jacobian products of inverse dynamics at the state of the last rnea() call on
@@ -55,24 +46,11 @@ void computeRneaDerivatives(const Model& model,
 /// nonLinearEffects, computeGravity), with the same frame forces as here. The forces overload
 /// also writes w^T d tau/d f into wdf (dim f). w: nv. (Defined in aba_derivatives.cpp, with the
 /// forward-dynamics products it shares its sweep with.)
-void rneaVjp(const Model& model,
-             Data& data,
-             ConstVecRef v,
-             ConstVecRef a,
-             ConstVecRef w,
-             Eigen::Ref<VectorX> wdq,
-             Eigen::Ref<VectorX> wdv,
-             Eigen::Ref<VectorX> wda);
-void rneaVjp(const Model& model,
-             Data& data,
-             ConstVecRef v,
-             ConstVecRef a,
-             const std::vector<FrameForce>& forces,
-             ConstVecRef f,
-             ConstVecRef w,
-             Eigen::Ref<VectorX> wdq,
-             Eigen::Ref<VectorX> wdv,
-             Eigen::Ref<VectorX> wda,
+void rneaVjp(const Model& model, Data& data, ConstVecRef v, ConstVecRef a, ConstVecRef w,
+             Eigen::Ref<VectorX> wdq, Eigen::Ref<VectorX> wdv, Eigen::Ref<VectorX> wda);
+void rneaVjp(const Model& model, Data& data, ConstVecRef v, ConstVecRef a,
+             const std::vector<FrameForce>& forces, ConstVecRef f, ConstVecRef w,
+             Eigen::Ref<VectorX> wdq, Eigen::Ref<VectorX> wdv, Eigen::Ref<VectorX> wda,
              Eigen::Ref<VectorX> wdf);
 
 /// After rnea() with frame forces (which fills oMi) or aba(): the world quantities that

@@ -24,8 +24,7 @@ struct UrdfOptions {
 /// unsupported joint type, a negative mass, a non-positive-definite inertia.
 Model loadUrdf(const std::string& path, const UrdfOptions& options = {});
 /// The same from the text of a URDF; `source` names it in messages.
-Model loadUrdfFromString(const std::string& xml,
-                         const UrdfOptions& options = {},
+Model loadUrdfFromString(const std::string& xml, const UrdfOptions& options = {},
                          const std::string& source = "<string>");
 
 }  // namespace idmpc
