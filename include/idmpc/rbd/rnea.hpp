@@ -10,7 +10,8 @@
 namespace idmpc {
 
 /// Inverse dynamics by the recursive Newton-Euler algorithm: tau = M(q) a + C(q, v) v + g(q).
-/// q: nq, v: nv, a: nv. Returns data.tau (nv). Also fills liMi, v, a, a_gf and f.
+/// q: nq, v: nv, a: nv. Returns data.tau (nv). Also fills liMi, v, a_gf and f (the subtree
+/// forces), the pass rneaVjp reads.
 const VectorX& rnea(const Model& model, Data& data, ConstVecRef q, ConstVecRef v, ConstVecRef a);
 
 /// Inverse dynamics with external forces at frames: tau = M a + C v + g - sum_k J_k^T f_k,
