@@ -57,7 +57,7 @@ IDMPC_ALWAYS_INLINE void abaForwardVelocities(const Model& model, Data& data, Co
 }
 
 // Pass 2: articulated inertias and bias forces, leaves to root.
-IDMPC_ALWAYS_INLINE void abaBackwardPass(const Model& model, Data& data, ConstVecRef tau) {
+void abaBackwardPass(const Model& model, Data& data, ConstVecRef tau) {
   for (int i = model.nbodies - 1; i > 0; --i) {
     const int p = model.parents[i];
     const JointModel& j = model.joints[i];
@@ -96,7 +96,7 @@ IDMPC_ALWAYS_INLINE void abaBackwardPass(const Model& model, Data& data, ConstVe
 
 // Pass 3: accelerations, root to leaves.
 template <bool kGravity>
-IDMPC_ALWAYS_INLINE void abaAccelerations(const Model& model, Data& data) {
+void abaAccelerations(const Model& model, Data& data) {
   const Motion minus_gravity(kGravity ? Vec3(-model.gravity) : Vec3(Vec3::Zero()), Vec3::Zero());
   for (int i = 1; i < model.nbodies; ++i) {
     const int p = model.parents[i];

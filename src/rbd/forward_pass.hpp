@@ -56,7 +56,11 @@ IDMPC_ALWAYS_INLINE void localForwardPass(const Model& model, Data& data, const 
     if constexpr (kOrder != Order::Position) {
       vj = jointMotion(j, qd);
       Motion& vi = data.v[i];
-      vi = p > 0 ? X.actInv(data.v[p]) + vj : vj;
+      if (p > 0) {
+        vi = X.actInv(data.v[p]) + vj;
+      } else {
+        vi = vj;
+      }
       if constexpr (kOrder == Order::Acceleration) {
         if (p > 0) {
           acc[i] = X.actInv(acc[p]) + jointMotion(j, qdd) + vi.cross(vj);

@@ -100,8 +100,20 @@ Motion frameClassicalAcceleration(const Model& model, const Data& data, int fram
 void computeJointJacobians(const Model& model, Data& data, ConstVecRef q) {
   const detail::PassTag pass_tag(data, Data::kPlacements | Data::kJointJacobians, q, true);
   detail::checkSize(__func__, "q", q.size(), model.nq);
-  kernels::worldForwardPass<kernels::Order::Position>(model, data, q.data(), nullptr, nullptr,
-                                                      [](int) {});
+  forwardKinematics(model, data, q);
+  for (int i = 1; i < model.nbodies; ++i) {
+    const JointModel& j = model.joints[i];
+    const SE3& oMi = data.oMi[i];
+    if (j.kind == JointKind::Revolute) {
+      const Vec3 w = oMi.R * j.axis;
+      data.J.col(j.idx_v).head<3>() = oMi.p.cross(w);
+      data.J.col(j.idx_v).tail<3>() = w;
+      continue;
+    }
+    for (int c = j.idx_v; c < j.idx_v + j.nv; ++c) {
+      data.J.col(c) = oMi.act(Motion(model.motion_subspace.col(c))).toVector();
+    }
+  }
 }
 
 void getFrameJacobian(const Model& model, const Data& data, int frame, ReferenceFrame rf,
