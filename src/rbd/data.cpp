@@ -11,7 +11,6 @@ Data::Data(const Model& model)
       oMf(model.frames.size()),
       f(model.nbodies),
       fext(model.nbodies),
-      Ycrb(model.nbodies),
       Yaba(model.nbodies, Mat6::Zero()),
       pA(model.nbodies),
       c(model.nbodies),
@@ -24,11 +23,13 @@ Data::Data(const Model& model)
       g(VectorX::Zero(model.nv)),
       M(MatrixX::Zero(model.nv, model.nv)),
       Minv(MatrixX::Zero(model.nv, model.nv)),
+      Ycrb(model.nbodies),
       Fcrb(Matrix6X::Zero(6, model.nv)),
-      Fminv(model.nbodies, Matrix6X::Zero(6, model.nv)),
-      Ftmp(Matrix6X::Zero(6, model.nv)),
       J(Matrix6X::Zero(6, model.nv)),
       tmp_nv(VectorX::Zero(model.nv)),
+      minv{std::vector<Mat6>(model.nbodies, Mat6::Zero()), Matrix6X::Zero(6, model.nv),
+           Matrix6X::Zero(6, model.nv),
+           std::vector<Matrix6X>(model.nbodies, Matrix6X::Zero(6, model.nv))},
       ov(model.nbodies),
       oa_gf(model.nbodies),
       oa(model.nbodies),
@@ -46,10 +47,6 @@ Data::Data(const Model& model)
       dtau_dv(MatrixX::Zero(model.nv, model.nv)),
       ddq_dq(MatrixX::Zero(model.nv, model.nv)),
       ddq_dv(MatrixX::Zero(model.nv, model.nv)),
-      sigma(model.nbodies),
-      eta(model.nbodies),
-      beta(model.nbodies),
-      omega(model.nbodies),
       vjp_dq(VectorX::Zero(model.nv)),
       vjp_dv(VectorX::Zero(model.nv)),
       vjp_da(VectorX::Zero(model.nv)),
@@ -62,6 +59,7 @@ Data::Data(const Model& model)
       lsigma(model.nbodies),
       leta(model.nbodies),
       lbeta(model.nbodies, Vec3::Zero()),
-      lomega(model.nbodies, Vec3::Zero()) {}
+      lomega(model.nbodies, Vec3::Zero()),
+      placed_q(VectorX::Zero(model.nq)) {}
 
 }  // namespace idmpc
