@@ -4,9 +4,13 @@
 // joints, ANYmal on four point feet, and the odd-joint robot with a surface contact and a
 // user constraint.
 
+#include <algorithm>
+#include <cmath>
 #include <memory>
 #include <random>
 #include <string>
+
+#include <gtest/gtest.h>
 
 #include "idmpc/ocp/constraints.hpp"
 #include "idmpc/ocp/cost.hpp"
@@ -44,5 +48,22 @@ VectorX anymalStanding(const Model& model);
 /// Builds a case by name: "arm", "chain16p4", "anymal", "odd".
 /// `nu` is the size of u the torque cost weighs (nv for ID, the actuated count for FD).
 OcpCase makeOcpCase(const std::string& name, bool forward_dynamics = false);
+
+/// The gradient test (docs/optimality_conditions.md): every stride-th row of F = F(U, x, t)
+/// (horizon T, N stages) times dtau equals the central difference of the augmented cost,
+/// to 1e-6 relative. Ocp is InverseDynamicsOcp or ForwardDynamicsOcp.
+template <class Ocp>
+void expectRowsAreCostGradient(Ocp& ocp, double t, const VectorX& x, double T, int N,
+                               const VectorX& U, const VectorX& F, int stride,
+                               const std::string& what) {
+  const double dtau = T / N, eps = 1e-6;
+  for (int k = 0; k < ocp.dimU(); k += stride) {
+    VectorX Up = U, Um = U;
+    Up[k] += eps;
+    Um[k] -= eps;
+    const double fd = (ocp.augmentedCost(t, x, T, Up) - ocp.augmentedCost(t, x, T, Um)) / (2 * eps);
+    ASSERT_LT(std::abs(fd - dtau * F[k]), 1e-6 * std::max(1.0, std::abs(fd))) << what << " row " << k;
+  }
+}
 
 }  // namespace idmpc::test

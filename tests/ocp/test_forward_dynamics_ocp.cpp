@@ -111,18 +111,12 @@ TEST(ForwardDynamicsOcp, TerminalRampWeighsCostAndRowsAlike) {
   VectorX x(ramped.dimX());
   x << st.q, st.v;
   const VectorX U = randomVector(ramped.dimU(), rng, 2.0);
-  const double t = 0.3, T = 0.6, dtau = T / s.N, eps = 1e-6;
+  const double t = 0.3, T = 0.6;
   VectorX F, F_plain;
   ramped.residual(t, x, T, U, F);
   plain.residual(t, x, T, U, F_plain);
   EXPECT_GT((F - F_plain).norm(), 1e-6 * F_plain.norm());
-  for (int k = 0; k < ramped.dimU(); ++k) {
-    VectorX Up = U, Um = U;
-    Up[k] += eps;
-    Um[k] -= eps;
-    const double fd = (ramped.augmentedCost(t, x, T, Up) - ramped.augmentedCost(t, x, T, Um)) / (2 * eps);
-    ASSERT_LT(std::abs(fd - dtau * F[k]), 1e-6 * std::max(1.0, std::abs(fd))) << "row " << k;
-  }
+  expectRowsAreCostGradient(ramped, t, x, T, s.N, U, F, 1, "ramped FD");
 }
 
 TEST(ForwardDynamicsOcp, BadInputsAreErrors) {

@@ -105,18 +105,12 @@ TEST(InverseDynamicsOcp, TerminalRampWeighsCostAndRowsAlike) {
     VectorX x(ramped.dimX());
     x << (std::string(name) == "anymal" ? anymalStanding(model) : st.q), st.v;
     VectorX U = randomVector(ramped.dimU(), rng);
-    const double t = 0.2, T = 0.6, dtau = T / s.N, eps = 1e-6;
+    const double t = 0.2, T = 0.6;
     VectorX F, F_plain;
     ramped.residual(t, x, T, U, F);
     plain.residual(t, x, T, U, F_plain);
     EXPECT_GT((F - F_plain).norm(), 1e-6 * F_plain.norm()) << name;
-    for (int k = 0; k < ramped.dimU(); k += 7) {
-      VectorX Up = U, Um = U;
-      Up[k] += eps;
-      Um[k] -= eps;
-      const double fd = (ramped.augmentedCost(t, x, T, Up) - ramped.augmentedCost(t, x, T, Um)) / (2 * eps);
-      ASSERT_LT(std::abs(fd - dtau * F[k]), 1e-6 * std::max(1.0, std::abs(fd))) << name << " row " << k;
-    }
+    expectRowsAreCostGradient(ramped, t, x, T, s.N, U, F, 7, name);
     ramped.residual(t, x, 2.0, U, F);
     plain.residual(t, x, 2.0, U, F_plain);
     EXPECT_EQ(F, F_plain) << name;
@@ -151,14 +145,7 @@ TEST(InverseDynamicsOcp, DisturbanceShiftsEveryTorqueAndKeepsTheGradientTest) {
   VectorX F;
   ocp.residual(0.1, x, 0.4, U, F);
   EXPECT_GT((F - F0).norm(), 1e-3);
-  const double dtau = 0.4 / s.N, eps = 1e-6;
-  for (int k = 0; k < ocp.dimU(); k += 5) {
-    VectorX Up = U, Um = U;
-    Up[k] += eps;
-    Um[k] -= eps;
-    const double fd = (ocp.augmentedCost(0.1, x, 0.4, Up) - ocp.augmentedCost(0.1, x, 0.4, Um)) / (2 * eps);
-    ASSERT_LT(std::abs(fd - dtau * F[k]), 1e-6 * std::max(1.0, std::abs(fd))) << "row " << k;
-  }
+  expectRowsAreCostGradient(ocp, 0.1, x, 0.4, s.N, U, F, 5, "with d");
   EXPECT_THROW(ocp.setDisturbance(VectorX::Zero(3)), Error);
 }
 
