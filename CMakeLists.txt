@@ -81,7 +81,8 @@ target_compile_definitions(idmpc_rbd PRIVATE
   IDMPC_INSTALL_MODEL_DIR="${IDMPC_INSTALL_MODEL_DIR}")
 # ocp/: costs, contacts and the two formulations, each giving F(U, x, t).
 idmpc_layer(ocp
-  SOURCES src/ocp/reference.cpp src/ocp/cost.cpp src/ocp/contact_schedule.cpp src/ocp/horizon.cpp src/ocp/inverse_dynamics_ocp.cpp
+  SOURCES src/ocp/reference.cpp src/ocp/residuals.cpp src/ocp/frame_residuals.cpp src/ocp/cost.cpp src/ocp/contact_schedule.cpp
+          src/ocp/horizon.cpp src/ocp/inverse_dynamics_stage.cpp src/ocp/forward_dynamics_stage.cpp src/ocp/inverse_dynamics_ocp.cpp
           src/ocp/forward_dynamics_ocp.cpp
   PUBLIC idmpc_rbd Threads::Threads)
 # solvers/: C/GMRES.

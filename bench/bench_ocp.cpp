@@ -33,14 +33,17 @@ ChainCosts chainCosts(const Model& m, bool fd) {
   VectorX qref = VectorX::Zero(m.nq);
   qref[0] = -M_PI;
   const int nu = fd ? m.nactuated() : m.nv;
-  auto q = std::make_shared<ConfigurationCost>(m, Weight::scaledIdentity(m.nq, 1.0), Reference(qref));
-  auto v = std::make_shared<QuadraticCost>(KnotVariable::Velocity, Weight::scaledIdentity(m.nv, 0.1));
-  c.stage.add("q", q);
-  c.stage.add("v", v);
-  if (!fd) c.stage.add("a", std::make_shared<QuadraticCost>(KnotVariable::Acceleration, Weight::scaledIdentity(m.nv, 0.1)));
-  c.stage.add("u", std::make_shared<QuadraticCost>(KnotVariable::Torque, Weight::scaledIdentity(nu, 0.01)));
-  c.terminal.add("q", q);
-  c.terminal.add("v", v);
+  const auto q = std::make_shared<ConfigurationResidual>(m, Reference(qref));
+  const auto v = std::make_shared<VariableResidual>(KnotVariable::Velocity, m.nv);
+  c.stage.add("q", q, Weight::scaledIdentity(m.nq, 1.0));
+  c.stage.add("v", v, Weight::scaledIdentity(m.nv, 0.1));
+  if (!fd) {
+    c.stage.add("a", std::make_shared<VariableResidual>(KnotVariable::Acceleration, m.nv),
+                Weight::scaledIdentity(m.nv, 0.1));
+  }
+  c.stage.add("u", std::make_shared<VariableResidual>(KnotVariable::Torque, nu), Weight::scaledIdentity(nu, 0.01));
+  c.terminal.add("q", q, Weight::scaledIdentity(m.nq, 1.0));
+  c.terminal.add("v", v, Weight::scaledIdentity(m.nv, 0.1));
   return c;
 }
 

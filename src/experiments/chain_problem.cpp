@@ -8,22 +8,19 @@ namespace idmpc::experiments {
 std::unique_ptr<OcpProblem> makeChainProblem(const Model& model, const VectorX& q_ref,
                                              const ChainProblemSettings& s) {
   const bool fd = s.forward_dynamics;
-  auto q = std::make_shared<ConfigurationCost>(model, Weight::scaledIdentity(model.nq, s.Qq),
-                                               Reference(q_ref));
-  auto v = std::make_shared<QuadraticCost>(KnotVariable::Velocity,
-                                           Weight::scaledIdentity(model.nv, s.Qv));
+  const auto q = std::make_shared<ConfigurationResidual>(model, Reference(q_ref));
+  const auto v = std::make_shared<VariableResidual>(KnotVariable::Velocity, model.nv);
   CostSum stage, terminal;
-  stage.add("configuration", q);
-  stage.add("velocity", v);
+  stage.add("configuration", q, Weight::scaledIdentity(model.nq, s.Qq));
+  stage.add("velocity", v, Weight::scaledIdentity(model.nv, s.Qv));
   if (!fd) {
-    stage.add("acceleration", std::make_shared<QuadraticCost>(
-                                  KnotVariable::Acceleration, Weight::scaledIdentity(model.nv, s.Qa)));
+    stage.add("acceleration", std::make_shared<VariableResidual>(KnotVariable::Acceleration, model.nv),
+              Weight::scaledIdentity(model.nv, s.Qa));
   }
   const int nu = fd ? model.nactuated() : model.nv;
-  stage.add("torque", std::make_shared<QuadraticCost>(KnotVariable::Torque,
-                                                      Weight::scaledIdentity(nu, s.R)));
-  terminal.add("configuration", q);
-  terminal.add("velocity", v);
+  stage.add("torque", std::make_shared<VariableResidual>(KnotVariable::Torque, nu), Weight::scaledIdentity(nu, s.R));
+  terminal.add("configuration", q, Weight::scaledIdentity(model.nq, s.Qq));
+  terminal.add("velocity", v, Weight::scaledIdentity(model.nv, s.Qv));
   const DerivativeMode mode =
       s.derivatives_vjp ? DerivativeMode::VectorJacobian : DerivativeMode::FullMatrix;
   if (fd) {

@@ -105,16 +105,16 @@ TwistProblem makeTwistProblem(const Model& model, const TwistSettings& s, const 
   VectorX aw = VectorX::Constant(nv, 0.01);
   aw.head<6>().setConstant(0.1);
   CostSum stage, terminal;
-  stage.add("configuration", std::make_shared<ConfigurationCost>(model, Weight::diagonal(qw), qref));
-  stage.add("velocity", std::make_shared<QuadraticCost>(KnotVariable::Velocity, Weight::diagonal(vw), vref));
-  stage.add("acceleration", std::make_shared<QuadraticCost>(KnotVariable::Acceleration, Weight::diagonal(aw)));
+  const auto q_res = std::make_shared<ConfigurationResidual>(model, qref);
+  const auto v_res = std::make_shared<VariableResidual>(KnotVariable::Velocity, nv, vref);
+  stage.add("configuration", q_res, Weight::diagonal(qw));
+  stage.add("velocity", v_res, Weight::diagonal(vw));
+  stage.add("acceleration", std::make_shared<VariableResidual>(KnotVariable::Acceleration, nv), Weight::diagonal(aw));
   // Table 3 prints Q_u = 1e-4 I_16; u has nv = 18 entries here.
-  stage.add("torque", std::make_shared<QuadraticCost>(KnotVariable::Torque, Weight::scaledIdentity(nv, 1e-4)));
-  stage.add("force", std::make_shared<QuadraticCost>(KnotVariable::Force, Weight::scaledIdentity(12, 1e-4)));
-  terminal.add("configuration", std::make_shared<ConfigurationCost>(
-                                    model, Weight::diagonal(s.terminal_weight * qw), qref));
-  terminal.add("velocity", std::make_shared<QuadraticCost>(
-                               KnotVariable::Velocity, Weight::diagonal(s.terminal_weight * vw), vref));
+  stage.add("torque", std::make_shared<VariableResidual>(KnotVariable::Torque, nv), Weight::scaledIdentity(nv, 1e-4));
+  stage.add("force", std::make_shared<VariableResidual>(KnotVariable::Force, 12), Weight::scaledIdentity(12, 1e-4));
+  terminal.add("configuration", q_res, Weight::diagonal(s.terminal_weight * qw));
+  terminal.add("velocity", v_res, Weight::diagonal(s.terminal_weight * vw));
   problem.ocp = std::make_unique<InverseDynamicsOcp>(model, stage, terminal, os);
   // Four stance feet at every stage, held where they are at q0 (the contact schedule).
   ContactSchedule& schedule = problem.ocp->contactSchedule();

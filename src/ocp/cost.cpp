@@ -1,187 +1,107 @@
 #include "idmpc/ocp/cost.hpp"
 
+#include <cmath>
+
 #include "idmpc/error.hpp"
-#include "idmpc/rbd/configuration.hpp"
 
 namespace idmpc {
 
-ConfigurationCost::ConfigurationCost(const Model& model, Weight W, Reference q_ref,
-                                     ConfigurationError form)
-    : model_(model), W_(std::move(W)), ref_(std::move(q_ref)), form_(form) {
-  if (ref_.size() != model.nq) {
-    fail("ConfigurationCost: reference has size ", ref_.size(), ", the model has nq = ", model.nq);
-  }
-  const int ne = form == ConfigurationError::Coordinates ? model.nq : model.nv;
-  if (W_.size() != ne) {
-    fail("ConfigurationCost: weight has size ", W_.size(), ", expected ", ne,
-         form == ConfigurationError::Coordinates ? " (nq, coordinate form)" : " (nv, tangent form)");
-  }
-  qref_.resize(model.nq);
-  e_.resize(ne);
-  We_.resize(ne);
-  tmp_.resize(model.nv);
+double QuadraticActivation::value(const VectorX& r, VectorX& g) const {
+  W_.apply(r, g);
+  return 0.5 * r.dot(g);
 }
 
-void ConfigurationCost::check(const Model& model, int, int) const {
-  if (&model != &model_) fail("ConfigurationCost: built for another model");
+void QuadraticActivation::addHessian(const VectorX&, double scale, Eigen::Ref<MatrixX> H) const {
+  W_.addTo(H, scale);
 }
 
-double ConfigurationCost::value(const KnotPoint& x) const {
-  ref_.evaluate(x.t, qref_);
-  if (form_ == ConfigurationError::Coordinates) {
-    e_ = x.q - qref_;
-  } else {
-    difference(model_, qref_, x.q, e_);
-  }
-  return W_.halfQuadratic(e_);
+void CostSum::add(std::string name, std::shared_ptr<const Residual> residual, Weight W,
+                  double weight) {
+  add(std::move(name), std::move(residual), std::make_shared<QuadraticActivation>(std::move(W)), weight);
 }
 
-void ConfigurationCost::addGradient(const KnotPoint& x, KnotGradient& g) const {
-  ref_.evaluate(x.t, qref_);
-  if (form_ == ConfigurationError::Coordinates) {
-    e_ = x.q - qref_;
-    W_.apply(e_, We_);
-    coordinateGradientToTangent(model_, x.q, We_, tmp_);
-  } else {
-    difference(model_, qref_, x.q, e_);
-    W_.apply(e_, We_);
-    dDifferenceDq1TransposeTimes(model_, qref_, x.q, We_, tmp_);
-  }
-  g.q += tmp_;
-}
-
-QuadraticCost::QuadraticCost(KnotVariable variable, Weight W, Reference ref)
-    : variable_(variable), W_(std::move(W)), ref_(std::move(ref)) {
-  if (ref_.size() != 0 && ref_.size() != W_.size()) {
-    fail("QuadraticCost: reference has size ", ref_.size(), " but the weight ", W_.size());
-  }
-  xref_ = VectorX::Zero(W_.size());
-  e_.resize(W_.size());
-  We_.resize(W_.size());
-}
-
-const VectorX& QuadraticCost::pick(const KnotPoint& x) const {
-  switch (variable_) {
-    case KnotVariable::Velocity:
-      return x.v;
-    case KnotVariable::Acceleration:
-      return x.a;
-    case KnotVariable::Torque:
-      return x.u;
-    case KnotVariable::Force:
-      return x.f;
-  }
-  return x.v;
-}
-
-void QuadraticCost::check(const Model& model, int nu, int nf) const {
-  const char* names[] = {"velocity", "acceleration", "torque", "force"};
-  const int expected[] = {model.nv, model.nv, nu, nf};
-  const int k = static_cast<int>(variable_);
-  if (W_.size() != expected[k]) {
-    fail("QuadraticCost on ", names[k], ": weight has size ", W_.size(), ", the problem has ",
-         expected[k]);
-  }
-}
-
-double QuadraticCost::value(const KnotPoint& x) const {
-  if (ref_.size() != 0) ref_.evaluate(x.t, xref_);
-  e_ = pick(x) - xref_;
-  return W_.halfQuadratic(e_);
-}
-
-void QuadraticCost::addGradient(const KnotPoint& x, KnotGradient& g) const {
-  if (ref_.size() != 0) ref_.evaluate(x.t, xref_);
-  e_ = pick(x) - xref_;
-  W_.apply(e_, We_);
-  switch (variable_) {
-    case KnotVariable::Velocity:
-      g.v += We_;
-      break;
-    case KnotVariable::Acceleration:
-      g.a += We_;
-      break;
-    case KnotVariable::Torque:
-      g.u += We_;
-      break;
-    case KnotVariable::Force:
-      g.f += We_;
-      break;
-  }
-}
-
-void CostSum::add(std::string name, std::shared_ptr<const CostTerm> term, double weight) {
-  if (!term) fail("CostSum::add: term '", name, "' is null");
+void CostSum::add(std::string name, std::shared_ptr<const Residual> residual,
+                  std::shared_ptr<const Activation> activation, double weight) {
+  if (!residual) fail("CostSum::add: term '", name, "' has no residual");
+  if (!activation) fail("CostSum::add: term '", name, "' has no activation");
   for (const Entry& e : terms_) {
     if (e.name == name) fail("CostSum::add: a term named '", name, "' exists");
   }
-  if (!(weight >= 0.0)) fail("CostSum::add: term '", name, "' has weight ", weight);
-  terms_.push_back({std::move(name), std::move(term), weight});
+  if (!(weight >= 0.0) || !std::isfinite(weight)) {
+    fail("CostSum::add: term '", name, "' has weight ", weight, " (must be finite and >= 0)");
+  }
+  if (activation->dim() != residual->dim()) {
+    fail("CostSum::add: term '", name, "': the weight (activation) has size ", activation->dim(), ", the ",
+         residual->describe(), " residual ", residual->dim());
+  }
+  terms_.push_back({std::move(name), std::move(residual), std::move(activation), weight});
 }
 
-double CostSum::value(const KnotPoint& x) const {
+CostData CostSum::createData(const KnotLayout& layout) const {
+  CostData d;
+  d.terms.reserve(terms_.size());
+  for (const Entry& e : terms_) {
+    const int n = e.residual->dim();
+    CostData::Term t;
+    t.residual = e.residual->createData(layout);
+    t.grad = VectorX::Zero(n);
+    t.hess = MatrixX::Zero(n, n);
+    t.JtH = MatrixX::Zero(layout.size(), n);
+    d.terms.push_back(std::move(t));
+  }
+  return d;
+}
+
+double CostSum::value(const KnotPoint& x, CostData& d) const {
   double J = 0.0;
-  for (const Entry& e : terms_) J += e.weight * e.term->value(x);
+  for (size_t k = 0; k < terms_.size(); ++k) {
+    const Entry& e = terms_[k];
+    CostData::Term& t = d.terms[k];
+    e.residual->calc(x, *t.residual);
+    J += e.weight * e.activation->value(t.residual->r, t.grad);
+  }
   return J;
 }
 
-void CostSum::addGradient(const KnotPoint& x, KnotGradient& g) const {
-  for (const Entry& e : terms_) {
-    if (e.weight == 1.0) {
-      e.term->addGradient(x, g);
-      continue;
-    }
-    scratch_.setZero();
-    e.term->addGradient(x, scratch_);
-    g.q += e.weight * scratch_.q;
-    g.v += e.weight * scratch_.v;
-    g.a += e.weight * scratch_.a;
-    g.u += e.weight * scratch_.u;
-    g.f += e.weight * scratch_.f;
+void CostSum::addGradient(const KnotPoint& x, CostData& d, KnotGradient& g) const {
+  for (size_t k = 0; k < terms_.size(); ++k) {
+    const Entry& e = terms_[k];
+    CostData::Term& t = d.terms[k];
+    e.residual->calc(x, *t.residual);
+    e.activation->gradient(t.residual->r, t.grad);
+    if (e.weight != 1.0) t.grad *= e.weight;
+    e.residual->addVjp(x, *t.residual, t.grad, g);
+  }
+}
+
+void CostSum::addGaussNewtonHessian(const KnotPoint& x, CostData& d, Eigen::Ref<MatrixX> H) const {
+  for (size_t k = 0; k < terms_.size(); ++k) {
+    const Entry& e = terms_[k];
+    CostData::Term& t = d.terms[k];
+    ResidualData& r = *t.residual;
+    e.residual->calc(x, r);
+    e.residual->calcJacobian(x, r);
+    t.hess.setZero();
+    e.activation->addHessian(r.r, e.weight, t.hess);
+    t.JtH.noalias() = r.J.transpose() * t.hess;
+    H.noalias() += t.JtH * r.J;
   }
 }
 
 void CostSum::check(const Model& model, int nu, int nf, bool terminal) const {
   for (const Entry& e : terms_) {
-    if (terminal && e.term->usesControls()) {
-      fail("terminal cost term '", e.name, "' depends on a, u or f, which a terminal cost cannot");
+    if (terminal && e.residual->reads().controls()) {
+      fail("terminal cost term '", e.name, "' (", e.residual->describe(),
+           ") depends on a, u or f, which a terminal cost cannot");
     }
-    e.term->check(model, nu, nf);
+    e.residual->check(model, nu, nf);
   }
-  scratch_ = KnotGradient(model.nv, nu, nf);
 }
 
-}  // namespace idmpc
-
-namespace idmpc {
-
-bool CostSum::usesAcceleration() const {
-  for (const Entry& e : terms_) {
-    if (e.term->usesAcceleration()) return true;
-  }
-  return false;
-}
-
-bool CostSum::usesForces() const {
-  for (const Entry& e : terms_) {
-    if (e.term->usesForces()) return true;
-  }
-  return false;
-}
-
-}  // namespace idmpc
-
-namespace idmpc {
-
-bool CostSum::cloneInto(CostSum& out) const {
-  out.terms_.clear();
-  for (const Entry& e : terms_) {
-    std::shared_ptr<CostTerm> c = e.term->clone();
-    if (!c) return false;
-    out.terms_.push_back({e.name, std::move(c), e.weight});
-  }
-  out.scratch_ = scratch_;
-  return true;
+ResidualReads CostSum::reads() const {
+  ResidualReads r;
+  for (const Entry& e : terms_) r |= e.residual->reads();
+  return r;
 }
 
 }  // namespace idmpc

@@ -10,47 +10,42 @@
 
 namespace idmpc {
 
+namespace {
+
+ForwardDynamicsOcpSettings checkedSettings(ForwardDynamicsOcpSettings s, const Model& model) {
+  if (s.N < 1) fail("ForwardDynamicsOcp: the number of stages N must be at least 1, got ", s.N);
+  if (!(s.terminal_ramp >= 0.0) || !std::isfinite(s.terminal_ramp)) {
+    fail("ForwardDynamicsOcp: terminal_ramp must be finite and >= 0 (0: off), got ", s.terminal_ramp);
+  }
+  if (s.acceleration_weight.size() != 0 && s.acceleration_weight.size() != model.nv) {
+    fail("ForwardDynamicsOcp: acceleration weight has size ", s.acceleration_weight.size(),
+         ", the model has nv = ", model.nv);
+  }
+  return s;
+}
+
+}  // namespace
+
 ForwardDynamicsOcp::ForwardDynamicsOcp(const Model& model,
                                        CostSum stage_cost,
                                        CostSum terminal_cost,
                                        ForwardDynamicsOcpSettings settings,
                                        EqualityConstraints constraints)
     : model_(model),
-      stage_cost_(std::move(stage_cost)),
-      terminal_cost_(std::move(terminal_cost)),
-      settings_(std::move(settings)),
-      constraints_(std::move(constraints)),
+      settings_(checkedSettings(std::move(settings), model)),
       N_(settings_.N),
-      nu_(model.nactuated()),
-      data_(model) {
-  if (N_ < 1) fail("ForwardDynamicsOcp: the number of stages N must be at least 1, got ", N_);
-  if (!(settings_.terminal_ramp >= 0.0) || !std::isfinite(settings_.terminal_ramp)) {
-    fail("ForwardDynamicsOcp: terminal_ramp must be finite and >= 0 (0: off), got ", settings_.terminal_ramp);
-  }
-  if (settings_.acceleration_weight.size() != 0 &&
-      settings_.acceleration_weight.size() != model.nv) {
-    fail("ForwardDynamicsOcp: acceleration weight has size ", settings_.acceleration_weight.size(),
-         ", the model has nv = ", model.nv);
-  }
-  if (stage_cost_.usesForces()) fail("ForwardDynamicsOcp: the stage cost reads contact forces");
-  for (const auto& c : constraints_) {
-    if (!c) fail("ForwardDynamicsOcp: a user constraint is null");
-    m_ += c->dim();
-  }
-  stage_size_ = nu_ + m_;
-  stage_cost_.check(model, nu_, 0, false);
-  terminal_cost_.check(model, nu_, 0, true);
-  const int nv = model.nv;
-  traj_ = StateTrajectory(model, N_);
-  costates_ = CostateRecursion(nv);
-  stage_data_.assign(N_, Data(model));
-  tau_.assign(N_, VectorX::Zero(nv));
-  u_.assign(N_, VectorX::Zero(nu_));
-  C_.assign(N_, VectorX::Zero(m_));
-  g_ = KnotGradient(nv, nu_, 0);
-  terminal_g_ = KnotGradient(nv, nu_, 0);
-  gamma_next_ = tmp_nv_ = wdq_ = wdv_ = wdtau_ = Qa_a_ = Qa_a_prev_ = hq_ = hv_ = torque_ =
-      VectorX::Zero(nv);
+      stage_(model, std::move(stage_cost), std::move(constraints), settings_.derivatives),
+      terminal_(model, std::move(terminal_cost), settings_.terminal_ramp),
+      terminal_data_(terminal_.createData()),
+      data_predict_(model),
+      traj_(model, N_),
+      costates_(model.nv) {
+  nu_ = stage_.nu();
+  m_ = stage_.m();
+  stage_size_ = stage_.size();
+  data_.reserve(static_cast<size_t>(N_));
+  for (int i = 0; i < N_; ++i) data_.push_back(stage_.createData());
+  tmp_nv_ = wdq_ = wdv_ = wdtau_ = Qa_a_ = Qa_a_prev_ = hq_ = hv_ = torque_ = VectorX::Zero(model.nv);
 }
 
 int ForwardDynamicsOcp::stageOffset(const VectorX& U, int i) const {
@@ -71,20 +66,17 @@ void ForwardDynamicsOcp::checkInputs(const VectorX& x, const VectorX& U) const {
   checkVector(U, dimU(), "ForwardDynamicsOcp: decision vector U");
 }
 
-// The rollout (31)-(32) with a_i = FD(q_i, v_i, S^T u_i) by ABA, each stage on its own Data
+// The rollout (31)-(32) with a_i = FD(q_i, v_i, S^T u_i) by ABA, each stage on its own data
 // so that the residual's vector-Jacobian products reuse its factorisation.
 void ForwardDynamicsOcp::rollout(const VectorX& x, double dtau, const VectorX& U) {
   auto acceleration = [&](int i, const VectorX& q, const VectorX& v) -> const VectorX& {
-    u_[i] = U.segment(i * stage_size_, nu_);
-    tau_[i].setZero();
-    for (int k = 0; k < nu_; ++k) tau_[i][model_.actuated_dofs[k]] = u_[i][k];
-    return aba(model_, stage_data_[i], q, v, tau_[i]);
+    return stage_.acceleration(q, v, U.segment(i * stage_size_, stage_size_), data_[i]);
   };
   idmpc::rollout(model_, x, dtau, acceleration, traj_, tmp_nv_);
   for (int i = 0; i < N_; ++i) computeIntervalMaps(model_, i, traj_);
 }
 
-const VectorX& ForwardDynamicsOcp::a(int i) const { return stage_data_[i].ddq; }
+const VectorX& ForwardDynamicsOcp::a(int i) const { return data_.at(static_cast<size_t>(i)).a; }
 
 void ForwardDynamicsOcp::residual(double t, const VectorX& x, double horizon, const VectorX& U,
                                   VectorX& F) {
@@ -97,55 +89,29 @@ void ForwardDynamicsOcp::residual(double t, const VectorX& x, double horizon, co
 
   // Terminal conditions; the acceleration penalty (40) of the last interval adds
   // dtau dLa/dv_N = Q_a a_{N-1} to gamma_N.
-  terminal_g_.setZero();
-  const KnotPoint xN{t + horizon, traj_.q[N_], traj_.v[N_], empty_, empty_, empty_};
-  terminal_cost_.addGradient(xN, terminal_g_);
-  const double w_phi = terminalWeight(horizon, settings_.terminal_ramp);
-  if (w_phi != 1.0) {
-    terminal_g_.q *= w_phi;
-    terminal_g_.v *= w_phi;
-  }
-  costates_.terminal(model_, traj_, terminal_g_.q, terminal_g_.v);
+  terminal_.gradient(t + horizon, horizon, traj_.q[N_], traj_.v[N_], terminal_data_);
+  costates_.terminal(model_, traj_, terminal_data_.g.q, terminal_data_.g.v);
   if (penalty) {
     Qa.apply(a(N_ - 1), Qa_a_);
     costates_.gamma() += Qa_a_;
   }
   for (int i = N_ - 1; i >= 0; --i) {
-    const int off = i * stage_size_;
-    Data& data = stage_data_[i];
-    g_.setZero();
-    const KnotPoint xi{t + i * dtau, traj_.q[i], traj_.v[i], data.ddq, u_[i], empty_};
-    stage_cost_.addGradient(xi, g_);
-    int k = 0;
-    for (const auto& c : constraints_) {
-      const int d = c->dim();
-      c->value(xi, C_[i].segment(k, d));
-      c->addVjp(xi, U.segment(off + nu_ + k, d), g_);
-      k += d;
-    }
-    // FD_x^T (gamma_{i+1} + g_a): a_i = FD(q_i, v_i, S^T u_i) enters the next velocity
-    // (through gamma_{i+1}) and any cost or constraint that reads it (through g_a).
-    gamma_next_ = costates_.gamma() + g_.a;
-    if (settings_.derivatives == DerivativeMode::VectorJacobian) {
-      abaVjpAfterAba(model_, data, gamma_next_, wdq_, wdv_, wdtau_);
-    } else {
-      computeAbaDerivatives(model_, data, traj_.q[i], traj_.v[i], tau_[i]);
-      wdq_.noalias() = data.ddq_dq.transpose() * gamma_next_;
-      wdv_.noalias() = data.ddq_dv.transpose() * gamma_next_;
-      wdtau_.noalias() = data.Minv.transpose() * gamma_next_;
-    }
+    const auto Ui = U.segment(i * stage_size_, stage_size_);
+    StageData& d = data_[i];
+    d.t = t + i * dtau;
+    stage_.evaluate(traj_.q[i], traj_.v[i], Ui, d);
     // The u row of stage i (Appendix B, with gamma_{i+1}), then the constraint rows.
-    for (int j = 0; j < nu_; ++j) F[off + j] = g_.u[j] + wdtau_[model_.actuated_dofs[j]];
-    F.segment(off + nu_, m_) = C_[i];
+    stage_.rows(traj_.q[i], traj_.v[i], d, costates_.gamma(), F.segment(i * stage_size_, stage_size_),
+                wdq_, wdv_, wdtau_);
     if (i == 0) break;
     // The costates with h_x = L_x + FD_x^T gamma_{i+1}, and the penalty (40) of the two
     // intervals around v_i: dtau (dLa/dv-(v_i, v_{i+1}) + dLa/dv+(v_{i-1}, v_i))
     // = Q_a a_{i-1} - Q_a a_i.
-    hq_ = g_.q + wdq_;
-    hv_ = g_.v + wdv_;
+    hq_ = d.g.q + wdq_;
+    hv_ = d.g.v + wdv_;
     costates_.step(model_, traj_, i, dtau, hq_, hv_);
     if (penalty) {
-      Qa.apply(data.ddq, Qa_a_);
+      Qa.apply(d.a, Qa_a_);
       Qa.apply(a(i - 1), Qa_a_prev_);
       costates_.gamma() += Qa_a_prev_ - Qa_a_;
     }
@@ -159,22 +125,13 @@ double ForwardDynamicsOcp::augmentedCost(double t, const VectorX& x, double hori
   rollout(x, dtau, U);
   double J = 0.0;
   for (int i = 0; i < N_; ++i) {
-    const KnotPoint xi{t + i * dtau, traj_.q[i], traj_.v[i], a(i), u_[i], empty_};
-    double Ji = stage_cost_.value(xi);
-    if (settings_.acceleration_weight.size() != 0) {
-      Ji += settings_.acceleration_weight.halfQuadratic(a(i));
-    }
-    int k = 0;
-    for (const auto& c : constraints_) {
-      const int d = c->dim();
-      c->value(xi, C_[i].segment(k, d));
-      Ji += U.segment(i * stage_size_ + nu_ + k, d).dot(C_[i].segment(k, d));
-      k += d;
-    }
+    StageData& d = data_[i];
+    d.t = t + i * dtau;
+    double Ji = stage_.value(traj_.q[i], traj_.v[i], U.segment(i * stage_size_, stage_size_), d);
+    if (settings_.acceleration_weight.size() != 0) Ji += settings_.acceleration_weight.halfQuadratic(d.a);
     J += Ji * dtau;
   }
-  const KnotPoint xN{t + horizon, traj_.q[N_], traj_.v[N_], empty_, empty_, empty_};
-  return J + terminalWeight(horizon, settings_.terminal_ramp) * terminal_cost_.value(xN);
+  return J + terminal_.value(t + horizon, horizon, traj_.q[N_], traj_.v[N_], terminal_data_);
 }
 
 void ForwardDynamicsOcp::predictState(const VectorX& x, const VectorX& U, double h,
@@ -184,7 +141,7 @@ void ForwardDynamicsOcp::predictState(const VectorX& x, const VectorX& U, double
   x_next.resize(nq + nv);
   const VectorX& tau = torque(U);
   tmp_nv_ = x.tail(nv);
-  const VectorX& a = aba(model_, data_, x.head(nq), tmp_nv_, tau);
+  const VectorX& a = aba(model_, data_predict_, x.head(nq), tmp_nv_, tau);
   x_next.tail(nv) = x.tail(nv) + h * a;
   tmp_nv_ = h * x.tail(nv);
   integrate(model_, x.head(nq), tmp_nv_, x_next.head(nq));

@@ -1,5 +1,7 @@
 #include "idmpc/ocp/reference.hpp"
 
+#include <Eigen/Eigenvalues>
+
 #include <algorithm>
 
 #include "idmpc/error.hpp"
@@ -80,6 +82,12 @@ Weight Weight::full(MatrixX W) {
   if ((W - W.transpose()).cwiseAbs().maxCoeff() > 1e-12 * (1.0 + W.cwiseAbs().maxCoeff())) {
     fail("Weight::full: matrix is not symmetric");
   }
+  if (W.size() > 0) {
+    const double lmin = Eigen::SelfAdjointEigenSolver<MatrixX>(W, Eigen::EigenvaluesOnly).eigenvalues()[0];
+    if (lmin < -1e-12 * (1.0 + W.cwiseAbs().maxCoeff())) {
+      fail("Weight::full: matrix is not positive semidefinite (smallest eigenvalue ", lmin, ")");
+    }
+  }
   Weight w;
   w.diag_ = false;
   w.W_ = std::move(W);
@@ -91,6 +99,14 @@ void Weight::apply(const Eigen::Ref<const VectorX>& e, Eigen::Ref<VectorX> out) 
     out = d_.cwiseProduct(e);
   } else {
     out.noalias() = W_ * e;
+  }
+}
+
+void Weight::addTo(Eigen::Ref<MatrixX> H, double scale) const {
+  if (diag_) {
+    H.diagonal() += scale * d_;
+  } else {
+    H += scale * W_;
   }
 }
 

@@ -29,11 +29,11 @@ struct SwingUp {
     const int nq = model.nq, nv = model.nv, nu = model.nactuated();
     const Reference q_ref = Reference::constant(VectorX::Zero(nq));
     CostSum terminal, stage;
-    terminal.add("q", std::make_shared<ConfigurationCost>(model, Weight::scaledIdentity(nq, 1.0), q_ref));
-    terminal.add("v", std::make_shared<QuadraticCost>(KnotVariable::Velocity, Weight::scaledIdentity(nv, 0.1)));
-    stage.add("q", std::make_shared<ConfigurationCost>(model, Weight::scaledIdentity(nq, 1.0), q_ref));
-    stage.add("v", std::make_shared<QuadraticCost>(KnotVariable::Velocity, Weight::scaledIdentity(nv, 0.1)));
-    stage.add("u", std::make_shared<QuadraticCost>(KnotVariable::Torque, Weight::scaledIdentity(nu, 1e-4)));
+    terminal.add("q", std::make_shared<ConfigurationResidual>(model, q_ref), Weight::scaledIdentity(nq, 1.0));
+    terminal.add("v", std::make_shared<VariableResidual>(KnotVariable::Velocity, nv), Weight::scaledIdentity(nv, 0.1));
+    stage.add("q", std::make_shared<ConfigurationResidual>(model, q_ref), Weight::scaledIdentity(nq, 1.0));
+    stage.add("v", std::make_shared<VariableResidual>(KnotVariable::Velocity, nv), Weight::scaledIdentity(nv, 0.1));
+    stage.add("u", std::make_shared<VariableResidual>(KnotVariable::Torque, nu), Weight::scaledIdentity(nu, 1e-4));
     ForwardDynamicsOcpSettings s;
     s.N = kN;
     s.acceleration_weight = Weight::scaledIdentity(nv, 0.005);  // eq. (40)

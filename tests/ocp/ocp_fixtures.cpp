@@ -47,13 +47,22 @@ OcpCase makeOcpCase(const std::string& name, bool fd) {
     vw.head<6>().setConstant(10.0);
     VectorX aw = VectorX::Constant(nv, 0.01);
     aw.head<6>().setConstant(0.1);
-    c.stage.add("q", std::make_shared<ConfigurationCost>(m, Weight::diagonal(qw), ref));
-    c.stage.add("v", std::make_shared<QuadraticCost>(KnotVariable::Velocity, Weight::diagonal(vw)));
-    c.stage.add("a", std::make_shared<QuadraticCost>(KnotVariable::Acceleration, Weight::diagonal(aw)));
-    c.stage.add("u", std::make_shared<QuadraticCost>(KnotVariable::Torque, Weight::scaledIdentity(nu, 1e-4)));
-    c.stage.add("f", std::make_shared<QuadraticCost>(KnotVariable::Force, Weight::scaledIdentity(12, 1e-4)));
-    c.terminal.add("q", std::make_shared<ConfigurationCost>(m, Weight::diagonal(qw), ref));
-    c.terminal.add("v", std::make_shared<QuadraticCost>(KnotVariable::Velocity, Weight::diagonal(vw)));
+    const auto q_res = std::make_shared<ConfigurationResidual>(m, ref);
+    const auto v_res = std::make_shared<VariableResidual>(KnotVariable::Velocity, nv);
+    c.stage.add("q", q_res, Weight::diagonal(qw));
+    c.stage.add("v", v_res, Weight::diagonal(vw));
+    c.stage.add("a", std::make_shared<VariableResidual>(KnotVariable::Acceleration, nv), Weight::diagonal(aw));
+    c.stage.add("u", std::make_shared<VariableResidual>(KnotVariable::Torque, nu), Weight::scaledIdentity(nu, 1e-4));
+    if (!fd) {
+      c.stage.add("f", std::make_shared<VariableResidual>(KnotVariable::Force, 12), Weight::scaledIdentity(12, 1e-4));
+    }
+    // A kinematic term on the local-pass path (point contacts: worldMotionsFromLocal).
+    c.stage.add("com", std::make_shared<CenterOfMassResidual>(m, Reference(Vec3(0.02, -0.01, 0.45))),
+                Weight::scaledIdentity(3, 50.0));
+    c.terminal.add("q", q_res, Weight::diagonal(qw));
+    c.terminal.add("v", v_res, Weight::diagonal(vw));
+    c.terminal.add("com", std::make_shared<CenterOfMassResidual>(m, Reference(Vec3(0.0, 0.0, 0.45))),
+                   Weight::scaledIdentity(3, 20.0));
     for (const char* foot : {"LF_FOOT", "LH_FOOT", "RF_FOOT", "RH_FOOT"}) {
       Contact ct;
       ct.frame = foot;
@@ -65,18 +74,25 @@ OcpCase makeOcpCase(const std::string& name, bool fd) {
   VectorX qref = VectorX::Zero(nq);
   if (name != "odd") qref[0] = -M_PI / 2;
   const auto form = name == "chain16p4" ? ConfigurationError::Tangent : ConfigurationError::Coordinates;
-  c.stage.add("q", std::make_shared<ConfigurationCost>(m, Weight::scaledIdentity(nq, 1.0),
-                                                       Reference::constant(qref), form));
-  c.stage.add("v", std::make_shared<QuadraticCost>(KnotVariable::Velocity, Weight::scaledIdentity(nv, 0.1)));
+  const auto q_res = std::make_shared<ConfigurationResidual>(m, Reference::constant(qref), form);
+  const auto v_res = std::make_shared<VariableResidual>(KnotVariable::Velocity, nv);
+  const int nr = q_res->dim();
+  c.stage.add("q", q_res, Weight::scaledIdentity(nr, 1.0));
+  c.stage.add("v", v_res, Weight::scaledIdentity(nv, 0.1));
   if (!fd) {
-    c.stage.add("a", std::make_shared<QuadraticCost>(KnotVariable::Acceleration,
-                                                     Weight::scaledIdentity(nv, 0.005)));
+    c.stage.add("a", std::make_shared<VariableResidual>(KnotVariable::Acceleration, nv),
+                Weight::scaledIdentity(nv, 0.005));
   }
-  c.stage.add("u", std::make_shared<QuadraticCost>(KnotVariable::Torque, Weight::scaledIdentity(nu, 1e-2)),
-              2.0);
-  c.terminal.add("q", std::make_shared<ConfigurationCost>(m, Weight::scaledIdentity(nq, 1.0),
-                                                          Reference::constant(qref), form));
-  c.terminal.add("v", std::make_shared<QuadraticCost>(KnotVariable::Velocity, Weight::scaledIdentity(nv, 0.1)));
+  c.stage.add("u", std::make_shared<VariableResidual>(KnotVariable::Torque, nu), Weight::scaledIdentity(nu, 1e-2), 2.0);
+  c.terminal.add("q", q_res, Weight::scaledIdentity(nr, 1.0));
+  c.terminal.add("v", v_res, Weight::scaledIdentity(nv, 0.1));
+  if (name == "chain16p4") {
+    // A kinematic term without contacts (rnea's pass with an empty force list).
+    c.stage.add("tip", std::make_shared<FrameTranslationResidual>(m, "tip", Reference(Vec3(0.3, 0.0, 0.8))),
+                Weight::scaledIdentity(3, 5.0));
+    c.terminal.add("tip", std::make_shared<FrameTranslationResidual>(m, "tip", Reference(Vec3(0.3, 0.0, 0.8))),
+                   Weight::scaledIdentity(3, 5.0));
+  }
   if (name == "odd") {
     if (!fd) {
       Contact ct;
@@ -84,8 +100,23 @@ OcpCase makeOcpCase(const std::string& name, bool fd) {
       ct.type = ContactType::Surface;
       ct.M_ref = SE3(exp3(Vec3(0.1, -0.2, 0.3)), Vec3(0.2, 0.1, 0.5));
       c.contacts.push_back(ct);
-      c.stage.add("f", std::make_shared<QuadraticCost>(KnotVariable::Force, Weight::scaledIdentity(6, 1e-3)));
+      c.stage.add("f", std::make_shared<VariableResidual>(KnotVariable::Force, 6), Weight::scaledIdentity(6, 1e-3));
     }
+    // Kinematic terms that read the world pass's columns (frame velocity), a placement with a
+    // moving reference, a full weight and a term weight.
+    const Reference target = Reference::function(7, [](double t, Eigen::Ref<VectorX> out) {
+      placementToVector(SE3(exp3(Vec3(0.2 * t, 0.1, -0.3)), Vec3(0.1, 0.3 * t, 0.4)), out);
+    });
+    MatrixX W = MatrixX::Identity(6, 6);
+    W(0, 5) = W(5, 0) = 0.4;
+    c.stage.add("tool", std::make_shared<FramePlacementResidual>(m, "tool_frame", target), Weight::full(W), 3.0);
+    c.stage.add("tool_velocity", std::make_shared<FrameVelocityResidual>(m, "hand"), Weight::scaledIdentity(6, 0.5));
+    c.stage.add("com", std::make_shared<CenterOfMassResidual>(m, Reference(Vec3(0.0, 0.1, 0.3))),
+                Weight::scaledIdentity(3, 2.0));
+    c.terminal.add("tool", std::make_shared<FramePlacementResidual>(m, "tool_frame", target),
+                   Weight::scaledIdentity(6, 2.0));
+    c.terminal.add("tool_velocity", std::make_shared<FrameVelocityResidual>(m, "link_b1"),
+                   Weight::scaledIdentity(6, 0.5));
     c.constraints.push_back(std::make_shared<TestConstraint>());
   }
   return c;

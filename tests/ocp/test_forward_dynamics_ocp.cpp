@@ -63,8 +63,7 @@ TEST_P(FdGradientTest, ResidualRowsAreGradientsOfTheAugmentedCost) {
 TEST(ForwardDynamicsOcp, AccelerationCostGradient) {
   OcpCase c = makeOcpCase("arm", true);
   const Model& model = *c.model;
-  c.stage.add("a", std::make_shared<QuadraticCost>(KnotVariable::Acceleration,
-                                                   Weight::scaledIdentity(model.nv, 0.01)));
+  c.stage.add("a", std::make_shared<VariableResidual>(KnotVariable::Acceleration, model.nv), Weight::scaledIdentity(model.nv, 0.01));
   ForwardDynamicsOcpSettings s;
   s.N = 5;
   ForwardDynamicsOcp ocp(model, c.stage, c.terminal, s);
@@ -128,7 +127,7 @@ TEST(ForwardDynamicsOcp, BadInputsAreErrors) {
   EXPECT_THROW(ForwardDynamicsOcp(model, c.stage, c.terminal, s), Error);
   s.acceleration_weight = Weight::scaledIdentity(model.nv, 1.0);
   CostSum stage = c.stage;
-  stage.add("f", std::make_shared<QuadraticCost>(KnotVariable::Force, Weight::scaledIdentity(3, 1.0)));
+  stage.add("f", std::make_shared<VariableResidual>(KnotVariable::Force, 3), Weight::scaledIdentity(3, 1.0));
   try {
     ForwardDynamicsOcp bad(model, stage, c.terminal, s);
     FAIL() << "force cost accepted";
@@ -138,7 +137,7 @@ TEST(ForwardDynamicsOcp, BadInputsAreErrors) {
   // The torque weight must have the size of the actuated torques (3 for the arm).
   OcpCase id_case = makeOcpCase("arm", false);
   CostSum id_stage;
-  id_stage.add("u", std::make_shared<QuadraticCost>(KnotVariable::Torque, Weight::scaledIdentity(4, 1.0)));
+  id_stage.add("u", std::make_shared<VariableResidual>(KnotVariable::Torque, 4), Weight::scaledIdentity(4, 1.0));
   EXPECT_THROW(ForwardDynamicsOcp(model, id_stage, c.terminal, s), Error);
   ForwardDynamicsOcp ocp(model, c.stage, c.terminal, s);
   EXPECT_EQ(ocp.dimU(), 4 * 3);

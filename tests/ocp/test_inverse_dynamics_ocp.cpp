@@ -337,11 +337,10 @@ TEST(InverseDynamicsOcp, BadInputsAreErrors) {
   s.baumgarte.k_v = 20.0;
   // A terminal cost that reads controls, and a weight of the wrong size.
   CostSum terminal = c.terminal;
-  terminal.add("a", std::make_shared<QuadraticCost>(KnotVariable::Acceleration,
-                                                    Weight::scaledIdentity(model.nv, 1.0)));
+  terminal.add("a", std::make_shared<VariableResidual>(KnotVariable::Acceleration, model.nv), Weight::scaledIdentity(model.nv, 1.0));
   EXPECT_THROW(InverseDynamicsOcp(model, c.stage, terminal, s), Error);
   CostSum stage = c.stage;
-  stage.add("u2", std::make_shared<QuadraticCost>(KnotVariable::Torque, Weight::scaledIdentity(12, 1.0)));
+  stage.add("u2", std::make_shared<VariableResidual>(KnotVariable::Torque, 12), Weight::scaledIdentity(12, 1.0));
   try {
     InverseDynamicsOcp bad(model, stage, c.terminal, s);
     FAIL() << "wrong torque weight size accepted";

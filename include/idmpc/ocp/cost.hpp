@@ -1,8 +1,11 @@
 #pragma once
 
-// Costs of the optimal control problem. A stage cost L(t, q, v, a, u, f) and a terminal cost
-// phi(t, q, v) are each a weighted sum of named terms (CostSum). Every term gives its value
-// and adds its gradient (q in tangent coordinates). Terms a user writes derive from CostTerm.
+// Costs of the optimal control problem (docs/stage_model.md, costs). A stage cost
+// L(t, q, v, a, u, f) and a terminal cost phi(t, q, v) are each a weighted sum of named
+// terms (CostSum); a term is a residual (ocp/residual.hpp) composed with an activation,
+// w * a(r(x)). Every term gives its value, its gradient (q in tangent coordinates) and its
+// Gauss-Newton Hessian w (dr/dx)^T a''(r) (dr/dx). A CostSum is immutable once built; what
+// it computes at a knot lives in a CostData (CostSum::createData), one per stage.
 
 #include <memory>
 #include <string>
@@ -11,103 +14,87 @@
 
 #include "idmpc/ocp/knot.hpp"
 #include "idmpc/ocp/reference.hpp"
+#include "idmpc/ocp/residual.hpp"
 #include "idmpc/rbd/model.hpp"
 
 namespace idmpc {
 
-class CostTerm {
+/// a(r): a scalar function of a residual, with its gradient and Hessian in r.
+class Activation {
  public:
-  virtual ~CostTerm() = default;
-  virtual double value(const KnotPoint& x) const = 0;
-  /// g += d value / d x.
-  virtual void addGradient(const KnotPoint& x, KnotGradient& g) const = 0;
-  /// Whether the term reads a, u or f (such terms cannot be terminal costs).
-  virtual bool usesControls() const { return true; }
-  /// Whether the term reads a (the forward-dynamics formulation penalises accelerations
-  /// through velocity differences instead, eq. 40).
-  virtual bool usesAcceleration() const { return false; }
-  /// Whether the term reads f.
-  virtual bool usesForces() const { return false; }
-  /// A copy with its own scratch buffers, for evaluating stages on several threads. A term
-  /// that returns null (the default) keeps a problem on one thread.
-  virtual std::shared_ptr<CostTerm> clone() const { return nullptr; }
-  /// Throws idmpc::Error if the term does not fit the sizes (nu: size of u, nf: size of f).
-  virtual void check(const Model& model, int nu, int nf) const { (void)model, (void)nu, (void)nf; }
+  virtual ~Activation() = default;
+  virtual int dim() const = 0;
+  /// a(r); g: scratch of dim() entries (what gradient() writes), so that value() need not
+  /// allocate.
+  virtual double value(const VectorX& r, VectorX& g) const = 0;
+  /// g = da/dr.
+  virtual void gradient(const VectorX& r, VectorX& g) const = 0;
+  /// H += scale d2a/dr2 (H: dim x dim).
+  virtual void addHessian(const VectorX& r, double scale, Eigen::Ref<MatrixX> H) const = 0;
 };
 
-/// How a configuration error is measured.
-///  - Coordinates: e = q - q_ref over all nq coordinates (a free-flyer's quaternion entries
-///    included, as in the paper's Table 3); weight nq x nq.
-///  - Tangent:     e = q (-) q_ref (nv); weight nv x nv.
-enum class ConfigurationError { Coordinates, Tangent };
-
-/// 1/2 e^T W e with e the configuration error.
-class ConfigurationCost : public CostTerm {
+/// a(r) = 1/2 r^T W r, W diagonal or full (Weight).
+class QuadraticActivation : public Activation {
  public:
-  ConfigurationCost(const Model& model, Weight W, Reference q_ref,
-                    ConfigurationError form = ConfigurationError::Coordinates);
-  double value(const KnotPoint& x) const override;
-  void addGradient(const KnotPoint& x, KnotGradient& g) const override;
-  bool usesControls() const override { return false; }
-  void check(const Model& model, int nu, int nf) const override;
-  std::shared_ptr<CostTerm> clone() const override {
-    return std::make_shared<ConfigurationCost>(*this);
-  }
+  explicit QuadraticActivation(Weight W) : W_(std::move(W)) {}
+  int dim() const override { return W_.size(); }
+  double value(const VectorX& r, VectorX& g) const override;
+  void gradient(const VectorX& r, VectorX& g) const override { W_.apply(r, g); }
+  void addHessian(const VectorX& r, double scale, Eigen::Ref<MatrixX> H) const override;
+  const Weight& weight() const { return W_; }
 
  private:
-  const Model& model_;
   Weight W_;
-  Reference ref_;
-  ConfigurationError form_;
-  mutable VectorX qref_, e_, We_, tmp_;
 };
 
-/// Which knot variable a quadratic term weighs.
-enum class KnotVariable { Velocity, Acceleration, Torque, Force };
-
-/// 1/2 (x - x_ref)^T W (x - x_ref) on v, a, u or f (x_ref zero when not given).
-class QuadraticCost : public CostTerm {
- public:
-  QuadraticCost(KnotVariable variable, Weight W, Reference ref = Reference());
-  double value(const KnotPoint& x) const override;
-  void addGradient(const KnotPoint& x, KnotGradient& g) const override;
-  bool usesControls() const override { return variable_ != KnotVariable::Velocity; }
-  bool usesAcceleration() const override { return variable_ == KnotVariable::Acceleration; }
-  bool usesForces() const override { return variable_ == KnotVariable::Force; }
-  void check(const Model& model, int nu, int nf) const override;
-  std::shared_ptr<CostTerm> clone() const override { return std::make_shared<QuadraticCost>(*this); }
-
- private:
-  const VectorX& pick(const KnotPoint& x) const;
-  KnotVariable variable_;
-  Weight W_;
-  Reference ref_;
-  mutable VectorX xref_, e_, We_;
+/// What a CostSum computes at one knot: per term its residual data and activation scratch.
+struct CostData {
+  struct Term {
+    std::unique_ptr<ResidualData> residual;
+    VectorX grad;  // a'(r), then scaled by the term's weight
+    MatrixX hess;  // a''(r)
+    MatrixX JtH;   // J^T a''(r)
+  };
+  std::vector<Term> terms;
 };
 
 /// A weighted sum of named terms.
 class CostSum {
  public:
-  void add(std::string name, std::shared_ptr<const CostTerm> term, double weight = 1.0);
-  double value(const KnotPoint& x) const;
-  void addGradient(const KnotPoint& x, KnotGradient& g) const;
+  /// w * 1/2 r^T W r.
+  void add(std::string name, std::shared_ptr<const Residual> residual, Weight W,
+           double weight = 1.0);
+  /// w * a(r).
+  void add(std::string name, std::shared_ptr<const Residual> residual,
+           std::shared_ptr<const Activation> activation, double weight = 1.0);
+
+  /// The data of one knot (allocates; do it at setup).
+  CostData createData(const KnotLayout& layout) const;
+  double value(const KnotPoint& x, CostData& d) const;
+  /// g += dL/dx.
+  void addGradient(const KnotPoint& x, CostData& d, KnotGradient& g) const;
+  /// H += sum_k w_k J_k^T a_k''(r_k) J_k over z = [dq, v, a, u, f] (KnotLayout): the
+  /// Gauss-Newton Hessian (exact for residuals linear in z, such as v - v_ref).
+  void addGaussNewtonHessian(const KnotPoint& x, CostData& d, Eigen::Ref<MatrixX> H) const;
+
+  /// Throws idmpc::Error if a term does not fit (nu: size of u, nf: size of f), or, for a
+  /// terminal cost, reads a, u or f.
   void check(const Model& model, int nu, int nf, bool terminal) const;
-  bool usesAcceleration() const;
-  bool usesForces() const;
-  /// A deep copy (every term cloned), or false if a term cannot be cloned.
-  bool cloneInto(CostSum& out) const;
+  /// The union of what the terms read.
+  ResidualReads reads() const;
   bool empty() const { return terms_.empty(); }
   size_t size() const { return terms_.size(); }
   const std::string& name(size_t k) const { return terms_[k].name; }
+  const Residual& residual(size_t k) const { return *terms_[k].residual; }
 
  private:
   struct Entry {
     std::string name;
-    std::shared_ptr<const CostTerm> term;
+    std::shared_ptr<const Residual> residual;
+    std::shared_ptr<const Activation> activation;
     double weight;
   };
   std::vector<Entry> terms_;
-  mutable KnotGradient scratch_;
 };
 
 }  // namespace idmpc

@@ -17,6 +17,7 @@
 #include "idmpc/ocp/horizon.hpp"
 #include "idmpc/ocp/inverse_dynamics_ocp.hpp"
 #include "idmpc/ocp/ocp_problem.hpp"
+#include "idmpc/ocp/stage.hpp"
 #include "idmpc/rbd/data.hpp"
 #include "idmpc/rbd/model.hpp"
 
@@ -43,6 +44,9 @@ class ForwardDynamicsOcp : public OcpProblem {
                      EqualityConstraints constraints = {});
 
   int dimU() const override { return N_ * stage_size_; }
+  /// The stage model, and what stage i computed in the last residual() or augmentedCost().
+  const ForwardDynamicsStage& stage() const { return stage_; }
+  const StageData& stageData(int i) const { return data_.at(static_cast<size_t>(i)); }
   int dimX() const override { return model_.nq + model_.nv; }
   int N() const { return N_; }
   int stageSize() const { return stage_size_; }
@@ -88,17 +92,16 @@ class ForwardDynamicsOcp : public OcpProblem {
   void rollout(const VectorX& x, double dtau, const VectorX& U);
 
   const Model& model_;
-  CostSum stage_cost_, terminal_cost_;
   ForwardDynamicsOcpSettings settings_;
-  EqualityConstraints constraints_;
-  int N_, nu_, m_ = 0, stage_size_;
-  Data data_;                     // predictState
-  std::vector<Data> stage_data_;  // per stage: its ABA pass, reused by the residual's products
+  int N_, nu_, m_, stage_size_;
+  ForwardDynamicsStage stage_;
+  TerminalStage terminal_;
+  std::vector<StageData> data_;  // per stage: its ABA pass, reused by the residual's products
+  StageData terminal_data_;
+  Data data_predict_;
   StateTrajectory traj_;
   CostateRecursion costates_;
-  std::vector<VectorX> tau_, u_, C_;
-  KnotGradient g_, terminal_g_;
-  VectorX gamma_next_, tmp_nv_, wdq_, wdv_, wdtau_, Qa_a_, Qa_a_prev_, hq_, hv_, empty_, torque_;
+  VectorX tmp_nv_, wdq_, wdv_, wdtau_, Qa_a_, Qa_a_prev_, hq_, hv_, torque_;
 };
 
 }  // namespace idmpc

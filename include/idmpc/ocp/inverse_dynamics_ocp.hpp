@@ -19,24 +19,13 @@
 #include "idmpc/ocp/cost.hpp"
 #include "idmpc/ocp/horizon.hpp"
 #include "idmpc/ocp/ocp_problem.hpp"
+#include "idmpc/ocp/stage.hpp"
 #include "idmpc/rbd/configuration.hpp"
 #include "idmpc/rbd/data.hpp"
 #include "idmpc/rbd/model.hpp"
 #include "idmpc/util/parallel_for.hpp"
 
 namespace idmpc {
-
-/// How the stage derivatives are formed: O(n) vector-Jacobian products (the default), or the
-/// full derivative matrices multiplied afterwards (the paper's way, for comparison).
-enum class DerivativeMode { VectorJacobian, FullMatrix };
-
-/// Offsets of the named blocks inside one stage of U (and, block for block, of F).
-struct StageLayout {
-  int a = 0, f = 0, eta = 0, nu = 0, mu = 0;  // offsets in U_i
-  int na = 0, nf = 0, neta = 0, nnu = 0, nmu = 0;  // sizes
-  int size = 0;
-  // F_i uses the same offsets: (28) at a, (30) at f, (20) at eta, (21) at nu, (22) at mu.
-};
 
 /// The norms the paper's Fig. 5 shows: of F in total, of the Baumgarte rows (20), of all the
 /// other rows, and of the passive rows (21) alone.
@@ -55,8 +44,8 @@ struct InverseDynamicsOcpSettings {
   /// 1, the paper's problem); see terminalWeight in ocp/horizon.hpp.
   double terminal_ramp = 0.0;
   /// Threads for the stage evaluations of one residual (0: all hardware threads). Stages are
-  /// independent once the rollout is done; cost terms are cloned per thread, and user
-  /// constraints must then be safe to call concurrently.
+  /// independent once the rollout is done and each has its own StageData; user constraints
+  /// must then be safe to call concurrently.
   int threads = 1;
 };
 
@@ -73,14 +62,18 @@ class InverseDynamicsOcp : public OcpProblem {
                      InverseDynamicsOcpSettings settings,
                      EqualityConstraints constraints = {});
 
-  int dimU() const override { return N_ * layout_.size; }
+  int dimU() const override { return N_ * stage_.layout().size; }
   int dimX() const override { return model_.nq + model_.nv; }
   int N() const { return N_; }
-  const StageLayout& layout() const { return layout_; }
+  const StageLayout& layout() const { return stage_.layout(); }
   const Model& model() const { return model_; }
   const InverseDynamicsOcpSettings& settings() const { return settings_; }
   /// The number of threads the stage evaluations use.
   int threads() const { return pool_ ? pool_->threads() : 1; }
+  /// The stage model every stage uses, and what stage i (0 .. N-1) computed in the last
+  /// residual() or augmentedCost(): its passes, u_i, Psi_i, the cost terms' data.
+  const InverseDynamicsStage& stage() const { return stage_; }
+  const StageData& stageData(int i) const { return data_.at(static_cast<size_t>(i)); }
 
   /// A known generalized force d (nv) acting on the robot besides the torques and the contact
   /// forces, for example an estimate of an unmodelled weight: the dynamics become
@@ -88,7 +81,7 @@ class InverseDynamicsOcp : public OcpProblem {
   /// passive rows (21), the costs and eq. (33). Zero by default. Throws idmpc::Error for a
   /// wrong size or a non-finite entry.
   void setDisturbance(const VectorX& d);
-  const VectorX& disturbance() const { return disturbance_; }
+  const VectorX& disturbance() const { return stage_.disturbance(); }
 
   void residual(double t, const VectorX& x, double horizon, const VectorX& U,
                 VectorX& F) override;
@@ -112,12 +105,12 @@ class InverseDynamicsOcp : public OcpProblem {
   // After residual() or augmentedCost(): the rollout and what each stage computed.
   const VectorX& q(int i) const { return traj_.q[i]; }  // i = 0 .. N
   const VectorX& v(int i) const { return traj_.v[i]; }
-  const VectorX& u(int i) const { return u_[i]; }       // i = 0 .. N-1
+  const VectorX& u(int i) const { return data_[i].u; }  // i = 0 .. N-1
   /// The original contact error psi (10) of stage i (nc entries).
-  const VectorX& contactError(int i) const { return psi_[i]; }
+  const VectorX& contactError(int i) const { return data_[i].psi; }
   /// max_i ||psi_i|| over the horizon.
   double maxContactError() const;
-  const std::vector<FrameForce>& frameForces() const { return forces_; }
+  const std::vector<FrameForce>& frameForces() const { return stage_.contacts(); }
 
   /// Which contacts are active at each stage and their references. Change it between
   /// residual evaluations (not during one); nothing is reallocated.
@@ -135,45 +128,24 @@ class InverseDynamicsOcp : public OcpProblem {
 
  private:
   void checkSizes(const VectorX& x, const VectorX& U, const char* function) const;
-  // What one thread needs to evaluate stages.
-  struct Workspace {
-    Workspace(const Model& model, int nc);
-    Data data;
-    CostSum cost;  // the stage cost (a clone on threads other than the first)
-    VectorX beta, tmp_f;
-    MatrixX dtau_df;
-    Matrix3X d3a, d3b, d3c, d3d;
-    Matrix6X d6a, d6b, d6c, d6d, Jl;
-  };
-
+  Eigen::VectorBlock<const VectorX> stageVector(const VectorX& U, int i) const {
+    return U.segment(i * stage_.layout().size, stage_.layout().size);
+  }
   void rollout(const VectorX& x, double dtau, const VectorX& U);
-  void evaluateStage(int i, double ti, const VectorX& U, Workspace& w);
-  void contactTerms(int i, const VectorX& U, Workspace& w);
+  void evaluateStage(int i, double ti, const VectorX& U);
 
   const Model& model_;
-  CostSum stage_cost_, terminal_cost_;
   InverseDynamicsOcpSettings settings_;
-  EqualityConstraints constraints_;
   int N_;
-  int nc_ = 0, m_ = 0;
   ContactSchedule schedule_;
-  StageLayout layout_;
-  std::vector<FrameForce> forces_;
-  std::vector<int> contact_frames_;
-  std::vector<std::unique_ptr<Workspace>> ws_;
-  bool local_vjp_ = false;
-  std::unique_ptr<ParallelFor> pool_;
-  VectorX disturbance_, torque_;
-  bool has_disturbance_ = false;
-
-  // Per knot.
+  InverseDynamicsStage stage_;
+  TerminalStage terminal_;
+  std::vector<StageData> data_;  // per stage
+  StageData terminal_data_, scratch_;  // the terminal knot; torque() and predictState()
   StateTrajectory traj_;  // q_i, v_i and the intervals' tangent maps
   CostateRecursion costates_;
-  std::vector<VectorX> a_, f_, u_;
-  std::vector<VectorX> Psi_, psi_, C_;
-  std::vector<KnotGradient> g_;  // L_x + multiplier products, per stage
-  VectorX tmp_nv_, applied_, empty_;
-  KnotGradient terminal_g_;
+  std::unique_ptr<ParallelFor> pool_;
+  VectorX tmp_nv_, applied_, torque_;
 };
 
 /// The blocks of one stage of U (or F) by name, for Vector = VectorX (writable) or const

@@ -38,7 +38,8 @@ class Reference {
   MatrixX values_;
 };
 
-/// A weight matrix: diagonal (stored as a vector) or full (symmetric positive semidefinite).
+/// A weight matrix: diagonal (stored as a vector, entries >= 0) or full (symmetric positive
+/// semidefinite, checked by its smallest eigenvalue).
 class Weight {
  public:
   Weight() = default;
@@ -49,8 +50,10 @@ class Weight {
   int size() const { return static_cast<int>(diag_ ? d_.size() : W_.rows()); }
   /// out = W e.
   void apply(const Eigen::Ref<const VectorX>& e, Eigen::Ref<VectorX> out) const;
-  /// 1/2 e^T W e.
+  /// 1/2 e^T W e (allocation-free for a diagonal weight; a full one forms W e).
   double halfQuadratic(const Eigen::Ref<const VectorX>& e) const;
+  /// H += scale W (H: size x size).
+  void addTo(Eigen::Ref<MatrixX> H, double scale) const;
 
  private:
   bool diag_ = true;

@@ -1,0 +1,155 @@
+// The stage data, the stage of the forward-dynamics formulation (the paper's Appendix B) and
+// the terminal knot.
+
+#include "idmpc/error.hpp"
+#include "idmpc/ocp/horizon.hpp"
+#include "idmpc/ocp/stage.hpp"
+#include "idmpc/rbd/aba.hpp"
+#include "idmpc/rbd/aba_derivatives.hpp"
+#include "idmpc/rbd/frame_derivatives.hpp"
+
+namespace idmpc {
+
+StageData::StageData(const Model& model, int nu, int nf, int m, bool world_pass, const CostSum& cost_sum)
+    : dynamics(model),
+      world(world_pass ? std::make_unique<Data>(model) : nullptr),
+      a(VectorX::Zero(model.nv)),
+      f(VectorX::Zero(nf)),
+      u(VectorX::Zero(nu)),
+      tau(VectorX::Zero(model.nv)),
+      Psi(VectorX::Zero(nf)),
+      psi(VectorX::Zero(nf)),
+      C(VectorX::Zero(m)),
+      g(model.nv, nu, nf),
+      cost(cost_sum.createData(KnotLayout(model.nv, nu, nf))),
+      beta(VectorX::Zero(model.nv)),
+      tmp_f(VectorX::Zero(nf)),
+      dtau_df(MatrixX::Zero(model.nv, nf)),
+      d3a(Matrix3X::Zero(3, model.nv)),
+      d3b(Matrix3X::Zero(3, model.nv)),
+      d3c(Matrix3X::Zero(3, model.nv)),
+      d3d(Matrix3X::Zero(3, model.nv)),
+      d6a(Matrix6X::Zero(6, model.nv)),
+      d6b(Matrix6X::Zero(6, model.nv)),
+      d6c(Matrix6X::Zero(6, model.nv)),
+      d6d(Matrix6X::Zero(6, model.nv)),
+      Jl(Matrix6X::Zero(6, model.nv)) {}
+
+// ---- forward dynamics
+
+ForwardDynamicsStage::ForwardDynamicsStage(const Model& model, CostSum cost,
+                                           EqualityConstraints constraints, DerivativeMode mode)
+    : model_(model),
+      cost_(std::move(cost)),
+      constraints_(std::move(constraints)),
+      mode_(mode),
+      nu_(model.nactuated()) {
+  if (cost_.reads().f) fail("ForwardDynamicsOcp: the stage cost reads contact forces");
+  for (const auto& c : constraints_) {
+    if (!c) fail("ForwardDynamicsOcp: a user constraint is null");
+    m_ += c->dim();
+  }
+  cost_.check(model, nu_, 0, false);
+  // Kinematic terms read a world pass of their own: d.dynamics keeps the ABA pass that the
+  // vector-Jacobian product reuses.
+  kinematics_ = cost_.reads().kinematics;
+}
+
+StageData ForwardDynamicsStage::createData() const {
+  return StageData(model_, nu_, 0, m_, kinematics_, cost_);
+}
+
+const VectorX& ForwardDynamicsStage::acceleration(const VectorX& q, const VectorX& v,
+                                                  const Eigen::Ref<const VectorX>& Ui,
+                                                  StageData& d) const {
+  d.u = Ui.head(nu_);
+  d.tau.setZero();
+  for (int k = 0; k < nu_; ++k) d.tau[model_.actuated_dofs[k]] = d.u[k];
+  d.a = aba(model_, d.dynamics, q, v, d.tau);
+  return d.a;
+}
+
+void ForwardDynamicsStage::evaluate(const VectorX& q, const VectorX& v,
+                                    const Eigen::Ref<const VectorX>& Ui, StageData& d) const {
+  d.g.setZero();
+  if (kinematics_) computeKinematicsWorld(model_, *d.world, q, v, d.a);
+  const KnotPoint x = d.point(q, v);
+  cost_.addGradient(x, d.cost, d.g);
+  int k = 0;
+  for (const auto& c : constraints_) {
+    const int n = c->dim();
+    c->value(x, d.C.segment(k, n));
+    c->addVjp(x, Ui.segment(nu_ + k, n), d.g);
+    k += n;
+  }
+}
+
+double ForwardDynamicsStage::value(const VectorX& q, const VectorX& v,
+                                   const Eigen::Ref<const VectorX>& Ui, StageData& d) const {
+  if (kinematics_) computeKinematicsWorld(model_, *d.world, q, v, d.a);
+  const KnotPoint x = d.point(q, v);
+  double J = cost_.value(x, d.cost);
+  int k = 0;
+  for (const auto& c : constraints_) {
+    const int n = c->dim();
+    c->value(x, d.C.segment(k, n));
+    J += Ui.segment(nu_ + k, n).dot(d.C.segment(k, n));
+    k += n;
+  }
+  return J;
+}
+
+// FD_x^T w with w = gamma_{i+1} + g_a: a_i = FD(q_i, v_i, S^T u_i) enters the next velocity
+// (through gamma_{i+1}) and any cost or constraint that reads it (through g_a).
+void ForwardDynamicsStage::rows(const VectorX& q, const VectorX& v, StageData& d,
+                                const VectorX& gamma_next, Eigen::Ref<VectorX> Fi, VectorX& wdq,
+                                VectorX& wdv, VectorX& wdtau) const {
+  Data& data = d.dynamics;
+  d.beta = gamma_next + d.g.a;
+  if (mode_ == DerivativeMode::VectorJacobian) {
+    abaVjpAfterAba(model_, data, d.beta, wdq, wdv, wdtau);
+  } else {
+    computeAbaDerivatives(model_, data, q, v, d.tau);
+    wdq.noalias() = data.ddq_dq.transpose() * d.beta;
+    wdv.noalias() = data.ddq_dv.transpose() * d.beta;
+    wdtau.noalias() = data.Minv.transpose() * d.beta;
+  }
+  for (int j = 0; j < nu_; ++j) Fi[j] = d.g.u[j] + wdtau[model_.actuated_dofs[j]];
+  Fi.segment(nu_, m_) = d.C;
+}
+
+// ---- terminal knot
+
+TerminalStage::TerminalStage(const Model& model, CostSum cost, double ramp)
+    : model_(model), cost_(std::move(cost)), ramp_(ramp) {
+  cost_.check(model, 0, 0, true);
+  kinematics_ = cost_.reads().kinematics;
+}
+
+StageData TerminalStage::createData() const { return StageData(model_, 0, 0, 0, kinematics_, cost_); }
+
+void TerminalStage::prepare(double t, const VectorX& q, const VectorX& v, StageData& d) const {
+  d.t = t;
+  d.a.setZero();
+  if (kinematics_) computeKinematicsWorld(model_, *d.world, q, v, d.a);
+}
+
+double TerminalStage::value(double t, double horizon, const VectorX& q, const VectorX& v,
+                            StageData& d) const {
+  prepare(t, q, v, d);
+  return terminalWeight(horizon, ramp_) * cost_.value(d.point(q, v), d.cost);
+}
+
+void TerminalStage::gradient(double t, double horizon, const VectorX& q, const VectorX& v,
+                             StageData& d) const {
+  prepare(t, q, v, d);
+  d.g.setZero();
+  cost_.addGradient(d.point(q, v), d.cost, d.g);
+  const double w = terminalWeight(horizon, ramp_);
+  if (w != 1.0) {
+    d.g.q *= w;
+    d.g.v *= w;
+  }
+}
+
+}  // namespace idmpc
