@@ -14,6 +14,7 @@ option(IDMPC_NATIVE "Compile for this machine's CPU (-march=native)" ON)
 option(IDMPC_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(IDMPC_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(IDMPC_BUILD_APPS "Build the idmpc command-line program" ON)
+option(IDMPC_BUILD_EXAMPLES "Build the example programs (examples/)" ON)
 # The interpreter that draws the figures (Debian's, which has python3-matplotlib). It is run
 # by its absolute path, never looked up in PATH; $IDMPC_PYTHON overrides it at run time.
 set(IDMPC_PLOT_PYTHON "/usr/bin/python3" CACHE FILEPATH "Absolute path of the plotting Python")
@@ -159,6 +160,9 @@ if(IDMPC_BUILD_TESTS)
 endif()
 if(IDMPC_BUILD_BENCHMARKS)
   add_subdirectory(bench)
+endif()
+if(IDMPC_BUILD_EXAMPLES)
+  add_subdirectory(examples)
 endif()
 
 # Installation: headers, the library, models, and an idmpcConfig.cmake for find_package(idmpc).
