@@ -1,5 +1,7 @@
 #pragma once
 
+#include <string>
+
 #include <CLI/CLI.hpp>
 
 namespace idmpc::apps {
@@ -14,5 +16,9 @@ void addSweepCommand(CLI::App& app);
 void addTwistCommand(CLI::App& app);
 /// `idmpc main`: the README's main job (the swing-up by all three formulations).
 void addMainCommand(CLI::App& app);
+
+/// The value of --derivatives: true for "vjp", false for "matrix"; anything else is an
+/// idmpc::Error naming the command.
+bool parseDerivatives(const char* command, const std::string& value);
 
 }  // namespace idmpc::apps

@@ -1,5 +1,7 @@
 #include "options.hpp"
 
+#include "commands.hpp"
+
 #include <fstream>
 #include <set>
 #include <vector>
@@ -104,6 +106,11 @@ void OptionTable::applyEntry(const YAML::Node& key_node, const YAML::Node& value
     fail(where, ": key '", key, "' must be ", entry.type, ", got '",
          value.IsScalar() ? value.Scalar() : YAML::Dump(value), "'");
   }
+}
+
+bool parseDerivatives(const char* command, const std::string& value) {
+  if (value != "vjp" && value != "matrix") fail(command, ": --derivatives must be vjp or matrix, got '", value, "'");
+  return value == "vjp";
 }
 
 }  // namespace idmpc::apps

@@ -35,10 +35,7 @@ void addSweepCommand(CLI::App& app) {
   cmd->add_flag("--no-plot", o->no_plot, "do not draw sweep.png");
   cmd->callback([o, t] {
     t->applyConfig();
-    if (o->derivatives != "vjp" && o->derivatives != "matrix") {
-      fail("sweep: --derivatives must be vjp or matrix, got '", o->derivatives, "'");
-    }
-    o->s.derivatives_vjp = o->derivatives == "vjp";
+    o->s.derivatives_vjp = parseDerivatives("sweep", o->derivatives);
     validate(o->s);  // before anything is written
     prepareOutputDirectory(o->out);
     const SweepResult r = runSweep(o->s, &std::cerr);

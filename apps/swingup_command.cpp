@@ -85,10 +85,7 @@ void addSwingUpCommand(CLI::App& app) {
   cmd->add_flag("--no-plot", o->no_plot, "do not draw swingup.png");
   cmd->callback([o, t] {
     t->applyConfig();
-    if (o->derivatives != "vjp" && o->derivatives != "matrix") {
-      fail("swingup: --derivatives must be vjp or matrix, got '", o->derivatives, "'");
-    }
-    o->s.derivatives_vjp = o->derivatives == "vjp";
+    o->s.derivatives_vjp = parseDerivatives("swingup", o->derivatives);
     o->s.formulation = parseFormulation(o->formulation);
     const SwingUpSummary r = runSwingUpCommand(o->s, o->out, !o->no_plot);
     printSwingUpTable({r}, std::cout);

@@ -100,10 +100,7 @@ void addTwistCommand(CLI::App& app) {
   cmd->add_flag("--no-render", o->no_render, "do not render snapshots");
   cmd->callback([o, t] {
     t->applyConfig();
-    if (o->derivatives != "vjp" && o->derivatives != "matrix") {
-      fail("twist: --derivatives must be vjp or matrix, got '", o->derivatives, "'");
-    }
-    o->s.derivatives_vjp = o->derivatives == "vjp";
+    o->s.derivatives_vjp = parseDerivatives("twist", o->derivatives);
     parseNoise(o->noise, o->s.measurement);
     if (o->noise_seed < 0) fail("twist: --noise-seed must be >= 0, got ", o->noise_seed);
     o->s.measurement.seed = static_cast<unsigned>(o->noise_seed);

@@ -1,5 +1,7 @@
 #pragma once
 
+#include <cstddef>
+
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -30,6 +32,14 @@ template <typename... Args>
   std::ostringstream os;
   detail::appendAll(os, args...);
   throw Error(os.str());
+}
+
+/// The name of an enumerator whose values run 0 .. N-1, from a list in that order ("?" for a
+/// value outside it): enumName(kind, {"revolute", "prismatic", "free-flyer"}).
+template <class Enum, size_t N>
+const char* enumName(Enum value, const char* const (&names)[N]) {
+  const auto k = static_cast<size_t>(value);
+  return k < N ? names[k] : "?";
 }
 
 }  // namespace idmpc

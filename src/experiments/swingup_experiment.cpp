@@ -31,15 +31,7 @@
 namespace idmpc::experiments {
 
 const char* formulationName(Formulation f) {
-  switch (f) {
-    case Formulation::InverseDynamics:
-      return "id";
-    case Formulation::ForwardDynamics:
-      return "fd";
-    case Formulation::Ipopt:
-      return "ipopt";
-  }
-  return "?";
+  return enumName(f, {"id", "fd", "ipopt"});
 }
 
 Formulation parseFormulation(const std::string& s) {

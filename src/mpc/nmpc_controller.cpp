@@ -9,19 +9,7 @@
 namespace idmpc {
 
 const char* controlStatusName(ControlStatus s) {
-  switch (s) {
-    case ControlStatus::Ok:
-      return "ok";
-    case ControlStatus::NotInitialized:
-      return "not initialized";
-    case ControlStatus::NonFiniteInput:
-      return "non-finite input";
-    case ControlStatus::SolverFailure:
-      return "solver failure";
-    case ControlStatus::TorqueLimit:
-      return "torque beyond the limit";
-  }
-  return "?";
+  return enumName(s, {"ok", "not initialized", "non-finite input", "solver failure", "torque beyond the limit"});
 }
 
 NmpcController::NmpcController(OcpProblem& ocp, int nq, int nv, NmpcSettings settings)

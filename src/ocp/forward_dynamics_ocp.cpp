@@ -13,10 +13,7 @@ namespace idmpc {
 namespace {
 
 ForwardDynamicsOcpSettings checkedSettings(ForwardDynamicsOcpSettings s, const Model& model) {
-  if (s.N < 1) fail("ForwardDynamicsOcp: the number of stages N must be at least 1, got ", s.N);
-  if (!(s.terminal_ramp >= 0.0) || !std::isfinite(s.terminal_ramp)) {
-    fail("ForwardDynamicsOcp: terminal_ramp must be finite and >= 0 (0: off), got ", s.terminal_ramp);
-  }
+  checkHorizonSettings("ForwardDynamicsOcp", s.N, s.terminal_ramp);
   if (s.acceleration_weight.size() != 0 && s.acceleration_weight.size() != model.nv) {
     fail("ForwardDynamicsOcp: acceleration weight has size ", s.acceleration_weight.size(),
          ", the model has nv = ", model.nv);
@@ -55,16 +52,10 @@ int ForwardDynamicsOcp::stageOffset(const VectorX& U, int i) const {
 }
 
 void ForwardDynamicsOcp::checkSizes(const VectorX& x, const VectorX& U, const char* function) const {
-  if (x.size() != dimX() || U.size() != dimU()) {
-    fail("ForwardDynamicsOcp::", function, ": x has ", x.size(), " entries (nq + nv = ", dimX(), "), U has ",
-         U.size(), " (dimU = ", dimU(), ")");
-  }
+  OcpProblem::checkSizes(x, U, "ForwardDynamicsOcp", function);
 }
 
-void ForwardDynamicsOcp::checkInputs(const VectorX& x, const VectorX& U) const {
-  checkVector(x, dimX(), "ForwardDynamicsOcp: state x = [q; v]");
-  checkVector(U, dimU(), "ForwardDynamicsOcp: decision vector U");
-}
+void ForwardDynamicsOcp::checkInputs(const VectorX& x, const VectorX& U) const { checkFinite(x, U, "ForwardDynamicsOcp"); }
 
 // The rollout (31)-(32) with a_i = FD(q_i, v_i, S^T u_i) by ABA, each stage on its own data
 // so that the residual's vector-Jacobian products reuse its factorisation.

@@ -1,5 +1,11 @@
 #include "idmpc/ocp/horizon.hpp"
 
+#include "idmpc/error.hpp"
+#include "idmpc/ocp/ocp_problem.hpp"
+
+#include <cmath>
+#include <string>
+
 namespace idmpc {
 
 StateTrajectory::StateTrajectory(const Model& model, int N)
@@ -27,6 +33,26 @@ void CostateRecursion::step(const Model& model, const StateTrajectory& traj, int
   applyDq0Transpose(model, traj.maps[i], lambda_, tmp_);
   tmp_ = dtau * h_q - tmp_;
   applyDq1InverseTranspose(model, traj.maps[i - 1], tmp_, lambda_);
+}
+
+void OcpProblem::checkSizes(const VectorX& x, const VectorX& U, const char* problem,
+                            const char* function) const {
+  if (x.size() != dimX() || U.size() != dimU()) {
+    fail(problem, "::", function, ": x has ", x.size(), " entries (nq + nv = ", dimX(), "), U has ", U.size(),
+         " (dimU = ", dimU(), ")");
+  }
+}
+
+void OcpProblem::checkFinite(const VectorX& x, const VectorX& U, const char* problem) const {
+  checkVector(x, dimX(), (std::string(problem) + ": state x = [q; v]").c_str());
+  checkVector(U, dimU(), (std::string(problem) + ": decision vector U").c_str());
+}
+
+void checkHorizonSettings(const char* problem, int N, double terminal_ramp) {
+  if (N < 1) fail(problem, ": the number of stages N must be at least 1, got ", N);
+  if (!(terminal_ramp >= 0.0) || !std::isfinite(terminal_ramp)) {
+    fail(problem, ": terminal_ramp must be finite and >= 0 (0: off), got ", terminal_ramp);
+  }
 }
 
 }  // namespace idmpc

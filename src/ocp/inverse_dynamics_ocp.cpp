@@ -13,10 +13,7 @@ namespace idmpc {
 namespace {
 
 InverseDynamicsOcpSettings checkedSettings(InverseDynamicsOcpSettings s) {
-  if (s.N < 1) fail("InverseDynamicsOcp: the number of stages N must be at least 1, got ", s.N);
-  if (!(s.terminal_ramp >= 0.0) || !std::isfinite(s.terminal_ramp)) {
-    fail("InverseDynamicsOcp: terminal_ramp must be finite and >= 0 (0: off), got ", s.terminal_ramp);
-  }
+  checkHorizonSettings("InverseDynamicsOcp", s.N, s.terminal_ramp);
   return s;
 }
 
@@ -52,16 +49,10 @@ InverseDynamicsOcp::InverseDynamicsOcp(const Model& model,
 }
 
 void InverseDynamicsOcp::checkSizes(const VectorX& x, const VectorX& U, const char* function) const {
-  if (x.size() != dimX() || U.size() != dimU()) {
-    fail("InverseDynamicsOcp::", function, ": x has ", x.size(), " entries (nq + nv = ", dimX(), "), U has ",
-         U.size(), " (dimU = ", dimU(), ")");
-  }
+  OcpProblem::checkSizes(x, U, "InverseDynamicsOcp", function);
 }
 
-void InverseDynamicsOcp::checkInputs(const VectorX& x, const VectorX& U) const {
-  checkVector(x, dimX(), "InverseDynamicsOcp: state x = [q; v]");
-  checkVector(U, dimU(), "InverseDynamicsOcp: decision vector U");
-}
+void InverseDynamicsOcp::checkInputs(const VectorX& x, const VectorX& U) const { checkFinite(x, U, "InverseDynamicsOcp"); }
 
 // The rollout (31)-(32) with a_i from U; f_i from U with the inactive contacts' slots zeroed.
 void InverseDynamicsOcp::rollout(const VectorX& x, double dtau, const VectorX& U) {

@@ -128,17 +128,8 @@ void VariableResidual::check(const Model& model, int nu, int nf) const {
 }
 
 const VectorX& VariableResidual::pick(const KnotPoint& x) const {
-  switch (variable_) {
-    case KnotVariable::Velocity:
-      return x.v;
-    case KnotVariable::Acceleration:
-      return x.a;
-    case KnotVariable::Torque:
-      return x.u;
-    case KnotVariable::Force:
-      return x.f;
-  }
-  return x.v;
+  const VectorX* variables[] = {&x.v, &x.a, &x.u, &x.f};
+  return *variables[static_cast<int>(variable_)];
 }
 
 void VariableResidual::calc(const KnotPoint& x, ResidualData& d) const {
@@ -152,20 +143,8 @@ void VariableResidual::calc(const KnotPoint& x, ResidualData& d) const {
 
 void VariableResidual::addVjp(const KnotPoint&, ResidualData&, const VectorX& w,
                               KnotGradient& g) const {
-  switch (variable_) {
-    case KnotVariable::Velocity:
-      g.v += w;
-      break;
-    case KnotVariable::Acceleration:
-      g.a += w;
-      break;
-    case KnotVariable::Torque:
-      g.u += w;
-      break;
-    case KnotVariable::Force:
-      g.f += w;
-      break;
-  }
+  VectorX* blocks[] = {&g.v, &g.a, &g.u, &g.f};
+  *blocks[static_cast<int>(variable_)] += w;
 }
 
 void VariableResidual::calcJacobian(const KnotPoint&, ResidualData& d) const {

@@ -10,15 +10,7 @@
 namespace idmpc {
 
 const char* jointKindName(JointKind kind) {
-  switch (kind) {
-    case JointKind::Revolute:
-      return "revolute";
-    case JointKind::Prismatic:
-      return "prismatic";
-    case JointKind::FreeFlyer:
-      return "free-flyer";
-  }
-  return "unknown";
+  return enumName(kind, {"revolute", "prismatic", "free-flyer"});
 }
 
 Model::Model() {
@@ -207,17 +199,7 @@ int Model::jointIndex(const std::string& name) const {
 
 namespace {
 const char* frameKindName(FrameKind k) {
-  switch (k) {
-    case FrameKind::Body:
-      return "body";
-    case FrameKind::Joint:
-      return "joint";
-    case FrameKind::Fixed:
-      return "fixed";
-    case FrameKind::Operational:
-      return "operational";
-  }
-  return "?";
+  return enumName(k, {"body", "joint", "fixed", "operational"});
 }
 }  // namespace
 

@@ -7,19 +7,7 @@
 namespace idmpc {
 
 const char* solverStatusName(SolverStatus s) {
-  switch (s) {
-    case SolverStatus::Ok:
-      return "ok";
-    case SolverStatus::NotInitialized:
-      return "not initialized";
-    case SolverStatus::NotConverged:
-      return "not converged";
-    case SolverStatus::NonFinite:
-      return "non-finite";
-    case SolverStatus::Diverged:
-      return "diverged";
-  }
-  return "?";
+  return enumName(s, {"ok", "not initialized", "not converged", "non-finite", "diverged"});
 }
 
 namespace {

@@ -50,6 +50,9 @@ inline double terminalWeight(double horizon, double ramp) {
   return ramp > 0.0 && horizon < ramp ? horizon / ramp : 1.0;
 }
 
+/// Throws idmpc::Error naming `problem` unless N >= 1 and the terminal ramp is finite and >= 0.
+void checkHorizonSettings(const char* problem, int N, double terminal_ramp);
+
 /// The tangent maps of interval i, from q_i and q_{i+1} (after the rollout).
 inline void computeIntervalMaps(const Model& model, int i, StateTrajectory& traj) {
   computeDifferenceTangentMaps(model, traj.q[i], traj.q[i + 1], traj.maps[i]);

@@ -20,6 +20,12 @@ class OcpProblem {
   /// The generalized torque (nv) to apply at state x for the solution U: eq. (33) for the
   /// inverse-dynamics formulation, S^T u_0 for the forward one.
   virtual const VectorX& appliedTorque(const VectorX& x, const VectorX& U) = 0;
+
+ protected:
+  /// Throws idmpc::Error naming `problem` and `function` if x or U has the wrong size.
+  void checkSizes(const VectorX& x, const VectorX& U, const char* problem, const char* function) const;
+  /// The same, and also for a non-finite entry.
+  void checkFinite(const VectorX& x, const VectorX& U, const char* problem) const;
 };
 
 }  // namespace idmpc
