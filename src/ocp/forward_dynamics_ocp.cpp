@@ -34,6 +34,7 @@ ForwardDynamicsOcp::ForwardDynamicsOcp(const Model& model,
       stage_(model, std::move(stage_cost), std::move(constraints), settings_.derivatives),
       terminal_(model, std::move(terminal_cost), settings_.terminal_ramp),
       terminal_data_(terminal_.createData()),
+      terminal_ws_(terminal_.createWorkspace()),
       data_predict_(model),
       traj_(model, N_),
       costates_(model.nv) {
@@ -41,7 +42,11 @@ ForwardDynamicsOcp::ForwardDynamicsOcp(const Model& model,
   m_ = stage_.m();
   stage_size_ = stage_.size();
   data_.reserve(static_cast<size_t>(N_));
-  for (int i = 0; i < N_; ++i) data_.push_back(stage_.createData());
+  ws_.reserve(static_cast<size_t>(N_));
+  for (int i = 0; i < N_; ++i) {
+    data_.push_back(stage_.createData());
+    ws_.push_back(stage_.createWorkspace());
+  }
   tmp_nv_ = wdq_ = wdv_ = wdtau_ = Qa_a_ = Qa_a_prev_ = hq_ = hv_ = torque_ = VectorX::Zero(model.nv);
 }
 
@@ -61,7 +66,7 @@ void ForwardDynamicsOcp::checkInputs(const VectorX& x, const VectorX& U) const {
 // so that the residual's vector-Jacobian products reuse its factorisation.
 void ForwardDynamicsOcp::rollout(const VectorX& x, double dtau, const VectorX& U) {
   auto acceleration = [&](int i, const VectorX& q, const VectorX& v) -> const VectorX& {
-    return stage_.acceleration(q, v, U.segment(i * stage_size_, stage_size_), data_[i]);
+    return stage_.acceleration(q, v, U.segment(i * stage_size_, stage_size_), ws_[i], data_[i]);
   };
   idmpc::rollout(model_, x, dtau, acceleration, traj_, tmp_nv_);
   for (int i = 0; i < N_; ++i) computeIntervalMaps(model_, i, traj_);
@@ -80,7 +85,7 @@ void ForwardDynamicsOcp::residual(double t, const VectorX& x, double horizon, co
 
   // Terminal conditions; the acceleration penalty (40) of the last interval adds
   // dtau dLa/dv_N = Q_a a_{N-1} to gamma_N.
-  terminal_.gradient(t + horizon, horizon, traj_.q[N_], traj_.v[N_], terminal_data_);
+  terminal_.gradient(t + horizon, horizon, traj_.q[N_], traj_.v[N_], terminal_ws_, terminal_data_);
   costates_.terminal(model_, traj_, terminal_data_.g.q, terminal_data_.g.v);
   if (penalty) {
     Qa.apply(a(N_ - 1), Qa_a_);
@@ -90,9 +95,9 @@ void ForwardDynamicsOcp::residual(double t, const VectorX& x, double horizon, co
     const auto Ui = U.segment(i * stage_size_, stage_size_);
     StageData& d = data_[i];
     d.t = t + i * dtau;
-    stage_.evaluate(traj_.q[i], traj_.v[i], Ui, d);
+    stage_.evaluate(traj_.q[i], traj_.v[i], Ui, ws_[i], d);
     // The u row of stage i (Appendix B, with gamma_{i+1}), then the constraint rows.
-    stage_.rows(traj_.q[i], traj_.v[i], d, costates_.gamma(), F.segment(i * stage_size_, stage_size_),
+    stage_.rows(traj_.q[i], traj_.v[i], ws_[i], d, costates_.gamma(), F.segment(i * stage_size_, stage_size_),
                 wdq_, wdv_, wdtau_);
     if (i == 0) break;
     // The costates with h_x = L_x + FD_x^T gamma_{i+1}, and the penalty (40) of the two
@@ -118,11 +123,11 @@ double ForwardDynamicsOcp::augmentedCost(double t, const VectorX& x, double hori
   for (int i = 0; i < N_; ++i) {
     StageData& d = data_[i];
     d.t = t + i * dtau;
-    double Ji = stage_.value(traj_.q[i], traj_.v[i], U.segment(i * stage_size_, stage_size_), d);
+    double Ji = stage_.value(traj_.q[i], traj_.v[i], U.segment(i * stage_size_, stage_size_), ws_[i], d);
     if (settings_.acceleration_weight.size() != 0) Ji += settings_.acceleration_weight.halfQuadratic(d.a);
     J += Ji * dtau;
   }
-  return J + terminal_.value(t + horizon, horizon, traj_.q[N_], traj_.v[N_], terminal_data_);
+  return J + terminal_.value(t + horizon, horizon, traj_.q[N_], traj_.v[N_], terminal_ws_, terminal_data_);
 }
 
 void ForwardDynamicsOcp::predictState(const VectorX& x, const VectorX& U, double h,

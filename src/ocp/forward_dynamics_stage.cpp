@@ -10,18 +10,9 @@
 
 namespace idmpc {
 
-StageData::StageData(const Model& model, int nu, int nf, int m, bool world_pass, const CostSum& cost_sum)
+StageWorkspace::StageWorkspace(const Model& model, int nf, bool world_pass)
     : dynamics(model),
       world(world_pass ? std::make_unique<Data>(model) : nullptr),
-      a(VectorX::Zero(model.nv)),
-      f(VectorX::Zero(nf)),
-      u(VectorX::Zero(nu)),
-      tau(VectorX::Zero(model.nv)),
-      Psi(VectorX::Zero(nf)),
-      psi(VectorX::Zero(nf)),
-      C(VectorX::Zero(m)),
-      g(model.nv, nu, nf),
-      cost(cost_sum.createData(KnotLayout(model.nv, nu, nf))),
       beta(VectorX::Zero(model.nv)),
       tmp_f(VectorX::Zero(nf)),
       dtau_df(MatrixX::Zero(model.nv, nf)),
@@ -34,6 +25,17 @@ StageData::StageData(const Model& model, int nu, int nf, int m, bool world_pass,
       d6c(Matrix6X::Zero(6, model.nv)),
       d6d(Matrix6X::Zero(6, model.nv)),
       Jl(Matrix6X::Zero(6, model.nv)) {}
+
+StageData::StageData(const Model& model, int nu, int nf, int m, const CostSum& cost_sum)
+    : a(VectorX::Zero(model.nv)),
+      f(VectorX::Zero(nf)),
+      u(VectorX::Zero(nu)),
+      tau(VectorX::Zero(model.nv)),
+      Psi(VectorX::Zero(nf)),
+      psi(VectorX::Zero(nf)),
+      C(VectorX::Zero(m)),
+      g(model.nv, nu, nf),
+      cost(cost_sum.createData(KnotLayout(model.nv, nu, nf))) {}
 
 // ---- forward dynamics
 
@@ -55,25 +57,26 @@ ForwardDynamicsStage::ForwardDynamicsStage(const Model& model, CostSum cost,
   kinematics_ = cost_.reads().kinematics;
 }
 
-StageData ForwardDynamicsStage::createData() const {
-  return StageData(model_, nu_, 0, m_, kinematics_, cost_);
-}
+StageData ForwardDynamicsStage::createData() const { return StageData(model_, nu_, 0, m_, cost_); }
+
+StageWorkspace ForwardDynamicsStage::createWorkspace() const { return StageWorkspace(model_, 0, kinematics_); }
 
 const VectorX& ForwardDynamicsStage::acceleration(const VectorX& q, const VectorX& v,
                                                   const Eigen::Ref<const VectorX>& Ui,
-                                                  StageData& d) const {
+                                                  StageWorkspace& w, StageData& d) const {
   d.u = Ui.head(nu_);
   d.tau.setZero();
   for (int k = 0; k < nu_; ++k) d.tau[model_.actuated_dofs[k]] = d.u[k];
-  d.a = aba(model_, d.dynamics, q, v, d.tau);
+  d.a = aba(model_, w.dynamics, q, v, d.tau);
   return d.a;
 }
 
 void ForwardDynamicsStage::evaluate(const VectorX& q, const VectorX& v,
-                                    const Eigen::Ref<const VectorX>& Ui, StageData& d) const {
+                                    const Eigen::Ref<const VectorX>& Ui, StageWorkspace& w,
+                                    StageData& d) const {
   d.g.setZero();
-  if (kinematics_) computeKinematicsWorld(model_, *d.world, q, v, d.a);
-  const KnotPoint x = d.point(q, v);
+  if (kinematics_) computeKinematicsWorld(model_, *w.world, q, v, d.a);
+  const KnotPoint x = d.point(q, v, w);
   cost_.addGradient(x, d.cost, d.g);
   int k = 0;
   for (const auto& c : constraints_) {
@@ -85,9 +88,10 @@ void ForwardDynamicsStage::evaluate(const VectorX& q, const VectorX& v,
 }
 
 double ForwardDynamicsStage::value(const VectorX& q, const VectorX& v,
-                                   const Eigen::Ref<const VectorX>& Ui, StageData& d) const {
-  if (kinematics_) computeKinematicsWorld(model_, *d.world, q, v, d.a);
-  const KnotPoint x = d.point(q, v);
+                                   const Eigen::Ref<const VectorX>& Ui, StageWorkspace& w,
+                                   StageData& d) const {
+  if (kinematics_) computeKinematicsWorld(model_, *w.world, q, v, d.a);
+  const KnotPoint x = d.point(q, v, w);
   double J = cost_.value(x, d.cost);
   int k = 0;
   for (const auto& c : constraints_) {
@@ -101,18 +105,18 @@ double ForwardDynamicsStage::value(const VectorX& q, const VectorX& v,
 
 // FD_x^T w with w = gamma_{i+1} + g_a: a_i = FD(q_i, v_i, S^T u_i) enters the next velocity
 // (through gamma_{i+1}) and any cost or constraint that reads it (through g_a).
-void ForwardDynamicsStage::rows(const VectorX& q, const VectorX& v, StageData& d,
+void ForwardDynamicsStage::rows(const VectorX& q, const VectorX& v, StageWorkspace& w, StageData& d,
                                 const VectorX& gamma_next, Eigen::Ref<VectorX> Fi, VectorX& wdq,
                                 VectorX& wdv, VectorX& wdtau) const {
-  Data& data = d.dynamics;
-  d.beta = gamma_next + d.g.a;
+  Data& data = w.dynamics;
+  w.beta = gamma_next + d.g.a;
   if (mode_ == DerivativeMode::VectorJacobian) {
-    abaVjpAfterAba(model_, data, d.beta, wdq, wdv, wdtau);
+    abaVjpAfterAba(model_, data, w.beta, wdq, wdv, wdtau);
   } else {
     computeAbaDerivatives(model_, data, q, v, d.tau);
-    wdq.noalias() = data.ddq_dq.transpose() * d.beta;
-    wdv.noalias() = data.ddq_dv.transpose() * d.beta;
-    wdtau.noalias() = data.Minv.transpose() * d.beta;
+    wdq.noalias() = data.ddq_dq.transpose() * w.beta;
+    wdv.noalias() = data.ddq_dv.transpose() * w.beta;
+    wdtau.noalias() = data.Minv.transpose() * w.beta;
   }
   for (int j = 0; j < nu_; ++j) Fi[j] = d.g.u[j] + wdtau[model_.actuated_dofs[j]];
   Fi.segment(nu_, m_) = d.C;
@@ -126,29 +130,32 @@ TerminalStage::TerminalStage(const Model& model, CostSum cost, double ramp)
   kinematics_ = cost_.reads().kinematics;
 }
 
-StageData TerminalStage::createData() const { return StageData(model_, 0, 0, 0, kinematics_, cost_); }
+StageData TerminalStage::createData() const { return StageData(model_, 0, 0, 0, cost_); }
 
-void TerminalStage::prepare(double t, const VectorX& q, const VectorX& v, StageData& d) const {
+StageWorkspace TerminalStage::createWorkspace() const { return StageWorkspace(model_, 0, kinematics_); }
+
+void TerminalStage::prepare(double t, const VectorX& q, const VectorX& v, StageWorkspace& w,
+                            StageData& d) const {
   d.t = t;
   d.a.setZero();
-  if (kinematics_) computeKinematicsWorld(model_, *d.world, q, v, d.a);
+  if (kinematics_) computeKinematicsWorld(model_, *w.world, q, v, d.a);
 }
 
 double TerminalStage::value(double t, double horizon, const VectorX& q, const VectorX& v,
-                            StageData& d) const {
-  prepare(t, q, v, d);
-  return terminalWeight(horizon, ramp_) * cost_.value(d.point(q, v), d.cost);
+                            StageWorkspace& w, StageData& d) const {
+  prepare(t, q, v, w, d);
+  return terminalWeight(horizon, ramp_) * cost_.value(d.point(q, v, w), d.cost);
 }
 
 void TerminalStage::gradient(double t, double horizon, const VectorX& q, const VectorX& v,
-                             StageData& d) const {
-  prepare(t, q, v, d);
+                             StageWorkspace& w, StageData& d) const {
+  prepare(t, q, v, w, d);
   d.g.setZero();
-  cost_.addGradient(d.point(q, v), d.cost, d.g);
-  const double w = terminalWeight(horizon, ramp_);
-  if (w != 1.0) {
-    d.g.q *= w;
-    d.g.v *= w;
+  cost_.addGradient(d.point(q, v, w), d.cost, d.g);
+  const double weight = terminalWeight(horizon, ramp_);
+  if (weight != 1.0) {
+    d.g.q *= weight;
+    d.g.v *= weight;
   }
 }
 

@@ -34,6 +34,7 @@ InverseDynamicsOcp::InverseDynamicsOcp(const Model& model,
       terminal_(model, std::move(terminal_cost), settings_.terminal_ramp),
       terminal_data_(terminal_.createData()),
       scratch_(stage_.createData()),
+      terminal_ws_(terminal_.createWorkspace()),
       traj_(model, N_),
       costates_(model.nv) {
   data_.reserve(static_cast<size_t>(N_));
@@ -45,6 +46,7 @@ InverseDynamicsOcp::InverseDynamicsOcp(const Model& model,
   int threads = settings_.threads;
   if (threads <= 0) threads = std::max(1u, std::thread::hardware_concurrency());
   threads = std::min(threads, N_);
+  for (int k = 0; k < threads; ++k) ws_.push_back(stage_.createWorkspace());
   if (threads > 1) pool_ = std::make_unique<ParallelFor>(threads);
 }
 
@@ -63,9 +65,9 @@ void InverseDynamicsOcp::rollout(const VectorX& x, double dtau, const VectorX& U
   idmpc::rollout(model_, x, dtau, acceleration, traj_, tmp_nv_);
 }
 
-void InverseDynamicsOcp::evaluateStage(int i, double ti, const VectorX& U) {
+void InverseDynamicsOcp::evaluateStage(int i, double ti, const VectorX& U, StageWorkspace& w) {
   data_[i].t = ti;
-  stage_.evaluate(schedule_, i, traj_.q[i], traj_.v[i], stageVector(U, i), data_[i]);
+  stage_.evaluate(schedule_, i, traj_.q[i], traj_.v[i], stageVector(U, i), w, data_[i]);
   // The costate recursion's products over the interval (q_i, q_{i+1}), here where the stages
   // run in parallel rather than in the sequential recursion.
   computeIntervalMaps(model_, i, traj_);
@@ -78,13 +80,13 @@ void InverseDynamicsOcp::residual(double t, const VectorX& x, double horizon, co
   const double dtau = horizon / N_;
   rollout(x, dtau, U);
   if (pool_) {
-    pool_->run(N_, [&](int i, int) { evaluateStage(i, t + i * dtau, U); });
+    pool_->run(N_, [&](int i, int thread) { evaluateStage(i, t + i * dtau, U, ws_[thread]); });
   } else {
-    for (int i = 0; i < N_; ++i) evaluateStage(i, t + i * dtau, U);
+    for (int i = 0; i < N_; ++i) evaluateStage(i, t + i * dtau, U, ws_[0]);
   }
   // Terminal conditions of the costate recursion, then the stages backward: the rows of
   // stage i read gamma_{i+1}.
-  terminal_.gradient(t + horizon, horizon, traj_.q[N_], traj_.v[N_], terminal_data_);
+  terminal_.gradient(t + horizon, horizon, traj_.q[N_], traj_.v[N_], terminal_ws_, terminal_data_);
   costates_.terminal(model_, traj_, terminal_data_.g.q, terminal_data_.g.v);
   F.resize(dimU());
   for (int i = N_ - 1; i >= 0; --i) {
@@ -103,9 +105,9 @@ double InverseDynamicsOcp::augmentedCost(double t, const VectorX& x, double hori
   double J = 0.0;
   for (int i = 0; i < N_; ++i) {
     data_[i].t = t + i * dtau;
-    J += stage_.augmentedCost(schedule_, i, traj_.q[i], traj_.v[i], stageVector(U, i), data_[i]) * dtau;
+    J += stage_.augmentedCost(schedule_, i, traj_.q[i], traj_.v[i], stageVector(U, i), ws_[0], data_[i]) * dtau;
   }
-  return J + terminal_.value(t + horizon, horizon, traj_.q[N_], traj_.v[N_], terminal_data_);
+  return J + terminal_.value(t + horizon, horizon, traj_.q[N_], traj_.v[N_], terminal_ws_, terminal_data_);
 }
 
 void InverseDynamicsOcp::predictState(const VectorX& x, const VectorX& U, double h,
@@ -125,7 +127,7 @@ const VectorX& InverseDynamicsOcp::torque(const Eigen::Ref<const VectorX>& q,
          " entries (expected ", model_.nq, ", ", model_.nv, ", ", dimU(), ")");
   }
   stage_.loadVariables(schedule_, 0, stageVector(U, 0), scratch_);
-  stage_.torque(q, v, scratch_, torque_);
+  stage_.torque(q, v, ws_[0], scratch_, torque_);
   return torque_;
 }
 

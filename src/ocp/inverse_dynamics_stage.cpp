@@ -57,9 +57,9 @@ InverseDynamicsStage::InverseDynamicsStage(const Model& model, CostSum cost,
   disturbance_ = VectorX::Zero(model.nv);
 }
 
-StageData InverseDynamicsStage::createData() const {
-  return StageData(model_, model_.nv, nc_, m_, world_pass_, cost_);
-}
+StageData InverseDynamicsStage::createData() const { return StageData(model_, model_.nv, nc_, m_, cost_); }
+
+StageWorkspace InverseDynamicsStage::createWorkspace() const { return StageWorkspace(model_, nc_, world_pass_); }
 
 void InverseDynamicsStage::setDisturbance(const VectorX& d) {
   if (d.size() != model_.nv || !d.allFinite()) {
@@ -80,11 +80,12 @@ void InverseDynamicsStage::loadVariables(const ContactSchedule& schedule, int i,
 }
 
 // u_i = ID(q_i, v_i, a_i, f_i) - d, keeping the pass the products read.
-void InverseDynamicsStage::inverseDynamics(const VectorX& q, const VectorX& v, StageData& d) const {
-  Data& data = d.dynamics;
+void InverseDynamicsStage::inverseDynamics(const VectorX& q, const VectorX& v, StageWorkspace& w,
+                                           StageData& d) const {
+  Data& data = w.dynamics;
   if (mode_ == DerivativeMode::FullMatrix) {
     if (nc_ > 0) {
-      computeRneaDerivatives(model_, data, q, v, d.a, contacts_, d.f, d.dtau_df);
+      computeRneaDerivatives(model_, data, q, v, d.a, contacts_, d.f, w.dtau_df);
     } else {
       computeRneaDerivatives(model_, data, q, v, d.a);
     }
@@ -98,12 +99,13 @@ void InverseDynamicsStage::inverseDynamics(const VectorX& q, const VectorX& v, S
 }
 
 // The world kinematics the costs and contacts read (KnotPoint::data, StageData::kinematics).
-void InverseDynamicsStage::kinematicsPass(const VectorX& q, const VectorX& v, StageData& d) const {
+void InverseDynamicsStage::kinematicsPass(const VectorX& q, const VectorX& v, StageWorkspace& w,
+                                          const StageData& d) const {
   if (mode_ == DerivativeMode::FullMatrix) return;  // computeRneaDerivatives: a world pass
   if (world_pass_) {
-    computeKinematicsWorld(model_, *d.world, q, v, d.a);
+    computeKinematicsWorld(model_, *w.world, q, v, d.a);
   } else if (world_motions_) {
-    worldMotionsFromLocal(model_, d.dynamics);
+    worldMotionsFromLocal(model_, w.dynamics);
   }
 }
 
@@ -120,23 +122,24 @@ void InverseDynamicsStage::userConstraints(const KnotPoint& x, const Eigen::Ref<
 
 // g += ID_x^T beta with beta_i = L_u + Sbar nu_i + C_u^T mu_i (29) (g.u holds L_u + C_u^T mu_i).
 void InverseDynamicsStage::idProducts(const VectorX& v, const Eigen::Ref<const VectorX>& Ui,
-                                      StageData& d) const {
-  Data& data = d.dynamics;
+                                      StageWorkspace& w, StageData& d) const {
+  Data& data = w.dynamics;
   KnotGradient& g = d.g;
-  d.beta = g.u;
-  for (int p = 0; p < layout_.nnu; ++p) d.beta[model_.passive_dofs[p]] += Ui[layout_.nu + p];
+  VectorX& beta = w.beta;
+  beta = g.u;
+  for (int p = 0; p < layout_.nnu; ++p) beta[model_.passive_dofs[p]] += Ui[layout_.nu + p];
   if (mode_ == DerivativeMode::FullMatrix) {
-    g.q.noalias() += data.dtau_dq.transpose() * d.beta;
-    g.v.noalias() += data.dtau_dv.transpose() * d.beta;
-    g.a.noalias() += data.M.transpose() * d.beta;
-    if (nc_ > 0) g.f.noalias() += d.dtau_df.transpose() * d.beta;
+    g.q.noalias() += data.dtau_dq.transpose() * beta;
+    g.v.noalias() += data.dtau_dv.transpose() * beta;
+    g.a.noalias() += data.M.transpose() * beta;
+    if (nc_ > 0) g.f.noalias() += w.dtau_df.transpose() * beta;
     return;
   }
   if (nc_ > 0) {
-    rneaVjp(model_, data, v, d.a, contacts_, d.f, d.beta, data.vjp_dq, data.vjp_dv, data.vjp_da, d.tmp_f);
-    g.f += d.tmp_f;
+    rneaVjp(model_, data, v, d.a, contacts_, d.f, beta, data.vjp_dq, data.vjp_dv, data.vjp_da, w.tmp_f);
+    g.f += w.tmp_f;
   } else {
-    rneaVjp(model_, data, v, d.a, d.beta, data.vjp_dq, data.vjp_dv, data.vjp_da);
+    rneaVjp(model_, data, v, d.a, beta, data.vjp_dq, data.vjp_dv, data.vjp_da);
   }
   g.q += data.vjp_dq;
   g.v += data.vjp_dv;
@@ -146,9 +149,9 @@ void InverseDynamicsStage::idProducts(const VectorX& v, const Eigen::Ref<const V
 // Baumgarte's stabilised contact constraint (20) with (12): Psi_i and psi_i from the world
 // kinematics, and (with products) eta_i^T dPsi/dx into g. An inactive contact's slots are zero.
 void InverseDynamicsStage::contactTerms(const ContactSchedule& schedule, int i,
-                                        const Eigen::Ref<const VectorX>& Ui, StageData& d,
-                                        bool products) const {
-  const Data& data = d.kinematics();
+                                        const Eigen::Ref<const VectorX>& Ui, StageWorkspace& w,
+                                        StageData& d, bool products) const {
+  const Data& data = w.kinematics();
   const double kv = baumgarte_.k_v, kq = baumgarte_.k_q;
   const bool vjp = mode_ == DerivativeMode::VectorJacobian;
   KnotGradient& g = d.g;
@@ -171,13 +174,13 @@ void InverseDynamicsStage::contactTerms(const ContactSchedule& schedule, int i,
       if (products && vjp) {
         framePointVjp(model_, data, frame, eta, kq, kv, 1.0, g.q, g.v, g.a);
       } else if (products) {
-        framePointDerivatives(model_, data, frame, d.d3a, d.d3b, d.d3c, d.d3d);
+        framePointDerivatives(model_, data, frame, w.d3a, w.d3b, w.d3c, w.d3d);
         // Psi_q = k_q dp + k_v dpdot + dpddot, Psi_v = k_v dp + dpddot_v, Psi_a = dp.
-        d.d3c += kq * d.d3a + kv * d.d3b;
-        d.d3d += kv * d.d3a;
-        g.q.noalias() += d.d3c.transpose() * eta;
-        g.v.noalias() += d.d3d.transpose() * eta;
-        g.a.noalias() += d.d3a.transpose() * eta;
+        w.d3c += kq * w.d3a + kv * w.d3b;
+        w.d3d += kv * w.d3a;
+        g.q.noalias() += w.d3c.transpose() * eta;
+        g.v.noalias() += w.d3d.transpose() * eta;
+        g.a.noalias() += w.d3a.transpose() * eta;
       }
     } else {
       const Frame& fr = model_.frames[frame];
@@ -194,14 +197,14 @@ void InverseDynamicsStage::contactTerms(const ContactSchedule& schedule, int i,
         const Vec6 eta_pos = kq * (Jlog.transpose() * eta);
         frameSurfaceVjp(model_, data, frame, eta_pos, 1.0, 0.0, 0.0, g.q, g.v, g.a);
       } else if (products) {
-        frameSurfaceDerivatives(model_, data, frame, d.d6a, d.d6b, d.d6c, d.d6d);
-        // d psi / dq = Jlog6(psi) J_local, and d.d6b is J_local.
-        d.Jl.noalias() = Jlog * d.d6b;
-        d.d6c += kq * d.Jl + kv * d.d6a;
-        d.d6d += kv * d.d6b;
-        g.q.noalias() += d.d6c.transpose() * eta;
-        g.v.noalias() += d.d6d.transpose() * eta;
-        g.a.noalias() += d.d6b.transpose() * eta;
+        frameSurfaceDerivatives(model_, data, frame, w.d6a, w.d6b, w.d6c, w.d6d);
+        // d psi / dq = Jlog6(psi) J_local, and w.d6b is J_local.
+        w.Jl.noalias() = Jlog * w.d6b;
+        w.d6c += kq * w.Jl + kv * w.d6a;
+        w.d6d += kv * w.d6b;
+        g.q.noalias() += w.d6c.transpose() * eta;
+        g.v.noalias() += w.d6d.transpose() * eta;
+        g.a.noalias() += w.d6b.transpose() * eta;
       }
     }
     k += n;
@@ -210,26 +213,26 @@ void InverseDynamicsStage::contactTerms(const ContactSchedule& schedule, int i,
 
 void InverseDynamicsStage::evaluate(const ContactSchedule& schedule, int i, const VectorX& q,
                                     const VectorX& v, const Eigen::Ref<const VectorX>& Ui,
-                                    StageData& d) const {
+                                    StageWorkspace& w, StageData& d) const {
   d.g.setZero();
-  inverseDynamics(q, v, d);
-  kinematicsPass(q, v, d);
-  const KnotPoint x = d.point(q, v);
+  inverseDynamics(q, v, w, d);
+  kinematicsPass(q, v, w, d);
+  const KnotPoint x = d.point(q, v, w);
   cost_.addGradient(x, d.cost, d.g);
   userConstraints(x, Ui, d, true);
-  idProducts(v, Ui, d);
-  if (nc_ > 0) contactTerms(schedule, i, Ui, d, true);
+  idProducts(v, Ui, w, d);
+  if (nc_ > 0) contactTerms(schedule, i, Ui, w, d, true);
 }
 
 double InverseDynamicsStage::augmentedCost(const ContactSchedule& schedule, int i, const VectorX& q,
                                            const VectorX& v, const Eigen::Ref<const VectorX>& Ui,
-                                           StageData& d) const {
-  inverseDynamics(q, v, d);
-  kinematicsPass(q, v, d);
-  const KnotPoint x = d.point(q, v);
+                                           StageWorkspace& w, StageData& d) const {
+  inverseDynamics(q, v, w, d);
+  kinematicsPass(q, v, w, d);
+  const KnotPoint x = d.point(q, v, w);
   double J = cost_.value(x, d.cost);
   if (nc_ > 0) {
-    contactTerms(schedule, i, Ui, d, false);
+    contactTerms(schedule, i, Ui, w, d, false);
     J += Ui.segment(layout_.eta, layout_.neta).dot(d.Psi);  // zero on inactive slots
     // The inactive slots' rows f_c and eta_c are the gradient of this term.
     for (int c = 0; c < schedule.numContacts(); ++c) {
@@ -285,8 +288,8 @@ void InverseDynamicsStage::rows(const ContactSchedule& schedule, int i, const St
 }
 
 void InverseDynamicsStage::torque(const Eigen::Ref<const VectorX>& q, const Eigen::Ref<const VectorX>& v,
-                                  StageData& d, VectorX& tau) const {
-  tau = nc_ > 0 ? rnea(model_, d.dynamics, q, v, d.a, contacts_, d.f) : rnea(model_, d.dynamics, q, v, d.a);
+                                  StageWorkspace& w, const StageData& d, VectorX& tau) const {
+  tau = nc_ > 0 ? rnea(model_, w.dynamics, q, v, d.a, contacts_, d.f) : rnea(model_, w.dynamics, q, v, d.a);
   if (has_disturbance_) tau -= disturbance_;
 }
 

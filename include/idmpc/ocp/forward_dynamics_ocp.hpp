@@ -96,8 +96,10 @@ class ForwardDynamicsOcp : public OcpProblem {
   int N_, nu_, m_, stage_size_;
   ForwardDynamicsStage stage_;
   TerminalStage terminal_;
-  std::vector<StageData> data_;  // per stage: its ABA pass, reused by the residual's products
+  std::vector<StageData> data_;     // per stage
+  std::vector<StageWorkspace> ws_;  // per stage: its ABA pass, reused by the residual's products
   StageData terminal_data_;
+  StageWorkspace terminal_ws_;
   Data data_predict_;
   StateTrajectory traj_;
   CostateRecursion costates_;

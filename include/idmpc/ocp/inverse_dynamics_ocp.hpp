@@ -71,7 +71,8 @@ class InverseDynamicsOcp : public OcpProblem {
   /// The number of threads the stage evaluations use.
   int threads() const { return pool_ ? pool_->threads() : 1; }
   /// The stage model every stage uses, and what stage i (0 .. N-1) computed in the last
-  /// residual() or augmentedCost(): its passes, u_i, Psi_i, the cost terms' data.
+  /// residual() or augmentedCost(): u_i, Psi_i, C_i, the Hamiltonian gradient, the cost
+  /// terms' data. (The rigid-body passes live in per-thread workspaces.)
   const InverseDynamicsStage& stage() const { return stage_; }
   const StageData& stageData(int i) const { return data_.at(static_cast<size_t>(i)); }
 
@@ -132,7 +133,7 @@ class InverseDynamicsOcp : public OcpProblem {
     return U.segment(i * stage_.layout().size, stage_.layout().size);
   }
   void rollout(const VectorX& x, double dtau, const VectorX& U);
-  void evaluateStage(int i, double ti, const VectorX& U);
+  void evaluateStage(int i, double ti, const VectorX& U, StageWorkspace& w);
 
   const Model& model_;
   InverseDynamicsOcpSettings settings_;
@@ -140,8 +141,10 @@ class InverseDynamicsOcp : public OcpProblem {
   ContactSchedule schedule_;
   InverseDynamicsStage stage_;
   TerminalStage terminal_;
-  std::vector<StageData> data_;  // per stage
-  StageData terminal_data_, scratch_;  // the terminal knot; torque() and predictState()
+  std::vector<StageData> data_;       // per stage
+  std::vector<StageWorkspace> ws_;    // per thread: the passes a stage evaluation runs on
+  StageData terminal_data_, scratch_;  // the terminal knot; torque()
+  StageWorkspace terminal_ws_;
   StateTrajectory traj_;  // q_i, v_i and the intervals' tangent maps
   CostateRecursion costates_;
   std::unique_ptr<ParallelFor> pool_;

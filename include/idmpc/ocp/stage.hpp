@@ -5,8 +5,9 @@
 // and, for the inverse-dynamics formulation, the declared contacts and Baumgarte's gains;
 // which contacts are active at a stage, and where, comes from the ContactSchedule. It is
 // immutable during an evaluation and may serve every stage and thread. A StageData holds what
-// one stage computed: its rigid-body passes, u_i, the constraint values, the cost terms' data
-// and the gradient of the stage's Hamiltonian. One StageData per stage; setup allocates,
+// one stage computed: u_i, the constraint values, the cost terms' data and the gradient of the
+// stage's Hamiltonian; a StageWorkspace holds the rigid-body passes the evaluation ran on,
+// which its costs, constraints and contacts read. One StageData per stage; setup allocates,
 // evaluation never does.
 
 #include <memory>
@@ -35,31 +36,41 @@ struct StageLayout {
   int size = 0;
 };
 
-/// What one stage computed (see the file comment).
-struct StageData {
-  double t = 0.0;
+/// The rigid-body passes and the products' scratch of one stage evaluation. The ID problem
+/// keeps one per thread (a stage's passes are consumed within its evaluation, and a shared
+/// workspace stays in cache), the FD problem one per stage (its ABA pass is reused by the
+/// residual's products after the rollout). Sized once.
+struct StageWorkspace {
   /// The dynamics pass at the stage's point: RNEA (ID) or ABA (FD), with the derivative
   /// matrices in DerivativeMode::FullMatrix.
   Data dynamics;
   /// The world pass with per-dof columns (computeKinematicsWorld), when a term or a surface
   /// contact reads it; null otherwise.
   std::unique_ptr<Data> world;
+  VectorX beta, tmp_f;
+  MatrixX dtau_df;
+  Matrix3X d3a, d3b, d3c, d3d;
+  Matrix6X d6a, d6b, d6c, d6d, Jl;
+
+  StageWorkspace(const Model& model, int nf, bool world_pass);
+  /// The pass that costs, constraints and contacts read (KnotPoint::data).
+  const Data& kinematics() const { return world ? *world : dynamics; }
+};
+
+/// What one stage computed (see the file comment): one per stage.
+struct StageData {
+  double t = 0.0;
   VectorX a, f, u;     // a_i, f_i (inactive contacts' slots zero), u_i
   VectorX tau;         // FD: S^T u_i (nv)
   VectorX Psi, psi;    // Baumgarte's rows (20) and the contact error (10), per declared slot
   VectorX C;           // the user constraints (22)
   KnotGradient g;      // L_x + the multipliers' products: the stage's Hamiltonian gradient
   CostData cost;
-  // Scratch of the products.
-  VectorX beta, tmp_f;
-  MatrixX dtau_df;
-  Matrix3X d3a, d3b, d3c, d3d;
-  Matrix6X d6a, d6b, d6c, d6d, Jl;
 
-  StageData(const Model& model, int nu, int nf, int m, bool world_pass, const CostSum& cost);
-  /// The pass that costs, constraints and contacts read.
-  const Data& kinematics() const { return world ? *world : dynamics; }
-  KnotPoint point(const VectorX& q, const VectorX& v) const { return {t, q, v, a, u, f, kinematics()}; }
+  StageData(const Model& model, int nu, int nf, int m, const CostSum& cost);
+  KnotPoint point(const VectorX& q, const VectorX& v, const StageWorkspace& w) const {
+    return {t, q, v, a, u, f, w.kinematics()};
+  }
 };
 
 /// The stage model of the inverse-dynamics formulation (the paper's section 3.1): decision
@@ -78,6 +89,7 @@ class InverseDynamicsStage {
   const CostSum& cost() const { return cost_; }
   const std::vector<FrameForce>& contacts() const { return contacts_; }
   StageData createData() const;
+  StageWorkspace createWorkspace() const;
 
   /// The known generalized force d of InverseDynamicsOcp::setDisturbance (nv).
   void setDisturbance(const VectorX& d);
@@ -89,12 +101,12 @@ class InverseDynamicsStage {
   /// All of stage i that depends on its own point (after loadVariables): u_i, the kinematics,
   /// Psi_i, C_i and g_i = L_x + ID_x^T beta_i + Psi_x^T eta_i + C_x^T mu_i, with beta_i of (29).
   void evaluate(const ContactSchedule& schedule, int i, const VectorX& q, const VectorX& v,
-                const Eigen::Ref<const VectorX>& Ui, StageData& d) const;
+                const Eigen::Ref<const VectorX>& Ui, StageWorkspace& w, StageData& d) const;
   /// Stage i's term of the augmented cost (23) (after loadVariables): L_i + eta_i^T Psi_i +
   /// nu_i^T Sbar^T u_i + mu_i^T C_i, plus 1/2 (|f_c|^2 + |eta_c|^2) for each inactive slot
   /// (docs/stage_model.md, contact schedule).
   double augmentedCost(const ContactSchedule& schedule, int i, const VectorX& q, const VectorX& v,
-                       const Eigen::Ref<const VectorX>& Ui, StageData& d) const;
+                       const Eigen::Ref<const VectorX>& Ui, StageWorkspace& w, StageData& d) const;
 
   // The rows of F_i (docs/optimality_conditions.md), after evaluate; gamma_next = gamma_{i+1}.
   /// (28): L_a + ID_a^T beta + Psi_a^T eta + C_a^T mu + gamma_{i+1}.
@@ -113,19 +125,20 @@ class InverseDynamicsStage {
   void rows(const ContactSchedule& schedule, int i, const StageData& d, const VectorX& gamma_next,
             const Eigen::Ref<const VectorX>& Ui, Eigen::Ref<VectorX> Fi) const;
 
-  /// Eq. (33): ID(q, v, a, f) - d into `tau` (nv), on d.dynamics, with a and f of d
+  /// Eq. (33): ID(q, v, a, f) - d into `tau` (nv), on w.dynamics, with a and f of d
   /// (loadVariables).
-  void torque(const Eigen::Ref<const VectorX>& q, const Eigen::Ref<const VectorX>& v, StageData& d,
-              VectorX& tau) const;
+  void torque(const Eigen::Ref<const VectorX>& q, const Eigen::Ref<const VectorX>& v, StageWorkspace& w,
+              const StageData& d, VectorX& tau) const;
 
  private:
-  void inverseDynamics(const VectorX& q, const VectorX& v, StageData& d) const;
-  void kinematicsPass(const VectorX& q, const VectorX& v, StageData& d) const;
+  void inverseDynamics(const VectorX& q, const VectorX& v, StageWorkspace& w, StageData& d) const;
+  void kinematicsPass(const VectorX& q, const VectorX& v, StageWorkspace& w, const StageData& d) const;
   void userConstraints(const KnotPoint& x, const Eigen::Ref<const VectorX>& Ui, StageData& d,
                        bool products) const;
-  void idProducts(const VectorX& v, const Eigen::Ref<const VectorX>& Ui, StageData& d) const;
+  void idProducts(const VectorX& v, const Eigen::Ref<const VectorX>& Ui, StageWorkspace& w,
+                  StageData& d) const;
   void contactTerms(const ContactSchedule& schedule, int i, const Eigen::Ref<const VectorX>& Ui,
-                    StageData& d, bool products) const;
+                    StageWorkspace& w, StageData& d, bool products) const;
 
   const Model& model_;
   CostSum cost_;
@@ -153,19 +166,21 @@ class ForwardDynamicsStage {
   int m() const { return m_; }
   const CostSum& cost() const { return cost_; }
   StageData createData() const;
+  StageWorkspace createWorkspace() const;
 
-  /// a_i = FD(q_i, v_i, S^T u_i) by ABA on d.dynamics (the rollout's acceleration).
+  /// a_i = FD(q_i, v_i, S^T u_i) by ABA on w.dynamics (the rollout's acceleration).
   const VectorX& acceleration(const VectorX& q, const VectorX& v, const Eigen::Ref<const VectorX>& Ui,
-                              StageData& d) const;
+                              StageWorkspace& w, StageData& d) const;
   /// After acceleration: the kinematics, C_i, and g_i = L_x + C_x^T mu_i (a, q, v, u blocks).
   void evaluate(const VectorX& q, const VectorX& v, const Eigen::Ref<const VectorX>& Ui,
-                StageData& d) const;
+                StageWorkspace& w, StageData& d) const;
   /// L_i + mu_i^T C_i (after acceleration).
-  double value(const VectorX& q, const VectorX& v, const Eigen::Ref<const VectorX>& Ui, StageData& d) const;
+  double value(const VectorX& q, const VectorX& v, const Eigen::Ref<const VectorX>& Ui, StageWorkspace& w,
+               StageData& d) const;
   /// The rows of F_i after evaluate, with w = gamma_{i+1} + L_a + C_a^T mu_i:
   /// F_i = [L_u + C_u^T mu_i + S FD_tau^T w, C_i]; wdq, wdv, wdtau get FD_q^T w, FD_v^T w,
   /// FD_tau^T w (the first two for the costates).
-  void rows(const VectorX& q, const VectorX& v, StageData& d, const VectorX& gamma_next,
+  void rows(const VectorX& q, const VectorX& v, StageWorkspace& w, StageData& d, const VectorX& gamma_next,
             Eigen::Ref<VectorX> Fi, VectorX& wdq, VectorX& wdv, VectorX& wdtau) const;
 
  private:
@@ -182,13 +197,16 @@ class TerminalStage {
  public:
   TerminalStage(const Model& model, CostSum cost, double ramp);
   StageData createData() const;
+  StageWorkspace createWorkspace() const;
   /// The weighted value.
-  double value(double t, double horizon, const VectorX& q, const VectorX& v, StageData& d) const;
+  double value(double t, double horizon, const VectorX& q, const VectorX& v, StageWorkspace& w,
+               StageData& d) const;
   /// d.g.q, d.g.v = the weighted gradient.
-  void gradient(double t, double horizon, const VectorX& q, const VectorX& v, StageData& d) const;
+  void gradient(double t, double horizon, const VectorX& q, const VectorX& v, StageWorkspace& w,
+                StageData& d) const;
 
  private:
-  void prepare(double t, const VectorX& q, const VectorX& v, StageData& d) const;
+  void prepare(double t, const VectorX& q, const VectorX& v, StageWorkspace& w, StageData& d) const;
   const Model& model_;
   CostSum cost_;
   double ramp_;
