@@ -119,8 +119,9 @@ if(IDMPC_WITH_MUJOCO)
 endif()
 if(mujoco_FOUND)
   message(STATUS "idmpc: MuJoCo ${mujoco_VERSION} found; building idmpc::mujoco")
+  # PUBLIC: a user of MujocoSim may work on its mjModel/mjData with MuJoCo's own API.
   idmpc_layer(mujoco SOURCES src/sim/mujoco_sim.cpp src/sim/mujoco_render.cpp
-    PUBLIC idmpc_sim PRIVATE mujoco::mujoco)
+    PUBLIC idmpc_sim mujoco::mujoco)
   # Headless PNG snapshots (renderMujocoPng) need OSMesa; without it they return false.
   pkg_check_modules(OSMESA QUIET IMPORTED_TARGET osmesa)
   if(OSMESA_FOUND)
@@ -175,6 +176,16 @@ install(TARGETS idmpc ${IDMPC_LAYER_TARGETS} EXPORT idmpcTargets
 install(DIRECTORY models/ DESTINATION ${CMAKE_INSTALL_DATADIR}/idmpc/models)
 install(EXPORT idmpcTargets NAMESPACE idmpc:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/idmpc)
 include(CMakePackageConfigHelpers)
+if(TARGET idmpc_mujoco)
+  set(IDMPC_HAVE_MUJOCO_PACKAGE TRUE)
+else()
+  set(IDMPC_HAVE_MUJOCO_PACKAGE FALSE)
+endif()
+if(TARGET idmpc_ipopt)
+  set(IDMPC_HAVE_IPOPT_PACKAGE TRUE)
+else()
+  set(IDMPC_HAVE_IPOPT_PACKAGE FALSE)
+endif()
 configure_package_config_file(cmake/idmpcConfig.cmake.in
   ${CMAKE_CURRENT_BINARY_DIR}/idmpcConfig.cmake
   INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/idmpc)

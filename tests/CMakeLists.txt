@@ -65,8 +65,14 @@ target_link_libraries(test_no_malloc PRIVATE Eigen3::Eigen Threads::Threads PkgC
 gtest_discover_tests(test_no_malloc DISCOVERY_TIMEOUT 60)
 
 # The installed package must be usable by another CMake project.
+if(TARGET idmpc_mujoco AND TARGET idmpc_ipopt)
+  set(IDMPC_INSTALL_TEST_FULL ON)
+else()
+  set(IDMPC_INSTALL_TEST_FULL OFF)
+endif()
 add_test(NAME install_and_find_package
   COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DBUILD_DIR=${PROJECT_BINARY_DIR}
+          -DWITH_MUJOCO_AND_IPOPT=${IDMPC_INSTALL_TEST_FULL}
           -P ${CMAKE_CURRENT_SOURCE_DIR}/install/check_install.cmake)
 set_tests_properties(install_and_find_package PROPERTIES TIMEOUT 600)
 

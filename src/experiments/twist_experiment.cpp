@@ -142,27 +142,6 @@ TwistProblem makeTwistProblem(const Model& model, const TwistSettings& s, const 
   return problem;
 }
 
-#ifdef IDMPC_HAVE_MUJOCO
-namespace {
-
-// Snapshots like the paper's Fig. 3, at rest and at the quarter periods of the twist, when t
-// is the control period closest to one of them.
-void renderSnapshots(const TwistSettings& s, double t, MujocoSim& sim, const std::string& dir,
-                     std::ostream* progress) {
-  for (double ts : {0.0, s.t1 + 0.25 * s.period, s.t1 + 0.5 * s.period, s.t1 + 0.75 * s.period}) {
-    if (std::abs(t - ts) >= 0.5 * s.sampling_period || ts >= s.duration) continue;
-    std::ostringstream name;
-    name << dir << "/snapshot_t" << std::fixed << std::setprecision(2) << ts << ".png";
-    std::string why;
-    if (!renderMujocoPng(sim.mjModel(), sim.mjData(), name.str(), 640, 480, Vec3(0, 0, 0.3), 1.8,
-                         150.0, -25.0, &why) &&
-        progress) {
-      *progress << "twist: no snapshot: " << why << "\n";
-    }
-  }
-}
-
-// The torque that holds the robot at rest at q, a quarter of its weight on each foot.
 VectorX standingTorque(const Model& model, const VectorX& q) {
   Data d(model);
   std::vector<FrameForce> feet;
@@ -175,9 +154,7 @@ VectorX standingTorque(const Model& model, const VectorX& q) {
   return tau;
 }
 
-// The standing reference with the foot spheres touching the floor, after MuJoCo's soft
-// contacts settled under a static hold (the standing torques of a quarter of the weight on
-// each foot, plus a joint PD) for 0.5 s; the plant is left at rest there.
+#ifdef IDMPC_HAVE_MUJOCO
 VectorX settleOnFeet(const Model& model, const TwistSettings& s, MujocoSim& sim) {
   const int nq = model.nq, nv = model.nv;
   VectorX q0 = twistStandingConfiguration(model, s.base_height);
@@ -195,6 +172,25 @@ VectorX settleOnFeet(const Model& model, const TwistSettings& s, MujocoSim& sim)
   q0 = sim.q();
   sim.reset(q0, v0);
   return q0;
+}
+
+namespace {
+
+// Snapshots like the paper's Fig. 3, at rest and at the quarter periods of the twist, when t
+// is the control period closest to one of them.
+void renderSnapshots(const TwistSettings& s, double t, MujocoSim& sim, const std::string& dir,
+                     std::ostream* progress) {
+  for (double ts : {0.0, s.t1 + 0.25 * s.period, s.t1 + 0.5 * s.period, s.t1 + 0.75 * s.period}) {
+    if (std::abs(t - ts) >= 0.5 * s.sampling_period || ts >= s.duration) continue;
+    std::ostringstream name;
+    name << dir << "/snapshot_t" << std::fixed << std::setprecision(2) << ts << ".png";
+    std::string why;
+    if (!renderMujocoPng(sim.mjModel(), sim.mjData(), name.str(), 640, 480, Vec3(0, 0, 0.3), 1.8,
+                         150.0, -25.0, &why) &&
+        progress) {
+      *progress << "twist: no snapshot: " << why << "\n";
+    }
+  }
 }
 
 // What the twist records of each control period: the residual blocks and the contact error

@@ -30,6 +30,19 @@ if(NOT rc EQUAL 0)
 endif()
 message(STATUS "consumer: ${out}")
 
+# With MuJoCo and Ipopt: the user's perturbed twist (MujocoSim, the perturbation API, the
+# twist's builders) and an IpoptNmpc solve, found through find_package(idmpc) alone.
+if(EXISTS ${consumer_build}/perturbed_twist)
+  execute_process(COMMAND ${CMAKE_COMMAND} -E env --unset=IDMPC_MODEL_DIR ${consumer_build}/perturbed_twist
+                  RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "perturbed_twist failed (${rc}):\n${out}\n${err}")
+  endif()
+  message(STATUS "perturbed_twist: ${out}")
+elseif(WITH_MUJOCO_AND_IPOPT)
+  message(FATAL_ERROR "the package has MuJoCo and Ipopt, but the consumer built no perturbed_twist")
+endif()
+
 # The installed program runs from its prefix, and still after the prefix is moved (relative
 # RPATH; models and plotting scripts found beside the binary), with no help from the
 # environment or the source tree's paths.

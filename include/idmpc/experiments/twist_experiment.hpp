@@ -14,6 +14,10 @@
 #include "idmpc/solvers/cgmres_solver.hpp"
 #include "idmpc/spatial/fwd.hpp"
 
+namespace idmpc {
+class MujocoSim;
+}  // namespace idmpc
+
 namespace idmpc::experiments {
 
 struct TwistSettings {
@@ -102,6 +106,16 @@ struct TwistProblem {
   std::vector<Vec3> feet; // the contact references p_ref
 };
 TwistProblem makeTwistProblem(const Model& model, const TwistSettings& s, const VectorX& q0);
+
+/// The generalized torque (nv, zero on the free-flyer) that holds ANYmal at rest at q with a
+/// quarter of its weight on each foot: the twist's safe torque.
+VectorX standingTorque(const Model& model, const VectorX& q);
+
+/// The twist's start: `sim` reset to the standing configuration at s.base_height with the foot
+/// spheres on the floor, held for 0.5 s by the standing torque plus a joint PD while MuJoCo's
+/// soft contacts settle, then reset at rest there. Returns that configuration. (Only in a build
+/// with MuJoCo.)
+VectorX settleOnFeet(const Model& model, const TwistSettings& s, MujocoSim& sim);
 
 /// The closed loop in MuJoCo; in a build without MuJoCo it throws idmpc::Error saying so.
 TwistSummary runTwist(const TwistSettings& s, std::vector<TwistRow>* log, std::ostream* progress,
