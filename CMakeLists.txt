@@ -18,6 +18,19 @@ option(IDMPC_BUILD_APPS "Build the idmpc command-line program" ON)
 # by its absolute path, never looked up in PATH; $IDMPC_PYTHON overrides it at run time.
 set(IDMPC_PLOT_PYTHON "/usr/bin/python3" CACHE FILEPATH "Absolute path of the plotting Python")
 
+# AddressSanitizer + UndefinedBehaviorSanitizer for every target of the tree (the libraries,
+# the program, the tests and the benchmarks); README "Tests" says how the test command runs it.
+# The libraries carry the link flag in their interface too, so that a program built against
+# an installed sanitized idmpc (the install test's consumer) links the sanitizer runtimes
+# first, as ASan requires. Any undefined behaviour aborts the program: no recovery.
+option(IDMPC_SANITIZE "Build everything with -fsanitize=address,undefined" OFF)
+set(IDMPC_SANITIZE_FLAGS -fsanitize=address,undefined -fno-omit-frame-pointer
+    -fno-sanitize-recover=undefined)
+if(IDMPC_SANITIZE)
+  add_compile_options(${IDMPC_SANITIZE_FLAGS})
+  add_link_options(${IDMPC_SANITIZE_FLAGS})
+endif()
+
 include(GNUInstallDirs)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(PkgConfig REQUIRED)
@@ -43,6 +56,9 @@ function(idmpc_layer name)
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   target_link_libraries(${t} PUBLIC ${L_PUBLIC} PRIVATE ${L_PRIVATE} idmpc_warnings)
   target_link_options(${t} PRIVATE -Wl,--no-undefined)
+  if(IDMPC_SANITIZE)
+    target_link_options(${t} INTERFACE ${IDMPC_SANITIZE_FLAGS})
+  endif()
   if(IDMPC_NATIVE)
     # PUBLIC: Eigen's alignment (and so the ABI of every type holding Eigen members) follows
     # the instruction set, so code that links idmpc must be compiled for the same one.
@@ -157,6 +173,12 @@ if(IDMPC_BUILD_TESTS)
 endif()
 if(IDMPC_BUILD_BENCHMARKS)
   add_subdirectory(bench)
+endif()
+# libFuzzer harnesses of the URDF loader and the YAML settings reader (clang only).
+option(IDMPC_FUZZ "Build the libFuzzer harnesses in tests/fuzz (needs clang++)" OFF)
+if(IDMPC_FUZZ)
+  enable_testing()
+  add_subdirectory(tests/fuzz)
 endif()
 
 # Installation: headers, the library, models, and an idmpcConfig.cmake for find_package(idmpc).

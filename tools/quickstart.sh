@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # idmpc quick start on a fresh Debian 12 machine (run as root):
 #   bash tools/quickstart.sh main   installs what is missing, builds, runs the main job
-#   bash tools/quickstart.sh test   installs what is missing, builds, runs the whole test suite
+#   bash tools/quickstart.sh test   installs what is missing, builds, runs the whole test suite,
+#                                   then again under ASan + UBSan, then the fuzzers briefly
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -23,6 +24,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   python3-matplotlib
   libosmesa6-dev libstb-dev
+  clang libclang-rt-14-dev
 )
 missing=()
 for p in "${packages[@]}"; do
@@ -45,6 +47,26 @@ cmake --build "$build" -j"$jobs"
 
 if [ "$mode" = test ]; then
   ctest --test-dir "$build" --output-on-failure -j"$jobs"
+
+  # The same suite built with AddressSanitizer and UndefinedBehaviorSanitizer (-O1, with
+  # assertions). Any report aborts its test. The closed-loop ANYmal twist is left out here:
+  # instrumented it alone would take longer than the rest of the sanitized suite.
+  asan=${IDMPC_ASAN_BUILD_DIR:-build-asan}
+  cmake -S . -B "$asan" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" \
+    -DIDMPC_SANITIZE=ON -DIDMPC_BUILD_BENCHMARKS=OFF >/dev/null
+  cmake --build "$asan" -j"$jobs"
+  ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:check_initialization_order=1:strict_init_order=1 \
+    LSAN_OPTIONS="suppressions=$PWD/tools/lsan.supp:print_suppressions=0" \
+    UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+    ctest --test-dir "$asan" --output-on-failure -j"$jobs" -E '^Twist\.ShortTwistStaysUpAndFollowsTheYaw$'
+
+  # The libFuzzer harnesses of the URDF loader and the YAML settings reader (tests/fuzz/),
+  # built with clang, each run for 30 s from its seed corpus.
+  fuzz=${IDMPC_FUZZ_BUILD_DIR:-build-fuzz}
+  cmake -S . -B "$fuzz" -DCMAKE_CXX_COMPILER=clang++ -DIDMPC_FUZZ=ON -DIDMPC_BUILD_TESTS=OFF \
+    -DIDMPC_BUILD_BENCHMARKS=OFF -DIDMPC_BUILD_APPS=OFF >/dev/null
+  cmake --build "$fuzz" -j"$jobs" --target idmpc_fuzzers
+  ctest --test-dir "$fuzz" --output-on-failure -j"$jobs" -L fuzz
   exit 0
 fi
 

@@ -482,6 +482,13 @@ std::string inertialLink(const std::string& name, const std::string& mass,
 }
 const std::string kUnit = "ixx=\"0.01\" ixy=\"0\" ixz=\"0\" iyy=\"0.01\" iyz=\"0\" izz=\"0.01\"";
 
+std::string repeat(const std::string& piece, int times) {
+  std::string out;
+  out.reserve(piece.size() * static_cast<size_t>(times));
+  for (int k = 0; k < times; ++k) out += piece;
+  return out;
+}
+
 struct BadUrdf {
   std::string name, xml;
   std::vector<std::string> pieces;  // the message must name each
@@ -530,6 +537,25 @@ std::vector<BadUrdf> badUrdfs() {
          return open + close;
        }()),
        {"nested deeper than"}},
+      // Nesting the depth scan used to miss, each of which overflowed tinyxml's stack: a '>'
+      // after '/' inside a quoted value, end tags outside every element that drove the count
+      // negative, a UTF-8 lead byte that makes tinyxml read the end tag's '<' as part of a
+      // character, and an XML declaration whose quoted value tinyxml reads past its '?>'.
+      {"deep_nesting_behind_quoted_slash", robot(base + repeat("<a x=\"/>\">", 40000) + repeat("</a>", 40000)),
+       {"nested deeper than"}},
+      {"deep_nesting_after_stray_end_tags",
+       robot(base) + repeat("</a>", 40000) + repeat("<a>", 40000) + repeat("</a>", 40000),
+       {"nested deeper than"}},
+      {"end_tag_that_closes_another_element", robot("<a></b></a>"),
+       {"line 3", "'</b>' does not close <a>"}},
+      {"utf8_lead_byte_hides_end_tag",
+       robot(repeat("<a>\xF0</a>", 40000)),  // robot() declares the text UTF-8
+       {"line 3", "not UTF-8"}},
+      {"declaration_read_past_its_end",
+       "<?xml a=\" version=\">" + robot(base) + "\"?>" + robot(base + repeat("<a>", 40000)),
+       {"line 1", "inside a value of the XML declaration"}},
+      {"nul_byte", robot("") + std::string(1, '\0') + "<a>", {"line 4", "NUL byte"}},
+      {"unquoted_attribute", robot("  <link name=base/>\n"), {"line 3", "without quotes", "<link>"}},
   };
 }
 

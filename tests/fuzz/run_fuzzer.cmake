@@ -1,0 +1,17 @@
+# One bounded libFuzzer run for ctest (tests/fuzz/CMakeLists.txt). New inputs go to a scratch
+# corpus in the build tree (the seeds in the source tree are only read), and a crashing,
+# hanging or leaking input is written beside it as crash-*, timeout-*, leak-* or oom-*.
+# Arguments: FUZZER (the harness), SEEDS (seed corpus), WORK (scratch folder), SECONDS.
+file(MAKE_DIRECTORY ${WORK}/corpus)
+file(GLOB old_artifacts ${WORK}/crash-* ${WORK}/timeout-* ${WORK}/leak-* ${WORK}/oom-* ${WORK}/slow-unit-*)
+if(old_artifacts)
+  file(REMOVE ${old_artifacts})
+endif()
+execute_process(
+  COMMAND ${FUZZER} -max_total_time=${SECONDS} -timeout=1 -rss_limit_mb=2048
+          -print_final_stats=1 -artifact_prefix=${WORK}/ ${WORK}/corpus ${SEEDS}
+  RESULT_VARIABLE rc)
+if(NOT rc EQUAL 0)
+  file(GLOB artifacts ${WORK}/crash-* ${WORK}/timeout-* ${WORK}/leak-* ${WORK}/oom-*)
+  message(FATAL_ERROR "${FUZZER} found a failing input (exit ${rc}): ${artifacts}")
+endif()
