@@ -29,6 +29,9 @@ set(IDMPC_SANITIZE_FLAGS -fsanitize=address,undefined -fno-omit-frame-pointer
 if(IDMPC_SANITIZE)
   add_compile_options(${IDMPC_SANITIZE_FLAGS})
   add_link_options(${IDMPC_SANITIZE_FLAGS})
+  # The flatten attribute of the ABA sweeps only speeds them up; instrumented, it makes GCC
+  # spend minutes on each of those files, so the sanitized build leaves it out.
+  add_compile_definitions(IDMPC_NO_FLATTEN)
 endif()
 
 include(GNUInstallDirs)

@@ -49,11 +49,12 @@ if [ "$mode" = test ]; then
   ctest --test-dir "$build" --output-on-failure -j"$jobs"
 
   # The same suite built with AddressSanitizer and UndefinedBehaviorSanitizer (-O1, with
-  # assertions). Any report aborts its test. The closed-loop ANYmal twist is left out here:
-  # instrumented it alone would take longer than the rest of the sanitized suite.
+  # assertions). Any report aborts its test. Without -march=native: with it, GCC takes five
+  # times as long over the instrumented sources. The closed-loop ANYmal twist is left out
+  # here: instrumented it alone would take longer than the rest of the sanitized suite.
   asan=${IDMPC_ASAN_BUILD_DIR:-build-asan}
   cmake -S . -B "$asan" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" \
-    -DIDMPC_SANITIZE=ON -DIDMPC_BUILD_BENCHMARKS=OFF >/dev/null
+    -DIDMPC_SANITIZE=ON -DIDMPC_NATIVE=OFF -DIDMPC_BUILD_BENCHMARKS=OFF >/dev/null
   cmake --build "$asan" -j"$jobs"
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:check_initialization_order=1:strict_init_order=1 \
     LSAN_OPTIONS="suppressions=$PWD/tools/lsan.supp:print_suppressions=0" \

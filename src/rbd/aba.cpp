@@ -10,7 +10,9 @@
 
 // The sweeps are flattened: GCC otherwise leaves the small spatial-algebra functions (SE3::act,
 // actInv, ...) out of line in this translation unit, which makes aba about 20% slower.
-#if defined(__GNUC__)
+// The sanitized build (IDMPC_SANITIZE) defines IDMPC_NO_FLATTEN: flattened and instrumented,
+// these sweeps take GCC minutes each to compile.
+#if defined(__GNUC__) && !defined(IDMPC_NO_FLATTEN)
 #define IDMPC_FLATTEN __attribute__((flatten))
 #else
 #define IDMPC_FLATTEN

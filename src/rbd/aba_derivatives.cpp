@@ -13,7 +13,9 @@
 // the small spatial-algebra functions (its unit-growth limit), which about doubles their cost.
 // (For the same reason the local-frame ID products live here, not in rnea_derivatives.cpp: there
 // they made GCC stop inlining inside the world-frame functions.)
-#if defined(__GNUC__)
+// The sanitized build (IDMPC_SANITIZE) defines IDMPC_NO_FLATTEN: flattened and instrumented,
+// these sweeps take GCC minutes each to compile.
+#if defined(__GNUC__) && !defined(IDMPC_NO_FLATTEN)
 #define IDMPC_FLATTEN __attribute__((flatten))
 #else
 #define IDMPC_FLATTEN

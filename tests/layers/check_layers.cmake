@@ -33,6 +33,9 @@ endforeach()
 file(GLOB app_headers RELATIVE "${SOURCE_DIR}/apps" "${SOURCE_DIR}/apps/*.hpp")
 file(GLOB_RECURSE clients "${SOURCE_DIR}/tests/*.cpp" "${SOURCE_DIR}/tests/*.hpp"
      "${SOURCE_DIR}/bench/*.cpp" "${SOURCE_DIR}/bench/*.hpp")
+# The one exception: the fuzz harness of the program's YAML settings reader, whose subject is
+# that header (tests/fuzz/fuzz_config.cpp includes options.hpp).
+list(FILTER clients EXCLUDE REGEX "/tests/fuzz/fuzz_config\\.cpp$")
 foreach(f IN LISTS clients)
   foreach(h IN LISTS app_headers)
     file(STRINGS "${f}" hits REGEX "#[ \t]*include[ \t]*\"${h}\"")

@@ -1,0 +1,2 @@
+# empty map
+{}

@@ -1,0 +1,2 @@
+out: {a: 1}
+plant: [x]
