@@ -20,9 +20,11 @@ set(IDMPC_PLOT_PYTHON "/usr/bin/python3" CACHE FILEPATH "Absolute path of the pl
 
 # AddressSanitizer + UndefinedBehaviorSanitizer for every target of the tree (the libraries,
 # the program, the tests and the benchmarks); README "Tests" says how the test command runs it.
-# The libraries carry the link flag in their interface too, so that a program built against
-# an installed sanitized idmpc (the install test's consumer) links the sanitizer runtimes
-# first, as ASan requires. Any undefined behaviour aborts the program: no recovery.
+# The libraries carry the flags in their interface too, like -march=native: a program built
+# against an installed sanitized idmpc (the install test's consumer) must link the sanitizer
+# runtimes first, as ASan requires, and must be compiled with them, because Eigen allocates
+# differently under ASan (its aligned malloc, not malloc), so a vector allocated in idmpc and
+# freed in the program would be a bad free. Any undefined behaviour aborts: no recovery.
 option(IDMPC_SANITIZE "Build everything with -fsanitize=address,undefined" OFF)
 set(IDMPC_SANITIZE_FLAGS -fsanitize=address,undefined -fno-omit-frame-pointer
     -fno-sanitize-recover=undefined)
@@ -60,6 +62,7 @@ function(idmpc_layer name)
   target_link_libraries(${t} PUBLIC ${L_PUBLIC} PRIVATE ${L_PRIVATE} idmpc_warnings)
   target_link_options(${t} PRIVATE -Wl,--no-undefined)
   if(IDMPC_SANITIZE)
+    target_compile_options(${t} INTERFACE ${IDMPC_SANITIZE_FLAGS})
     target_link_options(${t} INTERFACE ${IDMPC_SANITIZE_FLAGS})
   endif()
   if(IDMPC_NATIVE)

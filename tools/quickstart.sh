@@ -50,8 +50,9 @@ if [ "$mode" = test ]; then
 
   # The same suite built with AddressSanitizer and UndefinedBehaviorSanitizer (-O1, with
   # assertions). Any report aborts its test. Without -march=native: with it, GCC takes five
-  # times as long over the instrumented sources. The closed-loop ANYmal twist is left out
-  # here: instrumented it alone would take longer than the rest of the sanitized suite.
+  # times as long over the instrumented sources. Three closed loops are left out here, each
+  # of which would take longer instrumented than the rest of the sanitized suite: the ANYmal
+  # twist and the two Ipopt swing-up solves (the Ipopt baseline's input checks still run).
   asan=${IDMPC_ASAN_BUILD_DIR:-build-asan}
   cmake -S . -B "$asan" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" \
     -DIDMPC_SANITIZE=ON -DIDMPC_NATIVE=OFF -DIDMPC_BUILD_BENCHMARKS=OFF >/dev/null
@@ -59,7 +60,8 @@ if [ "$mode" = test ]; then
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:check_initialization_order=1:strict_init_order=1 \
     LSAN_OPTIONS="suppressions=$PWD/tools/lsan.supp:print_suppressions=0" \
     UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-    ctest --test-dir "$asan" --output-on-failure -j"$jobs" -E '^Twist\.ShortTwistStaysUpAndFollowsTheYaw$'
+    ctest --test-dir "$asan" --output-on-failure -j"$jobs" \
+    -E '^(Twist\.ShortTwistStaysUpAndFollowsTheYaw|IpoptSwingUp\..*)$'
 
   # The libFuzzer harnesses of the URDF loader and the YAML settings reader (tests/fuzz/),
   # built with clang, each run for 30 s from its seed corpus.
