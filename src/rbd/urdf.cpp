@@ -442,6 +442,59 @@ Inertia linkInertia(const urdf::Link& link, const std::string& source,
   return Inertia::FromMassComInertia(in.mass, lMc.p, lMc.R * I * lMc.R.transpose());
 }
 
+// The mass matrix must be positive definite, which a mass in every moving subtree does not
+// ensure: a free-flyer root without inertia of its own carrying one revolute child, or a
+// massless link between two coaxial joints, leaves a direction of motion without inertia.
+// The articulated-body pass of ABA (Featherstone, Rigid Body Dynamics Algorithms, sec. 7.3)
+// at the neutral configuration finds it in O(n): D_i = S_i^T IA_i S_i of every 1-dof joint
+// must be positive relative to the composite inertia S_i^T IC_i S_i it is bounded by, and the
+// free-flyer's 6x6 IA must be positive definite. Spatial vectors are linear first; a child's
+// 6x6 inertia I enters its parent's frame as X I X^T with X = [[R, 0], [[p]x R, R]] (the
+// force transform of liMi = (R, p)); at the neutral configuration liMi is the joint placement.
+void checkMassMatrix(const Model& model, const std::string& source) {
+  constexpr double kRelative = 1e-10;
+  const size_t n = static_cast<size_t>(model.nbodies);
+  std::vector<Mat6> IA(n, Mat6::Zero()), IC(n, Mat6::Zero());
+  for (size_t i = 1; i < n; ++i) IA[i] = IC[i] = model.inertias[i].matrix();
+  for (int i = model.nbodies - 1; i > 0; --i) {
+    const JointModel& j = model.joints[i];
+    const int p = model.parents[i];
+    if (j.nv == 1) {
+      const Vec6 S = model.motion_subspace.col(j.idx_v);
+      const Vec6 U = IA[i] * S;
+      const double D = S.dot(U);
+      const double bound = S.dot(IC[i] * S);
+      if (!(D > kRelative * bound)) {
+        fail("URDF '", source, "': joint '", model.joint_names[i], "' (link '", model.body_names[i],
+             "') moves no inertia of its own along its axis (articulated inertia ", D,
+             " of at most ", bound, "), so the mass matrix is singular; a link without "
+             "<inertial> between two joints of the same axis does this");
+      }
+      if (p > 0) {
+        const Mat6 Ia = IA[i] - U * U.transpose() / D;
+        const SE3& X = model.joint_placements[i];
+        Mat6 F = Mat6::Zero();
+        F.topLeftCorner<3, 3>() = X.R;
+        F.bottomRightCorner<3, 3>() = X.R;
+        Mat3 P;
+        P << 0, -X.p.z(), X.p.y(), X.p.z(), 0, -X.p.x(), -X.p.y(), X.p.x(), 0;
+        F.bottomLeftCorner<3, 3>() = P * X.R;
+        IA[p] += F * Ia * F.transpose();
+        IC[p] += F * IC[i] * F.transpose();
+      }
+    } else {
+      const Eigen::SelfAdjointEigenSolver<Mat6> eig(IA[i], Eigen::EigenvaluesOnly);
+      const auto l = eig.eigenvalues();  // ascending
+      if (!(l[0] > kRelative * l[5])) {
+        fail("URDF '", source, "': the free-flyer root link '", model.body_names[i],
+             "' and what it carries have no inertia in some direction of motion (smallest "
+             "articulated inertia ", l[0], " of ", l[5], "), so the mass matrix is singular; "
+             "give the root link an <inertial> or fix a link with one to it");
+      }
+    }
+  }
+}
+
 }  // namespace
 
 Model loadUrdfFromString(const std::string& xml,
@@ -551,6 +604,7 @@ Model loadUrdfFromString(const std::string& xml,
            model.joint_names[i], "') and its subtree have no mass; the mass matrix would be singular");
     }
   }
+  checkMassMatrix(model, source);
   for (const std::string& name : options.passive_joints) {
     if (!model.hasJoint(name)) {
       fail("URDF '", source, "': passive joint '", name, "' is not a moving joint of the model");

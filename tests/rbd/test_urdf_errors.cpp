@@ -600,6 +600,26 @@ TEST(UrdfHostile, BodiesOutOfDepthFirstOrderAreRefused) {
                      "depth-first");
 }
 
+TEST(UrdfHostile, SingularMassMatrixIsRefused) {
+  // Found by fuzz_urdf: every moving subtree has mass, yet M is singular. A free-flyer root
+  // without an inertial that carries one revolute child has no inertia for the rotation of
+  // the root about the joint axis (ABA then returned NaN) ...
+  const std::string floating = robot(emptyLink("base") + link("arm") + joint("j1", "revolute", "base", "arm"));
+  EXPECT_NO_THROW(load(floating));  // on a fixed base it is fine
+  const std::string msg = errorMessage([&] { load(floating, {RootJoint::FreeFlyer, {}}); });
+  EXPECT_MESSAGE_HAS(msg, "free-flyer root link 'base'");
+  EXPECT_MESSAGE_HAS(msg, "singular");
+  // ... and a link without an inertial between two joints of one axis makes their columns of
+  // M equal. (A massless link between a revolute and a prismatic joint is fine:
+  // MasslessBodyWithMassiveChildIsAccepted.)
+  const std::string coaxial = robot(link("base") + emptyLink("mid") + link("tip") +
+                                    joint("j1", "continuous", "base", "mid") +
+                                    joint("j2", "continuous", "mid", "tip"));
+  const std::string msg2 = errorMessage([&] { load(coaxial); });
+  EXPECT_MESSAGE_HAS(msg2, "joint 'j1'");
+  EXPECT_MESSAGE_HAS(msg2, "singular");
+}
+
 TEST(UrdfHostile, LongChainsLoadInLinearTime) {
   // 3000 links in a chain: the loop and subtree-mass checks used to be quadratic or worse.
   std::string body = link("l0");
