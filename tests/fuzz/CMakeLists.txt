@@ -38,10 +38,10 @@ endfunction()
 idmpc_add_fuzzer(fuzz_urdf urdf fuzz_urdf.cpp)
 target_link_libraries(fuzz_urdf PRIVATE idmpc_fuzz_rbd)
 
-# The YAML settings reader of the program (apps/options.hpp, header-only) on CLI11 and
+# The YAML settings reader of the program (apps/options.hpp and options.cpp) on CLI11 and
 # Debian's yaml-cpp.
 find_package(CLI11 REQUIRED CONFIG)
 find_package(yaml-cpp REQUIRED)
-idmpc_add_fuzzer(fuzz_config yaml fuzz_config.cpp)
+idmpc_add_fuzzer(fuzz_config yaml fuzz_config.cpp ${PROJECT_SOURCE_DIR}/apps/options.cpp)
 target_include_directories(fuzz_config PRIVATE ${PROJECT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR}/apps)
 target_link_libraries(fuzz_config PRIVATE CLI11::CLI11 yaml-cpp)
