@@ -2,13 +2,34 @@
 
 #include <fstream>
 #include <set>
+#include <sstream>
 #include <vector>
+
+#include <yaml-cpp/eventhandler.h>
+#include <yaml-cpp/parser.h>
 
 #include "idmpc/error.hpp"
 
 namespace idmpc::apps {
 
 namespace {
+
+// Receives the events of a YAML document and keeps none of them (applyConfigText counts the
+// documents with it).
+class DocumentCounter : public YAML::EventHandler {
+ public:
+  void OnDocumentStart(const YAML::Mark&) override {}
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t, const std::string&) override {}
+  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                       YAML::EmitterStyle::value) override {}
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                  YAML::EmitterStyle::value) override {}
+  void OnMapEnd() override {}
+};
 
 int lineOf(const YAML::Node& n) { return n.Mark().line + 1; }
 
@@ -49,15 +70,27 @@ void OptionTable::applyConfig() const {
 
 void OptionTable::applyConfigText(const std::string& text, const std::string& source) const {
   const std::string where = command_ + ": config '" + source + "'";
-  std::vector<YAML::Node> docs;
+  // The documents are counted first, at most two, and only the first is loaded. Debian's
+  // yaml-cpp 0.7 YAML::LoadAll never returns on some invalid text (",-" and others found by
+  // tests/fuzz/fuzz_config: its parser reports an empty document again and again without
+  // reading on, and LoadAll collects them until memory runs out); each call of
+  // HandleNextDocument does return.
+  int documents = 0;
+  YAML::Node root;
   try {
-    docs = YAML::LoadAll(text);
+    std::istringstream in(text);
+    YAML::Parser parser(in);
+    DocumentCounter counter;
+    while (documents < 2 && parser.HandleNextDocument(counter)) ++documents;
+    if (documents > 1) {
+      fail(where, " holds 2 YAML documents or more (or text yaml-cpp reads as such); one is "
+           "expected");
+    }
+    if (documents == 1) root = YAML::Load(text);
   } catch (const YAML::Exception& e) {
     fail(where, ": not valid YAML: ", e.what());
   }
-  if (docs.size() > 1) fail(where, " holds ", docs.size(), " YAML documents; one is expected");
-  if (docs.empty() || docs[0].IsNull()) return;  // an empty file sets nothing
-  const YAML::Node& root = docs[0];
+  if (root.IsNull()) return;  // an empty file sets nothing
   if (!root.IsMap()) {
     fail(where, " must be a map of `key: value` lines, but its top level is ", kindOf(root));
   }

@@ -108,6 +108,9 @@ TEST(ConfigText, EveryBadFileIsAClearError) {
       {"- N: 1\n- N: 2\n", "top level is a sequence"},
       {"12\n", "top level is a scalar"},
       {"N: 1\n---\nN: 2\n", "holds 2 YAML documents"},
+      // Found by fuzz_config: yaml-cpp's LoadAll never returned on these (issue 15).
+      {",-\n", "holds 2 YAML documents"},
+      {",N: ~1. -\n", "holds 2 YAML documents"},
       {"N: [1, 2\n", "not valid YAML"},
       {"\t- x: : :\n", "not valid YAML"},
       {"N: " + std::string(5000, '[') + std::string(5000, ']') + "\n", "not valid YAML"},
