@@ -7,9 +7,14 @@ file(GLOB old_artifacts ${WORK}/crash-* ${WORK}/timeout-* ${WORK}/leak-* ${WORK}
 if(old_artifacts)
   file(REMOVE ${old_artifacts})
 endif()
+# libFuzzer's report of a hanging input can itself hang (its alarm handler allocates, and the
+# input it interrupts may be inside ASan's allocator, as a yaml-cpp loop was): past SECONDS
+# plus two minutes the run is stopped and fails.
+math(EXPR limit "${SECONDS} + 120")
 execute_process(
   COMMAND ${FUZZER} -max_total_time=${SECONDS} -timeout=1 -rss_limit_mb=2048
           -print_final_stats=1 -artifact_prefix=${WORK}/ ${WORK}/corpus ${SEEDS}
+  TIMEOUT ${limit}
   RESULT_VARIABLE rc)
 if(NOT rc EQUAL 0)
   file(GLOB artifacts ${WORK}/crash-* ${WORK}/timeout-* ${WORK}/leak-* ${WORK}/oom-*)
