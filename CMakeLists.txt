@@ -31,8 +31,9 @@ set(IDMPC_SANITIZE_FLAGS -fsanitize=address,undefined -fno-omit-frame-pointer
 if(IDMPC_SANITIZE)
   add_compile_options(${IDMPC_SANITIZE_FLAGS})
   add_link_options(${IDMPC_SANITIZE_FLAGS})
-  # The flatten attribute of the ABA sweeps only speeds them up; instrumented, it makes GCC
-  # spend minutes on each of those files, so the sanitized build leaves it out.
+  # The flatten and always_inline attributes of the src/rbd sweeps (src/rbd/forward_pass.hpp)
+  # only speed them up; instrumented, they make GCC spend minutes on each of those files, so
+  # the sanitized build leaves them out.
   add_compile_definitions(IDMPC_NO_FLATTEN)
 endif()
 
