@@ -14,6 +14,7 @@ option(IDMPC_NATIVE "Compile for this machine's CPU (-march=native)" ON)
 option(IDMPC_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(IDMPC_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(IDMPC_BUILD_APPS "Build the idmpc command-line program" ON)
+option(IDMPC_BUILD_EXAMPLES "Build the example programs (examples/)" ON)
 # The interpreter that draws the figures (Debian's, which has python3-matplotlib). It is run
 # by its absolute path, never looked up in PATH; $IDMPC_PYTHON overrides it at run time.
 set(IDMPC_PLOT_PYTHON "/usr/bin/python3" CACHE FILEPATH "Absolute path of the plotting Python")
@@ -104,7 +105,8 @@ target_compile_definitions(idmpc_rbd PRIVATE
   IDMPC_INSTALL_MODEL_DIR="${IDMPC_INSTALL_MODEL_DIR}")
 # ocp/: costs, contacts and the two formulations, each giving F(U, x, t).
 idmpc_layer(ocp
-  SOURCES src/ocp/reference.cpp src/ocp/cost.cpp src/ocp/contact_schedule.cpp src/ocp/horizon.cpp src/ocp/inverse_dynamics_ocp.cpp
+  SOURCES src/ocp/reference.cpp src/ocp/residuals.cpp src/ocp/frame_residuals.cpp src/ocp/cost.cpp src/ocp/contact_schedule.cpp
+          src/ocp/horizon.cpp src/ocp/inverse_dynamics_stage.cpp src/ocp/forward_dynamics_stage.cpp src/ocp/inverse_dynamics_ocp.cpp
           src/ocp/forward_dynamics_ocp.cpp
   PUBLIC idmpc_rbd Threads::Threads)
 # solvers/: C/GMRES.
@@ -181,6 +183,9 @@ if(IDMPC_BUILD_TESTS)
 endif()
 if(IDMPC_BUILD_BENCHMARKS)
   add_subdirectory(bench)
+endif()
+if(IDMPC_BUILD_EXAMPLES)
+  add_subdirectory(examples)
 endif()
 # libFuzzer harnesses of the URDF loader and the YAML settings reader (clang only).
 option(IDMPC_FUZZ "Build the libFuzzer harnesses in tests/fuzz (needs clang++)" OFF)

@@ -68,7 +68,7 @@ if [ "$mode" = test ]; then
   # built with clang, each run for 30 s from its seed corpus.
   fuzz=${IDMPC_FUZZ_BUILD_DIR:-build-fuzz}
   cmake -S . -B "$fuzz" -DCMAKE_CXX_COMPILER=clang++ -DIDMPC_FUZZ=ON -DIDMPC_BUILD_TESTS=OFF \
-    -DIDMPC_BUILD_BENCHMARKS=OFF -DIDMPC_BUILD_APPS=OFF >/dev/null
+    -DIDMPC_BUILD_BENCHMARKS=OFF -DIDMPC_BUILD_APPS=OFF -DIDMPC_BUILD_EXAMPLES=OFF >/dev/null
   cmake --build "$fuzz" -j"$jobs" --target idmpc_fuzzers
   ctest --test-dir "$fuzz" --output-on-failure -j"$jobs" -L fuzz
   exit 0
