@@ -10,9 +10,12 @@ endif()
 # libFuzzer's report of a hanging input can itself hang (its alarm handler allocates, and the
 # input it interrupts may be inside ASan's allocator, as a yaml-cpp loop was): past SECONDS
 # plus two minutes the run is stopped and fails.
+# The per-input limit is 10 s, not 1: instrumented, the ANYmal seed and its mutants take 30 ms
+# to 0.5 s under load (the test command runs beside other builds), and a batch of ASan's
+# quarantine recycling can land in one input; the hangs found so far never returned at all.
 math(EXPR limit "${SECONDS} + 120")
 execute_process(
-  COMMAND ${FUZZER} -max_total_time=${SECONDS} -timeout=1 -rss_limit_mb=2048
+  COMMAND ${FUZZER} -max_total_time=${SECONDS} -timeout=10 -rss_limit_mb=2048
           -print_final_stats=1 -artifact_prefix=${WORK}/ ${WORK}/corpus ${SEEDS}
   TIMEOUT ${limit}
   RESULT_VARIABLE rc)
