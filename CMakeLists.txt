@@ -19,6 +19,25 @@ option(IDMPC_BUILD_EXAMPLES "Build the example programs (examples/)" ON)
 # by its absolute path, never looked up in PATH; $IDMPC_PYTHON overrides it at run time.
 set(IDMPC_PLOT_PYTHON "/usr/bin/python3" CACHE FILEPATH "Absolute path of the plotting Python")
 
+# AddressSanitizer + UndefinedBehaviorSanitizer for every target of the tree (the libraries,
+# the program, the tests and the benchmarks); README "Tests" says how the test command runs it.
+# The libraries carry the flags in their interface too, like -march=native: a program built
+# against an installed sanitized idmpc (the install test's consumer) must link the sanitizer
+# runtimes first, as ASan requires, and must be compiled with them, because Eigen allocates
+# differently under ASan (its aligned malloc, not malloc), so a vector allocated in idmpc and
+# freed in the program would be a bad free. Any undefined behaviour aborts: no recovery.
+option(IDMPC_SANITIZE "Build everything with -fsanitize=address,undefined" OFF)
+set(IDMPC_SANITIZE_FLAGS -fsanitize=address,undefined -fno-omit-frame-pointer
+    -fno-sanitize-recover=undefined)
+if(IDMPC_SANITIZE)
+  add_compile_options(${IDMPC_SANITIZE_FLAGS})
+  add_link_options(${IDMPC_SANITIZE_FLAGS})
+  # The flatten and always_inline attributes of the src/rbd sweeps (src/rbd/forward_pass.hpp)
+  # only speed them up; instrumented, they make GCC spend minutes on each of those files, so
+  # the sanitized build leaves them out.
+  add_compile_definitions(IDMPC_NO_FLATTEN)
+endif()
+
 include(GNUInstallDirs)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(PkgConfig REQUIRED)
@@ -44,6 +63,10 @@ function(idmpc_layer name)
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   target_link_libraries(${t} PUBLIC ${L_PUBLIC} PRIVATE ${L_PRIVATE} idmpc_warnings)
   target_link_options(${t} PRIVATE -Wl,--no-undefined)
+  if(IDMPC_SANITIZE)
+    target_compile_options(${t} INTERFACE ${IDMPC_SANITIZE_FLAGS})
+    target_link_options(${t} INTERFACE ${IDMPC_SANITIZE_FLAGS})
+  endif()
   if(IDMPC_NATIVE)
     # PUBLIC: Eigen's alignment (and so the ABI of every type holding Eigen members) follows
     # the instruction set, so code that links idmpc must be compiled for the same one.
@@ -164,6 +187,12 @@ if(IDMPC_BUILD_BENCHMARKS)
 endif()
 if(IDMPC_BUILD_EXAMPLES)
   add_subdirectory(examples)
+endif()
+# libFuzzer harnesses of the URDF loader and the YAML settings reader (clang only).
+option(IDMPC_FUZZ "Build the libFuzzer harnesses in tests/fuzz (needs clang++)" OFF)
+if(IDMPC_FUZZ)
+  enable_testing()
+  add_subdirectory(tests/fuzz)
 endif()
 
 # Installation: headers, the library, models, and an idmpcConfig.cmake for find_package(idmpc).

@@ -16,7 +16,9 @@
 // GCC leaves the small spatial-algebra functions (SE3::act, actInv, ...) out of line in the
 // larger translation units of src/rbd unless the hot sweeps are flattened, which makes them up
 // to twice as slow; the kernels below are forced inline into those sweeps.
-#if defined(__GNUC__)
+// The sanitized build (IDMPC_SANITIZE) defines IDMPC_NO_FLATTEN and gets neither attribute:
+// flattened and instrumented, these sweeps take GCC minutes each to compile.
+#if defined(__GNUC__) && !defined(IDMPC_NO_FLATTEN)
 #define IDMPC_FLATTEN __attribute__((flatten))
 #define IDMPC_ALWAYS_INLINE __attribute__((always_inline)) inline
 #else
