@@ -65,7 +65,9 @@ target_link_libraries(test_no_malloc PRIVATE Eigen3::Eigen Threads::Threads PkgC
 gtest_discover_tests(test_no_malloc DISCOVERY_TIMEOUT 60)
 
 # The installed package must be usable by another CMake project.
-if(TARGET idmpc_mujoco AND TARGET idmpc_ipopt)
+# The perturbed-twist consumer needs MuJoCo and Ipopt; a sanitized build skips it (a 1 s
+# ANYmal closed loop, like the closed-loop tests the sanitized run leaves out).
+if(TARGET idmpc_mujoco AND TARGET idmpc_ipopt AND NOT IDMPC_SANITIZE)
   set(IDMPC_INSTALL_TEST_FULL ON)
 else()
   set(IDMPC_INSTALL_TEST_FULL OFF)

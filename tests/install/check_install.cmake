@@ -13,7 +13,7 @@ foreach(f include/idmpc/rbd/rnea.hpp lib/cmake/idmpc/idmpcConfig.cmake share/idm
   endif()
 endforeach()
 execute_process(COMMAND ${CMAKE_COMMAND} -S ${SOURCE_DIR}/tests/install/consumer -B ${consumer_build}
-                -DCMAKE_PREFIX_PATH=${prefix} -DCMAKE_BUILD_TYPE=Release
+                -DCMAKE_PREFIX_PATH=${prefix} -DCMAKE_BUILD_TYPE=Release -DCONSUMER_TWIST=${WITH_MUJOCO_AND_IPOPT}
                 RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "consumer configure failed:\n${out}\n${err}")
@@ -32,15 +32,13 @@ message(STATUS "consumer: ${out}")
 
 # With MuJoCo and Ipopt: the user's perturbed twist (MujocoSim, the perturbation API, the
 # twist's builders) and an IpoptNmpc solve, found through find_package(idmpc) alone.
-if(EXISTS ${consumer_build}/perturbed_twist)
+if(WITH_MUJOCO_AND_IPOPT)
   execute_process(COMMAND ${CMAKE_COMMAND} -E env --unset=IDMPC_MODEL_DIR ${consumer_build}/perturbed_twist
                   RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
   if(NOT rc EQUAL 0)
     message(FATAL_ERROR "perturbed_twist failed (${rc}):\n${out}\n${err}")
   endif()
   message(STATUS "perturbed_twist: ${out}")
-elseif(WITH_MUJOCO_AND_IPOPT)
-  message(FATAL_ERROR "the package has MuJoCo and Ipopt, but the consumer built no perturbed_twist")
 endif()
 
 # The installed program runs from its prefix, and still after the prefix is moved (relative

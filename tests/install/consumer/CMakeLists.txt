@@ -3,9 +3,13 @@ project(idmpc_consumer CXX)
 find_package(idmpc REQUIRED)
 add_executable(consumer main.cpp)
 target_link_libraries(consumer PRIVATE idmpc::idmpc)
-# With MuJoCo and Ipopt in the package: a perturbed twist and an Ipopt solve, nothing but
-# find_package(idmpc) (the package finds MuJoCo itself).
-if(idmpc_WITH_MUJOCO AND idmpc_WITH_IPOPT)
+# CONSUMER_TWIST (the install test sets it when the package was built with MuJoCo and Ipopt,
+# and not sanitized): a perturbed twist and an Ipopt solve, nothing but find_package(idmpc)
+# (the package finds MuJoCo itself).
+if(CONSUMER_TWIST)
+  if(NOT (idmpc_WITH_MUJOCO AND idmpc_WITH_IPOPT))
+    message(FATAL_ERROR "the installed idmpc package does not say it has MuJoCo and Ipopt")
+  endif()
   add_executable(perturbed_twist perturbed_twist.cpp)
   target_link_libraries(perturbed_twist PRIVATE idmpc::experiments)
 endif()
