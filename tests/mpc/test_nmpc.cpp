@@ -103,11 +103,11 @@ TEST(SwingUp, PassiveTorqueOfEq33VanishesAtAConvergedSolution) {
       ASSERT_LT(F.norm(), 1e-9);
       const VectorX tau = ocp.torque(q, v, U);  // all nv entries
       // Row (21) of stage 0 is the passive entry of eq. (33).
-      EXPECT_NEAR(tau[3], F[ocp.layout().nu], 1e-12);
+      EXPECT_NEAR(tau[3], ocp.blocks(F).nu(0)[0], 1e-12);
       EXPECT_LT(std::abs(tau[3]), 1e-9) << t << ": " << tau.transpose();
       EXPECT_GT(tau.head(3).norm(), 1.0) << t << ": " << tau.transpose();
       // Eq. (33) is RNEA at (q, v, a_0).
-      const VectorX a0 = U.head(4);
+      const VectorX a0 = ocp.blocks(U).a(0);
       EXPECT_LT((tau - rnea(model, data, q, v, a0)).norm(), 1e-12 * (1.0 + tau.norm()));
       // What the actuators can apply moves the arm as planned.
       const VectorX applied = ocp.appliedTorque(x, U);
@@ -148,10 +148,10 @@ TEST(NmpcController, DelayAppliesEq33AtTheStatePredictedOverTheDelay) {
                                                     : VectorX(VectorX::Constant(nq, 0.3));
     const VectorX v = randomVector(nv, rng, 0.5);
     VectorX U0 = VectorX::Zero(ocp.dimU());
-    const StageLayout& L = ocp.layout();
+    IdBlocks<VectorX> B0 = ocp.blocks(U0);
     for (int i = 0; i < s.N; ++i) {
-      U0.segment(i * L.size + L.a, L.na) = randomVector(nv, rng, 0.5);
-      for (int k = 0; k < L.nf / 3; ++k) U0[i * L.size + L.f + 3 * k + 2] = 100.0;
+      B0.a(i) = randomVector(nv, rng, 0.5);
+      for (int k = 0; k < ocp.contactSchedule().numContacts(); ++k) B0.f(i, k)[2] = 100.0;
     }
     const double delay = 0.02;
     NmpcSettings ns;
@@ -172,7 +172,7 @@ TEST(NmpcController, DelayAppliesEq33AtTheStatePredictedOverTheDelay) {
     ASSERT_EQ(U, plain.solver().solution()) << name;  // the delay does not change the solve
     // Eq. (34) written out, then eq. (33) with the passive entries removed.
     const VectorX q_app = integrate(model, q, delay * v);
-    const VectorX v_app = v + delay * U.segment(L.a, nv);
+    const VectorX v_app = v + delay * ocp.blocks(U).a(0);
     VectorX expected = ocp.torque(q_app, v_app, U);
     VectorX expected_plain = ocp.torque(q, v, U);
     for (int k : model.passive_dofs) expected[k] = expected_plain[k] = 0.0;

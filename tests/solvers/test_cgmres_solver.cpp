@@ -85,7 +85,7 @@ TEST_P(CGmresEq35Test, UdotSatisfiesTheContinuationEquation) {
   ASSERT_EQ(solver.update(t, x), SolverStatus::Ok);
   const VectorX& Udot = solver.solutionRate();
   const double h = cs.h, zeta = used.zeta, dt = cs.sampling_period;
-  const VectorX a0 = U.segment(ocp->layout().a, model.nv);
+  const VectorX a0 = ocp->blocks(U).a(0);
   const VectorX xh = advancedState(model, x, a0, h);
   VectorX F, Fxh, FUh;
   ocp->residual(t, x, horizonOf(cs, t), U, F);
@@ -124,7 +124,7 @@ TEST(CGmresSolver, ZetaSetsTheResidualDecayOfOneUpdate) {
   const Model model = buildChain(4, 1);
   const std::unique_ptr<OcpProblem> ocp = experiments::makeChainProblem(
       model, VectorX::Zero(model.nq), experiments::ChainProblemSettings{10, 1.0, 0.1, 0.005, 1e-4, false, true});
-  const auto& layout = dynamic_cast<InverseDynamicsOcp&>(*ocp).layout();
+  const auto& id_ocp = dynamic_cast<const InverseDynamicsOcp&>(*ocp);
   const VectorX x = VectorX::Zero(8);  // upright, at rest
   const double t = 0.3, dt = 1e-3;
   VectorX F;
@@ -132,7 +132,7 @@ TEST(CGmresSolver, ZetaSetsTheResidualDecayOfOneUpdate) {
   ASSERT_LT(F.norm(), 1e-12) << "U = 0 solves the upright problem";
   std::mt19937 rng(76);
   VectorX U = randomVector(ocp->dimU(), rng, 0.01);
-  U.segment(layout.a, layout.na).setZero();  // a_0 = 0: the predicted state does not move
+  id_ocp.blocks(U).a(0).setZero();  // a_0 = 0: the predicted state does not move
   VectorX F0, F1;
   ocp->residual(t, x, 1.0, U, F0);
   auto oneUpdate = [&](double zeta, VectorX& U1) {
