@@ -7,6 +7,7 @@ add_library(idmpc_apps STATIC
   sweep_command.cpp
   twist_command.cpp
   main_command.cpp
+  guard.cpp
   options.cpp
   output.cpp
   process.cpp)

@@ -4,28 +4,15 @@
 // bug inside idmpc (`idmpc: internal error: ...`): an exception that is not idmpc::Error
 // means a check is missing, and the message asks for a report.
 
-#include <filesystem>
 #include <iostream>
-#include <new>
 
 #include <CLI/CLI.hpp>
 
 #include "commands.hpp"
-#include "idmpc/error.hpp"
-
-namespace {
-
-int internalError(const char* what) {
-  std::cerr << "idmpc: internal error: " << what
-            << "\nThis is a bug in idmpc, not in your input; please report it with the command "
-               "line that caused it.\n";
-  return 1;
-}
-
-}  // namespace
+#include "guard.hpp"
 
 int main(int argc, char** argv) {
-  try {
+  return idmpc::apps::runGuarded(std::cerr, [&]() -> int {
     CLI::App app{"idmpc: inverse-dynamics-based NMPC for rigid-body robots"};
     app.require_subcommand(1);
     idmpc::apps::addInfoCommand(app);
@@ -44,21 +31,6 @@ int main(int argc, char** argv) {
       std::cerr << "idmpc: error: " << e.what() << " (run with --help for the options)\n";
       return 2;
     }
-  } catch (const idmpc::Error& e) {
-    std::cerr << "idmpc: error: " << e.what() << "\n";
-    return 2;
-  } catch (const std::filesystem::filesystem_error& e) {
-    // The file system refused something the user asked for (a folder, a file).
-    std::cerr << "idmpc: error: " << e.what() << "\n";
-    return 2;
-  } catch (const std::bad_alloc&) {
-    std::cerr << "idmpc: error: out of memory (sizes are checked up front; this run needs more "
-                 "than the machine gives)\n";
-    return 2;
-  } catch (const std::exception& e) {
-    return internalError(e.what());
-  } catch (...) {
-    return internalError("an exception of unknown type");
-  }
-  return 0;
+    return 0;
+  });
 }

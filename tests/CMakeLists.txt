@@ -89,6 +89,9 @@ if(TARGET idmpc_cli)
   add_executable(test_options apps/test_options.cpp)
   target_link_libraries(test_options PRIVATE idmpc_apps GTest::gtest_main idmpc_warnings)
   gtest_discover_tests(test_options DISCOVERY_TIMEOUT 60)
+  add_executable(test_guard apps/test_guard.cpp)
+  target_link_libraries(test_guard PRIVATE idmpc_apps GTest::gtest_main idmpc_warnings)
+  gtest_discover_tests(test_guard DISCOVERY_TIMEOUT 60)
 endif()
 
 # The layers: no header or source includes a header of a higher layer (docs/layers.md).
