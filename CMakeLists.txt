@@ -110,7 +110,7 @@ idmpc_layer(ocp
           src/ocp/forward_dynamics_ocp.cpp
   PUBLIC idmpc_rbd Threads::Threads)
 # solvers/: C/GMRES.
-idmpc_layer(solvers SOURCES src/solvers/cgmres_solver.cpp PUBLIC idmpc_ocp)
+idmpc_layer(solvers SOURCES src/solvers/cgmres_solver.cpp src/solvers/riccati.cpp PUBLIC idmpc_ocp)
 # mpc/: the controller.
 idmpc_layer(mpc SOURCES src/mpc/nmpc_controller.cpp PUBLIC idmpc_solvers)
 # sim/: the plants (a leaf beside the optimal-control layers: it sees only rbd).
