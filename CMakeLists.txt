@@ -107,10 +107,10 @@ target_compile_definitions(idmpc_rbd PRIVATE
 idmpc_layer(ocp
   SOURCES src/ocp/reference.cpp src/ocp/residuals.cpp src/ocp/frame_residuals.cpp src/ocp/cost.cpp src/ocp/contact_schedule.cpp
           src/ocp/horizon.cpp src/ocp/inverse_dynamics_stage.cpp src/ocp/forward_dynamics_stage.cpp src/ocp/inverse_dynamics_ocp.cpp
-          src/ocp/forward_dynamics_ocp.cpp
+          src/ocp/forward_dynamics_ocp.cpp src/ocp/stage_linearization.cpp src/ocp/multiple_shooting.cpp
   PUBLIC idmpc_rbd Threads::Threads)
 # solvers/: C/GMRES.
-idmpc_layer(solvers SOURCES src/solvers/cgmres_solver.cpp src/solvers/riccati.cpp PUBLIC idmpc_ocp)
+idmpc_layer(solvers SOURCES src/solvers/cgmres_solver.cpp src/solvers/riccati.cpp src/solvers/newton_solver.cpp PUBLIC idmpc_ocp)
 # mpc/: the controller.
 idmpc_layer(mpc SOURCES src/mpc/nmpc_controller.cpp PUBLIC idmpc_solvers)
 # sim/: the plants (a leaf beside the optimal-control layers: it sees only rbd).

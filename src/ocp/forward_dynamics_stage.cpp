@@ -159,4 +159,16 @@ void TerminalStage::gradient(double t, double horizon, const VectorX& q, const V
   }
 }
 
+double TerminalStage::linearize(double t, double horizon, const VectorX& q, const VectorX& v,
+                                StageWorkspace& w, StageData& d, MatrixX& Hz,
+                                Eigen::Ref<MatrixX> H) const {
+  const double weight = terminalWeight(horizon, ramp_);
+  gradient(t, horizon, q, v, w, d);  // prepares the kinematics
+  const double value = weight * cost_.value(d.point(q, v, w), d.cost);
+  Hz.setZero();
+  cost_.addGaussNewtonHessian(d.point(q, v, w), d.cost, Hz);
+  H = weight * Hz.topLeftCorner(2 * model_.nv, 2 * model_.nv);
+  return value;
+}
+
 }  // namespace idmpc

@@ -146,62 +146,82 @@ void InverseDynamicsStage::idProducts(const VectorX& v, const Eigen::Ref<const V
   g.a += data.vjp_da;
 }
 
-// Baumgarte's stabilised contact constraint (20) with (12): Psi_i and psi_i from the world
-// kinematics, and (with products) eta_i^T dPsi/dx into g. An inactive contact's slots are zero.
+// Baumgarte's stabilised contact constraint (20) with (12) of the active contact c, whose
+// slots start at k: psi and Psi from the world kinematics.
+void InverseDynamicsStage::contactValue(const ContactSchedule& schedule, int i, int c, int k,
+                                        const Data& data, StageData& d) const {
+  const double kv = baumgarte_.k_v, kq = baumgarte_.k_q;
+  const int frame = contacts_[c].frame;
+  if (contacts_[c].type == ContactType::Point) {
+    const Vec3 psi = framePointPosition(model_, data, frame) - schedule.pointReference(i, c);
+    d.psi.segment<3>(k) = psi;
+    d.Psi.segment<3>(k) = framePointAcceleration(model_, data, frame) +
+                          kv * framePointVelocity(model_, data, frame) + kq * psi;
+  } else {
+    const Frame& fr = model_.frames[frame];
+    const SE3 oMf = data.oMi[fr.body] * fr.placement;
+    const Vec6 psi6 = log6(schedule.surfaceReference(i, c).actInv(oMf)).toVector();
+    d.psi.segment<6>(k) = psi6;
+    d.Psi.segment<6>(k) = frameSurfaceAcceleration(model_, data, frame).toVector() +
+                          kv * frameSurfaceVelocity(model_, data, frame).toVector() + kq * psi6;
+  }
+}
+
+// The Jacobians of Psi for the active contact c (slots from k), after contactValue:
+// Psi_q, Psi_v, Psi_a in w.d3c, w.d3d, w.d3a (point) or w.d6c, w.d6d, w.d6b (surface).
+void InverseDynamicsStage::contactJacobians(int c, int k, const Data& data, const StageData& d,
+                                            StageWorkspace& w) const {
+  const double kv = baumgarte_.k_v, kq = baumgarte_.k_q;
+  const int frame = contacts_[c].frame;
+  if (contacts_[c].type == ContactType::Point) {
+    framePointDerivatives(model_, data, frame, w.d3a, w.d3b, w.d3c, w.d3d);
+    // Psi_q = k_q dp + k_v dpdot + dpddot, Psi_v = k_v dp + dpddot_v, Psi_a = dp.
+    w.d3c += kq * w.d3a + kv * w.d3b;
+    w.d3d += kv * w.d3a;
+  } else {
+    frameSurfaceDerivatives(model_, data, frame, w.d6a, w.d6b, w.d6c, w.d6d);
+    // d psi / dq = Jlog6(psi) J_local, and w.d6b is J_local.
+    w.Jl.noalias() = Jlog6(Vec6(d.psi.segment<6>(k))) * w.d6b;
+    w.d6c += kq * w.Jl + kv * w.d6a;
+    w.d6d += kv * w.d6b;
+  }
+}
+
+// Psi_i and psi_i of every declared contact (an inactive one's slots zero) and, with
+// products, eta_i^T dPsi/dx into g.
 void InverseDynamicsStage::contactTerms(const ContactSchedule& schedule, int i,
                                         const Eigen::Ref<const VectorX>& Ui, StageWorkspace& w,
                                         StageData& d, bool products) const {
   const Data& data = w.kinematics();
   const double kv = baumgarte_.k_v, kq = baumgarte_.k_q;
-  const bool vjp = mode_ == DerivativeMode::VectorJacobian;
   KnotGradient& g = d.g;
   int k = 0;
-  for (size_t c = 0; c < contacts_.size(); ++c) {
-    const int ci = static_cast<int>(c), frame = contacts_[c].frame;
-    const int n = contactDim(contacts_[c].type);
-    if (!schedule.active(i, ci)) {
+  for (int c = 0; c < static_cast<int>(contacts_.size()); ++c) {
+    const int frame = contacts_[c].frame, n = contactDim(contacts_[c].type);
+    if (!schedule.active(i, c)) {
       d.psi.segment(k, n).setZero();
       d.Psi.segment(k, n).setZero();
       k += n;
       continue;
     }
-    if (contacts_[c].type == ContactType::Point) {
-      const Vec3 psi = framePointPosition(model_, data, frame) - schedule.pointReference(i, ci);
-      d.psi.segment<3>(k) = psi;
-      d.Psi.segment<3>(k) = framePointAcceleration(model_, data, frame) +
-                            kv * framePointVelocity(model_, data, frame) + kq * psi;
-      const Vec3 eta = Ui.segment<3>(layout_.eta + k);
-      if (products && vjp) {
-        framePointVjp(model_, data, frame, eta, kq, kv, 1.0, g.q, g.v, g.a);
-      } else if (products) {
-        framePointDerivatives(model_, data, frame, w.d3a, w.d3b, w.d3c, w.d3d);
-        // Psi_q = k_q dp + k_v dpdot + dpddot, Psi_v = k_v dp + dpddot_v, Psi_a = dp.
-        w.d3c += kq * w.d3a + kv * w.d3b;
-        w.d3d += kv * w.d3a;
+    contactValue(schedule, i, c, k, data, d);
+    if (products && mode_ == DerivativeMode::VectorJacobian) {
+      if (contacts_[c].type == ContactType::Point) {
+        framePointVjp(model_, data, frame, Ui.segment<3>(layout_.eta + k), kq, kv, 1.0, g.q, g.v, g.a);
+      } else {
+        const Vec6 eta = Ui.segment<6>(layout_.eta + k);
+        frameSurfaceVjp(model_, data, frame, eta, 0.0, kv, 1.0, g.q, g.v, g.a);
+        const Vec6 eta_pos = kq * (Jlog6(Vec6(d.psi.segment<6>(k))).transpose() * eta);
+        frameSurfaceVjp(model_, data, frame, eta_pos, 1.0, 0.0, 0.0, g.q, g.v, g.a);
+      }
+    } else if (products) {
+      contactJacobians(c, k, data, d, w);
+      const auto eta = Ui.segment(layout_.eta + k, n);
+      if (contacts_[c].type == ContactType::Point) {
         g.q.noalias() += w.d3c.transpose() * eta;
         g.v.noalias() += w.d3d.transpose() * eta;
         g.a.noalias() += w.d3a.transpose() * eta;
-      }
-    } else {
-      const Frame& fr = model_.frames[frame];
-      const SE3 oMf = data.oMi[fr.body] * fr.placement;
-      const Motion psi = log6(schedule.surfaceReference(i, ci).actInv(oMf));
-      const Vec6 psi6 = psi.toVector();
-      d.psi.segment<6>(k) = psi6;
-      d.Psi.segment<6>(k) = frameSurfaceAcceleration(model_, data, frame).toVector() +
-                            kv * frameSurfaceVelocity(model_, data, frame).toVector() + kq * psi6;
-      const Vec6 eta = Ui.segment<6>(layout_.eta + k);
-      const Mat6 Jlog = Jlog6(psi);
-      if (products && vjp) {
-        frameSurfaceVjp(model_, data, frame, eta, 0.0, kv, 1.0, g.q, g.v, g.a);
-        const Vec6 eta_pos = kq * (Jlog.transpose() * eta);
-        frameSurfaceVjp(model_, data, frame, eta_pos, 1.0, 0.0, 0.0, g.q, g.v, g.a);
-      } else if (products) {
-        frameSurfaceDerivatives(model_, data, frame, w.d6a, w.d6b, w.d6c, w.d6d);
-        // d psi / dq = Jlog6(psi) J_local, and w.d6b is J_local.
-        w.Jl.noalias() = Jlog * w.d6b;
-        w.d6c += kq * w.Jl + kv * w.d6a;
-        w.d6d += kv * w.d6b;
+      } else {
         g.q.noalias() += w.d6c.transpose() * eta;
         g.v.noalias() += w.d6d.transpose() * eta;
         g.a.noalias() += w.d6b.transpose() * eta;

@@ -58,11 +58,11 @@ bool RiccatiRecursion::stage(const LqStage& s, const MatrixX& P_next, const Vect
   fw_ = s.qw;
   fw_.noalias() += s.B.transpose() * Pbp_;
 
-  llt_w_.compute(Fww_);
-  if (llt_w_.info() != Eigen::Success) return false;
   G_ = Fxw_.transpose();
-  llt_w_.solveInPlace(G_);
   g_ = fw_;
+  llt_w_.compute(Fww_);
+  if (llt_w_.info() != Eigen::Success && !augment(s)) return false;
+  llt_w_.solveInPlace(G_);
   llt_w_.solveInPlace(g_);
   gains.K.noalias() = -G_;
   gains.k.noalias() = -g_;
@@ -94,6 +94,24 @@ bool RiccatiRecursion::stage(const LqStage& s, const MatrixX& P_next, const Vect
   P += PA_;
   P *= 0.5;
   return P.allFinite() && p.allFinite();
+}
+
+// When Fww is positive definite only on the null space of Dw (an exact Hessian's negative
+// curvature, which the constraints remove), the stage's conditions are solved with
+// Fww + rho Dw^T Dw, and Fxw^T, fw moved by rho Dw^T Dx, rho Dw^T d: the same dw and mu,
+// since rho Dw^T (Dw dw + Dx dx + d) = 0 on the solution. V_i keeps the unmodified terms.
+bool RiccatiRecursion::augment(const LqStage& s) {
+  if (m_ == 0) return false;
+  const double scale = Fww_.cwiseAbs().maxCoeff(), dscale = s.Dw.cwiseAbs2().rowwise().sum().maxCoeff();
+  if (!(dscale > 0.0)) return false;
+  for (double rho = 1e2 * (1.0 + scale) / dscale; rho < 1e12 * (1.0 + scale) / dscale; rho *= 1e2) {
+    Fww_.noalias() += rho * s.Dw.transpose() * s.Dw;
+    G_.noalias() += rho * s.Dw.transpose() * s.Dx;
+    g_.noalias() += rho * s.Dw.transpose() * s.d;
+    llt_w_.compute(Fww_);
+    if (llt_w_.info() == Eigen::Success) return true;
+  }
+  return false;
 }
 
 bool RiccatiRecursion::backward(const LqProblem& lq) {

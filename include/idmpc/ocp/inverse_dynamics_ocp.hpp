@@ -75,6 +75,8 @@ class InverseDynamicsOcp : public OcpProblem {
   /// terms' data. (The rigid-body passes live in per-thread workspaces.)
   const InverseDynamicsStage& stage() const { return stage_; }
   const StageData& stageData(int i) const { return data_.at(static_cast<size_t>(i)); }
+  /// The terminal knot's cost, weighted by terminalWeight(T, terminal_ramp).
+  const TerminalStage& terminal() const { return terminal_; }
 
   /// A known generalized force d (nv) acting on the robot besides the torques and the contact
   /// forces, for example an estimate of an unmodelled weight: the dynamics become

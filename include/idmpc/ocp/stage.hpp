@@ -73,6 +73,26 @@ struct StageData {
   }
 };
 
+/// Stage i of the multiple-shooting problem linearised for a Newton step
+/// (InverseDynamicsStage::linearize, docs/newton.md), over y = [dq (tangent), dv, da, df]
+/// (3 nv + nf columns), with u_i = ID(q_i, v_i, a_i, f_i) - d condensed out through Jid.
+/// Sized once (InverseDynamicsStage::createLinearization).
+struct StageLinearization {
+  MatrixX H;    // the Gauss-Newton Hessian of L_i in y
+  VectorX g;    // the gradient of L_i in y
+  MatrixX Jid;  // du_i/dy = [ID_q, ID_v, M, ID_f]
+  /// The stage's equalities c_i = 0: the passive rows (21) (np), per declared contact
+  /// Baumgarte's rows (20) when active or f_c itself when not (nf), the user constraints
+  /// (22) (m); and their Jacobian in y.
+  VectorX c;
+  MatrixX Jc;
+  // Scratch: the Hessian over z = [dq, v, a, u, f] (KnotLayout), the user constraints'
+  // Jacobian over z, products.
+  MatrixX Hz, Jz, Hun, HuJ;
+  KnotGradient row;
+  VectorX unit;
+};
+
 /// The stage model of the inverse-dynamics formulation (the paper's section 3.1): decision
 /// variables U_i = [a_i, f_i, eta_i, nu_i, mu_i], torques u_i = ID(q_i, v_i, a_i, f_i) - d,
 /// Baumgarte's contact constraints (20) on the active contacts, the passive rows (21) and the
@@ -125,6 +145,24 @@ class InverseDynamicsStage {
   void rows(const ContactSchedule& schedule, int i, const StageData& d, const VectorX& gamma_next,
             const Eigen::Ref<const VectorX>& Ui, Eigen::Ref<VectorX> Fi) const;
 
+  /// The sizes of the stage's linearisation: 3 nv + nf variables, np + nf + m equalities.
+  int linearizationVariables() const { return 3 * model_.nv + nc_; }
+  int linearizationEqualities() const { return layout_.nnu + nc_ + m_; }
+  StageLinearization createLinearization() const;
+  /// A workspace for linearize and valueAndEqualities (one Data, the world pass in it).
+  StageWorkspace createLinearizationWorkspace() const;
+  /// Stage i at (q, v) with d.a, d.f and d.t set by the caller: u_i, the cost's gradient and
+  /// Gauss-Newton Hessian in y, Jid, and the equalities with their Jacobian (see
+  /// StageLinearization), from one world pass with the RNEA derivatives whatever the
+  /// stage's DerivativeMode. Returns L_i.
+  double linearize(const ContactSchedule& schedule, int i, const VectorX& q, const VectorX& v,
+                   StageWorkspace& w, StageData& d, StageLinearization& lin) const;
+  /// The value L_i and the equalities c_i of linearize without derivatives (a line search's
+  /// trial point). c: linearizationEqualities() entries.
+  double valueAndEqualities(const ContactSchedule& schedule, int i, const VectorX& q,
+                            const VectorX& v, StageWorkspace& w, StageData& d,
+                            Eigen::Ref<VectorX> c) const;
+
   /// Eq. (33): ID(q, v, a, f) - d into `tau` (nv), on w.dynamics, with a and f of d
   /// (loadVariables).
   void torque(const Eigen::Ref<const VectorX>& q, const Eigen::Ref<const VectorX>& v, StageWorkspace& w,
@@ -139,6 +177,14 @@ class InverseDynamicsStage {
                   StageData& d) const;
   void contactTerms(const ContactSchedule& schedule, int i, const Eigen::Ref<const VectorX>& Ui,
                     StageWorkspace& w, StageData& d, bool products) const;
+  void contactValue(const ContactSchedule& schedule, int i, int c, int k, const Data& data,
+                    StageData& d) const;
+  void contactJacobians(int c, int k, const Data& data, const StageData& d, StageWorkspace& w) const;
+  void stageEqualities(const ContactSchedule& schedule, int i, const StageData& d,
+                       Eigen::Ref<VectorX> c) const;
+  void condenseCost(const KnotGradient& gz, StageLinearization& lin) const;
+  void equalityJacobian(const ContactSchedule& schedule, int i, const KnotPoint& x, StageWorkspace& w,
+                        const StageData& d, StageLinearization& lin) const;
 
   const Model& model_;
   CostSum cost_;
@@ -204,6 +250,10 @@ class TerminalStage {
   /// d.g.q, d.g.v = the weighted gradient.
   void gradient(double t, double horizon, const VectorX& q, const VectorX& v, StageWorkspace& w,
                 StageData& d) const;
+  /// The weighted gradient into d.g and the weighted Gauss-Newton Hessian over [dq, v] into
+  /// H (2 nv x 2 nv, overwritten); Hz: scratch, 3 nv x 3 nv. Returns the weighted value.
+  double linearize(double t, double horizon, const VectorX& q, const VectorX& v, StageWorkspace& w,
+                   StageData& d, MatrixX& Hz, Eigen::Ref<MatrixX> H) const;
 
  private:
   void prepare(double t, const VectorX& q, const VectorX& v, StageWorkspace& w, StageData& d) const;

@@ -20,9 +20,9 @@ class RiccatiRecursion {
   /// For problems of N stages with nx states, nw stage variables and m stage constraints.
   RiccatiRecursion(int N, int nx, int nw, int m);
 
-  /// The backward sweep. Returns false when a stage's Hessian Qww + B^T P B, or its Schur
-  /// complement on the constraints, is not positive definite (the step is then not defined;
-  /// the caller regularises or gives up). Throws idmpc::Error for an LqProblem of other sizes.
+  /// The backward sweep. Returns false when a stage's Hessian Qww + B^T P B is not positive
+  /// definite on the null space of its constraints Dw, or Dw has not full row rank (the step
+  /// is then not defined; the caller regularises or gives up). Throws idmpc::Error for an LqProblem of other sizes.
   bool backward(const LqProblem& lq);
   /// The forward sweep after a successful backward(): the increments and the multipliers.
   void forward(const LqProblem& lq, LqSolution& sol) const;
@@ -42,6 +42,7 @@ class RiccatiRecursion {
     MatrixX K, Kmu;  // dw = K dx + k, mu = Kmu dx + kmu
     VectorX k, kmu;
   };
+  bool augment(const LqStage& s);
   bool stage(const LqStage& s, const MatrixX& P_next, const VectorX& p_next, Gains& gains,
              MatrixX& P, VectorX& p);
 

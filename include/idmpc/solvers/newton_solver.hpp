@@ -1,0 +1,77 @@
+#pragma once
+
+// A Newton-type solver for the multiple-shooting problem (docs/newton.md): per iteration the
+// problem's linearisation (Gauss-Newton Hessian of the costs; the constraints' second
+// derivatives left out), its LQ subproblem solved by the Riccati recursion in O(N), and a
+// backtracking line search on the l1 merit function phi(z) = J(z) + rho ||c(z)||_1, with
+// rho kept above the largest multiplier so that the Newton direction descends.
+
+#include <vector>
+
+#include "idmpc/ocp/multiple_shooting.hpp"
+#include "idmpc/solvers/cgmres_solver.hpp"
+#include "idmpc/solvers/riccati.hpp"
+
+namespace idmpc {
+
+struct NewtonSettings {
+  int max_iterations = 100;     // of solve()
+  double kkt_tolerance = 1e-9;  // solve() stops when the KKT residual is below it
+  double armijo = 1e-4;         // sufficient decrease of the merit function
+  double backtracking = 0.5;    // step reduction per trial
+  double min_step = 1e-6;       // below it the line search gives up (NotConverged)
+  double penalty_margin = 1.5;  // rho = margin * max |multiplier| (never decreasing)
+  double regularization = 0.0;  // added to the diagonal of every stage Hessian (Qww)
+  /// The stage Hessians (see HessianMode). With LagrangianDifferences an iteration whose
+  /// Riccati recursion fails (a Hessian not positive definite, far from the solution) is
+  /// redone with GaussNewton.
+  HessianMode hessian = HessianMode::GaussNewton;
+};
+
+class NewtonSolver {
+ public:
+  /// Throws idmpc::Error on invalid settings. The problem must outlive the solver.
+  NewtonSolver(MultipleShootingProblem& problem, NewtonSettings settings);
+
+  const NewtonSettings& settings() const { return settings_; }
+
+  /// Newton iterations with the line search from z (updated in place) for the initial state
+  /// x at time t and the horizon length `horizon`, until the KKT residual is below
+  /// kkt_tolerance (Ok), max_iterations (NotConverged), a failed line search or Riccati
+  /// factorisation (NotConverged), or a non-finite value (NonFinite). On failure z is the
+  /// last iterate that was accepted.
+  SolverStatus solve(double t, const VectorX& x, double horizon, ShootingIterate& z);
+
+  /// The KKT residual (infinity norm of the Lagrangian's gradient and the equalities, with the
+  /// multipliers of the last LQ solution) of each iteration of the last solve(), at its start.
+  const std::vector<double>& kktHistory() const { return kkt_history_; }
+  double kktResidual() const { return kkt_history_.empty() ? 0.0 : kkt_history_.back(); }
+  int iterations() const { return iterations_; }
+  /// The iterations of the last solve() that fell back to Gauss-Newton Hessians (see
+  /// NewtonSettings::hessian).
+  int gaussNewtonFallbacks() const { return fallbacks_; }
+  /// The step length of each iteration of the last solve().
+  const std::vector<double>& stepHistory() const { return step_history_; }
+  /// The multipliers of the last LQ solution (lambda: state equations and x_0, mu: stages).
+  const LqSolution& multipliers() const { return multipliers_; }
+
+  /// The KKT residual of a linearisation with given multipliers (see kktHistory).
+  static double kktResidual(const LqProblem& lq, const LqSolution& multipliers);
+
+ private:
+  double lineSearch(double t, const VectorX& x, double horizon, double cost, ShootingIterate& z);
+  void updateMultipliers(double alpha);
+  bool step(double t, const VectorX& x, double horizon, const ShootingIterate& z);
+
+  MultipleShootingProblem& problem_;
+  NewtonSettings settings_;
+  LqProblem lq_, gauss_newton_;
+  LqSolution step_, multipliers_;
+  RiccatiRecursion riccati_;
+  ShootingIterate trial_;
+  double rho_ = 0.0;
+  int iterations_ = 0, fallbacks_ = 0;
+  std::vector<double> kkt_history_, step_history_;
+};
+
+}  // namespace idmpc

@@ -1,0 +1,378 @@
+// The multiple-shooting problem of docs/newton.md: its linearisation into an LqProblem, its
+// objective and equalities at a trial point, and the retraction of a step.
+
+#include "idmpc/ocp/multiple_shooting.hpp"
+
+#include <cmath>
+
+#include "idmpc/error.hpp"
+#include "idmpc/rbd/configuration.hpp"
+
+namespace idmpc {
+
+MultipleShootingProblem::MultipleShootingProblem(const InverseDynamicsOcp& ocp)
+    : ocp_(ocp),
+      model_(ocp.model()),
+      stage_(ocp.stage()),
+      N_(ocp.N()),
+      nv_(ocp.model().nv),
+      nf_(ocp.contactSchedule().dim()),
+      m_(ocp.stage().linearizationEqualities()),
+      terminal_data_(ocp.terminal().createData()),
+      terminal_ws_(ocp.terminal().createWorkspace()),
+      eval_data_(ocp.stage().createData()),
+      eval_ws_(ocp.stage().createWorkspace()) {
+  data_.reserve(static_cast<size_t>(N_));
+  ws_.reserve(static_cast<size_t>(N_));
+  lin_.reserve(static_cast<size_t>(N_));
+  for (int i = 0; i < N_; ++i) {
+    data_.push_back(stage_.createData());
+    ws_.push_back(stage_.createLinearizationWorkspace());
+    lin_.push_back(stage_.createLinearization());
+  }
+  terminal_Hz_ = MatrixX::Zero(3 * nv_, 3 * nv_);
+  Dq1_ = MatrixX::Zero(nv_, nv_);
+  Jq_ = Dq1_;
+  Jv_ = Dq1_;
+  Jr_ = Dq1_;
+  Fq_ = Dq1_;
+  Fv_ = Dq1_;
+  phi_ = VectorX::Zero(model_.nq);
+  step_ = VectorX::Zero(nv_);
+  cq_ = step_;
+  dq_ = step_;
+  c_ = VectorX::Zero(m_);
+  Ui_ = VectorX::Zero(stage_.layout().size);
+  Uk_ = Ui_;
+  gp_ = VectorX::Zero(3 * nv_ + nf_);
+  gm_ = gp_;
+  qk_ = phi_;
+  vk_ = step_;
+  Hd_ = MatrixX::Zero(3 * nv_ + nf_, 3 * nv_ + nf_);
+}
+
+ShootingIterate MultipleShootingProblem::createIterate() const {
+  ShootingIterate z;
+  z.q.assign(static_cast<size_t>(N_ + 1), neutralConfiguration(model_));
+  z.v.assign(static_cast<size_t>(N_ + 1), VectorX::Zero(nv_));
+  z.a.assign(static_cast<size_t>(N_), VectorX::Zero(nv_));
+  z.f.assign(static_cast<size_t>(N_), VectorX::Zero(nf_));
+  return z;
+}
+
+LqProblem MultipleShootingProblem::createLqProblem() const { return LqProblem(N_, nx(), nw(), m_); }
+
+void MultipleShootingProblem::checkIterate(const ShootingIterate& z) const {
+  const size_t n = static_cast<size_t>(N_);
+  if (z.q.size() != n + 1 || z.v.size() != n + 1 || z.a.size() != n || z.f.size() != n) {
+    fail("MultipleShootingProblem: the iterate has ", z.q.size(), " q, ", z.v.size(), " v, ",
+         z.a.size(), " a and ", z.f.size(), " f; the problem has N = ", N_,
+         " (N + 1 states, N stages)");
+  }
+  for (size_t i = 0; i <= n; ++i) {
+    checkVector(z.q[i], model_.nq, "MultipleShootingProblem: q_i");
+    checkVector(z.v[i], nv_, "MultipleShootingProblem: v_i");
+    if (i == n) break;
+    checkVector(z.a[i], nv_, "MultipleShootingProblem: a_i");
+    checkVector(z.f[i], nf_, "MultipleShootingProblem: f_i");
+  }
+}
+
+void MultipleShootingProblem::iterateAtState(const VectorX& x, ShootingIterate& z) const {
+  checkVector(x, model_.nq + nv_, "MultipleShootingProblem::iterateAtState: x");
+  z = createIterate();
+  for (VectorX& q : z.q) q = x.head(model_.nq);
+  for (VectorX& v : z.v) v = x.tail(nv_);
+}
+
+void MultipleShootingProblem::iterateFromU(const VectorX& x, double horizon, const VectorX& U,
+                                           ShootingIterate& z) const {
+  checkVector(x, model_.nq + nv_, "MultipleShootingProblem::iterateFromU: x");
+  const ConstIdBlocks B = ocp_.blocks(U);
+  const double dtau = horizon / N_;
+  z = createIterate();
+  z.q[0] = x.head(model_.nq);
+  z.v[0] = x.tail(nv_);
+  for (int i = 0; i < N_; ++i) {
+    z.a[i] = B.a(i);
+    z.f[i] = B.f(i);
+    z.q[i + 1] = integrate(model_, z.q[i], VectorX(dtau * z.v[i]));
+    z.v[i + 1] = z.v[i] + dtau * z.a[i];
+  }
+}
+
+void MultipleShootingProblem::loadStage(int i, double ti, const ShootingIterate& z) {
+  StageData& d = data_[static_cast<size_t>(i)];
+  d.t = ti;
+  d.a = z.a[static_cast<size_t>(i)];
+  d.f = z.f[static_cast<size_t>(i)];
+}
+
+// q_{i+1} = q_i (+) dtau v_i in the explicit form of docs/newton.md ("State equation"): the
+// increment dq_{i+1} (q_{i+1} (+) dq_{i+1} the new knot) equals
+//   F(dq_i, dv_i) = phi(q_i (+) dq_i, v_i + dv_i) (-) q_{i+1},   phi(q, v) = q (+) dtau v,
+// linearised: dq_{i+1} = c_q + Dq1 (Jq dq_i + dtau Jv dv_i), c_q = F(0), Dq1 the Jacobian of
+// the difference in its second argument; v_{i+1} = v_i + dtau a_i is linear. All of F's
+// curvature is then within stage i (see stateEquationHessian).
+void MultipleShootingProblem::stateEquationJacobians(const VectorX& q, const VectorX& v,
+                                                     const VectorX& q_next, double dtau) {
+  step_ = dtau * v;
+  integrate(model_, q, step_, phi_);
+  difference(model_, q_next, phi_, cq_);
+  dDifferenceDq1(model_, q_next, phi_, Dq1_);
+  dIntegrateDq(model_, q, step_, Jq_);
+  dIntegrateDv(model_, q, step_, Jv_);
+  Fq_.noalias() = Dq1_ * Jq_;
+  Fv_.noalias() = dtau * Dq1_ * Jv_;
+}
+
+void MultipleShootingProblem::linearizeStateEquation(int i, double dtau, const ShootingIterate& z,
+                                                     LqStage& s) {
+  const size_t k = static_cast<size_t>(i);
+  const int nv = nv_;
+  stateEquationJacobians(z.q[k], z.v[k], z.q[k + 1], dtau);
+  s.A.setZero();
+  s.A.topLeftCorner(nv, nv) = Fq_;
+  s.A.topRightCorner(nv, nv) = Fv_;
+  s.A.bottomRightCorner(nv, nv).setIdentity();
+  s.B.setZero();
+  s.B.block(nv, 0, nv, nv).diagonal().setConstant(dtau);
+  s.b.head(nv) = cq_;
+  s.b.tail(nv) = z.v[k] + dtau * z.a[k] - z.v[k + 1];
+}
+
+// The Hessian of lambda_q^T F(dq_i, dv_i) (lambda_q: the configuration rows of the state
+// equation's multiplier) added to stage i's Qxx, by central differences of its gradient
+// [Fq^T lambda_q; Fv^T lambda_q] along q_i (+) xi (Jq composed with the retraction's Jexp) and
+// v_i + xi. Zero for vector-space joints, whose F is linear.
+void MultipleShootingProblem::stateEquationHessian(int i, double dtau, const ShootingIterate& z,
+                                                   const VectorX& lambda_q, LqStage& s) {
+  if (model_.nq == model_.nv) return;  // vector-space joints only: F is linear
+  const size_t k0 = static_cast<size_t>(i);
+  const int nv = nv_;
+  const double eps = 1e-5;
+  for (int k = 0; k < 2 * nv; ++k) {
+    for (int sign = 1; sign >= -1; sign -= 2) {
+      dq_.setZero();
+      vk_ = z.v[k0];
+      if (k < nv) dq_[k] = sign * eps; else vk_[k - nv] += sign * eps;
+      integrate(model_, z.q[k0], dq_, qk_);
+      stateEquationJacobians(qk_, vk_, z.q[k0 + 1], dtau);
+      dIntegrateDv(model_, z.q[k0], dq_, Jr_);
+      VectorX& g = sign > 0 ? gp_ : gm_;
+      g.head(nv).noalias() = Jr_.transpose() * (Fq_.transpose() * lambda_q);
+      g.segment(nv, nv).noalias() = Fv_.transpose() * lambda_q;
+    }
+    Hd_.col(k).head(2 * nv) = (gp_.head(2 * nv) - gm_.head(2 * nv)) / (2 * eps);
+  }
+  const auto H = Hd_.topLeftCorner(2 * nv, 2 * nv);
+  s.Qxx += 0.5 * (H + H.transpose());
+}
+
+double MultipleShootingProblem::stateEquationViolation(int i, double dtau, const ShootingIterate& z) {
+  const size_t k = static_cast<size_t>(i);
+  step_ = dtau * z.v[k];
+  integrate(model_, z.q[k], step_, phi_);
+  difference(model_, z.q[k + 1], phi_, cq_);
+  return cq_.lpNorm<1>() + (z.v[k] + dtau * z.a[k] - z.v[k + 1]).lpNorm<1>();
+}
+
+double MultipleShootingProblem::linearize(double t, const VectorX& x, double horizon,
+                                          const ShootingIterate& z, LqProblem& lq) {
+  checkVector(x, model_.nq + nv_, "MultipleShootingProblem::linearize: x");
+  if (!(horizon > 0.0) || !std::isfinite(horizon)) {
+    fail("MultipleShootingProblem::linearize: the horizon must be positive and finite, got ", horizon);
+  }
+  if (lq.N() != N_) fail("MultipleShootingProblem::linearize: the LqProblem has N = ", lq.N(), ", not ", N_);
+  checkIterate(z);
+  const double dtau = horizon / N_;
+  const int nx = 2 * nv_, nw = nv_ + nf_;
+  const ContactSchedule& schedule = ocp_.contactSchedule();
+  double J = 0.0;
+  for (int i = 0; i < N_; ++i) {
+    const size_t k = static_cast<size_t>(i);
+    loadStage(i, t + i * dtau, z);
+    const StageLinearization& l = lin_[k];
+    J += dtau * stage_.linearize(schedule, i, z.q[k], z.v[k], ws_[k], data_[k], lin_[k]);
+    LqStage& s = lq.stages[k];
+    s.Qxx = dtau * l.H.topLeftCorner(nx, nx);
+    s.Qxw = dtau * l.H.topRightCorner(nx, nw);
+    s.Qww = dtau * l.H.bottomRightCorner(nw, nw);
+    s.qx = dtau * l.g.head(nx);
+    s.qw = dtau * l.g.tail(nw);
+    s.Dx = l.Jc.leftCols(nx);
+    s.Dw = l.Jc.rightCols(nw);
+    s.d = l.c;
+    linearizeStateEquation(i, dtau, z, s);
+  }
+  const size_t n = static_cast<size_t>(N_);
+  J += ocp_.terminal().linearize(t + horizon, horizon, z.q[n], z.v[n], terminal_ws_, terminal_data_,
+                                 terminal_Hz_, lq.QN);
+  lq.qN << terminal_data_.g.q, terminal_data_.g.v;
+  difference(model_, z.q[0], x.head(model_.nq), dq_);
+  lq.dx0 << dq_, x.tail(nv_) - z.v[0];
+  return J;
+}
+
+double MultipleShootingProblem::linearize(double t, const VectorX& x, double horizon,
+                                          const ShootingIterate& z, LqProblem& lq, HessianMode mode,
+                                          const LqSolution& multipliers) {
+  const double J = linearize(t, x, horizon, z, lq);
+  if (mode == HessianMode::GaussNewton) return J;
+  if (multipliers.mu.size() != static_cast<size_t>(N_)) {
+    fail("MultipleShootingProblem::linearize: the multipliers have ", multipliers.mu.size(),
+         " stages, the problem ", N_);
+  }
+  const double dtau = horizon / N_;
+  for (int i = 0; i < N_; ++i) {
+    const size_t k = static_cast<size_t>(i);
+    const VectorX& mu = multipliers.mu[k];
+    checkVector(mu, m_, "MultipleShootingProblem::linearize: mu_i");
+    checkVector(multipliers.lambda[k + 1], 2 * nv_, "MultipleShootingProblem::linearize: lambda_i");
+    lagrangianHessian(i, t + i * dtau, dtau, z, mu, lq.stages[k]);
+    stateEquationHessian(i, dtau, z, multipliers.lambda[k + 1].head(nv_), lq.stages[k]);
+  }
+  terminalHessian(t + horizon, horizon, z, lq.QN);
+  return J;
+}
+
+// The gradient in y = [dq, dv, da, df] of the stage Lagrangian with U_i = Uk_ (the C/GMRES
+// stage evaluation: L_y + ID_y^T beta + Psi_y^T eta + C_y^T mu, u condensed).
+void MultipleShootingProblem::stageGradient(int i, const VectorX& q, const VectorX& v, VectorX& g) {
+  const ContactSchedule& schedule = ocp_.contactSchedule();
+  stage_.loadVariables(schedule, i, Uk_, eval_data_);
+  stage_.evaluate(schedule, i, q, v, Uk_, eval_ws_, eval_data_);
+  const KnotGradient& kg = eval_data_.g;
+  g << kg.q, kg.v, kg.a, kg.f;
+}
+
+// Stage i's Hessian of dtau L_i + mu^T c_i (docs/newton.md, "Hessians"): the LQ multipliers
+// mu = [passive; contacts; user] are dtau times C/GMRES's [nu; eta; mu] of the same
+// Lagrangian, and column k is the central difference of its gradient along e_k (on the
+// manifold for dq).
+void MultipleShootingProblem::lagrangianHessian(int i, double ti, double dtau, const ShootingIterate& z,
+                                                const VectorX& mu, LqStage& s) {
+  const StageLayout& L = stage_.layout();
+  const size_t k0 = static_cast<size_t>(i);
+  const int nv = nv_, ny = 3 * nv_ + nf_, np = L.nnu, nm = L.nmu;
+  Ui_.setZero();
+  Ui_.segment(L.a, nv) = z.a[k0];
+  Ui_.segment(L.f, nf_) = z.f[k0];
+  Ui_.segment(L.nu, np) = mu.head(np) / dtau;
+  Ui_.segment(L.eta, nf_) = mu.segment(np, nf_) / dtau;
+  Ui_.segment(L.mu, nm) = mu.tail(nm) / dtau;
+  eval_data_.t = ti;
+  const double eps = 1e-5;
+  for (int k = 0; k < ny; ++k) {
+    for (int sign = 1; sign >= -1; sign -= 2) {
+      Uk_ = Ui_;
+      const VectorX* q = &z.q[k0];
+      step_ = z.v[k0];
+      if (k < nv) {
+        dq_.setZero();
+        dq_[k] = sign * eps;
+        integrate(model_, z.q[k0], dq_, qk_);
+        q = &qk_;
+      } else if (k < 2 * nv) {
+        step_[k - nv] += sign * eps;
+      } else if (k < 3 * nv) {
+        Uk_[L.a + k - 2 * nv] += sign * eps;
+      } else {
+        Uk_[L.f + k - 3 * nv] += sign * eps;
+      }
+      VectorX& g = sign > 0 ? gp_ : gm_;
+      stageGradient(i, *q, step_, g);
+      if (k < nv) retractionGradient(z.q[k0], g);
+    }
+    Hd_.col(k) = (dtau / (2 * eps)) * (gp_ - gm_);
+  }
+  const int nx = 2 * nv, nw = nv + nf_;
+  s.Qxx = 0.5 * (Hd_.topLeftCorner(nx, nx) + Hd_.topLeftCorner(nx, nx).transpose());
+  s.Qxw = 0.5 * (Hd_.topRightCorner(nx, nw) + Hd_.bottomLeftCorner(nw, nx).transpose());
+  s.Qww = 0.5 * (Hd_.bottomRightCorner(nw, nw) + Hd_.bottomRightCorner(nw, nw).transpose());
+}
+
+// The gradient of f(q (+) xi) in xi at xi = dq_ from the tangent gradient of f at q (+) dq_
+// (the first nv entries of g): Jexp^T g, d (q (+) xi) / d xi being Jexp in the tangent
+// coordinates of q (+) xi. Differences of it give the Hessian of f along the retraction
+// q (+) xi that the Newton step uses (docs/newton.md, "Hessians"); differences of the tangent
+// gradient alone would add a first-order term in the gradient on a Lie group.
+void MultipleShootingProblem::retractionGradient(const VectorX& q, VectorX& g) {
+  dIntegrateDv(model_, q, dq_, Jv_);
+  cq_ = g.head(nv_);
+  g.head(nv_).noalias() = Jv_.transpose() * cq_;
+}
+
+// The terminal cost's Hessian by central differences of its analytical gradient.
+void MultipleShootingProblem::terminalHessian(double tN, double horizon, const ShootingIterate& z,
+                                              MatrixX& QN) {
+  const size_t n = static_cast<size_t>(N_);
+  const int nv = nv_;
+  const double eps = 1e-5;
+  for (int k = 0; k < 2 * nv; ++k) {
+    for (int sign = 1; sign >= -1; sign -= 2) {
+      qk_ = z.q[n];
+      step_ = z.v[n];
+      if (k < nv) {
+        dq_.setZero();
+        dq_[k] = sign * eps;
+        integrate(model_, z.q[n], dq_, qk_);
+      } else {
+        step_[k - nv] += sign * eps;
+      }
+      ocp_.terminal().gradient(tN, horizon, qk_, step_, terminal_ws_, terminal_data_);
+      VectorX& g = sign > 0 ? gp_ : gm_;
+      g.head(nv) = terminal_data_.g.q;
+      g.segment(nv, nv) = terminal_data_.g.v;
+      if (k < nv) retractionGradient(z.q[n], g);
+    }
+    Hd_.col(k).head(2 * nv) = (gp_.head(2 * nv) - gm_.head(2 * nv)) / (2 * eps);
+  }
+  QN = 0.5 * (Hd_.topLeftCorner(2 * nv, 2 * nv) + Hd_.topLeftCorner(2 * nv, 2 * nv).transpose());
+  ocp_.terminal().gradient(tN, horizon, z.q[n], z.v[n], terminal_ws_, terminal_data_);
+}
+
+MultipleShootingProblem::Evaluation MultipleShootingProblem::evaluate(double t, const VectorX& x,
+                                                                      double horizon,
+                                                                      const ShootingIterate& z) {
+  checkVector(x, model_.nq + nv_, "MultipleShootingProblem::evaluate: x");
+  checkIterate(z);
+  const double dtau = horizon / N_;
+  const ContactSchedule& schedule = ocp_.contactSchedule();
+  Evaluation e;
+  for (int i = 0; i < N_; ++i) {
+    const size_t k = static_cast<size_t>(i);
+    loadStage(i, t + i * dtau, z);
+    e.cost += dtau * stage_.valueAndEqualities(schedule, i, z.q[k], z.v[k], ws_[k], data_[k], c_);
+    e.violation += c_.lpNorm<1>() + stateEquationViolation(i, dtau, z);
+  }
+  const size_t n = static_cast<size_t>(N_);
+  e.cost += ocp_.terminal().value(t + horizon, horizon, z.q[n], z.v[n], terminal_ws_, terminal_data_);
+  difference(model_, z.q[0], x.head(model_.nq), dq_);
+  e.violation += dq_.lpNorm<1>() + (x.tail(nv_) - z.v[0]).lpNorm<1>();
+  return e;
+}
+
+void MultipleShootingProblem::retract(const ShootingIterate& z, const LqSolution& step, double alpha,
+                                      ShootingIterate& out) const {
+  if (&out != &z) out = z;
+  for (size_t i = 0; i <= static_cast<size_t>(N_); ++i) {
+    const VectorX& dx = step.dx[i];
+    const VectorX q = integrate(model_, z.q[i], VectorX(alpha * dx.head(nv_)));
+    out.q[i] = q;
+    out.v[i] = z.v[i] + alpha * dx.tail(nv_);
+    if (i == static_cast<size_t>(N_)) break;
+    out.a[i] = z.a[i] + alpha * step.dw[i].head(nv_);
+    out.f[i] = z.f[i] + alpha * step.dw[i].tail(nf_);
+  }
+}
+
+const VectorX& MultipleShootingProblem::torque(const ShootingIterate& z) {
+  checkIterate(z);
+  loadStage(0, 0.0, z);
+  StageData& d = data_[0];
+  stage_.torque(z.q[0], z.v[0], ws_[0], d, d.tau);
+  return d.tau;
+}
+
+}  // namespace idmpc

@@ -1,0 +1,170 @@
+// Stage i of the multiple-shooting problem linearised for a Newton step (docs/newton.md,
+// "Linearisation"): u_i = ID(q_i, v_i, a_i, f_i) - d condensed out of the cost through the
+// RNEA derivatives, and the stage's equalities (passive rows (21), Baumgarte's rows (20) or
+// a pinned inactive force, user constraints (22)) with their Jacobians in y = [dq, dv, da, df].
+
+#include "idmpc/error.hpp"
+#include "idmpc/ocp/stage.hpp"
+#include "idmpc/rbd/rnea.hpp"
+#include "idmpc/rbd/rnea_derivatives.hpp"
+
+namespace idmpc {
+
+StageLinearization InverseDynamicsStage::createLinearization() const {
+  const int nv = model_.nv, ny = linearizationVariables(), nz = 4 * nv + nc_;
+  const int mc = linearizationEqualities();
+  StageLinearization lin;
+  lin.H = MatrixX::Zero(ny, ny);
+  lin.g = VectorX::Zero(ny);
+  lin.Jid = MatrixX::Zero(nv, ny);
+  lin.c = VectorX::Zero(mc);
+  lin.Jc = MatrixX::Zero(mc, ny);
+  lin.Hz = MatrixX::Zero(nz, nz);
+  lin.Jz = MatrixX::Zero(m_, nz);
+  lin.Hun = MatrixX::Zero(nv, ny);
+  lin.HuJ = MatrixX::Zero(nv, ny);
+  lin.row = KnotGradient(nv, nv, nc_);
+  lin.unit = VectorX::Zero(m_);
+  return lin;
+}
+
+// c = [passive rows (21); per contact Psi (20) if active, else f_c; C (22)], after the
+// stage's pass (d.u, d.Psi, d.C).
+void InverseDynamicsStage::stageEqualities(const ContactSchedule& schedule, int i, const StageData& d,
+                                           Eigen::Ref<VectorX> c) const {
+  const int np = layout_.nnu;
+  for (int p = 0; p < np; ++p) c[p] = d.u[model_.passive_dofs[p]];
+  c.segment(np, nc_) = d.Psi;
+  for (int k = 0; k < schedule.numContacts(); ++k) {
+    if (schedule.active(i, k)) continue;
+    const int o = schedule.offset(k), n = contactDim(contacts_[k].type);
+    c.segment(np + o, n) = d.f.segment(o, n);
+  }
+  c.tail(m_) = d.C;
+}
+
+// H, g over y from Hz, g over z = [dq, v, a, u, f] with du = Jid dy:
+//   H = Hz_nn + Jid^T (Hz_uu Jid + Hz_un) + Hz_un^T Jid,   g = g_n + Jid^T g_u,
+// where n are the columns of z other than u, in the order of y.
+void InverseDynamicsStage::condenseCost(const KnotGradient& gz, StageLinearization& lin) const {
+  const int nv = model_.nv, n3 = 3 * nv, nf = nc_, u = n3, f = n3 + nv;
+  const MatrixX& Hz = lin.Hz;
+  lin.H.topLeftCorner(n3, n3) = Hz.topLeftCorner(n3, n3);
+  lin.Hun.leftCols(n3) = Hz.block(u, 0, nv, n3);
+  if (nf > 0) {
+    lin.H.topRightCorner(n3, nf) = Hz.block(0, f, n3, nf);
+    lin.H.bottomLeftCorner(nf, n3) = Hz.block(f, 0, nf, n3);
+    lin.H.bottomRightCorner(nf, nf) = Hz.block(f, f, nf, nf);
+    lin.Hun.rightCols(nf) = Hz.block(u, f, nv, nf);
+  }
+  lin.HuJ = lin.Hun;
+  lin.HuJ.noalias() += Hz.block(u, u, nv, nv) * lin.Jid;
+  lin.H.noalias() += lin.Jid.transpose() * lin.HuJ;
+  lin.H.noalias() += lin.Hun.transpose() * lin.Jid;
+  lin.g.segment(0, nv) = gz.q;
+  lin.g.segment(nv, nv) = gz.v;
+  lin.g.segment(2 * nv, nv) = gz.a;
+  lin.g.tail(nf) = gz.f;
+  lin.g.noalias() += lin.Jid.transpose() * gz.u;
+}
+
+// The Jacobian of stageEqualities in y.
+void InverseDynamicsStage::equalityJacobian(const ContactSchedule& schedule, int i, const KnotPoint& x,
+                                            StageWorkspace& w, const StageData& d,
+                                            StageLinearization& lin) const {
+  const int nv = model_.nv, np = layout_.nnu, n3 = 3 * nv;
+  MatrixX& J = lin.Jc;
+  J.setZero();
+  for (int p = 0; p < np; ++p) J.row(p) = lin.Jid.row(model_.passive_dofs[p]);
+  for (int c = 0; c < schedule.numContacts(); ++c) {
+    const int k = schedule.offset(c), n = contactDim(contacts_[c].type), r = np + k;
+    if (!schedule.active(i, c)) {
+      J.block(r, n3 + k, n, n).setIdentity();
+      continue;
+    }
+    contactJacobians(c, k, x.data, d, w);
+    if (contacts_[c].type == ContactType::Point) {
+      J.block(r, 0, 3, nv) = w.d3c;
+      J.block(r, nv, 3, nv) = w.d3d;
+      J.block(r, 2 * nv, 3, nv) = w.d3a;
+    } else {
+      J.block(r, 0, 6, nv) = w.d6c;
+      J.block(r, nv, 6, nv) = w.d6d;
+      J.block(r, 2 * nv, 6, nv) = w.d6b;
+    }
+  }
+  if (m_ == 0) return;
+  // The user constraints' rows by their vector-Jacobian products with unit vectors, over z,
+  // then u condensed as for the cost.
+  int row = 0;
+  for (const auto& con : constraints_) {
+    for (int r = 0; r < con->dim(); ++r, ++row) {
+      lin.unit.setZero();
+      lin.unit[r] = 1.0;
+      lin.row.setZero();
+      con->addVjp(x, lin.unit.head(con->dim()), lin.row);
+      lin.Jz.block(row, 0, 1, nv) = lin.row.q.transpose();
+      lin.Jz.block(row, nv, 1, nv) = lin.row.v.transpose();
+      lin.Jz.block(row, 2 * nv, 1, nv) = lin.row.a.transpose();
+      lin.Jz.block(row, n3, 1, nv) = lin.row.u.transpose();
+      lin.Jz.block(row, n3 + nv, 1, nc_) = lin.row.f.transpose();
+    }
+  }
+  auto Ju = J.bottomRows(m_);
+  Ju.leftCols(n3) = lin.Jz.leftCols(n3);
+  Ju.rightCols(nc_) = lin.Jz.rightCols(nc_);
+  Ju.noalias() += lin.Jz.middleCols(n3, nv) * lin.Jid;
+}
+
+double InverseDynamicsStage::linearize(const ContactSchedule& schedule, int i, const VectorX& q,
+                                       const VectorX& v, StageWorkspace& w, StageData& d,
+                                       StageLinearization& lin) const {
+  if (w.world) fail("InverseDynamicsStage::linearize: the workspace has a separate world pass; use createLinearizationWorkspace()");
+  const int nv = model_.nv;
+  Data& data = w.dynamics;
+  if (nc_ > 0) {
+    computeRneaDerivatives(model_, data, q, v, d.a, contacts_, d.f, w.dtau_df);
+    lin.Jid.rightCols(nc_) = w.dtau_df;
+  } else {
+    computeRneaDerivatives(model_, data, q, v, d.a);
+  }
+  d.u = data.tau;
+  if (has_disturbance_) d.u -= disturbance_;
+  lin.Jid.leftCols(nv) = data.dtau_dq;
+  lin.Jid.middleCols(nv, nv) = data.dtau_dv;
+  lin.Jid.middleCols(2 * nv, nv) = data.M;
+  const KnotPoint x{d.t, q, v, d.a, d.u, d.f, data};
+  d.g.setZero();
+  cost_.addGradient(x, d.cost, d.g);
+  const double L = cost_.value(x, d.cost);
+  lin.Hz.setZero();
+  cost_.addGaussNewtonHessian(x, d.cost, lin.Hz);
+  condenseCost(d.g, lin);
+  if (nc_ > 0) contactTerms(schedule, i, VectorX(), w, d, false);
+  userConstraints(x, VectorX(), d, false);
+  stageEqualities(schedule, i, d, lin.c);
+  equalityJacobian(schedule, i, x, w, d, lin);
+  return L;
+}
+
+double InverseDynamicsStage::valueAndEqualities(const ContactSchedule& schedule, int i, const VectorX& q,
+                                                const VectorX& v, StageWorkspace& w, StageData& d,
+                                                Eigen::Ref<VectorX> c) const {
+  if (w.world) fail("InverseDynamicsStage::valueAndEqualities: the workspace has a separate world pass; use createLinearizationWorkspace()");
+  Data& data = w.dynamics;
+  d.u = rnea(model_, data, q, v, d.a, contacts_, d.f);  // with or without forces: fills oMi
+  if (has_disturbance_) d.u -= disturbance_;
+  if (world_motions_) worldMotionsFromLocal(model_, data);
+  const KnotPoint x{d.t, q, v, d.a, d.u, d.f, data};
+  const double L = cost_.value(x, d.cost);
+  if (nc_ > 0) contactTerms(schedule, i, VectorX(), w, d, false);
+  userConstraints(x, VectorX(), d, false);
+  stageEqualities(schedule, i, d, c);
+  return L;
+}
+
+StageWorkspace InverseDynamicsStage::createLinearizationWorkspace() const {
+  return StageWorkspace(model_, nc_, false);
+}
+
+}  // namespace idmpc
