@@ -110,7 +110,7 @@ idmpc_layer(ocp
           src/ocp/forward_dynamics_ocp.cpp src/ocp/stage_linearization.cpp src/ocp/multiple_shooting.cpp
   PUBLIC idmpc_rbd Threads::Threads)
 # solvers/: C/GMRES.
-idmpc_layer(solvers SOURCES src/solvers/cgmres_solver.cpp src/solvers/riccati.cpp src/solvers/newton_solver.cpp PUBLIC idmpc_ocp)
+idmpc_layer(solvers SOURCES src/solvers/cgmres_solver.cpp src/solvers/riccati.cpp src/solvers/newton_solver.cpp src/solvers/newton_mpc.cpp PUBLIC idmpc_ocp)
 # mpc/: the controller.
 idmpc_layer(mpc SOURCES src/mpc/nmpc_controller.cpp PUBLIC idmpc_solvers)
 # sim/: the plants (a leaf beside the optimal-control layers: it sees only rbd).
@@ -162,7 +162,7 @@ find_package(nlohmann_json 3 REQUIRED)
 idmpc_layer(experiments
   SOURCES src/experiments/statistics.cpp src/experiments/closed_loop.cpp src/experiments/settings_checks.cpp src/experiments/chain_problem.cpp
           src/experiments/swingup_experiment.cpp src/experiments/sweep_experiment.cpp
-          src/experiments/twist_experiment.cpp
+          src/experiments/twist_experiment.cpp src/experiments/solver_choice.cpp
   PUBLIC idmpc_mpc idmpc_sim
   PRIVATE nlohmann_json::nlohmann_json)
 if(TARGET idmpc_mujoco)

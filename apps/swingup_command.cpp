@@ -20,6 +20,7 @@ using namespace idmpc::experiments;
 namespace {
 struct SwingUpOptions {
   std::string formulation = "id";
+  std::string solver = "cgmres";
   std::string out = "out/swingup";
   bool no_plot = false;
   std::string derivatives = "vjp";
@@ -29,11 +30,12 @@ struct SwingUpOptions {
 }  // namespace
 
 void printSwingUpTable(const std::vector<SwingUpSummary>& rows, std::ostream& os) {
-  os << "\n| formulation | success | upright from [s] | final |q| [rad] | mean update [ms] "
-        "| median | p99 | max | mean ||F|| | updates |\n"
-     << "|---|---|---|---|---|---|---|---|---|---|\n";
+  os << "\n| formulation | solver | success | upright from [s] | final |q| [rad] | mean update [ms] "
+        "| median | p99 | max | mean residual | updates |\n"
+     << "|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const SwingUpSummary& r : rows) {
-    os << "| " << r.formulation << " | " << (r.success ? "yes" : "no") << " | "
+    os << "| " << r.formulation << " | " << (r.formulation == "ipopt" ? "ipopt" : r.solver) << " | "
+       << (r.success ? "yes" : "no") << " | "
        << (r.time_to_upright_s >= 0 ? std::to_string(r.time_to_upright_s) : std::string("-"))
        << " | " << std::setprecision(3) << r.final_q_error << " | " << std::fixed
        << std::setprecision(3) << r.mean_update_ms << " | " << r.median_update_ms << " | "
@@ -47,7 +49,8 @@ SwingUpSummary runSwingUpCommand(SwingUpSettings s, const std::string& out, bool
   validate(s);  // before anything is written
   prepareOutputDirectory(out);
   std::vector<SwingUpRow> log;
-  std::cerr << "swingup: " << formulationName(s.formulation) << ", " << s.duration
+  std::cerr << "swingup: " << formulationName(s.formulation) << " (" << solverKindName(s.solver)
+            << "), " << s.duration
             << " s of simulated time, writing " << out << "\n";
   const SwingUpSummary r = runSwingUp(s, &log, &std::cerr);
   writeSwingUp(out, s, r, log);
@@ -65,6 +68,9 @@ void addSwingUpCommand(CLI::App& app) {
   auto t = std::make_shared<OptionTable>(cmd, "swingup");
   SwingUpSettings& s = o->s;
   t->add("--formulation", "formulation", o->formulation, "id, fd or ipopt");
+  t->add("--solver", "solver", o->solver, "cgmres or newton (the Newton real-time iteration; id only)");
+  t->add("--newton-iterations", "newton_iterations", s.newton_iterations,
+         "Newton iterations per update (--solver newton)");
   t->add("--duration", "duration", s.duration, "simulated time [s]");
   t->add("--out", "out", o->out, "output directory");
   t->add("--N", "N", s.N, "horizon stages");
@@ -87,6 +93,7 @@ void addSwingUpCommand(CLI::App& app) {
     t->applyConfig();
     o->s.derivatives_vjp = parseDerivatives("swingup", o->derivatives);
     o->s.formulation = parseFormulation(o->formulation);
+    o->s.solver = parseSolverKind(o->solver);
     const SwingUpSummary r = runSwingUpCommand(o->s, o->out, !o->no_plot);
     printSwingUpTable({r}, std::cout);
   });

@@ -59,6 +59,7 @@ void addTwistCommand(CLI::App& app) {
   struct Options {
     std::string out = "out/twist";
     std::string derivatives = "vjp";
+    std::string solver = "cgmres";
     std::string noise = "0,0,0";
     int noise_seed = 1;
     bool no_plot = false, no_render = false;
@@ -70,6 +71,9 @@ void addTwistCommand(CLI::App& app) {
   auto t = std::make_shared<OptionTable>(cmd, "twist");
   t->add("--duration", "duration", o->s.duration, "simulated time [s]");
   t->add("--out", "out", o->out, "output directory");
+  t->add("--solver", "solver", o->solver, "cgmres or newton (the Newton real-time iteration)");
+  t->add("--newton-iterations", "newton_iterations", o->s.newton_iterations,
+         "Newton iterations per update (--solver newton)");
   t->add("--N", "N", o->s.N, "horizon stages");
   t->add("--kmax", "kmax", o->s.kmax, "GMRES iterations per update");
   t->add("--Tf", "Tf", o->s.Tf, "final horizon length [s]");
@@ -101,12 +105,13 @@ void addTwistCommand(CLI::App& app) {
   cmd->callback([o, t] {
     t->applyConfig();
     o->s.derivatives_vjp = parseDerivatives("twist", o->derivatives);
+    o->s.solver = parseSolverKind(o->solver);
     parseNoise(o->noise, o->s.measurement);
     if (o->noise_seed < 0) fail("twist: --noise-seed must be >= 0, got ", o->noise_seed);
     o->s.measurement.seed = static_cast<unsigned>(o->noise_seed);
     validate(o->s);  // before anything is written
     prepareOutputDirectory(o->out);
-    std::cerr << "twist: " << o->s.duration << " s of simulated time at "
+    std::cerr << "twist (" << solverKindName(o->s.solver) << "): " << o->s.duration << " s of simulated time at "
               << 1.0 / o->s.sampling_period << " Hz, writing " << o->out << "\n";
     std::vector<TwistRow> log;
     const TwistSummary r = runTwist(o->s, &log, &std::cerr, o->no_render ? "" : o->out);

@@ -62,6 +62,10 @@ void validate(const SwingUpSettings& s) {
   checks::range(e, "ipopt_tol", s.ipopt_tol, 0.0, 1e6, true);
   if (s.q0.size() != 4) fail("swingup: q0 must have 4 entries, got ", s.q0.size());
   for (double q : s.q0) checks::range(e, "an entry of q0", q, -1e3, 1e3, false);
+  checks::count(e, "newton_iterations (per update)", s.newton_iterations, 1, 1000);
+  if (s.solver == SolverKind::Newton && s.formulation != Formulation::InverseDynamics) {
+    fail("swingup: --solver newton runs the inverse-dynamics formulation only (--formulation id)");
+  }
 }
 
 void validate(const SweepSettings& s) {
@@ -99,6 +103,7 @@ void validate(const TwistSettings& s) {
   checks::range(e, "the terminal weight", s.terminal_weight, 0.0, 1e6, false);
   checks::range(e, "the terminal ramp (--terminal-ramp)", s.terminal_ramp, 0.0, 1e3, false);
   checks::count(e, "threads (0: all cores)", s.threads, 0, 256);
+  checks::count(e, "newton_iterations (per update)", s.newton_iterations, 1, 1000);
   const MeasurementSettings& m = s.measurement;
   checks::range(e, "the angle noise (--noise Q,P,V: Q)", m.sigma_angle, 0.0, 1.0, false);
   checks::range(e, "the position noise (--noise Q,P,V: P)", m.sigma_position, 0.0, 1.0, false);

@@ -98,9 +98,20 @@ SwingUpSummary runSwingUp(const SwingUpSettings& s, std::vector<SwingUpRow>* log
   const std::unique_ptr<OcpProblem> ocp = makeChainProblem(
       model, VectorX::Zero(model.nq), {s.N, s.Qq, s.Qv, s.Qa, s.R, fd, s.derivatives_vjp});
 
-  NmpcController controller(
-      *ocp, model.nq, model.nv,
-      chainNmpcSettings(s.sampling_period, s.h, s.kmax, s.Tf, s.alpha, s.zeta));
+  const bool newton = s.solver == SolverKind::Newton;
+  NewtonController newton_parts;
+  std::unique_ptr<NmpcController> cgmres_controller;
+  if (newton) {
+    NewtonMpcSettings ns;
+    ns.sampling_period = s.sampling_period;
+    ns.Tf = s.Tf;
+    ns.iterations = s.newton_iterations;
+    newton_parts = makeNewtonController(static_cast<InverseDynamicsOcp&>(*ocp), model, ns, NmpcSettings{});
+  } else {
+    cgmres_controller = std::make_unique<NmpcController>(
+        *ocp, model.nq, model.nv, chainNmpcSettings(s.sampling_period, s.h, s.kmax, s.Tf, s.alpha, s.zeta));
+  }
+  NmpcController& controller = newton ? *newton_parts.controller : *cgmres_controller;
 
   VectorX q0(4);
   for (int k = 0; k < 4; ++k) q0[k] = s.q0[k];
@@ -119,7 +130,13 @@ SwingUpSummary runSwingUp(const SwingUpSettings& s, std::vector<SwingUpRow>* log
   if (s.formulation == Formulation::Ipopt) fail("swingup: idmpc was built without Ipopt");
 #endif
   SolverStatus init = SolverStatus::Ok;
-  if (s.formulation != Formulation::Ipopt) init = controller.initialize(0.0, q0, v0, U0);
+  if (newton) {
+    VectorX x0(model.nq + model.nv);
+    x0 << q0, v0;
+    init = newton_parts.solver->initialize(0.0, x0);
+  } else if (s.formulation != Formulation::Ipopt) {
+    init = controller.initialize(0.0, q0, v0, U0);
+  }
 
   const std::unique_ptr<Plant> plant_owner = makeSwingUpPlant(model, s);
   Plant& plant = *plant_owner;
@@ -127,12 +144,13 @@ SwingUpSummary runSwingUp(const SwingUpSettings& s, std::vector<SwingUpRow>* log
   const int steps = static_cast<int>(std::round(s.duration / s.sampling_period));
   SwingUpSummary summary;
   summary.formulation = formulationName(s.formulation);
+  summary.solver = solverKindName(s.solver);
   summary.status = "ok";
   if (s.formulation != Formulation::Ipopt) {
     summary.initialization = solverStatusName(init);
     if (init != SolverStatus::Ok) {
       summary.status = std::string("initialization: ") + solverStatusName(init);
-      if (progress) *progress << "swingup: Newton-GMRES initialisation " << solverStatusName(init) << "\n";
+      if (progress) *progress << "swingup: initialisation " << solverStatusName(init) << "\n";
     }
   }
   VectorX ipopt_tau = VectorX::Zero(model.nv);
@@ -185,6 +203,7 @@ void writeSwingUp(const std::string& dir, const SwingUpSettings& s, const SwingU
   }
   nlohmann::json j;
   j["formulation"] = r.formulation;
+  j["solver"] = r.solver;
   j["success"] = r.success;
   j["time_to_upright_s"] = r.time_to_upright_s >= 0.0 ? nlohmann::json(r.time_to_upright_s)
                                                       : nlohmann::json(nullptr);
@@ -193,7 +212,8 @@ void writeSwingUp(const std::string& dir, const SwingUpSettings& s, const SwingU
   j["settings"] = {{"N", s.N},         {"kmax", s.kmax},       {"Tf", s.Tf},
                    {"alpha", s.alpha}, {"sampling_period", s.sampling_period},
                    {"h", s.h},         {"duration", s.duration}, {"plant", s.plant},
-                   {"derivatives", s.derivatives_vjp ? "vjp" : "matrix"}};
+                   {"derivatives", s.derivatives_vjp ? "vjp" : "matrix"},
+                   {"solver", r.solver},       {"newton_iterations", s.newton_iterations}};
   std::ofstream out(dir + "/summary.json");
   if (!out) fail("swingup: cannot write ", dir, "/summary.json");
   out << j.dump(2) << "\n";

@@ -199,9 +199,9 @@ void renderSnapshots(const TwistSettings& s, double t, MujocoSim& sim, const std
 class TwistRecorder {
  public:
   TwistRecorder(const Model& model, const TwistSettings& s, InverseDynamicsOcp& ocp,
-                const NmpcController& controller, const std::vector<Vec3>& feet,
+                NmpcController& controller, NewtonMpc* newton, const std::vector<Vec3>& feet,
                 TwistSummary& summary, std::vector<TwistRow>* log, std::ostream* progress)
-      : model_(model), s_(s), ocp_(ocp), controller_(controller), feet_(feet),
+      : model_(model), s_(s), ocp_(ocp), controller_(controller), newton_(newton), feet_(feet),
         summary_(summary), log_(log), progress_(progress), data_(model),
         x_(model.nq + model.nv) {}
 
@@ -209,7 +209,9 @@ class TwistRecorder {
     const double t = p.t;
     const VectorX& q = p.q;
     x_ << p.q, p.v;
-    ocp_.residual(t, x_, controller_.solver().horizon(t), controller_.solver().solution(), F_);
+    // F of the C/GMRES problem at the solution (for Newton, its U: the same optimum).
+    const double horizon = controller_.mpcSolver().horizon(t);
+    ocp_.residual(t, x_, horizon, newton_ ? newton_->solutionU() : controller_.solver().solution(), F_);
     const ResidualNorms norms = ocp_.residualNorms(F_);
     double psi = 0.0;
     for (int i = 0; i < s_.N; ++i) psi += ocp_.contactError(i).squaredNorm();
@@ -238,10 +240,10 @@ class TwistRecorder {
       summary_.yaw_amplitude_rad = std::max(summary_.yaw_amplitude_rad, std::abs(yaw));
     }
     if (log_) {
-      const double T = controller_.solver().horizon(t);
+      const double T = horizon;
       log_->push_back({t, q.head<3>(), q.segment<4>(3), yaw, yaw_ref, norms.total,
                        norms.baumgarte, norms.without_baumgarte, psi, p.control.update_ms,
-                       controller_.solver().lastGmresRelativeResidual(), yawOf(ocp_.q(s_.N)),
+                       newton_ ? 0.0 : controller_.solver().lastGmresRelativeResidual(), yawOf(ocp_.q(s_.N)),
                        yawReference(s_, t + T), slip, p.control.status});
     }
     if (progress_ && (p.k + 1) % 200 == 0) {
@@ -266,7 +268,8 @@ class TwistRecorder {
   const Model& model_;
   const TwistSettings& s_;
   InverseDynamicsOcp& ocp_;
-  const NmpcController& controller_;
+  NmpcController& controller_;
+  NewtonMpc* newton_;  // null for C/GMRES
   const std::vector<Vec3>& feet_;
   TwistSummary& summary_;
   std::vector<TwistRow>* log_;
@@ -309,12 +312,33 @@ TwistSummary runTwist(const TwistSettings& s, std::vector<TwistRow>* log, std::o
   NmpcSettings ns;
   ns.solver = problem.solver;
   if (!s.bound_torque) ns.torque_limit = VectorX::Constant(nv, std::numeric_limits<double>::infinity());
-  NmpcController controller(ocp, model, ns);
+  const bool newton = s.solver == SolverKind::Newton;
+  NewtonController newton_parts;
+  std::unique_ptr<NmpcController> cgmres_controller;
+  if (newton) {
+    NewtonMpcSettings nms;
+    nms.sampling_period = s.sampling_period;
+    nms.Tf = s.Tf;
+    nms.iterations = s.newton_iterations;
+    newton_parts = makeNewtonController(ocp, model, nms, ns);
+  } else {
+    cgmres_controller = std::make_unique<NmpcController>(ocp, model, ns);
+  }
+  NmpcController& controller = newton ? *newton_parts.controller : *cgmres_controller;
   if (s.bound_torque) controller.setSafeTorque(standingTorque(model, q0));
-  const SolverStatus init = controller.initialize(0.0, q0, v0, problem.U0);
+  SolverStatus init;
+  if (newton) {
+    VectorX x0(nq + nv);
+    x0 << q0, v0;
+    ShootingIterate z0 = newton_parts.problem->createIterate();
+    newton_parts.problem->iterateFromU(x0, newton_parts.solver->horizon(0.0), problem.U0, z0);
+    init = newton_parts.solver->initialize(0.0, x0, z0);
+  } else {
+    init = controller.initialize(0.0, q0, v0, problem.U0);
+  }
   if (progress) {
-    *progress << "twist: Newton-GMRES initialisation: " << solverStatusName(init) << ", ||F|| = "
-              << controller.solver().residualNorm() << "\n";
+    *progress << "twist: " << (newton ? "Newton" : "Newton-GMRES") << " initialisation: "
+              << solverStatusName(init) << ", residual " << controller.mpcSolver().residualNorm() << "\n";
   }
 
   TwistSummary summary;
@@ -348,7 +372,8 @@ TwistSummary runTwist(const TwistSettings& s, std::vector<TwistRow>* log, std::o
     if (!snapshot_dir.empty()) renderSnapshots(s, t, sim, snapshot_dir, progress);
     return ControlSample{out.torque, out.update_ms, out.residual_norm, static_cast<int>(out.status)};
   };
-  TwistRecorder observe(model, s, ocp, controller, problem.feet, summary, log, progress);
+  TwistRecorder observe(model, s, ocp, controller, newton ? newton_parts.solver.get() : nullptr,
+                        problem.feet, summary, log, progress);
   const LoopStats loop = runClosedLoop(sim, 0.0, s.sampling_period, steps, control, observe);
   summary.failures = loop.failures;
   if (summary.status == "ok") summary.status = loop.status();
@@ -417,7 +442,8 @@ void writeTwist(const std::string& dir, const TwistSettings& s, const TwistSumma
                    {"terminal_weight", s.terminal_weight}, {"terminal_ramp", s.terminal_ramp},
                    {"k_v", s.k_v},      {"k_q", s.k_q},          {"sim_timestep", s.sim_timestep},
                    {"duration", s.duration}, {"threads", s.threads},
-                   {"derivatives", s.derivatives_vjp ? "vjp" : "matrix"}};
+                   {"derivatives", s.derivatives_vjp ? "vjp" : "matrix"},
+                   {"solver", solverKindName(s.solver)}, {"newton_iterations", s.newton_iterations}};
   std::ofstream out(dir + "/summary.json");
   if (!out) fail("twist: cannot write ", dir, "/summary.json");
   out << j.dump(2) << "\n";

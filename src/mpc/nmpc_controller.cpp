@@ -13,19 +13,31 @@ const char* controlStatusName(ControlStatus s) {
 }
 
 NmpcController::NmpcController(OcpProblem& ocp, int nq, int nv, NmpcSettings settings)
-    : ocp_(ocp),
-      nq_(nq),
+    : nq_(nq),
       nv_(nv),
       settings_(settings),
-      solver_(ocp, settings.solver),
+      own_cgmres_(std::make_unique<CGmresSolver>(ocp, settings.solver)),
+      solver_(own_cgmres_.get()),
       x_(VectorX::Zero(nq + nv)),
-      x_app_(VectorX::Zero(nq + nv)),
       torque_(VectorX::Zero(nv)),
       safe_torque_(VectorX::Zero(nv)) {
-  if (ocp.dimX() != nq + nv) {
-    fail("NmpcController: the problem's state has size ", ocp.dimX(), ", but nq + nv = ", nq + nv);
+  checkSettings();
+}
+
+CGmresSolver& NmpcController::cgmres() const {
+  if (!own_cgmres_) fail("NmpcController: this controller runs another solver than C/GMRES");
+  return *own_cgmres_;
+}
+
+void NmpcController::checkSettings() {
+  const int nq = nq_, nv = nv_;
+  if (solver_->dimX() != nq + nv) {
+    fail("NmpcController: the problem's state has size ", solver_->dimX(), ", but nq + nv = ", nq + nv);
   }
-  if (!(settings.delay >= 0.0)) fail("NmpcController: delay must be >= 0, got ", settings.delay);
+  const NmpcSettings& settings = settings_;
+  if (!(settings.delay >= 0.0) || !std::isfinite(settings.delay)) {
+    fail("NmpcController: delay must be finite and >= 0, got ", settings.delay);
+  }
   if (settings_.torque_limit.size() == 0) {
     settings_.torque_limit = VectorX::Constant(nv, std::numeric_limits<double>::infinity());
   }
@@ -50,6 +62,17 @@ NmpcSettings withEffortLimits(const Model& model, NmpcSettings settings) {
 NmpcController::NmpcController(OcpProblem& ocp, const Model& model, NmpcSettings settings)
     : NmpcController(ocp, model.nq, model.nv, withEffortLimits(model, std::move(settings))) {}
 
+NmpcController::NmpcController(MpcSolver& solver, const Model& model, NmpcSettings settings)
+    : nq_(model.nq),
+      nv_(model.nv),
+      settings_(withEffortLimits(model, std::move(settings))),
+      solver_(&solver),
+      x_(VectorX::Zero(model.nq + model.nv)),
+      torque_(VectorX::Zero(model.nv)),
+      safe_torque_(VectorX::Zero(model.nv)) {
+  checkSettings();
+}
+
 void NmpcController::setSafeTorque(const VectorX& tau) {
   if (tau.size() != nv_ || !tau.allFinite()) {
     fail("NmpcController::setSafeTorque: need ", nv_, " finite entries, got ", tau.size());
@@ -71,7 +94,7 @@ SolverStatus NmpcController::initialize(double t0, const VectorX& q0, const Vect
   }
   x_ << q0, v0;
   failed_ = false;
-  return solver_.initialize(t0, x_, U0);
+  return cgmres().initialize(t0, x_, U0);
 }
 
 ControlOutput NmpcController::update(double t, const VectorX& q, const VectorX& v) {
@@ -83,7 +106,7 @@ ControlOutput NmpcController::update(double t, const VectorX& q, const VectorX& 
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     return o;
   };
-  if (!solver_.initialized()) {
+  if (!solver_->initialized()) {
     out.status = ControlStatus::NotInitialized;
     return finish(out);
   }
@@ -97,23 +120,17 @@ ControlOutput NmpcController::update(double t, const VectorX& q, const VectorX& 
     return finish(out);
   }
   x_ << q, v;
-  const SolverStatus s = solver_.update(t, x_);
+  const SolverStatus s = solver_->update(t, x_);
   out.solver_status = s;
-  out.residual_norm = solver_.residualNorm();
-  out.gmres_iterations = solver_.lastGmresIterations();
+  out.residual_norm = solver_->residualNorm();
+  out.gmres_iterations = solver_->lastIterations();
   if (s != SolverStatus::Ok) {
     failed_ = true;
     out.status = ControlStatus::SolverFailure;
     return finish(out);
   }
   // The torque at the application time (eq. 34 when a delay is set, then eq. 33).
-  const VectorX* tau;
-  if (settings_.delay > 0.0) {
-    ocp_.predictState(x_, solver_.solution(), settings_.delay, x_app_);
-    tau = &ocp_.appliedTorque(x_app_, solver_.solution());
-  } else {
-    tau = &ocp_.appliedTorque(x_, solver_.solution());
-  }
+  const VectorX* tau = &solver_->appliedTorque(x_, settings_.delay);
   if (!tau->allFinite()) {
     failed_ = true;
     out.status = ControlStatus::SolverFailure;

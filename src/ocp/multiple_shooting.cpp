@@ -78,6 +78,27 @@ void MultipleShootingProblem::checkIterate(const ShootingIterate& z) const {
   }
 }
 
+void MultipleShootingProblem::toU(const ShootingIterate& z, const LqSolution& multipliers,
+                                  double horizon, VectorX& U) const {
+  checkIterate(z);
+  if (multipliers.mu.size() != static_cast<size_t>(N_)) {
+    fail("MultipleShootingProblem::toU: the multipliers have ", multipliers.mu.size(), " stages, not ", N_);
+  }
+  const StageLayout& L = stage_.layout();
+  const int np = L.nnu;
+  const double dtau = horizon / N_;
+  U.resize(ocp_.dimU());
+  for (int i = 0; i < N_; ++i) {
+    const VectorX& mu = multipliers.mu[static_cast<size_t>(i)];
+    auto Ui = U.segment(i * L.size, L.size);
+    Ui.segment(L.a, nv_) = z.a[static_cast<size_t>(i)];
+    Ui.segment(L.f, nf_) = z.f[static_cast<size_t>(i)];
+    Ui.segment(L.nu, np) = mu.head(np) / dtau;
+    Ui.segment(L.eta, nf_) = mu.segment(np, nf_) / dtau;
+    Ui.segment(L.mu, L.nmu) = mu.tail(L.nmu) / dtau;
+  }
+}
+
 void MultipleShootingProblem::iterateAtState(const VectorX& x, ShootingIterate& z) const {
   checkVector(x, model_.nq + nv_, "MultipleShootingProblem::iterateAtState: x");
   z = createIterate();
@@ -367,11 +388,18 @@ void MultipleShootingProblem::retract(const ShootingIterate& z, const LqSolution
   }
 }
 
-const VectorX& MultipleShootingProblem::torque(const ShootingIterate& z) {
-  checkIterate(z);
-  loadStage(0, 0.0, z);
+const VectorX& MultipleShootingProblem::torque(const VectorX& q, const VectorX& v,
+                                               const ShootingIterate& z) {
+  checkVector(q, model_.nq, "MultipleShootingProblem::torque: q");
+  checkVector(v, nv_, "MultipleShootingProblem::torque: v");
+  if (z.a.size() != static_cast<size_t>(N_) || z.f.size() != static_cast<size_t>(N_) ||
+      z.a[0].size() != nv_ || z.f[0].size() != nf_) {
+    fail("MultipleShootingProblem::torque: the iterate does not fit the problem");
+  }
   StageData& d = data_[0];
-  stage_.torque(z.q[0], z.v[0], ws_[0], d, d.tau);
+  d.a = z.a[0];
+  d.f = z.f[0];
+  stage_.torque(q, v, ws_[0], d, d.tau);
   return d.tau;
 }
 

@@ -41,7 +41,16 @@ CGmresSolver::CGmresSolver(OcpProblem& ocp, CGmresSettings settings)
       Utmp_(VectorX::Zero(n_)),
       xh_(VectorX::Zero(ocp.dimX())),
       Ftmp_(VectorX::Zero(n_)),
-      dU_(VectorX::Zero(n_)) {}
+      dU_(VectorX::Zero(n_)),
+      x_app_(VectorX::Zero(ocp.dimX())) {}
+
+const VectorX& CGmresSolver::appliedTorque(const VectorX& x, double delay) {
+  if (delay > 0.0) {
+    ocp_.predictState(x, U_, delay, x_app_);
+    return ocp_.appliedTorque(x_app_, U_);
+  }
+  return ocp_.appliedTorque(x, U_);
+}
 
 double CGmresSolver::horizon(double t) const {
   if (settings_.alpha == 0.0) return settings_.Tf;

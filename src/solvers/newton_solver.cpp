@@ -33,6 +33,8 @@ NewtonSolver::NewtonSolver(MultipleShootingProblem& problem, NewtonSettings sett
   if (!(s.regularization >= 0.0) || !std::isfinite(s.regularization)) {
     fail("NewtonSolver: regularization must be finite and non-negative, got ", s.regularization);
   }
+  kkt_history_.reserve(static_cast<size_t>(s.max_iterations) + 2);
+  step_history_.reserve(static_cast<size_t>(s.max_iterations) + 2);
 }
 
 double NewtonSolver::kktResidual(const LqProblem& lq, const LqSolution& y) {
@@ -104,16 +106,17 @@ double NewtonSolver::lineSearch(double t, const VectorX& x, double horizon, doub
 }
 
 // The Newton step from the linearisation in lq_ (Gauss-Newton Hessians), with the Hessians
-// of settings_.hessian where they give a step.
-bool NewtonSolver::step(double t, const VectorX& x, double horizon, const ShootingIterate& z) {
+// of `hessian` where they give a step.
+bool NewtonSolver::step(double t, const VectorX& x, double horizon, const ShootingIterate& z,
+                        HessianMode hessian) {
   auto regularize = [&] {
     if (settings_.regularization > 0.0) {
       for (LqStage& s : lq_.stages) s.Qww.diagonal().array() += settings_.regularization;
     }
   };
-  if (settings_.hessian != HessianMode::GaussNewton) {
+  if (hessian != HessianMode::GaussNewton) {
     gauss_newton_ = lq_;
-    problem_.linearize(t, x, horizon, z, lq_, settings_.hessian, multipliers_);
+    problem_.linearize(t, x, horizon, z, lq_, hessian, multipliers_);
     regularize();
     if (riccati_.solve(lq_, step_)) return true;
     ++fallbacks_;
@@ -123,27 +126,55 @@ bool NewtonSolver::step(double t, const VectorX& x, double horizon, const Shooti
   return riccati_.solve(lq_, step_);
 }
 
+// One iteration: the linearisation at z, its KKT residual (into kkt and the history), the
+// step, and its length by the line search or 1. Ok when z moved.
+SolverStatus NewtonSolver::iteration(double t, const VectorX& x, double horizon, ShootingIterate& z,
+                                     bool line_search, HessianMode hessian, double& kkt) {
+  const double cost = problem_.linearize(t, x, horizon, z, lq_);
+  kkt = kktResidual(lq_, multipliers_);  // first derivatives only
+  kkt_history_.push_back(kkt);
+  if (!std::isfinite(cost) || !std::isfinite(kkt)) return SolverStatus::NonFinite;
+  if (kkt < settings_.kkt_tolerance) return SolverStatus::Ok;
+  if (!step(t, x, horizon, z, hessian)) return SolverStatus::NotConverged;
+  double alpha = 1.0;
+  if (line_search) {
+    alpha = lineSearch(t, x, horizon, cost, z);
+  } else {
+    problem_.retract(z, step_, 1.0, z);
+  }
+  step_history_.push_back(alpha);
+  if (alpha == 0.0) return SolverStatus::NotConverged;
+  updateMultipliers(alpha);
+  ++iterations_;
+  return SolverStatus::Ok;
+}
+
 SolverStatus NewtonSolver::solve(double t, const VectorX& x, double horizon, ShootingIterate& z) {
   kkt_history_.clear();
   step_history_.clear();
-  fallbacks_ = 0;
-  iterations_ = 0;
+  iterations_ = fallbacks_ = 0;
+  double kkt = 0.0;
   for (int k = 0; k < settings_.max_iterations; ++k) {
-    const double cost = problem_.linearize(t, x, horizon, z, lq_);
-    const double kkt = kktResidual(lq_, multipliers_);  // first derivatives only
-    kkt_history_.push_back(kkt);
-    if (!std::isfinite(cost) || !std::isfinite(kkt)) return SolverStatus::NonFinite;
+    const SolverStatus s = iteration(t, x, horizon, z, true, settings_.hessian, kkt);
+    if (s != SolverStatus::Ok) return s;
     if (kkt < settings_.kkt_tolerance) return SolverStatus::Ok;
-    if (!step(t, x, horizon, z)) return SolverStatus::NotConverged;
-    const double alpha = lineSearch(t, x, horizon, cost, z);
-    step_history_.push_back(alpha);
-    if (alpha == 0.0) return SolverStatus::NotConverged;
-    updateMultipliers(alpha);
-    ++iterations_;
   }
   problem_.linearize(t, x, horizon, z, lq_);
   kkt_history_.push_back(kktResidual(lq_, multipliers_));
   return kkt_history_.back() < settings_.kkt_tolerance ? SolverStatus::Ok : SolverStatus::NotConverged;
+}
+
+SolverStatus NewtonSolver::iterate(double t, const VectorX& x, double horizon, ShootingIterate& z,
+                                   int iterations, bool line_search, HessianMode hessian) {
+  kkt_history_.clear();
+  step_history_.clear();
+  iterations_ = fallbacks_ = 0;
+  double kkt = 0.0;
+  for (int k = 0; k < iterations; ++k) {
+    const SolverStatus s = iteration(t, x, horizon, z, line_search, hessian, kkt);
+    if (s != SolverStatus::Ok) return s;
+  }
+  return SolverStatus::Ok;
 }
 
 }  // namespace idmpc

@@ -215,7 +215,7 @@ TEST_P(NewtonTest, OptimumEqualsTheCGmresOne) {
     EXPECT_LT(maxRelativeError(z.f, reference.f), 1e-6);
   }
   // u_0 of both: eq. (33).
-  const VectorX u_ms = ms.torque(z);
+  const VectorX u_ms = ms.torque(z.q[0], z.v[0], z);
   const VectorX u_cg = c.ocp->torque(c.x.head(c.model->nq), c.x.tail(c.model->nv), cgmres.solution());
   EXPECT_LT((u_ms - u_cg).norm(), 1e-6 * (1.0 + u_cg.norm()));
 }

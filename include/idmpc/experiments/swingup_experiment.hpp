@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "idmpc/experiments/solver_choice.hpp"
 #include "idmpc/spatial/fwd.hpp"
 
 namespace idmpc::experiments {
@@ -17,6 +18,9 @@ Formulation parseFormulation(const std::string& s);
 
 struct SwingUpSettings {
   Formulation formulation = Formulation::InverseDynamics;
+  /// C/GMRES, or the Newton real-time iteration (the inverse-dynamics formulation only).
+  SolverKind solver = SolverKind::CGmres;
+  int newton_iterations = 1;  // Newton iterations per update
   double duration = 10.0;  // s
   // Horizon and solver (docs/experiments.md).
   int N = 30;
@@ -48,6 +52,7 @@ struct SwingUpRow {
 
 struct SwingUpSummary {
   std::string formulation;
+  std::string solver = "cgmres";
   bool success = false;
   double time_to_upright_s = -1.0;  // first time from which it stays within tolerance
   double final_q_error = 0.0;

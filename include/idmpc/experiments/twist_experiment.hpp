@@ -12,6 +12,7 @@
 #include "idmpc/ocp/inverse_dynamics_ocp.hpp"
 #include "idmpc/sim/measurement.hpp"
 #include "idmpc/solvers/cgmres_solver.hpp"
+#include "idmpc/experiments/solver_choice.hpp"
 #include "idmpc/spatial/fwd.hpp"
 
 namespace idmpc {
@@ -22,6 +23,10 @@ namespace idmpc::experiments {
 
 struct TwistSettings {
   double duration = 14.0;
+  /// C/GMRES (the paper's), or the Newton real-time iteration on the same problem with the
+  /// fixed horizon Tf (docs/newton.md).
+  SolverKind solver = SolverKind::CGmres;
+  int newton_iterations = 1;  // Newton iterations per update
   int N = 20;
   int kmax = 400;
   double Tf = 0.2, alpha = 0.3, sampling_period = 2.5e-3, h = 1e-8;

@@ -1,15 +1,18 @@
 #pragma once
 
-// The NMPC controller: measured (q, v) at time t in, one C/GMRES update, torque out. It never
+// The NMPC controller: measured (q, v) at time t in, one solver update (C/GMRES, or any
+// MpcSolver such as the Newton real-time iteration), torque out. It never
 // throws inside the control loop, never outputs NaN and never a torque beyond its bound: on a
 // non-finite measurement, a lost solution or a planned torque past the bound it returns a
 // status and the safe torque.
 
 #include <chrono>
+#include <memory>
 
 #include "idmpc/ocp/ocp_problem.hpp"
 #include "idmpc/rbd/model.hpp"
 #include "idmpc/solvers/cgmres_solver.hpp"
+#include "idmpc/solvers/mpc_solver.hpp"
 
 namespace idmpc {
 
@@ -28,12 +31,12 @@ struct ControlOutput {
   ControlStatus status = ControlStatus::NotInitialized;
   SolverStatus solver_status = SolverStatus::NotInitialized;
   double update_ms = 0.0;       // wall time of the update, including the torque (eq. 33)
-  double residual_norm = 0.0;   // ||F|| at the start of the update
-  int gmres_iterations = 0;
+  double residual_norm = 0.0;   // the solver's residual at the start of the update (MpcSolver)
+  int gmres_iterations = 0;     // the solver's inner iterations (GMRES or Newton)
 };
 
 struct NmpcSettings {
-  CGmresSettings solver;
+  CGmresSettings solver;  // for the C/GMRES controller (the OcpProblem constructors)
   /// Latency between the measurement and the application of the torque (eq. 34), s.
   double delay = 0.0;
   /// After a solver failure, keep outputting the safe torque until reset (true), or try to
@@ -51,8 +54,12 @@ class NmpcController {
   NmpcController(OcpProblem& ocp, int nq, int nv, NmpcSettings settings);
   /// The same for `model`, bounding the torque by its effort limits unless settings gives one.
   NmpcController(OcpProblem& ocp, const Model& model, NmpcSettings settings);
+  /// A controller around another solver (settings.solver unused), which must outlive it and be
+  /// initialised through its own API.
+  NmpcController(MpcSolver& solver, const Model& model, NmpcSettings settings);
 
   /// Newton-GMRES initialisation at t0 from the guess U0 (see CGmresSolver::initialize).
+  /// Throws idmpc::Error for a controller around another solver.
   SolverStatus initialize(double t0, const VectorX& q0, const VectorX& v0, const VectorX& U0);
   /// One control update. Never throws for run-time conditions.
   ControlOutput update(double t, const VectorX& q, const VectorX& v);
@@ -60,17 +67,24 @@ class NmpcController {
   void setSafeTorque(const VectorX& tau);
   const VectorX& safeTorque() const { return safe_torque_; }
   const VectorX& torqueLimit() const { return settings_.torque_limit; }
-  const CGmresSolver& solver() const { return solver_; }
-  CGmresSolver& solver() { return solver_; }
+  /// The C/GMRES solver (idmpc::Error for a controller around another solver).
+  const CGmresSolver& solver() const { return cgmres(); }
+  CGmresSolver& solver() { return cgmres(); }
+  /// The solver, whichever it is.
+  MpcSolver& mpcSolver() { return *solver_; }
+  const MpcSolver& mpcSolver() const { return *solver_; }
   bool failed() const { return failed_; }
   void reset() { failed_ = false; }
 
  private:
-  OcpProblem& ocp_;
+  CGmresSolver& cgmres() const;
+  void checkSettings();
+
   int nq_, nv_;
   NmpcSettings settings_;
-  CGmresSolver solver_;
-  VectorX x_, x_app_, torque_, safe_torque_;
+  std::unique_ptr<CGmresSolver> own_cgmres_;
+  MpcSolver* solver_;
+  VectorX x_, torque_, safe_torque_;
   bool failed_ = false;
 };
 

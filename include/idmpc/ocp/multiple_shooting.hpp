@@ -51,6 +51,10 @@ class MultipleShootingProblem {
   /// Throws idmpc::Error if z has other sizes or a non-finite entry.
   void checkIterate(const ShootingIterate& z) const;
 
+  /// The InverseDynamicsOcp's U of z and the stage multipliers of `multipliers` (an
+  /// LqSolution of this problem): a_i, f_i, and eta_i, nu_i, mu_i = the LQ's mu_i / dtau (the
+  /// same Lagrangian, docs/newton.md). F(U) of the InverseDynamicsOcp vanishes at a solution.
+  void toU(const ShootingIterate& z, const LqSolution& multipliers, double horizon, VectorX& U) const;
   /// A cold start: every knot at the state x (q_i = q, v_i = v), a_i = 0, f_i = 0.
   void iterateAtState(const VectorX& x, ShootingIterate& z) const;
   /// The iterate of a solution U of the InverseDynamicsOcp at the state x: its a_i and f_i
@@ -74,8 +78,9 @@ class MultipleShootingProblem {
   /// out = z (+) alpha step: q_i (+) alpha dq_i, the others added (out may be z).
   void retract(const ShootingIterate& z, const LqSolution& step, double alpha,
                ShootingIterate& out) const;
-  /// u_0 = ID(q_0, v_0, a_0, f_0) - d at z, all nv entries (eq. 33).
-  const VectorX& torque(const ShootingIterate& z);
+  /// Eq. (33) with z's a_0 and f_0 at the state (q, v): ID(q, v, a_0, f_0) - d, all nv
+  /// entries (at q = q_0, v = v_0: u_0).
+  const VectorX& torque(const VectorX& q, const VectorX& v, const ShootingIterate& z);
 
  private:
   void stateEquationJacobians(const VectorX& q, const VectorX& v, const VectorX& q_next, double dtau);

@@ -11,6 +11,7 @@
 
 #include "idmpc/ocp/ocp_problem.hpp"
 #include "idmpc/solvers/gmres.hpp"
+#include "idmpc/solvers/mpc_solver.hpp"
 
 namespace idmpc {
 
@@ -30,20 +31,17 @@ struct CGmresSettings {
   double divergence_threshold = 1e8;
 };
 
-enum class SolverStatus { Ok, NotInitialized, NotConverged, NonFinite, Diverged };
-
-const char* solverStatusName(SolverStatus s);
-
-class CGmresSolver {
+class CGmresSolver final : public MpcSolver {
  public:
   /// Throws idmpc::Error on invalid settings.
   CGmresSolver(OcpProblem& ocp, CGmresSettings settings);
 
   const CGmresSettings& settings() const { return settings_; }
   int dimU() const { return n_; }
+  int dimX() const override { return ocp_.dimX(); }
 
   /// T(t) of eq. (37).
-  double horizon(double t) const;
+  double horizon(double t) const override;
 
   /// Newton-GMRES on F(U, x0, t0) = 0 from the guess U0; sets the solution and Udot = 0.
   SolverStatus initialize(double t0, const VectorX& x0, const VectorX& U0);
@@ -55,18 +53,22 @@ class CGmresSolver {
   /// new U not finite; Diverged: ||F(U, x, t)|| above divergence_threshold at the start of the
   /// update) the solution is left as it was before the update, the last good one, and Udot
   /// is set to zero.
-  SolverStatus update(double t, const VectorX& x);
+  SolverStatus update(double t, const VectorX& x) override;
+  /// The problem's appliedTorque (eq. 33), at OcpProblem::predictState's state (eq. 34) when
+  /// delay > 0.
+  const VectorX& appliedTorque(const VectorX& x, double delay) override;
 
   const VectorX& solution() const { return U_; }
   const VectorX& solutionRate() const { return Udot_; }
   /// ||F(U, x, t)|| at the state and solution the last update started from.
-  double residualNorm() const { return residual_norm_; }
+  double residualNorm() const override { return residual_norm_; }
   /// The residual vector of the last update (at its start).
   const VectorX& residual() const { return F_; }
   int lastGmresIterations() const { return last_iterations_; }
+  int lastIterations() const override { return last_iterations_; }
   /// ||b - A Udot|| / ||b|| of the last update's GMRES solve (how well Udot satisfies (35)).
   double lastGmresRelativeResidual() const { return last_gmres_relres_; }
-  bool initialized() const { return initialized_; }
+  bool initialized() const override { return initialized_; }
 
  private:
   OcpProblem& ocp_;
@@ -75,7 +77,7 @@ class CGmresSolver {
   bool initialized_ = false;
   Gmres gmres_;
   Gmres newton_gmres_;
-  VectorX U_, Udot_, U_backup_, F_, Fxh_, b_, Utmp_, xh_, Ftmp_, dU_;
+  VectorX U_, Udot_, U_backup_, F_, Fxh_, b_, Utmp_, xh_, Ftmp_, dU_, x_app_;
   double residual_norm_ = 0.0;
   int last_iterations_ = 0;
   double last_gmres_relres_ = 0.0;

@@ -41,6 +41,12 @@ class NewtonSolver {
   /// factorisation (NotConverged), or a non-finite value (NonFinite). On failure z is the
   /// last iterate that was accepted.
   SolverStatus solve(double t, const VectorX& x, double horizon, ShootingIterate& z);
+  /// `iterations` Newton iterations from z with the Hessians of `hessian`, full steps or with
+  /// the line search, and no convergence test: the real-time iteration. Returns Ok,
+  /// NotConverged (a Riccati recursion or the line search failed: that iteration left z as it
+  /// was) or NonFinite. kktHistory() holds the residual at the start of each iteration.
+  SolverStatus iterate(double t, const VectorX& x, double horizon, ShootingIterate& z,
+                       int iterations, bool line_search, HessianMode hessian);
 
   /// The KKT residual (infinity norm of the Lagrangian's gradient and the equalities, with the
   /// multipliers of the last LQ solution) of each iteration of the last solve(), at its start.
@@ -54,6 +60,7 @@ class NewtonSolver {
   const std::vector<double>& stepHistory() const { return step_history_; }
   /// The multipliers of the last LQ solution (lambda: state equations and x_0, mu: stages).
   const LqSolution& multipliers() const { return multipliers_; }
+  LqSolution& multipliers() { return multipliers_; }
 
   /// The KKT residual of a linearisation with given multipliers (see kktHistory).
   static double kktResidual(const LqProblem& lq, const LqSolution& multipliers);
@@ -61,7 +68,9 @@ class NewtonSolver {
  private:
   double lineSearch(double t, const VectorX& x, double horizon, double cost, ShootingIterate& z);
   void updateMultipliers(double alpha);
-  bool step(double t, const VectorX& x, double horizon, const ShootingIterate& z);
+  bool step(double t, const VectorX& x, double horizon, const ShootingIterate& z, HessianMode hessian);
+  SolverStatus iteration(double t, const VectorX& x, double horizon, ShootingIterate& z,
+                         bool line_search, HessianMode hessian, double& kkt);
 
   MultipleShootingProblem& problem_;
   NewtonSettings settings_;

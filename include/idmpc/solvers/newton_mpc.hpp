@@ -1,0 +1,73 @@
+#pragma once
+
+// NMPC by the real-time iteration of the Newton-type solver (docs/newton.md, "Real-time
+// iteration"): at every control update the previous solution is shifted to the new time
+// (interpolated on the new knot times), then a fixed number of Newton iterations (default
+// one, full steps, Gauss-Newton Hessians) runs from it at the measured state; the torque is
+// that of the first stage (eq. 33), at the state eq. (34) predicts for a delay. Fits
+// NmpcController as CGmresSolver does (MpcSolver).
+
+#include "idmpc/ocp/multiple_shooting.hpp"
+#include "idmpc/solvers/mpc_solver.hpp"
+#include "idmpc/solvers/newton_solver.hpp"
+
+namespace idmpc {
+
+struct NewtonMpcSettings {
+  double sampling_period = 1e-3;  // s, the controller's period (documents the shift)
+  /// The horizon T(t) = Tf (1 - exp(-alpha t)) of eq. (37), at least min_horizon_ratio Tf.
+  /// alpha = 0 (the default): the fixed horizon Tf, since a Newton solve needs no growing
+  /// horizon to start from a known solution.
+  double Tf = 1.0;
+  double alpha = 0.0;
+  double min_horizon_ratio = 1e-3;
+  int iterations = 1;        // Newton iterations per update
+  bool line_search = false;  // in the updates (the initialisation always searches)
+  HessianMode hessian = HessianMode::GaussNewton;  // in the updates
+  NewtonSettings initialization;                   // of initialize()
+  /// The solution is declared lost when the KKT residual at the start of an update exceeds it.
+  double divergence_threshold = 1e8;
+};
+
+class NewtonMpc final : public MpcSolver {
+ public:
+  /// Throws idmpc::Error on invalid settings. The problem must outlive the solver.
+  NewtonMpc(MultipleShootingProblem& problem, NewtonMpcSettings settings);
+
+  const NewtonMpcSettings& settings() const { return settings_; }
+  int dimX() const override { return problem_.model().nq + problem_.model().nv; }
+  bool initialized() const override { return initialized_; }
+  double horizon(double t) const override;
+
+  /// The offline solve (NewtonSolver::solve with settings.initialization) at (t0, x0) from
+  /// the guess z0, or from x0 held at every knot; sets the solution whatever the status.
+  SolverStatus initialize(double t0, const VectorX& x0, const ShootingIterate& z0);
+  SolverStatus initialize(double t0, const VectorX& x0);
+
+  SolverStatus update(double t, const VectorX& x) override;
+  const VectorX& appliedTorque(const VectorX& x, double delay) override;
+  double residualNorm() const override { return residual_norm_; }
+  int lastIterations() const override { return newton_.iterations(); }
+
+  const ShootingIterate& solution() const { return z_; }
+  /// The solution as the InverseDynamicsOcp's U (MultipleShootingProblem::toU), for
+  /// comparisons with C/GMRES and its residual F.
+  const VectorX& solutionU();
+  const NewtonSolver& newton() const { return newton_; }
+  MultipleShootingProblem& problem() { return problem_; }
+
+ private:
+  void shift(double t);
+  SolverStatus fail(SolverStatus s);
+
+  MultipleShootingProblem& problem_;
+  NewtonMpcSettings settings_;
+  NewtonSolver newton_;
+  ShootingIterate z_, backup_, shifted_;
+  LqSolution multipliers_backup_, shifted_multipliers_;
+  double t_ = 0.0, residual_norm_ = 0.0;
+  bool initialized_ = false;
+  VectorX tau_, q_app_, v_app_, dq_, step_, U_;
+};
+
+}  // namespace idmpc
