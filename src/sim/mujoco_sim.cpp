@@ -6,6 +6,7 @@
 #include <string>
 #include <utility>
 
+#include <Eigen/Eigenvalues>
 #include <mujoco/mujoco.h>
 
 #include "idmpc/error.hpp"
@@ -189,6 +190,44 @@ void MujocoSim::scaleBodyMass(const std::string& body, double scale) {
   }
   m_->body_mass[id] *= scale;
   for (int k = 0; k < 3; ++k) m_->body_inertia[3 * id + k] *= scale;
+  recomputeConstants();
+}
+
+void MujocoSim::addPayload(const std::string& body, double mass, const Vec3& position) {
+  const int id = bodyId(body);
+  if (!(mass >= 0.0) || !std::isfinite(mass) || !position.allFinite()) {
+    fail("MujocoSim::addPayload on '", body, "': the mass must be finite and >= 0 (got ", mass,
+         ") and the position finite");
+  }
+  // MuJoCo keeps a body's inertia as its mass, its centre of mass ipos and principal moments
+  // in the frame iquat (w, x, y, z), all in the body frame. The sum with the point mass, about
+  // the new centre of mass c, then its principal axes (a right-handed frame).
+  const double m0 = m_->body_mass[id], m = m0 + mass;
+  const Vec3 c0 = Eigen::Map<const Vec3>(m_->body_ipos + 3 * id);
+  const double* iq = m_->body_iquat + 4 * id;
+  const Mat3 R0 = Quat(iq[0], iq[1], iq[2], iq[3]).normalized().toRotationMatrix();
+  const Vec3 c = m > 0.0 ? Vec3((m0 * c0 + mass * position) / m) : c0;
+  auto shift = [&c](double mk, const Vec3& p) {  // a point mass's inertia about c
+    const Vec3 d = p - c;
+    return Mat3(mk * (d.squaredNorm() * Mat3::Identity() - d * d.transpose()));
+  };
+  const Vec3 d0 = Eigen::Map<const Vec3>(m_->body_inertia + 3 * id);
+  const Mat3 I = R0 * d0.asDiagonal() * R0.transpose() + shift(m0, c0) + shift(mass, position);
+  const Eigen::SelfAdjointEigenSolver<Mat3> eig(I);
+  Mat3 axes = eig.eigenvectors();
+  if (axes.determinant() < 0.0) axes.col(2) *= -1.0;
+  const Quat q(axes);
+  m_->body_mass[id] = m;
+  for (int k = 0; k < 3; ++k) {
+    m_->body_ipos[3 * id + k] = c[k];
+    m_->body_inertia[3 * id + k] = std::max(0.0, eig.eigenvalues()[k]);
+  }
+  const double wxyz[4] = {q.w(), q.x(), q.y(), q.z()};
+  std::copy(wxyz, wxyz + 4, m_->body_iquat + 4 * id);
+  recomputeConstants();
+}
+
+void MujocoSim::recomputeConstants() {
   // mj_setConst recomputes what MuJoCo derives from the masses (subtree masses, ...) at the
   // model's reference pose, and leaves that pose in the data: keep the state around it.
   const std::vector<double> qpos(d_->qpos, d_->qpos + m_->nq), qvel(d_->qvel, d_->qvel + m_->nv);

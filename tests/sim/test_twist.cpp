@@ -10,7 +10,10 @@
 #include "idmpc/rbd/builders.hpp"
 #include "idmpc/rbd/configuration.hpp"
 #include "idmpc/rbd/kinematics.hpp"
+#include "idmpc/rbd/crba.hpp"
+#include "idmpc/rbd/rnea.hpp"
 #include "idmpc/sim/mujoco_sim.hpp"
+#include "idmpc/sim/rigid_body_sim.hpp"
 #include "support/random_state.hpp"
 
 #include <mujoco/mujoco.h>
@@ -98,6 +101,38 @@ TEST(MujocoSim, PushMassScaleAndInstabilityAreWhatTheySay) {
   EXPECT_NE(sim.failure().find("unstable"), std::string::npos) << sim.failure();
   sim.reset(q, v);
   EXPECT_TRUE(sim.failure().empty());
+}
+
+// A heavier link and a payload mean the same to both plants: on the arm, MuJoCo's gravity
+// force at rest (qfrc_bias) and mass matrix (mj_fullM) equal idmpc's RNEA and CRBA on the
+// model RigidBodySim made of the same changes, and MuJoCo's total mass grows by them.
+TEST(MujocoSim, PayloadAndMassScaleAgreeWithRigidBodySim) {
+  const Model arm = buildChain(4, 1);
+  MujocoSim mj(arm, modelDirectory() + "/arm/arm.xml", 1e-4);
+  RigidBodySim rb(arm, 1e-4);
+  const double mass = mj_getTotalmass(mj.mjModel());
+  const Vec3 point(0.05, -0.03, 0.9);  // off the link's axis: the principal axes turn
+  mj.addPayload("link4", 0.7, point);
+  mj.scaleBodyMass("link2", 1.3);
+  rb.addPayload("link4", 0.7, point);
+  rb.scaleBodyMass("link2", 1.3);
+  EXPECT_NEAR(mj_getTotalmass(mj.mjModel()) - mass, 0.7 + 0.3, 1e-12);
+  EXPECT_NEAR(mj.bodyMass("link4"), rb.bodyMass("link4"), 1e-12);
+  VectorX q(4);
+  q << 0.4, -0.9, 1.3, 0.6;
+  const VectorX zero = VectorX::Zero(4);
+  mj.reset(q, zero);
+  Data data(rb.model());
+  const VectorX g = rnea(rb.model(), data, q, zero, zero);
+  const VectorX bias = Eigen::Map<const VectorX>(mj.mjData()->qfrc_bias, 4);
+  EXPECT_LT((bias - g).norm(), 1e-9 * g.norm()) << bias.transpose() << "\n" << g.transpose();
+  MatrixX M_mj(4, 4);
+  mj_fullM(mj.mjModel(), M_mj.data(), mj.mjData()->qM);  // symmetric: storage order is moot
+  const MatrixX M = crba(rb.model(), data, q);
+  EXPECT_LT((M_mj - M).norm(), 1e-9 * M.norm()) << M_mj << "\n" << M;
+  EXPECT_THROW(mj.addPayload("link9", 1.0, point), Error);
+  EXPECT_THROW(mj.addPayload("link4", -1.0, point), Error);
+  EXPECT_THROW(mj.addPayload("link4", 1.0, Vec3(0, std::nan(""), 0)), Error);
 }
 
 // The closed-loop runner stops at a plant failure and says why, instead of going on from the

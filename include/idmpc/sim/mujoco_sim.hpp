@@ -25,15 +25,6 @@ struct mjData_;
 
 namespace idmpc {
 
-/// A wrench on a body, in world axes at the body's centre of mass, from t_begin (inclusive)
-/// to t_end (exclusive) of simulated time.
-struct ExternalWrench {
-  std::string body;
-  Vec3 force = Vec3::Zero();   ///< N
-  Vec3 torque = Vec3::Zero();  ///< N m
-  double t_begin = 0.0, t_end = 0.0;
-};
-
 class MujocoSim final : public Plant {
  public:
   /// Throws idmpc::Error if the file cannot be loaded, sizes disagree or a joint is missing.
@@ -66,6 +57,10 @@ class MujocoSim final : public Plant {
   /// Multiplies the mass and rotational inertia of a MuJoCo body by scale > 0 (the centre of
   /// mass stays), e.g. 1.2 for a base 20 % heavier than the controller's model.
   void scaleBodyMass(const std::string& body, double scale);
+  /// Adds a point mass (kg, >= 0) at `position` in the MuJoCo body's frame (a payload): the
+  /// body's mass, centre of mass and principal inertia are recomputed. Throws idmpc::Error for
+  /// an unknown body or a negative or non-finite value.
+  void addPayload(const std::string& body, double mass, const Vec3& position);
   double bodyMass(const std::string& body) const;
   /// Empty, or MuJoCo's warning that made the simulation untrustworthy (the first one).
   const std::string& failure() const override { return failure_; }
@@ -88,6 +83,7 @@ class MujocoSim final : public Plant {
   void mapJoints(const std::string& mjcf_path);
   int bodyId(const std::string& body) const;
   void applyWrenches();
+  void recomputeConstants();
   void checkWarnings(double t);
   struct Window {
     int body;

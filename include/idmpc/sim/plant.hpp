@@ -11,6 +11,16 @@
 
 namespace idmpc {
 
+/// A wrench on a body, in world axes at the body's centre of mass, from t_begin (inclusive)
+/// to t_end (exclusive) of simulated time: the push of MujocoSim::addExternalWrench and
+/// RigidBodySim::addExternalWrench.
+struct ExternalWrench {
+  std::string body;
+  Vec3 force = Vec3::Zero();   ///< N
+  Vec3 torque = Vec3::Zero();  ///< N m
+  double t_begin = 0.0, t_end = 0.0;
+};
+
 class Plant {
  public:
   virtual ~Plant() = default;
