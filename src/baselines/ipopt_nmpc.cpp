@@ -43,6 +43,8 @@ class HorizonNlp : public Ipopt::TNLP {
   }
 
   bool finalized() const { return finalized_; }
+  /// Forgets the final iterate Ipopt reported (when the owner keeps another point).
+  void discardFinal() { finalized_ = false; }
   double finalObjective() const { return final_objective_; }
 
   /// ||dJ/dU||_inf at U_ (reusing Ipopt's last gradient evaluation when it was at U_).
@@ -54,6 +56,11 @@ class HorizonNlp : public Ipopt::TNLP {
   }
 
   double objectiveAt(const VectorX& U) { return ocp_.augmentedCost(t_, x_, horizon_, U); }
+
+  /// ||F||_2 at U (infinite when it cannot be evaluated).
+  double residualNormAt(const VectorX& U) {
+    return gradient(U.data()) ? F_.norm() : std::numeric_limits<double>::infinity();
+  }
 
   bool get_nlp_info(Ipopt::Index& n, Ipopt::Index& m, Ipopt::Index& nnz_jac_g,
                     Ipopt::Index& nnz_h_lag, IndexStyleEnum& index_style) override {
@@ -202,6 +209,47 @@ void IpoptNmpc::setSolution(const VectorX& U) {
 
 const VectorX& IpoptNmpc::torque() { return ocp_.torque(U_); }
 
+namespace {
+
+bool converged(Ipopt::ApplicationReturnStatus rc) {
+  return rc == Ipopt::Solve_Succeeded || rc == Ipopt::Solved_To_Acceptable_Level;
+}
+
+Ipopt::ApplicationReturnStatus optimize(Ipopt::IpoptApplication& app,
+                                        const Ipopt::SmartPtr<HorizonNlp>& nlp) {
+  try {
+    return app.OptimizeTNLP(nlp);
+  } catch (...) {
+    return Ipopt::NonIpopt_Exception_Thrown;
+  }
+}
+
+int iterationCount(Ipopt::IpoptApplication& app) {
+  Ipopt::SmartPtr<Ipopt::SolveStatistics> stats = app.Statistics();
+  return Ipopt::IsValid(stats) ? stats->IterationCount() : 0;
+}
+
+}  // namespace
+
+// The solve that met tol at its starting point is followed by one of a single iteration from
+// the same point (see ipopt_nmpc.hpp). Its tol is out of reach, so it ends at max_iter = 1;
+// if it fails instead, the starting point is kept. Returns the iterations it made.
+int IpoptNmpc::oneMoreIteration() {
+  Ipopt::OptionsList& opt = *impl_->app->Options();
+  const VectorX U_start = U_;
+  opt.SetNumericValue("tol", 1e-300);
+  opt.SetIntegerValue("max_iter", 1);
+  const Ipopt::ApplicationReturnStatus rc = optimize(*impl_->app, impl_->nlp);
+  opt.SetNumericValue("tol", settings_.tol);
+  opt.SetIntegerValue("max_iter", settings_.max_iter);
+  if (rc != Ipopt::Maximum_Iterations_Exceeded && !converged(rc)) {
+    U_ = U_start;
+    impl_->nlp->discardFinal();
+    return 0;
+  }
+  return iterationCount(*impl_->app);
+}
+
 IpoptNmpcResult IpoptNmpc::solve(double t, const VectorX& x, double horizon) {
   if (!std::isfinite(t)) fail("IpoptNmpc: time t is not finite (", t, ")");
   if (!(horizon > 0.0) || !std::isfinite(horizon)) {
@@ -210,31 +258,25 @@ IpoptNmpcResult IpoptNmpc::solve(double t, const VectorX& x, double horizon) {
   checkVector(x, ocp_.dimX(), "IpoptNmpc: state x = [q; v]");
   if (!settings_.warm_start) U_.setZero();
 
-  const auto start = std::chrono::steady_clock::now();
   HorizonNlp& nlp = *impl_->nlp;
   nlp.setProblem(t, x, horizon);
-  Ipopt::ApplicationReturnStatus rc = Ipopt::Internal_Error;
-  try {
-    rc = impl_->app->OptimizeTNLP(impl_->nlp);
-  } catch (...) {
-    rc = Ipopt::NonIpopt_Exception_Thrown;
+  IpoptNmpcResult result;
+  result.start_residual_norm = nlp.residualNormAt(U_);
+  const auto start = std::chrono::steady_clock::now();
+  const Ipopt::ApplicationReturnStatus rc = optimize(*impl_->app, impl_->nlp);
+  result.iterations = iterationCount(*impl_->app);
+  if (converged(rc) && result.iterations == 0 && settings_.max_iter > 0) {
+    result.iterations += oneMoreIteration();
   }
   const auto stop = std::chrono::steady_clock::now();
 
-  IpoptNmpcResult result;
-  switch (rc) {
-    case Ipopt::Solve_Succeeded:
-    case Ipopt::Solved_To_Acceptable_Level:
-      result.status = IpoptNmpcStatus::Solved;
-      break;
-    case Ipopt::Maximum_Iterations_Exceeded:
-      result.status = IpoptNmpcStatus::MaxIterations;
-      break;
-    default:
-      result.status = IpoptNmpcStatus::Failed;
+  if (converged(rc)) {
+    result.status = IpoptNmpcStatus::Solved;
+  } else if (rc == Ipopt::Maximum_Iterations_Exceeded) {
+    result.status = IpoptNmpcStatus::MaxIterations;
+  } else {
+    result.status = IpoptNmpcStatus::Failed;
   }
-  Ipopt::SmartPtr<Ipopt::SolveStatistics> stats = impl_->app->Statistics();
-  result.iterations = Ipopt::IsValid(stats) ? stats->IterationCount() : 0;
   try {
     result.objective = nlp.finalized() ? nlp.finalObjective() : nlp.objectiveAt(U_);
     result.gradient_norm = nlp.gradientNormAtSolution();

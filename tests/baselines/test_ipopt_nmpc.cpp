@@ -25,9 +25,12 @@ struct SwingUp {
   Model model = buildChain(4, 1);
   std::unique_ptr<ForwardDynamicsOcp> ocp;
 
-  SwingUp() {
+  /// The reference is upright (q = 0) unless `hanging`: q = (pi, 0, 0, 0), the stable rest.
+  explicit SwingUp(bool hanging = false) {
     const int nq = model.nq, nv = model.nv, nu = model.nactuated();
-    const Reference q_ref = Reference::constant(VectorX::Zero(nq));
+    VectorX q_target = VectorX::Zero(nq);
+    if (hanging) q_target[0] = M_PI;
+    const Reference q_ref = Reference::constant(q_target);
     CostSum terminal, stage;
     terminal.add("q", std::make_shared<ConfigurationResidual>(model, q_ref), Weight::scaledIdentity(nq, 1.0));
     terminal.add("v", std::make_shared<VariableResidual>(KnotVariable::Velocity, nv), Weight::scaledIdentity(nv, 0.1));
@@ -209,6 +212,41 @@ TEST(IpoptNmpc, StartingPoint) {
     EXPECT_NEAR(r.objective, ocp.augmentedCost(0.0, x0, kHorizon, expected), 1e-12);
     EXPECT_NEAR(r.gradient_norm, p.gradientNorm(0.0, x0, expected), 1e-12);
   }
+}
+
+// A starting point that already meets tol still gets one iteration: the solution moves and J
+// does not grow, so the torque of a warm-started NMPC loop is updated every period
+// (ipopt_nmpc.hpp). Here U = 0 for the arm at rest 0.1 urad from hanging, its reference: a
+// gradient far below tol = 0.005, which Ipopt alone returned after 0 iterations. The result's
+// start_residual_norm is ||F||_2 at that starting point.
+TEST(IpoptNmpc, EverySolveTakesAnIteration) {
+  SwingUp p(true);
+  ForwardDynamicsOcp& ocp = *p.ocp;
+  VectorX x0 = VectorX::Zero(ocp.dimX());
+  x0[0] = M_PI + 1e-7;
+  const VectorX U0 = VectorX::Zero(ocp.dimU());
+  ASSERT_GT(p.gradientNorm(0.0, x0, U0), 0.0);
+  ASSERT_LT(p.gradientNorm(0.0, x0, U0), 0.5 * 0.005);
+  IpoptNmpc solver(ocp);
+  const double J_start = ocp.augmentedCost(0.0, x0, kHorizon, U0);
+  VectorX F;
+  ocp.residual(0.0, x0, kHorizon, U0, F);
+  const IpoptNmpcResult r = solver.solve(0.0, x0, kHorizon);
+  print("met tol at the start", r);
+  EXPECT_EQ(r.status, IpoptNmpcStatus::Solved);
+  EXPECT_EQ(r.iterations, 1);
+  EXPECT_NE(solver.solution(), U0);
+  EXPECT_LE(r.objective, J_start);
+  EXPECT_NEAR(r.objective, ocp.augmentedCost(0.0, x0, kHorizon, solver.solution()),
+              1e-9 * J_start + 1e-300);
+  EXPECT_NEAR(r.start_residual_norm, F.norm(), 1e-12 * F.norm());
+  // The settings are back: the next solve meets tol at once again, and is Solved after one
+  // iteration (with the one-iteration solve's tol and max_iter left, it would end at max_iter).
+  const VectorX U1 = solver.solution();
+  const IpoptNmpcResult r2 = solver.solve(0.0, x0, kHorizon);
+  EXPECT_EQ(r2.status, IpoptNmpcStatus::Solved);
+  EXPECT_EQ(r2.iterations, 1);
+  EXPECT_NE(solver.solution(), U1);
 }
 
 TEST(IpoptNmpc, BadInputsAreErrors) {

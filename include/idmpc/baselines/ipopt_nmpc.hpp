@@ -24,6 +24,13 @@
 // 5e3 at a solution on the paper's arm): a cold solve from the hanging arm needs on the order
 // of 1e3 iterations, far beyond max_iter = 100; warm-started solves need far fewer.
 //
+// At least one iteration per solve: a warm start that already meets tol would otherwise be
+// returned after 0 iterations, unchanged, and in closed loop the torque u_0 stayed constant for
+// tens of control periods (99 ms in the swing-up at tol = 0.005). Ipopt has no minimum
+// iteration count, so such a solve is followed by one more of exactly one iteration (max_iter
+// = 1, tol far below reach), from the same point; its status is Solved. max_iter = 0 still
+// returns the starting point.
+//
 // The Ipopt headers are not needed by users of this header; link idmpc::idmpc_ipopt.
 
 #include <memory>
@@ -52,6 +59,9 @@ struct IpoptNmpcResult {
   int iterations = 0;          // Ipopt iterations
   double objective = 0.0;      // J at the returned solution
   double gradient_norm = 0.0;  // ||dtau F||_inf at the returned solution (unscaled)
+  /// ||F||_2 at the point the solve started from (the previous solution at the new t and x):
+  /// what ControlOutput::residual_norm is for C/GMRES (docs/experiments.md). Not timed.
+  double start_residual_norm = 0.0;
   double wall_ms = 0.0;        // wall time of the Ipopt solve (OptimizeTNLP)
 };
 
@@ -81,6 +91,7 @@ class IpoptNmpc {
   const IpoptNmpcSettings& settings() const { return settings_; }
 
  private:
+  int oneMoreIteration();
   struct Impl;
   ForwardDynamicsOcp& ocp_;
   IpoptNmpcSettings settings_;
