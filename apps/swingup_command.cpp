@@ -38,8 +38,8 @@ void printSwingUpTable(const std::vector<SwingUpSummary>& rows, std::ostream& os
        << " | " << std::setprecision(3) << r.final_q_error << " | " << std::fixed
        << std::setprecision(3) << r.mean_update_ms << " | " << r.median_update_ms << " | "
        << r.p99_update_ms << " | " << r.max_update_ms << " | " << std::scientific
-       << std::setprecision(2) << r.mean_residual_norm << std::defaultfloat << " | " << r.updates
-       << " |\n";
+       << std::setprecision(2) << r.mean_residual_norm_before_update << std::defaultfloat << " | "
+       << r.updates << " |\n";
   }
 }
 

@@ -127,8 +127,9 @@ void addTwistCommand(CLI::App& app) {
               << " m, max foot slip " << r.max_foot_slip_m << " m\n"
               << "  update: mean " << r.mean_update_ms << " ms, median " << r.median_update_ms
               << ", p99 " << r.p99_update_ms << ", max " << r.max_update_ms << " (paper: 83 ms)\n"
-              << "  mean ||F|| " << r.mean_residual_norm << ", mean contact error "
-              << r.mean_contact_error_m << " m, " << r.updates << " updates\n"
+              << "  at the start of the updates: mean ||F|| " << r.mean_residual_norm_before_update
+              << ", mean contact error " << r.mean_contact_error_before_update_m << " m, "
+              << r.updates << " updates\n"
               << "  final base height " << r.final_base_height_m << " m, max |tau| "
               << r.max_torque_nm << " N m, " << r.torque_limit_periods
               << " periods past the torque limit\n";

@@ -1,5 +1,6 @@
 #!/usr/bin/env python3
-"""Draws the swing-up's time histories like the paper's Fig. 2: q, v, u and ||F||.
+"""Draws the swing-up's time histories like the paper's Fig. 2: q, v, u and ||F||, the
+residual at the start of each update (the log's residual_norm_before_update).
 
 Usage: plot_swingup.py LOG_CSV OUT_PNG   (run with Debian's /usr/bin/python3)
 """
@@ -25,9 +26,9 @@ def main():
         ax.set_ylabel(label)
         ax.grid(True, lw=0.3)
         ax.legend(loc="upper right", fontsize=7, ncol=4)
-    res = [max(float(r["residual_norm"]), 1e-16) for r in rows]
+    res = [max(float(r["residual_norm_before_update"]), 1e-16) for r in rows]
     axes[3].semilogy(t, res, color="k", lw=1)
-    axes[3].set_ylabel("||F||")
+    axes[3].set_ylabel("||F|| before update")
     axes[3].set_xlabel("t [s]")
     axes[3].grid(True, lw=0.3)
     fig.suptitle("Swing-up of the four-link arm (joint 4 passive)")

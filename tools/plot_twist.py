@@ -4,12 +4,14 @@
 Usage: plot_twist.py LOG_CSV OUT_DIR   (run with Debian's /usr/bin/python3)
 
 LOG_CSV is the twist log (columns t, x, y, z, qx, qy, qz, qw, yaw, yaw_ref, qz_ref, qw_ref,
-residual_norm, residual_baumgarte, residual_without_baumgarte, contact_error, update_ms,
-max_slip, status). Writes
+residual_norm_before_update, residual_baumgarte_before_update,
+residual_without_baumgarte_before_update, contact_error_before_update, update_ms, ...,
+max_slip, status). Every residual is F at the start of the update: the solution the update
+started from at the measured state (docs/experiments.md). Writes
   OUT_DIR/fig4.png  base position, base quaternion (with the yaw reference's qz, qw dotted)
                     and the residual norm ||F|| (log scale) against time;
-  OUT_DIR/fig5.png  ||F|| split into the Baumgarte rows and the rest, beside the original
-                    contact error psi, on one log-scale axis.
+  OUT_DIR/fig5.png  ||F|| split into the Baumgarte rows and the rest, beside that plan's
+                    original contact error psi, on one log-scale axis.
 """
 import csv
 import math
@@ -59,8 +61,8 @@ def fig4(rows, t, out):
     ax.grid(True, lw=0.3)
 
     ax = axes[2]
-    ax.semilogy(t, positive(column(rows, "residual_norm")), color="k", lw=1)
-    ax.set_ylabel("||F||")
+    ax.semilogy(t, positive(column(rows, "residual_norm_before_update")), color="k", lw=1)
+    ax.set_ylabel("||F|| before update")
     ax.set_xlabel("t [s]")
     ax.grid(True, which="both", lw=0.3)
 
@@ -72,19 +74,18 @@ def fig4(rows, t, out):
 
 def fig5(rows, t, out):
     fig, ax = plt.subplots(figsize=(7, 4.2))
-    ax.semilogy(t, positive(column(rows, "residual_norm")), color="k", lw=1.2, ls="-",
-                label="||F|| (total)")
-    ax.semilogy(t, positive(column(rows, "residual_baumgarte")), color="tab:blue", lw=1.2,
-                ls="--", label="||F|| of the Baumgarte rows")
-    ax.semilogy(t, positive(column(rows, "residual_without_baumgarte")), color="tab:green",
-                lw=1.2, ls=":", label="||F|| without the Baumgarte rows")
-    ax.semilogy(t, positive(column(rows, "contact_error")), color="tab:red", lw=1.2, ls="-.",
-                label="contact error psi")
+    for name, color, ls, label in (
+            ("residual_norm_before_update", "k", "-", "||F|| (total)"),
+            ("residual_baumgarte_before_update", "tab:blue", "--", "||F|| of the Baumgarte rows"),
+            ("residual_without_baumgarte_before_update", "tab:green", ":",
+             "||F|| without the Baumgarte rows"),
+            ("contact_error_before_update", "tab:red", "-.", "contact error psi")):
+        ax.semilogy(t, positive(column(rows, name)), color=color, lw=1.2, ls=ls, label=label)
     ax.set_xlabel("t [s]")
     ax.set_ylabel("norm")
     ax.grid(True, which="both", lw=0.3)
     ax.legend(loc="best", fontsize=8)
-    ax.set_title("Residual and contact error (cf. paper Fig. 5)")
+    ax.set_title("Residual and contact error at the start of each update (cf. paper Fig. 5)")
     fig.tight_layout()
     fig.savefig(out, dpi=110)
     plt.close(fig)

@@ -13,7 +13,7 @@ void writeTimings(const Summary& r, nlohmann::json& j) {
   j["median_update_ms"] = r.median_update_ms;
   j["p99_update_ms"] = r.p99_update_ms;
   j["max_update_ms"] = r.max_update_ms;
-  j["mean_residual_norm"] = r.mean_residual_norm;
+  j["mean_residual_norm_before_update"] = r.mean_residual_norm_before_update;
   j["updates"] = r.updates;
   j["failures"] = r.failures;
   j["status"] = r.status;

@@ -60,7 +60,7 @@ SweepCell runCell(const SweepSettings& s, int nj, int np, bool fd) {
   const int steps = static_cast<int>(std::round(s.duration / s.sampling_period));
   auto control = [&](double t, const VectorX& q, const VectorX& v) {
     const ControlOutput out = controller.update(t, q, v);
-    return ControlSample{out.torque, out.update_ms, out.residual_norm, static_cast<int>(out.status)};
+    return controlSample(out);
   };
   auto observe = [&](const LoopPeriod& p, const Plant& sim) {
     // A cell diverges when an update fails (its time is not counted) or the arm runs away.

@@ -71,7 +71,10 @@ struct SwingUpRecorder {
 
   bool operator()(const LoopPeriod& p, const Plant& plant) {
     const ControlSample& c = p.control;
-    if (log) log->push_back({p.t, p.q, p.v, *c.torque, c.residual_norm, c.update_ms, c.status});
+    if (log) {
+      log->push_back(
+          {p.t, p.q, p.v, *c.torque, c.residual_norm_before_update, c.update_ms, c.status});
+    }
     const double qerr = plant.q().cwiseAbs().maxCoeff();
     const double verr = plant.v().cwiseAbs().maxCoeff();
     const bool upright = std::isfinite(qerr) && qerr < s.success_q_tol && verr < s.success_v_tol;
@@ -81,8 +84,8 @@ struct SwingUpRecorder {
       *progress << "swingup[" << formulation << "] t = " << std::fixed << std::setprecision(1)
                 << p.t + s.sampling_period << " s, |q|max = " << std::setprecision(3) << qerr
                 << " rad, update " << std::setprecision(3) << c.update_ms << " ms, ||F|| = "
-                << std::scientific << std::setprecision(2) << c.residual_norm << std::defaultfloat
-                << "\n";
+                << std::scientific << std::setprecision(2) << c.residual_norm_before_update
+                << std::defaultfloat << "\n";
     }
     return true;
   }
@@ -145,14 +148,14 @@ SwingUpSummary runSwingUp(const SwingUpSettings& s, std::vector<SwingUpRow>* log
       const double T = s.Tf * (1.0 - std::exp(-s.alpha * t));
       const IpoptNmpcResult r = ipopt->solve(t, x, std::max(T, 1e-6));
       c.update_ms = r.wall_ms;
-      c.residual_norm = r.gradient_norm;
+      c.residual_norm_before_update = r.start_residual_norm;
       c.status = r.status == IpoptNmpcStatus::Failed ? 1 : 0;
       if (c.status == 0) ipopt_tau = ipopt->torque(); else ipopt_tau.setZero();
 #endif
       c.torque = &ipopt_tau;
     } else {
       const ControlOutput out = controller.update(t, q, v);
-      c = {out.torque, out.update_ms, out.residual_norm, static_cast<int>(out.status)};
+      c = controlSample(out);
     }
     return c;
   };
@@ -173,14 +176,15 @@ void writeSwingUp(const std::string& dir, const SwingUpSettings& s, const SwingU
   {
     std::ofstream csv(dir + "/log.csv");
     if (!csv) fail("swingup: cannot write ", dir, "/log.csv");
-    csv << "t,q1,q2,q3,q4,v1,v2,v3,v4,u1,u2,u3,u4,residual_norm,update_ms,status\n";
+    csv << "t,q1,q2,q3,q4,v1,v2,v3,v4,u1,u2,u3,u4,residual_norm_before_update,update_ms,status\n";
     csv << std::setprecision(9);
     for (const SwingUpRow& row : log) {
       csv << row.t;
       for (int k = 0; k < 4; ++k) csv << "," << row.q[k];
       for (int k = 0; k < 4; ++k) csv << "," << row.v[k];
       for (int k = 0; k < 4; ++k) csv << "," << row.u[k];
-      csv << "," << row.residual_norm << "," << row.update_ms << "," << row.status << "\n";
+      csv << "," << row.residual_norm_before_update << "," << row.update_ms << "," << row.status
+          << "\n";
     }
   }
   nlohmann::json j;

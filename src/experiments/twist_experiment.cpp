@@ -205,11 +205,20 @@ class TwistRecorder {
         summary_(summary), log_(log), progress_(progress), data_(model),
         x_(model.nq + model.nv) {}
 
+  /// Called with the measured state just before the controller's update: the point at which
+  /// the update evaluates F first (ControlOutput::residual_norm, docs/experiments.md, "Common
+  /// to all three"), kept so that the log's split of ||F|| is of that same F.
+  void beforeUpdate(const VectorX& q_meas, const VectorX& v_meas) {
+    x_ << q_meas, v_meas;
+    U_before_ = controller_.solver().solution();
+  }
+
   bool operator()(const LoopPeriod& p, const Plant&) {
     const double t = p.t;
     const VectorX& q = p.q;
-    x_ << p.q, p.v;
-    ocp_.residual(t, x_, controller_.solver().horizon(t), controller_.solver().solution(), F_);
+    // F(U, x, t) with U the solution the update started from and x the measured state, as
+    // the update's first evaluation (cgmres_solver.hpp, residualNorm); its contact error too.
+    ocp_.residual(t, x_, controller_.solver().horizon(t), U_before_, F_);
     const ResidualNorms norms = ocp_.residualNorms(F_);
     double psi = 0.0;
     for (int i = 0; i < s_.N; ++i) psi += ocp_.contactError(i).squaredNorm();
@@ -249,7 +258,7 @@ class TwistRecorder {
                  << " s, yaw " << std::setprecision(4) << yaw << " (ref " << yaw_ref
                  << "), height " << q[2] << " m, slip " << slip << " m, update "
                  << std::setprecision(1) << p.control.update_ms << " ms, ||F|| "
-                 << std::scientific << std::setprecision(2) << p.control.residual_norm
+                 << std::scientific << std::setprecision(2) << p.control.residual_norm_before_update
                  << std::defaultfloat << "\n";
     }
     return true;
@@ -257,7 +266,7 @@ class TwistRecorder {
 
   /// The means over the run of `periods` control periods.
   void finish(int periods) {
-    summary_.mean_contact_error_m = periods > 0 ? psi_sum_ / periods : 0.0;
+    summary_.mean_contact_error_before_update_m = periods > 0 ? psi_sum_ / periods : 0.0;
     summary_.yaw_rms_error_rad = yaw_n_ > 0 ? std::sqrt(yaw_sq_ / yaw_n_) : 0.0;
     summary_.steady_height_error_m = height_n_ > 0 ? height_error_sum_ / height_n_ : 0.0;
   }
@@ -272,7 +281,7 @@ class TwistRecorder {
   std::vector<TwistRow>* log_;
   std::ostream* progress_;
   Data data_;
-  VectorX x_, F_;
+  VectorX x_, U_before_, F_;
   double psi_sum_ = 0.0, yaw_sq_ = 0.0, height_error_sum_ = 0.0;
   int yaw_n_ = 0, height_n_ = 0;
 };
@@ -329,6 +338,7 @@ TwistSummary runTwist(const TwistSettings& s, std::vector<TwistRow>* log, std::o
   // while the base is low.
   double extra_weight = 0.0;
   VectorX disturbance = VectorX::Zero(nv);
+  TwistRecorder observe(model, s, ocp, controller, problem.feet, summary, log, progress);
   auto control = [&](double t, const VectorX& q, const VectorX& v) {
     sensor.measure(q, v, q_meas, v_meas);
     if (s.height_integral_gain > 0.0 && q_meas.allFinite()) {
@@ -340,15 +350,15 @@ TwistSummary runTwist(const TwistSettings& s, std::vector<TwistRow>* log, std::o
           quat.normalized().toRotationMatrix().transpose() * Vec3(0.0, 0.0, -extra_weight);
       ocp.setDisturbance(disturbance);
     }
+    observe.beforeUpdate(q_meas, v_meas);
     const ControlOutput out = controller.update(t, q_meas, v_meas);
     if (out.status == ControlStatus::TorqueLimit) ++summary.torque_limit_periods;
     summary.max_torque_nm = std::max(summary.max_torque_nm, out.torque->tail(nv - 6).cwiseAbs().maxCoeff());
     // Snapshots like the paper's Fig. 3, of the state at t (before this period's step): at
     // rest, then at the quarter periods of the twist.
     if (!snapshot_dir.empty()) renderSnapshots(s, t, sim, snapshot_dir, progress);
-    return ControlSample{out.torque, out.update_ms, out.residual_norm, static_cast<int>(out.status)};
+    return controlSample(out);
   };
-  TwistRecorder observe(model, s, ocp, controller, problem.feet, summary, log, progress);
   const LoopStats loop = runClosedLoop(sim, 0.0, s.sampling_period, steps, control, observe);
   summary.failures = loop.failures;
   if (summary.status == "ok") summary.status = loop.status();
@@ -373,17 +383,20 @@ void writeTwist(const std::string& dir, const TwistSettings& s, const TwistSumma
   {
     std::ofstream csv(dir + "/log.csv");
     if (!csv) fail("twist: cannot write ", dir, "/log.csv");
-    csv << "t,x,y,z,qx,qy,qz,qw,yaw,yaw_ref,qz_ref,qw_ref,residual_norm,residual_baumgarte,"
-           "residual_without_baumgarte,contact_error,update_ms,gmres_relres,plan_yaw_end,"
-           "plan_yaw_end_ref,max_slip,status\n";
+    // The residual columns are of F at the start of each update (docs/experiments.md).
+    csv << "t,x,y,z,qx,qy,qz,qw,yaw,yaw_ref,qz_ref,qw_ref,residual_norm_before_update,"
+           "residual_baumgarte_before_update,residual_without_baumgarte_before_update,"
+           "contact_error_before_update,update_ms,gmres_relres,plan_yaw_end,plan_yaw_end_ref,"
+           "max_slip,status\n";
     csv << std::setprecision(9);
     for (const TwistRow& row : log) {
       csv << row.t << "," << row.base_pos.x() << "," << row.base_pos.y() << "," << row.base_pos.z()
           << "," << row.base_quat[0] << "," << row.base_quat[1] << "," << row.base_quat[2] << ","
           << row.base_quat[3] << "," << row.yaw << "," << row.yaw_ref << ","
           << std::sin(0.5 * row.yaw_ref) << "," << std::cos(0.5 * row.yaw_ref) << ","
-          << row.residual << "," << row.residual_baumgarte << "," << row.residual_without_baumgarte
-          << "," << row.contact_error << "," << row.update_ms << "," << row.gmres_relres << ","
+          << row.residual_norm_before_update << "," << row.residual_baumgarte_before_update << ","
+          << row.residual_without_baumgarte_before_update << "," << row.contact_error_before_update
+          << "," << row.update_ms << "," << row.gmres_relres << ","
           << row.plan_yaw_end << "," << row.plan_yaw_end_ref << "," << row.max_slip << ","
           << row.status << "\n";
     }
@@ -396,7 +409,7 @@ void writeTwist(const std::string& dir, const TwistSettings& s, const TwistSumma
   j["min_base_height_m"] = r.min_base_height_m;
   j["max_base_height_m"] = r.max_base_height_m;
   writeTimings(r, j);
-  j["mean_contact_error_m"] = r.mean_contact_error_m;
+  j["mean_contact_error_before_update_m"] = r.mean_contact_error_before_update_m;
   j["final_base_height_m"] = r.final_base_height_m;
   j["steady_height_error_m"] = r.steady_height_error_m;
   j["max_torque_nm"] = r.max_torque_nm;

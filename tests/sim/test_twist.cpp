@@ -159,6 +159,29 @@ TEST(MujocoSim, RunnerStopsAtMujocosInstabilityAndReportsIt) {
       << loop.status();
 }
 
+// One meaning of ||F||: the log's residual columns are of F at the start of each update (the
+// solution it started from, at the noisy, late state the controller got), the very F whose
+// norm the controller returns and summary.json averages; their split adds up to it.
+TEST(Twist, LogResidualIsTheControllersBeforeTheUpdate) {
+  experiments::TwistSettings s;
+  s.duration = 0.1;
+  s.measurement = {1, 1e-3, 1e-3, 1e-2, 3};
+  std::vector<experiments::TwistRow> log;
+  const experiments::TwistSummary r = experiments::runTwist(s, &log, nullptr);
+  ASSERT_EQ(r.failures, 0) << r.status;
+  ASSERT_EQ(log.size(), 40u);
+  double sum = 0.0;
+  for (const experiments::TwistRow& row : log) {
+    sum += row.residual_norm_before_update;
+    const double split = std::hypot(row.residual_baumgarte_before_update,
+                                    row.residual_without_baumgarte_before_update);
+    EXPECT_NEAR(split, row.residual_norm_before_update, 1e-9 * row.residual_norm_before_update);
+  }
+  EXPECT_GT(r.mean_residual_norm_before_update, 0.0);
+  EXPECT_NEAR(sum / log.size(), r.mean_residual_norm_before_update,
+              1e-12 * r.mean_residual_norm_before_update);
+}
+
 TEST(Twist, ShortTwistStaysUpAndFollowsTheYaw) {
   experiments::TwistSettings s;
   s.duration = 4.0;

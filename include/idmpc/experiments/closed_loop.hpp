@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "idmpc/experiments/statistics.hpp"
+#include "idmpc/mpc/nmpc_controller.hpp"
 #include "idmpc/sim/plant.hpp"
 #include "idmpc/spatial/fwd.hpp"
 
@@ -19,9 +20,16 @@ namespace idmpc::experiments {
 struct ControlSample {
   const VectorX* torque = nullptr;  ///< nv, valid until the next period
   double update_ms = 0.0;
-  double residual_norm = 0.0;
+  /// ||F(U, x, t)|| at the start of the update: U the solution the update started from, x
+  /// the state the controller got (ControlOutput::residual_norm; docs/experiments.md).
+  double residual_norm_before_update = 0.0;
   int status = 0;
 };
+
+/// The sample of an NmpcController's update (its status as the integer).
+inline ControlSample controlSample(const ControlOutput& out) {
+  return {out.torque, out.update_ms, out.residual_norm, static_cast<int>(out.status)};
+}
 
 /// One period as the experiment observes it, after the plant has advanced: t is the time of
 /// the measurement, q and v the measured state the controller got (copies), the plant holds
@@ -39,7 +47,7 @@ struct LoopStats {
   int failures = 0;                  ///< periods whose status was not 0
   double first_failure_t = -1.0;     ///< the time of the first, or -1
   std::vector<double> update_ms;     ///< of the periods that succeeded
-  double residual_sum = 0.0;         ///< over the periods that succeeded
+  double residual_sum = 0.0;         ///< of residual_norm_before_update, same periods
   std::string plant_failure;         ///< the plant's failure() that stopped the loop, if any
   double meanResidual() const { return update_ms.empty() ? 0.0 : residual_sum / update_ms.size(); }
   /// "ok", "failure at t = ..." or "plant failure: ..." (for summaries).
@@ -65,7 +73,7 @@ LoopStats runClosedLoop(Plant& plant, double t0, double dt, int periods, Control
       if (stats.failures++ == 0) stats.first_failure_t = t;
     } else {
       stats.update_ms.push_back(sample.update_ms);
-      stats.residual_sum += sample.residual_norm;
+      stats.residual_sum += sample.residual_norm_before_update;
     }
     plant.step(*sample.torque, dt);
     if (!plant.failure().empty()) {
@@ -81,7 +89,7 @@ LoopStats runClosedLoop(Plant& plant, double t0, double dt, int periods, Control
 }
 
 /// Fills the fields every experiment's summary has from the loop's statistics: updates,
-/// mean / median / p99 / max update time, mean residual norm.
+/// mean / median / p99 / max update time, mean ||F|| at the start of the update.
 template <class Summary>
 void setTimings(const LoopStats& loop, Summary& summary) {
   const TimingStats timing = timingStats(loop.update_ms);
@@ -90,7 +98,7 @@ void setTimings(const LoopStats& loop, Summary& summary) {
   summary.median_update_ms = timing.median;
   summary.p99_update_ms = timing.p99;
   summary.max_update_ms = timing.max;
-  summary.mean_residual_norm = loop.meanResidual();
+  summary.mean_residual_norm_before_update = loop.meanResidual();
 }
 
 }  // namespace idmpc::experiments

@@ -41,7 +41,7 @@ struct SwingUpSettings {
 struct SwingUpRow {
   double t;
   VectorX q, v, u;
-  double residual_norm;
+  double residual_norm_before_update;  // ||F(U, x, t)|| at the start of the update
   double update_ms;
   int status;
 };
@@ -52,7 +52,7 @@ struct SwingUpSummary {
   double time_to_upright_s = -1.0;  // first time from which it stays within tolerance
   double final_q_error = 0.0;
   double mean_update_ms = 0.0, median_update_ms = 0.0, p99_update_ms = 0.0, max_update_ms = 0.0;
-  double mean_residual_norm = 0.0;
+  double mean_residual_norm_before_update = 0.0;  // over the updates that succeeded
   int updates = 0;   // successful updates (the timing statistics are over these)
   int failures = 0;  // control periods with a failure status
   std::string status;  // "ok" or the first failure

@@ -66,10 +66,14 @@ struct TwistRow {
   Vec3 base_pos;
   Vec4 base_quat;  // xyzw
   double yaw, yaw_ref;
-  double residual, residual_baumgarte, residual_without_baumgarte, contact_error;
+  // F(U, x, t) at the start of the update (U the solution it started from, x the measured
+  // state; ControlOutput::residual_norm): ||F||, the norm of its Baumgarte rows (20), of the
+  // other rows, and that plan's original contact error sqrt(sum_i ||psi_i||^2).
+  double residual_norm_before_update, residual_baumgarte_before_update,
+      residual_without_baumgarte_before_update, contact_error_before_update;
   double update_ms;
   double gmres_relres;      // ||b - A Udot|| / ||b|| of the update's GMRES solve
-  double plan_yaw_end;      // yaw of the plan's last configuration q_N, and its reference
+  double plan_yaw_end;      // yaw of that plan's last configuration q_N, and its reference
   double plan_yaw_end_ref;
   double max_slip;
   int status;
@@ -80,7 +84,8 @@ struct TwistSummary {
   double yaw_rms_error_rad = 0.0, yaw_amplitude_rad = 0.0, max_foot_slip_m = 0.0;
   double min_base_height_m = 0.0, max_base_height_m = 0.0;
   double mean_update_ms = 0.0, median_update_ms = 0.0, p99_update_ms = 0.0, max_update_ms = 0.0;
-  double mean_residual_norm = 0.0, mean_contact_error_m = 0.0;
+  /// Means over the updates that succeeded (ControlOutput::residual_norm) and over all periods.
+  double mean_residual_norm_before_update = 0.0, mean_contact_error_before_update_m = 0.0;
   double final_base_height_m = 0.0;       ///< at the end of the run
   double steady_height_error_m = 0.0;     ///< mean |height - base_height| over the last second
   double max_torque_nm = 0.0;             ///< largest |tau| applied to an actuated joint

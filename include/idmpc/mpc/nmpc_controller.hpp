@@ -28,7 +28,9 @@ struct ControlOutput {
   ControlStatus status = ControlStatus::NotInitialized;
   SolverStatus solver_status = SolverStatus::NotInitialized;
   double update_ms = 0.0;       // wall time of the update, including the torque (eq. 33)
-  double residual_norm = 0.0;   // ||F|| at the start of the update
+  /// ||F(U, x, t)|| at the start of the update: U the solution it started from (the last
+  /// update's), x the measured state (0 when no update ran; docs/experiments.md).
+  double residual_norm = 0.0;
   int gmres_iterations = 0;
 };
 
