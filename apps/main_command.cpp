@@ -6,6 +6,7 @@
 
 #include "commands.hpp"
 #include "idmpc/error.hpp"
+#include "idmpc/experiments/settings_checks.hpp"
 #include "idmpc/experiments/swingup_experiment.hpp"
 
 namespace idmpc::apps {
@@ -30,13 +31,19 @@ void addMainCommand(CLI::App& app) {
   cmd->callback([out, duration, ipopt_duration] {
     // An empty --out would put the runs at the filesystem root ("/swingup-id").
     if (out->empty()) fail("main: the output folder (--out) must not be empty");
-    std::vector<SwingUpSummary> rows;
+    std::vector<SwingUpSettings> runs;
     for (Formulation f : {Formulation::InverseDynamics, Formulation::ForwardDynamics,
                           Formulation::Ipopt}) {
       SwingUpSettings s;
       s.formulation = f;
       s.duration = f == Formulation::Ipopt ? *ipopt_duration : *duration;
-      rows.push_back(runSwingUpCommand(s, *out + "/swingup-" + formulationName(f), true));
+      validate(s);  // all three before the first run writes anything
+      runs.push_back(s);
+    }
+    std::vector<SwingUpSummary> rows;
+    for (const SwingUpSettings& s : runs) {
+      rows.push_back(
+          runSwingUpCommand(s, *out + "/swingup-" + formulationName(s.formulation), true));
     }
     std::cout << "\nSwing-up of the four-link arm (joint 4 passive) at 1 kHz, " << *duration
               << " s for C/GMRES, the first " << *ipopt_duration

@@ -62,6 +62,18 @@ void validate(const SwingUpSettings& s) {
   checks::range(e, "ipopt_tol", s.ipopt_tol, 0.0, 1e6, true);
   if (s.q0.size() != 4) fail("swingup: q0 must have 4 entries, got ", s.q0.size());
   for (double q : s.q0) checks::range(e, "an entry of q0", q, -1e3, 1e3, false);
+  if (s.plant != "rbd" && s.plant != "mujoco") {
+    fail("swingup: unknown plant '", s.plant, "' (use rbd or mujoco)");
+  }
+#ifndef IDMPC_HAVE_MUJOCO
+  if (s.plant == "mujoco") {
+    fail("swingup: --plant mujoco needs MuJoCo, and this idmpc was built without it "
+         "(install libmujoco-dev and libqhull-dev, then rebuild)");
+  }
+#endif
+#ifndef IDMPC_HAVE_IPOPT
+  if (s.formulation == Formulation::Ipopt) fail("swingup: idmpc was built without Ipopt");
+#endif
 }
 
 void validate(const SweepSettings& s) {

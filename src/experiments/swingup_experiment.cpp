@@ -43,20 +43,15 @@ Formulation parseFormulation(const std::string& s) {
 
 namespace {
 
-// The plant: idmpc's ABA + RK4 (sub-steps of a tenth of the period), or MuJoCo.
+// The plant: idmpc's ABA + RK4 (sub-steps of a tenth of the period), or MuJoCo (validate()
+// has refused any other name, and MuJoCo in a build without it).
 std::unique_ptr<Plant> makeSwingUpPlant(const Model& model, const SwingUpSettings& s) {
-  if (s.plant != "rbd" && s.plant != "mujoco") {
-    fail("swingup: unknown plant '", s.plant, "' (use rbd or mujoco)");
-  }
-  if (s.plant == "mujoco") {
 #ifdef IDMPC_HAVE_MUJOCO
+  if (s.plant == "mujoco") {
     return std::make_unique<MujocoSim>(model, modelDirectory() + "/arm/arm.xml",
                                        std::min(1e-4, s.sampling_period / 10.0));
-#else
-    fail("swingup: --plant mujoco needs MuJoCo, and this idmpc was built without it "
-         "(install libmujoco-dev and libqhull-dev, then rebuild)");
-#endif
   }
+#endif
   return std::make_unique<RigidBodySim>(model, s.sampling_period / 10.0);
 }
 
@@ -118,8 +113,6 @@ SwingUpSummary runSwingUp(const SwingUpSettings& s, std::vector<SwingUpRow>* log
     ipopt = std::make_unique<IpoptNmpc>(static_cast<ForwardDynamicsOcp&>(*ocp), is);
     ipopt->setSolution(U0);
   }
-#else
-  if (s.formulation == Formulation::Ipopt) fail("swingup: idmpc was built without Ipopt");
 #endif
   SolverStatus init = SolverStatus::Ok;
   if (s.formulation != Formulation::Ipopt) init = controller.initialize(0.0, q0, v0, U0);

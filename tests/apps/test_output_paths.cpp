@@ -266,6 +266,10 @@ TEST(BadOptions, EveryBadNumberIsRefusedBeforeTheRun) {
       {{"swingup", "--N", "10", "--N", "12"}, "--N"},
       {{"swingup", "--out", "/dev/null"}, "/dev/null"},
       {{"swingup", "--out", "/proc/idmpc"}, "/proc/idmpc"},
+      // Checked inside the experiment, which used to run after the folder was made.
+      {{"swingup", "--plant", "raisim"}, "unknown plant 'raisim'"},
+      // The Ipopt run's settings, which used to be checked after the ID and FD runs wrote.
+      {{"main", "--duration", "0.005", "--ipopt-duration", "0"}, "duration"},
   };
   const fs::path cwd = freshDir("badoptions");
   for (const auto& [args, piece] : cases) {
