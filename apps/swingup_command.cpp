@@ -30,7 +30,7 @@ struct SwingUpOptions {
 
 void printSwingUpTable(const std::vector<SwingUpSummary>& rows, std::ostream& os) {
   os << "\n| formulation | success | upright from [s] | final |q| [rad] | mean update [ms] "
-        "| median | p99 | max | mean ||F|| | updates |\n"
+        "| median | p99 | max | mean ||F|| before update | updates |\n"
      << "|---|---|---|---|---|---|---|---|---|---|\n";
   for (const SwingUpSummary& r : rows) {
     os << "| " << r.formulation << " | " << (r.success ? "yes" : "no") << " | "
@@ -82,6 +82,10 @@ void addSwingUpCommand(CLI::App& app) {
   t->add("--ipopt-tol", "ipopt_tol", s.ipopt_tol, "Ipopt tolerance");
   t->add("--derivatives", "derivatives", o->derivatives, "vjp or matrix");
   t->add("--plant", "plant", s.plant, "rbd (ABA + RK4) or mujoco");
+  t->add("--mass-scale", "mass_scale", s.mass_scale,
+         "the simulated tip link's mass times this (the controller's model keeps 1)");
+  t->add("--push", "push", s.push_force, "push on the tip link along x [N] for 0.1 s");
+  t->add("--push-time", "push_time", s.push_time, "start of the push [s]");
   cmd->add_flag("--no-plot", o->no_plot, "do not draw swingup.png");
   cmd->callback([o, t] {
     t->applyConfig();

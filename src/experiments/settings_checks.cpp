@@ -62,6 +62,10 @@ void validate(const SwingUpSettings& s) {
   checks::range(e, "ipopt_tol", s.ipopt_tol, 0.0, 1e6, true);
   if (s.q0.size() != 4) fail("swingup: q0 must have 4 entries, got ", s.q0.size());
   for (double q : s.q0) checks::range(e, "an entry of q0", q, -1e3, 1e3, false);
+  checks::range(e, "the tip link's mass scale (--mass-scale)", s.mass_scale, 0.0, 10.0, true);
+  checks::range(e, "the push force (--push)", s.push_force, -1e4, 1e4, false);
+  checks::range(e, "the push time (--push-time)", s.push_time, 0.0, 1e6, false);
+  checks::range(e, "the push duration", s.push_duration, 0.0, 1e6, false);
   if (s.plant != "rbd" && s.plant != "mujoco") {
     fail("swingup: unknown plant '", s.plant, "' (use rbd or mujoco)");
   }

@@ -43,16 +43,28 @@ Formulation parseFormulation(const std::string& s) {
 
 namespace {
 
+// The settings' perturbations, on either plant (the same API, bodies named as the links).
+template <class Sim>
+std::unique_ptr<Plant> perturbed(std::unique_ptr<Sim> sim, const SwingUpSettings& s) {
+  if (s.mass_scale != 1.0) sim->scaleBodyMass("link4", s.mass_scale);
+  if (s.push_force != 0.0) {
+    sim->addExternalWrench({"link4", Vec3(s.push_force, 0.0, 0.0), Vec3::Zero(), s.push_time,
+                            s.push_time + s.push_duration});
+  }
+  return sim;
+}
+
 // The plant: idmpc's ABA + RK4 (sub-steps of a tenth of the period), or MuJoCo (validate()
 // has refused any other name, and MuJoCo in a build without it).
 std::unique_ptr<Plant> makeSwingUpPlant(const Model& model, const SwingUpSettings& s) {
 #ifdef IDMPC_HAVE_MUJOCO
   if (s.plant == "mujoco") {
-    return std::make_unique<MujocoSim>(model, modelDirectory() + "/arm/arm.xml",
-                                       std::min(1e-4, s.sampling_period / 10.0));
+    return perturbed(std::make_unique<MujocoSim>(model, modelDirectory() + "/arm/arm.xml",
+                                                 std::min(1e-4, s.sampling_period / 10.0)),
+                     s);
   }
 #endif
-  return std::make_unique<RigidBodySim>(model, s.sampling_period / 10.0);
+  return perturbed(std::make_unique<RigidBodySim>(model, s.sampling_period / 10.0), s);
 }
 
 // What the swing-up records of each control period: the log row, whether the arm is upright
@@ -191,6 +203,10 @@ void writeSwingUp(const std::string& dir, const SwingUpSettings& s, const SwingU
                    {"alpha", s.alpha}, {"sampling_period", s.sampling_period},
                    {"h", s.h},         {"duration", s.duration}, {"plant", s.plant},
                    {"derivatives", s.derivatives_vjp ? "vjp" : "matrix"}};
+  j["perturbations"] = {{"tip_mass_scale", s.mass_scale},
+                        {"push_force_n", s.push_force},
+                        {"push_time_s", s.push_time},
+                        {"push_duration_s", s.push_duration}};
   std::ofstream out(dir + "/summary.json");
   if (!out) fail("swingup: cannot write ", dir, "/summary.json");
   out << j.dump(2) << "\n";

@@ -223,6 +223,24 @@ TEST(Config, TwistPerturbationOptionsAreRecorded) {
   EXPECT_DOUBLE_EQ(p["push_force_n"].get<double>(), 25.0);
 }
 
+// The swing-up's perturbation options reach the plant (the run differs from the plain one)
+// and its summary.
+TEST(Config, SwingUpPerturbationOptionsAreRecordedAndAct) {
+  const fs::path cwd = freshDir("swingupperturb");
+  CliRun run = runIdmpc(cwd, {"swingup", "--duration", "0.05", "--no-plot", "--out", "plain"});
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  run = runIdmpc(cwd, {"swingup", "--duration", "0.05", "--mass-scale", "1.3", "--push", "40",
+                       "--push-time", "0.01", "--no-plot", "--out", "p"});
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const nlohmann::json p = summary(cwd / "p")["perturbations"];
+  EXPECT_DOUBLE_EQ(p["tip_mass_scale"].get<double>(), 1.3);
+  EXPECT_DOUBLE_EQ(p["push_force_n"].get<double>(), 40.0);
+  EXPECT_DOUBLE_EQ(p["push_time_s"].get<double>(), 0.01);
+  const std::string plain = slurp(cwd / "plain" / "log.csv"), pushed = slurp(cwd / "p" / "log.csv");
+  EXPECT_NE(plain.find("residual_norm_before_update"), std::string::npos);
+  EXPECT_NE(plain, pushed);
+}
+
 }  // namespace
 
 namespace {
@@ -266,6 +284,8 @@ TEST(BadOptions, EveryBadNumberIsRefusedBeforeTheRun) {
       {{"swingup", "--N", "10", "--N", "12"}, "--N"},
       {{"swingup", "--out", "/dev/null"}, "/dev/null"},
       {{"swingup", "--out", "/proc/idmpc"}, "/proc/idmpc"},
+      {{"swingup", "--mass-scale", "0"}, "mass scale"},
+      {{"swingup", "--push", "nan"}, "push force"},
       // Checked inside the experiment, which used to run after the folder was made.
       {{"swingup", "--plant", "raisim"}, "unknown plant 'raisim'"},
       // The Ipopt run's settings, which used to be checked after the ID and FD runs wrote.

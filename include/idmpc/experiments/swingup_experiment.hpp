@@ -36,6 +36,12 @@ struct SwingUpSettings {
   bool derivatives_vjp = true;
   // Success: within these of upright for the final `hold` seconds.
   double success_q_tol = 0.05, success_v_tol = 0.1, hold = 2.0;
+  // Perturbations of the plant the controller's model does not know (either plant), off by
+  // default: the tip link (link4, passive) mass_scale times as heavy, and a push of
+  // push_force N along world x (in the arm's plane) at its centre of mass for push_duration s
+  // from push_time.
+  double mass_scale = 1.0;
+  double push_force = 0.0, push_time = 6.0, push_duration = 0.1;
 };
 
 struct SwingUpRow {
