@@ -31,7 +31,7 @@ struct SwingUpOptions {
 
 void printSwingUpTable(const std::vector<SwingUpSummary>& rows, std::ostream& os) {
   os << "\n| formulation | solver | success | upright from [s] | final |q| [rad] | mean update [ms] "
-        "| median | p99 | max | mean residual | updates |\n"
+        "| median | p99 | max | mean residual before update | updates |\n"
      << "|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const SwingUpSummary& r : rows) {
     os << "| " << r.formulation << " | " << (r.formulation == "ipopt" ? "ipopt" : r.solver) << " | "
@@ -40,8 +40,8 @@ void printSwingUpTable(const std::vector<SwingUpSummary>& rows, std::ostream& os
        << " | " << std::setprecision(3) << r.final_q_error << " | " << std::fixed
        << std::setprecision(3) << r.mean_update_ms << " | " << r.median_update_ms << " | "
        << r.p99_update_ms << " | " << r.max_update_ms << " | " << std::scientific
-       << std::setprecision(2) << r.mean_residual_norm << std::defaultfloat << " | " << r.updates
-       << " |\n";
+       << std::setprecision(2) << r.mean_residual_norm_before_update << std::defaultfloat << " | "
+       << r.updates << " |\n";
   }
 }
 
@@ -88,6 +88,10 @@ void addSwingUpCommand(CLI::App& app) {
   t->add("--ipopt-tol", "ipopt_tol", s.ipopt_tol, "Ipopt tolerance");
   t->add("--derivatives", "derivatives", o->derivatives, "vjp or matrix");
   t->add("--plant", "plant", s.plant, "rbd (ABA + RK4) or mujoco");
+  t->add("--mass-scale", "mass_scale", s.mass_scale,
+         "the simulated tip link's mass times this (the controller's model keeps 1)");
+  t->add("--push", "push", s.push_force, "push on the tip link along x [N] for 0.1 s");
+  t->add("--push-time", "push_time", s.push_time, "start of the push [s]");
   cmd->add_flag("--no-plot", o->no_plot, "do not draw swingup.png");
   cmd->callback([o, t] {
     t->applyConfig();

@@ -66,6 +66,22 @@ void validate(const SwingUpSettings& s) {
   if (s.solver == SolverKind::Newton && s.formulation != Formulation::InverseDynamics) {
     fail("swingup: --solver newton runs the inverse-dynamics formulation only (--formulation id)");
   }
+  checks::range(e, "the tip link's mass scale (--mass-scale)", s.mass_scale, 0.0, 10.0, true);
+  checks::range(e, "the push force (--push)", s.push_force, -1e4, 1e4, false);
+  checks::range(e, "the push time (--push-time)", s.push_time, 0.0, 1e6, false);
+  checks::range(e, "the push duration", s.push_duration, 0.0, 1e6, false);
+  if (s.plant != "rbd" && s.plant != "mujoco") {
+    fail("swingup: unknown plant '", s.plant, "' (use rbd or mujoco)");
+  }
+#ifndef IDMPC_HAVE_MUJOCO
+  if (s.plant == "mujoco") {
+    fail("swingup: --plant mujoco needs MuJoCo, and this idmpc was built without it "
+         "(install libmujoco-dev and libqhull-dev, then rebuild)");
+  }
+#endif
+#ifndef IDMPC_HAVE_IPOPT
+  if (s.formulation == Formulation::Ipopt) fail("swingup: idmpc was built without Ipopt");
+#endif
 }
 
 void validate(const SweepSettings& s) {

@@ -43,21 +43,28 @@ Formulation parseFormulation(const std::string& s) {
 
 namespace {
 
-// The plant: idmpc's ABA + RK4 (sub-steps of a tenth of the period), or MuJoCo.
+// The settings' perturbations, on either plant (the same API, bodies named as the links).
+template <class Sim>
+std::unique_ptr<Plant> perturbed(std::unique_ptr<Sim> sim, const SwingUpSettings& s) {
+  if (s.mass_scale != 1.0) sim->scaleBodyMass("link4", s.mass_scale);
+  if (s.push_force != 0.0) {
+    sim->addExternalWrench({"link4", Vec3(s.push_force, 0.0, 0.0), Vec3::Zero(), s.push_time,
+                            s.push_time + s.push_duration});
+  }
+  return sim;
+}
+
+// The plant: idmpc's ABA + RK4 (sub-steps of a tenth of the period), or MuJoCo (validate()
+// has refused any other name, and MuJoCo in a build without it).
 std::unique_ptr<Plant> makeSwingUpPlant(const Model& model, const SwingUpSettings& s) {
-  if (s.plant != "rbd" && s.plant != "mujoco") {
-    fail("swingup: unknown plant '", s.plant, "' (use rbd or mujoco)");
-  }
-  if (s.plant == "mujoco") {
 #ifdef IDMPC_HAVE_MUJOCO
-    return std::make_unique<MujocoSim>(model, modelDirectory() + "/arm/arm.xml",
-                                       std::min(1e-4, s.sampling_period / 10.0));
-#else
-    fail("swingup: --plant mujoco needs MuJoCo, and this idmpc was built without it "
-         "(install libmujoco-dev and libqhull-dev, then rebuild)");
-#endif
+  if (s.plant == "mujoco") {
+    return perturbed(std::make_unique<MujocoSim>(model, modelDirectory() + "/arm/arm.xml",
+                                                 std::min(1e-4, s.sampling_period / 10.0)),
+                     s);
   }
-  return std::make_unique<RigidBodySim>(model, s.sampling_period / 10.0);
+#endif
+  return perturbed(std::make_unique<RigidBodySim>(model, s.sampling_period / 10.0), s);
 }
 
 // What the swing-up records of each control period: the log row, whether the arm is upright
@@ -71,7 +78,10 @@ struct SwingUpRecorder {
 
   bool operator()(const LoopPeriod& p, const Plant& plant) {
     const ControlSample& c = p.control;
-    if (log) log->push_back({p.t, p.q, p.v, *c.torque, c.residual_norm, c.update_ms, c.status});
+    if (log) {
+      log->push_back(
+          {p.t, p.q, p.v, *c.torque, c.residual_norm_before_update, c.update_ms, c.status});
+    }
     const double qerr = plant.q().cwiseAbs().maxCoeff();
     const double verr = plant.v().cwiseAbs().maxCoeff();
     const bool upright = std::isfinite(qerr) && qerr < s.success_q_tol && verr < s.success_v_tol;
@@ -81,8 +91,8 @@ struct SwingUpRecorder {
       *progress << "swingup[" << formulation << "] t = " << std::fixed << std::setprecision(1)
                 << p.t + s.sampling_period << " s, |q|max = " << std::setprecision(3) << qerr
                 << " rad, update " << std::setprecision(3) << c.update_ms << " ms, ||F|| = "
-                << std::scientific << std::setprecision(2) << c.residual_norm << std::defaultfloat
-                << "\n";
+                << std::scientific << std::setprecision(2) << c.residual_norm_before_update
+                << std::defaultfloat << "\n";
     }
     return true;
   }
@@ -126,8 +136,6 @@ SwingUpSummary runSwingUp(const SwingUpSettings& s, std::vector<SwingUpRow>* log
     ipopt = std::make_unique<IpoptNmpc>(static_cast<ForwardDynamicsOcp&>(*ocp), is);
     ipopt->setSolution(U0);
   }
-#else
-  if (s.formulation == Formulation::Ipopt) fail("swingup: idmpc was built without Ipopt");
 #endif
   SolverStatus init = SolverStatus::Ok;
   if (newton) {
@@ -163,14 +171,14 @@ SwingUpSummary runSwingUp(const SwingUpSettings& s, std::vector<SwingUpRow>* log
       const double T = s.Tf * (1.0 - std::exp(-s.alpha * t));
       const IpoptNmpcResult r = ipopt->solve(t, x, std::max(T, 1e-6));
       c.update_ms = r.wall_ms;
-      c.residual_norm = r.gradient_norm;
+      c.residual_norm_before_update = r.start_residual_norm;
       c.status = r.status == IpoptNmpcStatus::Failed ? 1 : 0;
       if (c.status == 0) ipopt_tau = ipopt->torque(); else ipopt_tau.setZero();
 #endif
       c.torque = &ipopt_tau;
     } else {
       const ControlOutput out = controller.update(t, q, v);
-      c = {out.torque, out.update_ms, out.residual_norm, static_cast<int>(out.status)};
+      c = controlSample(out);
     }
     return c;
   };
@@ -191,14 +199,15 @@ void writeSwingUp(const std::string& dir, const SwingUpSettings& s, const SwingU
   {
     std::ofstream csv(dir + "/log.csv");
     if (!csv) fail("swingup: cannot write ", dir, "/log.csv");
-    csv << "t,q1,q2,q3,q4,v1,v2,v3,v4,u1,u2,u3,u4,residual_norm,update_ms,status\n";
+    csv << "t,q1,q2,q3,q4,v1,v2,v3,v4,u1,u2,u3,u4,residual_norm_before_update,update_ms,status\n";
     csv << std::setprecision(9);
     for (const SwingUpRow& row : log) {
       csv << row.t;
       for (int k = 0; k < 4; ++k) csv << "," << row.q[k];
       for (int k = 0; k < 4; ++k) csv << "," << row.v[k];
       for (int k = 0; k < 4; ++k) csv << "," << row.u[k];
-      csv << "," << row.residual_norm << "," << row.update_ms << "," << row.status << "\n";
+      csv << "," << row.residual_norm_before_update << "," << row.update_ms << "," << row.status
+          << "\n";
     }
   }
   nlohmann::json j;
@@ -214,6 +223,10 @@ void writeSwingUp(const std::string& dir, const SwingUpSettings& s, const SwingU
                    {"h", s.h},         {"duration", s.duration}, {"plant", s.plant},
                    {"derivatives", s.derivatives_vjp ? "vjp" : "matrix"},
                    {"solver", r.solver},       {"newton_iterations", s.newton_iterations}};
+  j["perturbations"] = {{"tip_mass_scale", s.mass_scale},
+                        {"push_force_n", s.push_force},
+                        {"push_time_s", s.push_time},
+                        {"push_duration_s", s.push_duration}};
   std::ofstream out(dir + "/summary.json");
   if (!out) fail("swingup: cannot write ", dir, "/summary.json");
   out << j.dump(2) << "\n";

@@ -10,7 +10,10 @@
 #include "idmpc/rbd/builders.hpp"
 #include "idmpc/rbd/configuration.hpp"
 #include "idmpc/rbd/kinematics.hpp"
+#include "idmpc/rbd/crba.hpp"
+#include "idmpc/rbd/rnea.hpp"
 #include "idmpc/sim/mujoco_sim.hpp"
+#include "idmpc/sim/rigid_body_sim.hpp"
 #include "support/random_state.hpp"
 
 #include <mujoco/mujoco.h>
@@ -100,6 +103,38 @@ TEST(MujocoSim, PushMassScaleAndInstabilityAreWhatTheySay) {
   EXPECT_TRUE(sim.failure().empty());
 }
 
+// A heavier link and a payload mean the same to both plants: on the arm, MuJoCo's gravity
+// force at rest (qfrc_bias) and mass matrix (mj_fullM) equal idmpc's RNEA and CRBA on the
+// model RigidBodySim made of the same changes, and MuJoCo's total mass grows by them.
+TEST(MujocoSim, PayloadAndMassScaleAgreeWithRigidBodySim) {
+  const Model arm = buildChain(4, 1);
+  MujocoSim mj(arm, modelDirectory() + "/arm/arm.xml", 1e-4);
+  RigidBodySim rb(arm, 1e-4);
+  const double mass = mj_getTotalmass(mj.mjModel());
+  const Vec3 point(0.05, -0.03, 0.9);  // off the link's axis: the principal axes turn
+  mj.addPayload("link4", 0.7, point);
+  mj.scaleBodyMass("link2", 1.3);
+  rb.addPayload("link4", 0.7, point);
+  rb.scaleBodyMass("link2", 1.3);
+  EXPECT_NEAR(mj_getTotalmass(mj.mjModel()) - mass, 0.7 + 0.3, 1e-12);
+  EXPECT_NEAR(mj.bodyMass("link4"), rb.bodyMass("link4"), 1e-12);
+  VectorX q(4);
+  q << 0.4, -0.9, 1.3, 0.6;
+  const VectorX zero = VectorX::Zero(4);
+  mj.reset(q, zero);
+  Data data(rb.model());
+  const VectorX g = rnea(rb.model(), data, q, zero, zero);
+  const VectorX bias = Eigen::Map<const VectorX>(mj.mjData()->qfrc_bias, 4);
+  EXPECT_LT((bias - g).norm(), 1e-9 * g.norm()) << bias.transpose() << "\n" << g.transpose();
+  MatrixX M_mj(4, 4);
+  mj_fullM(mj.mjModel(), M_mj.data(), mj.mjData()->qM);  // symmetric: storage order is moot
+  const MatrixX M = crba(rb.model(), data, q);
+  EXPECT_LT((M_mj - M).norm(), 1e-9 * M.norm()) << M_mj << "\n" << M;
+  EXPECT_THROW(mj.addPayload("link9", 1.0, point), Error);
+  EXPECT_THROW(mj.addPayload("link4", -1.0, point), Error);
+  EXPECT_THROW(mj.addPayload("link4", 1.0, Vec3(0, std::nan(""), 0)), Error);
+}
+
 // The closed-loop runner stops at a plant failure and says why, instead of going on from the
 // state MuJoCo reset itself to.
 TEST(MujocoSim, RunnerStopsAtMujocosInstabilityAndReportsIt) {
@@ -122,6 +157,29 @@ TEST(MujocoSim, RunnerStopsAtMujocosInstabilityAndReportsIt) {
   EXPECT_NEAR(loop.first_failure_t, 0.0125, 1e-12);
   EXPECT_NE(loop.status().find("plant failure: MuJoCo: unstable"), std::string::npos)
       << loop.status();
+}
+
+// One meaning of ||F||: the log's residual columns are of F at the start of each update (the
+// solution it started from, at the noisy, late state the controller got), the very F whose
+// norm the controller returns and summary.json averages; their split adds up to it.
+TEST(Twist, LogResidualIsTheControllersBeforeTheUpdate) {
+  experiments::TwistSettings s;
+  s.duration = 0.1;
+  s.measurement = {1, 1e-3, 1e-3, 1e-2, 3};
+  std::vector<experiments::TwistRow> log;
+  const experiments::TwistSummary r = experiments::runTwist(s, &log, nullptr);
+  ASSERT_EQ(r.failures, 0) << r.status;
+  ASSERT_EQ(log.size(), 40u);
+  double sum = 0.0;
+  for (const experiments::TwistRow& row : log) {
+    sum += row.residual_norm_before_update;
+    const double split = std::hypot(row.residual_baumgarte_before_update,
+                                    row.residual_without_baumgarte_before_update);
+    EXPECT_NEAR(split, row.residual_norm_before_update, 1e-9 * row.residual_norm_before_update);
+  }
+  EXPECT_GT(r.mean_residual_norm_before_update, 0.0);
+  EXPECT_NEAR(sum / log.size(), r.mean_residual_norm_before_update,
+              1e-12 * r.mean_residual_norm_before_update);
 }
 
 TEST(Twist, ShortTwistStaysUpAndFollowsTheYaw) {

@@ -40,12 +40,18 @@ struct SwingUpSettings {
   bool derivatives_vjp = true;
   // Success: within these of upright for the final `hold` seconds.
   double success_q_tol = 0.05, success_v_tol = 0.1, hold = 2.0;
+  // Perturbations of the plant the controller's model does not know (either plant), off by
+  // default: the tip link (link4, passive) mass_scale times as heavy, and a push of
+  // push_force N along world x (in the arm's plane) at its centre of mass for push_duration s
+  // from push_time.
+  double mass_scale = 1.0;
+  double push_force = 0.0, push_time = 6.0, push_duration = 0.1;
 };
 
 struct SwingUpRow {
   double t;
   VectorX q, v, u;
-  double residual_norm;
+  double residual_norm_before_update;  // ||F(U, x, t)|| at the start of the update
   double update_ms;
   int status;
 };
@@ -57,7 +63,7 @@ struct SwingUpSummary {
   double time_to_upright_s = -1.0;  // first time from which it stays within tolerance
   double final_q_error = 0.0;
   double mean_update_ms = 0.0, median_update_ms = 0.0, p99_update_ms = 0.0, max_update_ms = 0.0;
-  double mean_residual_norm = 0.0;
+  double mean_residual_norm_before_update = 0.0;  // over the updates that succeeded
   int updates = 0;   // successful updates (the timing statistics are over these)
   int failures = 0;  // control periods with a failure status
   std::string status;  // "ok" or the first failure

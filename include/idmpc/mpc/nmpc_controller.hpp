@@ -31,8 +31,12 @@ struct ControlOutput {
   ControlStatus status = ControlStatus::NotInitialized;
   SolverStatus solver_status = SolverStatus::NotInitialized;
   double update_ms = 0.0;       // wall time of the update, including the torque (eq. 33)
-  double residual_norm = 0.0;   // the solver's residual at the start of the update (MpcSolver)
-  int gmres_iterations = 0;     // the solver's inner iterations (GMRES or Newton)
+  /// The solver's residual at the start of the update (MpcSolver::residualNorm): for
+  /// C/GMRES ||F(U, x, t)|| with U the solution it started from (the last update's) and x
+  /// the measured state; for Newton the KKT residual there (0 when no update ran;
+  /// docs/experiments.md).
+  double residual_norm = 0.0;
+  int gmres_iterations = 0;  // the solver's inner iterations (GMRES or Newton)
 };
 
 struct NmpcSettings {
