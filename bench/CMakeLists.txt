@@ -26,6 +26,9 @@ set_target_properties(bench_parallel_for PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${P
 
 # The update profile uses the twist experiment's problem set-up.
 if(TARGET idmpc_experiments)
+  add_executable(bench_newton bench_newton.cpp)
+  target_link_libraries(bench_newton PRIVATE idmpc_experiments benchmark::benchmark idmpc_warnings)
+  set_target_properties(bench_newton PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)
   add_executable(bench_update bench_update.cpp)
   target_link_libraries(bench_update PRIVATE idmpc_experiments benchmark::benchmark idmpc_warnings)
   set_target_properties(bench_update PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)

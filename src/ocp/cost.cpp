@@ -74,6 +74,25 @@ void CostSum::addGradient(const KnotPoint& x, CostData& d, KnotGradient& g) cons
   }
 }
 
+namespace {
+
+// The blocks of z = [dq, v, a, u, f] a residual reads (its Jacobian is zero elsewhere).
+int readBlocks(const ResidualReads& reads, const KnotLayout& L, int offsets[5], int sizes[5]) {
+  const bool read[] = {reads.q || reads.kinematics, reads.v || reads.kinematics, reads.a || reads.kinematics, reads.u, reads.f};
+  const int all_offsets[] = {L.q(), L.v(), L.a(), L.u(), L.f()};
+  const int all_sizes[] = {L.nv, L.nv, L.nv, L.nu, L.nf};
+  int n = 0;
+  for (int b = 0; b < 5; ++b) {
+    if (!read[b] || all_sizes[b] == 0) continue;
+    offsets[n] = all_offsets[b];
+    sizes[n] = all_sizes[b];
+    ++n;
+  }
+  return n;
+}
+
+}  // namespace
+
 void CostSum::addGaussNewtonHessian(const KnotPoint& x, CostData& d, Eigen::Ref<MatrixX> H) const {
   for (size_t k = 0; k < terms_.size(); ++k) {
     const Entry& e = terms_[k];
@@ -83,8 +102,20 @@ void CostSum::addGaussNewtonHessian(const KnotPoint& x, CostData& d, Eigen::Ref<
     e.residual->calcJacobian(x, r);
     t.hess.setZero();
     e.activation->addHessian(r.r, e.weight, t.hess);
-    t.JtH.noalias() = r.J.transpose() * t.hess;
-    H.noalias() += t.JtH * r.J;
+    // J^T a'' J on the blocks of z the residual reads only.
+    const KnotLayout L(static_cast<int>(r.g.q.size()), static_cast<int>(r.g.u.size()),
+                       static_cast<int>(r.g.f.size()));
+    int offsets[5], sizes[5];
+    const int n = readBlocks(e.residual->reads(), L, offsets, sizes);
+    for (int i = 0; i < n; ++i) {
+      t.JtH.middleRows(offsets[i], sizes[i]).noalias() = r.J.middleCols(offsets[i], sizes[i]).transpose() * t.hess;
+    }
+    for (int i = 0; i < n; ++i) {
+      for (int j = 0; j < n; ++j) {
+        H.block(offsets[i], offsets[j], sizes[i], sizes[j]).noalias() +=
+            t.JtH.middleRows(offsets[i], sizes[i]) * r.J.middleCols(offsets[j], sizes[j]);
+      }
+    }
   }
 }
 

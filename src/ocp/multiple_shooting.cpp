@@ -31,15 +31,13 @@ MultipleShootingProblem::MultipleShootingProblem(const InverseDynamicsOcp& ocp)
     lin_.push_back(stage_.createLinearization());
   }
   terminal_Hz_ = MatrixX::Zero(3 * nv_, 3 * nv_);
-  Dq1_ = MatrixX::Zero(nv_, nv_);
-  Jq_ = Dq1_;
-  Jv_ = Dq1_;
-  Jr_ = Dq1_;
-  Fq_ = Dq1_;
-  Fv_ = Dq1_;
+  const int threads = ocp.threads();
+  if (threads > 1) pool_ = std::make_unique<ParallelFor>(threads);
+  scratch_.assign(static_cast<size_t>(threads), StateScratch(model_));
+  stage_cost_.assign(static_cast<size_t>(N_), 0.0);
+  Jr_ = MatrixX::Zero(nv_, nv_);
   phi_ = VectorX::Zero(model_.nq);
   step_ = VectorX::Zero(nv_);
-  cq_ = step_;
   dq_ = step_;
   c_ = VectorX::Zero(m_);
   Ui_ = VectorX::Zero(stage_.layout().size);
@@ -135,30 +133,42 @@ void MultipleShootingProblem::loadStage(int i, double ti, const ShootingIterate&
 // linearised: dq_{i+1} = c_q + Dq1 (Jq dq_i + dtau Jv dv_i), c_q = F(0), Dq1 the Jacobian of
 // the difference in its second argument; v_{i+1} = v_i + dtau a_i is linear. All of F's
 // curvature is then within stage i (see stateEquationHessian).
+MultipleShootingProblem::StateScratch::StateScratch(const Model& model)
+    : Dq1(MatrixX::Zero(model.nv, model.nv)),
+      Jq(Dq1),
+      Jv(Dq1),
+      Fq(Dq1),
+      Fv(Dq1),
+      phi(VectorX::Zero(model.nq)),
+      step(VectorX::Zero(model.nv)),
+      cq(step) {}
+
 void MultipleShootingProblem::stateEquationJacobians(const VectorX& q, const VectorX& v,
-                                                     const VectorX& q_next, double dtau) {
-  step_ = dtau * v;
-  integrate(model_, q, step_, phi_);
-  difference(model_, q_next, phi_, cq_);
-  dDifferenceDq1(model_, q_next, phi_, Dq1_);
-  dIntegrateDq(model_, q, step_, Jq_);
-  dIntegrateDv(model_, q, step_, Jv_);
-  Fq_.noalias() = Dq1_ * Jq_;
-  Fv_.noalias() = dtau * Dq1_ * Jv_;
+                                                     const VectorX& q_next, double dtau,
+                                                     StateScratch& w) const {
+  w.step = dtau * v;
+  integrate(model_, q, w.step, w.phi);
+  difference(model_, q_next, w.phi, w.cq);
+  dDifferenceDq1(model_, q_next, w.phi, w.Dq1);
+  dIntegrateDq(model_, q, w.step, w.Jq);
+  dIntegrateDv(model_, q, w.step, w.Jv);
+  w.Fq.noalias() = w.Dq1 * w.Jq;
+  w.Fv.noalias() = dtau * w.Dq1 * w.Jv;
 }
 
 void MultipleShootingProblem::linearizeStateEquation(int i, double dtau, const ShootingIterate& z,
-                                                     LqStage& s) {
+                                                     LqStage& s, StateScratch& w) const {
   const size_t k = static_cast<size_t>(i);
   const int nv = nv_;
-  stateEquationJacobians(z.q[k], z.v[k], z.q[k + 1], dtau);
-  s.A.setZero();
-  s.A.topLeftCorner(nv, nv) = Fq_;
-  s.A.topRightCorner(nv, nv) = Fv_;
+  stateEquationJacobians(z.q[k], z.v[k], z.q[k + 1], dtau, w);
+  s.A.topLeftCorner(nv, nv) = w.Fq;
+  s.A.topRightCorner(nv, nv) = w.Fv;
+  s.A.bottomLeftCorner(nv, nv).setZero();
   s.A.bottomRightCorner(nv, nv).setIdentity();
   s.B.setZero();
   s.B.block(nv, 0, nv, nv).diagonal().setConstant(dtau);
-  s.b.head(nv) = cq_;
+  s.euler_dtau = dtau;  // the Riccati recursion exploits this structure
+  s.b.head(nv) = w.cq;
   s.b.tail(nv) = z.v[k] + dtau * z.a[k] - z.v[k + 1];
 }
 
@@ -178,11 +188,12 @@ void MultipleShootingProblem::stateEquationHessian(int i, double dtau, const Sho
       vk_ = z.v[k0];
       if (k < nv) dq_[k] = sign * eps; else vk_[k - nv] += sign * eps;
       integrate(model_, z.q[k0], dq_, qk_);
-      stateEquationJacobians(qk_, vk_, z.q[k0 + 1], dtau);
+      StateScratch& w = scratch_[0];
+      stateEquationJacobians(qk_, vk_, z.q[k0 + 1], dtau, w);
       dIntegrateDv(model_, z.q[k0], dq_, Jr_);
       VectorX& g = sign > 0 ? gp_ : gm_;
-      g.head(nv).noalias() = Jr_.transpose() * (Fq_.transpose() * lambda_q);
-      g.segment(nv, nv).noalias() = Fv_.transpose() * lambda_q;
+      g.head(nv).noalias() = Jr_.transpose() * (w.Fq.transpose() * lambda_q);
+      g.segment(nv, nv).noalias() = w.Fv.transpose() * lambda_q;
     }
     Hd_.col(k).head(2 * nv) = (gp_.head(2 * nv) - gm_.head(2 * nv)) / (2 * eps);
   }
@@ -192,10 +203,11 @@ void MultipleShootingProblem::stateEquationHessian(int i, double dtau, const Sho
 
 double MultipleShootingProblem::stateEquationViolation(int i, double dtau, const ShootingIterate& z) {
   const size_t k = static_cast<size_t>(i);
-  step_ = dtau * z.v[k];
-  integrate(model_, z.q[k], step_, phi_);
-  difference(model_, z.q[k + 1], phi_, cq_);
-  return cq_.lpNorm<1>() + (z.v[k] + dtau * z.a[k] - z.v[k + 1]).lpNorm<1>();
+  StateScratch& w = scratch_[0];
+  w.step = dtau * z.v[k];
+  integrate(model_, z.q[k], w.step, w.phi);
+  difference(model_, z.q[k + 1], w.phi, w.cq);
+  return w.cq.lpNorm<1>() + (z.v[k] + dtau * z.a[k] - z.v[k + 1]).lpNorm<1>();
 }
 
 double MultipleShootingProblem::linearize(double t, const VectorX& x, double horizon,
@@ -209,12 +221,13 @@ double MultipleShootingProblem::linearize(double t, const VectorX& x, double hor
   const double dtau = horizon / N_;
   const int nx = 2 * nv_, nw = nv_ + nf_;
   const ContactSchedule& schedule = ocp_.contactSchedule();
-  double J = 0.0;
-  for (int i = 0; i < N_; ++i) {
+  // The stages are independent given z (docs/newton.md, "Threads"): each has its data,
+  // workspace and LQ blocks; the state equation's scratch is per thread.
+  auto stage = [&](int i, int thread) {
     const size_t k = static_cast<size_t>(i);
     loadStage(i, t + i * dtau, z);
     const StageLinearization& l = lin_[k];
-    J += dtau * stage_.linearize(schedule, i, z.q[k], z.v[k], ws_[k], data_[k], lin_[k]);
+    stage_cost_[k] = dtau * stage_.linearize(schedule, i, z.q[k], z.v[k], ws_[k], data_[k], lin_[k]);
     LqStage& s = lq.stages[k];
     s.Qxx = dtau * l.H.topLeftCorner(nx, nx);
     s.Qxw = dtau * l.H.topRightCorner(nx, nw);
@@ -224,8 +237,15 @@ double MultipleShootingProblem::linearize(double t, const VectorX& x, double hor
     s.Dx = l.Jc.leftCols(nx);
     s.Dw = l.Jc.rightCols(nw);
     s.d = l.c;
-    linearizeStateEquation(i, dtau, z, s);
+    linearizeStateEquation(i, dtau, z, s, scratch_[static_cast<size_t>(thread)]);
+  };
+  if (pool_) {
+    pool_->run(N_, stage);
+  } else {
+    for (int i = 0; i < N_; ++i) stage(i, 0);
   }
+  double J = 0.0;
+  for (double L : stage_cost_) J += L;
   const size_t n = static_cast<size_t>(N_);
   J += ocp_.terminal().linearize(t + horizon, horizon, z.q[n], z.v[n], terminal_ws_, terminal_data_,
                                  terminal_Hz_, lq.QN);
@@ -319,9 +339,10 @@ void MultipleShootingProblem::lagrangianHessian(int i, double ti, double dtau, c
 // q (+) xi that the Newton step uses (docs/newton.md, "Hessians"); differences of the tangent
 // gradient alone would add a first-order term in the gradient on a Lie group.
 void MultipleShootingProblem::retractionGradient(const VectorX& q, VectorX& g) {
-  dIntegrateDv(model_, q, dq_, Jv_);
-  cq_ = g.head(nv_);
-  g.head(nv_).noalias() = Jv_.transpose() * cq_;
+  StateScratch& w = scratch_[0];
+  dIntegrateDv(model_, q, dq_, w.Jv);
+  w.cq = g.head(nv_);
+  g.head(nv_).noalias() = w.Jv.transpose() * w.cq;
 }
 
 // The terminal cost's Hessian by central differences of its analytical gradient.

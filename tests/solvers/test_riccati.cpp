@@ -69,6 +69,35 @@ TEST(RiccatiRecursion, EqualsTheDenseKktSolution) {
   }
 }
 
+// The Euler structure of the multiple-shooting problem (LqStage::euler_dtau): the structured
+// products give the dense KKT solution too, and the general path's.
+TEST(RiccatiRecursion, EulerStructureEqualsTheGeneralRecursion) {
+  std::mt19937 rng(1203);
+  const int N = 7, n = 5, nf = 3, m = 4, nx = 2 * n, nw = n + nf;
+  const double h = 0.05;
+  LqProblem lq = randomProblem(N, nx, nw, m, rng);
+  for (LqStage& s : lq.stages) {
+    s.A.setZero();
+    s.A.topLeftCorner(n, n) = MatrixX::Identity(n, n) + 0.1 * randomMatrix(n, n, rng);
+    s.A.topRightCorner(n, n) = h * (MatrixX::Identity(n, n) + 0.1 * randomMatrix(n, n, rng));
+    s.A.bottomRightCorner(n, n).setIdentity();
+    s.B.setZero();
+    s.B.block(n, 0, n, n).diagonal().setConstant(h);
+  }
+  RiccatiRecursion general(N, nx, nw, m), structured(N, nx, nw, m);
+  LqSolution a, b;
+  ASSERT_TRUE(general.solve(lq, a));
+  for (LqStage& s : lq.stages) s.euler_dtau = h;
+  ASSERT_TRUE(structured.solve(lq, b));
+  const LqSolution ref = test::denseKktSolve(lq);
+  EXPECT_LT(test::maxRelativeError(b.dx, ref.dx), 1e-9);
+  EXPECT_LT(test::maxRelativeError(b.dw, ref.dw), 1e-9);
+  EXPECT_LT(test::maxRelativeError(b.lambda, ref.lambda), 1e-9);
+  EXPECT_LT(test::maxRelativeError(b.mu, ref.mu), 1e-9);
+  EXPECT_LT(test::maxRelativeError(b.dw, a.dw), 1e-12);
+  for (int i = 0; i <= N; ++i) EXPECT_LT((structured.P(i) - general.P(i)).norm(), 1e-10 * (1.0 + general.P(i).norm()));
+}
+
 TEST(RiccatiRecursion, RefusesWhatItCannotSolve) {
   std::mt19937 rng(1202);
   LqProblem lq = randomProblem(3, 4, 3, 1, rng);

@@ -26,6 +26,11 @@ struct LqStage {
   VectorX b;
   MatrixX Dx, Dw;
   VectorX d;
+  /// When positive, A and B have the structure of the Euler state equation of
+  /// docs/newton.md with dx = [dq; dv] (nv each) and dw = [da; ...]:
+  ///   A = [Fq Fv; 0 I],   B = [0 0; dtau I 0],   dtau = euler_dtau,
+  /// which the Riccati recursion exploits (A and B must hold exactly that). 0: general.
+  double euler_dtau = 0.0;
 
   LqStage() = default;
   /// Zero-filled blocks for nx states, nw stage variables and m stage constraints.

@@ -10,6 +10,7 @@
 // problems have the same optimum. It is built on an InverseDynamicsOcp and shares its stage
 // model, terminal cost, contact schedule (read at every evaluation) and disturbance.
 
+#include <memory>
 #include <vector>
 
 #include "idmpc/ocp/inverse_dynamics_ocp.hpp"
@@ -83,8 +84,16 @@ class MultipleShootingProblem {
   const VectorX& torque(const VectorX& q, const VectorX& v, const ShootingIterate& z);
 
  private:
-  void stateEquationJacobians(const VectorX& q, const VectorX& v, const VectorX& q_next, double dtau);
-  void linearizeStateEquation(int i, double dtau, const ShootingIterate& z, LqStage& s);
+  // The state equation's linearisation scratch (one per thread).
+  struct StateScratch {
+    MatrixX Dq1, Jq, Jv, Fq, Fv;
+    VectorX phi, step, cq;
+    explicit StateScratch(const Model& model);
+  };
+  void stateEquationJacobians(const VectorX& q, const VectorX& v, const VectorX& q_next, double dtau,
+                              StateScratch& w) const;
+  void linearizeStateEquation(int i, double dtau, const ShootingIterate& z, LqStage& s,
+                              StateScratch& w) const;
   void stateEquationHessian(int i, double dtau, const ShootingIterate& z, const VectorX& lambda_q,
                             LqStage& s);
   double stateEquationViolation(int i, double dtau, const ShootingIterate& z);
@@ -105,9 +114,11 @@ class MultipleShootingProblem {
   StageData terminal_data_;
   StageWorkspace terminal_ws_;
   MatrixX terminal_Hz_;
-  // The state equation's scratch.
-  MatrixX Dq1_, Jq_, Jv_, Jr_, Fq_, Fv_;
-  VectorX phi_, step_, cq_, c_, dq_;
+  std::vector<StateScratch> scratch_;
+  std::vector<double> stage_cost_;
+  std::unique_ptr<ParallelFor> pool_;  // the ocp's thread count; null for one thread
+  MatrixX Jr_;
+  VectorX phi_, step_, c_, dq_;
   // LagrangianDifferences: the C/GMRES stage evaluation's data and workspace, U_i, columns.
   StageData eval_data_;
   StageWorkspace eval_ws_;

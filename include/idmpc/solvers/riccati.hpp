@@ -43,6 +43,8 @@ class RiccatiRecursion {
     VectorX k, kmu;
   };
   bool augment(const LqStage& s);
+  void generalTerms(const LqStage& s, const MatrixX& P_next, const VectorX& p_next);
+  void eulerTerms(const LqStage& s, const MatrixX& P_next, const VectorX& p_next);
   bool stage(const LqStage& s, const MatrixX& P_next, const VectorX& p_next, Gains& gains,
              MatrixX& P, VectorX& p);
 
@@ -51,8 +53,8 @@ class RiccatiRecursion {
   std::vector<VectorX> p_;
   std::vector<Gains> gains_;
   // Scratch of one stage.
-  MatrixX PA_, PB_, Fxx_, Fxw_, Fww_, G_, Y_, S_, R_;
-  VectorX Pbp_, fx_, fw_, g_, r_;
+  MatrixX PA_, PB_, Fxx_, Fxw_, Fww_, S_, R_, Linv_, Ghat_, Yhat_, LSinv_, Rhat_;
+  VectorX Pbp_, fx_, fw_, r_, ghat_, rhat_;
   Eigen::LLT<MatrixX> llt_w_, llt_s_;
 };
 
