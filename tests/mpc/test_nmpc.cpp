@@ -22,6 +22,7 @@
 #include "idmpc/sim/rigid_body_sim.hpp"
 #include "idmpc/solvers/gmres.hpp"
 #include "ocp/ocp_fixtures.hpp"
+#include "idmpc/experiments/solver_choice.hpp"
 #include "support/random_state.hpp"
 
 namespace idmpc::test {
@@ -42,6 +43,64 @@ TEST(SwingUp, CGmresInverseDynamicsSwingsUpWithin10s) {
   for (const auto& row : log) max_passive = std::max(max_passive, std::abs(row.u[3]));
   EXPECT_EQ(max_passive, 0.0);
   RecordProperty("mean_update_ms", std::to_string(r.mean_update_ms));
+}
+
+// The Newton real-time iteration on the multiple-shooting form of the same problem (one
+// Gauss-Newton step per update, fixed horizon Tf, docs/newton.md) swings the arm up too.
+TEST(SwingUp, NewtonSwingsUpWithin6s) {
+  experiments::SwingUpSettings s;
+  s.solver = experiments::SolverKind::Newton;
+  s.duration = 6.0;
+  std::vector<experiments::SwingUpRow> log;
+  const experiments::SwingUpSummary r = experiments::runSwingUp(s, &log, nullptr);
+  EXPECT_EQ(r.initialization, "ok");
+  EXPECT_TRUE(r.success) << "upright from " << r.time_to_upright_s << ", final error "
+                         << r.final_q_error << ", " << r.status;
+  EXPECT_EQ(r.failures, 0);
+  EXPECT_LT(r.final_q_error, 1e-2);
+  ASSERT_EQ(log.size(), 6000u);
+  for (const auto& row : log) ASSERT_EQ(row.u[3], 0.0) << "the passive joint gets no torque";
+  RecordProperty("mean_update_ms", std::to_string(r.mean_update_ms));
+}
+
+// The Newton controller's failure handling: a non-finite measurement gives the safe torque
+// and leaves the solution; a state far off the plan (||KKT|| past the divergence threshold)
+// is Diverged, the solution is the last good one, and the controller latches the safe torque.
+TEST(NewtonMpc, FailuresKeepTheLastGoodSolutionAndGiveTheSafeTorque) {
+  const Model model = buildChain(4, 1);
+  std::unique_ptr<OcpProblem> p = experiments::makeChainProblem(
+      model, VectorX::Zero(4), experiments::ChainProblemSettings{10, 1.0, 0.1, 0.005, 1e-4, false, true});
+  auto& ocp = dynamic_cast<InverseDynamicsOcp&>(*p);
+  NewtonMpcSettings ns;
+  ns.Tf = 1.0;
+  ns.divergence_threshold = 1e3;
+  experiments::NewtonController c = experiments::makeNewtonController(ocp, model, ns, NmpcSettings{});
+  NmpcController& controller = *c.controller;
+  VectorX x = VectorX::Zero(8);
+  x[0] = 0.3;
+  ASSERT_EQ(c.solver->initialize(0.0, x), SolverStatus::Ok);
+  const ControlOutput ok = controller.update(1e-3, x.head(4), x.tail(4));
+  ASSERT_EQ(ok.status, ControlStatus::Ok);
+  const ShootingIterate good = c.solver->solution();
+  VectorX q = x.head(4);
+  q[1] = std::nan("");
+  const ControlOutput nan = controller.update(2e-3, q, x.tail(4));
+  EXPECT_EQ(nan.status, ControlStatus::NonFiniteInput);
+  EXPECT_EQ(*nan.torque, controller.safeTorque());
+  EXPECT_EQ(c.solver->solution().a[0], good.a[0]);
+  const VectorX v_far = VectorX::Constant(4, 1e4);
+  const ControlOutput far = controller.update(2e-3, x.head(4), v_far);
+  EXPECT_EQ(far.status, ControlStatus::SolverFailure);
+  EXPECT_EQ(far.solver_status, SolverStatus::Diverged) << far.residual_norm;
+  EXPECT_EQ(*far.torque, controller.safeTorque());
+  EXPECT_EQ(c.solver->solution().a[0], good.a[0]) << "the last good solution";
+  EXPECT_EQ(c.solver->solution().q[3], good.q[3]);
+  const ControlOutput latched = controller.update(3e-3, x.head(4), x.tail(4));
+  EXPECT_EQ(latched.status, ControlStatus::SolverFailure);
+  controller.reset();
+  EXPECT_EQ(controller.update(3e-3, x.head(4), x.tail(4)).status, ControlStatus::Ok);
+  EXPECT_THROW(controller.solver(), Error) << "no C/GMRES solver behind this controller";
+  EXPECT_THROW(controller.initialize(0.0, x.head(4), x.tail(4), VectorX::Zero(ocp.dimU())), Error);
 }
 
 // The same controller against the arm simulated by MuJoCo (models/arm/arm.xml).

@@ -182,9 +182,10 @@ TEST(Twist, LogResidualIsTheControllersBeforeTheUpdate) {
               1e-12 * r.mean_residual_norm_before_update);
 }
 
-TEST(Twist, ShortTwistStaysUpAndFollowsTheYaw) {
+void checkShortTwist(experiments::SolverKind solver) {
   experiments::TwistSettings s;
   s.duration = 4.0;
+  s.solver = solver;
   std::vector<experiments::TwistRow> log;
   const experiments::TwistSummary r = experiments::runTwist(s, &log, nullptr);
   EXPECT_EQ(r.failures, 0) << r.status;
@@ -229,10 +230,16 @@ TEST(Twist, ShortTwistStaysUpAndFollowsTheYaw) {
   EXPECT_GT(rms_reference, 0.7 * s.yaw_amplitude);  // the window is where the reference moves
   EXPECT_LT(rms_error, bound) << "reference RMS " << rms_reference;
   EXPECT_NEAR(r.yaw_rms_error_rad, rms_error, 1e-12);  // the summary says the same
-  RecordProperty("yaw_rms_error_rad", std::to_string(rms_error));
-  RecordProperty("correlation", std::to_string(correlation));
-  RecordProperty("mean_update_ms", std::to_string(r.mean_update_ms));
+  ::testing::Test::RecordProperty("yaw_rms_error_rad", std::to_string(rms_error));
+  ::testing::Test::RecordProperty("correlation", std::to_string(correlation));
+  ::testing::Test::RecordProperty("mean_update_ms", std::to_string(r.mean_update_ms));
 }
+
+TEST(Twist, ShortTwistStaysUpAndFollowsTheYaw) { checkShortTwist(experiments::SolverKind::CGmres); }
+
+// The same bars for the Newton real-time iteration (one Gauss-Newton step per update on the
+// multiple-shooting form of the same problem, docs/newton.md).
+TEST(Twist, NewtonShortTwistStaysUpAndFollowsTheYaw) { checkShortTwist(experiments::SolverKind::Newton); }
 
 // Perturbations the controller's model does not know (docs/experiments.md, "Perturbed
 // twists"). Each run uses one thread so that ctest can run two of them at once.
