@@ -6,6 +6,7 @@
 #include "commands.hpp"
 #include "options.hpp"
 #include "idmpc/experiments/settings_checks.hpp"
+#include "idmpc/experiments/solver_choice.hpp"
 #include "idmpc/experiments/sweep_experiment.hpp"
 #include "idmpc/error.hpp"
 #include "output.hpp"
@@ -18,6 +19,7 @@ void addSweepCommand(CLI::App& app) {
   struct Options {
     std::string out = "out/sweep";
     std::string derivatives = "vjp";
+    std::string solver = "cgmres";
     bool no_plot = false;
     SweepSettings s;
   };
@@ -28,6 +30,8 @@ void addSweepCommand(CLI::App& app) {
   t->add("--out", "out", o->out, "output directory");
   t->add("--duration", "duration", o->s.duration, "simulated time per cell [s]");
   t->add("--derivatives", "derivatives", o->derivatives, "vjp or matrix");
+  t->add("--solver", "solver", o->solver,
+         "cgmres (ID and FD cells), newton (Newton real-time iteration, ID) or both");
   t->add("--joints", "joints", o->s.joints, "the nJ values");
   t->add("--passive", "passive", o->s.passive, "the nP values");
   t->add("--N", "N", o->s.N, "horizon stages");
@@ -36,6 +40,13 @@ void addSweepCommand(CLI::App& app) {
   cmd->callback([o, t] {
     t->applyConfig();
     o->s.derivatives_vjp = parseDerivatives("sweep", o->derivatives);
+    if (o->solver == "both") {
+      o->s.cgmres = o->s.newton = true;
+    } else {
+      const SolverKind k = parseSolverKind(o->solver);
+      o->s.cgmres = k == SolverKind::CGmres;
+      o->s.newton = k == SolverKind::Newton;
+    }
     validate(o->s);  // before anything is written
     prepareOutputDirectory(o->out);
     const SweepResult r = runSweep(o->s, &std::cerr);

@@ -32,6 +32,11 @@ def main():
             ax.semilogy(x, y, "o-", color=color, label=f"{label}, idmpc")
         x, y = series(s["paper"][key])
         ax.semilogy(x, y, "s--", color=color, mfc="none", alpha=0.7, label=f"{label}, paper")
+    # The Newton real-time iteration's cells (idmpc sweep --solver newton|both).
+    for key, color, label in (("newton-id", "tab:green", "Newton (ID)"), ("newton-fd", "tab:orange", "Newton (FD)")):
+        if key in s:
+            x, y = series(s[key])
+            ax.semilogy(x, y, "^-", color=color, label=f"{label}, idmpc")
     ax.set_xlabel("number of joints nJ (nP = 0)")
     ax.set_ylabel("time per update [ms]")
     st = s.get("settings", {})

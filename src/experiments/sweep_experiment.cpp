@@ -1,4 +1,5 @@
 #include "idmpc/experiments/sweep_experiment.hpp"
+#include "idmpc/experiments/solver_choice.hpp"
 
 #include "idmpc/experiments/closed_loop.hpp"
 #include "idmpc/experiments/settings_checks.hpp"
@@ -37,6 +38,8 @@ const std::map<int, std::map<int, double>> kPaperFd = {
     {24, {{0, 41.2}, {2, 40.3}, {4, 40.4}, {6, 40.1}, {8, 40.4}}},
     {32, {{0, 64.8}, {2, 64.4}, {4, 65.0}, {6, 65.3}, {8, 64.8}}}};
 
+const std::map<int, std::map<int, double>> kNone;  // no paper figures (the Newton cells)
+
 double paper(const std::map<int, std::map<int, double>>& t, int nj, int np) {
   auto a = t.find(nj);
   if (a == t.end()) return 0.0;
@@ -44,17 +47,33 @@ double paper(const std::map<int, std::map<int, double>>& t, int nj, int np) {
   return b == a->second.end() ? 0.0 : b->second;
 }
 
-SweepCell runCell(const SweepSettings& s, int nj, int np, bool fd) {
+// One cell in closed loop: "id" and "fd" by C/GMRES, "newton-id" by the Newton real-time
+// iteration on the ID problem (fixed horizon Tf, docs/newton.md).
+SweepCell runCell(const SweepSettings& s, int nj, int np, const std::string& kind) {
   const Model model = buildChain(nj, np);
   VectorX qref = VectorX::Zero(model.nq);
   qref[0] = -M_PI;
+  const bool fd = kind == "fd", newton = kind == "newton-id";
   const std::unique_ptr<OcpProblem> ocp =
       makeChainProblem(model, qref, {s.N, s.Qq, s.Qv, s.Qa, s.R, fd, s.derivatives_vjp});
-  NmpcController controller(*ocp, model.nq, model.nv,
-                            chainNmpcSettings(s.sampling_period, s.h, s.kmax, s.Tf, s.alpha));
   const VectorX v0 = VectorX::Zero(model.nv);
   SweepCell cell;
-  cell.initialization = solverStatusName(controller.initialize(0.0, qref, v0, VectorX::Zero(ocp->dimU())));
+  NewtonController newton_parts;
+  std::unique_ptr<NmpcController> cgmres;
+  if (newton) {
+    NewtonMpcSettings ns;
+    ns.sampling_period = s.sampling_period;
+    ns.Tf = s.Tf;
+    newton_parts = makeNewtonController(static_cast<InverseDynamicsOcp&>(*ocp), model, ns, NmpcSettings{});
+    VectorX x0(model.nq + model.nv);
+    x0 << qref, v0;
+    cell.initialization = solverStatusName(newton_parts.solver->initialize(0.0, x0));
+  } else {
+    cgmres = std::make_unique<NmpcController>(*ocp, model.nq, model.nv,
+                                              chainNmpcSettings(s.sampling_period, s.h, s.kmax, s.Tf, s.alpha));
+    cell.initialization = solverStatusName(cgmres->initialize(0.0, qref, v0, VectorX::Zero(ocp->dimU())));
+  }
+  NmpcController& controller = newton ? *newton_parts.controller : *cgmres;
   RigidBodySim plant(model, s.sampling_period / 10.0);
   plant.reset(qref, v0);
   const int steps = static_cast<int>(std::round(s.duration / s.sampling_period));
@@ -90,8 +109,11 @@ SweepResult runSweep(const SweepSettings& s, std::ostream* progress) {
       if (np < 0 || np >= nj) continue;
       if (!isPaperCell(nj, np) && nj <= 32) continue;
       // Alternate the formulations cell by cell so that machine drift hits both alike.
-      for (const char* f : {"id", "fd"}) {
-        const SweepCell c = runCell(s, nj, np, std::string(f) == "fd");
+      std::vector<std::string> kinds;
+      if (s.cgmres) kinds = {"id", "fd"};
+      if (s.newton) kinds.push_back("newton-id");
+      for (const std::string& f : kinds) {
+        const SweepCell c = runCell(s, nj, np, f);
         r.cells[f][nj][np] = c;
         if (progress) {
           *progress << "sweep: nJ = " << nj << ", nP = " << np << ", " << f << ": ";
@@ -141,8 +163,14 @@ std::string sweepTables(const SweepSettings& s, const SweepResult& r) {
   os << "Mean wall time per update [ms], including the torque of eq. (33); N = " << s.N
      << ", kmax = " << s.kmax << ", derivatives: " << (s.derivatives_vjp ? "vjp" : "matrix")
      << ". In brackets the paper's figures (its machines).\n";
-  table("Table 1: C/GMRES (ID)", [&](int nj, int np) { return measured("id", nj, np, kPaperId); });
-  table("Table 2: C/GMRES (FD)", [&](int nj, int np) { return measured("fd", nj, np, kPaperFd); });
+  if (r.cells.count("id")) {
+    table("Table 1: C/GMRES (ID)", [&](int nj, int np) { return measured("id", nj, np, kPaperId); });
+    table("Table 2: C/GMRES (FD)", [&](int nj, int np) { return measured("fd", nj, np, kPaperFd); });
+  }
+  if (r.cells.count("newton-id")) {
+    table("Newton (ID), real-time iteration", [&](int nj, int np) { return measured("newton-id", nj, np, kNone); });
+  }
+  if (!r.cells.count("id") || !r.cells.count("fd")) return os.str();
   table("ID / FD", [&](int nj, int np) {
     if (!r.cells.count("id") || !r.cells.at("id").count(nj) || !r.cells.at("id").at(nj).count(np)) {
       return std::string("-");

@@ -20,6 +20,10 @@ struct SweepSettings {
   double Tf = 1.0, alpha = 1.0, sampling_period = 1e-3, h = 1e-8;
   double Qq = 1.0, Qv = 0.1, Qa = 0.1, R = 0.01;
   bool derivatives_vjp = true;
+  /// Which solvers run each cell: C/GMRES (the paper's "id" and "fd" cells), the Newton
+  /// real-time iteration ("newton-id" cells; docs/newton.md), or both. The Newton solver
+  /// runs the ID formulation only for now.
+  bool cgmres = true, newton = false;
 };
 
 /// The paper's cells: nJ = 4: nP 0, 2; 8: 0-4; 16: 0-6; 24 and 32: 0-8.
@@ -33,7 +37,7 @@ struct SweepCell {
 };
 
 struct SweepResult {
-  // [formulation "id"|"fd"][nJ][nP]
+  // [formulation "id"|"fd"|"newton-id"][nJ][nP]
   std::map<std::string, std::map<int, std::map<int, SweepCell>>> cells;
 };
 
