@@ -21,6 +21,7 @@ namespace {
 struct SwingUpOptions {
   std::string formulation = "id";
   std::string solver = "cgmres";
+  std::string ipopt_transcription = "multiple";
   std::string out = "out/swingup";
   bool no_plot = false;
   std::string derivatives = "vjp";
@@ -34,7 +35,7 @@ void printSwingUpTable(const std::vector<SwingUpSummary>& rows, std::ostream& os
         "| median | p99 | max | mean residual before update | updates |\n"
      << "|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const SwingUpSummary& r : rows) {
-    os << "| " << r.formulation << " | " << (r.formulation == "ipopt" ? "ipopt" : r.solver) << " | "
+    os << "| " << r.formulation << " | " << r.solver << " | "
        << (r.success ? "yes" : "no") << " | "
        << (r.time_to_upright_s >= 0 ? std::to_string(r.time_to_upright_s) : std::string("-"))
        << " | " << std::setprecision(3) << r.final_q_error << " | " << std::fixed
@@ -49,7 +50,9 @@ SwingUpSummary runSwingUpCommand(SwingUpSettings s, const std::string& out, bool
   validate(s);  // before anything is written
   prepareOutputDirectory(out);
   std::vector<SwingUpRow> log;
-  std::cerr << "swingup: " << formulationName(s.formulation) << " (" << solverKindName(s.solver)
+  std::cerr << "swingup: " << formulationName(s.formulation) << " ("
+            << (s.formulation == Formulation::Ipopt ? ipoptTranscriptionName(s.ipopt_transcription)
+                                                    : solverKindName(s.solver))
             << "), " << s.duration
             << " s of simulated time, writing " << out << "\n";
   const SwingUpSummary r = runSwingUp(s, &log, &std::cerr);
@@ -86,6 +89,9 @@ void addSwingUpCommand(CLI::App& app) {
   t->add("--R", "R", s.R, "torque weight");
   t->add("--q0", "q0", s.q0, "initial configuration (4 angles from upright)");
   t->add("--ipopt-tol", "ipopt_tol", s.ipopt_tol, "Ipopt tolerance");
+  t->add("--ipopt-transcription", "ipopt_transcription", o->ipopt_transcription,
+         "multiple (multiple shooting, exact sparse Jacobians, Gauss-Newton Hessian) or single "
+         "(the paper's single shooting, L-BFGS)");
   t->add("--derivatives", "derivatives", o->derivatives, "vjp or matrix");
   t->add("--plant", "plant", s.plant, "rbd (ABA + RK4) or mujoco");
   t->add("--mass-scale", "mass_scale", s.mass_scale,
@@ -98,6 +104,7 @@ void addSwingUpCommand(CLI::App& app) {
     o->s.derivatives_vjp = parseDerivatives("swingup", o->derivatives);
     o->s.formulation = parseFormulation(o->formulation);
     o->s.solver = parseSolverKind(o->solver);
+    o->s.ipopt_transcription = parseIpoptTranscription(o->ipopt_transcription);
     const SwingUpSummary r = runSwingUpCommand(o->s, o->out, !o->no_plot);
     printSwingUpTable({r}, std::cout);
   });

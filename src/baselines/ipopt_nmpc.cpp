@@ -1,22 +1,18 @@
 #include "idmpc/baselines/ipopt_nmpc.hpp"
 
-#include <IpIpoptApplication.hpp>
-#include <IpSolveStatistics.hpp>
-#include <IpTNLP.hpp>
-
 #include <chrono>
 #include <cmath>
 #include <limits>
 
 #include "idmpc/error.hpp"
 #include "idmpc/rbd/configuration.hpp"
+#include "ipopt_application.hpp"
 
 namespace idmpc {
 
 namespace {
 
-// Bounds beyond Ipopt's nlp_{lower,upper}_bound_inf (default -+1e19) mean "no bound".
-constexpr double kNoBound = 2e19;
+using ipopt_detail::kNoBound;
 
 bool allFinite(const double* p, int n) {
   for (int k = 0; k < n; ++k) {
@@ -166,36 +162,12 @@ IpoptNmpc::IpoptNmpc(ForwardDynamicsOcp& ocp, IpoptNmpcSettings settings)
     fail("IpoptNmpc: the ocp has ", ocp_.stageSize() - ocp_.nu(),
          " user-constraint rows per stage; this baseline supports unconstrained problems only");
   }
-  if (!(settings_.tol > 0.0) || !std::isfinite(settings_.tol)) {
-    fail("IpoptNmpc: tol must be positive and finite, got ", settings_.tol);
-  }
-  if (settings_.max_iter < 0) fail("IpoptNmpc: max_iter must be >= 0, got ", settings_.max_iter);
-  if (settings_.print_level < 0 || settings_.print_level > 12) {
-    fail("IpoptNmpc: print_level must be in 0..12, got ", settings_.print_level);
-  }
-
-  impl_->app = new Ipopt::IpoptApplication();
-  Ipopt::OptionsList& opt = *impl_->app->Options();
-  auto require = [](bool ok, const char* name, const auto& value) {
-    if (!ok) fail("IpoptNmpc: Ipopt rejected option ", name, " = ", value);
-  };
-  require(opt.SetStringValue("sb", "yes"), "sb", "yes");
-  require(opt.SetIntegerValue("print_level", settings_.print_level), "print_level",
-          settings_.print_level);
-  require(opt.SetNumericValue("tol", settings_.tol), "tol", settings_.tol);
-  require(opt.SetIntegerValue("max_iter", settings_.max_iter), "max_iter", settings_.max_iter);
-  require(opt.SetStringValue("hessian_approximation", "limited-memory"), "hessian_approximation",
-          "limited-memory");
-  require(opt.SetStringValue("linear_solver", settings_.linear_solver), "linear_solver",
-          settings_.linear_solver);
+  impl_->app = ipopt_detail::makeApplication(settings_, "IpoptNmpc", "limited-memory");
   // No watchdog: on this problem it accepts unchecked steps whose rollouts diverge (costs of
   // 1e58 with finite values), which spoils the quasi-Newton memory and ends in a failed
   // restoration phase; with the plain filter line search such steps are backtracked.
-  require(opt.SetIntegerValue("watchdog_shortened_iter_trigger", 0),
-          "watchdog_shortened_iter_trigger", 0);
-  // "" skips reading an ipopt.opt file from the working directory.
-  if (impl_->app->Initialize("") != Ipopt::Solve_Succeeded) {
-    fail("IpoptNmpc: Ipopt failed to initialize");
+  if (!impl_->app->Options()->SetIntegerValue("watchdog_shortened_iter_trigger", 0)) {
+    fail("IpoptNmpc: Ipopt rejected option watchdog_shortened_iter_trigger = 0");
   }
   impl_->nlp = new HorizonNlp(ocp_, U_);
 }
@@ -209,45 +181,15 @@ void IpoptNmpc::setSolution(const VectorX& U) {
 
 const VectorX& IpoptNmpc::torque() { return ocp_.torque(U_); }
 
-namespace {
-
-bool converged(Ipopt::ApplicationReturnStatus rc) {
-  return rc == Ipopt::Solve_Succeeded || rc == Ipopt::Solved_To_Acceptable_Level;
-}
-
-Ipopt::ApplicationReturnStatus optimize(Ipopt::IpoptApplication& app,
-                                        const Ipopt::SmartPtr<HorizonNlp>& nlp) {
-  try {
-    return app.OptimizeTNLP(nlp);
-  } catch (...) {
-    return Ipopt::NonIpopt_Exception_Thrown;
-  }
-}
-
-int iterationCount(Ipopt::IpoptApplication& app) {
-  Ipopt::SmartPtr<Ipopt::SolveStatistics> stats = app.Statistics();
-  return Ipopt::IsValid(stats) ? stats->IterationCount() : 0;
-}
-
-}  // namespace
-
 // The solve that met tol at its starting point is followed by one of a single iteration from
 // the same point (see ipopt_nmpc.hpp). Its tol is out of reach, so it ends at max_iter = 1;
 // if it fails instead, the starting point is kept. Returns the iterations it made.
 int IpoptNmpc::oneMoreIteration() {
-  Ipopt::OptionsList& opt = *impl_->app->Options();
   const VectorX U_start = U_;
-  opt.SetNumericValue("tol", 1e-300);
-  opt.SetIntegerValue("max_iter", 1);
-  const Ipopt::ApplicationReturnStatus rc = optimize(*impl_->app, impl_->nlp);
-  opt.SetNumericValue("tol", settings_.tol);
-  opt.SetIntegerValue("max_iter", settings_.max_iter);
-  if (rc != Ipopt::Maximum_Iterations_Exceeded && !converged(rc)) {
+  return ipopt_detail::oneMoreIteration(*impl_->app, impl_->nlp, settings_, [&] {
     U_ = U_start;
     impl_->nlp->discardFinal();
-    return 0;
-  }
-  return iterationCount(*impl_->app);
+  });
 }
 
 IpoptNmpcResult IpoptNmpc::solve(double t, const VectorX& x, double horizon) {
@@ -263,20 +205,14 @@ IpoptNmpcResult IpoptNmpc::solve(double t, const VectorX& x, double horizon) {
   IpoptNmpcResult result;
   result.start_residual_norm = nlp.residualNormAt(U_);
   const auto start = std::chrono::steady_clock::now();
-  const Ipopt::ApplicationReturnStatus rc = optimize(*impl_->app, impl_->nlp);
-  result.iterations = iterationCount(*impl_->app);
-  if (converged(rc) && result.iterations == 0 && settings_.max_iter > 0) {
+  const Ipopt::ApplicationReturnStatus rc = ipopt_detail::optimize(*impl_->app, impl_->nlp);
+  result.iterations = ipopt_detail::iterationCount(*impl_->app);
+  if (ipopt_detail::converged(rc) && result.iterations == 0 && settings_.max_iter > 0) {
     result.iterations += oneMoreIteration();
   }
   const auto stop = std::chrono::steady_clock::now();
 
-  if (converged(rc)) {
-    result.status = IpoptNmpcStatus::Solved;
-  } else if (rc == Ipopt::Maximum_Iterations_Exceeded) {
-    result.status = IpoptNmpcStatus::MaxIterations;
-  } else {
-    result.status = IpoptNmpcStatus::Failed;
-  }
+  result.status = ipopt_detail::statusOf(rc);
   try {
     result.objective = nlp.finalized() ? nlp.finalObjective() : nlp.objectiveAt(U_);
     result.gradient_norm = nlp.gradientNormAtSolution();

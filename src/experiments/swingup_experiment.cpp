@@ -25,6 +25,7 @@
 #endif
 #include "idmpc/sim/rigid_body_sim.hpp"
 #ifdef IDMPC_HAVE_IPOPT
+#include "idmpc/baselines/ipopt_multiple_shooting.hpp"
 #include "idmpc/baselines/ipopt_nmpc.hpp"
 #endif
 
@@ -39,6 +40,16 @@ Formulation parseFormulation(const std::string& s) {
   if (s == "fd") return Formulation::ForwardDynamics;
   if (s == "ipopt") return Formulation::Ipopt;
   fail("unknown formulation '", s, "' (use id, fd or ipopt)");
+}
+
+const char* ipoptTranscriptionName(IpoptTranscription t) {
+  return enumName(t, {"multiple", "single"});
+}
+
+IpoptTranscription parseIpoptTranscription(const std::string& s) {
+  if (s == "multiple") return IpoptTranscription::Multiple;
+  if (s == "single") return IpoptTranscription::Single;
+  fail("unknown Ipopt transcription '", s, "' (use multiple or single)");
 }
 
 namespace {
@@ -98,17 +109,77 @@ struct SwingUpRecorder {
   }
 };
 
+#ifdef IDMPC_HAVE_IPOPT
+// The Ipopt baseline in the loop (docs/experiments.md, "Ipopt transcriptions"): at every
+// period the horizon problem at the measured state with the horizon max(T(t), 1e-6) of eq.
+// (37), by either transcription; a failed solve gives zero torque.
+class IpoptSwingUpController {
+ public:
+  IpoptSwingUpController(const SwingUpSettings& s, OcpProblem& ocp)
+      : s_(s), tau_(VectorX::Zero(ocp.dimX() / 2)), x_(ocp.dimX()) {
+    if (s.ipopt_transcription == IpoptTranscription::Single) {
+      IpoptNmpcSettings is;
+      is.tol = s.ipopt_tol;
+      single_ = std::make_unique<IpoptNmpc>(static_cast<ForwardDynamicsOcp&>(ocp), is);
+      single_->setSolution(VectorX::Zero(ocp.dimU()));
+    } else {
+      IpoptMultipleShootingSettings ms;
+      ms.tol = s.ipopt_tol;
+      multiple_ = std::make_unique<IpoptMultipleShooting>(static_cast<InverseDynamicsOcp&>(ocp), ms);
+    }
+  }
+
+  ControlSample operator()(double t, const VectorX& q, const VectorX& v) {
+    x_ << q, v;
+    const double T = std::max(s_.Tf * (1.0 - std::exp(-s_.alpha * t)), 1e-6);
+    ControlSample c;
+    bool ok = false;
+    if (single_) {
+      const IpoptNmpcResult r = single_->solve(t, x_, T);
+      c.update_ms = r.wall_ms;
+      c.residual_norm_before_update = r.start_residual_norm;
+      ok = r.status != IpoptNmpcStatus::Failed;
+      if (ok) tau_ = single_->torque();
+    } else {
+      const IpoptMultipleShootingResult r = multiple_->solve(t, x_, T);
+      c.update_ms = r.wall_ms;
+      c.residual_norm_before_update = r.start_residual_norm;
+      ok = r.status != IpoptNmpcStatus::Failed;
+      if (ok) tau_ = multiple_->torque(q, v);  // eq. (33) at the measured state
+    }
+    if (!ok) tau_.setZero();
+    c.status = ok ? 0 : 1;
+    c.torque = &tau_;
+    return c;
+  }
+
+ private:
+  const SwingUpSettings& s_;
+  std::unique_ptr<IpoptNmpc> single_;
+  std::unique_ptr<IpoptMultipleShooting> multiple_;
+  VectorX tau_, x_;
+};
+#endif
+
+// The solver's name in the summary: cgmres or newton, for Ipopt its transcription.
+std::string swingUpSolverName(const SwingUpSettings& s) {
+  if (s.formulation != Formulation::Ipopt) return solverKindName(s.solver);
+  return std::string("ipopt-") + ipoptTranscriptionName(s.ipopt_transcription);
+}
+
 }  // namespace
 
 SwingUpSummary runSwingUp(const SwingUpSettings& s, std::vector<SwingUpRow>* log,
                           std::ostream* progress) {
   validate(s);
   const Model model = buildChain(4, 1);
-  const bool fd = s.formulation != Formulation::InverseDynamics;
+  const bool ipopt = s.formulation == Formulation::Ipopt;
+  const bool fd = s.formulation == Formulation::ForwardDynamics ||
+                  (ipopt && s.ipopt_transcription == IpoptTranscription::Single);
   const std::unique_ptr<OcpProblem> ocp = makeChainProblem(
       model, VectorX::Zero(model.nq), {s.N, s.Qq, s.Qv, s.Qa, s.R, fd, s.derivatives_vjp});
 
-  const bool newton = s.solver == SolverKind::Newton;
+  const bool newton = s.solver == SolverKind::Newton && !ipopt;
   NewtonController newton_parts;
   std::unique_ptr<NmpcController> cgmres_controller;
   if (newton) {
@@ -117,72 +188,50 @@ SwingUpSummary runSwingUp(const SwingUpSettings& s, std::vector<SwingUpRow>* log
     ns.Tf = s.Tf;
     ns.iterations = s.newton_iterations;
     newton_parts = makeNewtonController(static_cast<InverseDynamicsOcp&>(*ocp), model, ns, NmpcSettings{});
-  } else {
+  } else if (!ipopt) {
     cgmres_controller = std::make_unique<NmpcController>(
         *ocp, model.nq, model.nv, chainNmpcSettings(s.sampling_period, s.h, s.kmax, s.Tf, s.alpha, s.zeta));
   }
-  NmpcController& controller = newton ? *newton_parts.controller : *cgmres_controller;
+  NmpcController* controller = newton ? newton_parts.controller.get() : cgmres_controller.get();
 
   VectorX q0(4);
   for (int k = 0; k < 4; ++k) q0[k] = s.q0[k];
   const VectorX v0 = VectorX::Zero(model.nv);
-  const VectorX U0 = VectorX::Zero(ocp->dimU());
-
 #ifdef IDMPC_HAVE_IPOPT
-  std::unique_ptr<IpoptNmpc> ipopt;
-  if (s.formulation == Formulation::Ipopt) {
-    IpoptNmpcSettings is;
-    is.tol = s.ipopt_tol;
-    ipopt = std::make_unique<IpoptNmpc>(static_cast<ForwardDynamicsOcp&>(*ocp), is);
-    ipopt->setSolution(U0);
-  }
+  std::unique_ptr<IpoptSwingUpController> ipopt_controller;
+  if (ipopt) ipopt_controller = std::make_unique<IpoptSwingUpController>(s, *ocp);
 #endif
   SolverStatus init = SolverStatus::Ok;
   if (newton) {
     VectorX x0(model.nq + model.nv);
     x0 << q0, v0;
     init = newton_parts.solver->initialize(0.0, x0);
-  } else if (s.formulation != Formulation::Ipopt) {
-    init = controller.initialize(0.0, q0, v0, U0);
+  } else if (!ipopt) {
+    init = controller->initialize(0.0, q0, v0, VectorX::Zero(ocp->dimU()));
   }
 
   const std::unique_ptr<Plant> plant_owner = makeSwingUpPlant(model, s);
   Plant& plant = *plant_owner;
   plant.reset(q0, v0);
-  const int steps = static_cast<int>(std::round(s.duration / s.sampling_period));
   SwingUpSummary summary;
   summary.formulation = formulationName(s.formulation);
-  summary.solver = solverKindName(s.solver);
+  summary.solver = swingUpSolverName(s);
   summary.status = "ok";
-  if (s.formulation != Formulation::Ipopt) {
+  if (!ipopt) {
     summary.initialization = solverStatusName(init);
     if (init != SolverStatus::Ok) {
       summary.status = std::string("initialization: ") + solverStatusName(init);
       if (progress) *progress << "swingup: initialisation " << solverStatusName(init) << "\n";
     }
   }
-  VectorX ipopt_tau = VectorX::Zero(model.nv);
-  VectorX x(model.nq + model.nv);
   auto control = [&](double t, const VectorX& q, const VectorX& v) {
-    ControlSample c;
-    if (s.formulation == Formulation::Ipopt) {
 #ifdef IDMPC_HAVE_IPOPT
-      x << q, v;
-      const double T = s.Tf * (1.0 - std::exp(-s.alpha * t));
-      const IpoptNmpcResult r = ipopt->solve(t, x, std::max(T, 1e-6));
-      c.update_ms = r.wall_ms;
-      c.residual_norm_before_update = r.start_residual_norm;
-      c.status = r.status == IpoptNmpcStatus::Failed ? 1 : 0;
-      if (c.status == 0) ipopt_tau = ipopt->torque(); else ipopt_tau.setZero();
+    if (ipopt) return (*ipopt_controller)(t, q, v);
 #endif
-      c.torque = &ipopt_tau;
-    } else {
-      const ControlOutput out = controller.update(t, q, v);
-      c = controlSample(out);
-    }
-    return c;
+    return controlSample(controller->update(t, q, v));
   };
   SwingUpRecorder observe{s, summary.formulation, log, progress};
+  const int steps = static_cast<int>(std::round(s.duration / s.sampling_period));
   const LoopStats stats = runClosedLoop(plant, 0.0, s.sampling_period, steps, control, observe);
   summary.failures = stats.failures;
   if (summary.status == "ok") summary.status = stats.status();
@@ -222,7 +271,9 @@ void writeSwingUp(const std::string& dir, const SwingUpSettings& s, const SwingU
                    {"alpha", s.alpha}, {"sampling_period", s.sampling_period},
                    {"h", s.h},         {"duration", s.duration}, {"plant", s.plant},
                    {"derivatives", s.derivatives_vjp ? "vjp" : "matrix"},
-                   {"solver", r.solver},       {"newton_iterations", s.newton_iterations}};
+                   {"solver", r.solver},       {"newton_iterations", s.newton_iterations},
+                   {"ipopt_tol", s.ipopt_tol},
+                   {"ipopt_transcription", ipoptTranscriptionName(s.ipopt_transcription)}};
   j["perturbations"] = {{"tip_mass_scale", s.mass_scale},
                         {"push_force_n", s.push_force},
                         {"push_time_s", s.push_time},

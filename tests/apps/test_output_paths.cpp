@@ -288,6 +288,8 @@ TEST(BadOptions, EveryBadNumberIsRefusedBeforeTheRun) {
       {{"swingup", "--push", "nan"}, "push force"},
       // Checked inside the experiment, which used to run after the folder was made.
       {{"swingup", "--plant", "raisim"}, "unknown plant 'raisim'"},
+      {{"swingup", "--formulation", "ipopt", "--ipopt-transcription", "double"},
+       "unknown Ipopt transcription 'double'"},
       // The Ipopt run's settings, which used to be checked after the ID and FD runs wrote.
       {{"main", "--duration", "0.005", "--ipopt-duration", "0"}, "duration"},
   };

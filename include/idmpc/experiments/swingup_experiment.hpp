@@ -16,6 +16,15 @@ enum class Formulation { InverseDynamics, ForwardDynamics, Ipopt };
 const char* formulationName(Formulation f);
 Formulation parseFormulation(const std::string& s);
 
+/// The Ipopt baseline's transcription (docs/experiments.md, "Ipopt transcriptions"): the
+/// multiple-shooting problem of the ID formulation with exact sparse Jacobians and the
+/// Gauss-Newton Hessian (IpoptMultipleShooting), or the paper's single shooting over the FD
+/// torques with L-BFGS (IpoptNmpc).
+enum class IpoptTranscription { Multiple, Single };
+const char* ipoptTranscriptionName(IpoptTranscription t);
+/// "multiple" or "single"; anything else is an idmpc::Error.
+IpoptTranscription parseIpoptTranscription(const std::string& s);
+
 struct SwingUpSettings {
   Formulation formulation = Formulation::InverseDynamics;
   /// C/GMRES, or the Newton real-time iteration (the inverse-dynamics formulation only).
@@ -37,6 +46,7 @@ struct SwingUpSettings {
   // Plant: "rbd" (ABA + RK4) or "mujoco".
   std::string plant = "rbd";
   double ipopt_tol = 0.005;
+  IpoptTranscription ipopt_transcription = IpoptTranscription::Multiple;
   bool derivatives_vjp = true;
   // Success: within these of upright for the final `hold` seconds.
   double success_q_tol = 0.05, success_v_tol = 0.1, hold = 2.0;
@@ -58,6 +68,7 @@ struct SwingUpRow {
 
 struct SwingUpSummary {
   std::string formulation;
+  /// cgmres or newton; for the Ipopt baseline ipopt-multiple or ipopt-single.
   std::string solver = "cgmres";
   bool success = false;
   double time_to_upright_s = -1.0;  // first time from which it stays within tolerance
