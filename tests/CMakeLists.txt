@@ -60,7 +60,9 @@ get_target_property(IDMPC_OCP_SOURCES idmpc_ocp SOURCES)
 set(IDMPC_LIB_SOURCES ${IDMPC_RBD_SOURCES} ${IDMPC_OCP_SOURCES})
 list(TRANSFORM IDMPC_LIB_SOURCES PREPEND ${PROJECT_SOURCE_DIR}/)
 add_executable(test_no_malloc rbd/test_no_malloc.cpp ocp/test_ocp_no_malloc.cpp support/random_state.cpp
-  ocp/ocp_fixtures.cpp ${IDMPC_LIB_SOURCES})
+  ocp/ocp_fixtures.cpp ${IDMPC_LIB_SOURCES} ${PROJECT_SOURCE_DIR}/src/solvers/cgmres_solver.cpp
+  ${PROJECT_SOURCE_DIR}/src/solvers/riccati.cpp ${PROJECT_SOURCE_DIR}/src/solvers/newton_solver.cpp
+  ${PROJECT_SOURCE_DIR}/src/solvers/newton_mpc.cpp)
 target_include_directories(test_no_malloc PRIVATE ${PROJECT_SOURCE_DIR}/include ${CMAKE_CURRENT_SOURCE_DIR})
 # Eigen checks the malloc guard with eigen_assert, so this target keeps assertions on.
 target_compile_options(test_no_malloc PRIVATE -UNDEBUG $<$<BOOL:${IDMPC_NATIVE}>:-march=native>)

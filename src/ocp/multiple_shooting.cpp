@@ -396,12 +396,13 @@ MultipleShootingProblem::Evaluation MultipleShootingProblem::evaluate(double t, 
 }
 
 void MultipleShootingProblem::retract(const ShootingIterate& z, const LqSolution& step, double alpha,
-                                      ShootingIterate& out) const {
+                                      ShootingIterate& out) {
   if (&out != &z) out = z;
   for (size_t i = 0; i <= static_cast<size_t>(N_); ++i) {
     const VectorX& dx = step.dx[i];
-    const VectorX q = integrate(model_, z.q[i], VectorX(alpha * dx.head(nv_)));
-    out.q[i] = q;
+    step_ = alpha * dx.head(nv_);
+    integrate(model_, z.q[i], step_, phi_);  // z.q[i] may be out.q[i]
+    out.q[i] = phi_;
     out.v[i] = z.v[i] + alpha * dx.tail(nv_);
     if (i == static_cast<size_t>(N_)) break;
     out.a[i] = z.a[i] + alpha * step.dw[i].head(nv_);

@@ -16,7 +16,9 @@ NewtonSolver::NewtonSolver(MultipleShootingProblem& problem, NewtonSettings sett
       step_(problem.N(), problem.nx(), problem.nw(), problem.m()),
       multipliers_(problem.N(), problem.nx(), problem.nw(), problem.m()),
       riccati_(problem.N(), problem.nx(), problem.nw(), problem.m()),
-      trial_(problem.createIterate()) {
+      trial_(problem.createIterate()),
+      rx_(VectorX::Zero(problem.nx())),
+      rw_(VectorX::Zero(problem.nw())) {
   const NewtonSettings& s = settings_;
   if (s.max_iterations < 1) fail("NewtonSolver: max_iterations must be at least 1, got ", s.max_iterations);
   if (!(s.kkt_tolerance > 0.0) || !std::isfinite(s.kkt_tolerance)) {
@@ -46,16 +48,20 @@ double NewtonSolver::kktResidual(const LqProblem& lq, const LqSolution& y) {
     const VectorX& mu = y.mu[static_cast<size_t>(i)];
     // The gradient in x_0 holds lambda_0, the free multiplier of x_0 = x: no condition.
     if (i > 0) {
-      r = std::max(r, (s.qx + s.A.transpose() * lambda_next + s.Dx.transpose() * mu -
-                       y.lambda[static_cast<size_t>(i)])
-                          .lpNorm<Eigen::Infinity>());
+      rx_ = s.qx - y.lambda[static_cast<size_t>(i)];
+      rx_.noalias() += s.A.transpose() * lambda_next;
+      rx_.noalias() += s.Dx.transpose() * mu;
+      r = std::max(r, rx_.lpNorm<Eigen::Infinity>());
     }
-    r = std::max(r, (s.qw + s.B.transpose() * lambda_next + s.Dw.transpose() * mu).lpNorm<Eigen::Infinity>());
+    rw_ = s.qw;
+    rw_.noalias() += s.B.transpose() * lambda_next;
+    rw_.noalias() += s.Dw.transpose() * mu;
+    r = std::max(r, rw_.lpNorm<Eigen::Infinity>());
     r = std::max(r, s.b.lpNorm<Eigen::Infinity>());
     r = std::max(r, s.d.lpNorm<Eigen::Infinity>());
   }
-  r = std::max(r, (lq.qN - y.lambda[static_cast<size_t>(N)]).lpNorm<Eigen::Infinity>());
-  return r;
+  rx_ = lq.qN - y.lambda[static_cast<size_t>(N)];
+  return std::max(r, rx_.lpNorm<Eigen::Infinity>());
 }
 
 // The multipliers move with the primal step: y += alpha (y_QP - y).

@@ -6,6 +6,8 @@
 
 #include "idmpc/ocp/forward_dynamics_ocp.hpp"
 #include "idmpc/ocp/inverse_dynamics_ocp.hpp"
+#include "idmpc/ocp/multiple_shooting.hpp"
+#include "idmpc/solvers/newton_mpc.hpp"
 #include "ocp/ocp_fixtures.hpp"
 #include "support/random_state.hpp"
 
@@ -72,6 +74,45 @@ TEST_P(OcpNoMalloc, ResidualsDoNotAllocate) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Cases, OcpNoMalloc, ::testing::Values("arm", "chain16p4", "anymal", "odd"));
+
+}  // namespace
+}  // namespace idmpc::test
+
+namespace idmpc::test {
+namespace {
+
+// The Newton real-time iteration allocates nothing once built: the shift, the linearisation
+// (on one thread and two), the Riccati recursion, the step and the torque of eqs. (33)-(34).
+TEST_P(OcpNoMalloc, NewtonUpdateDoesNotAllocate) {
+  for (int threads : {1, 2}) {
+    OcpCase c = makeOcpCase(GetParam());
+    const Model& model = *c.model;
+    InverseDynamicsOcpSettings s;
+    s.N = 5;
+    s.contacts = c.contacts;
+    s.baumgarte = {20.0, 400.0};
+    s.threads = threads;
+    InverseDynamicsOcp id(model, c.stage, c.terminal, s, c.constraints);
+    MultipleShootingProblem ms(id);
+    NewtonMpcSettings ns;
+    ns.Tf = 0.5;
+    NewtonMpc mpc(ms, ns);
+    std::mt19937 rng(62);
+    const State st = randomState(model, rng, 0.5);
+    VectorX x(id.dimX());
+    x << st.q, st.v;
+    mpc.initialize(0.2, x);
+    const long news = operatorNewCount();
+    Eigen::internal::set_is_malloc_allowed(false);
+    const SolverStatus status = mpc.update(0.201, x);
+    mpc.appliedTorque(x, 0.0);
+    mpc.appliedTorque(x, 1e-3);
+    mpc.update(0.202, x);
+    Eigen::internal::set_is_malloc_allowed(true);
+    EXPECT_EQ(operatorNewCount(), news) << "operator new in the update, threads " << threads;
+    EXPECT_NE(status, SolverStatus::NonFinite);
+  }
+}
 
 }  // namespace
 }  // namespace idmpc::test

@@ -78,7 +78,7 @@ class MultipleShootingProblem {
 
   /// out = z (+) alpha step: q_i (+) alpha dq_i, the others added (out may be z).
   void retract(const ShootingIterate& z, const LqSolution& step, double alpha,
-               ShootingIterate& out) const;
+               ShootingIterate& out);
   /// Eq. (33) with z's a_0 and f_0 at the state (q, v): ID(q, v, a_0, f_0) - d, all nv
   /// entries (at q = q_0, v = v_0: u_0).
   const VectorX& torque(const VectorX& q, const VectorX& v, const ShootingIterate& z);

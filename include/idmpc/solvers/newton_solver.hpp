@@ -63,7 +63,7 @@ class NewtonSolver {
   LqSolution& multipliers() { return multipliers_; }
 
   /// The KKT residual of a linearisation with given multipliers (see kktHistory).
-  static double kktResidual(const LqProblem& lq, const LqSolution& multipliers);
+  double kktResidual(const LqProblem& lq, const LqSolution& multipliers);
 
  private:
   double lineSearch(double t, const VectorX& x, double horizon, double cost, ShootingIterate& z);
@@ -78,6 +78,7 @@ class NewtonSolver {
   LqSolution step_, multipliers_;
   RiccatiRecursion riccati_;
   ShootingIterate trial_;
+  VectorX rx_, rw_;  // kktResidual's scratch
   double rho_ = 0.0;
   int iterations_ = 0, fallbacks_ = 0;
   std::vector<double> kkt_history_, step_history_;
