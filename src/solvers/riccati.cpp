@@ -13,12 +13,16 @@
 
 #include "idmpc/solvers/riccati.hpp"
 
+#include <algorithm>
+
 #include "idmpc/error.hpp"
 
 namespace idmpc {
 
+// The factorisations are constructed with their sizes, never assigned: Eigen's LLT(size)
+// leaves its status unset, and copying an unset status is undefined behaviour (UBSan).
 RiccatiRecursion::RiccatiRecursion(int N, int nx, int nw, int m)
-    : N_(N), nx_(nx), nw_(nw), m_(m) {
+    : N_(N), nx_(nx), nw_(nw), m_(m), llt_w_(std::max(nw, 0)), llt_s_(std::max(m, 0)) {
   if (N < 1 || nx < 1 || nw < 0 || m < 0 || m > nw) {
     fail("RiccatiRecursion: need N >= 1, nx >= 1 and 0 <= m <= nw (N = ", N, ", nx = ", nx,
          ", nw = ", nw, ", m = ", m, ")");
@@ -45,8 +49,6 @@ RiccatiRecursion::RiccatiRecursion(int N, int nx, int nw, int m)
   fx_.resize(nx);
   fw_.resize(nw);
   r_.resize(m);
-  llt_w_ = Eigen::LLT<MatrixX>(nw);
-  llt_s_ = Eigen::LLT<MatrixX>(m);
 }
 
 // F and f of the file comment for a general stage.
