@@ -77,7 +77,7 @@ void NewtonSolver::updateMultipliers(double alpha) {
 // Backtracking on phi = J + rho ||c||_1 from alpha = 1. The step solves the linearised
 // equalities, so phi's directional derivative is grad J^T dz - rho ||c||_1. Returns the
 // accepted alpha (z updated), or 0.
-double NewtonSolver::lineSearch(double t, const VectorX& x, double horizon, double cost,
+double NewtonSolver::lineSearch(double t, const VectorX& x, double horizon,
                                 ShootingIterate& z) {
   double ymax = 0.0;
   for (const VectorX& l : step_.lambda) ymax = std::max(ymax, l.lpNorm<Eigen::Infinity>());
@@ -91,7 +91,6 @@ double NewtonSolver::lineSearch(double t, const VectorX& x, double horizon, doub
     slope += s.qx.dot(step_.dx[static_cast<size_t>(i)]) + s.qw.dot(step_.dw[static_cast<size_t>(i)]);
   }
   slope -= rho_ * e0.violation;
-  (void)cost;
   // Near the solution the decrease the step promises drowns in the merit function's rounding
   // error (rho times the roundoff of every equality: about 1e-10 relative for ANYmal's
   // forces): take the full step, which converges there.
@@ -144,7 +143,7 @@ SolverStatus NewtonSolver::iteration(double t, const VectorX& x, double horizon,
   if (!step(t, x, horizon, z, hessian)) return SolverStatus::NotConverged;
   double alpha = 1.0;
   if (line_search) {
-    alpha = lineSearch(t, x, horizon, cost, z);
+    alpha = lineSearch(t, x, horizon, z);
   } else {
     problem_.retract(z, step_, 1.0, z);
   }

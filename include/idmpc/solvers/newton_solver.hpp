@@ -66,7 +66,7 @@ class NewtonSolver {
   double kktResidual(const LqProblem& lq, const LqSolution& multipliers);
 
  private:
-  double lineSearch(double t, const VectorX& x, double horizon, double cost, ShootingIterate& z);
+  double lineSearch(double t, const VectorX& x, double horizon, ShootingIterate& z);
   void updateMultipliers(double alpha);
   bool step(double t, const VectorX& x, double horizon, const ShootingIterate& z, HessianMode hessian);
   SolverStatus iteration(double t, const VectorX& x, double horizon, ShootingIterate& z,
