@@ -21,4 +21,14 @@ NewtonController makeNewtonController(InverseDynamicsOcp& ocp, const Model& mode
   return c;
 }
 
+NewtonController makeNewtonController(InverseDynamicsOcp& ocp, const Model& model,
+                                      double sampling_period, double Tf, int iterations,
+                                      const NmpcSettings& nmpc) {
+  NewtonMpcSettings ns;
+  ns.sampling_period = sampling_period;
+  ns.Tf = Tf;
+  ns.iterations = iterations;
+  return makeNewtonController(ocp, model, ns, nmpc);
+}
+
 }  // namespace idmpc::experiments

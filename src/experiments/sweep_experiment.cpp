@@ -61,10 +61,8 @@ SweepCell runCell(const SweepSettings& s, int nj, int np, const std::string& kin
   NewtonController newton_parts;
   std::unique_ptr<NmpcController> cgmres;
   if (newton) {
-    NewtonMpcSettings ns;
-    ns.sampling_period = s.sampling_period;
-    ns.Tf = s.Tf;
-    newton_parts = makeNewtonController(static_cast<InverseDynamicsOcp&>(*ocp), model, ns, NmpcSettings{});
+    newton_parts = makeNewtonController(static_cast<InverseDynamicsOcp&>(*ocp), model, s.sampling_period,
+                                        s.Tf, 1, NmpcSettings{});
     VectorX x0(model.nq + model.nv);
     x0 << qref, v0;
     cell.initialization = solverStatusName(newton_parts.solver->initialize(0.0, x0));

@@ -183,11 +183,8 @@ SwingUpSummary runSwingUp(const SwingUpSettings& s, std::vector<SwingUpRow>* log
   NewtonController newton_parts;
   std::unique_ptr<NmpcController> cgmres_controller;
   if (newton) {
-    NewtonMpcSettings ns;
-    ns.sampling_period = s.sampling_period;
-    ns.Tf = s.Tf;
-    ns.iterations = s.newton_iterations;
-    newton_parts = makeNewtonController(static_cast<InverseDynamicsOcp&>(*ocp), model, ns, NmpcSettings{});
+    newton_parts = makeNewtonController(static_cast<InverseDynamicsOcp&>(*ocp), model, s.sampling_period,
+                                        s.Tf, s.newton_iterations, NmpcSettings{});
   } else if (!ipopt) {
     cgmres_controller = std::make_unique<NmpcController>(
         *ocp, model.nq, model.nv, chainNmpcSettings(s.sampling_period, s.h, s.kmax, s.Tf, s.alpha, s.zeta));

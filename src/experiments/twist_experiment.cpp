@@ -325,11 +325,7 @@ TwistSummary runTwist(const TwistSettings& s, std::vector<TwistRow>* log, std::o
   NewtonController newton_parts;
   std::unique_ptr<NmpcController> cgmres_controller;
   if (newton) {
-    NewtonMpcSettings nms;
-    nms.sampling_period = s.sampling_period;
-    nms.Tf = s.Tf;
-    nms.iterations = s.newton_iterations;
-    newton_parts = makeNewtonController(ocp, model, nms, ns);
+    newton_parts = makeNewtonController(ocp, model, s.sampling_period, s.Tf, s.newton_iterations, ns);
   } else {
     cgmres_controller = std::make_unique<NmpcController>(ocp, model, ns);
   }

@@ -28,5 +28,10 @@ struct NewtonController {
 
 NewtonController makeNewtonController(InverseDynamicsOcp& ocp, const Model& model,
                                       const NewtonMpcSettings& newton, const NmpcSettings& nmpc);
+/// The same with the experiments' Newton settings: the control period, the fixed horizon Tf
+/// and `iterations` Newton steps per update, the rest NewtonMpcSettings' defaults.
+NewtonController makeNewtonController(InverseDynamicsOcp& ocp, const Model& model,
+                                      double sampling_period, double Tf, int iterations,
+                                      const NmpcSettings& nmpc);
 
 }  // namespace idmpc::experiments
