@@ -31,7 +31,7 @@ void addSweepCommand(CLI::App& app) {
   t->add("--duration", "duration", o->s.duration, "simulated time per cell [s]");
   t->add("--derivatives", "derivatives", o->derivatives, "vjp or matrix");
   t->add("--solver", "solver", o->solver,
-         "cgmres (ID and FD cells), newton (Newton real-time iteration, ID) or both");
+         "cgmres (ID and FD cells), newton (the Newton real-time iteration, ID and FD cells) or both");
   t->add("--joints", "joints", o->s.joints, "the nJ values");
   t->add("--passive", "passive", o->s.passive, "the nP values");
   t->add("--N", "N", o->s.N, "horizon stages");

@@ -71,7 +71,7 @@ void addSwingUpCommand(CLI::App& app) {
   auto t = std::make_shared<OptionTable>(cmd, "swingup");
   SwingUpSettings& s = o->s;
   t->add("--formulation", "formulation", o->formulation, "id, fd or ipopt");
-  t->add("--solver", "solver", o->solver, "cgmres or newton (the Newton real-time iteration; id only)");
+  t->add("--solver", "solver", o->solver, "cgmres or newton (the Newton real-time iteration, on --formulation id or fd)");
   t->add("--newton-iterations", "newton_iterations", s.newton_iterations,
          "Newton iterations per update (--solver newton)");
   t->add("--duration", "duration", s.duration, "simulated time [s]");

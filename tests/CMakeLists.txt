@@ -3,7 +3,7 @@ include(GoogleTest)
 
 # Test support: random states and the MuJoCo reference (an independent engine).
 add_library(idmpc_test_support STATIC support/random_state.cpp support/finite_differences.cpp
-  support/dense_kkt.cpp ocp/ocp_fixtures.cpp)
+  support/dense_kkt.cpp support/shooting_checks.cpp ocp/ocp_fixtures.cpp)
 target_include_directories(idmpc_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(idmpc_test_support PUBLIC idmpc GTest::gtest)
 if(mujoco_FOUND)
@@ -37,6 +37,8 @@ idmpc_add_test(test_parallel_for util/test_parallel_for.cpp)
 idmpc_add_test(test_riccati solvers/test_riccati.cpp)
 idmpc_add_test(test_newton solvers/test_newton.cpp)
 target_link_libraries(test_newton PRIVATE idmpc_experiments)
+idmpc_add_test(test_newton_fd solvers/test_newton_fd.cpp)
+target_link_libraries(test_newton_fd PRIVATE idmpc_experiments)
 idmpc_add_test(test_cgmres_solver solvers/test_cgmres_solver.cpp)
 target_link_libraries(test_cgmres_solver PRIVATE idmpc_experiments)
 if(mujoco_FOUND)

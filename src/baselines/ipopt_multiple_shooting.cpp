@@ -284,19 +284,6 @@ class ShootingNlp : public Ipopt::TNLP {
   bool valid_ = false, finalized_ = false;
 };
 
-// The position s (in intervals, clamped to the grid) on a grid of values: the linear
-// interpolation of its two neighbours, the last value beyond its end.
-void interpolate(const std::vector<VectorX>& grid, double s, VectorX& out) {
-  const int n = static_cast<int>(grid.size()) - 1;
-  if (n == 0) {
-    out = grid[0];
-    return;
-  }
-  s = std::clamp(s, 0.0, static_cast<double>(n));
-  const int j = std::min(static_cast<int>(s), n - 1);
-  out = grid[j] + (s - j) * (grid[j + 1] - grid[j]);
-}
-
 InverseDynamicsOcp& vectorSpaceOcp(InverseDynamicsOcp& ocp) {
   const Model& model = ocp.model();
   if (model.nq != model.nv) {
@@ -330,19 +317,7 @@ IpoptMultipleShooting::~IpoptMultipleShooting() = default;
 
 // The previous solution (knot times t_ + i horizon_ / N) at the knot times t + i horizon / N.
 void IpoptMultipleShooting::shift(double t, double horizon) {
-  const int N = problem_.N();
-  const double dtau_old = horizon_ / N, dtau = horizon / N;
-  for (int i = 0; i <= N; ++i) {
-    const double s = (t + i * dtau - t_) / dtau_old;
-    interpolate(z_.q, s, shifted_.q[i]);
-    interpolate(z_.v, s, shifted_.v[i]);
-    interpolate(y_.lambda, s, shifted_y_.lambda[i]);
-    if (i == N) break;
-    interpolate(z_.a, s, shifted_.a[i]);
-    interpolate(z_.f, s, shifted_.f[i]);
-    interpolate(y_.mu, s, shifted_y_.mu[i]);
-    shifted_y_.mu[i] *= dtau / dtau_old;  // mu_i = dtau times the stage's own multiplier
-  }
+  problem_.shift(z_, y_, t_, horizon_, t, horizon, shifted_, shifted_y_);
   std::swap(z_, shifted_);
   std::swap(y_, shifted_y_);
 }

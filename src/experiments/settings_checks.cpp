@@ -63,8 +63,8 @@ void validate(const SwingUpSettings& s) {
   if (s.q0.size() != 4) fail("swingup: q0 must have 4 entries, got ", s.q0.size());
   for (double q : s.q0) checks::range(e, "an entry of q0", q, -1e3, 1e3, false);
   checks::count(e, "newton_iterations (per update)", s.newton_iterations, 1, 1000);
-  if (s.solver == SolverKind::Newton && s.formulation != Formulation::InverseDynamics) {
-    fail("swingup: --solver newton runs the inverse-dynamics formulation only (--formulation id)");
+  if (s.solver == SolverKind::Newton && s.formulation == Formulation::Ipopt) {
+    fail("swingup: --solver newton runs the id or fd formulation (--formulation ipopt is its own solver)");
   }
   checks::range(e, "the tip link's mass scale (--mass-scale)", s.mass_scale, 0.0, 10.0, true);
   checks::range(e, "the push force (--push)", s.push_force, -1e4, 1e4, false);

@@ -1,5 +1,7 @@
 #include "idmpc/experiments/solver_choice.hpp"
 
+#include <utility>
+
 #include "idmpc/error.hpp"
 
 namespace idmpc::experiments {
@@ -12,23 +14,43 @@ SolverKind parseSolverKind(const std::string& s) {
   fail("unknown solver '", s, "' (use cgmres or newton)");
 }
 
-NewtonController makeNewtonController(InverseDynamicsOcp& ocp, const Model& model,
-                                      const NewtonMpcSettings& newton, const NmpcSettings& nmpc) {
+namespace {
+
+NewtonMpcSettings experimentSettings(double sampling_period, double Tf, int iterations) {
+  NewtonMpcSettings ns;
+  ns.sampling_period = sampling_period;
+  ns.Tf = Tf;
+  ns.iterations = iterations;
+  return ns;
+}
+
+NewtonController assemble(std::unique_ptr<ShootingProblem> problem, const Model& model,
+                          const NewtonMpcSettings& newton, const NmpcSettings& nmpc) {
   NewtonController c;
-  c.problem = std::make_unique<MultipleShootingProblem>(ocp);
+  c.problem = std::move(problem);
   c.solver = std::make_unique<NewtonMpc>(*c.problem, newton);
   c.controller = std::make_unique<NmpcController>(*c.solver, model, nmpc);
   return c;
 }
 
+}  // namespace
+
+NewtonController makeNewtonController(InverseDynamicsOcp& ocp, const Model& model,
+                                      const NewtonMpcSettings& newton, const NmpcSettings& nmpc) {
+  return assemble(std::make_unique<MultipleShootingProblem>(ocp), model, newton, nmpc);
+}
+
 NewtonController makeNewtonController(InverseDynamicsOcp& ocp, const Model& model,
                                       double sampling_period, double Tf, int iterations,
                                       const NmpcSettings& nmpc) {
-  NewtonMpcSettings ns;
-  ns.sampling_period = sampling_period;
-  ns.Tf = Tf;
-  ns.iterations = iterations;
-  return makeNewtonController(ocp, model, ns, nmpc);
+  return makeNewtonController(ocp, model, experimentSettings(sampling_period, Tf, iterations), nmpc);
+}
+
+NewtonController makeNewtonController(ForwardDynamicsOcp& ocp, const Model& model,
+                                      double sampling_period, double Tf, int iterations,
+                                      const NmpcSettings& nmpc) {
+  return assemble(std::make_unique<ForwardDynamicsShootingProblem>(ocp), model,
+                  experimentSettings(sampling_period, Tf, iterations), nmpc);
 }
 
 }  // namespace idmpc::experiments

@@ -47,13 +47,15 @@ double paper(const std::map<int, std::map<int, double>>& t, int nj, int np) {
   return b == a->second.end() ? 0.0 : b->second;
 }
 
-// One cell in closed loop: "id" and "fd" by C/GMRES, "newton-id" by the Newton real-time
-// iteration on the ID problem (fixed horizon Tf, docs/newton.md).
+// One cell in closed loop: "id" and "fd" by C/GMRES, "newton-id" and "newton-fd" by the
+// Newton real-time iteration on the multiple-shooting form of either (fixed horizon Tf,
+// docs/newton.md).
 SweepCell runCell(const SweepSettings& s, int nj, int np, const std::string& kind) {
   const Model model = buildChain(nj, np);
   VectorX qref = VectorX::Zero(model.nq);
   qref[0] = -M_PI;
-  const bool fd = kind == "fd", newton = kind == "newton-id";
+  const bool newton = kind == "newton-id" || kind == "newton-fd";
+  const bool fd = kind == "fd" || kind == "newton-fd";
   const std::unique_ptr<OcpProblem> ocp =
       makeChainProblem(model, qref, {s.N, s.Qq, s.Qv, s.Qa, s.R, fd, s.derivatives_vjp});
   const VectorX v0 = VectorX::Zero(model.nv);
@@ -61,8 +63,10 @@ SweepCell runCell(const SweepSettings& s, int nj, int np, const std::string& kin
   NewtonController newton_parts;
   std::unique_ptr<NmpcController> cgmres;
   if (newton) {
-    newton_parts = makeNewtonController(static_cast<InverseDynamicsOcp&>(*ocp), model, s.sampling_period,
-                                        s.Tf, 1, NmpcSettings{});
+    newton_parts = fd ? makeNewtonController(static_cast<ForwardDynamicsOcp&>(*ocp), model, s.sampling_period,
+                                             s.Tf, 1, NmpcSettings{})
+                      : makeNewtonController(static_cast<InverseDynamicsOcp&>(*ocp), model, s.sampling_period,
+                                             s.Tf, 1, NmpcSettings{});
     VectorX x0(model.nq + model.nv);
     x0 << qref, v0;
     cell.initialization = solverStatusName(newton_parts.solver->initialize(0.0, x0));
@@ -94,6 +98,16 @@ SweepCell runCell(const SweepSettings& s, int nj, int np, const std::string& kin
   return cell;
 }
 
+// The cell of formulation f, or null.
+const SweepCell* findCell(const SweepResult& r, const std::string& f, int nj, int np) {
+  const auto a = r.cells.find(f);
+  if (a == r.cells.end()) return nullptr;
+  const auto b = a->second.find(nj);
+  if (b == a->second.end()) return nullptr;
+  const auto c = b->second.find(np);
+  return c == b->second.end() ? nullptr : &c->second;
+}
+
 }  // namespace
 
 bool isPaperCell(int nj, int np) { return paper(kPaperId, nj, np) > 0.0; }
@@ -109,7 +123,7 @@ SweepResult runSweep(const SweepSettings& s, std::ostream* progress) {
       // Alternate the formulations cell by cell so that machine drift hits both alike.
       std::vector<std::string> kinds;
       if (s.cgmres) kinds = {"id", "fd"};
-      if (s.newton) kinds.push_back("newton-id");
+      if (s.newton) kinds.insert(kinds.end(), {"newton-id", "newton-fd"});
       for (const std::string& f : kinds) {
         const SweepCell c = runCell(s, nj, np, f);
         r.cells[f][nj][np] = c;
@@ -167,25 +181,31 @@ std::string sweepTables(const SweepSettings& s, const SweepResult& r) {
   }
   if (r.cells.count("newton-id")) {
     table("Newton (ID), real-time iteration", [&](int nj, int np) { return measured("newton-id", nj, np, kNone); });
+    table("Newton (FD), real-time iteration", [&](int nj, int np) { return measured("newton-fd", nj, np, kNone); });
   }
-  if (!r.cells.count("id") || !r.cells.count("fd")) return os.str();
-  table("ID / FD", [&](int nj, int np) {
-    if (!r.cells.count("id") || !r.cells.at("id").count(nj) || !r.cells.at("id").at(nj).count(np)) {
-      return std::string("-");
-    }
-    const SweepCell& a = r.cells.at("id").at(nj).at(np);
-    const SweepCell& b = r.cells.at("fd").at(nj).at(np);
-    std::ostringstream c;
-    c << std::fixed << std::setprecision(2);
-    if (a.diverged || b.diverged) {
-      c << "-";
-    } else {
-      c << a.mean_ms / b.mean_ms;
-    }
-    const double p = paper(kPaperFd, nj, np);
-    if (p > 0.0) c << " (paper " << paper(kPaperId, nj, np) / p << ")";
-    return c.str();
-  });
+  // The ratio of two formulations' mean update per cell ("-" where one is missing or
+  // diverged), with the paper's ratio of C/GMRES (ID) to (FD) beside it when asked.
+  auto ratio = [&](const char* title, const std::string& num, const std::string& den, bool with_paper) {
+    if (!r.cells.count(num) || !r.cells.count(den)) return;
+    table(title, [&](int nj, int np) {
+      const SweepCell* a = findCell(r, num, nj, np);
+      const SweepCell* b = findCell(r, den, nj, np);
+      if (!a || !b) return std::string("-");
+      std::ostringstream c;
+      c << std::fixed << std::setprecision(2);
+      if (a->diverged || b->diverged) {
+        c << "-";
+      } else {
+        c << a->mean_ms / b->mean_ms;
+      }
+      const double p = paper(kPaperFd, nj, np);
+      if (with_paper && p > 0.0) c << " (paper " << paper(kPaperId, nj, np) / p << ")";
+      return c.str();
+    });
+  };
+  ratio("ID / FD", "id", "fd", true);
+  ratio("Newton: ID / FD", "newton-id", "newton-fd", false);
+  ratio("Newton (ID) / C/GMRES (ID)", "newton-id", "id", false);
   return os.str();
 }
 
@@ -197,11 +217,12 @@ void writeSweep(const std::string& dir, const SweepSettings& s, const SweepResul
         j[f][std::to_string(nj)][std::to_string(np)] =
             c.diverged ? nlohmann::json("diverged") : nlohmann::json(c.mean_ms);
         j["initialization"][f][std::to_string(nj)][std::to_string(np)] = c.initialization;
-        if (f == "id" && r.cells.count("fd")) {
-          const SweepCell& b = r.cells.at("fd").at(nj).at(np);
-          j["ratio"][std::to_string(nj)][std::to_string(np)] =
-              c.diverged || b.diverged ? nlohmann::json("diverged")
-                                       : nlohmann::json(c.mean_ms / b.mean_ms);
+        const char* ratio_key = f == "id" ? "ratio" : f == "newton-id" ? "newton_ratio" : nullptr;
+        const SweepCell* b = findCell(r, f == "id" ? "fd" : "newton-fd", nj, np);
+        if (ratio_key && b) {
+          j[ratio_key][std::to_string(nj)][std::to_string(np)] =
+              c.diverged || b->diverged ? nlohmann::json("diverged")
+                                        : nlohmann::json(c.mean_ms / b->mean_ms);
         }
       }
     }

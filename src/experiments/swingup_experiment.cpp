@@ -183,8 +183,10 @@ SwingUpSummary runSwingUp(const SwingUpSettings& s, std::vector<SwingUpRow>* log
   NewtonController newton_parts;
   std::unique_ptr<NmpcController> cgmres_controller;
   if (newton) {
-    newton_parts = makeNewtonController(static_cast<InverseDynamicsOcp&>(*ocp), model, s.sampling_period,
-                                        s.Tf, s.newton_iterations, NmpcSettings{});
+    newton_parts = fd ? makeNewtonController(static_cast<ForwardDynamicsOcp&>(*ocp), model, s.sampling_period,
+                                             s.Tf, s.newton_iterations, NmpcSettings{})
+                      : makeNewtonController(static_cast<InverseDynamicsOcp&>(*ocp), model, s.sampling_period,
+                                             s.Tf, s.newton_iterations, NmpcSettings{});
   } else if (!ipopt) {
     cgmres_controller = std::make_unique<NmpcController>(
         *ocp, model.nq, model.nv, chainNmpcSettings(s.sampling_period, s.h, s.kmax, s.Tf, s.alpha, s.zeta));

@@ -65,8 +65,7 @@ const VectorX& ForwardDynamicsStage::acceleration(const VectorX& q, const Vector
                                                   const Eigen::Ref<const VectorX>& Ui,
                                                   StageWorkspace& w, StageData& d) const {
   d.u = Ui.head(nu_);
-  d.tau.setZero();
-  for (int k = 0; k < nu_; ++k) d.tau[model_.actuated_dofs[k]] = d.u[k];
+  setTorque(d);
   d.a = aba(model_, w.dynamics, q, v, d.tau);
   return d.a;
 }

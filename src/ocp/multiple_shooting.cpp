@@ -11,15 +11,10 @@
 namespace idmpc {
 
 MultipleShootingProblem::MultipleShootingProblem(const InverseDynamicsOcp& ocp)
-    : ocp_(ocp),
-      model_(ocp.model()),
+    : ShootingProblem(ocp.model(), ocp.terminal(), ocp.N(), ocp.model().nv, ocp.contactSchedule().dim(), 0,
+                      ocp.stage().linearizationEqualities(), ocp.threads()),
+      ocp_(ocp),
       stage_(ocp.stage()),
-      N_(ocp.N()),
-      nv_(ocp.model().nv),
-      nf_(ocp.contactSchedule().dim()),
-      m_(ocp.stage().linearizationEqualities()),
-      terminal_data_(ocp.terminal().createData()),
-      terminal_ws_(ocp.terminal().createWorkspace()),
       eval_data_(ocp.stage().createData()),
       eval_ws_(ocp.stage().createWorkspace()) {
   data_.reserve(static_cast<size_t>(N_));
@@ -30,16 +25,12 @@ MultipleShootingProblem::MultipleShootingProblem(const InverseDynamicsOcp& ocp)
     ws_.push_back(stage_.createLinearizationWorkspace());
     lin_.push_back(stage_.createLinearization());
   }
-  terminal_Hz_ = MatrixX::Zero(3 * nv_, 3 * nv_);
-  const int threads = ocp.threads();
-  if (threads > 1) pool_ = std::make_unique<ParallelFor>(threads);
-  scratch_.assign(static_cast<size_t>(threads), StateScratch(model_));
   stage_cost_.assign(static_cast<size_t>(N_), 0.0);
   Jr_ = MatrixX::Zero(nv_, nv_);
-  phi_ = VectorX::Zero(model_.nq);
-  step_ = VectorX::Zero(nv_);
-  dq_ = step_;
   c_ = VectorX::Zero(m_);
+  q_app_ = VectorX::Zero(model_.nq);
+  v_app_ = VectorX::Zero(nv_);
+  tau_ = v_app_;
   Ui_ = VectorX::Zero(stage_.layout().size);
   Uk_ = Ui_;
   gp_ = VectorX::Zero(3 * nv_ + nf_);
@@ -47,33 +38,6 @@ MultipleShootingProblem::MultipleShootingProblem(const InverseDynamicsOcp& ocp)
   qk_ = phi_;
   vk_ = step_;
   Hd_ = MatrixX::Zero(3 * nv_ + nf_, 3 * nv_ + nf_);
-}
-
-ShootingIterate MultipleShootingProblem::createIterate() const {
-  ShootingIterate z;
-  z.q.assign(static_cast<size_t>(N_ + 1), neutralConfiguration(model_));
-  z.v.assign(static_cast<size_t>(N_ + 1), VectorX::Zero(nv_));
-  z.a.assign(static_cast<size_t>(N_), VectorX::Zero(nv_));
-  z.f.assign(static_cast<size_t>(N_), VectorX::Zero(nf_));
-  return z;
-}
-
-LqProblem MultipleShootingProblem::createLqProblem() const { return LqProblem(N_, nx(), nw(), m_); }
-
-void MultipleShootingProblem::checkIterate(const ShootingIterate& z) const {
-  const size_t n = static_cast<size_t>(N_);
-  if (z.q.size() != n + 1 || z.v.size() != n + 1 || z.a.size() != n || z.f.size() != n) {
-    fail("MultipleShootingProblem: the iterate has ", z.q.size(), " q, ", z.v.size(), " v, ",
-         z.a.size(), " a and ", z.f.size(), " f; the problem has N = ", N_,
-         " (N + 1 states, N stages)");
-  }
-  for (size_t i = 0; i <= n; ++i) {
-    checkVector(z.q[i], model_.nq, "MultipleShootingProblem: q_i");
-    checkVector(z.v[i], nv_, "MultipleShootingProblem: v_i");
-    if (i == n) break;
-    checkVector(z.a[i], nv_, "MultipleShootingProblem: a_i");
-    checkVector(z.f[i], nf_, "MultipleShootingProblem: f_i");
-  }
 }
 
 void MultipleShootingProblem::toU(const ShootingIterate& z, const LqSolution& multipliers,
@@ -95,13 +59,6 @@ void MultipleShootingProblem::toU(const ShootingIterate& z, const LqSolution& mu
     Ui.segment(L.eta, nf_) = mu.segment(np, nf_) / dtau;
     Ui.segment(L.mu, L.nmu) = mu.tail(L.nmu) / dtau;
   }
-}
-
-void MultipleShootingProblem::iterateAtState(const VectorX& x, ShootingIterate& z) const {
-  checkVector(x, model_.nq + nv_, "MultipleShootingProblem::iterateAtState: x");
-  z = createIterate();
-  for (VectorX& q : z.q) q = x.head(model_.nq);
-  for (VectorX& v : z.v) v = x.tail(nv_);
 }
 
 void MultipleShootingProblem::iterateFromU(const VectorX& x, double horizon, const VectorX& U,
@@ -127,48 +84,19 @@ void MultipleShootingProblem::loadStage(int i, double ti, const ShootingIterate&
   d.f = z.f[static_cast<size_t>(i)];
 }
 
-// q_{i+1} = q_i (+) dtau v_i in the explicit form of docs/newton.md ("State equation"): the
-// increment dq_{i+1} (q_{i+1} (+) dq_{i+1} the new knot) equals
-//   F(dq_i, dv_i) = phi(q_i (+) dq_i, v_i + dv_i) (-) q_{i+1},   phi(q, v) = q (+) dtau v,
-// linearised: dq_{i+1} = c_q + Dq1 (Jq dq_i + dtau Jv dv_i), c_q = F(0), Dq1 the Jacobian of
-// the difference in its second argument; v_{i+1} = v_i + dtau a_i is linear. All of F's
-// curvature is then within stage i (see stateEquationHessian).
-MultipleShootingProblem::StateScratch::StateScratch(const Model& model)
-    : Dq1(MatrixX::Zero(model.nv, model.nv)),
-      Jq(Dq1),
-      Jv(Dq1),
-      Fq(Dq1),
-      Fv(Dq1),
-      phi(VectorX::Zero(model.nq)),
-      step(VectorX::Zero(model.nv)),
-      cq(step) {}
-
-void MultipleShootingProblem::stateEquationJacobians(const VectorX& q, const VectorX& v,
-                                                     const VectorX& q_next, double dtau,
-                                                     StateScratch& w) const {
-  w.step = dtau * v;
-  integrate(model_, q, w.step, w.phi);
-  difference(model_, q_next, w.phi, w.cq);
-  dDifferenceDq1(model_, q_next, w.phi, w.Dq1);
-  dIntegrateDq(model_, q, w.step, w.Jq);
-  dIntegrateDv(model_, q, w.step, w.Jv);
-  w.Fq.noalias() = w.Dq1 * w.Jq;
-  w.Fv.noalias() = dtau * w.Dq1 * w.Jv;
-}
-
+// The state equation of stage i (docs/newton.md, "State equation"): the configuration rows of
+// ShootingProblem, and v_{i+1} = v_i + dtau a_i, linear. All of its curvature is then within
+// stage i (see stateEquationHessian).
 void MultipleShootingProblem::linearizeStateEquation(int i, double dtau, const ShootingIterate& z,
                                                      LqStage& s, StateScratch& w) const {
   const size_t k = static_cast<size_t>(i);
   const int nv = nv_;
-  stateEquationJacobians(z.q[k], z.v[k], z.q[k + 1], dtau, w);
-  s.A.topLeftCorner(nv, nv) = w.Fq;
-  s.A.topRightCorner(nv, nv) = w.Fv;
+  linearizeConfigurationRows(i, dtau, z, s, w);
   s.A.bottomLeftCorner(nv, nv).setZero();
   s.A.bottomRightCorner(nv, nv).setIdentity();
-  s.B.setZero();
+  s.B.bottomRows(nv).setZero();
   s.B.block(nv, 0, nv, nv).diagonal().setConstant(dtau);
   s.euler_dtau = dtau;  // the Riccati recursion exploits this structure
-  s.b.head(nv) = w.cq;
   s.b.tail(nv) = z.v[k] + dtau * z.a[k] - z.v[k + 1];
 }
 
@@ -203,55 +131,28 @@ void MultipleShootingProblem::stateEquationHessian(int i, double dtau, const Sho
 
 double MultipleShootingProblem::stateEquationViolation(int i, double dtau, const ShootingIterate& z) {
   const size_t k = static_cast<size_t>(i);
-  StateScratch& w = scratch_[0];
-  w.step = dtau * z.v[k];
-  integrate(model_, z.q[k], w.step, w.phi);
-  difference(model_, z.q[k + 1], w.phi, w.cq);
-  return w.cq.lpNorm<1>() + (z.v[k] + dtau * z.a[k] - z.v[k + 1]).lpNorm<1>();
+  return configurationViolation(i, dtau, z) + (z.v[k] + dtau * z.a[k] - z.v[k + 1]).lpNorm<1>();
 }
 
 double MultipleShootingProblem::linearize(double t, const VectorX& x, double horizon,
                                           const ShootingIterate& z, LqProblem& lq) {
-  checkVector(x, model_.nq + nv_, "MultipleShootingProblem::linearize: x");
-  if (!(horizon > 0.0) || !std::isfinite(horizon)) {
-    fail("MultipleShootingProblem::linearize: the horizon must be positive and finite, got ", horizon);
-  }
-  if (lq.N() != N_) fail("MultipleShootingProblem::linearize: the LqProblem has N = ", lq.N(), ", not ", N_);
+  checkLinearizeInputs(x, horizon, lq, "MultipleShootingProblem::linearize");
   checkIterate(z);
   const double dtau = horizon / N_;
-  const int nx = 2 * nv_, nw = nv_ + nf_;
   const ContactSchedule& schedule = ocp_.contactSchedule();
   // The stages are independent given z (docs/newton.md, "Threads"): each has its data,
   // workspace and LQ blocks; the state equation's scratch is per thread.
   auto stage = [&](int i, int thread) {
     const size_t k = static_cast<size_t>(i);
     loadStage(i, t + i * dtau, z);
-    const StageLinearization& l = lin_[k];
     stage_cost_[k] = dtau * stage_.linearize(schedule, i, z.q[k], z.v[k], ws_[k], data_[k], lin_[k]);
     LqStage& s = lq.stages[k];
-    s.Qxx = dtau * l.H.topLeftCorner(nx, nx);
-    s.Qxw = dtau * l.H.topRightCorner(nx, nw);
-    s.Qww = dtau * l.H.bottomRightCorner(nw, nw);
-    s.qx = dtau * l.g.head(nx);
-    s.qw = dtau * l.g.tail(nw);
-    s.Dx = l.Jc.leftCols(nx);
-    s.Dw = l.Jc.rightCols(nw);
-    s.d = l.c;
+    loadCostAndEqualities(lin_[k], dtau, s);
     linearizeStateEquation(i, dtau, z, s, scratch_[static_cast<size_t>(thread)]);
   };
-  if (pool_) {
-    pool_->run(N_, stage);
-  } else {
-    for (int i = 0; i < N_; ++i) stage(i, 0);
-  }
-  double J = 0.0;
+  forEachStage(stage);
+  double J = linearizeTerminalAndInitial(t, x, horizon, z, lq);
   for (double L : stage_cost_) J += L;
-  const size_t n = static_cast<size_t>(N_);
-  J += ocp_.terminal().linearize(t + horizon, horizon, z.q[n], z.v[n], terminal_ws_, terminal_data_,
-                                 terminal_Hz_, lq.QN);
-  lq.qN << terminal_data_.g.q, terminal_data_.g.v;
-  difference(model_, z.q[0], x.head(model_.nq), dq_);
-  lq.dx0 << dq_, x.tail(nv_) - z.v[0];
   return J;
 }
 
@@ -388,26 +289,24 @@ MultipleShootingProblem::Evaluation MultipleShootingProblem::evaluate(double t, 
     e.cost += dtau * stage_.valueAndEqualities(schedule, i, z.q[k], z.v[k], ws_[k], data_[k], c_);
     e.violation += c_.lpNorm<1>() + stateEquationViolation(i, dtau, z);
   }
-  const size_t n = static_cast<size_t>(N_);
-  e.cost += ocp_.terminal().value(t + horizon, horizon, z.q[n], z.v[n], terminal_ws_, terminal_data_);
-  difference(model_, z.q[0], x.head(model_.nq), dq_);
-  e.violation += dq_.lpNorm<1>() + (x.tail(nv_) - z.v[0]).lpNorm<1>();
+  evaluateTerminalAndInitial(t, x, horizon, z, e);
   return e;
 }
 
-void MultipleShootingProblem::retract(const ShootingIterate& z, const LqSolution& step, double alpha,
-                                      ShootingIterate& out) {
-  if (&out != &z) out = z;
-  for (size_t i = 0; i <= static_cast<size_t>(N_); ++i) {
-    const VectorX& dx = step.dx[i];
-    step_ = alpha * dx.head(nv_);
-    integrate(model_, z.q[i], step_, phi_);  // z.q[i] may be out.q[i]
-    out.q[i] = phi_;
-    out.v[i] = z.v[i] + alpha * dx.tail(nv_);
-    if (i == static_cast<size_t>(N_)) break;
-    out.a[i] = z.a[i] + alpha * step.dw[i].head(nv_);
-    out.f[i] = z.f[i] + alpha * step.dw[i].tail(nf_);
+const VectorX& MultipleShootingProblem::appliedTorque(const VectorX& x, double delay,
+                                                      const ShootingIterate& z) {
+  checkVector(x, model_.nq + nv_, "MultipleShootingProblem::appliedTorque: x");
+  if (delay > 0.0) {
+    step_ = delay * x.tail(nv_);
+    integrate(model_, x.head(model_.nq), step_, q_app_);
+    v_app_ = x.tail(nv_) + delay * z.a[0];
+  } else {
+    q_app_ = x.head(model_.nq);
+    v_app_ = x.tail(nv_);
   }
+  tau_ = torque(q_app_, v_app_, z);
+  for (int k : model_.passive_dofs) tau_[k] = 0.0;
+  return tau_;
 }
 
 const VectorX& MultipleShootingProblem::torque(const VectorX& q, const VectorX& v,

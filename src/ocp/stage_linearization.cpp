@@ -10,22 +10,28 @@
 
 namespace idmpc {
 
+void StageLinearization::userConstraintJacobian(const EqualityConstraints& constraints, const KnotPoint& x) {
+  const int nv = static_cast<int>(row.q.size()), nu = static_cast<int>(row.u.size());
+  const int nf = static_cast<int>(row.f.size());
+  int k = 0;
+  for (const auto& con : constraints) {
+    for (int r = 0; r < con->dim(); ++r, ++k) {
+      unit.setZero();
+      unit[r] = 1.0;
+      row.setZero();
+      con->addVjp(x, unit.head(con->dim()), row);
+      Jz.block(k, 0, 1, nv) = row.q.transpose();
+      Jz.block(k, nv, 1, nv) = row.v.transpose();
+      Jz.block(k, 2 * nv, 1, nv) = row.a.transpose();
+      Jz.block(k, 3 * nv, 1, nu) = row.u.transpose();
+      Jz.block(k, 3 * nv + nu, 1, nf) = row.f.transpose();
+    }
+  }
+}
+
 StageLinearization InverseDynamicsStage::createLinearization() const {
-  const int nv = model_.nv, ny = linearizationVariables(), nz = 4 * nv + nc_;
-  const int mc = linearizationEqualities();
-  StageLinearization lin;
-  lin.H = MatrixX::Zero(ny, ny);
-  lin.g = VectorX::Zero(ny);
-  lin.Jid = MatrixX::Zero(nv, ny);
-  lin.c = VectorX::Zero(mc);
-  lin.Jc = MatrixX::Zero(mc, ny);
-  lin.Hz = MatrixX::Zero(nz, nz);
-  lin.Jz = MatrixX::Zero(m_, nz);
-  lin.Hun = MatrixX::Zero(nv, ny);
-  lin.HuJ = MatrixX::Zero(nv, ny);
-  lin.row = KnotGradient(nv, nv, nc_);
-  lin.unit = VectorX::Zero(m_);
-  return lin;
+  const int nv = model_.nv;
+  return StageLinearization(nv, nv, nc_, linearizationVariables(), linearizationEqualities(), m_);
 }
 
 // c = [passive rows (21); per contact Psi (20) if active, else f_c; C (22)], after the
@@ -94,22 +100,8 @@ void InverseDynamicsStage::equalityJacobian(const ContactSchedule& schedule, int
     }
   }
   if (m_ == 0) return;
-  // The user constraints' rows by their vector-Jacobian products with unit vectors, over z,
-  // then u condensed as for the cost.
-  int row = 0;
-  for (const auto& con : constraints_) {
-    for (int r = 0; r < con->dim(); ++r, ++row) {
-      lin.unit.setZero();
-      lin.unit[r] = 1.0;
-      lin.row.setZero();
-      con->addVjp(x, lin.unit.head(con->dim()), lin.row);
-      lin.Jz.block(row, 0, 1, nv) = lin.row.q.transpose();
-      lin.Jz.block(row, nv, 1, nv) = lin.row.v.transpose();
-      lin.Jz.block(row, 2 * nv, 1, nv) = lin.row.a.transpose();
-      lin.Jz.block(row, n3, 1, nv) = lin.row.u.transpose();
-      lin.Jz.block(row, n3 + nv, 1, nc_) = lin.row.f.transpose();
-    }
-  }
+  // The user constraints' rows over z, then u condensed as for the cost.
+  lin.userConstraintJacobian(constraints_, x);
   auto Ju = J.bottomRows(m_);
   Ju.leftCols(n3) = lin.Jz.leftCols(n3);
   Ju.rightCols(nc_) = lin.Jz.rightCols(nc_);

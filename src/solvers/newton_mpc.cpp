@@ -2,7 +2,7 @@
 
 #include "idmpc/solvers/newton_mpc.hpp"
 
-#include <algorithm>
+#include <utility>
 #include <cmath>
 
 #include "idmpc/error.hpp"
@@ -30,27 +30,9 @@ const NewtonMpcSettings& checked(const NewtonMpcSettings& s) {
   return s;
 }
 
-// out = a + theta (b - a) for vectors of one size.
-void lerp(const VectorX& a, const VectorX& b, double theta, VectorX& out) {
-  out = a + theta * (b - a);
-}
-
-// Position p on a grid of n + 1 points (clamped): the interval j (0 .. n - 1) and theta in
-// [0, 1] with p = j + theta. For n = 0: j = 0, theta = 0.
-void locate(double p, int n, int& j, double& theta) {
-  if (n == 0) {
-    j = 0;
-    theta = 0.0;
-    return;
-  }
-  p = std::clamp(p, 0.0, static_cast<double>(n));
-  j = std::min(static_cast<int>(std::floor(p)), n - 1);
-  theta = p - j;
-}
-
 }  // namespace
 
-NewtonMpc::NewtonMpc(MultipleShootingProblem& problem, NewtonMpcSettings settings)
+NewtonMpc::NewtonMpc(ShootingProblem& problem, NewtonMpcSettings settings)
     : problem_(problem),
       settings_(checked(settings)),
       newton_(problem, settings.initialization),
@@ -58,12 +40,7 @@ NewtonMpc::NewtonMpc(MultipleShootingProblem& problem, NewtonMpcSettings setting
       backup_(z_),
       shifted_(z_),
       multipliers_backup_(problem.N(), problem.nx(), problem.nw(), problem.m()),
-      shifted_multipliers_(multipliers_backup_),
-      tau_(VectorX::Zero(problem.model().nv)),
-      q_app_(VectorX::Zero(problem.model().nq)),
-      v_app_(VectorX::Zero(problem.model().nv)),
-      dq_(VectorX::Zero(problem.model().nv)),
-      step_(VectorX::Zero(problem.model().nv)) {}
+      shifted_multipliers_(multipliers_backup_) {}
 
 double NewtonMpc::horizon(double t) const {
   const NewtonMpcSettings& s = settings_;
@@ -90,35 +67,11 @@ SolverStatus NewtonMpc::initialize(double t0, const VectorX& x0) {
   return initialize(t0, x0, shifted_);
 }
 
-// The solution of the knot times t_ + i T(t_) / N moved to the knot times t + i T(t) / N: per
-// knot the states interpolated between the two old knots around its time (on the manifold
-// for q), per stage a_i, f_i and mu_i likewise between the old stages, lambda as the states;
-// beyond the old horizon the last knot or stage is held.
+// The previous solution moved to the new knot times (ShootingProblem::shift).
 void NewtonMpc::shift(double t) {
-  const Model& model = problem_.model();
-  const int N = problem_.N();
-  const double dtau_old = horizon(t_) / N, dtau = horizon(t) / N;
-  LqSolution& y = newton_.multipliers();
-  int j = 0;
-  double theta = 0.0;
-  for (int i = 0; i <= N; ++i) {
-    locate((t + i * dtau - t_) / dtau_old, N, j, theta);
-    difference(model, z_.q[j], z_.q[j + 1], dq_);
-    step_ = theta * dq_;
-    integrate(model, z_.q[j], step_, shifted_.q[i]);
-    lerp(z_.v[j], z_.v[j + 1], theta, shifted_.v[i]);
-    lerp(y.lambda[j], y.lambda[j + 1], theta, shifted_multipliers_.lambda[i]);
-  }
-  for (int i = 0; i < N; ++i) {
-    locate((t + i * dtau - t_) / dtau_old, N - 1, j, theta);
-    const int k = std::min(j + 1, N - 1);
-    lerp(z_.a[j], z_.a[k], theta, shifted_.a[i]);
-    lerp(z_.f[j], z_.f[k], theta, shifted_.f[i]);
-    lerp(y.mu[j], y.mu[k], theta, shifted_multipliers_.mu[i]);
-  }
+  problem_.shift(z_, newton_.multipliers(), t_, horizon(t_), t, horizon(t), shifted_, shifted_multipliers_);
   std::swap(z_, shifted_);
-  std::swap(y.lambda, shifted_multipliers_.lambda);
-  std::swap(y.mu, shifted_multipliers_.mu);
+  std::swap(newton_.multipliers(), shifted_multipliers_);
 }
 
 SolverStatus NewtonMpc::fail(SolverStatus s) {
@@ -140,10 +93,7 @@ SolverStatus NewtonMpc::update(double t, const VectorX& x) {
   if (s == SolverStatus::NonFinite || !std::isfinite(residual_norm_)) return fail(SolverStatus::NonFinite);
   if (residual_norm_ > settings_.divergence_threshold) return fail(SolverStatus::Diverged);
   if (s != SolverStatus::Ok) return fail(s);
-  for (size_t i = 0; i < z_.q.size(); ++i) {
-    if (!z_.q[i].allFinite() || !z_.v[i].allFinite()) return fail(SolverStatus::NonFinite);
-    if (i < z_.a.size() && (!z_.a[i].allFinite() || !z_.f[i].allFinite())) return fail(SolverStatus::NonFinite);
-  }
+  if (!ShootingProblem::allFinite(z_)) return fail(SolverStatus::NonFinite);
   return SolverStatus::Ok;
 }
 
@@ -153,20 +103,7 @@ const VectorX& NewtonMpc::solutionU() {
 }
 
 const VectorX& NewtonMpc::appliedTorque(const VectorX& x, double delay) {
-  const Model& model = problem_.model();
-  const int nq = model.nq, nv = model.nv;
-  // Eq. (34): q (+) delay v, v + delay a_0.
-  if (delay > 0.0) {
-    step_ = delay * x.tail(nv);
-    integrate(model, x.head(nq), step_, q_app_);
-    v_app_ = x.tail(nv) + delay * z_.a[0];
-  } else {
-    q_app_ = x.head(nq);
-    v_app_ = x.tail(nv);
-  }
-  tau_ = problem_.torque(q_app_, v_app_, z_);
-  for (int k : model.passive_dofs) tau_[k] = 0.0;
-  return tau_;
+  return problem_.appliedTorque(x, delay, z_);
 }
 
 }  // namespace idmpc

@@ -9,7 +9,7 @@
 
 namespace idmpc {
 
-NewtonSolver::NewtonSolver(MultipleShootingProblem& problem, NewtonSettings settings)
+NewtonSolver::NewtonSolver(ShootingProblem& problem, NewtonSettings settings)
     : problem_(problem),
       settings_(settings),
       lq_(problem.createLqProblem()),
@@ -83,7 +83,7 @@ double NewtonSolver::lineSearch(double t, const VectorX& x, double horizon,
   for (const VectorX& l : step_.lambda) ymax = std::max(ymax, l.lpNorm<Eigen::Infinity>());
   for (const VectorX& m : step_.mu) ymax = std::max(ymax, m.lpNorm<Eigen::Infinity>());
   rho_ = std::max(rho_, settings_.penalty_margin * ymax);
-  const MultipleShootingProblem::Evaluation e0 = problem_.evaluate(t, x, horizon, z);
+  const ShootingProblem::Evaluation e0 = problem_.evaluate(t, x, horizon, z);
   const double phi0 = e0.cost + rho_ * e0.violation;
   double slope = lq_.qN.dot(step_.dx.back());
   for (int i = 0; i < lq_.N(); ++i) {
@@ -100,7 +100,7 @@ double NewtonSolver::lineSearch(double t, const VectorX& x, double horizon,
   }
   for (double alpha = 1.0; alpha >= settings_.min_step; alpha *= settings_.backtracking) {
     problem_.retract(z, step_, alpha, trial_);
-    const MultipleShootingProblem::Evaluation e = problem_.evaluate(t, x, horizon, trial_);
+    const ShootingProblem::Evaluation e = problem_.evaluate(t, x, horizon, trial_);
     const double phi = e.cost + rho_ * e.violation;
     if (std::isfinite(phi) && phi <= phi0 + settings_.armijo * alpha * std::min(slope, 0.0)) {
       std::swap(z, trial_);

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "idmpc/ocp/forward_dynamics_ocp.hpp"
+#include "idmpc/ocp/forward_dynamics_shooting.hpp"
 #include "idmpc/ocp/inverse_dynamics_ocp.hpp"
 #include "idmpc/ocp/multiple_shooting.hpp"
 #include "idmpc/solvers/newton_mpc.hpp"
@@ -106,6 +107,36 @@ TEST_P(OcpNoMalloc, NewtonUpdateDoesNotAllocate) {
     Eigen::internal::set_is_malloc_allowed(false);
     const SolverStatus status = mpc.update(0.201, x);
     mpc.appliedTorque(x, 0.0);
+    mpc.appliedTorque(x, 1e-3);
+    mpc.update(0.202, x);
+    Eigen::internal::set_is_malloc_allowed(true);
+    EXPECT_EQ(operatorNewCount(), news) << "operator new in the update, threads " << threads;
+    EXPECT_NE(status, SolverStatus::NonFinite);
+  }
+}
+
+// The same for the forward-dynamics multiple-shooting problem (general A and B in the
+// Riccati recursion, the ABA derivatives per stage), on one thread and two.
+TEST_P(OcpNoMalloc, NewtonUpdateOfTheFdProblemDoesNotAllocate) {
+  for (int threads : {1, 2}) {
+    OcpCase c = makeOcpCase(GetParam(), true);
+    const Model& model = *c.model;
+    ForwardDynamicsOcpSettings s;
+    s.N = 5;
+    s.acceleration_weight = Weight::scaledIdentity(model.nv, 0.005);
+    ForwardDynamicsOcp fd(model, c.stage, c.terminal, s, c.constraints);
+    ForwardDynamicsShootingProblem ms(fd, threads);
+    NewtonMpcSettings ns;
+    ns.Tf = 0.1;
+    NewtonMpc mpc(ms, ns);
+    std::mt19937 rng(63);
+    const State st = randomState(model, rng, 0.5);
+    VectorX x(fd.dimX());
+    x << st.q, st.v;
+    mpc.initialize(0.2, x);
+    const long news = operatorNewCount();
+    Eigen::internal::set_is_malloc_allowed(false);
+    const SolverStatus status = mpc.update(0.201, x);
     mpc.appliedTorque(x, 1e-3);
     mpc.update(0.202, x);
     Eigen::internal::set_is_malloc_allowed(true);

@@ -20,6 +20,7 @@
 #include "idmpc/solvers/riccati.hpp"
 #include "support/dense_kkt.hpp"
 #include "support/random_state.hpp"
+#include "support/shooting_checks.hpp"
 
 namespace idmpc::test {
 namespace {
@@ -91,14 +92,7 @@ TEST_P(NewtonTest, RiccatiStepEqualsTheDenseKktSolution) {
   const ShootingIterate z = perturbedIterate(c, ms, rng);
   LqProblem lq = ms.createLqProblem();
   ms.linearize(c.t, c.x, c.horizon, z, lq);
-  RiccatiRecursion riccati(ms.N(), ms.nx(), ms.nw(), ms.m());
-  LqSolution sol;
-  ASSERT_TRUE(riccati.solve(lq, sol));
-  const LqSolution ref = denseKktSolve(lq);
-  EXPECT_LT(maxRelativeError(sol.dx, ref.dx), 1e-9);
-  EXPECT_LT(maxRelativeError(sol.dw, ref.dw), 1e-9);
-  EXPECT_LT(maxRelativeError(sol.lambda, ref.lambda), 1e-9);
-  EXPECT_LT(maxRelativeError(sol.mu, ref.mu), 1e-9);
+  expectRiccatiEqualsDenseKkt(ms, lq);
 }
 
 // The LQ problem is the linearisation of the problem: its gradient gives the objective's
@@ -115,29 +109,9 @@ TEST_P(NewtonTest, LinearisationMatchesFiniteDifferences) {
   const MultipleShootingProblem::Evaluation e = ms.evaluate(c.t, c.x, c.horizon, z);
   EXPECT_NEAR(J, e.cost, 1e-12 * std::abs(J));
 
-  LqSolution dir(ms.N(), ms.nx(), ms.nw(), ms.m());
-  double slope = 0.0;
-  for (int i = 0; i <= ms.N(); ++i) {
-    dir.dx[i] = randomVector(ms.nx(), rng);
-    slope += (i < ms.N() ? lq.stages[i].qx : lq.qN).dot(dir.dx[i]);
-    if (i == ms.N()) break;
-    dir.dw[i] = randomVector(ms.nw(), rng);
-    slope += lq.stages[i].qw.dot(dir.dw[i]);
-  }
-  const double eps = 1e-6;
-  ShootingIterate zp = z, zm = z;
-  ms.retract(z, dir, eps, zp);
-  ms.retract(z, dir, -eps, zm);
-  const double fd = (ms.evaluate(c.t, c.x, c.horizon, zp).cost - ms.evaluate(c.t, c.x, c.horizon, zm).cost) / (2 * eps);
-  EXPECT_NEAR(fd, slope, 1e-6 * (1.0 + std::abs(slope))) << "objective";
+  expectObjectiveSlope(ms, c.t, c.x, c.horizon, z, lq, rng);
 
-  RiccatiRecursion riccati(ms.N(), ms.nx(), ms.nw(), ms.m());
-  LqSolution step;
-  ASSERT_TRUE(riccati.solve(lq, step));
-  const double alpha = 1e-6;
-  ms.retract(z, step, alpha, zp);
-  const double rate = (e.violation - ms.evaluate(c.t, c.x, c.horizon, zp).violation) / alpha;
-  EXPECT_NEAR(rate, e.violation, 1e-4 * e.violation) << "equalities";
+  expectViolationRate(ms, c.t, c.x, c.horizon, z, lq);
 }
 
 // From a cold start (every knot at the measured state, no acceleration, no force) the solve

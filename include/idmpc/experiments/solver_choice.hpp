@@ -8,6 +8,7 @@
 
 #include "idmpc/mpc/nmpc_controller.hpp"
 #include "idmpc/ocp/inverse_dynamics_ocp.hpp"
+#include "idmpc/ocp/forward_dynamics_shooting.hpp"
 #include "idmpc/ocp/multiple_shooting.hpp"
 #include "idmpc/solvers/newton_mpc.hpp"
 
@@ -18,10 +19,11 @@ const char* solverKindName(SolverKind k);
 /// "cgmres" or "newton"; anything else is an idmpc::Error.
 SolverKind parseSolverKind(const std::string& s);
 
-/// The Newton controller's parts over an InverseDynamicsOcp: the multiple-shooting problem,
-/// the real-time iteration and the controller around it (which must not outlive `ocp`).
+/// The Newton controller's parts over an InverseDynamicsOcp or a ForwardDynamicsOcp: the
+/// multiple-shooting problem, the real-time iteration and the controller around it (which
+/// must not outlive `ocp`).
 struct NewtonController {
-  std::unique_ptr<MultipleShootingProblem> problem;
+  std::unique_ptr<ShootingProblem> problem;
   std::unique_ptr<NewtonMpc> solver;
   std::unique_ptr<NmpcController> controller;
 };
@@ -31,6 +33,11 @@ NewtonController makeNewtonController(InverseDynamicsOcp& ocp, const Model& mode
 /// The same with the experiments' Newton settings: the control period, the fixed horizon Tf
 /// and `iterations` Newton steps per update, the rest NewtonMpcSettings' defaults.
 NewtonController makeNewtonController(InverseDynamicsOcp& ocp, const Model& model,
+                                      double sampling_period, double Tf, int iterations,
+                                      const NmpcSettings& nmpc);
+/// The forward-dynamics formulation under the same solver (ForwardDynamicsShootingProblem,
+/// stage derivatives on one thread), with the experiments' Newton settings.
+NewtonController makeNewtonController(ForwardDynamicsOcp& ocp, const Model& model,
                                       double sampling_period, double Tf, int iterations,
                                       const NmpcSettings& nmpc);
 

@@ -21,8 +21,8 @@ struct SweepSettings {
   double Qq = 1.0, Qv = 0.1, Qa = 0.1, R = 0.01;
   bool derivatives_vjp = true;
   /// Which solvers run each cell: C/GMRES (the paper's "id" and "fd" cells), the Newton
-  /// real-time iteration ("newton-id" cells; docs/newton.md), or both. The Newton solver
-  /// runs the ID formulation only for now.
+  /// real-time iteration on either formulation ("newton-id" and "newton-fd" cells;
+  /// docs/newton.md), or both.
   bool cgmres = true, newton = false;
 };
 
@@ -37,7 +37,7 @@ struct SweepCell {
 };
 
 struct SweepResult {
-  // [formulation "id"|"fd"|"newton-id"][nJ][nP]
+  // [formulation "id"|"fd"|"newton-id"|"newton-fd"][nJ][nP]
   std::map<std::string, std::map<int, std::map<int, SweepCell>>> cells;
 };
 
@@ -45,7 +45,8 @@ SweepResult runSweep(const SweepSettings& s, std::ostream* progress);
 
 /// DIR/summary.json, DIR/tables.md.
 void writeSweep(const std::string& dir, const SweepSettings& s, const SweepResult& r);
-/// The three tables (ID, FD, ratio) beside the paper's, as markdown.
+/// The tables of every formulation that ran (the paper's beside C/GMRES's) and their
+/// ratios, as markdown.
 std::string sweepTables(const SweepSettings& s, const SweepResult& r);
 
 }  // namespace idmpc::experiments

@@ -27,7 +27,7 @@ IpoptTranscription parseIpoptTranscription(const std::string& s);
 
 struct SwingUpSettings {
   Formulation formulation = Formulation::InverseDynamics;
-  /// C/GMRES, or the Newton real-time iteration (the inverse-dynamics formulation only).
+  /// C/GMRES, or the Newton real-time iteration (either formulation; not for Ipopt).
   SolverKind solver = SolverKind::CGmres;
   int newton_iterations = 1;  // Newton iterations per update
   double duration = 10.0;  // s

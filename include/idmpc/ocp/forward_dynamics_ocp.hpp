@@ -46,6 +46,8 @@ class ForwardDynamicsOcp : public OcpProblem {
   int dimU() const override { return N_ * stage_size_; }
   /// The stage model, and what stage i computed in the last residual() or augmentedCost().
   const ForwardDynamicsStage& stage() const { return stage_; }
+  const TerminalStage& terminal() const { return terminal_; }
+  const ForwardDynamicsOcpSettings& settings() const { return settings_; }
   const StageData& stageData(int i) const { return data_.at(static_cast<size_t>(i)); }
   int dimX() const override { return model_.nq + model_.nv; }
   int N() const { return N_; }

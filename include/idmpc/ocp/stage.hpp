@@ -76,7 +76,10 @@ struct StageData {
 /// Stage i of the multiple-shooting problem linearised for a Newton step
 /// (InverseDynamicsStage::linearize, docs/newton.md), over y = [dq (tangent), dv, da, df]
 /// (3 nv + nf columns), with u_i = ID(q_i, v_i, a_i, f_i) - d condensed out through Jid.
-/// Sized once (InverseDynamicsStage::createLinearization).
+/// The forward-dynamics stage (ForwardDynamicsStage::linearize) fills the same blocks over
+/// y = [dq, dv, du] (2 nv + nu columns), with a_i = FD(q_i, v_i, S^T u_i) condensed out:
+/// Jid then holds da_i/dy = [FD_q, FD_v, FD_tau S^T], and the equalities are the user
+/// constraints alone. Sized once (createLinearization of either stage).
 struct StageLinearization {
   MatrixX H;    // the Gauss-Newton Hessian of L_i in y
   VectorX g;    // the gradient of L_i in y
@@ -91,6 +94,26 @@ struct StageLinearization {
   MatrixX Hz, Jz, Hun, HuJ;
   KnotGradient row;
   VectorX unit;
+
+  /// Jz = the Jacobian of the user constraints over z = [dq, v, a, u, f], row by row from
+  /// their vector-Jacobian products with unit vectors (row and unit: scratch).
+  void userConstraintJacobian(const EqualityConstraints& constraints, const KnotPoint& x);
+
+  StageLinearization() = default;
+  /// Zero blocks for ny variables, mc equalities of which m user constraints, at a knot of
+  /// nv velocities, nu torques and nf forces (z = [dq, v, a, u, f]).
+  StageLinearization(int nv, int nu, int nf, int ny, int mc, int m)
+      : H(MatrixX::Zero(ny, ny)),
+        g(VectorX::Zero(ny)),
+        Jid(MatrixX::Zero(nv, ny)),
+        c(VectorX::Zero(mc)),
+        Jc(MatrixX::Zero(mc, ny)),
+        Hz(MatrixX::Zero(3 * nv + nu + nf, 3 * nv + nu + nf)),
+        Jz(MatrixX::Zero(m, 3 * nv + nu + nf)),
+        Hun(MatrixX::Zero(nv, ny)),
+        HuJ(MatrixX::Zero(nv, ny)),
+        row(nv, nu, nf),
+        unit(VectorX::Zero(m)) {}
 };
 
 /// The stage model of the inverse-dynamics formulation (the paper's section 3.1): decision
@@ -223,6 +246,19 @@ class ForwardDynamicsStage {
   /// L_i + mu_i^T C_i (after acceleration).
   double value(const VectorX& q, const VectorX& v, const Eigen::Ref<const VectorX>& Ui, StageWorkspace& w,
                StageData& d) const;
+  /// The sizes of the stage's linearisation: 2 nv + nu variables, m equalities.
+  int linearizationVariables() const { return 2 * model_.nv + nu_; }
+  StageLinearization createLinearization() const;
+  /// Stage i at (q, v) with d.u and d.t set by the caller, for the multiple-shooting problem
+  /// (docs/newton.md, "Forward dynamics"): a_i = FD by the ABA derivatives, the gradient and
+  /// Gauss-Newton Hessian in y = [dq, dv, du] of L_i + 1/2 a_i^T Q_a a_i (Q_a: eq. 40's
+  /// weight, empty for none), Jid = da_i/dy, and the user constraints with their Jacobian.
+  /// Returns L_i + 1/2 a_i^T Q_a a_i.
+  double linearize(const VectorX& q, const VectorX& v, const Weight& acceleration_weight, StageWorkspace& w,
+                   StageData& d, StageLinearization& lin) const;
+  /// The value and the equalities (m) of linearize without derivatives.
+  double valueAndEqualities(const VectorX& q, const VectorX& v, const Weight& acceleration_weight,
+                            StageWorkspace& w, StageData& d, Eigen::Ref<VectorX> c) const;
   /// The rows of F_i after evaluate, with w = gamma_{i+1} + L_a + C_a^T mu_i:
   /// F_i = [L_u + C_u^T mu_i + S FD_tau^T w, C_i]; wdq, wdv, wdtau get FD_q^T w, FD_v^T w,
   /// FD_tau^T w (the first two for the costates).
@@ -230,6 +266,9 @@ class ForwardDynamicsStage {
             Eigen::Ref<VectorX> Fi, VectorX& wdq, VectorX& wdv, VectorX& wdtau) const;
 
  private:
+  void setTorque(StageData& d) const;
+  void constraintJacobian(const KnotPoint& x, StageLinearization& lin) const;
+
   const Model& model_;
   CostSum cost_;
   EqualityConstraints constraints_;

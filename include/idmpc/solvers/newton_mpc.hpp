@@ -7,7 +7,7 @@
 // that of the first stage (eq. 33), at the state eq. (34) predicts for a delay. Fits
 // NmpcController as CGmresSolver does (MpcSolver).
 
-#include "idmpc/ocp/multiple_shooting.hpp"
+#include "idmpc/ocp/shooting_problem.hpp"
 #include "idmpc/solvers/mpc_solver.hpp"
 #include "idmpc/solvers/newton_solver.hpp"
 
@@ -32,7 +32,7 @@ struct NewtonMpcSettings {
 class NewtonMpc final : public MpcSolver {
  public:
   /// Throws idmpc::Error on invalid settings. The problem must outlive the solver.
-  NewtonMpc(MultipleShootingProblem& problem, NewtonMpcSettings settings);
+  NewtonMpc(ShootingProblem& problem, NewtonMpcSettings settings);
 
   const NewtonMpcSettings& settings() const { return settings_; }
   int dimX() const override { return problem_.model().nq + problem_.model().nv; }
@@ -50,24 +50,24 @@ class NewtonMpc final : public MpcSolver {
   int lastIterations() const override { return newton_.iterations(); }
 
   const ShootingIterate& solution() const { return z_; }
-  /// The solution as the InverseDynamicsOcp's U (MultipleShootingProblem::toU), for
+  /// The solution as the single-shooting problem's U (ShootingProblem::toU), for
   /// comparisons with C/GMRES and its residual F.
   const VectorX& solutionU();
   const NewtonSolver& newton() const { return newton_; }
-  MultipleShootingProblem& problem() { return problem_; }
+  ShootingProblem& problem() { return problem_; }
 
  private:
   void shift(double t);
   SolverStatus fail(SolverStatus s);
 
-  MultipleShootingProblem& problem_;
+  ShootingProblem& problem_;
   NewtonMpcSettings settings_;
   NewtonSolver newton_;
   ShootingIterate z_, backup_, shifted_;
   LqSolution multipliers_backup_, shifted_multipliers_;
   double t_ = 0.0, residual_norm_ = 0.0;
   bool initialized_ = false;
-  VectorX tau_, q_app_, v_app_, dq_, step_, U_;
+  VectorX U_;
 };
 
 }  // namespace idmpc

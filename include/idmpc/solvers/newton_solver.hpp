@@ -8,7 +8,7 @@
 
 #include <vector>
 
-#include "idmpc/ocp/multiple_shooting.hpp"
+#include "idmpc/ocp/shooting_problem.hpp"
 #include "idmpc/solvers/cgmres_solver.hpp"
 #include "idmpc/solvers/riccati.hpp"
 
@@ -31,7 +31,7 @@ struct NewtonSettings {
 class NewtonSolver {
  public:
   /// Throws idmpc::Error on invalid settings. The problem must outlive the solver.
-  NewtonSolver(MultipleShootingProblem& problem, NewtonSettings settings);
+  NewtonSolver(ShootingProblem& problem, NewtonSettings settings);
 
   const NewtonSettings& settings() const { return settings_; }
 
@@ -72,7 +72,7 @@ class NewtonSolver {
   SolverStatus iteration(double t, const VectorX& x, double horizon, ShootingIterate& z,
                          bool line_search, HessianMode hessian, double& kkt);
 
-  MultipleShootingProblem& problem_;
+  ShootingProblem& problem_;
   NewtonSettings settings_;
   LqProblem lq_, gauss_newton_;
   LqSolution step_, multipliers_;

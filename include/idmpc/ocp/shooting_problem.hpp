@@ -1,0 +1,156 @@
+#pragma once
+
+// What the Newton-type solver needs of a multiple-shooting problem (docs/newton.md), whatever
+// its formulation: per knot the state (q_i, v_i) as a variable with the state equation
+//   q_{i+1} = q_i (+) dtau v_i,   v_{i+1} = v_i + dtau a_i,
+// per stage its own variables w_i, the stage's equalities, and an objective
+// phi(q_N, v_N) + sum_i dtau L_i. The inverse-dynamics problem (MultipleShootingProblem) has
+// w_i = [a_i, f_i] and u_i = ID(...) condensed out; the forward-dynamics one
+// (ForwardDynamicsShootingProblem) has w_i = u_i and a_i = FD(q_i, v_i, S^T u_i) condensed
+// out. This base holds what both share: the iterate's sizes and checks, the retraction of a
+// step, the shift of a solution to new knot times, the configuration rows of the state
+// equation, the terminal cost and the initial condition.
+
+#include <memory>
+#include <vector>
+
+#include "idmpc/ocp/lq_problem.hpp"
+#include "idmpc/ocp/stage.hpp"
+#include "idmpc/rbd/model.hpp"
+#include "idmpc/util/parallel_for.hpp"
+
+namespace idmpc {
+
+/// The Hessian of a stage in the linearisation (docs/newton.md, "Hessians").
+///  - GaussNewton: the costs' Gauss-Newton Hessians with the dependent variable (u in the
+///    ID formulation, a in the FD one) condensed; the second derivatives of the dynamics, of
+///    the contacts and of the constraints are left out. No multipliers needed; linear
+///    convergence.
+///  - LagrangianDifferences: the Hessian of the stage's Lagrangian (cost and multiplier-
+///    weighted equalities, u condensed) by central differences of its analytical gradient
+///    (the C/GMRES stage gradient, 2 (3 nv + nf) evaluations per stage), the terminal cost's
+///    and the free-flyer state equation's likewise: exact to O(eps^2), and Newton's local
+///    rate. Offline solves; not for real time. The ID formulation only.
+enum class HessianMode { GaussNewton, LagrangianDifferences };
+
+/// The primal variables of a multiple-shooting problem. The stage variables w_i are
+/// [a_i, f_i] in the inverse-dynamics formulation (u empty) and [u_i] in the forward one
+/// (a and f empty): every stage list has N entries, the empty ones of size 0.
+struct ShootingIterate {
+  std::vector<VectorX> q, v;     // N + 1 each
+  std::vector<VectorX> a, f, u;  // N each; f: all declared contacts' slots
+};
+
+class ShootingProblem {
+ public:
+  struct Evaluation {
+    double cost = 0.0;       // the objective
+    double violation = 0.0;  // the l1 norm of all equalities: x_0, state equations, stages'
+  };
+
+  virtual ~ShootingProblem();
+  ShootingProblem(const ShootingProblem&) = delete;
+  ShootingProblem& operator=(const ShootingProblem&) = delete;
+
+  int N() const { return N_; }
+  int nx() const { return 2 * nv_; }
+  /// The stage variables: [da, df] (ID) or [du] (FD).
+  int nw() const { return na_ + nf_ + nu_; }
+  int m() const { return m_; }
+  const Model& model() const { return model_; }
+
+  ShootingIterate createIterate() const;
+  LqProblem createLqProblem() const { return LqProblem(N_, nx(), nw(), m_); }
+  /// Throws idmpc::Error if z has other sizes or a non-finite entry.
+  void checkIterate(const ShootingIterate& z) const;
+  /// Whether every entry of z is finite (no sizes checked).
+  static bool allFinite(const ShootingIterate& z);
+  /// A cold start: every knot at the state x (q_i = q, v_i = v), the stage variables zero.
+  void iterateAtState(const VectorX& x, ShootingIterate& z) const;
+
+  /// The LQ subproblem of a Newton step at z (docs/newton.md, "Linearisation"), for the
+  /// initial state x at time t and the horizon length `horizon`, with Gauss-Newton Hessians.
+  /// Returns the objective at z.
+  virtual double linearize(double t, const VectorX& x, double horizon, const ShootingIterate& z,
+                           LqProblem& lq) = 0;
+  /// The same with the stage Hessians of `mode`, for LagrangianDifferences with the
+  /// multipliers of `multipliers` (an LqSolution of this problem's size).
+  virtual double linearize(double t, const VectorX& x, double horizon, const ShootingIterate& z,
+                           LqProblem& lq, HessianMode mode, const LqSolution& multipliers) = 0;
+  virtual Evaluation evaluate(double t, const VectorX& x, double horizon, const ShootingIterate& z) = 0;
+  /// The torque to apply at the measured state x (nq + nv), all nv entries, the passive ones
+  /// zero: eq. (33), at the state eq. (34) predicts `delay` ahead where it depends on it.
+  virtual const VectorX& appliedTorque(const VectorX& x, double delay, const ShootingIterate& z) = 0;
+  /// The U of the single-shooting problem this one transcribes (InverseDynamicsOcp or
+  /// ForwardDynamicsOcp), with the stage multipliers of `multipliers` divided by dtau.
+  virtual void toU(const ShootingIterate& z, const LqSolution& multipliers, double horizon,
+                   VectorX& U) const = 0;
+  /// The iterate of a U of that single-shooting problem at the state x: its stage variables
+  /// and their rollout.
+  virtual void iterateFromU(const VectorX& x, double horizon, const VectorX& U, ShootingIterate& z) const = 0;
+
+  /// out = z (+) alpha step: q_i (+) alpha dq_i, the others added (out may be z).
+  void retract(const ShootingIterate& z, const LqSolution& step, double alpha, ShootingIterate& out);
+  /// The solution z (and its multipliers y) of the knot times t_old + i horizon_old / N moved
+  /// to the knot times t + i horizon / N: per knot the state interpolated between the two old
+  /// knots around its time (on the manifold for q), per stage its variables and multipliers
+  /// likewise between the old stages (mu rescaled to the new dtau, being dtau times the
+  /// stage's own multiplier), lambda as the states; beyond the old horizon the last knot or
+  /// stage is held. out and y_out must be other objects than z and y, of this problem's sizes.
+  void shift(const ShootingIterate& z, const LqSolution& y, double t_old, double horizon_old, double t,
+             double horizon, ShootingIterate& out, LqSolution& y_out);
+
+ protected:
+  /// The model and terminal stage must outlive the problem. na, nf, nu: the stage variables'
+  /// blocks (see ShootingIterate); m: the stage equalities; threads for the stage loop.
+  ShootingProblem(const Model& model, const TerminalStage& terminal, int N, int na, int nf, int nu, int m,
+                  int threads);
+
+  // The configuration rows of the state equation in the explicit form of docs/newton.md
+  // ("State equation"), per thread.
+  struct StateScratch {
+    MatrixX Dq1, Jq, Jv, Fq, Fv;
+    VectorX phi, step, cq;
+    explicit StateScratch(const Model& model);
+  };
+  void stateEquationJacobians(const VectorX& q, const VectorX& v, const VectorX& q_next, double dtau,
+                              StateScratch& w) const;
+  /// The configuration rows of stage i's state equation: A's top rows [Fq Fv], b's top c_q.
+  void linearizeConfigurationRows(int i, double dtau, const ShootingIterate& z, LqStage& s,
+                                  StateScratch& w) const;
+  /// The LQ stage's cost and equality blocks from a stage linearisation over [dx, dw]:
+  /// dtau times H and g, the equalities as they are.
+  void loadCostAndEqualities(const StageLinearization& l, double dtau, LqStage& s) const;
+  /// The l1 norm of c_q of stage i (thread 0's scratch).
+  double configurationViolation(int i, double dtau, const ShootingIterate& z);
+  /// stage(i, thread) for i = 0 .. N - 1, on the problem's threads.
+  template <typename F>
+  void forEachStage(F&& stage) {
+    if (pool_) {
+      pool_->run(N_, stage);
+    } else {
+      for (int i = 0; i < N_; ++i) stage(i, 0);
+    }
+  }
+  /// The terminal cost's value, gradient and Gauss-Newton Hessian into lq (QN, qN) and the
+  /// initial condition dx0 = x (-) x_0. Returns the terminal cost.
+  double linearizeTerminalAndInitial(double t, const VectorX& x, double horizon, const ShootingIterate& z,
+                                     LqProblem& lq);
+  /// The terminal cost, and the l1 norm of the initial condition into e.violation.
+  void evaluateTerminalAndInitial(double t, const VectorX& x, double horizon, const ShootingIterate& z,
+                                  Evaluation& e);
+  /// Throws idmpc::Error for an x, horizon or LqProblem that does not fit (`where`: the caller).
+  void checkLinearizeInputs(const VectorX& x, double horizon, const LqProblem& lq, const char* where) const;
+
+  const Model& model_;
+  const TerminalStage& terminal_;
+  int N_, nv_, na_, nf_, nu_, m_;
+  std::vector<StateScratch> scratch_;  // per thread
+  std::unique_ptr<ParallelFor> pool_;  // null for one thread
+  StageData terminal_data_;
+  StageWorkspace terminal_ws_;
+  MatrixX terminal_Hz_;
+  VectorX phi_, step_, dq_;
+};
+
+}  // namespace idmpc
