@@ -4,6 +4,7 @@
 #include <dlfcn.h>
 
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <vector>
 
@@ -39,6 +40,16 @@ Model buildChain(int n, int n_passive) {
   model.addFrame(Frame{"tip", parent, SE3(Mat3::Identity(), Vec3(0.0, 0.0, kLength)),
                        FrameKind::Operational});
   for (int k = n - n_passive + 1; k <= n; ++k) model.setPassive("joint" + std::to_string(k));
+  // Limits (docs/conventions.md, "Models and URDF"): the joints turn freely (no position
+  // range); |v| <= 10 rad/s; joint k's effort twice the torque that holds the n - k + 1 links
+  // after it horizontal, m g l (n - k + 1)^2 / 2 (157 N m at the arm's first joint, above
+  // the 70 N m peak of its unconstrained swing-up).
+  const double inf = std::numeric_limits<double>::infinity();
+  for (int k = 1; k <= n; ++k) {
+    const double links = n - k + 1;
+    model.setLimits("joint" + std::to_string(k), -inf, inf, 10.0,
+                    kMass * model.gravity.norm() * kLength * links * links);
+  }
   return model;
 }
 

@@ -63,6 +63,8 @@ void growDofArrays(Model& m, const JointModel& j) {
   const double inf = std::numeric_limits<double>::infinity();
   grow(m.lower_position_limit, m.nq, -inf);
   grow(m.upper_position_limit, m.nq, inf);
+  grow(m.soft_lower_position_limit, m.nq, -inf);
+  grow(m.soft_upper_position_limit, m.nq, inf);
   grow(m.velocity_limit, m.nv, inf);
   grow(m.effort_limit, m.nv, inf);
   m.motion_subspace.conservativeResize(6, m.nv);
@@ -151,10 +153,28 @@ void Model::setLimits(const std::string& joint_name, double lower, double upper,
   if (!(lower <= upper)) {
     fail("Model::setLimits: joint '", joint_name, "': lower limit ", lower, " > upper ", upper);
   }
-  lower_position_limit[j.idx_q] = lower;
-  upper_position_limit[j.idx_q] = upper;
+  if (!(velocity >= 0.0)) {
+    fail("Model::setLimits: joint '", joint_name, "': the velocity limit must be >= 0, got ", velocity);
+  }
+  if (!(effort >= 0.0)) {
+    fail("Model::setLimits: joint '", joint_name, "': the effort limit must be >= 0, got ", effort);
+  }
+  lower_position_limit[j.idx_q] = soft_lower_position_limit[j.idx_q] = lower;
+  upper_position_limit[j.idx_q] = soft_upper_position_limit[j.idx_q] = upper;
   velocity_limit[j.idx_v] = velocity;
   effort_limit[j.idx_v] = effort;
+}
+
+void Model::setSoftLimits(const std::string& joint_name, double soft_lower, double soft_upper) {
+  const JointModel& j = joints[jointIndex(joint_name)];
+  if (j.nv != 1) fail("Model::setSoftLimits: joint '", joint_name, "' is not a 1-dof joint");
+  const double lo = lower_position_limit[j.idx_q], hi = upper_position_limit[j.idx_q];
+  if (!(soft_lower <= soft_upper && soft_lower >= lo && soft_upper <= hi)) {
+    fail("Model::setSoftLimits: joint '", joint_name, "': the soft range [", soft_lower, ", ", soft_upper,
+         "] is not an interval within the position range [", lo, ", ", hi, "]");
+  }
+  soft_lower_position_limit[j.idx_q] = soft_lower;
+  soft_upper_position_limit[j.idx_q] = soft_upper;
 }
 
 double Model::totalMass() const {
@@ -203,6 +223,26 @@ const char* frameKindName(FrameKind k) {
 }
 }  // namespace
 
+// ", q in [lo, hi] (soft [..]), |v| <= .., |u| <= ..", "none" for infinite bounds.
+void Model::describeLimits(std::ostream& os, int iq, int iv) const {
+  auto bound = [&os](double x) -> std::ostream& {
+    if (std::isinf(x)) return os << "none";
+    return os << x;
+  };
+  const double lo = lower_position_limit[iq], hi = upper_position_limit[iq];
+  os << "; limits: q ";
+  if (std::isinf(lo) && std::isinf(hi)) {
+    os << "none";
+  } else {
+    os << "[" << lo << ", " << hi << "]";
+    const double slo = soft_lower_position_limit[iq], shi = soft_upper_position_limit[iq];
+    if (slo != lo || shi != hi) os << " (soft [" << slo << ", " << shi << "])";
+  }
+  os << ", |v| <= ";
+  bound(velocity_limit[iv]) << ", |u| <= ";
+  bound(effort_limit[iv]);
+}
+
 std::string Model::describe() const {
   std::ostringstream os;
   os << std::setprecision(6);
@@ -220,7 +260,9 @@ std::string Model::describe() const {
     os << " q[" << j.idx_q << ":" << j.idx_q + j.nq << ") v[" << j.idx_v << ":" << j.idx_v + j.nv
        << ")";
     if (passive_v[j.idx_v]) os << " passive";
-    os << ", " << inertias[i].m << " kg\n";
+    os << ", " << inertias[i].m << " kg";
+    if (j.nv == 1) describeLimits(os, j.idx_q, j.idx_v);
+    os << "\n";
   }
   os << "passive joints:";
   bool any = false;

@@ -497,6 +497,24 @@ void setJointLimits(Model& model, const XmlJoint& xj, const urdf::JointLimits& l
                   lim.velocity > 0.0 ? lim.velocity : inf, lim.effort > 0.0 ? lim.effort : inf);
 }
 
+// The <safety_controller> soft position range of a joint with a position range (a continuous
+// joint has none to soften), checked to lie within it.
+void setSoftLimits(Model& model, const XmlJoint& xj, const urdf::JointSafety& safety, const std::string& source) {
+  const int iq = model.joints[model.jointIndex(xj.name)].idx_q;
+  if (std::isinf(model.lower_position_limit[iq])) return;
+  if (!std::isfinite(safety.soft_lower_limit) || !std::isfinite(safety.soft_upper_limit)) {
+    fail("URDF '", source, "': joint '", xj.name, "' has a non-finite <safety_controller> limit");
+  }
+  const double lo = model.lower_position_limit[iq], hi = model.upper_position_limit[iq];
+  if (!(safety.soft_lower_limit <= safety.soft_upper_limit && safety.soft_lower_limit >= lo &&
+        safety.soft_upper_limit <= hi)) {
+    fail("URDF '", source, "': joint '", xj.name, "' has <safety_controller soft_lower_limit=",
+         safety.soft_lower_limit, " soft_upper_limit=", safety.soft_upper_limit,
+         ">: not an interval within its <limit> [", lo, ", ", hi, "]");
+  }
+  model.setSoftLimits(xj.name, safety.soft_lower_limit, safety.soft_upper_limit);
+}
+
 // One joint and its child link: a fixed joint merges the child into the parent body
 // (docs/conventions.md, "Models and URDF"), a moving one adds a body.
 void addJoint(Model& model, const urdf::ModelInterface& urdf_model, const XmlJoint& xj,
@@ -524,6 +542,7 @@ void addJoint(Model& model, const urdf::ModelInterface& urdf_model, const XmlJoi
   const JointKind kind = xj.type == "prismatic" ? JointKind::Prismatic : JointKind::Revolute;
   const int b = model.addBody(parent_body, kind, axis, bMj, Y, xj.name, xj.child);
   if (joint->limits) setJointLimits(model, xj, *joint->limits, source);
+  if (joint->safety && joint->limits) setSoftLimits(model, xj, *joint->safety, source);
   link_body[xj.child] = {b, SE3::Identity()};
 }
 

@@ -346,7 +346,10 @@ TEST(NmpcController, ModelEffortLimitsAreTheDefaultBound) {
   InverseDynamicsOcp ocp(*c.model, c.stage, c.terminal, s);
   const NmpcController controller(ocp, model, NmpcSettings{});
   EXPECT_EQ(controller.torqueLimit()[model.joints[2].idx_v], 7.5);
-  EXPECT_EQ(controller.torqueLimit()[model.joints[1].idx_v], std::numeric_limits<double>::infinity());
+  EXPECT_EQ(controller.torqueLimit()[model.joints[1].idx_v], model.effort_limit[model.joints[1].idx_v]);
+  model.setLimits(model.joint_names[1], -1.0, 1.0, 10.0, std::numeric_limits<double>::infinity());
+  const NmpcController unbounded(ocp, model, NmpcSettings{});
+  EXPECT_EQ(unbounded.torqueLimit()[model.joints[1].idx_v], std::numeric_limits<double>::infinity());
 }
 
 // A diverged update leaves the last good solution in place (and Udot zero), as the solver

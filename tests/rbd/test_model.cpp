@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <random>
 #include <sstream>
 #include <string>
@@ -374,6 +375,48 @@ TEST(Describe, ArmListsItsPassiveJoint) {
   EXPECT_NE(passive.find("joint4"), std::string::npos) << text;
   EXPECT_EQ(passive.find("joint1"), std::string::npos) << text;
   EXPECT_NE(text.find("tip"), std::string::npos) << text;
+}
+
+}  // namespace
+}  // namespace idmpc
+
+namespace idmpc {
+namespace {
+
+// The chain builder's limits (docs/conventions.md, "Models and URDF"): free joints, 10 rad/s,
+// and twice the torque that holds the links after a joint horizontal.
+TEST(ChainLimits, EffortHoldsTheLinksBeyond) {
+  const Model m = buildChain(4, 1);
+  for (int k = 0; k < 4; ++k) {
+    EXPECT_TRUE(std::isinf(m.lower_position_limit[k]) && std::isinf(m.upper_position_limit[k]));
+    EXPECT_DOUBLE_EQ(m.velocity_limit[k], 10.0);
+    const double links = 4 - k;
+    // Holding the links beyond joint k + 1 horizontal: sum of m g (j + 1/2) l = m g l links^2 / 2.
+    EXPECT_NEAR(m.effort_limit[k], 2.0 * 9.81 * links * links / 2.0, 1e-12);
+  }
+  EXPECT_NE(m.describe().find("limits: q none, |v| <= 10, |u| <= 156.96"), std::string::npos) << m.describe();
+}
+
+TEST(ChainLimits, BadLimitsNameTheJoint) {
+  Model m = buildChain(2, 0);
+  const double inf = std::numeric_limits<double>::infinity();
+  EXPECT_THROW(m.setLimits("joint1", 1.0, -1.0, 1.0, 1.0), Error);
+  EXPECT_THROW(m.setLimits("joint1", -1.0, 1.0, -1.0, 1.0), Error);
+  EXPECT_THROW(m.setLimits("joint1", -1.0, 1.0, 1.0, -5.0), Error);
+  EXPECT_THROW(m.setLimits("joint1", -1.0, 1.0, 1.0, std::nan("")), Error);
+  EXPECT_THROW(m.setLimits("nope", -1.0, 1.0, 1.0, 1.0), Error);
+  m.setLimits("joint1", -1.0, 1.0, 2.0, 3.0);
+  EXPECT_THROW(m.setSoftLimits("joint1", -2.0, 0.5), Error);
+  EXPECT_THROW(m.setSoftLimits("joint1", 0.5, 0.2), Error);
+  m.setSoftLimits("joint1", -0.5, 0.5);
+  EXPECT_DOUBLE_EQ(m.soft_lower_position_limit[0], -0.5);
+  m.setLimits("joint2", -inf, inf, inf, inf);
+  try {
+    m.setLimits("joint1", -1.0, 1.0, 1.0, -5.0);
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("joint1"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("effort"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

@@ -351,6 +351,7 @@ const char* kValidUrdf = R"(<?xml version="1.0"?>
     <parent link="base"/><child link="upper"/>
     <origin xyz="0 0 0.3" rpy="0 0 0"/><axis xyz="0 1 0"/>
     <limit lower="-1.0" upper="2.0" effort="10" velocity="3"/>
+    <safety_controller soft_lower_limit="-0.8" soft_upper_limit="1.5" k_position="10" k_velocity="1"/>
   </joint>
   <link name="upper">
     <inertial><origin xyz="0.2 0 0" rpy="0 0 0"/><mass value="1.0"/>
@@ -397,6 +398,16 @@ TEST(UrdfValid, SmallRobotLoads) {
   EXPECT_DOUBLE_EQ(model.upper_position_limit[0], 2.0);
   EXPECT_DOUBLE_EQ(model.lower_position_limit[1], -0.1);
   EXPECT_DOUBLE_EQ(model.upper_position_limit[1], 0.4);
+  EXPECT_DOUBLE_EQ(model.velocity_limit[0], 3.0);
+  EXPECT_DOUBLE_EQ(model.effort_limit[1], 50.0);
+  // The shoulder's <safety_controller>; the slide has none, its soft range is its range.
+  EXPECT_DOUBLE_EQ(model.soft_lower_position_limit[0], -0.8);
+  EXPECT_DOUBLE_EQ(model.soft_upper_position_limit[0], 1.5);
+  EXPECT_DOUBLE_EQ(model.soft_lower_position_limit[1], -0.1);
+  EXPECT_DOUBLE_EQ(model.soft_upper_position_limit[1], 0.4);
+  const std::string text = model.describe();
+  EXPECT_MESSAGE_HAS(text, "limits: q [-1, 2] (soft [-0.8, 1.5]), |v| <= 3, |u| <= 10");
+  EXPECT_MESSAGE_HAS(text, "limits: q [-0.1, 0.4], |v| <= 1, |u| <= 50");
   EXPECT_EQ(model.npassive(), 0);
   // Every link and joint is a frame, on the right body.
   for (const std::string name : {"base", "shoulder", "upper", "upper_to_tool", "tool", "slide",
@@ -530,6 +541,13 @@ std::vector<BadUrdf> badUrdfs() {
              "    <child link=\"arm\"/>\n    <axis xyz=\"0 0 1\"/>\n"
              "    <limit lower=\"-1\" upper=\"1\" effort=\"-10\" velocity=\"2\"/>\n  </joint>\n"),
        {"j1", "negative", "-10"}},
+      {"soft_limits_outside_the_range",
+       robot(base + link("arm") +
+             "  <joint name=\"j1\" type=\"revolute\">\n    <parent link=\"base\"/>\n"
+             "    <child link=\"arm\"/>\n    <axis xyz=\"0 0 1\"/>\n"
+             "    <limit lower=\"-1\" upper=\"1\" effort=\"10\" velocity=\"2\"/>\n"
+             "    <safety_controller soft_lower_limit=\"-1.5\" soft_upper_limit=\"0.5\" k_velocity=\"1\"/>\n  </joint>\n"),
+       {"j1", "safety_controller", "-1.5", "not an interval within"}},
       {"deep_nesting",
        robot(base + [] {
          std::string open, close;

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <iosfwd>
 #include <string>
 #include <vector>
 
@@ -61,9 +62,15 @@ class Model {
   int addFrame(const Frame& frame);
   /// Marks the joint named `joint_name` passive (no actuator). Throws if unknown.
   void setPassive(const std::string& joint_name);
-  /// Sets the position limits of a 1-dof joint.
+  /// Sets the limits of a 1-dof joint: the position range [lower, upper] (infinite for
+  /// none), the speed |v| <= velocity and the torque |u| <= effort (infinite for none). The
+  /// soft position range becomes the same range. Throws idmpc::Error for an unknown or
+  /// multi-dof joint, lower > upper, a NaN, or a negative velocity or effort.
   void setLimits(const std::string& joint_name, double lower, double upper, double velocity,
                  double effort);
+  /// Sets the soft position range of a 1-dof joint (URDF <safety_controller>), which must lie
+  /// within its position range. Throws idmpc::Error otherwise.
+  void setSoftLimits(const std::string& joint_name, double soft_lower, double soft_upper);
 
   // Sizes.
   int nq = 0;       // configuration dimension
@@ -84,6 +91,8 @@ class Model {
   // Limits and actuation, per v index (position limits per q index).
   VectorX lower_position_limit;
   VectorX upper_position_limit;
+  VectorX soft_lower_position_limit;  // within the position range; equal to it unless set
+  VectorX soft_upper_position_limit;
   VectorX velocity_limit;
   VectorX effort_limit;
   std::vector<bool> passive_v;  // true for each v index without an actuator
@@ -107,8 +116,12 @@ class Model {
   /// Body index of the joint called `name`; throws idmpc::Error if unknown.
   int jointIndex(const std::string& name) const;
 
-  /// A readable description: the tree, sizes, passive joints, mass, frames.
+  /// A readable description: the tree with each joint's limits, sizes, passive joints,
+  /// mass, frames.
   std::string describe() const;
+
+ private:
+  void describeLimits(std::ostream& os, int iq, int iv) const;
 };
 
 }  // namespace idmpc
