@@ -109,7 +109,7 @@ idmpc_layer(ocp
           src/ocp/horizon.cpp src/ocp/inverse_dynamics_stage.cpp src/ocp/forward_dynamics_stage.cpp src/ocp/inverse_dynamics_ocp.cpp
           src/ocp/forward_dynamics_ocp.cpp src/ocp/stage_linearization.cpp src/ocp/multiple_shooting.cpp
           src/ocp/shooting_problem.cpp src/ocp/forward_dynamics_shooting.cpp
-          src/ocp/forward_dynamics_linearization.cpp
+          src/ocp/forward_dynamics_linearization.cpp src/ocp/inequalities.cpp
   PUBLIC idmpc_rbd Threads::Threads)
 # solvers/: C/GMRES.
 idmpc_layer(solvers SOURCES src/solvers/cgmres_solver.cpp src/solvers/riccati.cpp src/solvers/newton_solver.cpp src/solvers/newton_mpc.cpp PUBLIC idmpc_ocp)
