@@ -11,6 +11,12 @@ double QuadraticActivation::value(const VectorX& r, VectorX& g) const {
   return 0.5 * r.dot(g);
 }
 
+double Activation::valueAndGradient(const VectorX& r, VectorX& g) const {
+  const double a = value(r, g);
+  gradient(r, g);
+  return a;
+}
+
 void QuadraticActivation::addHessian(const VectorX&, double scale, Eigen::Ref<MatrixX> H) const {
   W_.addTo(H, scale);
 }
@@ -76,19 +82,49 @@ void CostSum::addGradient(const KnotPoint& x, CostData& d, KnotGradient& g) cons
 
 namespace {
 
-// The blocks of z = [dq, v, a, u, f] a residual reads (its Jacobian is zero elsewhere).
-int readBlocks(const ResidualReads& reads, const KnotLayout& L, int offsets[5], int sizes[5]) {
+// The blocks of z = [dq, v, a, u, f] a residual reads (its Jacobian is zero elsewhere): their
+// indices (0 .. 4), offsets and sizes.
+struct Blocks {
+  int n = 0;
+  int index[5], offset[5], size[5];
+};
+
+Blocks readBlocks(const ResidualReads& reads, const KnotLayout& L) {
   const bool read[] = {reads.q || reads.kinematics, reads.v || reads.kinematics, reads.a || reads.kinematics, reads.u, reads.f};
   const int all_offsets[] = {L.q(), L.v(), L.a(), L.u(), L.f()};
   const int all_sizes[] = {L.nv, L.nv, L.nv, L.nu, L.nf};
-  int n = 0;
-  for (int b = 0; b < 5; ++b) {
-    if (!read[b] || all_sizes[b] == 0) continue;
-    offsets[n] = all_offsets[b];
-    sizes[n] = all_sizes[b];
-    ++n;
+  Blocks b;
+  for (int k = 0; k < 5; ++k) {
+    if (!read[k] || all_sizes[k] == 0) continue;
+    b.index[b.n] = k;
+    b.offset[b.n] = all_offsets[k];
+    b.size[b.n] = all_sizes[k];
+    ++b.n;
   }
-  return n;
+  return b;
+}
+
+KnotLayout layoutOf(const ResidualData& r) {
+  return KnotLayout(static_cast<int>(r.g.q.size()), static_cast<int>(r.g.u.size()), static_cast<int>(r.g.f.size()));
+}
+
+// The part of a gradient on block k of z.
+VectorX& gradientBlock(KnotGradient& g, int k) {
+  VectorX* blocks[] = {&g.q, &g.v, &g.a, &g.u, &g.f};
+  return *blocks[k];
+}
+
+// H += J^T a'' J on the blocks of z the residual reads only (t.hess: a'', scaled).
+void addJtHJ(const Blocks& b, const ResidualData& r, CostData::Term& t, Eigen::Ref<MatrixX> H) {
+  for (int i = 0; i < b.n; ++i) {
+    t.JtH.middleRows(b.offset[i], b.size[i]).noalias() = r.J.middleCols(b.offset[i], b.size[i]).transpose() * t.hess;
+  }
+  for (int i = 0; i < b.n; ++i) {
+    for (int j = 0; j < b.n; ++j) {
+      H.block(b.offset[i], b.offset[j], b.size[i], b.size[j]).noalias() +=
+          t.JtH.middleRows(b.offset[i], b.size[i]) * r.J.middleCols(b.offset[j], b.size[j]);
+    }
+  }
 }
 
 }  // namespace
@@ -102,21 +138,42 @@ void CostSum::addGaussNewtonHessian(const KnotPoint& x, CostData& d, Eigen::Ref<
     e.residual->calcJacobian(x, r);
     t.hess.setZero();
     e.activation->addHessian(r.r, e.weight, t.hess);
-    // J^T a'' J on the blocks of z the residual reads only.
-    const KnotLayout L(static_cast<int>(r.g.q.size()), static_cast<int>(r.g.u.size()),
-                       static_cast<int>(r.g.f.size()));
-    int offsets[5], sizes[5];
-    const int n = readBlocks(e.residual->reads(), L, offsets, sizes);
-    for (int i = 0; i < n; ++i) {
-      t.JtH.middleRows(offsets[i], sizes[i]).noalias() = r.J.middleCols(offsets[i], sizes[i]).transpose() * t.hess;
-    }
-    for (int i = 0; i < n; ++i) {
-      for (int j = 0; j < n; ++j) {
-        H.block(offsets[i], offsets[j], sizes[i], sizes[j]).noalias() +=
-            t.JtH.middleRows(offsets[i], sizes[i]) * r.J.middleCols(offsets[j], sizes[j]);
-      }
-    }
+    addJtHJ(readBlocks(e.residual->reads(), layoutOf(r)), r, t, H);
   }
+}
+
+double CostSum::linearize(const KnotPoint& x, CostData& d, KnotGradient& g, Eigen::Ref<MatrixX> H) const {
+  double J = 0.0;
+  for (size_t k = 0; k < terms_.size(); ++k) {
+    const Entry& e = terms_[k];
+    CostData::Term& t = d.terms[k];
+    ResidualData& r = *t.residual;
+    const KnotLayout L = layoutOf(r);
+    const int identity = e.residual->identityBlock();
+    if (identity >= 0 && gradientBlock(g, identity).size() != e.residual->dim()) {
+      fail("CostSum::linearize: term '", e.name, "' (", e.residual->describe(), ") has ", e.residual->dim(),
+           " entries, its block of the knot ", gradientBlock(g, identity).size());
+    }
+    e.residual->calc(x, r);
+    J += e.weight * e.activation->valueAndGradient(r.r, t.grad);
+    if (e.weight != 1.0) t.grad *= e.weight;
+    if (identity >= 0) {
+      const int offsets[] = {L.q(), L.v(), L.a(), L.u(), L.f()};
+      const int o = offsets[identity], n = e.residual->dim();
+      gradientBlock(g, identity) += t.grad;
+      e.activation->addHessian(r.r, e.weight, H.block(o, o, n, n));
+      continue;
+    }
+    e.residual->calcJacobian(x, r);
+    const Blocks b = readBlocks(e.residual->reads(), L);
+    for (int i = 0; i < b.n; ++i) {
+      gradientBlock(g, b.index[i]).noalias() += r.J.middleCols(b.offset[i], b.size[i]).transpose() * t.grad;
+    }
+    t.hess.setZero();
+    e.activation->addHessian(r.r, e.weight, t.hess);
+    addJtHJ(b, r, t, H);
+  }
+  return J;
 }
 
 void CostSum::check(const Model& model, int nu, int nf, bool terminal) const {

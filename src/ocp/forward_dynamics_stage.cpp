@@ -124,6 +124,17 @@ void ForwardDynamicsStage::rows(const VectorX& q, const VectorX& v, StageWorkspa
 
 // ---- terminal knot
 
+namespace {
+
+// The terminal weight of the ramp on the gradient (the terminal knot reads only q and v).
+void scaleGradient(double weight, KnotGradient& g) {
+  if (weight == 1.0) return;
+  g.q *= weight;
+  g.v *= weight;
+}
+
+}  // namespace
+
 TerminalStage::TerminalStage(const Model& model, CostSum cost, double ramp)
     : model_(model), cost_(std::move(cost)), ramp_(ramp) {
   cost_.check(model, 0, 0, true);
@@ -152,21 +163,18 @@ void TerminalStage::gradient(double t, double horizon, const VectorX& q, const V
   prepare(t, q, v, w, d);
   d.g.setZero();
   cost_.addGradient(d.point(q, v, w), d.cost, d.g);
-  const double weight = terminalWeight(horizon, ramp_);
-  if (weight != 1.0) {
-    d.g.q *= weight;
-    d.g.v *= weight;
-  }
+  scaleGradient(terminalWeight(horizon, ramp_), d.g);
 }
 
 double TerminalStage::linearize(double t, double horizon, const VectorX& q, const VectorX& v,
                                 StageWorkspace& w, StageData& d, MatrixX& Hz,
                                 Eigen::Ref<MatrixX> H) const {
   const double weight = terminalWeight(horizon, ramp_);
-  gradient(t, horizon, q, v, w, d);  // prepares the kinematics
-  const double value = weight * cost_.value(d.point(q, v, w), d.cost);
+  prepare(t, q, v, w, d);
+  d.g.setZero();
   Hz.setZero();
-  cost_.addGaussNewtonHessian(d.point(q, v, w), d.cost, Hz);
+  const double value = weight * cost_.linearize(d.point(q, v, w), d.cost, d.g, Hz);
+  scaleGradient(weight, d.g);
   H = weight * Hz.topLeftCorner(2 * model_.nv, 2 * model_.nv);
   return value;
 }

@@ -135,10 +135,8 @@ double InverseDynamicsStage::linearize(const ContactSchedule& schedule, int i, c
   lin.Jid.middleCols(2 * nv, nv) = data.M;
   const KnotPoint x{d.t, q, v, d.a, d.u, d.f, data};
   d.g.setZero();
-  cost_.addGradient(x, d.cost, d.g);
-  const double L = cost_.value(x, d.cost);
   lin.Hz.setZero();
-  cost_.addGaussNewtonHessian(x, d.cost, lin.Hz);
+  const double L = cost_.linearize(x, d.cost, d.g, lin.Hz);
   condenseCost(d.g, lin);
   if (nc_ > 0) contactTerms(schedule, i, VectorX(), w, d, false);
   userConstraints(x, VectorX(), d, false);

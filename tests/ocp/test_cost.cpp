@@ -434,6 +434,63 @@ TEST(CostSum, GaussNewtonHessian) {
   EXPECT_LT((Ha - Ha.transpose()).norm(), 1e-12 * (1.0 + Ha.norm()));
 }
 
+// The fused pass of the Newton linearisation (CostSum::linearize) gives what value(),
+// addGradient() and addGaussNewtonHessian() give separately: on a floating base (the
+// configuration term through its Jacobian) and on a fixed one (nq = nv: through its identity
+// block, like the v, a, u and f terms), with frame terms, full weights and term weights.
+TEST(CostSum, FusedPassEqualsTheSeparateOnes) {
+  const std::string odd = modelDirectory() + "/test/odd_joints.urdf";
+  for (const std::string& spec : {odd + "@floating", odd}) {
+    const Model model = loadModel(spec);
+    const int nv = model.nv, nf = 6;
+    std::mt19937 rng(97);
+    Knot k = randomKnot(model, nf, rng);
+    const KnotLayout L = k.layout();
+    CostSum sum;
+    sum.add("q", std::make_shared<ConfigurationResidual>(model, Reference(randomConfiguration(model, rng))),
+            Weight::diagonal(randomVector(model.nq, rng).cwiseAbs()), 0.7);
+    sum.add("qt", std::make_shared<ConfigurationResidual>(model, Reference(randomConfiguration(model, rng)),
+                                                          ConfigurationError::Tangent),
+            Weight::full(randomFullWeight(nv, rng)));
+    sum.add("v", std::make_shared<VariableResidual>(KnotVariable::Velocity, nv, Reference(randomVector(nv, rng))),
+            Weight::full(randomFullWeight(nv, rng)), 2.0);
+    sum.add("a", std::make_shared<VariableResidual>(KnotVariable::Acceleration, nv), Weight::scaledIdentity(nv, 0.3));
+    sum.add("u", std::make_shared<VariableResidual>(KnotVariable::Torque, nv), Weight::diagonal(randomVector(nv, rng).cwiseAbs()));
+    sum.add("f", std::make_shared<VariableResidual>(KnotVariable::Force, nf), Weight::scaledIdentity(nf, 0.7), 3.0);
+    sum.add("place", std::make_shared<FramePlacementResidual>(model, "tool_frame", SE3(exp3(Vec3(0.1, 0.2, 0.3)), Vec3(0.3, 0.0, 0.5))),
+            Weight::full(randomFullWeight(6, rng)), 1.5);
+    sum.add("com", std::make_shared<CenterOfMassResidual>(model, Reference(Vec3(0.1, 0.0, 0.2))), Weight::scaledIdentity(3, 4.0));
+    sum.add("vel", std::make_shared<FrameVelocityResidual>(model, "hand"), Weight::scaledIdentity(6, 0.5));
+    CostData sd = sum.createData(L), fd = sum.createData(L);
+    const KnotPoint x = k.point();
+    const double value = sum.value(x, sd);
+    KnotGradient g(L.nv, L.nu, L.nf), gf(L.nv, L.nu, L.nf);
+    sum.addGradient(x, sd, g);
+    MatrixX H = MatrixX::Zero(L.size(), L.size()), Hf = MatrixX::Zero(L.size(), L.size());
+    sum.addGaussNewtonHessian(x, sd, H);
+    const double fused = sum.linearize(x, fd, gf, Hf);
+    EXPECT_LT(std::abs(fused - value), 1e-12 * (1.0 + std::abs(value))) << spec;
+    EXPECT_LT((stacked(gf) - stacked(g)).norm(), 1e-12 * (1.0 + stacked(g).norm())) << spec;
+    EXPECT_LT((Hf - H).norm(), 1e-12 * (1.0 + H.norm())) << spec;
+  }
+}
+
+// A term whose residual does not fit its block of the knot is an error in the fused pass, as
+// the stages' checks make it at setup.
+TEST(CostSum, FusedPassRefusesATermOfTheWrongSize) {
+  const Model model = loadModel("odd");
+  std::mt19937 rng(98);
+  Knot k = randomKnot(model, 0, rng);
+  const KnotLayout L = k.layout();
+  CostSum sum;
+  sum.add("v", std::make_shared<VariableResidual>(KnotVariable::Velocity, model.nv + 1),
+          Weight::scaledIdentity(model.nv + 1, 1.0));
+  CostData d = sum.createData(L);
+  KnotGradient g(L.nv, L.nu, L.nf);
+  MatrixX H = MatrixX::Zero(L.size(), L.size());
+  EXPECT_THROW(sum.linearize(k.point(), d, g, H), Error);
+}
+
 TEST(FullWeight, NonSymmetricOrWronglySizedWeightsAreErrors) {
   const Model model = loadModel("anymal");
   const int nq = model.nq, nv = model.nv;

@@ -29,6 +29,8 @@ class Activation {
   virtual double value(const VectorX& r, VectorX& g) const = 0;
   /// g = da/dr.
   virtual void gradient(const VectorX& r, VectorX& g) const = 0;
+  /// a(r) with g = da/dr (CostSum::linearize); the default calls value() and gradient().
+  virtual double valueAndGradient(const VectorX& r, VectorX& g) const;
   /// H += scale d2a/dr2 (H: dim x dim).
   virtual void addHessian(const VectorX& r, double scale, Eigen::Ref<MatrixX> H) const = 0;
 };
@@ -40,6 +42,8 @@ class QuadraticActivation : public Activation {
   int dim() const override { return W_.size(); }
   double value(const VectorX& r, VectorX& g) const override;
   void gradient(const VectorX& r, VectorX& g) const override { W_.apply(r, g); }
+  /// value() leaves W r in g: one product for both.
+  double valueAndGradient(const VectorX& r, VectorX& g) const override { return value(r, g); }
   void addHessian(const VectorX& r, double scale, Eigen::Ref<MatrixX> H) const override;
   const Weight& weight() const { return W_; }
 
@@ -76,6 +80,11 @@ class CostSum {
   /// H += sum_k w_k J_k^T a_k''(r_k) J_k over z = [dq, v, a, u, f] (KnotLayout): the
   /// Gauss-Newton Hessian (exact for residuals linear in z, such as v - v_ref).
   void addGaussNewtonHessian(const KnotPoint& x, CostData& d, Eigen::Ref<MatrixX> H) const;
+  /// All three in one pass, for the Newton linearisation: returns value(), g += dL/dx and
+  /// H += the Gauss-Newton Hessian, each residual computed once and its gradient taken
+  /// through the Jacobian the Hessian needs (J^T w a'(r)); a residual whose Jacobian is an
+  /// identity block (Residual::identityBlock) adds w a'(r) and w a''(r) to that block.
+  double linearize(const KnotPoint& x, CostData& d, KnotGradient& g, Eigen::Ref<MatrixX> H) const;
 
   /// Throws idmpc::Error if a term does not fit (nu: size of u, nf: size of f), or, for a
   /// terminal cost, reads a, u or f.

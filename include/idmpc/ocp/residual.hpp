@@ -61,6 +61,11 @@ class Residual {
                       KnotGradient& g) const = 0;
   /// d.J = dr/dz, after calc at the same x. The default assembles it row by row from addVjp.
   virtual void calcJacobian(const KnotPoint& x, ResidualData& d) const;
+  /// When dr/dz is the identity on one block of z = [dq, v, a, u, f] (KnotLayout) and zero
+  /// elsewhere, that block's index (0 .. 4 in that order), so that the cost's fused pass
+  /// (CostSum::linearize) needs neither the Jacobian nor its products; -1 otherwise (the
+  /// default).
+  virtual int identityBlock() const { return -1; }
 };
 
 /// How a configuration error is measured.
@@ -81,6 +86,8 @@ class ConfigurationResidual : public Residual {
   std::unique_ptr<ResidualData> createData(const KnotLayout& layout) const override;
   void calc(const KnotPoint& x, ResidualData& d) const override;
   void addVjp(const KnotPoint& x, ResidualData& d, const VectorX& w, KnotGradient& g) const override;
+  /// The dq block for vector-space joints only (nq = nv: both forms are q - q_ref there).
+  int identityBlock() const override { return model_.nq == model_.nv ? 0 : -1; }
 
  private:
   const Model& model_;
@@ -103,6 +110,7 @@ class VariableResidual : public Residual {
   void calc(const KnotPoint& x, ResidualData& d) const override;
   void addVjp(const KnotPoint& x, ResidualData& d, const VectorX& w, KnotGradient& g) const override;
   void calcJacobian(const KnotPoint& x, ResidualData& d) const override;
+  int identityBlock() const override { return 1 + static_cast<int>(variable_); }
 
  private:
   const VectorX& pick(const KnotPoint& x) const;
