@@ -47,6 +47,18 @@ LqProblem randomProblem(int N, int nx, int nw, int m, std::mt19937& rng) {
   return lq;
 }
 
+// A and B of the Euler structure of LqStage::euler_dtau (n = nv), euler_dtau left unset.
+void setEulerDynamics(LqProblem& lq, int n, double h, std::mt19937& rng) {
+  for (LqStage& s : lq.stages) {
+    s.A.setZero();
+    s.A.topLeftCorner(n, n) = MatrixX::Identity(n, n) + 0.1 * randomMatrix(n, n, rng);
+    s.A.topRightCorner(n, n) = h * (MatrixX::Identity(n, n) + 0.1 * randomMatrix(n, n, rng));
+    s.A.bottomRightCorner(n, n).setIdentity();
+    s.B.setZero();
+    s.B.block(n, 0, n, n).diagonal().setConstant(h);
+  }
+}
+
 TEST(RiccatiRecursion, EqualsTheDenseKktSolution) {
   struct Case {
     int N, nx, nw, m;
@@ -76,14 +88,7 @@ TEST(RiccatiRecursion, EulerStructureEqualsTheGeneralRecursion) {
   const int N = 7, n = 5, nf = 3, m = 4, nx = 2 * n, nw = n + nf;
   const double h = 0.05;
   LqProblem lq = randomProblem(N, nx, nw, m, rng);
-  for (LqStage& s : lq.stages) {
-    s.A.setZero();
-    s.A.topLeftCorner(n, n) = MatrixX::Identity(n, n) + 0.1 * randomMatrix(n, n, rng);
-    s.A.topRightCorner(n, n) = h * (MatrixX::Identity(n, n) + 0.1 * randomMatrix(n, n, rng));
-    s.A.bottomRightCorner(n, n).setIdentity();
-    s.B.setZero();
-    s.B.block(n, 0, n, n).diagonal().setConstant(h);
-  }
+  setEulerDynamics(lq, n, h, rng);
   RiccatiRecursion general(N, nx, nw, m), structured(N, nx, nw, m);
   LqSolution a, b;
   ASSERT_TRUE(general.solve(lq, a));
@@ -96,6 +101,37 @@ TEST(RiccatiRecursion, EulerStructureEqualsTheGeneralRecursion) {
   EXPECT_LT(test::maxRelativeError(b.mu, ref.mu), 1e-9);
   EXPECT_LT(test::maxRelativeError(b.dw, a.dw), 1e-12);
   for (int i = 0; i <= N; ++i) EXPECT_LT((structured.P(i) - general.P(i)).norm(), 1e-10 * (1.0 + general.P(i).norm()));
+}
+
+// The stage products of compile-time sizes (arms of nv = 2 .. 4 with one passive joint: nx =
+// 2 nv, nw = nv, m = 1) give the dynamic-size recursion, on the general path and the Euler
+// one, and the dense KKT solution; the sizes next to them take the dynamic path.
+TEST(RiccatiRecursion, FixedSizeStagesEqualTheDynamicOnes) {
+  std::mt19937 rng(1204);
+  const double h = 0.05;
+  for (int n = 1; n <= 5; ++n) {
+    for (bool euler : {false, true}) {
+      const int N = 6, nx = 2 * n, nw = n, m = 1;
+      LqProblem lq = randomProblem(N, nx, nw, m, rng);
+      if (euler) {
+        setEulerDynamics(lq, n, h, rng);
+        for (LqStage& s : lq.stages) s.euler_dtau = h;
+      }
+      RiccatiRecursion fixed(N, nx, nw, m), dynamic(N, nx, nw, m, false);
+      LqSolution a, b;
+      ASSERT_TRUE(fixed.solve(lq, a));
+      ASSERT_TRUE(dynamic.solve(lq, b));
+      const LqSolution ref = test::denseKktSolve(lq);
+      const std::string name = "nv " + std::to_string(n) + (euler ? " Euler" : " general");
+      EXPECT_LT(test::maxRelativeError(a.dx, ref.dx), 1e-9) << name;
+      EXPECT_LT(test::maxRelativeError(a.dw, ref.dw), 1e-9) << name;
+      EXPECT_LT(test::maxRelativeError(a.mu, ref.mu), 1e-9) << name;
+      EXPECT_LT(test::maxRelativeError(a.dw, b.dw), 1e-12) << name;
+      EXPECT_LT(test::maxRelativeError(a.mu, b.mu), 1e-12) << name;
+      EXPECT_LT(test::maxRelativeError(a.lambda, b.lambda), 1e-12) << name;
+      for (int i = 0; i <= N; ++i) EXPECT_LT((fixed.P(i) - dynamic.P(i)).norm(), 1e-12 * (1.0 + dynamic.P(i).norm())) << name;
+    }
+  }
 }
 
 TEST(RiccatiRecursion, RefusesWhatItCannotSolve) {

@@ -7,18 +7,26 @@
 // the horizon; per stage one Cholesky factorisation of the stage Hessian (nw) and, with
 // constraints, one of their Schur complement (m). Sized once; solving allocates nothing.
 
+#include <memory>
 #include <vector>
-
-#include <Eigen/Cholesky>
 
 #include "idmpc/ocp/lq_problem.hpp"
 
 namespace idmpc {
 
+namespace detail {
+class RiccatiStage;
+}
+
 class RiccatiRecursion {
  public:
   /// For problems of N stages with nx states, nw stage variables and m stage constraints.
-  RiccatiRecursion(int N, int nx, int nw, int m);
+  /// Small fixed-base arms (nx = 2 nw <= 12, m <= 1) get stage products of compile-time
+  /// sizes unless fixed_sizes is false (for tests: both give the same recursion).
+  RiccatiRecursion(int N, int nx, int nw, int m, bool fixed_sizes = true);
+  ~RiccatiRecursion();
+  RiccatiRecursion(RiccatiRecursion&&) noexcept;
+  RiccatiRecursion& operator=(RiccatiRecursion&&) noexcept;
 
   /// The backward sweep. Returns false when a stage's Hessian Qww + B^T P B is not positive
   /// definite on the null space of its constraints Dw, or Dw has not full row rank (the step
@@ -42,20 +50,12 @@ class RiccatiRecursion {
     MatrixX K, Kmu;  // dw = K dx + k, mu = Kmu dx + kmu
     VectorX k, kmu;
   };
-  bool augment(const LqStage& s);
-  void generalTerms(const LqStage& s, const MatrixX& P_next, const VectorX& p_next);
-  void eulerTerms(const LqStage& s, const MatrixX& P_next, const VectorX& p_next);
-  bool stage(const LqStage& s, const MatrixX& P_next, const VectorX& p_next, Gains& gains,
-             MatrixX& P, VectorX& p);
 
   int N_, nx_, nw_, m_;
   std::vector<MatrixX> P_;
   std::vector<VectorX> p_;
   std::vector<Gains> gains_;
-  // Scratch of one stage.
-  MatrixX PA_, PB_, Fxx_, Fxw_, Fww_, S_, R_, Linv_, Ghat_, Yhat_, LSinv_, Rhat_;
-  VectorX Pbp_, fx_, fw_, r_, ghat_, rhat_;
-  Eigen::LLT<MatrixX> llt_w_, llt_s_;
+  std::unique_ptr<detail::RiccatiStage> kernel_;  // one stage's products and scratch
 };
 
 }  // namespace idmpc
