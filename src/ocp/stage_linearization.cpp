@@ -23,6 +23,7 @@ StageLinearization InverseDynamicsStage::createLinearization() const {
   lin.Jz = MatrixX::Zero(m_, nz);
   lin.Hun = MatrixX::Zero(nv, ny);
   lin.HuJ = MatrixX::Zero(nv, ny);
+  lin.X = MatrixX::Zero(ny, ny);
   lin.row = KnotGradient(nv, nv, nc_);
   lin.unit = VectorX::Zero(m_);
   return lin;
@@ -45,7 +46,8 @@ void InverseDynamicsStage::stageEqualities(const ContactSchedule& schedule, int 
 
 // H, g over y from Hz, g over z = [dq, v, a, u, f] with du = Jid dy:
 //   H = Hz_nn + Jid^T (Hz_uu Jid + Hz_un) + Hz_un^T Jid,   g = g_n + Jid^T g_u,
-// where n are the columns of z other than u, in the order of y.
+// where n are the columns of z other than u, in the order of y. Hz_uu is symmetric, so the
+// products are X + X^T with X = Jid^T (1/2 Hz_uu Jid + Hz_un): one y x y product, not two.
 void InverseDynamicsStage::condenseCost(const KnotGradient& gz, StageLinearization& lin) const {
   const int nv = model_.nv, n3 = 3 * nv, nf = nc_, u = n3, f = n3 + nv;
   const MatrixX& Hz = lin.Hz;
@@ -58,9 +60,9 @@ void InverseDynamicsStage::condenseCost(const KnotGradient& gz, StageLinearizati
     lin.Hun.rightCols(nf) = Hz.block(u, f, nv, nf);
   }
   lin.HuJ = lin.Hun;
-  lin.HuJ.noalias() += Hz.block(u, u, nv, nv) * lin.Jid;
-  lin.H.noalias() += lin.Jid.transpose() * lin.HuJ;
-  lin.H.noalias() += lin.Hun.transpose() * lin.Jid;
+  lin.HuJ.noalias() += 0.5 * Hz.block(u, u, nv, nv) * lin.Jid;
+  lin.X.noalias() = lin.Jid.transpose() * lin.HuJ;
+  lin.H += lin.X + lin.X.transpose();
   lin.g.segment(0, nv) = gz.q;
   lin.g.segment(nv, nv) = gz.v;
   lin.g.segment(2 * nv, nv) = gz.a;

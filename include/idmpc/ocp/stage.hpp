@@ -87,8 +87,8 @@ struct StageLinearization {
   VectorX c;
   MatrixX Jc;
   // Scratch: the Hessian over z = [dq, v, a, u, f] (KnotLayout), the user constraints'
-  // Jacobian over z, products.
-  MatrixX Hz, Jz, Hun, HuJ;
+  // Jacobian over z, products (X: condenseCost's).
+  MatrixX Hz, Jz, Hun, HuJ, X;
   KnotGradient row;
   VectorX unit;
 };
