@@ -42,11 +42,9 @@ double ForwardDynamicsStage::linearize(const VectorX& q, const VectorX& v, const
   if (kinematics_) computeKinematicsWorld(model_, *w.world, q, v, d.a);
   const KnotPoint x = d.point(q, v, w);
   d.g.setZero();
-  cost_.addGradient(x, d.cost, d.g);
-  double L = cost_.value(x, d.cost);
   MatrixX& Hz = lin.Hz;
   Hz.setZero();
-  cost_.addGaussNewtonHessian(x, d.cost, Hz);
+  double L = cost_.linearize(x, d.cost, d.g, Hz);
   if (acceleration_weight.size() != 0) {  // eq. (40) as 1/2 a^T Q_a a, a = FD
     acceleration_weight.addTo(Hz.block(n2, n2, nv, nv), 1.0);
     acceleration_weight.apply(d.a, w.beta);
@@ -54,7 +52,8 @@ double ForwardDynamicsStage::linearize(const VectorX& q, const VectorX& v, const
     L += acceleration_weight.halfQuadratic(d.a);
   }
   // H = Hz_nn + Jid^T (Hz_aa Jid + Hz_an) + Hz_an^T Jid and g = g_n + Jid^T g_a, n the
-  // columns of z other than a, in the order of y = [dq, dv, du].
+  // columns of z other than a, in the order of y = [dq, dv, du]; the products as X + X^T,
+  // X = Jid^T (1/2 Hz_aa Jid + Hz_an), as the ID stage forms them.
   lin.H.topLeftCorner(n2, n2) = Hz.topLeftCorner(n2, n2);
   lin.H.topRightCorner(n2, nu) = Hz.block(0, ua, n2, nu);
   lin.H.bottomLeftCorner(nu, n2) = Hz.block(ua, 0, nu, n2);
@@ -62,9 +61,9 @@ double ForwardDynamicsStage::linearize(const VectorX& q, const VectorX& v, const
   lin.Hun.leftCols(n2) = Hz.block(n2, 0, nv, n2);
   lin.Hun.rightCols(nu) = Hz.block(n2, ua, nv, nu);
   lin.HuJ = lin.Hun;
-  lin.HuJ.noalias() += Hz.block(n2, n2, nv, nv) * lin.Jid;
-  lin.H.noalias() += lin.Jid.transpose() * lin.HuJ;
-  lin.H.noalias() += lin.Hun.transpose() * lin.Jid;
+  lin.HuJ.noalias() += 0.5 * Hz.block(n2, n2, nv, nv) * lin.Jid;
+  lin.X.noalias() = lin.Jid.transpose() * lin.HuJ;
+  lin.H += lin.X + lin.X.transpose();
   lin.g.head(nv) = d.g.q;
   lin.g.segment(nv, nv) = d.g.v;
   lin.g.tail(nu) = d.g.u;

@@ -51,7 +51,8 @@ void InverseDynamicsStage::stageEqualities(const ContactSchedule& schedule, int 
 
 // H, g over y from Hz, g over z = [dq, v, a, u, f] with du = Jid dy:
 //   H = Hz_nn + Jid^T (Hz_uu Jid + Hz_un) + Hz_un^T Jid,   g = g_n + Jid^T g_u,
-// where n are the columns of z other than u, in the order of y.
+// where n are the columns of z other than u, in the order of y. Hz_uu is symmetric, so the
+// products are X + X^T with X = Jid^T (1/2 Hz_uu Jid + Hz_un): one y x y product, not two.
 void InverseDynamicsStage::condenseCost(const KnotGradient& gz, StageLinearization& lin) const {
   const int nv = model_.nv, n3 = 3 * nv, nf = nc_, u = n3, f = n3 + nv;
   const MatrixX& Hz = lin.Hz;
@@ -64,9 +65,9 @@ void InverseDynamicsStage::condenseCost(const KnotGradient& gz, StageLinearizati
     lin.Hun.rightCols(nf) = Hz.block(u, f, nv, nf);
   }
   lin.HuJ = lin.Hun;
-  lin.HuJ.noalias() += Hz.block(u, u, nv, nv) * lin.Jid;
-  lin.H.noalias() += lin.Jid.transpose() * lin.HuJ;
-  lin.H.noalias() += lin.Hun.transpose() * lin.Jid;
+  lin.HuJ.noalias() += 0.5 * Hz.block(u, u, nv, nv) * lin.Jid;
+  lin.X.noalias() = lin.Jid.transpose() * lin.HuJ;
+  lin.H += lin.X + lin.X.transpose();
   lin.g.segment(0, nv) = gz.q;
   lin.g.segment(nv, nv) = gz.v;
   lin.g.segment(2 * nv, nv) = gz.a;
@@ -127,10 +128,8 @@ double InverseDynamicsStage::linearize(const ContactSchedule& schedule, int i, c
   lin.Jid.middleCols(2 * nv, nv) = data.M;
   const KnotPoint x{d.t, q, v, d.a, d.u, d.f, data};
   d.g.setZero();
-  cost_.addGradient(x, d.cost, d.g);
-  const double L = cost_.value(x, d.cost);
   lin.Hz.setZero();
-  cost_.addGaussNewtonHessian(x, d.cost, lin.Hz);
+  const double L = cost_.linearize(x, d.cost, d.g, lin.Hz);
   condenseCost(d.g, lin);
   if (nc_ > 0) contactTerms(schedule, i, VectorX(), w, d, false);
   userConstraints(x, VectorX(), d, false);

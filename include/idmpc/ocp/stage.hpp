@@ -90,8 +90,8 @@ struct StageLinearization {
   VectorX c;
   MatrixX Jc;
   // Scratch: the Hessian over z = [dq, v, a, u, f] (KnotLayout), the user constraints'
-  // Jacobian over z, products.
-  MatrixX Hz, Jz, Hun, HuJ;
+  // Jacobian over z, products (X: condenseCost's).
+  MatrixX Hz, Jz, Hun, HuJ, X;
   KnotGradient row;
   VectorX unit;
 
@@ -112,6 +112,7 @@ struct StageLinearization {
         Jz(MatrixX::Zero(m, 3 * nv + nu + nf)),
         Hun(MatrixX::Zero(nv, ny)),
         HuJ(MatrixX::Zero(nv, ny)),
+        X(MatrixX::Zero(ny, ny)),
         row(nv, nu, nf),
         unit(VectorX::Zero(m)) {}
 };
