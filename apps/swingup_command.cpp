@@ -74,6 +74,7 @@ void addSwingUpCommand(CLI::App& app) {
   t->add("--solver", "solver", o->solver, "cgmres or newton (the Newton real-time iteration, on --formulation id or fd)");
   t->add("--newton-iterations", "newton_iterations", s.newton_iterations,
          "Newton iterations per update (--solver newton)");
+  t->add("--threads", "threads", s.threads, "threads for the stage evaluations (0: all cores)");
   t->add("--duration", "duration", s.duration, "simulated time [s]");
   t->add("--out", "out", o->out, "output directory");
   t->add("--N", "N", s.N, "horizon stages");

@@ -33,6 +33,7 @@ std::unique_ptr<OcpProblem> makeChainProblem(const Model& model, const VectorX& 
   InverseDynamicsOcpSettings is;
   is.N = s.N;
   is.derivatives = mode;
+  is.threads = s.threads;
   return std::make_unique<InverseDynamicsOcp>(model, stage, terminal, is);
 }
 

@@ -63,6 +63,7 @@ void validate(const SwingUpSettings& s) {
   if (s.q0.size() != 4) fail("swingup: q0 must have 4 entries, got ", s.q0.size());
   for (double q : s.q0) checks::range(e, "an entry of q0", q, -1e3, 1e3, false);
   checks::count(e, "newton_iterations (per update)", s.newton_iterations, 1, 1000);
+  checks::count(e, "threads (0: all cores)", s.threads, 0, 256);
   if (s.solver == SolverKind::Newton && s.formulation == Formulation::Ipopt) {
     fail("swingup: --solver newton runs the id or fd formulation (--formulation ipopt is its own solver)");
   }

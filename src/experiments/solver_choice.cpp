@@ -1,5 +1,7 @@
 #include "idmpc/experiments/solver_choice.hpp"
 
+#include <algorithm>
+#include <thread>
 #include <utility>
 
 #include "idmpc/error.hpp"
@@ -48,8 +50,9 @@ NewtonController makeNewtonController(InverseDynamicsOcp& ocp, const Model& mode
 
 NewtonController makeNewtonController(ForwardDynamicsOcp& ocp, const Model& model,
                                       double sampling_period, double Tf, int iterations,
-                                      const NmpcSettings& nmpc) {
-  return assemble(std::make_unique<ForwardDynamicsShootingProblem>(ocp), model,
+                                      const NmpcSettings& nmpc, int threads) {
+  if (threads == 0) threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  return assemble(std::make_unique<ForwardDynamicsShootingProblem>(ocp, threads), model,
                   experimentSettings(sampling_period, Tf, iterations), nmpc);
 }
 

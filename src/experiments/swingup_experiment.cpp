@@ -177,14 +177,14 @@ SwingUpSummary runSwingUp(const SwingUpSettings& s, std::vector<SwingUpRow>* log
   const bool fd = s.formulation == Formulation::ForwardDynamics ||
                   (ipopt && s.ipopt_transcription == IpoptTranscription::Single);
   const std::unique_ptr<OcpProblem> ocp = makeChainProblem(
-      model, VectorX::Zero(model.nq), {s.N, s.Qq, s.Qv, s.Qa, s.R, fd, s.derivatives_vjp});
+      model, VectorX::Zero(model.nq), {s.N, s.Qq, s.Qv, s.Qa, s.R, fd, s.derivatives_vjp, s.threads});
 
   const bool newton = s.solver == SolverKind::Newton && !ipopt;
   NewtonController newton_parts;
   std::unique_ptr<NmpcController> cgmres_controller;
   if (newton) {
     newton_parts = fd ? makeNewtonController(static_cast<ForwardDynamicsOcp&>(*ocp), model, s.sampling_period,
-                                             s.Tf, s.newton_iterations, NmpcSettings{})
+                                             s.Tf, s.newton_iterations, NmpcSettings{}, s.threads)
                       : makeNewtonController(static_cast<InverseDynamicsOcp&>(*ocp), model, s.sampling_period,
                                              s.Tf, s.newton_iterations, NmpcSettings{});
   } else if (!ipopt) {
@@ -270,7 +270,7 @@ void writeSwingUp(const std::string& dir, const SwingUpSettings& s, const SwingU
                    {"alpha", s.alpha}, {"sampling_period", s.sampling_period},
                    {"h", s.h},         {"duration", s.duration}, {"plant", s.plant},
                    {"derivatives", s.derivatives_vjp ? "vjp" : "matrix"},
-                   {"solver", r.solver},       {"newton_iterations", s.newton_iterations},
+                   {"solver", r.solver},       {"newton_iterations", s.newton_iterations}, {"threads", s.threads},
                    {"ipopt_tol", s.ipopt_tol},
                    {"ipopt_transcription", ipoptTranscriptionName(s.ipopt_transcription)}};
   j["perturbations"] = {{"tip_mass_scale", s.mass_scale},

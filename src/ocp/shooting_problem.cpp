@@ -155,6 +155,13 @@ void ShootingProblem::shift(const ShootingIterate& z, const LqSolution& y, doubl
 // the difference in its second argument.
 void ShootingProblem::stateEquationJacobians(const VectorX& q, const VectorX& v, const VectorX& q_next,
                                              double dtau, StateScratch& w) const {
+  if (model_.nq == model_.nv) {  // vector-space joints: F is linear, Fq = I, Fv = dtau I
+    w.cq = q + dtau * v - q_next;
+    w.Fq.setIdentity();
+    w.Fv.setZero();
+    w.Fv.diagonal().setConstant(dtau);
+    return;
+  }
   w.step = dtau * v;
   integrate(model_, q, w.step, w.phi);
   difference(model_, q_next, w.phi, w.cq);

@@ -17,6 +17,7 @@ struct ChainProblemSettings {
   double Qq = 1.0, Qv = 0.1, Qa = 0.005, R = 1e-4;
   bool forward_dynamics = false;
   bool derivatives_vjp = true;
+  int threads = 1;  // for the ID formulation's stage evaluations (0: all cores)
 };
 
 /// The C/GMRES settings both chain experiments (swing-up, sweep) use.

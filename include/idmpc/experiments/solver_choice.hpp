@@ -36,9 +36,9 @@ NewtonController makeNewtonController(InverseDynamicsOcp& ocp, const Model& mode
                                       double sampling_period, double Tf, int iterations,
                                       const NmpcSettings& nmpc);
 /// The forward-dynamics formulation under the same solver (ForwardDynamicsShootingProblem,
-/// stage derivatives on one thread), with the experiments' Newton settings.
+/// stage derivatives on `threads`, 0: all cores), with the experiments' Newton settings.
 NewtonController makeNewtonController(ForwardDynamicsOcp& ocp, const Model& model,
                                       double sampling_period, double Tf, int iterations,
-                                      const NmpcSettings& nmpc);
+                                      const NmpcSettings& nmpc, int threads = 1);
 
 }  // namespace idmpc::experiments

@@ -30,6 +30,9 @@ struct SwingUpSettings {
   /// C/GMRES, or the Newton real-time iteration (either formulation; not for Ipopt).
   SolverKind solver = SolverKind::CGmres;
   int newton_iterations = 1;  // Newton iterations per update
+  /// Threads for the stage evaluations (C/GMRES's residual and the Newton linearisation):
+  /// 1 (the default, as the paper) or more; 0: all cores.
+  int threads = 1;
   double duration = 10.0;  // s
   // Horizon and solver (docs/experiments.md).
   int N = 30;
