@@ -36,6 +36,10 @@ if(IDMPC_SANITIZE)
   # only speed them up; instrumented, they make GCC spend minutes on each of those files, so
   # the sanitized build leaves them out.
   add_compile_definitions(IDMPC_NO_FLATTEN)
+  # Likewise the Riccati recursion's fixed-size stages (src/solvers/riccati.cpp): the sanitized
+  # build instantiates the four-link arm's sizes only, which still puts the fixed-size code
+  # under the sanitizers, instead of every arm from two to four links.
+  add_compile_definitions(IDMPC_RICCATI_FEW_FIXED_SIZES)
 endif()
 
 include(GNUInstallDirs)
@@ -110,6 +114,7 @@ idmpc_layer(ocp
           src/ocp/forward_dynamics_ocp.cpp src/ocp/stage_linearization.cpp src/ocp/multiple_shooting.cpp
           src/ocp/shooting_problem.cpp src/ocp/forward_dynamics_shooting.cpp
           src/ocp/forward_dynamics_linearization.cpp src/ocp/inequalities.cpp
+          src/ocp/stage_inequalities.cpp
   PUBLIC idmpc_rbd Threads::Threads)
 # solvers/: C/GMRES.
 idmpc_layer(solvers SOURCES src/solvers/cgmres_solver.cpp src/solvers/riccati.cpp src/solvers/newton_solver.cpp src/solvers/newton_mpc.cpp PUBLIC idmpc_ocp)

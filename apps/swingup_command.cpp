@@ -99,6 +99,8 @@ void addSwingUpCommand(CLI::App& app) {
          "the simulated tip link's mass times this (the controller's model keeps 1)");
   t->add("--push", "push", s.push_force, "push on the tip link along x [N] for 0.1 s");
   t->add("--push-time", "push_time", s.push_time, "start of the push [s]");
+  t->add("--torque-limit", "torque_limit", s.torque_limit,
+         "|u| <= this on the actuated joints [N m], enforced by the solver (0: none)");
   cmd->add_flag("--no-plot", o->no_plot, "do not draw swingup.png");
   cmd->callback([o, t] {
     t->applyConfig();

@@ -52,8 +52,9 @@ if [ "$mode" = test ]; then
   # assertions). Any report aborts its test. Without -march=native: with it, GCC takes five
   # times as long over the instrumented sources. The long closed loops are left out here, each
   # of which would take longer instrumented than the rest of the sanitized suite: the ANYmal
-  # twist, its three perturbed runs and the two Ipopt swing-up solves (the Ipopt baseline's
-  # input checks still run).
+  # twist, its three perturbed runs, the two Ipopt swing-up solves (the Ipopt baseline's
+  # input checks still run) and the two Newton swing-ups (C/GMRES's swing-up and the Newton
+  # solver's shorter closed loops still run).
   asan=${IDMPC_ASAN_BUILD_DIR:-build-asan}
   cmake -S . -B "$asan" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" \
     -DIDMPC_SANITIZE=ON -DIDMPC_NATIVE=OFF -DIDMPC_BUILD_BENCHMARKS=OFF >/dev/null
@@ -62,7 +63,7 @@ if [ "$mode" = test ]; then
     LSAN_OPTIONS="suppressions=$PWD/tools/lsan.supp:print_suppressions=0" \
     UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
     ctest --test-dir "$asan" --output-on-failure -j"$jobs" \
-    -E '^(Twist\.ShortTwistStaysUpAndFollowsTheYaw|TwistPerturbed\..*|IpoptSwingUp\..*)$'
+    -E '^(Twist\.ShortTwistStaysUpAndFollowsTheYaw|TwistPerturbed\..*|IpoptSwingUp\..*|NewtonFd\.SwingsUpWithin6s|SwingUp\.NewtonSwingsUpWithin6s)$'
 
   # The libFuzzer harnesses of the URDF loader and the YAML settings reader (tests/fuzz/),
   # built with clang, each run for 30 s from its seed corpus.

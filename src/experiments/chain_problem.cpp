@@ -23,18 +23,21 @@ std::unique_ptr<OcpProblem> makeChainProblem(const Model& model, const VectorX& 
   terminal.add("velocity", v, Weight::scaledIdentity(model.nv, s.Qv));
   const DerivativeMode mode =
       s.derivatives_vjp ? DerivativeMode::VectorJacobian : DerivativeMode::FullMatrix;
+  InequalityConstraints limits;
+  if (s.torque_limit != 0.0) limits.push_back(std::make_shared<TorqueLimits>(model, s.torque_limit));
+  if (s.velocity_limits) limits.push_back(std::make_shared<JointVelocityLimits>(model));
   if (fd) {
     ForwardDynamicsOcpSettings fs;
     fs.N = s.N;
     fs.acceleration_weight = Weight::scaledIdentity(model.nv, s.Qa);
     fs.derivatives = mode;
-    return std::make_unique<ForwardDynamicsOcp>(model, stage, terminal, fs);
+    return std::make_unique<ForwardDynamicsOcp>(model, stage, terminal, fs, EqualityConstraints{}, limits);
   }
   InverseDynamicsOcpSettings is;
   is.N = s.N;
   is.derivatives = mode;
   is.threads = s.threads;
-  return std::make_unique<InverseDynamicsOcp>(model, stage, terminal, is);
+  return std::make_unique<InverseDynamicsOcp>(model, stage, terminal, is, EqualityConstraints{}, limits);
 }
 
 NmpcSettings chainNmpcSettings(double sampling_period, double h, int kmax, double Tf,

@@ -67,6 +67,10 @@ void validate(const SwingUpSettings& s) {
   if (s.solver == SolverKind::Newton && s.formulation == Formulation::Ipopt) {
     fail("swingup: --solver newton runs the id or fd formulation (--formulation ipopt is its own solver)");
   }
+  checks::range(e, "the torque limit (--torque-limit)", s.torque_limit, 0.0, 1e4, false);
+  if (s.torque_limit > 0.0 && s.formulation == Formulation::Ipopt) {
+    fail("swingup: --torque-limit is for --formulation id or fd (the Ipopt baseline has no inequality terms)");
+  }
   checks::range(e, "the tip link's mass scale (--mass-scale)", s.mass_scale, 0.0, 10.0, true);
   checks::range(e, "the push force (--push)", s.push_force, -1e4, 1e4, false);
   checks::range(e, "the push time (--push-time)", s.push_time, 0.0, 1e6, false);

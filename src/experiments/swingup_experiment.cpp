@@ -177,7 +177,7 @@ SwingUpSummary runSwingUp(const SwingUpSettings& s, std::vector<SwingUpRow>* log
   const bool fd = s.formulation == Formulation::ForwardDynamics ||
                   (ipopt && s.ipopt_transcription == IpoptTranscription::Single);
   const std::unique_ptr<OcpProblem> ocp = makeChainProblem(
-      model, VectorX::Zero(model.nq), {s.N, s.Qq, s.Qv, s.Qa, s.R, fd, s.derivatives_vjp, s.threads});
+      model, VectorX::Zero(model.nq), {s.N, s.Qq, s.Qv, s.Qa, s.R, fd, s.derivatives_vjp, s.threads, s.torque_limit});
 
   const bool newton = s.solver == SolverKind::Newton && !ipopt;
   NewtonController newton_parts;
@@ -223,11 +223,27 @@ SwingUpSummary runSwingUp(const SwingUpSettings& s, std::vector<SwingUpRow>* log
       if (progress) *progress << "swingup: initialisation " << solverStatusName(init) << "\n";
     }
   }
+  // The plan's largest torque, from its torque-limit rows (g = U -+ u): outside the timed
+  // update.
+  VectorX x_now(model.nq + model.nv);
+  auto recordPlan = [&](double t, const VectorX& q, const VectorX& v) {
+    if (!newton || s.torque_limit <= 0.0) return;
+    ShootingProblem& p = *newton_parts.problem;
+    x_now << q, v;
+    p.evaluate(t, x_now, s.Tf, newton_parts.solver->solution());
+    for (int i = 0; i < p.N(); ++i) {
+      const double margin = p.inequalityValues(i).minCoeff();
+      summary.peak_planned_torque = std::max(summary.peak_planned_torque, s.torque_limit - margin);
+    }
+  };
   auto control = [&](double t, const VectorX& q, const VectorX& v) {
 #ifdef IDMPC_HAVE_IPOPT
     if (ipopt) return (*ipopt_controller)(t, q, v);
 #endif
-    return controlSample(controller->update(t, q, v));
+    ControlSample c = controlSample(controller->update(t, q, v));
+    recordPlan(t, q, v);
+    summary.peak_applied_torque = std::max(summary.peak_applied_torque, c.torque->lpNorm<Eigen::Infinity>());
+    return c;
   };
   SwingUpRecorder observe{s, summary.formulation, log, progress};
   const int steps = static_cast<int>(std::round(s.duration / s.sampling_period));
@@ -265,6 +281,10 @@ void writeSwingUp(const std::string& dir, const SwingUpSettings& s, const SwingU
   j["time_to_upright_s"] = r.time_to_upright_s >= 0.0 ? nlohmann::json(r.time_to_upright_s)
                                                       : nlohmann::json(nullptr);
   j["final_q_error"] = r.final_q_error;
+  j["peak_applied_torque"] = r.peak_applied_torque;
+  j["peak_planned_torque"] = r.peak_planned_torque >= 0.0 ? nlohmann::json(r.peak_planned_torque)
+                                                          : nlohmann::json(nullptr);
+  j["torque_limit"] = s.torque_limit > 0.0 ? nlohmann::json(s.torque_limit) : nlohmann::json(nullptr);
   writeTimings(r, j);
   j["settings"] = {{"N", s.N},         {"kmax", s.kmax},       {"Tf", s.Tf},
                    {"alpha", s.alpha}, {"sampling_period", s.sampling_period},

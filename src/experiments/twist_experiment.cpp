@@ -115,7 +115,15 @@ TwistProblem makeTwistProblem(const Model& model, const TwistSettings& s, const 
   stage.add("force", std::make_shared<VariableResidual>(KnotVariable::Force, 12), Weight::scaledIdentity(12, 1e-4));
   terminal.add("configuration", q_res, Weight::diagonal(s.terminal_weight * qw));
   terminal.add("velocity", v_res, Weight::diagonal(s.terminal_weight * vw));
-  problem.ocp = std::make_unique<InverseDynamicsOcp>(model, stage, terminal, os);
+  InequalityConstraints inequalities;
+  if (s.inequalities) {
+    for (const char* foot : kFeet) {
+      inequalities.push_back(std::make_shared<FrictionCone>(os.contacts, foot, s.friction_mu));
+      inequalities.push_back(std::make_shared<UnilateralContactForce>(os.contacts, foot));
+    }
+    inequalities.push_back(std::make_shared<TorqueLimits>(model));
+  }
+  problem.ocp = std::make_unique<InverseDynamicsOcp>(model, stage, terminal, os, EqualityConstraints{}, inequalities);
   // Four stance feet at every stage, held where they are at q0 (the contact schedule).
   ContactSchedule& schedule = problem.ocp->contactSchedule();
   for (const char* foot : kFeet) {

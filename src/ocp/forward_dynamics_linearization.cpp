@@ -11,7 +11,7 @@
 namespace idmpc {
 
 StageLinearization ForwardDynamicsStage::createLinearization() const {
-  return StageLinearization(model_.nv, nu_, 0, linearizationVariables(), m_, m_);
+  return StageLinearization(model_.nv, nu_, 0, linearizationVariables(), m_, m_, inequalities_.rows());
 }
 
 void ForwardDynamicsStage::setTorque(StageData& d) const {
@@ -30,7 +30,8 @@ void ForwardDynamicsStage::constraintJacobian(const KnotPoint& x, StageLineariza
 }
 
 double ForwardDynamicsStage::linearize(const VectorX& q, const VectorX& v, const Weight& acceleration_weight,
-                                       StageWorkspace& w, StageData& d, StageLinearization& lin) const {
+                                       StageWorkspace& w, StageData& d, StageLinearization& lin,
+                                       const InteriorPointTerms& ip) const {
   const int nv = model_.nv, n2 = 2 * nv, nu = nu_, ua = 3 * nv;
   Data& data = w.dynamics;
   setTorque(d);
@@ -50,6 +51,13 @@ double ForwardDynamicsStage::linearize(const VectorX& q, const VectorX& v, const
     acceleration_weight.apply(d.a, w.beta);
     d.g.a += w.beta;
     L += acceleration_weight.halfQuadratic(d.a);
+  }
+  if (inequalities_.rows() > 0) {  // as in the ID stage, with a the condensed block
+    inequalities_.value(nullptr, 0, x, lin.gi);
+    inequalities_.jacobian(nullptr, 0, x, lin.Gz);
+    d.ineq = lin.gi;
+    if (ip.slack) lin.addBarrier(*ip.slack, *ip.dual, ip.barrier, d.g);
+    lin.condenseInequalities(KnotLayout(nv, nu, 0).a());
   }
   // H = Hz_nn + Jid^T (Hz_aa Jid + Hz_an) + Hz_an^T Jid and g = g_n + Jid^T g_a, n the
   // columns of z other than a, in the order of y = [dq, dv, du]; the products as X + X^T,
@@ -91,6 +99,7 @@ double ForwardDynamicsStage::valueAndEqualities(const VectorX& q, const VectorX&
     con->value(x, c.segment(k, con->dim()));
     k += con->dim();
   }
+  if (inequalities_.rows() > 0) inequalities_.value(nullptr, 0, x, d.ineq);
   return L;
 }
 

@@ -11,7 +11,8 @@
 namespace idmpc {
 
 ForwardDynamicsShootingProblem::ForwardDynamicsShootingProblem(const ForwardDynamicsOcp& ocp, int threads)
-    : ShootingProblem(ocp.model(), ocp.terminal(), ocp.N(), 0, 0, ocp.nu(), ocp.stage().m(), threads),
+    : ShootingProblem(ocp.model(), ocp.terminal(), ocp.N(), 0, 0, ocp.nu(), ocp.stage().m(),
+                      ocp.stage().inequalities().rows(), threads),
       ocp_(ocp),
       stage_(ocp.stage()),
       acceleration_weight_(ocp.settings().acceleration_weight) {
@@ -56,7 +57,8 @@ double ForwardDynamicsShootingProblem::linearize(double t, const VectorX& x, dou
     StageData& d = data_[k];
     d.t = t + i * dtau;
     d.u = z.u[k];
-    stage_cost_[k] = dtau * stage_.linearize(z.q[k], z.v[k], acceleration_weight_, ws_[k], d, lin_[k]);
+    stage_cost_[k] =
+        dtau * stage_.linearize(z.q[k], z.v[k], acceleration_weight_, ws_[k], d, lin_[k], interiorPoint(i, z));
     LqStage& s = lq.stages[k];
     loadCostAndEqualities(lin_[k], dtau, s);
     linearizeStateEquation(i, dtau, z, s, scratch_[static_cast<size_t>(thread)]);
@@ -91,6 +93,7 @@ ShootingProblem::Evaluation ForwardDynamicsShootingProblem::evaluate(double t, c
     e.cost += dtau * stage_.valueAndEqualities(z.q[k], z.v[k], acceleration_weight_, ws_[k], d, c_);
     e.violation += c_.lpNorm<1>() + configurationViolation(i, dtau, z) +
                    (z.v[k] + dtau * d.a - z.v[k + 1]).lpNorm<1>();
+    addInequalities(i, dtau, d.ineq, z, e);
   }
   evaluateTerminalAndInitial(t, x, horizon, z, e);
   return e;

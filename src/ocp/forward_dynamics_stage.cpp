@@ -26,7 +26,7 @@ StageWorkspace::StageWorkspace(const Model& model, int nf, bool world_pass)
       d6d(Matrix6X::Zero(6, model.nv)),
       Jl(Matrix6X::Zero(6, model.nv)) {}
 
-StageData::StageData(const Model& model, int nu, int nf, int m, const CostSum& cost_sum)
+StageData::StageData(const Model& model, int nu, int nf, int m, const CostSum& cost_sum, int ni)
     : a(VectorX::Zero(model.nv)),
       f(VectorX::Zero(nf)),
       u(VectorX::Zero(nu)),
@@ -34,16 +34,19 @@ StageData::StageData(const Model& model, int nu, int nf, int m, const CostSum& c
       Psi(VectorX::Zero(nf)),
       psi(VectorX::Zero(nf)),
       C(VectorX::Zero(m)),
+      ineq(VectorX::Zero(ni)),
       g(model.nv, nu, nf),
       cost(cost_sum.createData(KnotLayout(model.nv, nu, nf))) {}
 
 // ---- forward dynamics
 
 ForwardDynamicsStage::ForwardDynamicsStage(const Model& model, CostSum cost,
-                                           EqualityConstraints constraints, DerivativeMode mode)
+                                           EqualityConstraints constraints, DerivativeMode mode,
+                                           InequalityConstraints inequalities)
     : model_(model),
       cost_(std::move(cost)),
       constraints_(std::move(constraints)),
+      inequalities_(std::move(inequalities), model, model.nactuated(), {}, "ForwardDynamicsOcp"),
       mode_(mode),
       nu_(model.nactuated()) {
   if (cost_.reads().f) fail("ForwardDynamicsOcp: the stage cost reads contact forces");
@@ -57,7 +60,9 @@ ForwardDynamicsStage::ForwardDynamicsStage(const Model& model, CostSum cost,
   kinematics_ = cost_.reads().kinematics;
 }
 
-StageData ForwardDynamicsStage::createData() const { return StageData(model_, nu_, 0, m_, cost_); }
+StageData ForwardDynamicsStage::createData() const {
+  return StageData(model_, nu_, 0, m_, cost_, inequalities_.rows());
+}
 
 StageWorkspace ForwardDynamicsStage::createWorkspace() const { return StageWorkspace(model_, 0, kinematics_); }
 

@@ -104,6 +104,15 @@ TorqueLimits::TorqueLimits(const Model& model) : nv_(model.nv) {
   }
 }
 
+TorqueLimits::TorqueLimits(const Model& model, double limit) : nv_(model.nv) {
+  if (!(limit > 0.0) || !std::isfinite(limit)) fail("torque limits: the limit must be positive and finite, got ", limit);
+  for (int k = 0; k < model.nactuated(); ++k) {
+    dofs_.push_back(model.actuated_dofs[k]);
+    actuated_.push_back(k);
+    limit_.push_back(limit);
+  }
+}
+
 void TorqueLimits::check(const Model& model, int nu, int) const {
   if (model.nv != nv_) fail("torque limits: built for nv = ", nv_, ", used with nv = ", model.nv);
   if (nu != model.nv && nu != model.nactuated()) {

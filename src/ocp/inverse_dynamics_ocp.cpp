@@ -23,14 +23,15 @@ InverseDynamicsOcp::InverseDynamicsOcp(const Model& model,
                                        CostSum stage_cost,
                                        CostSum terminal_cost,
                                        InverseDynamicsOcpSettings settings,
-                                       EqualityConstraints constraints)
+                                       EqualityConstraints constraints,
+                                       InequalityConstraints inequalities)
     : model_(model),
       settings_(checkedSettings(std::move(settings))),
       N_(settings_.N),
       // Every declared contact active at every stage until the user changes the schedule.
       schedule_(model, settings_.contacts, N_),
       stage_(model, std::move(stage_cost), std::move(constraints), schedule_.frameForces(),
-             settings_.baumgarte, settings_.derivatives),
+             settings_.baumgarte, settings_.derivatives, std::move(inequalities)),
       terminal_(model, std::move(terminal_cost), settings_.terminal_ramp),
       terminal_data_(terminal_.createData()),
       scratch_(stage_.createData()),

@@ -16,11 +16,12 @@ namespace idmpc {
 InverseDynamicsStage::InverseDynamicsStage(const Model& model, CostSum cost,
                                            EqualityConstraints constraints,
                                            std::vector<FrameForce> contacts, Baumgarte baumgarte,
-                                           DerivativeMode mode)
+                                           DerivativeMode mode, InequalityConstraints inequalities)
     : model_(model),
       cost_(std::move(cost)),
       constraints_(std::move(constraints)),
       contacts_(std::move(contacts)),
+      inequalities_(std::move(inequalities), model, model.nv, contacts_, "InverseDynamicsOcp"),
       baumgarte_(baumgarte),
       mode_(mode) {
   const Baumgarte& b = baumgarte_;
@@ -57,7 +58,9 @@ InverseDynamicsStage::InverseDynamicsStage(const Model& model, CostSum cost,
   disturbance_ = VectorX::Zero(model.nv);
 }
 
-StageData InverseDynamicsStage::createData() const { return StageData(model_, model_.nv, nc_, m_, cost_); }
+StageData InverseDynamicsStage::createData() const {
+  return StageData(model_, model_.nv, nc_, m_, cost_, inequalities_.rows());
+}
 
 StageWorkspace InverseDynamicsStage::createWorkspace() const { return StageWorkspace(model_, nc_, world_pass_); }
 

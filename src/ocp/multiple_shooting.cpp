@@ -12,7 +12,7 @@ namespace idmpc {
 
 MultipleShootingProblem::MultipleShootingProblem(const InverseDynamicsOcp& ocp)
     : ShootingProblem(ocp.model(), ocp.terminal(), ocp.N(), ocp.model().nv, ocp.contactSchedule().dim(), 0,
-                      ocp.stage().linearizationEqualities(), ocp.threads()),
+                      ocp.stage().linearizationEqualities(), ocp.stage().inequalities().rows(), ocp.threads()),
       ocp_(ocp),
       stage_(ocp.stage()),
       eval_data_(ocp.stage().createData()),
@@ -145,7 +145,8 @@ double MultipleShootingProblem::linearize(double t, const VectorX& x, double hor
   auto stage = [&](int i, int thread) {
     const size_t k = static_cast<size_t>(i);
     loadStage(i, t + i * dtau, z);
-    stage_cost_[k] = dtau * stage_.linearize(schedule, i, z.q[k], z.v[k], ws_[k], data_[k], lin_[k]);
+    stage_cost_[k] =
+        dtau * stage_.linearize(schedule, i, z.q[k], z.v[k], ws_[k], data_[k], lin_[k], interiorPoint(i, z));
     LqStage& s = lq.stages[k];
     loadCostAndEqualities(lin_[k], dtau, s);
     linearizeStateEquation(i, dtau, z, s, scratch_[static_cast<size_t>(thread)]);
@@ -159,6 +160,10 @@ double MultipleShootingProblem::linearize(double t, const VectorX& x, double hor
 double MultipleShootingProblem::linearize(double t, const VectorX& x, double horizon,
                                           const ShootingIterate& z, LqProblem& lq, HessianMode mode,
                                           const LqSolution& multipliers) {
+  if (mode != HessianMode::GaussNewton && ni_ > 0) {
+    fail("MultipleShootingProblem: LagrangianDifferences Hessians are not available with inequality "
+         "terms (docs/inequalities.md); use GaussNewton");
+  }
   const double J = linearize(t, x, horizon, z, lq);
   if (mode == HessianMode::GaussNewton) return J;
   if (multipliers.mu.size() != static_cast<size_t>(N_)) {
@@ -288,6 +293,7 @@ MultipleShootingProblem::Evaluation MultipleShootingProblem::evaluate(double t, 
     loadStage(i, t + i * dtau, z);
     e.cost += dtau * stage_.valueAndEqualities(schedule, i, z.q[k], z.v[k], ws_[k], data_[k], c_);
     e.violation += c_.lpNorm<1>() + stateEquationViolation(i, dtau, z);
+    addInequalities(i, dtau, data_[k].ineq, z, e);
   }
   evaluateTerminalAndInitial(t, x, horizon, z, e);
   return e;

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "idmpc/error.hpp"
 #include "idmpc/rbd/configuration.hpp"
@@ -43,7 +44,7 @@ ShootingProblem::StateScratch::StateScratch(const Model& model)
       cq(step) {}
 
 ShootingProblem::ShootingProblem(const Model& model, const TerminalStage& terminal, int N, int na, int nf,
-                                 int nu, int m, int threads)
+                                 int nu, int m, int ni, int threads)
     : model_(model),
       terminal_(terminal),
       N_(N),
@@ -52,6 +53,7 @@ ShootingProblem::ShootingProblem(const Model& model, const TerminalStage& termin
       nf_(nf),
       nu_(nu),
       m_(m),
+      ni_(ni),
       terminal_data_(terminal.createData()),
       terminal_ws_(terminal.createWorkspace()) {
   if (threads > 1) pool_ = std::make_unique<ParallelFor>(threads);
@@ -72,7 +74,61 @@ ShootingIterate ShootingProblem::createIterate() const {
   z.a.assign(n, VectorX::Zero(na_));
   z.f.assign(n, VectorX::Zero(nf_));
   z.u.assign(n, VectorX::Zero(nu_));
+  z.slack.assign(n, VectorX::Zero(ni_));
+  z.dual.assign(n, VectorX::Zero(ni_));
   return z;
+}
+
+void ShootingProblem::setBarrier(double barrier) {
+  if (!(barrier > 0.0) || !std::isfinite(barrier)) {
+    fail("ShootingProblem::setBarrier: the barrier parameter must be positive and finite, got ", barrier);
+  }
+  barrier_ = barrier;
+}
+
+InteriorPointTerms ShootingProblem::interiorPoint(int i, const ShootingIterate& z) const {
+  if (ni_ == 0) return {};
+  const size_t k = static_cast<size_t>(i);
+  return {&z.slack[k], &z.dual[k], barrier_};
+}
+
+void ShootingProblem::addInequalities(int i, double dtau, const VectorX& g, const ShootingIterate& z,
+                                      Evaluation& e) const {
+  if (ni_ == 0) return;
+  const VectorX& s = z.slack[static_cast<size_t>(i)];
+  e.violation += dtau * (g - s).lpNorm<1>();
+  double logs = 0.0;
+  for (int r = 0; r < ni_; ++r) {
+    if (!(s[r] > 0.0)) {
+      e.barrier = std::numeric_limits<double>::infinity();
+      return;
+    }
+    logs += std::log(s[r]);
+  }
+  e.barrier -= dtau * barrier_ * logs;
+}
+
+void ShootingProblem::initializeInequalities(double t, const VectorX& x, double horizon, ShootingIterate& z,
+                                             bool only_invalid) {
+  if (ni_ == 0) return;
+  checkIterate(z);
+  auto valid = [](double s) { return s > 0.0 && std::isfinite(s); };
+  bool any = !only_invalid;
+  for (size_t i = 0; i < z.slack.size() && !any; ++i) {
+    for (int r = 0; r < ni_; ++r) any = any || !valid(z.slack[i][r]) || !valid(z.dual[i][r]);
+  }
+  if (!any) return;
+  evaluate(t, x, horizon, z);
+  const double floor = std::sqrt(barrier_);
+  for (int i = 0; i < N_; ++i) {
+    const size_t k = static_cast<size_t>(i);
+    const VectorX& g = inequalityValues(i);
+    for (int r = 0; r < ni_; ++r) {
+      if (only_invalid && valid(z.slack[k][r]) && valid(z.dual[k][r])) continue;
+      z.slack[k][r] = std::isfinite(g[r]) ? std::max(g[r], floor) : floor;
+      z.dual[k][r] = barrier_ / z.slack[k][r];
+    }
+  }
 }
 
 void ShootingProblem::checkIterate(const ShootingIterate& z) const {
@@ -89,10 +145,21 @@ void ShootingProblem::checkIterate(const ShootingIterate& z) const {
     checkVector(z.f[i], nf_, "ShootingProblem: f_i");
     checkVector(z.u[i], nu_, "ShootingProblem: u_i");
   }
+  if (z.slack.size() != n || z.dual.size() != n) {
+    fail("ShootingProblem: the iterate has ", z.slack.size(), " slack and ", z.dual.size(),
+         " dual vectors; the problem has N = ", N_, " stages");
+  }
+  for (size_t i = 0; i < n; ++i) {
+    // Values are the interior point's business (initializeInequalities); sizes only here.
+    if (z.slack[i].size() != ni_ || z.dual[i].size() != ni_) {
+      fail("ShootingProblem: stage ", i, "'s slacks and duals have ", z.slack[i].size(), " and ",
+           z.dual[i].size(), " entries; the stage has ", ni_, " inequality rows");
+    }
+  }
 }
 
 bool ShootingProblem::allFinite(const ShootingIterate& z) {
-  for (const auto* list : {&z.q, &z.v, &z.a, &z.f, &z.u}) {
+  for (const auto* list : {&z.q, &z.v, &z.a, &z.f, &z.u, &z.slack, &z.dual}) {
     for (const VectorX& x : *list) {
       if (!x.allFinite()) return false;
     }
@@ -145,6 +212,10 @@ void ShootingProblem::shift(const ShootingIterate& z, const LqSolution& y, doubl
     lerp(z.u[j], z.u[k], theta, out.u[i]);
     lerp(y.mu[j], y.mu[k], theta, y_out.mu[i]);
     y_out.mu[i] *= dtau / dtau_old;
+    // Slacks and duals per unit of time (docs/inequalities.md): interpolated as they are;
+    // convex combinations of positive entries stay positive.
+    lerp(z.slack[j], z.slack[k], theta, out.slack[i]);
+    lerp(z.dual[j], z.dual[k], theta, out.dual[i]);
   }
 }
 

@@ -31,7 +31,8 @@ void StageLinearization::userConstraintJacobian(const EqualityConstraints& const
 
 StageLinearization InverseDynamicsStage::createLinearization() const {
   const int nv = model_.nv;
-  return StageLinearization(nv, nv, nc_, linearizationVariables(), linearizationEqualities(), m_);
+  return StageLinearization(nv, nv, nc_, linearizationVariables(), linearizationEqualities(), m_,
+                            inequalities_.rows());
 }
 
 // c = [passive rows (21); per contact Psi (20) if active, else f_c; C (22)], after the
@@ -111,7 +112,7 @@ void InverseDynamicsStage::equalityJacobian(const ContactSchedule& schedule, int
 
 double InverseDynamicsStage::linearize(const ContactSchedule& schedule, int i, const VectorX& q,
                                        const VectorX& v, StageWorkspace& w, StageData& d,
-                                       StageLinearization& lin) const {
+                                       StageLinearization& lin, const InteriorPointTerms& ip) const {
   if (w.world) fail("InverseDynamicsStage::linearize: the workspace has a separate world pass; use createLinearizationWorkspace()");
   const int nv = model_.nv;
   Data& data = w.dynamics;
@@ -130,6 +131,15 @@ double InverseDynamicsStage::linearize(const ContactSchedule& schedule, int i, c
   d.g.setZero();
   lin.Hz.setZero();
   const double L = cost_.linearize(x, d.cost, d.g, lin.Hz);
+  if (inequalities_.rows() > 0) {
+    // The inequalities over z, their interior-point terms added to the cost's before u is
+    // condensed out of both (docs/inequalities.md, "Condensing").
+    inequalities_.value(&schedule, i, x, lin.gi);
+    inequalities_.jacobian(&schedule, i, x, lin.Gz);
+    d.ineq = lin.gi;
+    if (ip.slack) lin.addBarrier(*ip.slack, *ip.dual, ip.barrier, d.g);
+    lin.condenseInequalities(KnotLayout(nv, nv, nc_).u());
+  }
   condenseCost(d.g, lin);
   if (nc_ > 0) contactTerms(schedule, i, VectorX(), w, d, false);
   userConstraints(x, VectorX(), d, false);
@@ -151,6 +161,7 @@ double InverseDynamicsStage::valueAndEqualities(const ContactSchedule& schedule,
   if (nc_ > 0) contactTerms(schedule, i, VectorX(), w, d, false);
   userConstraints(x, VectorX(), d, false);
   stageEqualities(schedule, i, d, c);
+  if (inequalities_.rows() > 0) inequalities_.value(&schedule, i, x, d.ineq);
   return L;
 }
 

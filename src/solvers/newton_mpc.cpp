@@ -30,12 +30,19 @@ const NewtonMpcSettings& checked(const NewtonMpcSettings& s) {
   return s;
 }
 
+// The initialisation solves the barrier problem of the updates (docs/inequalities.md,
+// "Barrier schedule") unless its smallest barrier parameter is set.
+NewtonSettings initializationSettings(NewtonSettings s) {
+  if (s.barrier_min == 0.0) s.barrier_min = s.barrier;
+  return s;
+}
+
 }  // namespace
 
 NewtonMpc::NewtonMpc(ShootingProblem& problem, NewtonMpcSettings settings)
     : problem_(problem),
       settings_(checked(settings)),
-      newton_(problem, settings.initialization),
+      newton_(problem, initializationSettings(settings.initialization)),
       z_(problem.createIterate()),
       backup_(z_),
       shifted_(z_),

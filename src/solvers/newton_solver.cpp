@@ -18,7 +18,12 @@ NewtonSolver::NewtonSolver(ShootingProblem& problem, NewtonSettings settings)
       riccati_(problem.N(), problem.nx(), problem.nw(), problem.m()),
       trial_(problem.createIterate()),
       rx_(VectorX::Zero(problem.nx())),
-      rw_(VectorX::Zero(problem.nw())) {
+      rw_(VectorX::Zero(problem.nw())),
+      ds_(static_cast<size_t>(problem.N()), VectorX::Zero(problem.ni())),
+      ddual_(ds_),
+      dy_(VectorX::Zero(problem.nx() + problem.nw())),
+      cy_(dy_),
+      ci_(VectorX::Zero(problem.ni())) {
   const NewtonSettings& s = settings_;
   if (s.max_iterations < 1) fail("NewtonSolver: max_iterations must be at least 1, got ", s.max_iterations);
   if (!(s.kkt_tolerance > 0.0) || !std::isfinite(s.kkt_tolerance)) {
@@ -35,27 +40,61 @@ NewtonSolver::NewtonSolver(ShootingProblem& problem, NewtonSettings settings)
   if (!(s.regularization >= 0.0) || !std::isfinite(s.regularization)) {
     fail("NewtonSolver: regularization must be finite and non-negative, got ", s.regularization);
   }
-  kkt_history_.reserve(static_cast<size_t>(s.max_iterations) + 2);
+  if (!(s.barrier > 0.0) || !std::isfinite(s.barrier)) fail("NewtonSolver: barrier must be positive and finite, got ", s.barrier);
+  if (!(s.barrier_min >= 0.0) || !std::isfinite(s.barrier_min)) {
+    fail("NewtonSolver: barrier_min must be finite and non-negative, got ", s.barrier_min);
+  }
+  if (!(s.barrier_decrease > 0.0 && s.barrier_decrease < 1.0)) {
+    fail("NewtonSolver: barrier_decrease must be in (0, 1), got ", s.barrier_decrease);
+  }
+  if (!(s.barrier_superlinear >= 1.0 && s.barrier_superlinear < 2.0)) {
+    fail("NewtonSolver: barrier_superlinear must be in [1, 2), got ", s.barrier_superlinear);
+  }
+  if (!(s.barrier_kappa > 0.0) || !std::isfinite(s.barrier_kappa)) {
+    fail("NewtonSolver: barrier_kappa must be positive and finite, got ", s.barrier_kappa);
+  }
+  if (!(s.fraction_to_boundary > 0.0 && s.fraction_to_boundary < 1.0)) {
+    fail("NewtonSolver: fraction_to_boundary must be in (0, 1), got ", s.fraction_to_boundary);
+  }
+  kkt_history_.reserve(static_cast<size_t>(4 * s.max_iterations) + 2);
   step_history_.reserve(static_cast<size_t>(s.max_iterations) + 2);
 }
 
-double NewtonSolver::kktResidual(const LqProblem& lq, const LqSolution& y) {
-  const int N = lq.N();
+double NewtonSolver::kktResidual(const LqProblem& lq, const LqSolution& y) { return kktResidual(lq, y, nullptr, 0.0); }
+
+// With z: the stage gradients hold the interior-point terms dtau G^T (Sigma (g - s) - mu / s)
+// the linearisation condensed into them (docs/inequalities.md); the Lagrangian's gradient
+// has -dtau G^T lambda with z's duals instead, as Ipopt measures it: near the solution
+// Sigma (g - s) is a tiny gap times a huge ratio, which would blur the residual.
+double NewtonSolver::kktResidual(const LqProblem& lq, const LqSolution& y, const ShootingIterate* z, double dtau) {
+  const int N = lq.N(), nx = problem_.nx();
+  const bool interior = z && problem_.ni() > 0;
+  const double barrier = problem_.barrier();
   double r = lq.dx0.lpNorm<Eigen::Infinity>();
   for (int i = 0; i < N; ++i) {
     const LqStage& s = lq.stages[static_cast<size_t>(i)];
     const VectorX& lambda_next = y.lambda[static_cast<size_t>(i + 1)];
     const VectorX& mu = y.mu[static_cast<size_t>(i)];
+    if (interior) {
+      const size_t k = static_cast<size_t>(i);
+      const VectorX& sl = z->slack[k];
+      const VectorX& du = z->dual[k];
+      ci_ = problem_.inequalityValues(i) - sl;
+      ci_ = dtau * (du.cwiseQuotient(sl).cwiseProduct(ci_) - barrier * sl.cwiseInverse() + du);
+      cy_.noalias() = problem_.inequalityJacobian(i).transpose() * ci_;
+    }
     // The gradient in x_0 holds lambda_0, the free multiplier of x_0 = x: no condition.
     if (i > 0) {
       rx_ = s.qx - y.lambda[static_cast<size_t>(i)];
       rx_.noalias() += s.A.transpose() * lambda_next;
       rx_.noalias() += s.Dx.transpose() * mu;
+      if (interior) rx_ -= cy_.head(nx);
       r = std::max(r, rx_.lpNorm<Eigen::Infinity>());
     }
     rw_ = s.qw;
     rw_.noalias() += s.B.transpose() * lambda_next;
     rw_.noalias() += s.Dw.transpose() * mu;
+    if (interior) rw_ -= cy_.tail(problem_.nw());
     r = std::max(r, rw_.lpNorm<Eigen::Infinity>());
     r = std::max(r, s.b.lpNorm<Eigen::Infinity>());
     r = std::max(r, s.d.lpNorm<Eigen::Infinity>());
@@ -74,34 +113,109 @@ void NewtonSolver::updateMultipliers(double alpha) {
   }
 }
 
-// Backtracking on phi = J + rho ||c||_1 from alpha = 1. The step solves the linearised
-// equalities, so phi's directional derivative is grad J^T dz - rho ||c||_1. Returns the
-// accepted alpha (z updated), or 0.
+double NewtonSolver::inequalityResidual(const ShootingIterate& z) const {
+  const int ni = problem_.ni();
+  if (ni == 0) return 0.0;
+  const double mu = problem_.barrier();
+  double r = 0.0;
+  for (int i = 0; i < problem_.N(); ++i) {
+    const size_t k = static_cast<size_t>(i);
+    const VectorX& g = problem_.inequalityValues(i);
+    for (int j = 0; j < ni; ++j) {
+      r = std::max({r, std::abs(g[j] - z.slack[k][j]), std::abs(z.slack[k][j] * z.dual[k][j] - mu)});
+    }
+  }
+  return r;
+}
+
+// The slacks' and duals' steps from the LQ step (docs/inequalities.md, "Condensing"): with
+// sigma = lambda / s and the linearised g_i + G_i dy_i - s_i - ds_i = 0,
+//   ds = G dy + g - s,   dlambda = mu / s - lambda - sigma ds,
+// and the largest step lengths of the fraction-to-the-boundary rule.
+void NewtonSolver::interiorPointStep(const ShootingIterate& z) {
+  alpha_primal_ = alpha_dual_ = 1.0;
+  const int ni = problem_.ni();
+  if (ni == 0) return;
+  const double mu = problem_.barrier(), tau = settings_.fraction_to_boundary;
+  const int nx = problem_.nx();
+  for (int i = 0; i < problem_.N(); ++i) {
+    const size_t k = static_cast<size_t>(i);
+    dy_.head(nx) = step_.dx[k];
+    dy_.tail(problem_.nw()) = step_.dw[k];
+    const VectorX& s = z.slack[k];
+    const VectorX& lam = z.dual[k];
+    VectorX& ds = ds_[k];
+    VectorX& dl = ddual_[k];
+    ds.noalias() = problem_.inequalityJacobian(i) * dy_;
+    ds += problem_.inequalityValues(i) - s;
+    for (int r = 0; r < ni; ++r) {
+      dl[r] = mu / s[r] - lam[r] - lam[r] / s[r] * ds[r];
+      if (ds[r] < 0.0) alpha_primal_ = std::min(alpha_primal_, -tau * s[r] / ds[r]);
+      if (dl[r] < 0.0) alpha_dual_ = std::min(alpha_dual_, -tau * lam[r] / dl[r]);
+    }
+  }
+}
+
+// out's slacks = z's + alpha ds, its duals = z's + alpha_dual dlambda (out may be z).
+void NewtonSolver::moveInequalities(const ShootingIterate& z, double alpha, ShootingIterate& out) const {
+  if (problem_.ni() == 0) return;
+  for (size_t k = 0; k < ds_.size(); ++k) {
+    out.slack[k] = z.slack[k] + alpha * ds_[k];
+    out.dual[k] = z.dual[k] + alpha_dual_ * ddual_[k];
+  }
+}
+
+// Backtracking on phi = J + B + rho ||c||_1 from the fraction-to-the-boundary step length,
+// B the barrier term and c every equality, g - s among them. The step solves the linearised
+// equalities, so phi's directional derivative is grad J^T dz + grad B^T ds - rho ||c||_1;
+// grad J^T dz is the LQ gradient's product less the interior-point terms condensed into it
+// (docs/inequalities.md, "Merit function"). Returns the accepted alpha (z updated), or 0.
 double NewtonSolver::lineSearch(double t, const VectorX& x, double horizon,
                                 ShootingIterate& z) {
   double ymax = 0.0;
   for (const VectorX& l : step_.lambda) ymax = std::max(ymax, l.lpNorm<Eigen::Infinity>());
   for (const VectorX& m : step_.mu) ymax = std::max(ymax, m.lpNorm<Eigen::Infinity>());
+  const int ni = problem_.ni();
+  for (size_t k = 0; k < ddual_.size() && ni > 0; ++k) {
+    ymax = std::max(ymax, (z.dual[k] + alpha_dual_ * ddual_[k]).lpNorm<Eigen::Infinity>());
+  }
   rho_ = std::max(rho_, settings_.penalty_margin * ymax);
   const ShootingProblem::Evaluation e0 = problem_.evaluate(t, x, horizon, z);
-  const double phi0 = e0.cost + rho_ * e0.violation;
+  const double phi0 = merit(e0);
   double slope = lq_.qN.dot(step_.dx.back());
   for (int i = 0; i < lq_.N(); ++i) {
     const LqStage& s = lq_.stages[static_cast<size_t>(i)];
     slope += s.qx.dot(step_.dx[static_cast<size_t>(i)]) + s.qw.dot(step_.dw[static_cast<size_t>(i)]);
   }
+  if (ni > 0) {
+    const double mu = problem_.barrier(), dtau = horizon / problem_.N();
+    for (int i = 0; i < problem_.N(); ++i) {
+      const size_t k = static_cast<size_t>(i);
+      const VectorX& g = problem_.inequalityValues(i);  // at z: evaluate() ran there
+      const VectorX& s = z.slack[k];
+      const VectorX& lam = z.dual[k];
+      for (int r = 0; r < ni; ++r) {
+        const double gap = g[r] - s[r], Gdy = ds_[k][r] - gap;
+        slope -= dtau * ((lam[r] / s[r]) * gap - mu / s[r]) * Gdy;  // the condensed terms
+        slope -= dtau * mu * ds_[k][r] / s[r];                     // the barrier's
+      }
+    }
+  }
   slope -= rho_ * e0.violation;
+  const double alpha_max = alpha_primal_;
   // Near the solution the decrease the step promises drowns in the merit function's rounding
   // error (rho times the roundoff of every equality: about 1e-10 relative for ANYmal's
   // forces): take the full step, which converges there.
   if (std::abs(slope) < 1e-10 * (1.0 + std::abs(phi0))) {
-    problem_.retract(z, step_, 1.0, z);
-    return 1.0;
+    problem_.retract(z, step_, alpha_max, z);
+    moveInequalities(z, alpha_max, z);
+    return alpha_max;
   }
-  for (double alpha = 1.0; alpha >= settings_.min_step; alpha *= settings_.backtracking) {
+  for (double alpha = alpha_max; alpha >= settings_.min_step; alpha *= settings_.backtracking) {
     problem_.retract(z, step_, alpha, trial_);
+    moveInequalities(z, alpha, trial_);
     const ShootingProblem::Evaluation e = problem_.evaluate(t, x, horizon, trial_);
-    const double phi = e.cost + rho_ * e.violation;
+    const double phi = merit(e);
     if (std::isfinite(phi) && phi <= phi0 + settings_.armijo * alpha * std::min(slope, 0.0)) {
       std::swap(z, trial_);
       return alpha;
@@ -135,17 +249,33 @@ bool NewtonSolver::step(double t, const VectorX& x, double horizon, const Shooti
 // step, and its length by the line search or 1. Ok when z moved.
 SolverStatus NewtonSolver::iteration(double t, const VectorX& x, double horizon, ShootingIterate& z,
                                      bool line_search, HessianMode hessian, double& kkt) {
+  SolverStatus s = measure(t, x, horizon, z, kkt);
+  if (s != SolverStatus::Ok || kkt < settings_.kkt_tolerance) return s;
+  return advance(t, x, horizon, z, line_search, hessian);
+}
+
+// The linearisation at z and its KKT residual (first derivatives only).
+SolverStatus NewtonSolver::measure(double t, const VectorX& x, double horizon, const ShootingIterate& z,
+                                   double& kkt) {
   const double cost = problem_.linearize(t, x, horizon, z, lq_);
-  kkt = kktResidual(lq_, multipliers_);  // first derivatives only
+  kkt = std::max(kktResidual(lq_, multipliers_, &z, horizon / problem_.N()), inequalityResidual(z));
   kkt_history_.push_back(kkt);
   if (!std::isfinite(cost) || !std::isfinite(kkt)) return SolverStatus::NonFinite;
-  if (kkt < settings_.kkt_tolerance) return SolverStatus::Ok;
+  return SolverStatus::Ok;
+}
+
+// The step from the linearisation in lq_, and its length by the line search or the largest
+// the fraction-to-the-boundary rule allows (1 without inequalities).
+SolverStatus NewtonSolver::advance(double t, const VectorX& x, double horizon, ShootingIterate& z,
+                                   bool line_search, HessianMode hessian) {
   if (!step(t, x, horizon, z, hessian)) return SolverStatus::NotConverged;
-  double alpha = 1.0;
+  interiorPointStep(z);
+  double alpha = alpha_primal_;
   if (line_search) {
     alpha = lineSearch(t, x, horizon, z);
   } else {
-    problem_.retract(z, step_, 1.0, z);
+    problem_.retract(z, step_, alpha, z);
+    moveInequalities(z, alpha, z);
   }
   step_history_.push_back(alpha);
   if (alpha == 0.0) return SolverStatus::NotConverged;
@@ -154,19 +284,36 @@ SolverStatus NewtonSolver::iteration(double t, const VectorX& x, double horizon,
   return SolverStatus::Ok;
 }
 
+// Without inequalities: Newton iterations until the KKT residual is below the tolerance.
+// With them, the barrier parameter starts at settings.barrier and decreases by the monotone
+// rule (docs/inequalities.md, "Barrier schedule") whenever the barrier problem is solved to
+// barrier_kappa mu; converged when the residual is below the tolerance at the smallest.
 SolverStatus NewtonSolver::solve(double t, const VectorX& x, double horizon, ShootingIterate& z) {
   kkt_history_.clear();
   step_history_.clear();
   iterations_ = fallbacks_ = 0;
-  double kkt = 0.0;
-  for (int k = 0; k < settings_.max_iterations; ++k) {
-    const SolverStatus s = iteration(t, x, horizon, z, true, settings_.hessian, kkt);
-    if (s != SolverStatus::Ok) return s;
-    if (kkt < settings_.kkt_tolerance) return SolverStatus::Ok;
+  const bool interior = problem_.ni() > 0;
+  const double mu_min = settings_.barrier_min > 0.0 ? settings_.barrier_min : 0.1 * settings_.kkt_tolerance;
+  double mu = std::max(settings_.barrier, mu_min);
+  if (interior) {
+    problem_.setBarrier(mu);
+    problem_.initializeInequalities(t, x, horizon, z);
   }
-  problem_.linearize(t, x, horizon, z, lq_);
-  kkt_history_.push_back(kktResidual(lq_, multipliers_));
-  return kkt_history_.back() < settings_.kkt_tolerance ? SolverStatus::Ok : SolverStatus::NotConverged;
+  double kkt = 0.0;
+  for (int k = 0; k <= settings_.max_iterations; ++k) {
+    SolverStatus s = measure(t, x, horizon, z, kkt);
+    while (s == SolverStatus::Ok && interior && mu > mu_min && kkt < settings_.barrier_kappa * mu) {
+      mu = std::max(mu_min, std::min(settings_.barrier_decrease * mu, std::pow(mu, settings_.barrier_superlinear)));
+      problem_.setBarrier(mu);
+      s = measure(t, x, horizon, z, kkt);
+    }
+    if (s != SolverStatus::Ok) return s;
+    if (kkt < settings_.kkt_tolerance && (!interior || mu <= mu_min)) return SolverStatus::Ok;
+    if (k == settings_.max_iterations) break;
+    s = advance(t, x, horizon, z, true, settings_.hessian);
+    if (s != SolverStatus::Ok) return s;
+  }
+  return SolverStatus::NotConverged;
 }
 
 SolverStatus NewtonSolver::iterate(double t, const VectorX& x, double horizon, ShootingIterate& z,
@@ -174,6 +321,10 @@ SolverStatus NewtonSolver::iterate(double t, const VectorX& x, double horizon, S
   kkt_history_.clear();
   step_history_.clear();
   iterations_ = fallbacks_ = 0;
+  if (problem_.ni() > 0) {
+    problem_.setBarrier(settings_.barrier);
+    problem_.initializeInequalities(t, x, horizon, z);
+  }
   double kkt = 0.0;
   for (int k = 0; k < iterations; ++k) {
     const SolverStatus s = iteration(t, x, horizon, z, line_search, hessian, kkt);

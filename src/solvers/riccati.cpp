@@ -235,11 +235,17 @@ class StageKernel final : public detail::RiccatiStage {
 
 // Compile-time sizes for the underactuated fixed-base arms of the swing-up family (nv = NV
 // joints, one of them passive: nx = 2 nv, nw = nv, m = 1) for nv = 2 .. 4; Dynamic for every
-// other problem. Each instantiation costs minutes of compilation, hence so few.
+// other problem. Each instantiation costs minutes of compilation, hence so few; the sanitized
+// build (IDMPC_RICCATI_FEW_FIXED_SIZES) keeps the four-link arm's only.
+#ifdef IDMPC_RICCATI_FEW_FIXED_SIZES
+constexpr int kSmallestFixedArm = 4;
+#else
+constexpr int kSmallestFixedArm = 2;
+#endif
 template <int NV>
 std::unique_ptr<detail::RiccatiStage> armKernel(int nx, int nw, int m) {
   if (nx == 2 * NV && nw == NV && m == 1) return std::make_unique<StageKernel<2 * NV, NV, 1>>(nx, nw, m);
-  if constexpr (NV > 2) {
+  if constexpr (NV > kSmallestFixedArm) {
     return armKernel<NV - 1>(nx, nw, m);
   } else {
     return std::make_unique<StageKernel<Eigen::Dynamic, Eigen::Dynamic, Eigen::Dynamic>>(nx, nw, m);

@@ -18,6 +18,11 @@ struct ChainProblemSettings {
   bool forward_dynamics = false;
   bool derivatives_vjp = true;
   int threads = 1;  // for the ID formulation's stage evaluations (0: all cores)
+  /// > 0: |u_j| <= torque_limit on every actuated joint, as inequality terms
+  /// (docs/inequalities.md) that the Newton solver enforces; 0: none.
+  double torque_limit = 0.0;
+  /// The model's joint velocity limits as inequality terms too.
+  bool velocity_limits = false;
 };
 
 /// The C/GMRES settings both chain experiments (swing-up, sweep) use.

@@ -59,6 +59,9 @@ struct SwingUpSettings {
   // from push_time.
   double mass_scale = 1.0;
   double push_force = 0.0, push_time = 6.0, push_duration = 0.1;
+  /// > 0: |u_j| <= torque_limit [N m] on the actuated joints, as inequality terms of the
+  /// problem (docs/inequalities.md); the plant applies the controller's torque unclipped.
+  double torque_limit = 0.0;
 };
 
 struct SwingUpRow {
@@ -84,6 +87,9 @@ struct SwingUpSummary {
   /// The Newton-GMRES initialisation's status (solverStatusName; "-" for Ipopt). A run whose
   /// initialisation did not converge is reported so, whatever the closed loop did after.
   std::string initialization = "-";
+  /// The largest |u_j| applied over the run, and (Newton, --torque-limit) planned at any stage
+  /// of any update's plan (-1: not recorded).
+  double peak_applied_torque = 0.0, peak_planned_torque = -1.0;
 };
 
 /// Runs the closed loop. `progress` (may be null) gets a line now and then.

@@ -46,6 +46,10 @@ struct TwistSettings {
   /// a velocity feedback too stiff for 400 Hz, and measurement noise makes the loop diverge.
   double terminal_ramp = 0.02;
   int threads = 2;  // stage evaluations in parallel (0: hardware threads)
+  /// Inequality terms (docs/inequalities.md): per foot a friction cone of friction_mu (the
+  /// inscribed 4-face pyramid) and a unilateral normal force, and the model's torque limits.
+  bool inequalities = false;
+  double friction_mu = 0.6;
   bool derivatives_vjp = true;
   // Success: base height within this of base_height, feet slip less than this.
   double height_tol = 0.05, slip_tol = 0.02;

@@ -36,12 +36,13 @@ class ForwardDynamicsOcp : public OcpProblem {
  public:
   /// The stage cost may read q, v, a (= FD) and u (nu = the actuated dofs); the paper
   /// penalises accelerations by settings.acceleration_weight (eq. 40). Throws idmpc::Error on
-  /// wrong sizes or a cost on contact forces.
+  /// wrong sizes or a cost on contact forces. The inequality terms as for InverseDynamicsOcp.
   ForwardDynamicsOcp(const Model& model,
                      CostSum stage_cost,
                      CostSum terminal_cost,
                      ForwardDynamicsOcpSettings settings,
-                     EqualityConstraints constraints = {});
+                     EqualityConstraints constraints = {},
+                     InequalityConstraints inequalities = {});
 
   int dimU() const override { return N_ * stage_size_; }
   /// The stage model, and what stage i computed in the last residual() or augmentedCost().

@@ -31,6 +31,8 @@ class ForwardDynamicsShootingProblem final : public ShootingProblem {
   double linearize(double t, const VectorX& x, double horizon, const ShootingIterate& z,
                    LqProblem& lq, HessianMode mode, const LqSolution& multipliers) override;
   Evaluation evaluate(double t, const VectorX& x, double horizon, const ShootingIterate& z) override;
+  const VectorX& inequalityValues(int i) const override { return data_.at(static_cast<size_t>(i)).ineq; }
+  const MatrixX& inequalityJacobian(int i) const override { return lin_.at(static_cast<size_t>(i)).Gy; }
   /// S^T u_0, whatever the state and the delay (as the ForwardDynamicsOcp applies it).
   const VectorX& appliedTorque(const VectorX& x, double delay, const ShootingIterate& z) override;
   /// The ForwardDynamicsOcp's U: u_i and mu_i = the LQ's mu_i / dtau.

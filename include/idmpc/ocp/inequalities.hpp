@@ -4,8 +4,8 @@
 // velocity and torque limits from the model, a unilateral normal force and a friction cone
 // per point contact, and the interface a user's own term implements. Each gives its value
 // and its Jacobian over z = [dq, v, a, u, f] (KnotLayout; q in tangent coordinates), from the
-// knot alone. The solvers that enforce them come with issue 13's next steps; these are the
-// terms they will share.
+// knot alone. A stage model holds a list of them (InverseDynamicsStage, ForwardDynamicsStage);
+// the Newton solver enforces them by a primal-dual interior point method (docs/inequalities.md).
 
 #include <memory>
 #include <string>
@@ -30,6 +30,10 @@ class InequalityConstraint {
   virtual void value(const KnotPoint& x, Eigen::Ref<VectorX> g) const = 0;
   /// J = dg/dz (dim x KnotLayout size), overwritten.
   virtual void jacobian(const KnotPoint& x, Eigen::Ref<MatrixX> J) const = 0;
+  /// The offset in f of the contact the term belongs to, or -1 for none. A stage where that
+  /// contact is inactive (its force pinned to zero) drops the term's rows: they read g = 1
+  /// with a zero Jacobian there (docs/inequalities.md, "Contact schedule").
+  virtual int forceSlot() const { return -1; }
 };
 
 using InequalityConstraints = std::vector<std::shared_ptr<const InequalityConstraint>>;
@@ -81,6 +85,9 @@ class JointVelocityLimits : public InequalityConstraint {
 class TorqueLimits : public InequalityConstraint {
  public:
   explicit TorqueLimits(const Model& model);
+  /// The same with one limit for every actuated dof instead of the model's efforts (positive
+  /// and finite; idmpc::Error otherwise).
+  TorqueLimits(const Model& model, double limit);
   int dim() const override { return 2 * static_cast<int>(dofs_.size()); }
   std::string describe() const override { return "torque limits"; }
   /// u of size nv (ID) or nactuated (FD).
@@ -112,6 +119,7 @@ class UnilateralContactForce : public InequalityConstraint {
   void check(const Model& model, int nu, int nf) const override;
   void value(const KnotPoint& x, Eigen::Ref<VectorX> g) const override;
   void jacobian(const KnotPoint& x, Eigen::Ref<MatrixX> J) const override;
+  int forceSlot() const override { return slot_; }
 
  private:
   std::string frame_;
@@ -137,6 +145,7 @@ class FrictionCone : public InequalityConstraint {
   void check(const Model& model, int nu, int nf) const override;
   void value(const KnotPoint& x, Eigen::Ref<VectorX> g) const override;
   void jacobian(const KnotPoint& x, Eigen::Ref<MatrixX> J) const override;
+  int forceSlot() const override { return slot_; }
   double mu() const { return mu_; }
 
  private:

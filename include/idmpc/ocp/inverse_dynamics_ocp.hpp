@@ -55,12 +55,15 @@ class IdBlocks;
 class InverseDynamicsOcp : public OcpProblem {
  public:
   /// The model, costs and constraints must outlive the problem. Throws idmpc::Error on
-  /// wrong sizes, unknown frames, or a terminal cost that reads controls.
+  /// wrong sizes, unknown frames, or a terminal cost that reads controls. The inequality
+  /// terms g(x) >= 0 (docs/inequalities.md) belong to every stage; the multiple-shooting
+  /// problem and the Newton solver enforce them.
   InverseDynamicsOcp(const Model& model,
                      CostSum stage_cost,
                      CostSum terminal_cost,
                      InverseDynamicsOcpSettings settings,
-                     EqualityConstraints constraints = {});
+                     EqualityConstraints constraints = {},
+                     InequalityConstraints inequalities = {});
 
   int dimU() const override { return N_ * stage_.layout().size; }
   int dimX() const override { return model_.nq + model_.nv; }

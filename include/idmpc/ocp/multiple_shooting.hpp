@@ -41,6 +41,8 @@ class MultipleShootingProblem final : public ShootingProblem {
   double linearize(double t, const VectorX& x, double horizon, const ShootingIterate& z,
                    LqProblem& lq, HessianMode mode, const LqSolution& multipliers) override;
   Evaluation evaluate(double t, const VectorX& x, double horizon, const ShootingIterate& z) override;
+  const VectorX& inequalityValues(int i) const override { return data_.at(static_cast<size_t>(i)).ineq; }
+  const MatrixX& inequalityJacobian(int i) const override { return lin_.at(static_cast<size_t>(i)).Gy; }
   /// Eq. (33) at the state of eq. (34): q (+) delay v, v + delay a_0.
   const VectorX& appliedTorque(const VectorX& x, double delay, const ShootingIterate& z) override;
   /// Eq. (33) with z's a_0 and f_0 at the state (q, v): ID(q, v, a_0, f_0) - d, all nv

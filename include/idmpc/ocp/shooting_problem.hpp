@@ -35,17 +35,25 @@ enum class HessianMode { GaussNewton, LagrangianDifferences };
 
 /// The primal variables of a multiple-shooting problem. The stage variables w_i are
 /// [a_i, f_i] in the inverse-dynamics formulation (u empty) and [u_i] in the forward one
-/// (a and f empty): every stage list has N entries, the empty ones of size 0.
+/// (a and f empty): every stage list has N entries, the empty ones of size 0. With
+/// inequality terms, each stage also has the interior point's slacks s_i > 0 and duals
+/// lambda_i > 0 (docs/inequalities.md, "Interior point"), one per inequality row; zero
+/// entries mean "not yet initialised" (ShootingProblem::initializeInequalities).
 struct ShootingIterate {
   std::vector<VectorX> q, v;     // N + 1 each
   std::vector<VectorX> a, f, u;  // N each; f: all declared contacts' slots
+  std::vector<VectorX> slack, dual;  // N each, ni() entries
 };
 
 class ShootingProblem {
  public:
   struct Evaluation {
     double cost = 0.0;       // the objective
-    double violation = 0.0;  // the l1 norm of all equalities: x_0, state equations, stages'
+    /// The l1 norm of all equalities: x_0, state equations, stages', and the inequalities'
+    /// sum_i dtau |g_i - s_i|_1.
+    double violation = 0.0;
+    /// The barrier term -barrier() sum_i dtau sum_r log s_ir (+inf for a slack <= 0).
+    double barrier = 0.0;
   };
 
   virtual ~ShootingProblem();
@@ -57,7 +65,24 @@ class ShootingProblem {
   /// The stage variables: [da, df] (ID) or [du] (FD).
   int nw() const { return na_ + nf_ + nu_; }
   int m() const { return m_; }
+  /// The inequality rows of a stage (docs/inequalities.md); 0 without inequality terms.
+  int ni() const { return ni_; }
   const Model& model() const { return model_; }
+
+  /// The barrier parameter of the interior point's problem, positive and finite (default
+  /// 1e-3); idmpc::Error otherwise. The solver sets it.
+  void setBarrier(double barrier);
+  double barrier() const { return barrier_; }
+  /// The inequalities' values g_i (ni()) of stage i at the last linearize or evaluate.
+  virtual const VectorX& inequalityValues(int i) const = 0;
+  /// Their Jacobian over y_i = [dx_i, dw_i] (ni() x (nx + nw)) at the last linearize.
+  virtual const MatrixX& inequalityJacobian(int i) const = 0;
+  /// The interior point's start (docs/inequalities.md, "Initialisation"): every slack that is
+  /// not positive and finite (or every slack, with only_invalid false) set to
+  /// max(g_ir, sqrt(barrier)), its dual to barrier / s_ir; the same for a dual that is not
+  /// positive. One evaluation of the problem at z when something is set; none otherwise.
+  void initializeInequalities(double t, const VectorX& x, double horizon, ShootingIterate& z,
+                              bool only_invalid = true);
 
   ShootingIterate createIterate() const;
   LqProblem createLqProblem() const { return LqProblem(N_, nx(), nw(), m_); }
@@ -102,9 +127,15 @@ class ShootingProblem {
 
  protected:
   /// The model and terminal stage must outlive the problem. na, nf, nu: the stage variables'
-  /// blocks (see ShootingIterate); m: the stage equalities; threads for the stage loop.
+  /// blocks (see ShootingIterate); m: the stage equalities; ni: the inequality rows; threads
+  /// for the stage loop.
   ShootingProblem(const Model& model, const TerminalStage& terminal, int N, int na, int nf, int nu, int m,
-                  int threads);
+                  int ni, int threads);
+  /// The interior point's terms of stage i at z for the stage's linearize (none when ni = 0).
+  InteriorPointTerms interiorPoint(int i, const ShootingIterate& z) const;
+  /// Stage i's inequality terms of an Evaluation from its values g: dtau |g - s|_1 into
+  /// e.violation, the barrier term into e.barrier.
+  void addInequalities(int i, double dtau, const VectorX& g, const ShootingIterate& z, Evaluation& e) const;
 
   // The configuration rows of the state equation in the explicit form of docs/newton.md
   // ("State equation"), per thread.
@@ -144,7 +175,8 @@ class ShootingProblem {
 
   const Model& model_;
   const TerminalStage& terminal_;
-  int N_, nv_, na_, nf_, nu_, m_;
+  int N_, nv_, na_, nf_, nu_, m_, ni_;
+  double barrier_ = 1e-3;
   std::vector<StateScratch> scratch_;  // per thread
   std::unique_ptr<ParallelFor> pool_;  // null for one thread
   StageData terminal_data_;

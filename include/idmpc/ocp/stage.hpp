@@ -16,6 +16,7 @@
 #include "idmpc/ocp/constraints.hpp"
 #include "idmpc/ocp/contact_schedule.hpp"
 #include "idmpc/ocp/cost.hpp"
+#include "idmpc/ocp/inequalities.hpp"
 #include "idmpc/ocp/knot.hpp"
 #include "idmpc/rbd/contact.hpp"
 #include "idmpc/rbd/data.hpp"
@@ -64,10 +65,11 @@ struct StageData {
   VectorX tau;         // FD: S^T u_i (nv)
   VectorX Psi, psi;    // Baumgarte's rows (20) and the contact error (10), per declared slot
   VectorX C;           // the user constraints (22)
+  VectorX ineq;        // the inequality terms' values g_i >= 0 (docs/inequalities.md)
   KnotGradient g;      // L_x + the multipliers' products: the stage's Hamiltonian gradient
   CostData cost;
 
-  StageData(const Model& model, int nu, int nf, int m, const CostSum& cost);
+  StageData(const Model& model, int nu, int nf, int m, const CostSum& cost, int ni = 0);
   KnotPoint point(const VectorX& q, const VectorX& v, const StageWorkspace& w) const {
     return {t, q, v, a, u, f, w.kinematics()};
   }
@@ -89,32 +91,85 @@ struct StageLinearization {
   /// (22) (m); and their Jacobian in y.
   VectorX c;
   MatrixX Jc;
+  /// The stage's inequalities g_i >= 0 (docs/inequalities.md): their values, their Jacobian
+  /// over z and, condensed, over y.
+  VectorX gi;
+  MatrixX Gz, Gy;
   // Scratch: the Hessian over z = [dq, v, a, u, f] (KnotLayout), the user constraints'
-  // Jacobian over z, products (X: condenseCost's).
+  // Jacobian over z, products (X: condenseCost's), a row's nonzero columns.
   MatrixX Hz, Jz, Hun, HuJ, X;
   KnotGradient row;
   VectorX unit;
+  std::vector<int> support;
 
   /// Jz = the Jacobian of the user constraints over z = [dq, v, a, u, f], row by row from
   /// their vector-Jacobian products with unit vectors (row and unit: scratch).
   void userConstraintJacobian(const EqualityConstraints& constraints, const KnotPoint& x);
 
+  /// The interior point's terms over z before the condensing (docs/inequalities.md,
+  /// "Condensing"): with sigma = dual / slack, Hz += Gz^T diag(sigma) Gz and
+  /// gz += Gz^T (sigma (gi - slack) - barrier / slack), row by row on each row's nonzeros.
+  void addBarrier(const Eigen::Ref<const VectorX>& slack, const Eigen::Ref<const VectorX>& dual, double barrier,
+                  KnotGradient& gz);
+  /// Gy from Gz with z's block [dependent, dependent + Jid.rows()) condensed through Jid (u
+  /// in the ID formulation, a in the FD one): Gy = Gz_n + Gz_dep Jid, n the other columns in
+  /// their order.
+  void condenseInequalities(int dependent);
+
   StageLinearization() = default;
-  /// Zero blocks for ny variables, mc equalities of which m user constraints, at a knot of
-  /// nv velocities, nu torques and nf forces (z = [dq, v, a, u, f]).
-  StageLinearization(int nv, int nu, int nf, int ny, int mc, int m)
+  /// Zero blocks for ny variables, mc equalities of which m user constraints, ni inequality
+  /// rows, at a knot of nv velocities, nu torques and nf forces (z = [dq, v, a, u, f]).
+  StageLinearization(int nv, int nu, int nf, int ny, int mc, int m, int ni = 0)
       : H(MatrixX::Zero(ny, ny)),
         g(VectorX::Zero(ny)),
         Jid(MatrixX::Zero(nv, ny)),
         c(VectorX::Zero(mc)),
         Jc(MatrixX::Zero(mc, ny)),
+        gi(VectorX::Zero(ni)),
+        Gz(MatrixX::Zero(ni, 3 * nv + nu + nf)),
+        Gy(MatrixX::Zero(ni, ny)),
         Hz(MatrixX::Zero(3 * nv + nu + nf, 3 * nv + nu + nf)),
         Jz(MatrixX::Zero(m, 3 * nv + nu + nf)),
         Hun(MatrixX::Zero(nv, ny)),
         HuJ(MatrixX::Zero(nv, ny)),
         X(MatrixX::Zero(ny, ny)),
         row(nv, nu, nf),
-        unit(VectorX::Zero(m)) {}
+        unit(VectorX::Zero(m)) {
+    support.reserve(static_cast<size_t>(3 * nv + nu + nf));
+  }
+};
+
+/// The interior point's state of one stage for its linearisation (docs/inequalities.md):
+/// slacks and duals (one per inequality row) and the barrier parameter. Null slack: the
+/// inequalities are evaluated, not condensed into the cost.
+struct InteriorPointTerms {
+  const VectorX* slack = nullptr;
+  const VectorX* dual = nullptr;
+  double barrier = 0.0;
+};
+
+/// A stage's inequality terms (docs/inequalities.md) and what the stage needs of them: the
+/// rows in the terms' order, and per term its contact, so that the rows of a term on an
+/// inactive contact read g = 1 with a zero Jacobian.
+class StageInequalities {
+ public:
+  StageInequalities() = default;
+  /// Checks each term against the stage (model, u of nu entries, the declared contacts):
+  /// idmpc::Error naming the term otherwise (`who`: the problem).
+  StageInequalities(InequalityConstraints terms, const Model& model, int nu, const std::vector<FrameForce>& contacts,
+                    const char* who);
+  int rows() const { return rows_; }
+  const InequalityConstraints& terms() const { return terms_; }
+  /// g at x for stage i of `schedule` (null: every contact active).
+  void value(const ContactSchedule* schedule, int i, const KnotPoint& x, Eigen::Ref<VectorX> g) const;
+  /// The Jacobian over z (rows() x KnotLayout size), overwritten.
+  void jacobian(const ContactSchedule* schedule, int i, const KnotPoint& x, Eigen::Ref<MatrixX> Gz) const;
+
+ private:
+  bool dropped(const ContactSchedule* schedule, int i, size_t term) const;
+  InequalityConstraints terms_;
+  std::vector<int> contact_;  // per term: its contact's index among the declared ones, or -1
+  int rows_ = 0;
 };
 
 /// The stage model of the inverse-dynamics formulation (the paper's section 3.1): decision
@@ -126,12 +181,14 @@ class InverseDynamicsStage {
   /// `contacts`: the declared contacts (the schedule's frame forces). The model, the
   /// constraints' objects and the cost's residuals must outlive the stage.
   InverseDynamicsStage(const Model& model, CostSum cost, EqualityConstraints constraints,
-                       std::vector<FrameForce> contacts, Baumgarte baumgarte, DerivativeMode mode);
+                       std::vector<FrameForce> contacts, Baumgarte baumgarte, DerivativeMode mode,
+                       InequalityConstraints inequalities = {});
 
   const StageLayout& layout() const { return layout_; }
   const Model& model() const { return model_; }
   const CostSum& cost() const { return cost_; }
   const std::vector<FrameForce>& contacts() const { return contacts_; }
+  const StageInequalities& inequalities() const { return inequalities_; }
   StageData createData() const;
   StageWorkspace createWorkspace() const;
 
@@ -178,11 +235,13 @@ class InverseDynamicsStage {
   /// Stage i at (q, v) with d.a, d.f and d.t set by the caller: u_i, the cost's gradient and
   /// Gauss-Newton Hessian in y, Jid, and the equalities with their Jacobian (see
   /// StageLinearization), from one world pass with the RNEA derivatives whatever the
-  /// stage's DerivativeMode. Returns L_i.
+  /// stage's DerivativeMode; the inequalities' values and Jacobians, and with `ip` their
+  /// interior-point terms condensed into H and g. Returns L_i.
   double linearize(const ContactSchedule& schedule, int i, const VectorX& q, const VectorX& v,
-                   StageWorkspace& w, StageData& d, StageLinearization& lin) const;
+                   StageWorkspace& w, StageData& d, StageLinearization& lin,
+                   const InteriorPointTerms& ip = {}) const;
   /// The value L_i and the equalities c_i of linearize without derivatives (a line search's
-  /// trial point). c: linearizationEqualities() entries.
+  /// trial point), the inequalities' values into d.ineq. c: linearizationEqualities() entries.
   double valueAndEqualities(const ContactSchedule& schedule, int i, const VectorX& q,
                             const VectorX& v, StageWorkspace& w, StageData& d,
                             Eigen::Ref<VectorX> c) const;
@@ -214,6 +273,7 @@ class InverseDynamicsStage {
   CostSum cost_;
   EqualityConstraints constraints_;
   std::vector<FrameForce> contacts_;
+  StageInequalities inequalities_;
   Baumgarte baumgarte_;
   DerivativeMode mode_;
   StageLayout layout_;
@@ -229,12 +289,13 @@ class InverseDynamicsStage {
 class ForwardDynamicsStage {
  public:
   ForwardDynamicsStage(const Model& model, CostSum cost, EqualityConstraints constraints,
-                       DerivativeMode mode);
+                       DerivativeMode mode, InequalityConstraints inequalities = {});
 
   int size() const { return nu_ + m_; }
   int nu() const { return nu_; }
   int m() const { return m_; }
   const CostSum& cost() const { return cost_; }
+  const StageInequalities& inequalities() const { return inequalities_; }
   StageData createData() const;
   StageWorkspace createWorkspace() const;
 
@@ -253,11 +314,13 @@ class ForwardDynamicsStage {
   /// Stage i at (q, v) with d.u and d.t set by the caller, for the multiple-shooting problem
   /// (docs/newton.md, "Forward dynamics"): a_i = FD by the ABA derivatives, the gradient and
   /// Gauss-Newton Hessian in y = [dq, dv, du] of L_i + 1/2 a_i^T Q_a a_i (Q_a: eq. 40's
-  /// weight, empty for none), Jid = da_i/dy, and the user constraints with their Jacobian.
-  /// Returns L_i + 1/2 a_i^T Q_a a_i.
+  /// weight, empty for none), Jid = da_i/dy, the user constraints with their Jacobian, and
+  /// the inequalities as InverseDynamicsStage::linearize gives them. Returns
+  /// L_i + 1/2 a_i^T Q_a a_i.
   double linearize(const VectorX& q, const VectorX& v, const Weight& acceleration_weight, StageWorkspace& w,
-                   StageData& d, StageLinearization& lin) const;
-  /// The value and the equalities (m) of linearize without derivatives.
+                   StageData& d, StageLinearization& lin, const InteriorPointTerms& ip = {}) const;
+  /// The value and the equalities (m) of linearize without derivatives (the inequalities
+  /// into d.ineq).
   double valueAndEqualities(const VectorX& q, const VectorX& v, const Weight& acceleration_weight,
                             StageWorkspace& w, StageData& d, Eigen::Ref<VectorX> c) const;
   /// The rows of F_i after evaluate, with w = gamma_{i+1} + L_a + C_a^T mu_i:
@@ -273,6 +336,7 @@ class ForwardDynamicsStage {
   const Model& model_;
   CostSum cost_;
   EqualityConstraints constraints_;
+  StageInequalities inequalities_;
   DerivativeMode mode_;
   int nu_, m_ = 0;
   bool kinematics_ = false;

@@ -24,7 +24,9 @@ struct NewtonMpcSettings {
   int iterations = 1;        // Newton iterations per update
   bool line_search = false;  // in the updates (the initialisation always searches)
   HessianMode hessian = HessianMode::GaussNewton;  // in the updates
-  NewtonSettings initialization;                   // of initialize()
+  /// Of initialize(), and the updates' barrier parameter (`barrier`, docs/inequalities.md):
+  /// the initialisation stops at it unless barrier_min is set.
+  NewtonSettings initialization;
   /// The solution is declared lost when the KKT residual at the start of an update exceeds it.
   double divergence_threshold = 1e8;
 };
