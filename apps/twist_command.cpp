@@ -98,8 +98,12 @@ void addTwistCommand(CLI::App& app) {
          "the simulated base's mass times this (the controller's model keeps 1)");
   t->add("--push", "push", o->s.push_force, "lateral push on the base [N] for 0.1 s");
   t->add("--push-time", "push_time", o->s.push_time, "start of the push [s]");
+  t->add("--push-duration", "push_duration", o->s.push_duration, "length of the push [s]");
+  t->add("--mu", "friction_mu", o->s.friction_mu, "friction coefficient of the cones (--inequalities)");
   t->add("--height-gain", "height_integral_gain", o->s.height_integral_gain,
          "integral action on the base height [N/(m s)] (0: off)");
+  cmd->add_flag("--inequalities", o->s.inequalities,
+                "friction cones, unilateral normal forces and ANYmal's torque limits in the problem");
   cmd->add_flag("--no-plot", o->no_plot, "do not draw fig4.png and fig5.png");
   cmd->add_flag("--no-render", o->no_render, "do not render snapshots");
   cmd->callback([o, t] {

@@ -71,6 +71,9 @@ void validate(const SwingUpSettings& s) {
   if (s.torque_limit > 0.0 && s.formulation == Formulation::Ipopt) {
     fail("swingup: --torque-limit is for --formulation id or fd (the Ipopt baseline has no inequality terms)");
   }
+  if (s.torque_limit > 0.0 && s.solver != SolverKind::Newton) {
+    fail("swingup: --torque-limit needs --solver newton (C/GMRES does not enforce inequality terms yet)");
+  }
   checks::range(e, "the tip link's mass scale (--mass-scale)", s.mass_scale, 0.0, 10.0, true);
   checks::range(e, "the push force (--push)", s.push_force, -1e4, 1e4, false);
   checks::range(e, "the push time (--push-time)", s.push_time, 0.0, 1e6, false);
@@ -133,7 +136,11 @@ void validate(const TwistSettings& s) {
   checks::range(e, "the base mass scale (--mass-scale)", s.mass_scale, 0.0, 10.0, true);
   checks::range(e, "the push force (--push)", s.push_force, -1e4, 1e4, false);
   checks::range(e, "the push time (--push-time)", s.push_time, 0.0, 1e6, false);
-  checks::range(e, "the push duration", s.push_duration, 0.0, 1e6, false);
+  checks::range(e, "the push duration (--push-duration)", s.push_duration, 0.0, 1e6, false);
+  checks::range(e, "the friction coefficient (--mu)", s.friction_mu, 0.0, 10.0, true);
+  if (s.inequalities && s.solver != SolverKind::Newton) {
+    fail("twist: --inequalities needs --solver newton (C/GMRES does not enforce inequality terms yet)");
+  }
   checks::range(e, "the height integral gain (--height-gain)", s.height_integral_gain, 0.0, 1e6,
                 false);
   checks::range(e, "the height integral limit", s.height_integral_limit, 0.0, 1e4, false);

@@ -310,6 +310,25 @@ void perturbPlant(const TwistSettings& s, MujocoSim& sim) {
   }
 }
 
+// The plan's smallest inequality values (TwistSummary::min_plan_contact_margin and
+// min_plan_torque_margin): the problem evaluated at the solution, outside the timed update.
+void recordPlanMargins(ShootingProblem& problem, const NewtonMpc& newton, const InverseDynamicsOcp& ocp, double t,
+                       const VectorX& q, const VectorX& v, TwistSummary& summary) {
+  VectorX x(q.size() + v.size());
+  x << q, v;
+  problem.evaluate(t, x, newton.horizon(t), newton.solution());
+  const InequalityConstraints& terms = ocp.stage().inequalities().terms();
+  for (int i = 0; i < problem.N(); ++i) {
+    const VectorX& g = problem.inequalityValues(i);
+    int r = 0;
+    for (const auto& term : terms) {
+      double& margin = term->forceSlot() >= 0 ? summary.min_plan_contact_margin : summary.min_plan_torque_margin;
+      margin = std::min(margin, g.segment(r, term->dim()).minCoeff());
+      r += term->dim();
+    }
+  }
+}
+
 }  // namespace
 
 TwistSummary runTwist(const TwistSettings& s, std::vector<TwistRow>* log, std::ostream* progress,
@@ -381,6 +400,7 @@ TwistSummary runTwist(const TwistSettings& s, std::vector<TwistRow>* log, std::o
     }
     observe.beforeUpdate(q_meas, v_meas);
     const ControlOutput out = controller.update(t, q_meas, v_meas);
+    if (newton && s.inequalities) recordPlanMargins(*newton_parts.problem, *newton_parts.solver, ocp, t, q_meas, v_meas, summary);
     if (out.status == ControlStatus::TorqueLimit) ++summary.torque_limit_periods;
     summary.max_torque_nm = std::max(summary.max_torque_nm, out.torque->tail(nv - 6).cwiseAbs().maxCoeff());
     // Snapshots like the paper's Fig. 3, of the state at t (before this period's step): at
@@ -397,7 +417,8 @@ TwistSummary runTwist(const TwistSettings& s, std::vector<TwistRow>* log, std::o
   summary.success = summary.failures == 0 &&
                     std::abs(summary.min_base_height_m - s.base_height) <= s.height_tol &&
                     std::abs(summary.max_base_height_m - s.base_height) <= s.height_tol &&
-                    summary.max_foot_slip_m <= s.slip_tol;
+                    summary.max_foot_slip_m <= s.slip_tol &&
+                    !(summary.min_plan_contact_margin < -s.cone_tol);
   return summary;
 }
 #else
@@ -444,6 +465,10 @@ void writeTwist(const std::string& dir, const TwistSettings& s, const TwistSumma
   j["max_torque_nm"] = r.max_torque_nm;
   j["torque_limit_periods"] = r.torque_limit_periods;
   j["extra_weight_n"] = r.extra_weight_n;
+  auto finite = [](double m) { return std::isfinite(m) ? nlohmann::json(m) : nlohmann::json(nullptr); };
+  j["min_plan_contact_margin_n"] = finite(r.min_plan_contact_margin);
+  j["min_plan_torque_margin_nm"] = finite(r.min_plan_torque_margin);
+  j["inequalities"] = {{"on", s.inequalities}, {"friction_mu", s.friction_mu}};
   j["perturbations"] = {{"noise_angle_rad", s.measurement.sigma_angle},
                         {"noise_position_m", s.measurement.sigma_position},
                         {"noise_velocity", s.measurement.sigma_velocity},

@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <memory>
@@ -61,6 +62,30 @@ TEST(SwingUp, NewtonSwingsUpWithin6s) {
   ASSERT_EQ(log.size(), 6000u);
   for (const auto& row : log) ASSERT_EQ(row.u[3], 0.0) << "the passive joint gets no torque";
   RecordProperty("mean_update_ms", std::to_string(r.mean_update_ms));
+}
+
+// With a torque limit of 50 N m on the actuated joints, below the unconstrained run's peak
+// of about 114 N m, the interior point method (docs/inequalities.md) swings the arm up later
+// but within the limit: every applied torque within it, unclipped by the plant, and the
+// plan's within it to 1e-6 relative.
+TEST(SwingUp, NewtonSwingsUpWithinATorqueLimit) {
+  experiments::SwingUpSettings s;
+  s.solver = experiments::SolverKind::Newton;
+  s.duration = 7.5;
+  s.torque_limit = 50.0;
+  std::vector<experiments::SwingUpRow> log;
+  const experiments::SwingUpSummary r = experiments::runSwingUp(s, &log, nullptr);
+  EXPECT_EQ(r.initialization, "ok");
+  EXPECT_TRUE(r.success) << "upright from " << r.time_to_upright_s << ", final error "
+                         << r.final_q_error << ", " << r.status;
+  EXPECT_EQ(r.failures, 0);
+  double peak = 0.0;
+  for (const auto& row : log) peak = std::max(peak, row.u.cwiseAbs().maxCoeff());
+  EXPECT_LE(peak, s.torque_limit);
+  EXPECT_EQ(peak, r.peak_applied_torque);
+  EXPECT_GT(peak, 0.9 * s.torque_limit) << "the limit should bind during the swing";
+  EXPECT_LE(r.peak_planned_torque, s.torque_limit * (1 + 1e-6));
+  RecordProperty("time_to_upright_s", std::to_string(r.time_to_upright_s));
 }
 
 // The Newton controller's failure handling: a non-finite measurement gives the safe torque

@@ -182,13 +182,21 @@ TEST(Twist, LogResidualIsTheControllersBeforeTheUpdate) {
               1e-12 * r.mean_residual_norm_before_update);
 }
 
-void checkShortTwist(experiments::SolverKind solver) {
+void checkShortTwist(experiments::SolverKind solver, bool inequalities = false) {
   experiments::TwistSettings s;
   s.duration = 4.0;
   s.solver = solver;
+  s.inequalities = inequalities;
   std::vector<experiments::TwistRow> log;
   const experiments::TwistSummary r = experiments::runTwist(s, &log, nullptr);
   EXPECT_EQ(r.failures, 0) << r.status;
+  if (inequalities) {
+    // Every plan's contact forces inside their cones (and pushing), its torques within 80 N m.
+    EXPECT_GE(r.min_plan_contact_margin, -1e-6);
+    EXPECT_GE(r.min_plan_torque_margin, -1e-6);
+    EXPECT_LT(r.min_plan_contact_margin, 1e3) << "recorded";
+    EXPECT_TRUE(r.success) << r.status;
+  }
   EXPECT_LT(std::abs(r.min_base_height_m - s.base_height), s.height_tol);
   EXPECT_LT(std::abs(r.max_base_height_m - s.base_height), s.height_tol);
   EXPECT_LT(r.max_foot_slip_m, s.slip_tol);
@@ -240,6 +248,12 @@ TEST(Twist, ShortTwistStaysUpAndFollowsTheYaw) { checkShortTwist(experiments::So
 // The same bars for the Newton real-time iteration (one Gauss-Newton step per update on the
 // multiple-shooting form of the same problem, docs/newton.md).
 TEST(Twist, NewtonShortTwistStaysUpAndFollowsTheYaw) { checkShortTwist(experiments::SolverKind::Newton); }
+
+// With friction cones (mu = 0.6, the inscribed pyramid), unilateral normal forces and
+// ANYmal's torque limits in the problem, by the interior point method (docs/inequalities.md).
+TEST(Twist, NewtonShortTwistWithConesStaysInsideThem) {
+  checkShortTwist(experiments::SolverKind::Newton, true);
+}
 
 // Perturbations the controller's model does not know (docs/experiments.md, "Perturbed
 // twists"). Each run uses one thread so that ctest can run two of them at once.

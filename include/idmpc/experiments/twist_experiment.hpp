@@ -4,6 +4,7 @@
 // standing on four point feet, C/GMRES on the inverse-dynamics formulation at 400 Hz, the
 // plant simulated in MuJoCo.
 
+#include <limits>
 #include <memory>
 #include <ostream>
 #include <string>
@@ -53,6 +54,8 @@ struct TwistSettings {
   bool derivatives_vjp = true;
   // Success: base height within this of base_height, feet slip less than this.
   double height_tol = 0.05, slip_tol = 0.02;
+  /// ... and, with inequality terms, no plan's contact force outside its cone by more than this [N].
+  double cone_tol = 1e-6;
 
   // Perturbations the controller's model does not know (docs/experiments.md, "Perturbed
   // twists"), all off by default.
@@ -100,6 +103,11 @@ struct TwistSummary {
   double max_torque_nm = 0.0;             ///< largest |tau| applied to an actuated joint
   int torque_limit_periods = 0;           ///< periods whose plan exceeded the torque bound
   double extra_weight_n = 0.0;            ///< the integral action's final estimate
+  /// With inequality terms (Newton): the smallest value over every update's plan, every stage,
+  /// of the contact rows (friction cones and normal forces, N) and of the torque-limit rows
+  /// (N m); +inf when not recorded. A plan inside its cones has the first >= 0.
+  double min_plan_contact_margin = std::numeric_limits<double>::infinity();
+  double min_plan_torque_margin = std::numeric_limits<double>::infinity();
   int updates = 0, failures = 0;
   std::string status = "ok";
   std::string initialization;  ///< the Newton-GMRES initialisation's status (solverStatusName)
