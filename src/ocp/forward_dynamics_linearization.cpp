@@ -56,7 +56,7 @@ double ForwardDynamicsStage::linearize(const VectorX& q, const VectorX& v, const
     inequalities_.value(nullptr, 0, x, lin.gi);
     inequalities_.jacobian(nullptr, 0, x, lin.Gz);
     d.ineq = lin.gi;
-    if (ip.slack) lin.addBarrier(*ip.slack, *ip.dual, ip.barrier, d.g);
+    if (ip.slack) lin.addBarrier(inequalities_, *ip.slack, *ip.dual, ip.barrier, d.g);
     lin.condenseInequalities(KnotLayout(nv, nu, 0).a());
   }
   // H = Hz_nn + Jid^T (Hz_aa Jid + Hz_an) + Hz_an^T Jid and g = g_n + Jid^T g_a, n the

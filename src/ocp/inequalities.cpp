@@ -26,6 +26,23 @@ void checkJacobian(const KnotPoint& x, const Eigen::Ref<MatrixX>& J, int dim, co
 
 void InequalityConstraint::check(const Model&, int, int) const {}
 
+std::vector<int> InequalityConstraint::support(const KnotLayout& layout) const {
+  std::vector<int> all(static_cast<size_t>(layout.size()));
+  for (int j = 0; j < layout.size(); ++j) all[static_cast<size_t>(j)] = j;
+  return all;
+}
+
+namespace {
+
+// The columns [begin, begin + n) of z.
+std::vector<int> block(int begin, int n) {
+  std::vector<int> cols;
+  for (int j = 0; j < n; ++j) cols.push_back(begin + j);
+  return cols;
+}
+
+}  // namespace
+
 // ---- joint position limits
 
 JointPositionLimits::JointPositionLimits(const Model& model, LimitRange range) : nq_(model.nq), nv_(model.nv) {
@@ -57,6 +74,8 @@ void JointPositionLimits::jacobian(const KnotPoint& x, Eigen::Ref<MatrixX> J) co
   J.setZero();
   for (size_t k = 0; k < rows_.size(); ++k) J(static_cast<Eigen::Index>(k), rows_[k].iv) = rows_[k].sign;
 }
+
+std::vector<int> JointPositionLimits::support(const KnotLayout& layout) const { return block(layout.q(), layout.nv); }
 
 // ---- joint velocity limits
 
@@ -90,6 +109,8 @@ void JointVelocityLimits::jacobian(const KnotPoint& x, Eigen::Ref<MatrixX> J) co
     J(static_cast<Eigen::Index>(2 * k + 1), v0 + dofs_[k]) = 1.0;
   }
 }
+
+std::vector<int> JointVelocityLimits::support(const KnotLayout& layout) const { return block(layout.v(), layout.nv); }
 
 // ---- torque limits
 
@@ -144,6 +165,8 @@ void TorqueLimits::jacobian(const KnotPoint& x, Eigen::Ref<MatrixX> J) const {
   }
 }
 
+std::vector<int> TorqueLimits::support(const KnotLayout& layout) const { return block(layout.u(), layout.nu); }
+
 // ---- contact forces
 
 int pointContactSlot(const std::vector<Contact>& contacts, const std::string& frame, const char* who) {
@@ -177,6 +200,10 @@ UnilateralContactForce::UnilateralContactForce(const std::vector<Contact>& conta
 
 void UnilateralContactForce::check(const Model&, int, int nf) const { checkForces(nf_, nf, describe()); }
 
+std::vector<int> UnilateralContactForce::support(const KnotLayout& layout) const {
+  return block(layout.f() + slot_ + 2, 1);
+}
+
 void UnilateralContactForce::value(const KnotPoint& x, Eigen::Ref<VectorX> g) const { g[0] = x.f[slot_ + 2]; }
 
 void UnilateralContactForce::jacobian(const KnotPoint& x, Eigen::Ref<MatrixX> J) const {
@@ -201,7 +228,14 @@ FrictionCone::FrictionCone(const std::vector<Contact>& contacts, const std::stri
   if (form == FrictionConeForm::Smooth && (!(eps > 0.0) || !std::isfinite(eps))) {
     fail("friction cone at '", frame, "': eps must be positive and finite, got ", eps);
   }
+  for (int k = 0; k < faces_ && form == FrictionConeForm::Pyramid; ++k) {
+    const double th = 2.0 * M_PI * k / faces_;
+    cos_.push_back(std::cos(th));
+    sin_.push_back(std::sin(th));
+  }
 }
+
+std::vector<int> FrictionCone::support(const KnotLayout& layout) const { return block(layout.f() + slot_, 3); }
 
 void FrictionCone::check(const Model&, int, int nf) const { checkForces(nf_, nf, describe()); }
 
@@ -212,10 +246,7 @@ void FrictionCone::value(const KnotPoint& x, Eigen::Ref<VectorX> g) const {
     return;
   }
   const double apothem = mu_ * std::cos(M_PI / faces_);
-  for (int k = 0; k < faces_; ++k) {
-    const double th = 2.0 * M_PI * k / faces_;
-    g[k] = apothem * fz - (std::cos(th) * fx + std::sin(th) * fy);
-  }
+  for (int k = 0; k < faces_; ++k) g[k] = apothem * fz - (cos_[k] * fx + sin_[k] * fy);
 }
 
 void FrictionCone::jacobian(const KnotPoint& x, Eigen::Ref<MatrixX> J) const {
@@ -232,9 +263,8 @@ void FrictionCone::jacobian(const KnotPoint& x, Eigen::Ref<MatrixX> J) const {
   }
   const double apothem = mu_ * std::cos(M_PI / faces_);
   for (int k = 0; k < faces_; ++k) {
-    const double th = 2.0 * M_PI * k / faces_;
-    J(k, c) = -std::cos(th);
-    J(k, c + 1) = -std::sin(th);
+    J(k, c) = -cos_[k];
+    J(k, c + 1) = -sin_[k];
     J(k, c + 2) = apothem;
   }
 }

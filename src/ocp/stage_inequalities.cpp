@@ -29,6 +29,18 @@ StageInequalities::StageInequalities(InequalityConstraints terms, const Model& m
     contact_.push_back(index);
     rows_ += t->dim();
   }
+  const KnotLayout layout(model.nv, nu, nf);
+  support_begin_.push_back(0);
+  for (const auto& t : terms_) {
+    const std::vector<int> cols = t->support(layout);
+    for (const int j : cols) {
+      if (j < 0 || j >= layout.size()) fail(who, ": the ", t->describe(), " names column ", j, " of z, which has ", layout.size());
+    }
+    for (int r = 0; r < t->dim(); ++r) {
+      support_.insert(support_.end(), cols.begin(), cols.end());
+      support_begin_.push_back(static_cast<int>(support_.size()));
+    }
+  }
 }
 
 bool StageInequalities::dropped(const ContactSchedule* schedule, int i, size_t term) const {
@@ -78,14 +90,14 @@ double& entry(KnotGradient& gz, int j) {
 }  // namespace
 
 // Each inequality row has a few nonzeros (a joint's coordinate, a torque, a contact's force),
-// so its rank-one term costs their square, not nz^2.
-void StageLinearization::addBarrier(const Eigen::Ref<const VectorX>& slack, const Eigen::Ref<const VectorX>& dual,
-                                    double barrier, KnotGradient& gz) {
-  const int ni = static_cast<int>(gi.size()), nz = static_cast<int>(Gz.cols());
+// so its rank-one term costs their square, not nz^2; the rows' supports say where to look.
+void StageLinearization::addBarrier(const StageInequalities& terms, const Eigen::Ref<const VectorX>& slack,
+                                    const Eigen::Ref<const VectorX>& dual, double barrier, KnotGradient& gz) {
+  const int ni = static_cast<int>(gi.size());
   for (int r = 0; r < ni; ++r) {
     support.clear();
-    for (int j = 0; j < nz; ++j) {
-      if (Gz(r, j) != 0.0) support.push_back(j);
+    for (const int* j = terms.supportBegin(r); j != terms.supportEnd(r); ++j) {
+      if (Gz(r, *j) != 0.0) support.push_back(*j);
     }
     if (support.empty()) continue;
     const double sigma = dual[r] / slack[r];

@@ -137,7 +137,7 @@ double InverseDynamicsStage::linearize(const ContactSchedule& schedule, int i, c
     inequalities_.value(&schedule, i, x, lin.gi);
     inequalities_.jacobian(&schedule, i, x, lin.Gz);
     d.ineq = lin.gi;
-    if (ip.slack) lin.addBarrier(*ip.slack, *ip.dual, ip.barrier, d.g);
+    if (ip.slack) lin.addBarrier(inequalities_, *ip.slack, *ip.dual, ip.barrier, d.g);
     lin.condenseInequalities(KnotLayout(nv, nv, nc_).u());
   }
   condenseCost(d.g, lin);

@@ -365,7 +365,9 @@ TEST(Residuals, VjpAndJacobianMatchFiniteDifferences) {
         const int offsets[] = {L.q(), L.v(), L.a(), L.u(), L.f()};
         const int sizes[] = {L.nv, L.nv, L.nv, L.nu, L.nf};
         for (int b = 0; b < 5; ++b) {
-          if (!read[b]) EXPECT_EQ(fd.middleCols(offsets[b], sizes[b]).norm(), 0.0) << what << " block " << b;
+          if (!read[b]) {
+            EXPECT_EQ(fd.middleCols(offsets[b], sizes[b]).norm(), 0.0) << what << " block " << b;
+          }
         }
         EXPECT_EQ(reads.kinematics, res->describe().find("frame") != std::string::npos ||
                                         res->describe() == "centre of mass")

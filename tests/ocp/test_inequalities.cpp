@@ -87,6 +87,10 @@ TEST(Inequalities, JacobiansMatchFiniteDifferencesOnAnymal) {
       const MatrixX Jn = numericalJacobian(*term, model, r.data, st.q, st.v, a, u, f);
       EXPECT_LT((J - Jn).norm(), 1e-7 * (1.0 + Jn.norm())) << term->describe() << ", nu = " << nu;
       EXPECT_GT(J.norm(), 0.0) << term->describe();
+      // The declared support holds every nonzero of the Jacobian and of its differences.
+      MatrixX outside = J.cwiseAbs() + Jn.cwiseAbs();
+      for (const int j : term->support(KnotLayout(model.nv, nu, 12))) outside.col(j).setZero();
+      EXPECT_EQ(outside.maxCoeff(), 0.0) << term->describe() << ": a nonzero outside its support";
     }
   }
   EXPECT_EQ(JointPositionLimits(model).dim(), 24);  // 12 joints, two bounds each
@@ -156,7 +160,9 @@ TEST(Inequalities, ConesAreInnerApproximations) {
     push.value(x, gf);
     EXPECT_EQ(gf[0] >= 0.0, fz >= 0.0);
     fine.value(x, g32);
-    if (fz > 0.0 && ft < 0.99 * mu * fz) EXPECT_GE(g32.minCoeff(), 0.0) << "32 faces refuse a force well inside";
+    if (fz > 0.0 && ft < 0.99 * mu * fz) {
+      EXPECT_GE(g32.minCoeff(), 0.0) << "32 faces refuse a force well inside";
+    }
   }
   EXPECT_GT(accepted, 100);
 }

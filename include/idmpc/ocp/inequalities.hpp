@@ -34,6 +34,10 @@ class InequalityConstraint {
   /// contact is inactive (its force pinned to zero) drops the term's rows: they read g = 1
   /// with a zero Jacobian there (docs/inequalities.md, "Contact schedule").
   virtual int forceSlot() const { return -1; }
+  /// The columns of z (of `layout`) where the Jacobian may be nonzero, a superset; the
+  /// default is every column. The stage's interior-point terms visit only these
+  /// (docs/inequalities.md, "Condensing").
+  virtual std::vector<int> support(const KnotLayout& layout) const;
 };
 
 using InequalityConstraints = std::vector<std::shared_ptr<const InequalityConstraint>>;
@@ -52,6 +56,7 @@ class JointPositionLimits : public InequalityConstraint {
   void check(const Model& model, int nu, int nf) const override;
   void value(const KnotPoint& x, Eigen::Ref<VectorX> g) const override;
   void jacobian(const KnotPoint& x, Eigen::Ref<MatrixX> J) const override;
+  std::vector<int> support(const KnotLayout& layout) const override;
 
  private:
   struct Row {
@@ -71,6 +76,7 @@ class JointVelocityLimits : public InequalityConstraint {
   void check(const Model& model, int nu, int nf) const override;
   void value(const KnotPoint& x, Eigen::Ref<VectorX> g) const override;
   void jacobian(const KnotPoint& x, Eigen::Ref<MatrixX> J) const override;
+  std::vector<int> support(const KnotLayout& layout) const override;
 
  private:
   int nv_;
@@ -94,6 +100,7 @@ class TorqueLimits : public InequalityConstraint {
   void check(const Model& model, int nu, int nf) const override;
   void value(const KnotPoint& x, Eigen::Ref<VectorX> g) const override;
   void jacobian(const KnotPoint& x, Eigen::Ref<MatrixX> J) const override;
+  std::vector<int> support(const KnotLayout& layout) const override;
 
  private:
   int index(const KnotPoint& x, size_t k) const;
@@ -120,6 +127,7 @@ class UnilateralContactForce : public InequalityConstraint {
   void value(const KnotPoint& x, Eigen::Ref<VectorX> g) const override;
   void jacobian(const KnotPoint& x, Eigen::Ref<MatrixX> J) const override;
   int forceSlot() const override { return slot_; }
+  std::vector<int> support(const KnotLayout& layout) const override;
 
  private:
   std::string frame_;
@@ -146,6 +154,7 @@ class FrictionCone : public InequalityConstraint {
   void value(const KnotPoint& x, Eigen::Ref<VectorX> g) const override;
   void jacobian(const KnotPoint& x, Eigen::Ref<MatrixX> J) const override;
   int forceSlot() const override { return slot_; }
+  std::vector<int> support(const KnotLayout& layout) const override;
   double mu() const { return mu_; }
 
  private:
@@ -155,6 +164,7 @@ class FrictionCone : public InequalityConstraint {
   FrictionConeForm form_;
   int faces_;
   double eps_;
+  std::vector<double> cos_, sin_;  // the pyramid's face directions
 };
 
 }  // namespace idmpc

@@ -75,6 +75,8 @@ struct StageData {
   }
 };
 
+class StageInequalities;
+
 /// Stage i of the multiple-shooting problem linearised for a Newton step
 /// (InverseDynamicsStage::linearize, docs/newton.md), over y = [dq (tangent), dv, da, df]
 /// (3 nv + nf columns), with u_i = ID(q_i, v_i, a_i, f_i) - d condensed out through Jid.
@@ -109,8 +111,8 @@ struct StageLinearization {
   /// The interior point's terms over z before the condensing (docs/inequalities.md,
   /// "Condensing"): with sigma = dual / slack, Hz += Gz^T diag(sigma) Gz and
   /// gz += Gz^T (sigma (gi - slack) - barrier / slack), row by row on each row's nonzeros.
-  void addBarrier(const Eigen::Ref<const VectorX>& slack, const Eigen::Ref<const VectorX>& dual, double barrier,
-                  KnotGradient& gz);
+  void addBarrier(const StageInequalities& terms, const Eigen::Ref<const VectorX>& slack,
+                  const Eigen::Ref<const VectorX>& dual, double barrier, KnotGradient& gz);
   /// Gy from Gz with z's block [dependent, dependent + Jid.rows()) condensed through Jid (u
   /// in the ID formulation, a in the FD one): Gy = Gz_n + Gz_dep Jid, n the other columns in
   /// their order.
@@ -164,12 +166,16 @@ class StageInequalities {
   void value(const ContactSchedule* schedule, int i, const KnotPoint& x, Eigen::Ref<VectorX> g) const;
   /// The Jacobian over z (rows() x KnotLayout size), overwritten.
   void jacobian(const ContactSchedule* schedule, int i, const KnotPoint& x, Eigen::Ref<MatrixX> Gz) const;
+  /// The columns of z where row r may be nonzero (InequalityConstraint::support).
+  const int* supportBegin(int r) const { return support_.data() + support_begin_[static_cast<size_t>(r)]; }
+  const int* supportEnd(int r) const { return support_.data() + support_begin_[static_cast<size_t>(r) + 1]; }
 
  private:
   bool dropped(const ContactSchedule* schedule, int i, size_t term) const;
   InequalityConstraints terms_;
   std::vector<int> contact_;  // per term: its contact's index among the declared ones, or -1
   int rows_ = 0;
+  std::vector<int> support_, support_begin_;  // per row r: support_[begin_r .. begin_{r+1})
 };
 
 /// The stage model of the inverse-dynamics formulation (the paper's section 3.1): decision
