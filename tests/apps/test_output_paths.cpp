@@ -286,6 +286,10 @@ TEST(BadOptions, EveryBadNumberIsRefusedBeforeTheRun) {
       {{"swingup", "--out", "/proc/idmpc"}, "/proc/idmpc"},
       {{"swingup", "--mass-scale", "0"}, "mass scale"},
       {{"swingup", "--push", "nan"}, "push force"},
+      {{"swingup", "--torque-limit", "-5"}, "torque limit"},
+      {{"swingup", "--formulation", "ipopt", "--torque-limit", "20"}, "no inequality terms"},
+      {{"twist", "--solver", "newton", "--inequalities", "--mu", "0"}, "friction coefficient"},
+      {{"twist", "--push-duration", "-1"}, "push duration"},
       // Checked inside the experiment, which used to run after the folder was made.
       {{"swingup", "--plant", "raisim"}, "unknown plant 'raisim'"},
       {{"swingup", "--formulation", "ipopt", "--ipopt-transcription", "double"},
