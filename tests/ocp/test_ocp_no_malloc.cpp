@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <memory>
+
 #include "idmpc/ocp/forward_dynamics_ocp.hpp"
 #include "idmpc/ocp/forward_dynamics_shooting.hpp"
 #include "idmpc/ocp/inverse_dynamics_ocp.hpp"
@@ -108,6 +110,51 @@ TEST_P(OcpNoMalloc, NewtonUpdateDoesNotAllocate) {
     const SolverStatus status = mpc.update(0.201, x);
     mpc.appliedTorque(x, 0.0);
     mpc.appliedTorque(x, 1e-3);
+    mpc.update(0.202, x);
+    Eigen::internal::set_is_malloc_allowed(true);
+    EXPECT_EQ(operatorNewCount(), news) << "operator new in the update, threads " << threads;
+    EXPECT_NE(status, SolverStatus::NonFinite);
+  }
+}
+
+// With inequality terms (torque and velocity limits, a cone and a normal force per point
+// contact): the interior point's condensing, its step and the slacks' shift allocate nothing
+// either, nor does a contact that lifts off between updates (its rows dropped).
+TEST_P(OcpNoMalloc, NewtonUpdateWithInequalitiesDoesNotAllocate) {
+  for (int threads : {1, 2}) {
+    OcpCase c = makeOcpCase(GetParam());
+    Model& model = *c.model;
+    for (int j = 1; j < model.nbodies; ++j) {
+      if (model.joints[j].nv == 1) model.setLimits(model.joint_names[j], -3.0, 3.0, 20.0, 500.0);
+    }
+    InequalityConstraints terms = {std::make_shared<TorqueLimits>(model, 200.0),
+                                   std::make_shared<JointVelocityLimits>(model)};
+    for (const Contact& ct : c.contacts) {
+      if (ct.type != ContactType::Point) continue;
+      terms.push_back(std::make_shared<FrictionCone>(c.contacts, ct.frame, 0.6));
+      terms.push_back(std::make_shared<UnilateralContactForce>(c.contacts, ct.frame));
+    }
+    InverseDynamicsOcpSettings s;
+    s.N = 5;
+    s.contacts = c.contacts;
+    s.baumgarte = {20.0, 400.0};
+    s.threads = threads;
+    InverseDynamicsOcp id(model, c.stage, c.terminal, s, c.constraints, terms);
+    MultipleShootingProblem ms(id);
+    ASSERT_GT(ms.ni(), 0);
+    NewtonMpcSettings ns;
+    ns.Tf = 0.5;
+    NewtonMpc mpc(ms, ns);
+    std::mt19937 rng(64);
+    const State st = randomState(model, rng, 0.1);
+    VectorX x(id.dimX());
+    x << st.q, st.v;
+    mpc.initialize(0.2, x);
+    const long news = operatorNewCount();
+    Eigen::internal::set_is_malloc_allowed(false);
+    const SolverStatus status = mpc.update(0.201, x);
+    mpc.appliedTorque(x, 1e-3);
+    if (!c.contacts.empty()) id.contactSchedule().setActive(2, 0, false);
     mpc.update(0.202, x);
     Eigen::internal::set_is_malloc_allowed(true);
     EXPECT_EQ(operatorNewCount(), news) << "operator new in the update, threads " << threads;
