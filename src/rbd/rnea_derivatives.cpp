@@ -23,55 +23,110 @@ namespace {
 inline Vec6 vec(const Motion& m) { return m.toVector(); }
 inline Vec6 vec(const Force& f) { return f.toVector(); }
 
-// The matrix of D -> D x* h (linear first).
-Mat6 forceCrossOfMomentum(const Force& h) {
-  Mat6 M = Mat6::Zero();
-  M.topRightCorner<3, 3>() = -skew(h.f);
-  M.bottomLeftCorner<3, 3>() = -skew(h.f);
-  M.bottomRightCorner<3, 3>() = -skew(h.n);
-  return M;
+// B_i in blocks (linear first), for Y_i = (m, c, I) (mass, first moment m com, rotational
+// inertia at the origin), v_i = (v, w) and its momentum h_i = Y_i v_i = (h_f, h_n), h_f =
+// m v + w x c. With [a]x [b]x - [b]x [a]x = [a x b]x and [a]x [b]x = b a^T - (a.b) E:
+//   B_i = [[0, -2 [h_f]x], [0, Bww]],
+//   Bww = 2 (v.c) E - v c^T - c v^T + P + P^T - [h_n]x,   P = [w]x I   (I symmetric),
+// so B_i D depends on the angular part of D alone. The left three columns are zero; the right
+// ones are written element by element (the 6x6 form v x* Y - Y v x + [. x* h] takes two 6x6
+// matrix products, and 3x3 blocks built from skew matrices went through the stack with
+// store-forwarding stalls).
+IDMPC_ALWAYS_INLINE void bodyVelocityOperator(const Inertia& Y, const Motion& vi, const Force& h,
+                                              Mat6& B) {
+  B.leftCols<3>().setZero();
+  const Vec3& hf = h.f;
+  B(0, 3) = 0.0;
+  B(1, 3) = -2.0 * hf.z();
+  B(2, 3) = 2.0 * hf.y();
+  B(0, 4) = 2.0 * hf.z();
+  B(1, 4) = 0.0;
+  B(2, 4) = -2.0 * hf.x();
+  B(0, 5) = -2.0 * hf.y();
+  B(1, 5) = 2.0 * hf.x();
+  B(2, 5) = 0.0;
+  const Vec3& w = vi.w;
+  const Vec3& v = vi.v;
+  const Vec3& c = Y.h;
+  const Mat3& I = Y.I;
+  // P = [w]x I, P(r, j) = (w x I_j)_r.
+  double P[3][3];
+  for (int j = 0; j < 3; ++j) {
+    P[0][j] = w.y() * I(2, j) - w.z() * I(1, j);
+    P[1][j] = w.z() * I(0, j) - w.x() * I(2, j);
+    P[2][j] = w.x() * I(1, j) - w.y() * I(0, j);
+  }
+  const double vc2 = 2.0 * v.dot(c);
+  const Vec3& hn = h.n;
+  // nx = -[h_n]x.
+  const double nx[3][3] = {
+      {0.0, hn.z(), -hn.y()}, {-hn.z(), 0.0, hn.x()}, {hn.y(), -hn.x(), 0.0}};
+  for (int j = 0; j < 3; ++j) {
+    for (int r = 0; r < 3; ++r) {
+      B(3 + r, 3 + j) =
+          P[r][j] + P[j][r] - v[r] * c[j] - c[r] * v[j] + nx[r][j] + (r == j ? vc2 : 0.0);
+    }
+  }
 }
 
-// The world forward pass (forward_pass.hpp) with the body inertias, momenta and forces, the
-// external forces, and the subtree forces and torques of the backward pass.
-template <bool kExternal>
-void worldPass(const Model& model, Data& data, ConstVecRef q, ConstVecRef v, ConstVecRef a,
-               const std::vector<FrameForce>* forces, const double* f) {
+// The world forward pass (forward_pass.hpp) with the body inertias, momenta and forces. (Its
+// own function, without the external forces: GCC clones a function that is always called
+// with the same constant arguments, and the clone does not keep IDMPC_FLATTEN.)
+IDMPC_FLATTEN void worldForward(const Model& model, Data& data, ConstVecRef q, ConstVecRef v,
+                                ConstVecRef a) {
   kernels::worldForwardPass<kernels::Order::Acceleration>(
       model, data, q.data(), v.data(), a.data(), [&](int i) {
         const Inertia& Y = data.oY[i] = model.inertias[i].transformedBy(data.oMi[i]);
         data.oh[i] = Y * data.ov[i];
         data.oF[i] = Y * data.oa_gf[i] + crossDual(data.ov[i], data.oh[i]);
       });
-  if constexpr (kExternal) {
-    for (int i = 0; i < model.nbodies; ++i) data.ofext[i].setZero();
-    int k = 0;
-    for (const FrameForce& c : *forces) {
-      const Frame& fr = model.frames[c.frame];
-      const SE3 oMf = data.oMi[fr.body] * fr.placement;
-      const Eigen::Map<const Vec3> f_lin(f + k);
-      Force fe;
-      if (c.type == ContactType::Point) {
-        fe = Force(f_lin, oMf.p.cross(f_lin));
-        k += 3;
-      } else {
-        fe = oMf.act(Force(f_lin, Eigen::Map<const Vec3>(f + k + 3)));
-        k += 6;
-      }
-      data.ofext[fr.body] += fe;
-      data.oF[fr.body] -= fe;
+}
+
+// The external forces (world), subtracted from the body forces of their bodies.
+void worldExternalForces(const Model& model, Data& data, const std::vector<FrameForce>& forces,
+                         const double* f) {
+  for (int i = 0; i < model.nbodies; ++i) data.ofext[i].setZero();
+  int k = 0;
+  for (const FrameForce& c : forces) {
+    const Frame& fr = model.frames[c.frame];
+    const SE3 oMf = data.oMi[fr.body] * fr.placement;
+    const Eigen::Map<const Vec3> f_lin(f + k);
+    Force fe;
+    if (c.type == ContactType::Point) {
+      fe = Force(f_lin, oMf.p.cross(f_lin));
+      k += 3;
+    } else {
+      fe = oMf.act(Force(f_lin, Eigen::Map<const Vec3>(f + k + 3)));
+      k += 6;
     }
+    data.ofext[fr.body] += fe;
+    data.oF[fr.body] -= fe;
   }
+}
+
+// The backward pass: the subtree forces and the torques tau_c = S_c^T F_i, a 6-vector dot
+// product per dof (a product with a dynamic middleCols block costs more than the arithmetic at
+// one or six columns).
+void worldBackward(const Model& model, Data& data) {
   for (int i = model.nbodies - 1; i > 0; --i) {
     const JointModel& j = model.joints[i];
-    data.tau.segment(j.idx_v, j.nv).noalias() =
-        data.J.middleCols(j.idx_v, j.nv).transpose() * vec(data.oF[i]);
+    const Vec6 Fi = vec(data.oF[i]);
+    for (int c = j.idx_v; c < j.idx_v + j.nv; ++c) data.tau[c] = data.J.col(c).dot(Fi);
     const int p = model.parents[i];
     if (p > 0) data.oF[p] += data.oF[i];
   }
 }
 
-// The point-force corrections W_e (see above), added to oWc of each contact's body.
+// The whole world RNEA pass, with the external forces when given.
+void worldPass(const Model& model, Data& data, ConstVecRef q, ConstVecRef v, ConstVecRef a,
+               const std::vector<FrameForce>* forces, const double* f) {
+  worldForward(model, data, q, v, a);
+  if (forces) worldExternalForces(model, data, *forces, f);
+  worldBackward(model, data);
+}
+
+// The point-force corrections W_e (see above), added to oWc of each contact's body. W_e, too,
+// has zero left columns.
 void pointForceCorrections(const Model& model, Data& data, const std::vector<FrameForce>& forces,
                            ConstVecRef f) {
   int k = 0;
@@ -90,64 +145,65 @@ void pointForceCorrections(const Model& model, Data& data, const std::vector<Fra
   }
 }
 
-void derivativesBackward(const Model& model, Data& data, bool with_point_forces) {
+// The subtree operators Bc and Wc have zero left columns (above): their products read the
+// right three columns, on the angular part of the motion (D_c.w, S_c.w), and their transposed
+// products give a pure moment.
+IDMPC_FLATTEN void derivativesBackward(const Model& model, Data& data, bool with_point_forces) {
   data.dtau_dq.setZero();
   data.dtau_dv.setZero();
   data.M.setZero();
   for (int i = 1; i < model.nbodies; ++i) {
     data.Ycrb[i] = data.oY[i];
-    const Motion& vi = data.ov[i];
-    const Mat6 Y6 = data.oY[i].matrix();
-    data.oBc[i].noalias() = forceCrossMatrix(vi) * Y6;
-    data.oBc[i].noalias() -= Y6 * motionCrossMatrix(vi);
-    data.oBc[i] += forceCrossOfMomentum(data.oh[i]);
+    bodyVelocityOperator(data.oY[i], data.ov[i], data.oh[i], data.oBc[i]);
   }
   for (int k = model.nbodies - 1; k > 0; --k) {
     const JointModel& jk = model.joints[k];
     const Inertia& Yc = data.Ycrb[k];
-    const Mat6& Bc = data.oBc[k];
-    const Mat6& Wc = data.oWc[k];
-    // Columns of k, rows of the strict ancestors.
+    const auto Bc = data.oBc[k].rightCols<3>();
+    const auto Wc = data.oWc[k].rightCols<3>();
+    // Columns of k, rows of the strict ancestors. M is symmetric: M(c, r) = M(r, c) there.
+    Vec6 gam[6];  // Ycrb_k S_c per column of k (a joint has at most 6)
     for (int c = jk.idx_v; c < jk.idx_v + jk.nv; ++c) {
       const Motion S(data.J.col(c));
-      Vec6 Phi = vec(Yc * Motion(data.dAdq.col(c))) + Bc * data.dVdq.col(c) +
-                 vec(crossDual(S, data.oF[k]));
-      if (with_point_forces) Phi.noalias() += Wc * data.J.col(c);
-      const Vec6 Psi = vec(Yc * Motion(data.dAdv.col(c))) + Bc * data.J.col(c);
-      const Vec6 Gam = vec(Yc * S);
+      Vec6 Phi = vec(Yc * Motion(data.dAdq.col(c))) + vec(crossDual(S, data.oF[k]));
+      Phi.noalias() += Bc * data.dVdq.col(c).tail<3>();
+      if (with_point_forces) Phi.noalias() += Wc * S.w;
+      Vec6 Psi = vec(Yc * Motion(data.dAdv.col(c)));
+      Psi.noalias() += Bc * S.w;
+      const Vec6& Gam = gam[c - jk.idx_v] = vec(Yc * S);
       for (int j = model.parents[k]; j > 0; j = model.parents[j]) {
         const JointModel& jj = model.joints[j];
         for (int r = jj.idx_v; r < jj.idx_v + jj.nv; ++r) {
           const auto Sr = data.J.col(r);
           data.dtau_dq(r, c) = Sr.dot(Phi);
           data.dtau_dv(r, c) = Sr.dot(Psi);
-          data.M(r, c) = Sr.dot(Gam);
+          data.M(c, r) = data.M(r, c) = Sr.dot(Gam);
         }
       }
     }
-    // Rows of k, columns of k and of its ancestors.
+    // Rows of k, columns of k and of its ancestors; y_r = Ycrb_k S_r is gam of column r.
     for (int r = jk.idx_v; r < jk.idx_v + jk.nv; ++r) {
-      const Motion Sr(data.J.col(r));
-      const Vec6 yr = vec(Yc * Sr);
-      const Vec6 br = Bc.transpose() * data.J.col(r);
-      Vec6 wr = Vec6::Zero();
+      const Vec6& yr = gam[r - jk.idx_v];
+      const Vec3 br = Bc.transpose() * data.J.col(r);
+      Vec3 wr = Vec3::Zero();
       if (with_point_forces) wr.noalias() = Wc.transpose() * data.J.col(r);
       for (int j = k; j > 0; j = model.parents[j]) {
         const JointModel& jj = model.joints[j];
         for (int c = jj.idx_v; c < jj.idx_v + jj.nv; ++c) {
-          double dq = yr.dot(data.dAdq.col(c)) + br.dot(data.dVdq.col(c));
-          if (with_point_forces) dq += wr.dot(data.J.col(c));
+          const auto Sw = data.J.col(c).tail<3>();
+          double dq = yr.dot(data.dAdq.col(c)) + br.dot(data.dVdq.col(c).tail<3>());
+          if (with_point_forces) dq += wr.dot(Sw);
           data.dtau_dq(r, c) = dq;
-          data.dtau_dv(r, c) = yr.dot(data.dAdv.col(c)) + br.dot(data.J.col(c));
-          data.M(r, c) = yr.dot(data.J.col(c));
+          data.dtau_dv(r, c) = yr.dot(data.dAdv.col(c)) + br.dot(Sw);
+          if (j == k) data.M(r, c) = yr.dot(data.J.col(c));
         }
       }
     }
     const int p = model.parents[k];
     if (p > 0) {
       data.Ycrb[p] += data.Ycrb[k];
-      data.oBc[p] += data.oBc[k];
-      if (with_point_forces) data.oWc[p] += data.oWc[k];
+      data.oBc[p].rightCols<3>() += data.oBc[k].rightCols<3>();
+      if (with_point_forces) data.oWc[p].rightCols<3>() += data.oWc[k].rightCols<3>();
     }
   }
 }
@@ -162,7 +218,7 @@ const VectorX& computeRneaWorld(const Model& model, Data& data, ConstVecRef q, C
                                 ConstVecRef a) {
   const detail::PassTag pass_tag(data, kWorldHolds, q);
   detail::checkState(__func__, model, q, v, a);
-  worldPass<false>(model, data, q, v, a, nullptr, nullptr);
+  worldPass(model, data, q, v, a, nullptr, nullptr);
   return data.tau;
 }
 
@@ -172,7 +228,7 @@ const VectorX& computeRneaWorld(const Model& model, Data& data, ConstVecRef q, C
   const detail::PassTag pass_tag(data, kWorldHolds, q);
   detail::checkState(__func__, model, q, v, a);
   detail::checkFrameForces(__func__, model, forces, f.size());
-  worldPass<true>(model, data, q, v, a, &forces, f.data());
+  worldPass(model, data, q, v, a, &forces, f.data());
   return data.tau;
 }
 
@@ -180,7 +236,7 @@ void computeRneaDerivatives(const Model& model, Data& data, ConstVecRef q, Const
                             ConstVecRef a) {
   const detail::PassTag pass_tag(data, kWorldHolds, q);
   detail::checkState(__func__, model, q, v, a);
-  computeRneaWorld(model, data, q, v, a);
+  worldPass(model, data, q, v, a, nullptr, nullptr);
   derivativesBackward(model, data, false);
 }
 
@@ -192,7 +248,7 @@ void computeRneaDerivatives(const Model& model, Data& data, ConstVecRef q, Const
   detail::checkFrameForces(__func__, model, forces, f.size());
   detail::checkSize(__func__, "dtau_df rows", dtau_df.rows(), model.nv);
   detail::checkSize(__func__, "dtau_df cols", dtau_df.cols(), totalDim(forces));
-  computeRneaWorld(model, data, q, v, a, forces, f);
+  worldPass(model, data, q, v, a, &forces, f.data());
   for (int i = 0; i < model.nbodies; ++i) data.oWc[i].setZero();
   pointForceCorrections(model, data, forces, f);
   derivativesBackward(model, data, true);
