@@ -2,12 +2,16 @@
 // ANYmal twist problem (N = 20, nv = 18, four point feet) and the swing-up arm (N = 30,
 // nv = 4): the linearisation (the stage derivatives, RNEA derivatives inside, with the
 // condensing of u and the stage equalities' Jacobians) with one and two threads, the RNEA
-// derivatives alone, the Riccati recursion's backward and forward sweeps, one line-search
-// trial point (the problem's value and equalities), and the whole update.
+// derivatives alone, the stage linearisation in parts (BM_stageParts: its RNEA-derivative
+// pass, its cost pass, the condensing and equalities as the difference, and the condensing
+// products timed on their own), the Riccati recursion's backward and forward sweeps, one
+// line-search trial point (the problem's value and equalities), and the whole update.
 
 #include <benchmark/benchmark.h>
 
+#include <chrono>
 #include <memory>
+#include <vector>
 
 #include "idmpc/experiments/chain_problem.hpp"
 #include "idmpc/experiments/twist_experiment.hpp"
@@ -82,6 +86,116 @@ void BM_rneaDerivatives(benchmark::State& state) {
   state.SetLabel(std::string(name(static_cast<int>(state.range(0)))) + ", N passes, no contacts");
 }
 
+// The stage linearisation in parts (issue 12 item 8's "condensing"), on the same stage data
+// in the same run: per iteration, over the N stages of the fixture's iterate on one thread,
+// each stage with its own data, workspace and blocks (as MultipleShootingProblem::linearize
+// keeps them), in microseconds per iteration (all N stages):
+//  * linearize_us: InverseDynamicsStage::linearize, the whole stage linearisation;
+//  * rnea_derivatives_us: its RNEA-derivative pass alone (computeRneaDerivatives with the
+//    declared contacts' forces, as the stage calls it);
+//  * cost_us: its cost pass alone (CostSum::linearize into zeroed g_z and H_z, on that pass);
+//  * condensing_and_equalities_us = linearize - rnea_derivatives - cost: a difference, not a
+//    timing of its own. What the stage adds to its two passes: u condensed out of the cost
+//    (condenseCost), the equalities and their Jacobians (passive rows, Baumgarte's rows, user
+//    constraints), and the copies between them;
+//  * condensing_products_us: the condensing alone, timed on each stage's own matrices after
+//    its linearisation: H = H_nn + X + X^T with X = Jid^T (1/2 Hz_uu Jid + Hz_un) and
+//    g = g_n + Jid^T g_u (docs/newton.md, "Linearisation"), the block copies included. These
+//    products are written again below, with the same Eigen expressions on the same dynamic
+//    sizes as InverseDynamicsStage::condenseCost (src/ocp/stage_linearization.cpp), which is
+//    private: a copy, so it times those products but does not follow later changes there.
+// The benchmark's time column is the sum of the four timed loops.
+void condensingProducts(int nv, int nf, const KnotGradient& gz, StageLinearization& lin) {
+  const int n3 = 3 * nv, u = n3, f = n3 + nv;
+  const MatrixX& Hz = lin.Hz;
+  lin.H.topLeftCorner(n3, n3) = Hz.topLeftCorner(n3, n3);
+  lin.Hun.leftCols(n3) = Hz.block(u, 0, nv, n3);
+  if (nf > 0) {
+    lin.H.topRightCorner(n3, nf) = Hz.block(0, f, n3, nf);
+    lin.H.bottomLeftCorner(nf, n3) = Hz.block(f, 0, nf, n3);
+    lin.H.bottomRightCorner(nf, nf) = Hz.block(f, f, nf, nf);
+    lin.Hun.rightCols(nf) = Hz.block(u, f, nv, nf);
+  }
+  lin.HuJ = lin.Hun;
+  lin.HuJ.noalias() += 0.5 * Hz.block(u, u, nv, nv) * lin.Jid;
+  lin.X.noalias() = lin.Jid.transpose() * lin.HuJ;
+  lin.H += lin.X + lin.X.transpose();
+  lin.g.segment(0, nv) = gz.q;
+  lin.g.segment(nv, nv) = gz.v;
+  lin.g.segment(2 * nv, nv) = gz.a;
+  lin.g.tail(nf) = gz.f;
+  lin.g.noalias() += lin.Jid.transpose() * gz.u;
+}
+
+void BM_stageParts(benchmark::State& state) {
+  const int problem = static_cast<int>(state.range(0));
+  Fixture fx(problem, 1);
+  const Model& m = *fx.model;
+  const InverseDynamicsStage& stage = fx.ocp->stage();
+  const ContactSchedule& schedule = fx.ocp->contactSchedule();
+  const std::vector<FrameForce>& contacts = stage.contacts();
+  const int N = fx.ms->N(), nf = totalDim(contacts);
+  const double dtau = fx.horizon / N;
+  std::vector<StageData> d;
+  std::vector<StageWorkspace> w;
+  std::vector<StageLinearization> lin;
+  d.reserve(N);
+  w.reserve(N);
+  lin.reserve(N);
+  for (int i = 0; i < N; ++i) {
+    d.push_back(stage.createData());
+    w.push_back(stage.createLinearizationWorkspace());
+    lin.push_back(stage.createLinearization());
+    d[i].t = fx.t + i * dtau;
+    d[i].a = fx.z.a[i];
+    d[i].f = fx.z.f[i];
+  }
+  using Clock = std::chrono::steady_clock;
+  auto us = [](Clock::time_point a, Clock::time_point b) {
+    return std::chrono::duration<double, std::micro>(b - a).count();
+  };
+  double t_lin = 0.0, t_rnea = 0.0, t_cost = 0.0, t_cond = 0.0;
+  for (auto _ : state) {
+    const auto t0 = Clock::now();
+    for (int i = 0; i < N; ++i) {
+      benchmark::DoNotOptimize(stage.linearize(schedule, i, fx.z.q[i], fx.z.v[i], w[i], d[i], lin[i]));
+    }
+    const auto t1 = Clock::now();
+    for (int i = 0; i < N; ++i) {
+      if (nf > 0) {
+        computeRneaDerivatives(m, w[i].dynamics, fx.z.q[i], fx.z.v[i], d[i].a, contacts, d[i].f, w[i].dtau_df);
+      } else {
+        computeRneaDerivatives(m, w[i].dynamics, fx.z.q[i], fx.z.v[i], d[i].a);
+      }
+      benchmark::DoNotOptimize(w[i].dynamics.dtau_dq.data());
+    }
+    const auto t2 = Clock::now();
+    for (int i = 0; i < N; ++i) {
+      const KnotPoint x{d[i].t, fx.z.q[i], fx.z.v[i], d[i].a, d[i].u, d[i].f, w[i].dynamics};
+      d[i].g.setZero();
+      lin[i].Hz.setZero();
+      benchmark::DoNotOptimize(stage.cost().linearize(x, d[i].cost, d[i].g, lin[i].Hz));
+    }
+    const auto t3 = Clock::now();
+    for (int i = 0; i < N; ++i) {
+      condensingProducts(m.nv, nf, d[i].g, lin[i]);
+      benchmark::DoNotOptimize(lin[i].H.data());
+    }
+    const auto t4 = Clock::now();
+    t_lin += us(t0, t1);
+    t_rnea += us(t1, t2);
+    t_cost += us(t2, t3);
+    t_cond += us(t3, t4);
+  }
+  const auto avg = benchmark::Counter::kAvgIterations;
+  state.counters["linearize_us"] = benchmark::Counter(t_lin, avg);
+  state.counters["rnea_derivatives_us"] = benchmark::Counter(t_rnea, avg);
+  state.counters["cost_us"] = benchmark::Counter(t_cost, avg);
+  state.counters["condensing_and_equalities_us"] = benchmark::Counter(t_lin - t_rnea - t_cost, avg);
+  state.counters["condensing_products_us"] = benchmark::Counter(t_cond, avg);
+  state.SetLabel(std::string(name(problem)) + ", one thread; counters: us per iteration, all stages");
+}
+
 void BM_riccatiBackward(benchmark::State& state) {
   Fixture fx(static_cast<int>(state.range(0)), 1);
   RiccatiRecursion r(fx.ms->N(), fx.ms->nx(), fx.ms->nw(), fx.ms->m());
@@ -127,6 +241,7 @@ void BM_update(benchmark::State& state) {
 BENCHMARK(BM_linearize)->ArgNames({"problem", "threads"})->Args({0, 1})->Args({0, 2})->Args({1, 1})
     ->Unit(benchmark::kMicrosecond)->UseRealTime();
 BENCHMARK(BM_rneaDerivatives)->ArgName("problem")->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_stageParts)->ArgName("problem")->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_riccatiBackward)->ArgName("problem")->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_riccatiForward)->ArgName("problem")->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_lineSearchTrial)->ArgName("problem")->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
