@@ -88,6 +88,12 @@ IDMPC_ALWAYS_INLINE Motion worldColumn(const Model& model, const JointModel& j, 
   return oMi.act(Motion(model.motion_subspace.col(c)));
 }
 
+/// Column c of a 6 x n matrix = m (linear first), half by half.
+IDMPC_ALWAYS_INLINE void setColumn(Matrix6X& M, int c, const Motion& m) {
+  M.col(c).head<3>() = m.v;
+  M.col(c).tail<3>() = m.w;
+}
+
 /// The world-frame forward pass (Carpentier and Mansard 2018, Algorithm 1's forward loop). For
 /// body i with parent p: liMi, oMi and the world columns S_c of its dofs (data.J); with
 /// kOrder == Acceleration also, with vJ = sum_c S_c qd_c and aJ = sum_c S_c qdd_c,
@@ -109,31 +115,37 @@ IDMPC_ALWAYS_INLINE void worldForwardPass(const Model& model, Data& data, const 
     const SE3& oMi = data.oMi[i] = p > 0 ? data.oMi[p] * data.liMi[i] : data.liMi[i];
     if constexpr (kOrder == Order::Position) {
       for (int c = j.idx_v; c < j.idx_v + j.nv; ++c) {
-        data.J.col(c) = worldColumn(model, j, oMi, c).toVector();
+        setColumn(data.J, c, worldColumn(model, j, oMi, c));
       }
     } else {
       const Motion& vp = p > 0 ? data.ov[p] : zero;
       const Motion& ap = p > 0 ? data.oa[p] : zero;
+      // The columns stay in registers or in Sj for the second loop: read back from data.J
+      // just after their store, a column's angular half straddles two stores (store
+      // forwarding fails), and the matrices take them as linear and angular halves.
+      Motion Sj[6];  // a joint has at most 6 dofs
       Motion vJ, aJ;
       for (int c = j.idx_v; c < j.idx_v + j.nv; ++c) {
-        const Motion S = worldColumn(model, j, oMi, c);
-        data.J.col(c) = S.toVector();
+        const Motion& S = Sj[c - j.idx_v] = worldColumn(model, j, oMi, c);
+        setColumn(data.J, c, S);
         vJ += S * qd[c];
         aJ += S * qdd[c];
       }
-      data.ov[i] = vp + vJ;
-      data.oa[i] = ap + aJ + data.ov[i].cross(vJ);
-      data.oa_gf[i] = data.oa[i] + a0;
-      const Motion vsum = data.ov[i] + vp;
+      const Motion vi = vp + vJ;
+      const Motion ai = ap + aJ + vi.cross(vJ);
+      data.ov[i] = vi;
+      data.oa[i] = ai;
+      data.oa_gf[i] = ai + a0;
+      const Motion vsum = vi + vp;
       for (int c = j.idx_v; c < j.idx_v + j.nv; ++c) {
-        const Motion S(data.J.col(c));
+        const Motion& S = Sj[c - j.idx_v];
         const Motion D = vp.cross(S);
         const Motion A = ap.cross(S) + vp.cross(D);
-        data.dVdq.col(c) = D.toVector();
-        data.dAdq_nog.col(c) = A.toVector();
+        setColumn(data.dVdq, c, D);
+        setColumn(data.dAdq_nog, c, A);
         // a0 x S with a0 = (-g, 0) is (-g x S_w, 0).
-        data.dAdq.col(c) = Motion(A.v + a0.v.cross(S.w), A.w).toVector();
-        data.dAdv.col(c) = vsum.cross(S).toVector();
+        setColumn(data.dAdq, c, Motion(A.v + a0.v.cross(S.w), A.w));
+        setColumn(data.dAdv, c, vsum.cross(S));
       }
     }
     step(i);

@@ -156,46 +156,67 @@ IDMPC_FLATTEN void derivativesBackward(const Model& model, Data& data, bool with
     data.Ycrb[i] = data.oY[i];
     bodyVelocityOperator(data.oY[i], data.ov[i], data.oh[i], data.oBc[i]);
   }
+  // The sums stay forces (linear and angular halves) and the dots are taken half by half:
+  // 6-vectors assembled from two halves and then read as packets stall on store forwarding.
   for (int k = model.nbodies - 1; k > 0; --k) {
     const JointModel& jk = model.joints[k];
     const Inertia& Yc = data.Ycrb[k];
-    const auto Bc = data.oBc[k].rightCols<3>();
-    const auto Wc = data.oWc[k].rightCols<3>();
+    const auto Bf = data.oBc[k].topRightCorner<3, 3>();
+    const auto Bn = data.oBc[k].bottomRightCorner<3, 3>();
+    const auto Wf = data.oWc[k].topRightCorner<3, 3>();
+    const auto Wn = data.oWc[k].bottomRightCorner<3, 3>();
     // Columns of k, rows of the strict ancestors. M is symmetric: M(c, r) = M(r, c) there.
-    Vec6 gam[6];  // Ycrb_k S_c per column of k (a joint has at most 6)
+    Force gam[6];  // Ycrb_k S_c per column of k (a joint has at most 6)
     for (int c = jk.idx_v; c < jk.idx_v + jk.nv; ++c) {
       const Motion S(data.J.col(c));
-      Vec6 Phi = vec(Yc * Motion(data.dAdq.col(c))) + vec(crossDual(S, data.oF[k]));
-      Phi.noalias() += Bc * data.dVdq.col(c).tail<3>();
-      if (with_point_forces) Phi.noalias() += Wc * S.w;
-      Vec6 Psi = vec(Yc * Motion(data.dAdv.col(c)));
-      Psi.noalias() += Bc * S.w;
-      const Vec6& Gam = gam[c - jk.idx_v] = vec(Yc * S);
+      const Vec3 Dw = data.dVdq.col(c).tail<3>();
+      Force Phi = Yc * Motion(data.dAdq.col(c)) + crossDual(S, data.oF[k]);
+      Phi.f.noalias() += Bf * Dw;
+      Phi.n.noalias() += Bn * Dw;
+      if (with_point_forces) {
+        Phi.f.noalias() += Wf * S.w;
+        Phi.n.noalias() += Wn * S.w;
+      }
+      Force Psi = Yc * Motion(data.dAdv.col(c));
+      Psi.f.noalias() += Bf * S.w;
+      Psi.n.noalias() += Bn * S.w;
+      const Force& Gam = gam[c - jk.idx_v] = Yc * S;
       for (int j = model.parents[k]; j > 0; j = model.parents[j]) {
         const JointModel& jj = model.joints[j];
         for (int r = jj.idx_v; r < jj.idx_v + jj.nv; ++r) {
-          const auto Sr = data.J.col(r);
-          data.dtau_dq(r, c) = Sr.dot(Phi);
-          data.dtau_dv(r, c) = Sr.dot(Psi);
-          data.M(c, r) = data.M(r, c) = Sr.dot(Gam);
+          const auto Sv = data.J.col(r).head<3>();
+          const auto Sw = data.J.col(r).tail<3>();
+          data.dtau_dq(r, c) = Phi.f.dot(Sv) + Phi.n.dot(Sw);
+          data.dtau_dv(r, c) = Psi.f.dot(Sv) + Psi.n.dot(Sw);
+          data.M(c, r) = data.M(r, c) = Gam.f.dot(Sv) + Gam.n.dot(Sw);
         }
       }
     }
-    // Rows of k, columns of k and of its ancestors; y_r = Ycrb_k S_r is gam of column r.
+    // Rows of k, columns of k and of its ancestors; y_r = Ycrb_k S_r is gam of column r, and
+    // Bc^T S_r (Wc^T S_r) a pure moment br (wr).
     for (int r = jk.idx_v; r < jk.idx_v + jk.nv; ++r) {
-      const Vec6& yr = gam[r - jk.idx_v];
-      const Vec3 br = Bc.transpose() * data.J.col(r);
+      const Force& yr = gam[r - jk.idx_v];
+      const auto Srv = data.J.col(r).head<3>();
+      const auto Srw = data.J.col(r).tail<3>();
+      Vec3 br = Bf.transpose() * Srv;
+      br.noalias() += Bn.transpose() * Srw;
       Vec3 wr = Vec3::Zero();
-      if (with_point_forces) wr.noalias() = Wc.transpose() * data.J.col(r);
+      if (with_point_forces) {
+        wr.noalias() = Wf.transpose() * Srv;
+        wr.noalias() += Wn.transpose() * Srw;
+      }
       for (int j = k; j > 0; j = model.parents[j]) {
         const JointModel& jj = model.joints[j];
         for (int c = jj.idx_v; c < jj.idx_v + jj.nv; ++c) {
+          const auto Sv = data.J.col(c).head<3>();
           const auto Sw = data.J.col(c).tail<3>();
-          double dq = yr.dot(data.dAdq.col(c)) + br.dot(data.dVdq.col(c).tail<3>());
+          double dq = yr.f.dot(data.dAdq.col(c).head<3>()) + yr.n.dot(data.dAdq.col(c).tail<3>()) +
+                      br.dot(data.dVdq.col(c).tail<3>());
           if (with_point_forces) dq += wr.dot(Sw);
           data.dtau_dq(r, c) = dq;
-          data.dtau_dv(r, c) = yr.dot(data.dAdv.col(c)) + br.dot(Sw);
-          if (j == k) data.M(r, c) = yr.dot(data.J.col(c));
+          data.dtau_dv(r, c) =
+              yr.f.dot(data.dAdv.col(c).head<3>()) + yr.n.dot(data.dAdv.col(c).tail<3>()) + br.dot(Sw);
+          if (j == k) data.M(r, c) = yr.f.dot(Sv) + yr.n.dot(Sw);
         }
       }
     }
