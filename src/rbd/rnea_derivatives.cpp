@@ -104,14 +104,17 @@ void worldExternalForces(const Model& model, Data& data, const std::vector<Frame
   }
 }
 
-// The backward pass: the subtree forces and the torques tau_c = S_c^T F_i, a 6-vector dot
-// product per dof (a product with a dynamic middleCols block costs more than the arithmetic at
-// one or six columns).
+// The backward pass: the subtree forces and the torques tau_c = S_c^T F_i, a dot product per
+// dof half by half (a product with a dynamic middleCols block costs more than the arithmetic at
+// one or six columns, and F_i as a 6-vector would be read as packets just after its halves
+// were stored).
 void worldBackward(const Model& model, Data& data) {
   for (int i = model.nbodies - 1; i > 0; --i) {
     const JointModel& j = model.joints[i];
-    const Vec6 Fi = vec(data.oF[i]);
-    for (int c = j.idx_v; c < j.idx_v + j.nv; ++c) data.tau[c] = data.J.col(c).dot(Fi);
+    const Force& Fi = data.oF[i];
+    for (int c = j.idx_v; c < j.idx_v + j.nv; ++c) {
+      data.tau[c] = Fi.f.dot(data.J.col(c).head<3>()) + Fi.n.dot(data.J.col(c).tail<3>());
+    }
     const int p = model.parents[i];
     if (p > 0) data.oF[p] += data.oF[i];
   }
