@@ -9,7 +9,7 @@
 
 #include <benchmark/benchmark.h>
 
-#include <chrono>
+#include <ctime>
 #include <memory>
 #include <vector>
 
@@ -89,7 +89,7 @@ void BM_rneaDerivatives(benchmark::State& state) {
 // The stage linearisation in parts (issue 12 item 8's "condensing"), on the same stage data
 // in the same run: per iteration, over the N stages of the fixture's iterate on one thread,
 // each stage with its own data, workspace and blocks (as MultipleShootingProblem::linearize
-// keeps them), in microseconds per iteration (all N stages):
+// keeps them), in microseconds of the thread's CPU time per iteration (all N stages):
 //  * linearize_us: InverseDynamicsStage::linearize, the whole stage linearisation;
 //  * rnea_derivatives_us: its RNEA-derivative pass alone (computeRneaDerivatives with the
 //    declared contacts' forces, as the stage calls it);
@@ -150,10 +150,16 @@ void BM_stageParts(benchmark::State& state) {
     d[i].a = fx.z.a[i];
     d[i].f = fx.z.f[i];
   }
-  using Clock = std::chrono::steady_clock;
-  auto us = [](Clock::time_point a, Clock::time_point b) {
-    return std::chrono::duration<double, std::micro>(b - a).count();
+  // The thread's CPU time, as the cpu_time column (wall time counts the preemptions of a
+  // shared machine).
+  struct Clock {
+    static double now() {
+      timespec ts;
+      clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+      return 1e6 * static_cast<double>(ts.tv_sec) + 1e-3 * static_cast<double>(ts.tv_nsec);
+    }
   };
+  auto us = [](double a, double b) { return b - a; };
   double t_lin = 0.0, t_rnea = 0.0, t_cost = 0.0, t_cond = 0.0;
   for (auto _ : state) {
     const auto t0 = Clock::now();
