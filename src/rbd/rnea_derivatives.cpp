@@ -76,9 +76,12 @@ IDMPC_FLATTEN void worldForward(const Model& model, Data& data, ConstVecRef q, C
                                 ConstVecRef a) {
   kernels::worldForwardPass<kernels::Order::Acceleration>(
       model, data, q.data(), v.data(), a.data(), [&](int i) {
-        const Inertia& Y = data.oY[i] = model.inertias[i].transformedBy(data.oMi[i]);
-        data.oh[i] = Y * data.ov[i];
-        data.oF[i] = Y * data.oa_gf[i] + crossDual(data.ov[i], data.oh[i]);
+        const Inertia Y = model.inertias[i].transformedBy(data.oMi[i]);
+        const Motion& vi = data.ov[i];
+        const Force h = Y * vi;
+        data.oY[i] = Y;
+        data.oh[i] = h;
+        data.oF[i] = Y * data.oa_gf[i] + crossDual(vi, h);
       });
 }
 
