@@ -101,6 +101,10 @@ void addSwingUpCommand(CLI::App& app) {
   t->add("--push-time", "push_time", s.push_time, "start of the push [s]");
   t->add("--torque-limit", "torque_limit", s.torque_limit,
          "|u| <= this on the actuated joints [N m], enforced by the solver (0: none)");
+  t->add("--barrier-weight", "barrier_weight", s.barrier_weight,
+         "C/GMRES: the relaxed barrier's weight on the torque limit in the stage cost");
+  t->add("--barrier-delta", "barrier_delta", s.barrier_delta,
+         "C/GMRES: below this margin to the limit [N m] the barrier is quadratic");
   cmd->add_flag("--no-plot", o->no_plot, "do not draw swingup.png");
   cmd->callback([o, t] {
     t->applyConfig();

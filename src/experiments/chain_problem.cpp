@@ -31,12 +31,14 @@ std::unique_ptr<OcpProblem> makeChainProblem(const Model& model, const VectorX& 
     fs.N = s.N;
     fs.acceleration_weight = Weight::scaledIdentity(model.nv, s.Qa);
     fs.derivatives = mode;
+    fs.barrier = s.barrier;
     return std::make_unique<ForwardDynamicsOcp>(model, stage, terminal, fs, EqualityConstraints{}, limits);
   }
   InverseDynamicsOcpSettings is;
   is.N = s.N;
   is.derivatives = mode;
   is.threads = s.threads;
+  is.barrier = s.barrier;
   return std::make_unique<InverseDynamicsOcp>(model, stage, terminal, is, EqualityConstraints{}, limits);
 }
 

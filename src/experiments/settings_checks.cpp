@@ -71,6 +71,8 @@ void validate(const SwingUpSettings& s) {
   if (s.torque_limit > 0.0 && s.formulation == Formulation::Ipopt) {
     fail("swingup: --torque-limit is for --formulation id or fd (the Ipopt baseline has no inequality terms)");
   }
+  checks::range(e, "the relaxed barrier's weight (--barrier-weight)", s.barrier_weight, 0.0, 1e6, true);
+  checks::range(e, "the relaxed barrier's delta (--barrier-delta)", s.barrier_delta, 0.0, 1e4, true);
   checks::range(e, "the tip link's mass scale (--mass-scale)", s.mass_scale, 0.0, 10.0, true);
   checks::range(e, "the push force (--push)", s.push_force, -1e4, 1e4, false);
   checks::range(e, "the push time (--push-time)", s.push_time, 0.0, 1e6, false);

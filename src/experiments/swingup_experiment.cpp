@@ -176,8 +176,9 @@ SwingUpSummary runSwingUp(const SwingUpSettings& s, std::vector<SwingUpRow>* log
   const bool ipopt = s.formulation == Formulation::Ipopt;
   const bool fd = s.formulation == Formulation::ForwardDynamics ||
                   (ipopt && s.ipopt_transcription == IpoptTranscription::Single);
-  const std::unique_ptr<OcpProblem> ocp = makeChainProblem(
-      model, VectorX::Zero(model.nq), {s.N, s.Qq, s.Qv, s.Qa, s.R, fd, s.derivatives_vjp, s.threads, s.torque_limit});
+  ChainProblemSettings cs{s.N, s.Qq, s.Qv, s.Qa, s.R, fd, s.derivatives_vjp, s.threads, s.torque_limit};
+  cs.barrier = {s.barrier_weight, s.barrier_delta};
+  const std::unique_ptr<OcpProblem> ocp = makeChainProblem(model, VectorX::Zero(model.nq), cs);
 
   const bool newton = s.solver == SolverKind::Newton && !ipopt;
   NewtonController newton_parts;
@@ -224,12 +225,22 @@ SwingUpSummary runSwingUp(const SwingUpSettings& s, std::vector<SwingUpRow>* log
     }
   }
   // The plan's largest torque, from its torque-limit rows (g = U -+ u): outside the timed
-  // update.
-  VectorX x_now(model.nq + model.nv);
+  // update. For C/GMRES the rows of the residual at the updated U (its stages' g).
+  VectorX x_now(model.nq + model.nv), F_plan(ocp->dimU());
   auto recordPlan = [&](double t, const VectorX& q, const VectorX& v) {
-    if (!newton || s.torque_limit <= 0.0) return;
-    ShootingProblem& p = *newton_parts.problem;
+    if (ipopt || s.torque_limit <= 0.0) return;
     x_now << q, v;
+    if (!newton) {
+      const CGmresSolver& solver = controller->solver();
+      ocp->residual(t, x_now, solver.horizon(t), solver.solution(), F_plan);
+      for (int i = 0; i < s.N; ++i) {
+        const StageData& d = fd ? static_cast<ForwardDynamicsOcp&>(*ocp).stageData(i)
+                                : static_cast<InverseDynamicsOcp&>(*ocp).stageData(i);
+        summary.peak_planned_torque = std::max(summary.peak_planned_torque, s.torque_limit - d.ineq.minCoeff());
+      }
+      return;
+    }
+    ShootingProblem& p = *newton_parts.problem;
     p.evaluate(t, x_now, s.Tf, newton_parts.solver->solution());
     for (int i = 0; i < p.N(); ++i) {
       const double margin = p.inequalityValues(i).minCoeff();
@@ -285,6 +296,9 @@ void writeSwingUp(const std::string& dir, const SwingUpSettings& s, const SwingU
   j["peak_planned_torque"] = r.peak_planned_torque >= 0.0 ? nlohmann::json(r.peak_planned_torque)
                                                           : nlohmann::json(nullptr);
   j["torque_limit"] = s.torque_limit > 0.0 ? nlohmann::json(s.torque_limit) : nlohmann::json(nullptr);
+  if (s.torque_limit > 0.0 && r.solver == "cgmres") {
+    j["relaxed_barrier"] = {{"weight", s.barrier_weight}, {"delta", s.barrier_delta}};
+  }
   writeTimings(r, j);
   j["settings"] = {{"N", s.N},         {"kmax", s.kmax},       {"Tf", s.Tf},
                    {"alpha", s.alpha}, {"sampling_period", s.sampling_period},

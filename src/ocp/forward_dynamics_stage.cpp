@@ -35,20 +35,53 @@ StageData::StageData(const Model& model, int nu, int nf, int m, const CostSum& c
       psi(VectorX::Zero(nf)),
       C(VectorX::Zero(m)),
       ineq(VectorX::Zero(ni)),
+      ineq_jacobian(MatrixX::Zero(ni, KnotLayout(model.nv, nu, nf).size())),
+      ineq_slope(VectorX::Zero(ni)),
       g(model.nv, nu, nf),
       cost(cost_sum.createData(KnotLayout(model.nv, nu, nf))) {}
+
+// ---- C/GMRES's relaxed barrier (docs/inequalities.md, "C/GMRES: relaxed barrier")
+
+double relaxedBarrierValue(const StageInequalities& terms, const RelaxedBarrier& barrier,
+                           const ContactSchedule* schedule, int i, const KnotPoint& x, StageData& d) {
+  if (terms.rows() == 0) return 0.0;
+  terms.value(schedule, i, x, d.ineq);
+  double B = 0.0;
+  for (Eigen::Index r = 0; r < d.ineq.size(); ++r) B += barrier.value(d.ineq[r]);
+  return B;
+}
+
+// d/dz sum_r w B(g_r(z)) = G^T s with s_r = w B'(g_r), block by block of z = [dq, v, a, u, f].
+// A row of a term on an inactive contact reads g = 1 with a zero Jacobian: it adds nothing.
+void addRelaxedBarrierGradient(const StageInequalities& terms, const RelaxedBarrier& barrier,
+                               const ContactSchedule* schedule, int i, const KnotPoint& x, StageData& d) {
+  if (terms.rows() == 0) return;
+  terms.value(schedule, i, x, d.ineq);
+  terms.jacobian(schedule, i, x, d.ineq_jacobian);
+  for (Eigen::Index r = 0; r < d.ineq.size(); ++r) d.ineq_slope[r] = barrier.derivative(d.ineq[r]);
+  KnotGradient& g = d.g;
+  const KnotLayout z(static_cast<int>(g.q.size()), static_cast<int>(g.u.size()), static_cast<int>(g.f.size()));
+  const MatrixX& G = d.ineq_jacobian;
+  g.q.noalias() += G.middleCols(z.q(), z.nv).transpose() * d.ineq_slope;
+  g.v.noalias() += G.middleCols(z.v(), z.nv).transpose() * d.ineq_slope;
+  g.a.noalias() += G.middleCols(z.a(), z.nv).transpose() * d.ineq_slope;
+  if (z.nu > 0) g.u.noalias() += G.middleCols(z.u(), z.nu).transpose() * d.ineq_slope;
+  if (z.nf > 0) g.f.noalias() += G.middleCols(z.f(), z.nf).transpose() * d.ineq_slope;
+}
 
 // ---- forward dynamics
 
 ForwardDynamicsStage::ForwardDynamicsStage(const Model& model, CostSum cost,
                                            EqualityConstraints constraints, DerivativeMode mode,
-                                           InequalityConstraints inequalities)
+                                           InequalityConstraints inequalities, RelaxedBarrier barrier)
     : model_(model),
       cost_(std::move(cost)),
       constraints_(std::move(constraints)),
       inequalities_(std::move(inequalities), model, model.nactuated(), {}, "ForwardDynamicsOcp"),
+      barrier_(barrier),
       mode_(mode),
       nu_(model.nactuated()) {
+  barrier_.check("ForwardDynamicsOcp");
   if (cost_.reads().f) fail("ForwardDynamicsOcp: the stage cost reads contact forces");
   for (const auto& c : constraints_) {
     if (!c) fail("ForwardDynamicsOcp: a user constraint is null");
@@ -89,6 +122,8 @@ void ForwardDynamicsStage::evaluate(const VectorX& q, const VectorX& v,
     c->addVjp(x, Ui.segment(nu_ + k, n), d.g);
     k += n;
   }
+  // u is the variable here: the barrier's u block is part of the u row directly (B23).
+  addRelaxedBarrierGradient(inequalities_, barrier_, nullptr, 0, x, d);
 }
 
 double ForwardDynamicsStage::value(const VectorX& q, const VectorX& v,
@@ -104,7 +139,7 @@ double ForwardDynamicsStage::value(const VectorX& q, const VectorX& v,
     J += Ui.segment(nu_ + k, n).dot(d.C.segment(k, n));
     k += n;
   }
-  return J;
+  return J + relaxedBarrierValue(inequalities_, barrier_, nullptr, 0, x, d);
 }
 
 // FD_x^T w with w = gamma_{i+1} + g_a: a_i = FD(q_i, v_i, S^T u_i) enters the next velocity

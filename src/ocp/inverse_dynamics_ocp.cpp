@@ -31,7 +31,7 @@ InverseDynamicsOcp::InverseDynamicsOcp(const Model& model,
       // Every declared contact active at every stage until the user changes the schedule.
       schedule_(model, settings_.contacts, N_),
       stage_(model, std::move(stage_cost), std::move(constraints), schedule_.frameForces(),
-             settings_.baumgarte, settings_.derivatives, std::move(inequalities)),
+             settings_.baumgarte, settings_.derivatives, std::move(inequalities), settings_.barrier),
       terminal_(model, std::move(terminal_cost), settings_.terminal_ramp),
       terminal_data_(terminal_.createData()),
       scratch_(stage_.createData()),

@@ -16,14 +16,17 @@ namespace idmpc {
 InverseDynamicsStage::InverseDynamicsStage(const Model& model, CostSum cost,
                                            EqualityConstraints constraints,
                                            std::vector<FrameForce> contacts, Baumgarte baumgarte,
-                                           DerivativeMode mode, InequalityConstraints inequalities)
+                                           DerivativeMode mode, InequalityConstraints inequalities,
+                                           RelaxedBarrier barrier)
     : model_(model),
       cost_(std::move(cost)),
       constraints_(std::move(constraints)),
       contacts_(std::move(contacts)),
       inequalities_(std::move(inequalities), model, model.nv, contacts_, "InverseDynamicsOcp"),
+      barrier_(barrier),
       baumgarte_(baumgarte),
       mode_(mode) {
+  barrier_.check("InverseDynamicsOcp");
   const Baumgarte& b = baumgarte_;
   if (!(b.k_v >= 0.0) || !(b.k_q >= 0.0) || !std::isfinite(b.k_v) || !std::isfinite(b.k_q)) {
     fail("InverseDynamicsOcp: Baumgarte gains must be finite and non-negative (k_v = ", b.k_v,
@@ -243,6 +246,10 @@ void InverseDynamicsStage::evaluate(const ContactSchedule& schedule, int i, cons
   const KnotPoint x = d.point(q, v, w);
   cost_.addGradient(x, d.cost, d.g);
   userConstraints(x, Ui, d, true);
+  // The relaxed barrier's gradient (docs/inequalities.md, "C/GMRES: relaxed barrier") before
+  // beta: its u block joins L_u in g.u, which (29) carries through ID_x^T like the torque
+  // cost's gradient.
+  addRelaxedBarrierGradient(inequalities_, barrier_, &schedule, i, x, d);
   idProducts(v, Ui, w, d);
   if (nc_ > 0) contactTerms(schedule, i, Ui, w, d, true);
 }
@@ -253,7 +260,7 @@ double InverseDynamicsStage::augmentedCost(const ContactSchedule& schedule, int 
   inverseDynamics(q, v, w, d);
   kinematicsPass(q, v, w, d);
   const KnotPoint x = d.point(q, v, w);
-  double J = cost_.value(x, d.cost);
+  double J = cost_.value(x, d.cost) + relaxedBarrierValue(inequalities_, barrier_, &schedule, i, x, d);
   if (nc_ > 0) {
     contactTerms(schedule, i, Ui, w, d, false);
     J += Ui.segment(layout_.eta, layout_.neta).dot(d.Psi);  // zero on inactive slots

@@ -8,6 +8,7 @@
 
 #include "idmpc/mpc/nmpc_controller.hpp"
 #include "idmpc/ocp/ocp_problem.hpp"
+#include "idmpc/ocp/relaxed_barrier.hpp"
 #include "idmpc/rbd/model.hpp"
 
 namespace idmpc::experiments {
@@ -23,6 +24,9 @@ struct ChainProblemSettings {
   double torque_limit = 0.0;
   /// The model's joint velocity limits as inequality terms too.
   bool velocity_limits = false;
+  /// The relaxed barrier by which C/GMRES holds those terms (docs/inequalities.md, "C/GMRES:
+  /// relaxed barrier"); the Newton solver's interior point ignores it.
+  RelaxedBarrier barrier;
 };
 
 /// The C/GMRES settings both chain experiments (swing-up, sweep) use.

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "idmpc/experiments/solver_choice.hpp"
+#include "idmpc/ocp/relaxed_barrier.hpp"
 #include "idmpc/spatial/fwd.hpp"
 
 namespace idmpc::experiments {
@@ -62,6 +63,10 @@ struct SwingUpSettings {
   /// > 0: |u_j| <= torque_limit [N m] on the actuated joints, as inequality terms of the
   /// problem (docs/inequalities.md); the plant applies the controller's torque unclipped.
   double torque_limit = 0.0;
+  /// C/GMRES's relaxed barrier on that limit (docs/inequalities.md, "C/GMRES: relaxed
+  /// barrier"): its weight in the stage cost and its delta [N m]. The Newton solver has its
+  /// own interior point and ignores them.
+  double barrier_weight = RelaxedBarrier{}.weight, barrier_delta = RelaxedBarrier{}.delta;
 };
 
 struct SwingUpRow {
@@ -87,8 +92,8 @@ struct SwingUpSummary {
   /// The Newton-GMRES initialisation's status (solverStatusName; "-" for Ipopt). A run whose
   /// initialisation did not converge is reported so, whatever the closed loop did after.
   std::string initialization = "-";
-  /// The largest |u_j| applied over the run, and (Newton, --torque-limit) planned at any stage
-  /// of any update's plan (-1: not recorded).
+  /// The largest |u_j| applied over the run, and (--torque-limit, either solver) planned at any
+  /// stage of any update's plan (-1: not recorded).
   double peak_applied_torque = 0.0, peak_planned_torque = -1.0;
 };
 

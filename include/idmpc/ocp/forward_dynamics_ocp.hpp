@@ -30,6 +30,8 @@ struct ForwardDynamicsOcpSettings {
   /// The terminal cost is weighted by min(1, T / terminal_ramp) for a horizon T (0: always
   /// 1, the paper's problem); see terminalWeight in ocp/horizon.hpp.
   double terminal_ramp = 0.0;
+  /// The relaxed barrier of the residual on the inequality terms, as for InverseDynamicsOcp.
+  RelaxedBarrier barrier;
 };
 
 class ForwardDynamicsOcp : public OcpProblem {
@@ -61,7 +63,8 @@ class ForwardDynamicsOcp : public OcpProblem {
   void predictState(const VectorX& x, const VectorX& U, double h, VectorX& x_next) override;
   const VectorX& appliedTorque(const VectorX&, const VectorX& U) override { return torque(U); }
 
-  /// phi + sum_i (L_i + 1/2 a_i^T Q_a a_i + mu_i^T C_i) dtau along the rollout: the reduced
+  /// phi + sum_i (L_i + 1/2 a_i^T Q_a a_i + mu_i^T C_i) dtau along the rollout (L_i with its
+  /// relaxed barrier): the reduced
   /// augmented cost whose gradient in u_i is dtau times the rows of F_i.
   double augmentedCost(double t, const VectorX& x, double horizon, const VectorX& U);
 

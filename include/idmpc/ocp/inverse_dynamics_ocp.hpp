@@ -47,6 +47,9 @@ struct InverseDynamicsOcpSettings {
   /// independent once the rollout is done and each has its own StageData; user constraints
   /// must then be safe to call concurrently.
   int threads = 1;
+  /// The relaxed barrier by which residual() and augmentedCost() hold the inequality terms
+  /// (docs/inequalities.md, "C/GMRES: relaxed barrier"); the Newton solver ignores it.
+  RelaxedBarrier barrier;
 };
 
 template <class Vector>
@@ -57,7 +60,9 @@ class InverseDynamicsOcp : public OcpProblem {
   /// The model, costs and constraints must outlive the problem. Throws idmpc::Error on
   /// wrong sizes, unknown frames, or a terminal cost that reads controls. The inequality
   /// terms g(x) >= 0 (docs/inequalities.md) belong to every stage; the multiple-shooting
-  /// problem and the Newton solver enforce them.
+  /// problem and the Newton solver enforce them by an interior point method, the residual F
+  /// of C/GMRES by the relaxed barrier settings.barrier in the stage cost (a bad barrier:
+  /// idmpc::Error naming it).
   InverseDynamicsOcp(const Model& model,
                      CostSum stage_cost,
                      CostSum terminal_cost,
@@ -96,7 +101,7 @@ class InverseDynamicsOcp : public OcpProblem {
   const VectorX& appliedTorque(const VectorX& x, const VectorX& U) override;
 
   /// The augmented cost of eq. (23) with the state eliminated by the rollout (31)-(32) and u
-  /// by inverse dynamics, the multipliers held: phi + sum_i (L_i + eta_i^T Psi_i +
+  /// by inverse dynamics, the multipliers held (L_i with its relaxed barrier): phi + sum_i (L_i + eta_i^T Psi_i +
   /// nu_i^T Sbar^T u_i + mu_i^T C_i) dtau. Its gradient in a_i, f_i is dtau times rows
   /// (28), (30): the test of docs/optimality_conditions.md (gradient test).
   double augmentedCost(double t, const VectorX& x, double horizon, const VectorX& U);

@@ -18,6 +18,7 @@
 #include "idmpc/ocp/cost.hpp"
 #include "idmpc/ocp/inequalities.hpp"
 #include "idmpc/ocp/knot.hpp"
+#include "idmpc/ocp/relaxed_barrier.hpp"
 #include "idmpc/rbd/contact.hpp"
 #include "idmpc/rbd/data.hpp"
 #include "idmpc/rbd/model.hpp"
@@ -66,6 +67,10 @@ struct StageData {
   VectorX Psi, psi;    // Baumgarte's rows (20) and the contact error (10), per declared slot
   VectorX C;           // the user constraints (22)
   VectorX ineq;        // the inequality terms' values g_i >= 0 (docs/inequalities.md)
+  /// C/GMRES's relaxed barrier (docs/inequalities.md, "C/GMRES: relaxed barrier"): the
+  /// terms' Jacobian over z and the barrier's slopes weight * B'(g_i), per row.
+  MatrixX ineq_jacobian;
+  VectorX ineq_slope;
   KnotGradient g;      // L_x + the multipliers' products: the stage's Hamiltonian gradient
   CostData cost;
 
@@ -172,6 +177,18 @@ class StageInequalities {
   int rows_ = 0;
 };
 
+/// C/GMRES's relaxed barrier on a stage's inequality terms (docs/inequalities.md, "C/GMRES:
+/// relaxed barrier"): the stage cost gains sum_r barrier.value(g_r). This returns that sum,
+/// with g at x (stage i of `schedule`, null: every contact active) into d.ineq.
+double relaxedBarrierValue(const StageInequalities& terms, const RelaxedBarrier& barrier,
+                           const ContactSchedule* schedule, int i, const KnotPoint& x, StageData& d);
+/// The same sum's gradient over z added into d.g: G^T (weight B'(g)), with G the terms'
+/// Jacobian (into d.ineq_jacobian), the slopes into d.ineq_slope and g into d.ineq. The u
+/// block lands in d.g.u: the inverse-dynamics stage carries it into beta (29) with the torque
+/// cost's gradient, the forward one has u as its variable.
+void addRelaxedBarrierGradient(const StageInequalities& terms, const RelaxedBarrier& barrier,
+                               const ContactSchedule* schedule, int i, const KnotPoint& x, StageData& d);
+
 /// The stage model of the inverse-dynamics formulation (the paper's section 3.1): decision
 /// variables U_i = [a_i, f_i, eta_i, nu_i, mu_i], torques u_i = ID(q_i, v_i, a_i, f_i) - d,
 /// Baumgarte's contact constraints (20) on the active contacts, the passive rows (21) and the
@@ -182,13 +199,16 @@ class InverseDynamicsStage {
   /// constraints' objects and the cost's residuals must outlive the stage.
   InverseDynamicsStage(const Model& model, CostSum cost, EqualityConstraints constraints,
                        std::vector<FrameForce> contacts, Baumgarte baumgarte, DerivativeMode mode,
-                       InequalityConstraints inequalities = {});
+                       InequalityConstraints inequalities = {}, RelaxedBarrier barrier = {});
 
   const StageLayout& layout() const { return layout_; }
   const Model& model() const { return model_; }
   const CostSum& cost() const { return cost_; }
   const std::vector<FrameForce>& contacts() const { return contacts_; }
   const StageInequalities& inequalities() const { return inequalities_; }
+  /// The relaxed barrier by which evaluate and augmentedCost hold the inequality terms
+  /// (C/GMRES's residual; the Newton solver's linearize has its interior point instead).
+  const RelaxedBarrier& barrier() const { return barrier_; }
   StageData createData() const;
   StageWorkspace createWorkspace() const;
 
@@ -200,10 +220,11 @@ class InverseDynamicsStage {
   void loadVariables(const ContactSchedule& schedule, int i, const Eigen::Ref<const VectorX>& Ui,
                      StageData& d) const;
   /// All of stage i that depends on its own point (after loadVariables): u_i, the kinematics,
-  /// Psi_i, C_i and g_i = L_x + ID_x^T beta_i + Psi_x^T eta_i + C_x^T mu_i, with beta_i of (29).
+  /// Psi_i, C_i and g_i = L_x + ID_x^T beta_i + Psi_x^T eta_i + C_x^T mu_i, with beta_i of (29);
+  /// L_i includes the relaxed barrier on the inequality terms (relaxedBarrierValue).
   void evaluate(const ContactSchedule& schedule, int i, const VectorX& q, const VectorX& v,
                 const Eigen::Ref<const VectorX>& Ui, StageWorkspace& w, StageData& d) const;
-  /// Stage i's term of the augmented cost (23) (after loadVariables): L_i + eta_i^T Psi_i +
+  /// Stage i's term of the augmented cost (23) (after loadVariables), the barrier in L_i: L_i + eta_i^T Psi_i +
   /// nu_i^T Sbar^T u_i + mu_i^T C_i, plus 1/2 (|f_c|^2 + |eta_c|^2) for each inactive slot
   /// (docs/stage_model.md, contact schedule).
   double augmentedCost(const ContactSchedule& schedule, int i, const VectorX& q, const VectorX& v,
@@ -274,6 +295,7 @@ class InverseDynamicsStage {
   EqualityConstraints constraints_;
   std::vector<FrameForce> contacts_;
   StageInequalities inequalities_;
+  RelaxedBarrier barrier_;
   Baumgarte baumgarte_;
   DerivativeMode mode_;
   StageLayout layout_;
@@ -289,23 +311,27 @@ class InverseDynamicsStage {
 class ForwardDynamicsStage {
  public:
   ForwardDynamicsStage(const Model& model, CostSum cost, EqualityConstraints constraints,
-                       DerivativeMode mode, InequalityConstraints inequalities = {});
+                       DerivativeMode mode, InequalityConstraints inequalities = {},
+                       RelaxedBarrier barrier = {});
 
   int size() const { return nu_ + m_; }
   int nu() const { return nu_; }
   int m() const { return m_; }
   const CostSum& cost() const { return cost_; }
   const StageInequalities& inequalities() const { return inequalities_; }
+  /// The relaxed barrier of evaluate and value, as for InverseDynamicsStage.
+  const RelaxedBarrier& barrier() const { return barrier_; }
   StageData createData() const;
   StageWorkspace createWorkspace() const;
 
   /// a_i = FD(q_i, v_i, S^T u_i) by ABA on w.dynamics (the rollout's acceleration).
   const VectorX& acceleration(const VectorX& q, const VectorX& v, const Eigen::Ref<const VectorX>& Ui,
                               StageWorkspace& w, StageData& d) const;
-  /// After acceleration: the kinematics, C_i, and g_i = L_x + C_x^T mu_i (a, q, v, u blocks).
+  /// After acceleration: the kinematics, C_i, and g_i = L_x + C_x^T mu_i (a, q, v, u blocks),
+  /// L_i with the relaxed barrier on the inequality terms.
   void evaluate(const VectorX& q, const VectorX& v, const Eigen::Ref<const VectorX>& Ui,
                 StageWorkspace& w, StageData& d) const;
-  /// L_i + mu_i^T C_i (after acceleration).
+  /// L_i + mu_i^T C_i (after acceleration), the barrier in L_i.
   double value(const VectorX& q, const VectorX& v, const Eigen::Ref<const VectorX>& Ui, StageWorkspace& w,
                StageData& d) const;
   /// The sizes of the stage's linearisation: 2 nv + nu variables, m equalities.
@@ -337,6 +363,7 @@ class ForwardDynamicsStage {
   CostSum cost_;
   EqualityConstraints constraints_;
   StageInequalities inequalities_;
+  RelaxedBarrier barrier_;
   DerivativeMode mode_;
   int nu_, m_ = 0;
   bool kinematics_ = false;
