@@ -45,6 +45,40 @@ TEST(SwingUp, CGmresInverseDynamicsSwingsUpWithin10s) {
   RecordProperty("mean_update_ms", std::to_string(r.mean_update_ms));
 }
 
+// C/GMRES (ID) with a torque limit of 56 N m, 80 % of the unconstrained swing-up's peak (70 N
+// m on joint 1), held by the relaxed barrier with its defaults (docs/inequalities.md, "C/GMRES:
+// relaxed barrier"): the arm still swings up, later than without the limit, and no torque of
+// any plan nor any applied torque exceeds the limit (the plant does not clip).
+TEST(SwingUp, CGmresHoldsATorqueLimitByTheRelaxedBarrier) {
+  experiments::SwingUpSettings s;
+  s.torque_limit = 56.0;
+  std::vector<experiments::SwingUpRow> log;
+  const experiments::SwingUpSummary r = experiments::runSwingUp(s, &log, nullptr);
+  EXPECT_TRUE(r.success) << "upright from " << r.time_to_upright_s << ", final error "
+                         << r.final_q_error << ", " << r.status;
+  EXPECT_EQ(r.failures, 0);
+  EXPECT_GT(r.time_to_upright_s, 5.0) << "slower than the unconstrained 4.7 s";
+  EXPECT_LE(r.peak_applied_torque, s.torque_limit);
+  EXPECT_GT(r.peak_applied_torque, 0.9 * s.torque_limit) << "the limit is active";
+  EXPECT_LE(r.peak_planned_torque, s.torque_limit);
+  double peak = 0.0;
+  for (const auto& row : log) peak = std::max(peak, row.u.lpNorm<Eigen::Infinity>());
+  EXPECT_EQ(peak, r.peak_applied_torque);
+  RecordProperty("peak_applied_torque", std::to_string(r.peak_applied_torque));
+  RecordProperty("time_to_upright_s", std::to_string(r.time_to_upright_s));
+  // Bad barrier parameters are errors that name them.
+  s.barrier_weight = 0.0;
+  EXPECT_THROW(experiments::runSwingUp(s, nullptr, nullptr), Error);
+  s.barrier_weight = 1e-2;
+  s.barrier_delta = std::nan("");
+  try {
+    experiments::runSwingUp(s, nullptr, nullptr);
+    ADD_FAILURE() << "no error for a NaN delta";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("--barrier-delta"), std::string::npos) << e.what();
+  }
+}
+
 // The Newton real-time iteration on the multiple-shooting form of the same problem (one
 // Gauss-Newton step per update, fixed horizon Tf, docs/newton.md) swings the arm up too.
 TEST(SwingUp, NewtonSwingsUpWithin6s) {

@@ -59,6 +59,55 @@ TEST_P(FdGradientTest, ResidualRowsAreGradientsOfTheAugmentedCost) {
   }
 }
 
+// C/GMRES's relaxed barrier (docs/inequalities.md, "C/GMRES: relaxed barrier") on the FD
+// formulation, where u is the variable: torque and velocity limits on the arm (the velocity
+// rows reach the u row through the costates and FD_tau), in both derivative modes, with rows
+// below zero, between zero and delta and above delta.
+TEST(ForwardDynamicsOcp, RelaxedBarrierKeepsTheGradientTest) {
+  for (DerivativeMode mode : {DerivativeMode::VectorJacobian, DerivativeMode::FullMatrix}) {
+    OcpCase c = makeOcpCase("arm", true);
+    const Model& model = *c.model;
+    const InequalityConstraints terms = {std::make_shared<TorqueLimits>(model, 1.5),
+                                         std::make_shared<JointVelocityLimits>(model)};
+    ForwardDynamicsOcpSettings s;
+    s.N = 6;
+    s.acceleration_weight = Weight::scaledIdentity(model.nv, 0.005);
+    s.derivatives = mode;
+    s.barrier = {0.05, 0.5};
+    ForwardDynamicsOcp ocp(model, c.stage, c.terminal, s, c.constraints, terms);
+    ForwardDynamicsOcp plain(model, c.stage, c.terminal, s, c.constraints);
+    std::mt19937 rng(53);
+    int below_zero = 0, below_delta = 0, above_delta = 0;
+    for (int trial = 0; trial < 3; ++trial) {
+      const State st = randomState(model, rng, 0.5);
+      VectorX x(ocp.dimX());
+      x << st.q, st.v;
+      const VectorX U = randomVector(ocp.dimU(), rng, 2.0);
+      const double t = 0.3, T = 0.6;
+      VectorX F, F_plain;
+      ocp.residual(t, x, T, U, F);
+      plain.residual(t, x, T, U, F_plain);
+      EXPECT_GT((F - F_plain).norm(), 1e-6 * F_plain.norm());
+      for (int i = 0; i < s.N; ++i) {
+        for (double g : ocp.stageData(i).ineq) {
+          below_zero += g < 0.0;
+          below_delta += g >= 0.0 && g < s.barrier.delta;
+          above_delta += g >= s.barrier.delta;
+        }
+      }
+      expectRowsAreCostGradient(ocp, t, x, T, s.N, U, F, 1, "arm fd");
+    }
+    EXPECT_GT(below_zero, 0);
+    EXPECT_GT(below_delta, 0);
+    EXPECT_GT(above_delta, 0);
+  }
+  // Bad barrier parameters name themselves.
+  OcpCase c = makeOcpCase("arm", true);
+  ForwardDynamicsOcpSettings bad;
+  bad.barrier = {1e-2, -1.0};
+  EXPECT_THROW(ForwardDynamicsOcp(*c.model, c.stage, c.terminal, bad), Error);
+}
+
 // A direct acceleration cost, which the FD formulation differentiates through FD.
 TEST(ForwardDynamicsOcp, AccelerationCostGradient) {
   OcpCase c = makeOcpCase("arm", true);

@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <limits>
 #include <random>
 
 #include "idmpc/error.hpp"
@@ -85,6 +87,112 @@ INSTANTIATE_TEST_SUITE_P(
       return info.param.name +
              (info.param.mode == DerivativeMode::VectorJacobian ? "_vjp" : "_matrix");
     });
+
+// C/GMRES's relaxed barrier (docs/inequalities.md, "C/GMRES: relaxed barrier") in the
+// gradient test: the arm with torque limits (through RNEA: the barrier's u block reaches the
+// rows through beta (29)) and velocity limits, and ANYmal with torque limits, a pyramid and a
+// smooth friction cone and unilateral normal forces, one foot lifted at two stages (its rows
+// read g = 1). The random points put rows on both sides of delta and some below zero, so both
+// pieces of the barrier are differentiated; and the barrier changes the rows.
+TEST(InverseDynamicsOcp, RelaxedBarrierKeepsTheGradientTest) {
+  for (const char* name : {"arm", "anymal"}) {
+    for (DerivativeMode mode : {DerivativeMode::VectorJacobian, DerivativeMode::FullMatrix}) {
+      OcpCase c = makeOcpCase(name);
+      const Model& model = *c.model;
+      const bool anymal = std::string(name) == "anymal";
+      InequalityConstraints terms;
+      if (anymal) {
+        terms.push_back(std::make_shared<TorqueLimits>(model, 30.0));
+        for (const Contact& ct : c.contacts) {
+          const FrictionConeForm form = ct.frame == "LF_FOOT" ? FrictionConeForm::Smooth : FrictionConeForm::Pyramid;
+          terms.push_back(std::make_shared<FrictionCone>(c.contacts, ct.frame, 0.6, form));
+          terms.push_back(std::make_shared<UnilateralContactForce>(c.contacts, ct.frame));
+        }
+      } else {
+        terms.push_back(std::make_shared<TorqueLimits>(model, 3.0));
+        terms.push_back(std::make_shared<JointVelocityLimits>(model));
+      }
+      InverseDynamicsOcpSettings s;
+      s.N = 6;
+      s.contacts = c.contacts;
+      s.baumgarte = {20.0, 400.0};
+      s.derivatives = mode;
+      s.barrier = {0.05, 2.0};
+      InverseDynamicsOcp ocp(model, c.stage, c.terminal, s, c.constraints, terms);
+      InverseDynamicsOcp plain(model, c.stage, c.terminal, s, c.constraints);
+      if (anymal) {
+        for (InverseDynamicsOcp* o : {&ocp, &plain}) {
+          o->contactSchedule().setActive(2, 1, false);
+          o->contactSchedule().setActive(3, 1, false);
+        }
+      }
+      const StageLayout& L = ocp.layout();
+      std::mt19937 rng(44);
+      int below_zero = 0, below_delta = 0, above_delta = 0;
+      for (int trial = 0; trial < 2; ++trial) {
+        const State st = randomState(model, rng, 0.5);
+        VectorX x(ocp.dimX());
+        x << (anymal ? anymalStanding(model) : st.q), st.v;
+        VectorX U = randomVector(ocp.dimU(), rng);
+        for (int i = 0; i < s.N; ++i) {
+          U.segment(i * L.size + L.f, L.nf) *= 50.0;
+          // Forces near the standing ones, so that most cones hold and some do not.
+          for (int k = 0; k < L.nf / 3; ++k) U[i * L.size + L.f + 3 * k + 2] += 100.0;
+        }
+        const double t = 0.7, T = 0.6;
+        VectorX F, F_plain;
+        ocp.residual(t, x, T, U, F);
+        plain.residual(t, x, T, U, F_plain);
+        EXPECT_GT((F - F_plain).norm(), 1e-6 * F_plain.norm()) << name;
+        for (int i = 0; i < s.N; ++i) {
+          for (double g : ocp.stageData(i).ineq) {
+            below_zero += g < 0.0;
+            below_delta += g >= 0.0 && g < s.barrier.delta;
+            above_delta += g >= s.barrier.delta;
+          }
+        }
+        expectRowsAreCostGradient(ocp, t, x, T, s.N, U, F, 1, name);
+      }
+      EXPECT_GT(below_zero, 0) << name;
+      EXPECT_GT(below_delta, 0) << name;
+      EXPECT_GT(above_delta, 0) << name;
+    }
+  }
+}
+
+// The relaxed barrier: C2 at delta, -log g above it, finite with a finite slope for g <= 0,
+// and bad parameters are errors that name them.
+TEST(RelaxedBarrier, IsTwiceDifferentiableAndChecksItsParameters) {
+  const RelaxedBarrier b{0.3, 0.5};
+  EXPECT_NEAR(b.value(2.0), -0.3 * std::log(2.0), 1e-15);
+  for (double g : {-1.0, 0.0, 0.2, 0.49, 0.5, 0.51, 3.0}) {
+    const double e = 1e-6;
+    EXPECT_NEAR((b.value(g + e) - b.value(g - e)) / (2 * e), b.derivative(g), 1e-8) << g;
+    // B''' jumps at delta: there the central difference is first-order accurate.
+    EXPECT_NEAR((b.derivative(g + e) - b.derivative(g - e)) / (2 * e), b.curvature(g), 1e-5) << g;
+  }
+  const double d = b.delta, e = 1e-12;
+  EXPECT_NEAR(b.value(d - e), b.value(d), 1e-10);
+  EXPECT_NEAR(b.derivative(d - e), b.derivative(d), 1e-10);
+  EXPECT_NEAR(b.curvature(d - e), b.curvature(d), 1e-9);
+  EXPECT_TRUE(std::isfinite(b.value(-100.0)) && std::isfinite(b.derivative(-100.0)));
+  OcpCase c = makeOcpCase("arm");
+  auto expectError = [&](RelaxedBarrier bad, const std::string& names) {
+    InverseDynamicsOcpSettings s;
+    s.barrier = bad;
+    try {
+      InverseDynamicsOcp ocp(*c.model, c.stage, c.terminal, s);
+      ADD_FAILURE() << "no error for " << names;
+    } catch (const Error& err) {
+      EXPECT_NE(std::string(err.what()).find(names), std::string::npos) << err.what();
+    }
+  };
+  expectError({0.0, 1.0}, "barrier.weight");
+  expectError({-1.0, 1.0}, "barrier.weight");
+  expectError({std::nan(""), 1.0}, "barrier.weight");
+  expectError({1.0, 0.0}, "barrier.delta");
+  expectError({1.0, std::numeric_limits<double>::infinity()}, "barrier.delta");
+}
 
 // The terminal ramp (docs/optimality_conditions.md): with T below the ramp the terminal cost
 // is weighted by T / ramp in the cost and in the rows alike (the gradient test holds), and

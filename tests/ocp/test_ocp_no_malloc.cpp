@@ -19,18 +19,35 @@ namespace {
 
 class OcpNoMalloc : public ::testing::TestWithParam<std::string> {};
 
+// The inequality terms of a case for either formulation (u of nv or nactuated entries): the
+// torque limits and, on ANYmal, a friction cone of each form and the unilateral forces, which
+// C/GMRES's residual holds by the relaxed barrier (docs/inequalities.md).
+InequalityConstraints inequalityTerms(const OcpCase& c) {
+  InequalityConstraints terms = {std::make_shared<TorqueLimits>(*c.model, 5.0),
+                                 std::make_shared<JointVelocityLimits>(*c.model)};
+  for (const Contact& ct : c.contacts) {
+    if (ct.type != ContactType::Point) continue;
+    const FrictionConeForm form = ct.frame == "LF_FOOT" ? FrictionConeForm::Smooth : FrictionConeForm::Pyramid;
+    terms.push_back(std::make_shared<FrictionCone>(c.contacts, ct.frame, 0.6, form));
+    terms.push_back(std::make_shared<UnilateralContactForce>(c.contacts, ct.frame));
+  }
+  return terms;
+}
+
 TEST_P(OcpNoMalloc, ResidualsDoNotAllocate) {
+  for (bool with_terms : {false, true})
   for (int threads : {1, 2})
   for (DerivativeMode mode : {DerivativeMode::VectorJacobian, DerivativeMode::FullMatrix}) {
     OcpCase c = makeOcpCase(GetParam());
     const Model& model = *c.model;
+    const InequalityConstraints terms = with_terms ? inequalityTerms(c) : InequalityConstraints{};
     InverseDynamicsOcpSettings s;
     s.N = 5;
     s.contacts = c.contacts;
     s.baumgarte = {20.0, 400.0};
     s.derivatives = mode;
     s.threads = threads;
-    InverseDynamicsOcp id(model, c.stage, c.terminal, s, c.constraints);
+    InverseDynamicsOcp id(model, c.stage, c.terminal, s, c.constraints, terms);
     std::mt19937 rng(61);
     const State st = randomState(model, rng, 0.5);
     VectorX x(id.dimX()), x_next(id.dimX());
@@ -43,6 +60,7 @@ TEST_P(OcpNoMalloc, ResidualsDoNotAllocate) {
     id.predictState(x, U, 1e-3, x_next);
     id.torque(st.q, st.v, U);
     id.residualNorms(F);
+    id.augmentedCost(0.2, x, 0.5, U);
     if (!c.contacts.empty()) {
       // A contact lifts off and lands elsewhere: changing the schedule allocates nothing.
       ContactSchedule& sched = id.contactSchedule();
@@ -55,7 +73,8 @@ TEST_P(OcpNoMalloc, ResidualsDoNotAllocate) {
       id.residual(0.2, x, 0.5, U, F);
     }
     Eigen::internal::set_is_malloc_allowed(true);
-    EXPECT_EQ(operatorNewCount(), news) << "operator new in the residual, threads " << threads;
+    EXPECT_EQ(operatorNewCount(), news) << "operator new in the residual, threads " << threads
+                                         << (with_terms ? ", with inequality terms" : "");
     if (threads > 1) continue;
 
     if (!c.contacts.empty()) continue;
@@ -64,13 +83,17 @@ TEST_P(OcpNoMalloc, ResidualsDoNotAllocate) {
     fs.N = 5;
     fs.acceleration_weight = Weight::scaledIdentity(model.nv, 0.005);
     fs.derivatives = mode;
-    ForwardDynamicsOcp fd(*cf.model, cf.stage, cf.terminal, fs, cf.constraints);
+    ForwardDynamicsOcp fd(*cf.model, cf.stage, cf.terminal, fs, cf.constraints,
+                          with_terms ? inequalityTerms(cf) : InequalityConstraints{});
     const VectorX Uf = randomVector(fd.dimU(), rng);
     VectorX Ff(fd.dimU());
+    const long fd_news = operatorNewCount();
     Eigen::internal::set_is_malloc_allowed(false);
     fd.residual(0.2, x, 0.5, Uf, Ff);
     fd.predictState(x, Uf, 1e-3, x_next);
+    fd.augmentedCost(0.2, x, 0.5, Uf);
     Eigen::internal::set_is_malloc_allowed(true);
+    EXPECT_EQ(operatorNewCount(), fd_news) << "operator new in the FD residual";
   }
 }
 
