@@ -63,7 +63,7 @@ if [ "$mode" = test ]; then
     LSAN_OPTIONS="suppressions=$PWD/tools/lsan.supp:print_suppressions=0" \
     UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
     ctest --test-dir "$asan" --output-on-failure -j"$jobs" \
-    -E '^(Twist\.ShortTwistStaysUpAndFollowsTheYaw|Twist\.NewtonShortTwistWithConesStaysInsideThem|TwistPerturbed\..*|IpoptSwingUp\..*|NewtonFd\.SwingsUpWithin6s|SwingUp\.NewtonSwingsUpWithin6s|SwingUp\.NewtonSwingsUpWithinATorqueLimit)$'
+    -E '^(Twist\.ShortTwistStaysUpAndFollowsTheYaw|Twist\.NewtonShortTwistWithConesStaysInsideThem|TwistPerturbed\..*|IpoptSwingUp\..*|NewtonFd\.SwingsUpWithin6s|SwingUp\.NewtonSwingsUpWithin6s|SwingUp\.NewtonSwingsUpWithinATorqueLimit|SwingUp\.CGmresHoldsATorqueLimitByTheRelaxedBarrier)$'
 
   # The libFuzzer harnesses of the URDF loader and the YAML settings reader (tests/fuzz/),
   # built with clang, each run for 30 s from its seed corpus.

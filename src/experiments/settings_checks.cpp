@@ -138,7 +138,7 @@ void validate(const TwistSettings& s) {
   checks::range(e, "the push duration (--push-duration)", s.push_duration, 0.0, 1e6, false);
   checks::range(e, "the friction coefficient (--mu)", s.friction_mu, 0.0, 10.0, true);
   if (s.inequalities && s.solver != SolverKind::Newton) {
-    fail("twist: --inequalities needs --solver newton (C/GMRES does not enforce inequality terms yet)");
+    fail("twist: --inequalities needs --solver newton (C/GMRES's relaxed barrier is not tuned for the twist; docs/inequalities.md)");
   }
   checks::range(e, "the height integral gain (--height-gain)", s.height_integral_gain, 0.0, 1e6,
                 false);

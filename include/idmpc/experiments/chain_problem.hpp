@@ -26,7 +26,7 @@ struct ChainProblemSettings {
   bool velocity_limits = false;
   /// The relaxed barrier by which C/GMRES holds those terms (docs/inequalities.md, "C/GMRES:
   /// relaxed barrier"); the Newton solver's interior point ignores it.
-  RelaxedBarrier barrier;
+  RelaxedBarrier barrier = {};
 };
 
 /// The C/GMRES settings both chain experiments (swing-up, sweep) use.

@@ -31,7 +31,7 @@ struct ForwardDynamicsOcpSettings {
   /// 1, the paper's problem); see terminalWeight in ocp/horizon.hpp.
   double terminal_ramp = 0.0;
   /// The relaxed barrier of the residual on the inequality terms, as for InverseDynamicsOcp.
-  RelaxedBarrier barrier;
+  RelaxedBarrier barrier = {};
 };
 
 class ForwardDynamicsOcp : public OcpProblem {

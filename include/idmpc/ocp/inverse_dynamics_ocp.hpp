@@ -49,7 +49,7 @@ struct InverseDynamicsOcpSettings {
   int threads = 1;
   /// The relaxed barrier by which residual() and augmentedCost() hold the inequality terms
   /// (docs/inequalities.md, "C/GMRES: relaxed barrier"); the Newton solver ignores it.
-  RelaxedBarrier barrier;
+  RelaxedBarrier barrier = {};
 };
 
 template <class Vector>
