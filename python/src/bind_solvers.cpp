@@ -1,0 +1,4 @@
+#include "common.hpp"
+namespace idmpc::python {
+void bindSolvers(py::module_&) {}
+}
