@@ -9,3 +9,24 @@ controller and the simulators. Arrays are float64 numpy arrays; bad input raises
 
 from ._idmpc import *  # noqa: F401,F403
 from ._idmpc import Error, __version__  # noqa: F401
+
+
+def _keyword_settings(cls):
+    """Lets a settings class take its fields as keywords: NmpcSettings(delay=0.002)."""
+    init = cls.__init__
+
+    def __init__(self, **fields):
+        init(self)
+        for name, value in fields.items():
+            if name.startswith("_") or not hasattr(self, name):
+                raise TypeError(f"{cls.__name__}: no setting '{name}'")
+            setattr(self, name, value)
+
+    __init__.__doc__ = f"{cls.__name__}(**fields): the defaults, with the fields given by keyword."
+    cls.__init__ = __init__
+
+
+for _cls in (InverseDynamicsOcpSettings, ForwardDynamicsOcpSettings, CGmresSettings,  # noqa: F405
+             NewtonSettings, NewtonMpcSettings, NmpcSettings):  # noqa: F405
+    _keyword_settings(_cls)
+del _cls
