@@ -116,3 +116,19 @@ add_test(NAME layers_point_down
 add_test(NAME no_shell_in_sources
   COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -P
           ${CMAKE_CURRENT_SOURCE_DIR}/security/check_no_shell.cmake)
+
+# The Python module's tests (tests/python, pytest), each file a test, with the C++ reference
+# program they compare the bindings with.
+if(TARGET idmpc_python)
+  add_executable(cpp_reference python/cpp_reference.cpp)
+  target_link_libraries(cpp_reference PRIVATE idmpc_experiments nlohmann_json::nlohmann_json idmpc_warnings)
+  file(GLOB idmpc_python_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/python/test_*.py)
+  foreach(file ${idmpc_python_tests})
+    get_filename_component(stem ${file} NAME_WE)
+    add_test(NAME Python.${stem}
+      COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${file}
+      WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/python)
+    set_tests_properties(Python.${stem} PROPERTIES TIMEOUT 600
+      ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;IDMPC_CPP_REFERENCE=$<TARGET_FILE:cpp_reference>;MPLBACKEND=Agg")
+  endforeach()
+endif()

@@ -12,7 +12,8 @@ PYBIND11_MODULE(_idmpc, m) {
   namespace py = pybind11;
   m.doc() = "idmpc: rigid-body dynamics, inverse-dynamics NMPC, C/GMRES and Newton solvers.";
   m.attr("__version__") = IDMPC_VERSION;
-  py::register_exception<idmpc::Error>(m, "Error", PyExc_ValueError);
+  auto& error = py::register_exception<idmpc::Error>(m, "Error", PyExc_ValueError);
+  error.attr("__doc__") = "Bad input to idmpc (sizes, names, values, files): the message names what is wrong.";
   idmpc::python::bindSpatial(m);
   idmpc::python::bindRbd(m);
   idmpc::python::bindOcp(m);
