@@ -19,12 +19,12 @@ endif()
 configure_file(idmpc/__init__.py ${IDMPC_PYTHON_PACKAGE_DIR}/__init__.py COPYONLY)
 
 # Where `cmake --install` puts the package, relative to the prefix: Debian's python3 reads
-# <prefix>/lib/python3.X/dist-packages for /usr/local. "." puts it at the prefix's root (the
-# layout of setup.py, where the prefix is the package directory itself).
+# <prefix>/lib/python3.X/dist-packages for /usr/local.
 set(IDMPC_PYTHON_INSTALL_DIR "lib/python${Python_VERSION_MAJOR}.${Python_VERSION_MINOR}/dist-packages/idmpc"
     CACHE STRING "Install directory of the Python package, relative to the prefix")
-# The module finds the C++ libraries relative to itself, wherever the prefix is moved.
+# The module finds the C++ libraries relative to itself, wherever the prefix is moved: beside the
+# prefix's libraries (cmake --install), or in lib/ inside the package (setup.py's layout).
 file(RELATIVE_PATH to_libs /${IDMPC_PYTHON_INSTALL_DIR} /${CMAKE_INSTALL_LIBDIR})
-set_target_properties(idmpc_python PROPERTIES INSTALL_RPATH "$ORIGIN/${to_libs}")
+set_target_properties(idmpc_python PROPERTIES INSTALL_RPATH "$ORIGIN/${to_libs};$ORIGIN/lib")
 install(TARGETS idmpc_python LIBRARY DESTINATION ${IDMPC_PYTHON_INSTALL_DIR})
 install(FILES idmpc/__init__.py DESTINATION ${IDMPC_PYTHON_INSTALL_DIR})

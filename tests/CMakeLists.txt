@@ -85,9 +85,12 @@ if(TARGET idmpc_mujoco AND TARGET idmpc_ipopt AND NOT IDMPC_SANITIZE)
 else()
   set(IDMPC_INSTALL_TEST_FULL OFF)
 endif()
+if(TARGET idmpc_python)
+  set(IDMPC_INSTALL_TEST_PYTHON -DPYTHON=${Python_EXECUTABLE} -DPYTHON_PACKAGE_DIR=${IDMPC_PYTHON_INSTALL_DIR})
+endif()
 add_test(NAME install_and_find_package
   COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DBUILD_DIR=${PROJECT_BINARY_DIR}
-          -DWITH_MUJOCO_AND_IPOPT=${IDMPC_INSTALL_TEST_FULL}
+          -DWITH_MUJOCO_AND_IPOPT=${IDMPC_INSTALL_TEST_FULL} ${IDMPC_INSTALL_TEST_PYTHON}
           -P ${CMAKE_CURRENT_SOURCE_DIR}/install/check_install.cmake)
 set_tests_properties(install_and_find_package PROPERTIES TIMEOUT 600)
 
@@ -131,4 +134,9 @@ if(TARGET idmpc_python)
     set_tests_properties(Python.${stem} PROPERTIES TIMEOUT 600
       ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;IDMPC_CPP_REFERENCE=$<TARGET_FILE:cpp_reference>;MPLBACKEND=Agg")
   endforeach()
+endif()
+if(TARGET idmpc_python)
+  add_test(NAME Python.pip_install
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/python/pip_install.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR} ${Python_EXECUTABLE})
+  set_tests_properties(Python.pip_install PROPERTIES TIMEOUT 900)
 endif()

@@ -23,6 +23,8 @@ packages=(
   libmujoco-dev libqhull-dev coinor-libipopt-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   python3-matplotlib
+  python3-dev python3-numpy python3-pytest pybind11-dev
+  python3-venv python3-pip python3-setuptools python3-wheel
   libosmesa6-dev libstb-dev
   clang libclang-rt-14-dev
 )
@@ -49,7 +51,8 @@ if [ "$mode" = test ]; then
   ctest --test-dir "$build" --output-on-failure -j"$jobs"
 
   # The same suite built with AddressSanitizer and UndefinedBehaviorSanitizer (-O1, with
-  # assertions). Any report aborts its test. Without -march=native: with it, GCC takes five
+  # assertions), without the Python module (an interpreter would have to preload the sanitizer
+  # runtimes; docs/python.md). Any report aborts its test. Without -march=native: with it, GCC takes five
   # times as long over the instrumented sources. The long closed loops are left out here, each
   # of which would take longer instrumented than the rest of the sanitized suite: the ANYmal
   # twist (with C/GMRES, and with Newton and the cones), its three perturbed runs, the two Ipopt swing-up solves (the Ipopt baseline's
@@ -57,7 +60,7 @@ if [ "$mode" = test ]; then
   # solver's shorter closed loops still run).
   asan=${IDMPC_ASAN_BUILD_DIR:-build-asan}
   cmake -S . -B "$asan" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" \
-    -DIDMPC_SANITIZE=ON -DIDMPC_NATIVE=OFF -DIDMPC_BUILD_BENCHMARKS=OFF >/dev/null
+    -DIDMPC_SANITIZE=ON -DIDMPC_NATIVE=OFF -DIDMPC_BUILD_BENCHMARKS=OFF -DIDMPC_BUILD_PYTHON=OFF >/dev/null
   cmake --build "$asan" -j"$jobs"
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:check_initialization_order=1:strict_init_order=1 \
     LSAN_OPTIONS="suppressions=$PWD/tools/lsan.supp:print_suppressions=0" \
@@ -69,7 +72,7 @@ if [ "$mode" = test ]; then
   # built with clang, each run for 30 s from its seed corpus.
   fuzz=${IDMPC_FUZZ_BUILD_DIR:-build-fuzz}
   cmake -S . -B "$fuzz" -DCMAKE_CXX_COMPILER=clang++ -DIDMPC_FUZZ=ON -DIDMPC_BUILD_TESTS=OFF \
-    -DIDMPC_BUILD_BENCHMARKS=OFF -DIDMPC_BUILD_APPS=OFF -DIDMPC_BUILD_EXAMPLES=OFF >/dev/null
+    -DIDMPC_BUILD_BENCHMARKS=OFF -DIDMPC_BUILD_APPS=OFF -DIDMPC_BUILD_EXAMPLES=OFF -DIDMPC_BUILD_PYTHON=OFF >/dev/null
   cmake --build "$fuzz" -j"$jobs" --target idmpc_fuzzers
   ctest --test-dir "$fuzz" --output-on-failure -j"$jobs" -L fuzz
   exit 0

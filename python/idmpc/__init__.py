@@ -8,7 +8,7 @@ controller and the simulators. Arrays are float64 numpy arrays; bad input raises
 """
 
 from ._idmpc import *  # noqa: F401,F403
-from ._idmpc import Error, __version__  # noqa: F401
+from ._idmpc import Error, __version__, _rnea_loop  # noqa: F401 (_rnea_loop: bench/python)
 
 
 def _keyword_settings(cls):

@@ -3,6 +3,7 @@
 
 #include <pybind11/stl.h>
 
+#include <chrono>
 #include <random>
 
 #include "common.hpp"
@@ -217,6 +218,18 @@ void bindRbd(py::module_& m) {
         py::arg("model"), py::arg("data"), py::arg("q"), py::arg("v"), py::arg("a"), py::arg(kForces) = py::none(),
         py::arg("f") = py::none(),
         "Inverse dynamics tau = M a + C v + g - sum J_k^T f_k (RNEA), with optional frame forces.");
+  m.def("_rnea_loop",
+        [](const Model& mo, Data& d, py::handle q, py::handle v, py::handle a, int n) {
+          checkData(mo, d, "_rnea_loop");
+          const VectorArg qa(q, "_rnea_loop", "q", mo.nq), va(v, "_rnea_loop", "v", mo.nv), aa(a, "_rnea_loop", "a", mo.nv);
+          if (n < 1) fail("_rnea_loop: n must be >= 1, got ", n);
+          const auto start = std::chrono::steady_clock::now();
+          for (int k = 0; k < n; ++k) rnea(mo, d, qa, va, aa);
+          return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() / n;
+        },
+        py::arg("model"), py::arg("data"), py::arg("q"), py::arg("v"), py::arg("a"), py::arg("n"),
+        "The seconds of one C++ rnea call, the mean of n calls in a C++ loop: the reference of "
+        "bench/python/rnea_overhead.py.");
   m.def("aba",
         [](const Model& mo, Data& d, py::handle q, py::handle v, py::handle tau, py::handle forces, py::handle f) {
           checkData(mo, d, "aba");

@@ -65,3 +65,18 @@ if(NOT EXISTS ${BUILD_DIR}/install-check/run/swingup.png)
   message(FATAL_ERROR "installed idmpc swingup drew no swingup.png:\n${err}")
 endif()
 message(STATUS "installed idmpc ran from a moved prefix")
+
+# The Python module that `cmake --install` put under the prefix imports from the moved prefix
+# with only PYTHONPATH set (its RPATH finds the libraries, the libraries the models).
+if(PYTHON_PACKAGE_DIR)
+  execute_process(COMMAND ${CMAKE_COMMAND} -E env --unset=IDMPC_MODEL_DIR --unset=LD_LIBRARY_PATH
+                  PYTHONPATH=${moved}/${PYTHON_PACKAGE_DIR}/..
+                  ${PYTHON} -c "import idmpc; m = idmpc.load_model('anymal'); print(idmpc.__version__, m.nv, idmpc.model_directory())"
+                  WORKING_DIRECTORY ${BUILD_DIR}/install-check
+                  RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  string(FIND "${out}" "${moved}/" found)
+  if(NOT rc EQUAL 0 OR found EQUAL -1)
+    message(FATAL_ERROR "the installed Python module failed from the moved prefix (${rc}):\n${out}\n${err}")
+  endif()
+  message(STATUS "installed Python module: ${out}")
+endif()
