@@ -1,3 +1,5 @@
+#include <limits>
+#include <mutex>
 #include <sstream>
 
 #include "common.hpp"
@@ -106,6 +108,30 @@ py::array toMatrix(const Eigen::Ref<const MatrixX>& X) {
   py::array_t<double, py::array::f_style> a({X.rows(), X.cols()});
   Eigen::Map<MatrixX>(a.mutable_data(), X.rows(), X.cols()) = X;
   return std::move(a);
+}
+
+namespace {
+std::mutex callback_mutex;
+std::string callback_error;  // the first error since the last clear; empty: none
+}  // namespace
+
+void recordCallbackError(const std::string& message) {
+  std::lock_guard<std::mutex> lock(callback_mutex);
+  if (callback_error.empty()) callback_error = message.empty() ? "a Python callback failed" : message;
+}
+
+void clearCallbackError() {
+  std::lock_guard<std::mutex> lock(callback_mutex);
+  callback_error.clear();
+}
+
+void raiseCallbackError() {
+  std::string message;
+  {
+    std::lock_guard<std::mutex> lock(callback_mutex);
+    message.swap(callback_error);
+  }
+  if (!message.empty()) throw Error(message);
 }
 
 py::array vectorView(VectorX& x, py::handle owner) {

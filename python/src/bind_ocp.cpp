@@ -5,6 +5,8 @@
 #include <pybind11/functional.h>
 #include <pybind11/stl.h>
 
+#include <limits>
+
 #include "common.hpp"
 #include "idmpc/error.hpp"
 #include "idmpc/ocp/forward_dynamics_ocp.hpp"
@@ -18,7 +20,8 @@ namespace {
 
 /// A reference from a Python function of t. The function runs with the GIL taken (the solvers
 /// release it, and may call from their worker threads); what it raises, or a value of the
-/// wrong shape, becomes an idmpc::Error of the evaluation that called it.
+/// wrong shape, is recorded and NaN returned, and the binding that made the call raises it
+/// (recordCallbackError).
 Reference functionReference(int size, py::function fn) {
   if (size < 0) fail("Reference.function: size must be >= 0, got ", size);
   // The function is released with the GIL held, wherever the last copy of the reference dies.
@@ -26,16 +29,18 @@ Reference functionReference(int size, py::function fn) {
     py::gil_scoped_acquire gil;
     delete p;
   });
-  return Reference::function(size, [held, size](double t, Eigen::Ref<VectorX> out) {
+  return Reference::function(size, [held, size](double t, Eigen::Ref<VectorX> out) noexcept {
     py::gil_scoped_acquire gil;
     try {
       const py::object value = (*held)(t);
       out = VectorArg(value, "Reference.function", "the value returned", size).ref();
+      return;
     } catch (py::error_already_set& e) {
-      throw Error(std::string("Reference.function: the Python function raised ") + e.what());
-    } catch (py::builtin_exception& e) {
-      throw Error(std::string("Reference.function: ") + e.what());
+      recordCallbackError(std::string("Reference.function: the Python function raised ") + e.what());
+    } catch (const std::exception& e) {
+      recordCallbackError(std::string("Reference.function: ") + e.what());
     }
+    out.setConstant(std::numeric_limits<double>::quiet_NaN());
   });
 }
 
@@ -113,7 +118,7 @@ void bindOcp(py::module_& m) {
       .def("evaluate",
            [](const Reference& r, double t) {
              VectorX out(r.size());
-             r.evaluate(t, out);
+             released([&] { r.evaluate(t, out); });
              return toArray(out);
            },
            py::arg("t"), "The reference at time t.");
@@ -346,10 +351,7 @@ void bindOcp(py::module_& m) {
            [](OcpProblem& p, double t, py::handle x, double horizon, py::handle U) {
              const VectorX xv = vec(x, "residual", "x", p.dimX()), Uv = vec(U, "residual", "U", p.dimU());
              VectorX F(p.dimU());
-             {
-               py::gil_scoped_release release;
-               p.residual(t, xv, horizon, Uv, F);
-             }
+             released([&] { p.residual(t, xv, horizon, Uv, F); });
              return toArray(F);
            },
            py::arg("t"), py::arg("x"), py::arg("horizon"), py::arg("U"), "F(U, x, t) over a horizon of this length.")
@@ -417,7 +419,8 @@ void bindOcp(py::module_& m) {
       .def("disturbance", [](const InverseDynamicsOcp& p) { return toArray(p.disturbance()); }, "The disturbance d.")
       .def("augmented_cost",
            [](InverseDynamicsOcp& p, double t, py::handle x, double horizon, py::handle U) {
-             return p.augmentedCost(t, vec(x, "augmented_cost", "x", p.dimX()), horizon, vec(U, "augmented_cost", "U", p.dimU()));
+             const VectorX xv = vec(x, "augmented_cost", "x", p.dimX()), Uv = vec(U, "augmented_cost", "U", p.dimU());
+             return released([&] { return p.augmentedCost(t, xv, horizon, Uv); });
            },
            py::arg("t"), py::arg("x"), py::arg("horizon"), py::arg("U"),
            "The augmented cost (23) with the state eliminated: its gradient in a_i, f_i is dtau times rows (28), (30).")
@@ -470,7 +473,8 @@ void bindOcp(py::module_& m) {
            py::arg("stage"), py::arg("block"), "The slice of U (or F) of a stage's block 'u' or 'mu'.")
       .def("augmented_cost",
            [](ForwardDynamicsOcp& p, double t, py::handle x, double horizon, py::handle U) {
-             return p.augmentedCost(t, vec(x, "augmented_cost", "x", p.dimX()), horizon, vec(U, "augmented_cost", "U", p.dimU()));
+             const VectorX xv = vec(x, "augmented_cost", "x", p.dimX()), Uv = vec(U, "augmented_cost", "U", p.dimU());
+             return released([&] { return p.augmentedCost(t, xv, horizon, Uv); });
            },
            py::arg("t"), py::arg("x"), py::arg("horizon"), py::arg("U"),
            "The reduced augmented cost: its gradient in u_i is dtau times the rows of F_i.")
@@ -519,8 +523,7 @@ void bindOcp(py::module_& m) {
            [](ShootingProblem& p, double t, py::handle x, double horizon, const ShootingIterate& z) {
              p.checkIterate(z);
              const VectorX xv = vec(x, "evaluate", "x", p.model().nq + p.model().nv);
-             py::gil_scoped_release release;
-             return p.evaluate(t, xv, horizon, z);
+             return released([&] { return p.evaluate(t, xv, horizon, z); });
            },
            py::arg("t"), py::arg("x"), py::arg("horizon"), py::arg("z"), "The cost, violation and barrier term at z.")
       .def("applied_torque",

@@ -58,8 +58,7 @@ void bindSolvers(py::module_& m) {
       .def("update",
            [](MpcSolver& s, double t, py::handle x) {
              const VectorX xv = vec(x, "update", "x", s.dimX());
-             py::gil_scoped_release release;
-             return s.update(t, xv);
+             return released([&] { return s.update(t, xv); });
            },
            py::arg("t"), py::arg("x"), "One update at the measured state x; a status, never an exception for numerics.")
       .def("applied_torque",
@@ -89,8 +88,7 @@ void bindSolvers(py::module_& m) {
            [](CGmresSolver& s, double t0, py::handle x0, py::handle U0) {
              const VectorX x = vec(x0, "initialize", "x0", s.dimX());
              const VectorX U = U0.is_none() ? VectorX(VectorX::Zero(s.dimU())) : vec(U0, "initialize", "U0", s.dimU());
-             py::gil_scoped_release release;
-             return s.initialize(t0, x, U);
+             return released([&] { return s.initialize(t0, x, U); });
            },
            py::arg("t0"), py::arg("x0"), py::arg("U0") = py::none(), "Newton-GMRES on F(U, x0, t0) = 0 from U0 (zeros if None).")
       .def("set_solution", [](CGmresSolver& s, py::handle U) { s.setSolution(vec(U, "set_solution", "U", s.dimU())); },
@@ -123,8 +121,7 @@ void bindSolvers(py::module_& m) {
       .def("solve",
            [](NewtonSolver& s, double t, py::handle x, double horizon, ShootingIterate& z) {
              const VectorX xv = vec(x, "solve", "x");
-             py::gil_scoped_release release;
-             return s.solve(t, xv, horizon, z);
+             return released([&] { return s.solve(t, xv, horizon, z); });
            },
            py::arg("t"), py::arg("x"), py::arg("horizon"), py::arg("z"), "Iterates from z (updated in place) to a KKT point.")
       .def_property_readonly("kkt_history", &NewtonSolver::kktHistory, "The KKT residual at each iteration's start.")
@@ -151,12 +148,10 @@ void bindSolvers(py::module_& m) {
            [](NewtonMpc& s, double t0, py::handle x0, py::object z0) {
              const VectorX x = vec(x0, "initialize", "x0", s.dimX());
              if (z0.is_none()) {
-               py::gil_scoped_release release;
-               return s.initialize(t0, x);
+               return released([&] { return s.initialize(t0, x); });
              }
              const ShootingIterate z = z0.cast<ShootingIterate>();
-             py::gil_scoped_release release;
-             return s.initialize(t0, x, z);
+             return released([&] { return s.initialize(t0, x, z); });
            },
            py::arg("t0"), py::arg("x0"), py::arg("z0") = py::none(), "The offline solve at (t0, x0) from z0 (x0 held if None).")
       .def_property_readonly("solution", &NewtonMpc::solution, "The current iterate (a copy).")
@@ -195,8 +190,7 @@ void bindSolvers(py::module_& m) {
            [](NmpcController& c, double t0, py::handle q0, py::handle v0, py::handle U0) {
              const VectorX q = vec(q0, "initialize", "q0"), v = vec(v0, "initialize", "v0");
              const VectorX U = U0.is_none() ? VectorX(VectorX::Zero(c.solver().dimU())) : vec(U0, "initialize", "U0");
-             py::gil_scoped_release release;
-             return c.initialize(t0, q, v, U);
+             return released([&] { return c.initialize(t0, q, v, U); });
            },
            py::arg("t0"), py::arg("q0"), py::arg("v0"), py::arg("U0") = py::none(),
            "C/GMRES's Newton-GMRES initialisation from U0 (zeros if None).")
@@ -204,10 +198,7 @@ void bindSolvers(py::module_& m) {
            [](NmpcController& c, double t, py::handle q, py::handle v) {
              const VectorX qv = measurement(q, "q"), vv = measurement(v, "v");
              ControlOutput out;
-             {
-               py::gil_scoped_release release;
-               out = c.update(t, qv, vv);
-             }
+             released([&] { out = c.update(t, qv, vv); });
              return PyControlOutput{toArray(*out.torque), out.status, out.solver_status, out.update_ms, out.residual_norm,
                                     out.gmres_iterations};
            },

@@ -10,6 +10,7 @@
 #include <pybind11/numpy.h>
 
 #include <string>
+#include <type_traits>
 
 #include "idmpc/spatial/fwd.hpp"
 
@@ -53,6 +54,41 @@ py::array matrixView(Matrix& X, py::handle owner) {
   return py::array(py::dtype::of<double>(), {X.rows(), X.cols()},
                    {static_cast<py::ssize_t>(sizeof(double)), static_cast<py::ssize_t>(sizeof(double) * X.rows())},
                    X.data(), owner);
+}
+
+/// The errors of Python callbacks (Reference.function) met inside the library. A callback may
+/// run on a worker thread of the stage loop, where nothing may be thrown (ParallelFor), so it
+/// records the first error here and returns NaN; the binding that made the call raises it as
+/// idmpc.Error when the call returns (docs/python.md, "The control loop and the GIL").
+void recordCallbackError(const std::string& message);
+void clearCallbackError();
+/// Throws idmpc::Error with the recorded message, if any (and clears it).
+void raiseCallbackError();
+
+/// Runs f() with the GIL released, then raises a callback's error (which takes precedence
+/// over an error the library met because of the NaN the callback returned).
+template <class F>
+auto released(F&& f) {
+  clearCallbackError();
+  try {
+    if constexpr (std::is_void_v<std::invoke_result_t<F&>>) {
+      {
+        py::gil_scoped_release release;
+        f();
+      }
+      raiseCallbackError();
+    } else {
+      auto result = [&] {
+        py::gil_scoped_release release;
+        return f();
+      }();
+      raiseCallbackError();
+      return result;
+    }
+  } catch (const std::exception&) {
+    raiseCallbackError();
+    throw;
+  }
 }
 
 void bindSpatial(py::module_& m);

@@ -167,3 +167,33 @@ def test_references_weights_residuals_and_spatial_types():
     np.testing.assert_allclose((Y * m).vector(), Y.matrix() @ m.vector())
     np.testing.assert_allclose(Y.com, [0.1, 0, 0]) and np.testing.assert_allclose(Y.inertia_about_com(), np.eye(3), atol=1e-15)
     assert (Y + Y).mass == 4.0 and Y.transformed_by(idmpc.SE3()).mass == 2.0 and idmpc.Inertia().mass == 0.0
+
+
+def test_a_failing_python_reference_raises_from_every_thread():
+    """A reference function that raises (or returns the wrong shape) inside a solver call, on
+    the caller's or a worker thread of the stage loop, is raised as idmpc.Error when the call
+    returns; the library itself saw NaN (docs/python.md)."""
+    model = idmpc.build_chain(3)
+    calls = []
+
+    def reference(t):
+        calls.append(t)
+        if t > 0.05:
+            raise RuntimeError("the reference broke at t = %.2f" % t)
+        return np.zeros(3)
+
+    stage = idmpc.CostSum()
+    stage.add("q", idmpc.ConfigurationResidual(model, idmpc.Reference.function(3, reference)), 1.0)
+    for threads in (1, 2):
+        ocp = idmpc.InverseDynamicsOcp(model, stage, idmpc.CostSum(), idmpc.InverseDynamicsOcpSettings(N=8, threads=threads))
+        x, U = np.zeros(6), np.zeros(ocp.dim_u)
+        ocp.residual(0.0, x, 0.04, U)  # every stage before t = 0.05: fine
+        with pytest.raises(idmpc.Error, match="the reference broke"):
+            ocp.residual(0.0, x, 0.4, U)
+        with pytest.raises(idmpc.Error, match="the reference broke"):
+            ocp.augmented_cost(0.0, x, 0.4, U)
+        np.testing.assert_array_equal(ocp.residual(0.0, x, 0.04, U).shape, (ocp.dim_u,))  # and it recovers
+    controller = idmpc.NmpcController(ocp, model, idmpc.NmpcSettings(solver=idmpc.CGmresSettings(Tf=0.4, alpha=0.0)))
+    with pytest.raises(idmpc.Error, match="the reference broke"):
+        controller.initialize(0.0, np.zeros(3), np.zeros(3))
+    assert len(calls) > 0
