@@ -4,7 +4,7 @@
 # prefix, beside the C++ libraries) or by `pip install .` (setup.py: the whole C++ install tree
 # inside the package directory).
 pybind11_add_module(idmpc_python MODULE NO_EXTRAS
-  src/module.cpp src/arrays.cpp src/bind_spatial.cpp src/bind_rbd.cpp src/bind_ocp.cpp
+  src/module.cpp src/arrays.cpp src/bind_spatial.cpp src/bind_rbd.cpp src/bind_ocp.cpp src/bind_constraints.cpp
   src/bind_solvers.cpp src/bind_sim.cpp)
 set(IDMPC_PYTHON_PACKAGE_DIR ${PROJECT_BINARY_DIR}/python/idmpc)
 set_target_properties(idmpc_python PROPERTIES

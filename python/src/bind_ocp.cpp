@@ -289,10 +289,7 @@ void bindOcp(py::module_& m) {
   py::enum_<FrictionConeForm>(m, "FrictionConeForm", "A pyramid inscribed in the cone, or a smooth inner cone.")
       .value("PYRAMID", FrictionConeForm::Pyramid)
       .value("SMOOTH", FrictionConeForm::Smooth);
-  py::class_<InequalityConstraint, std::shared_ptr<InequalityConstraint>>(m, "InequalityConstraint",
-                                                                         "An inequality term g(x) >= 0 of every stage.")
-      .def_property_readonly("dim", &InequalityConstraint::dim, "Its rows.")
-      .def("describe", &InequalityConstraint::describe, "A short name for messages.");
+  bindConstraints(m);
   py::class_<JointPositionLimits, InequalityConstraint, std::shared_ptr<JointPositionLimits>>(
       m, "JointPositionLimits", "The joints' position limits.")
       .def(py::init<const Model&, LimitRange>(), py::arg("model"), py::arg("range") = LimitRange::Hard, py::keep_alive<1, 2>(),
@@ -399,14 +396,19 @@ void bindOcp(py::module_& m) {
       m, "InverseDynamicsOcp",
       "The inverse-dynamics formulation: per stage U_i = [a_i, f_i, eta_i, nu_i, mu_i], RNEA as an equality.")
       .def(py::init([](const Model& model, const CostSum& stage, const CostSum& terminal, InverseDynamicsOcpSettings s,
-                       std::vector<std::shared_ptr<InequalityConstraint>> inequalities) {
+                       std::vector<std::shared_ptr<InequalityConstraint>> inequalities,
+                       std::vector<std::shared_ptr<EqualityConstraint>> constraints) {
              InequalityConstraints ineq(inequalities.begin(), inequalities.end());
-             return std::make_unique<InverseDynamicsOcp>(model, stage, terminal, std::move(s), EqualityConstraints{}, std::move(ineq));
+             EqualityConstraints eq(constraints.begin(), constraints.end());
+             return released([&] {
+               return std::make_unique<InverseDynamicsOcp>(model, stage, terminal, std::move(s), std::move(eq), std::move(ineq));
+             });
            }),
            py::arg("model"), py::arg("stage_cost"), py::arg("terminal_cost"), py::arg("settings") = InverseDynamicsOcpSettings{},
-           py::arg("inequalities") = std::vector<std::shared_ptr<InequalityConstraint>>{}, py::keep_alive<1, 2>(),
-           py::keep_alive<1, 3>(), py::keep_alive<1, 4>(), py::keep_alive<1, 6>(),
-           "The problem on `model` with these costs, settings and inequality terms.")
+           py::arg("inequalities") = std::vector<std::shared_ptr<InequalityConstraint>>{},
+           py::arg("constraints") = std::vector<std::shared_ptr<EqualityConstraint>>{}, py::keep_alive<1, 2>(),
+           py::keep_alive<1, 3>(), py::keep_alive<1, 4>(), py::keep_alive<1, 6>(), py::keep_alive<1, 7>(),
+           "The problem on `model` with these costs, settings, inequality terms and user equalities.")
       .def_property_readonly("N", &InverseDynamicsOcp::N, "The stages.")
       .def_property_readonly("layout", &InverseDynamicsOcp::layout, "The blocks of one stage of U.")
       .def_property_readonly("threads", &InverseDynamicsOcp::threads, "The threads of the stage evaluations.")
@@ -452,14 +454,19 @@ void bindOcp(py::module_& m) {
   py::class_<ForwardDynamicsOcp, OcpProblem>(m, "ForwardDynamicsOcp",
                                              "The forward-dynamics formulation: per stage U_i = [u_i, mu_i], ABA in the rollout.")
       .def(py::init([](const Model& model, const CostSum& stage, const CostSum& terminal, ForwardDynamicsOcpSettings s,
-                       std::vector<std::shared_ptr<InequalityConstraint>> inequalities) {
+                       std::vector<std::shared_ptr<InequalityConstraint>> inequalities,
+                       std::vector<std::shared_ptr<EqualityConstraint>> constraints) {
              InequalityConstraints ineq(inequalities.begin(), inequalities.end());
-             return std::make_unique<ForwardDynamicsOcp>(model, stage, terminal, std::move(s), EqualityConstraints{}, std::move(ineq));
+             EqualityConstraints eq(constraints.begin(), constraints.end());
+             return released([&] {
+               return std::make_unique<ForwardDynamicsOcp>(model, stage, terminal, std::move(s), std::move(eq), std::move(ineq));
+             });
            }),
            py::arg("model"), py::arg("stage_cost"), py::arg("terminal_cost"), py::arg("settings") = ForwardDynamicsOcpSettings{},
-           py::arg("inequalities") = std::vector<std::shared_ptr<InequalityConstraint>>{}, py::keep_alive<1, 2>(),
-           py::keep_alive<1, 3>(), py::keep_alive<1, 4>(), py::keep_alive<1, 6>(),
-           "The problem on `model` with these costs (on q, v, a = FD and u), settings and inequality terms.")
+           py::arg("inequalities") = std::vector<std::shared_ptr<InequalityConstraint>>{},
+           py::arg("constraints") = std::vector<std::shared_ptr<EqualityConstraint>>{}, py::keep_alive<1, 2>(),
+           py::keep_alive<1, 3>(), py::keep_alive<1, 4>(), py::keep_alive<1, 6>(), py::keep_alive<1, 7>(),
+           "The problem on `model` with these costs (on q, v, a = FD and u), settings, inequality terms and user equalities.")
       .def_property_readonly("N", &ForwardDynamicsOcp::N, "The stages.")
       .def_property_readonly("nu", &ForwardDynamicsOcp::nu, "The actuated torques per stage.")
       .def_property_readonly("stage_size", &ForwardDynamicsOcp::stageSize, "The size of one stage of U.")

@@ -94,6 +94,7 @@ auto released(F&& f) {
 void bindSpatial(py::module_& m);
 void bindRbd(py::module_& m);
 void bindOcp(py::module_& m);
+void bindConstraints(py::module_& m);  // called by bindOcp
 void bindSolvers(py::module_& m);
 void bindSim(py::module_& m);
 

@@ -53,6 +53,30 @@ def test_every_property_of_every_class_reads():
                         assert type(getattr(instance, m)) is type(current), f"{name}.{m}"
 
 
+def knot_point():
+    """The KnotPoint a Python constraint is given, caught from inside a residual evaluation."""
+    import numpy as np
+    seen = []
+
+    class Spy(idmpc.EqualityConstraint):
+        def __init__(self):
+            super().__init__(1, "spy")
+
+        def value(self, x):
+            seen.append(x)
+            return [0.0]
+
+        def jacobian(self, x):
+            return np.zeros((1, 3 * 2 + x.u.size + x.f.size))
+
+    model = idmpc.build_chain(2)
+    ocp = idmpc.InverseDynamicsOcp(model, idmpc.CostSum(), idmpc.CostSum(), idmpc.InverseDynamicsOcpSettings(N=2),
+                                   constraints=[Spy()])
+    ocp.residual(0.0, np.zeros(4), 0.2, np.zeros(ocp.dim_u))
+    assert isinstance(seen[0], idmpc.KnotPoint) and seen[0].q.shape == (2,) and seen[1].t == 0.1
+    return seen[0]
+
+
 def instances_of_every_class():
     import numpy as np
     model = idmpc.load_model("anymal")
@@ -115,6 +139,7 @@ def instances_of_every_class():
         "JointVelocityLimits": idmpc.JointVelocityLimits(model), "TorqueLimits": idmpc.TorqueLimits(model),
         "UnilateralContactForce": idmpc.UnilateralContactForce(contacts, "LF_FOOT"),
         "FrictionCone": idmpc.FrictionCone(contacts, "LF_FOOT", 0.5),
+        "EqualityConstraint": idmpc.EqualityConstraint(2), "KnotPoint": knot_point(),
     }
     if hasattr(idmpc, "MujocoSim"):
         out["MujocoSim"] = idmpc.MujocoSim(arm, idmpc.model_directory() + "/arm/arm.xml")

@@ -197,3 +197,73 @@ def test_a_failing_python_reference_raises_from_every_thread():
     with pytest.raises(idmpc.Error, match="the reference broke"):
         controller.initialize(0.0, np.zeros(3), np.zeros(3))
     assert len(calls) > 0
+
+
+class ElbowBelow(idmpc.InequalityConstraint):
+    """g = 0.4 - q_2 >= 0: a joint limit written in Python."""
+
+    def __init__(self, nv):
+        super().__init__(1, "elbow below 0.4 rad")
+        self.nv = nv
+
+    def value(self, x):
+        return [0.4 - x.q[1]]
+
+    def jacobian(self, x):
+        J = np.zeros((1, 3 * self.nv + x.u.size + x.f.size))
+        J[0, 1] = -1.0  # d/d(dq_2)
+        return J
+
+
+class AccelerationsSum(idmpc.EqualityConstraint):
+    """C = a_1 + a_2 = 0: an equality over the stage's variables, in Python."""
+
+    def __init__(self, nv):
+        super().__init__(1, "a_1 + a_2 = 0")
+        self.nv = nv
+
+    def value(self, x):
+        return [x.a[0] + x.a[1]]
+
+    def jacobian(self, x):
+        J = np.zeros((1, 3 * self.nv + x.u.size + x.f.size))
+        J[0, 2 * self.nv:2 * self.nv + 2] = 1.0
+        return J
+
+
+def test_constraints_written_in_python():
+    model = idmpc.build_chain(3)
+    stage, terminal = idmpc.CostSum(), idmpc.CostSum()
+    q_ref = np.array([0.0, 1.0, 0.0])  # pulls the elbow past its Python limit
+    stage.add("q", idmpc.ConfigurationResidual(model, q_ref), 10.0)
+    stage.add("a", idmpc.VariableResidual(idmpc.KnotVariable.ACCELERATION, 3), 1e-3)
+    stage.add("u", idmpc.VariableResidual(idmpc.KnotVariable.TORQUE, 3), 1e-4)
+    terminal.add("q", idmpc.ConfigurationResidual(model, q_ref), 10.0)
+    limit, equality = ElbowBelow(model.nv), AccelerationsSum(model.nv)
+    assert limit.dim == 1 and limit.describe() == "elbow below 0.4 rad" and equality.dim == 1
+    ocp = idmpc.InverseDynamicsOcp(model, stage, terminal, idmpc.InverseDynamicsOcpSettings(N=10), [limit], [equality])
+    assert ocp.layout.nmu == 1
+    x = np.array([0.1, 0.2, -0.1, 0.0, 0.3, 0.0])
+    U = 0.1 * np.sin(np.arange(ocp.dim_u))
+    gradient_test(ocp, x, U, [ocp.block(i, "a").start + j for i in (0, 5) for j in range(3)], horizon=0.5)
+    F = ocp.residual(0.1, x, 0.5, U)
+    np.testing.assert_allclose(F[ocp.block(3, "mu")], U[ocp.block(3, "a")][:2].sum(), atol=1e-14)  # row (22): C
+    problem = idmpc.MultipleShootingProblem(ocp)
+    z = problem.iterate_at_state(x)
+    status = idmpc.NewtonSolver(problem, idmpc.NewtonSettings(kkt_tolerance=1e-7)).solve(0.0, x, 1.0, z)
+    assert status == idmpc.SolverStatus.OK
+    elbow = [q[1] for q in z.q[:-1]]  # the stages' knots (the terminal knot has no inequality terms)
+    assert max(elbow) <= 0.4 + 1e-6 and max(elbow) > 0.39  # pushed onto the limit
+    assert max(abs(a[0] + a[1]) for a in z.a) < 1e-7
+
+    class Broken(ElbowBelow):
+        def jacobian(self, x):
+            raise ValueError("no Jacobian today")
+
+    for threads in (1, 2):
+        broken = idmpc.InverseDynamicsOcp(model, stage, terminal, idmpc.InverseDynamicsOcpSettings(N=10, threads=threads),
+                                          [Broken(model.nv)])
+        with pytest.raises(idmpc.Error, match="no Jacobian today"):
+            idmpc.NewtonSolver(idmpc.MultipleShootingProblem(broken)).solve(0.0, x, 1.0, problem.iterate_at_state(x))
+    with pytest.raises(idmpc.Error, match="dim must be >= 1"):
+        idmpc.InequalityConstraint(0)
