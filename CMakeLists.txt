@@ -151,15 +151,18 @@ endif()
 if(mujoco_FOUND)
   message(STATUS "idmpc: MuJoCo ${mujoco_VERSION} found; building idmpc::mujoco")
   # PUBLIC: a user of MujocoSim may work on its mjModel/mjData with MuJoCo's own API.
-  idmpc_layer(mujoco SOURCES src/sim/mujoco_sim.cpp src/sim/mujoco_render.cpp
+  idmpc_layer(mujoco SOURCES src/sim/mujoco_sim.cpp src/sim/mujoco_offscreen.cpp src/sim/mujoco_render.cpp
+    src/sim/mujoco_video.cpp
     PUBLIC idmpc_sim mujoco::mujoco)
-  # Headless PNG snapshots (renderMujocoPng) need OSMesa; without it they return false.
+  # Headless PNG snapshots (renderMujocoPng) and videos (MujocoVideoWriter) need OSMesa;
+  # without it the snapshots return false and a video is an idmpc::Error.
   pkg_check_modules(OSMESA QUIET IMPORTED_TARGET osmesa)
   if(OSMESA_FOUND)
     target_link_libraries(idmpc_mujoco PRIVATE PkgConfig::OSMESA)
-    set_source_files_properties(src/sim/mujoco_render.cpp PROPERTIES COMPILE_DEFINITIONS IDMPC_HAVE_OSMESA=1)
+    set_source_files_properties(src/sim/mujoco_offscreen.cpp src/sim/mujoco_render.cpp
+      PROPERTIES COMPILE_DEFINITIONS IDMPC_HAVE_OSMESA=1)
   else()
-    message(STATUS "idmpc: OSMesa not found; renderMujocoPng is disabled")
+    message(STATUS "idmpc: OSMesa not found; renderMujocoPng and the videos are disabled")
   endif()
 else()
   message(STATUS "idmpc: MuJoCo not used; the twist experiment and the MuJoCo tests are skipped")
@@ -171,6 +174,7 @@ idmpc_layer(experiments
   SOURCES src/experiments/statistics.cpp src/experiments/closed_loop.cpp src/experiments/settings_checks.cpp src/experiments/chain_problem.cpp
           src/experiments/swingup_experiment.cpp src/experiments/sweep_experiment.cpp
           src/experiments/twist_experiment.cpp src/experiments/solver_choice.cpp
+          src/experiments/video_recording.cpp
   PUBLIC idmpc_mpc idmpc_sim
   PRIVATE nlohmann_json::nlohmann_json)
 if(TARGET idmpc_mujoco)

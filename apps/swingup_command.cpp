@@ -23,7 +23,7 @@ struct SwingUpOptions {
   std::string solver = "cgmres";
   std::string ipopt_transcription = "multiple";
   std::string out = "out/swingup";
-  bool no_plot = false;
+  bool no_plot = false, video = false;
   std::string derivatives = "vjp";
   SwingUpSettings s;
 };
@@ -61,6 +61,8 @@ SwingUpSummary runSwingUpCommand(SwingUpSettings s, const std::string& out, bool
                 plot ? plotFigures("plot_swingup.py", out + "/log.csv", out + "/swingup.png",
                                    {"swingup.png"})
                      : std::vector<Figure>{{"swingup.png", false, "--no-plot"}});
+  // A video that failed during the run: the log and summary are written, the run is not ok.
+  if (!r.video.error.empty()) fail(r.video.error);
   return r;
 }
 
@@ -105,13 +107,18 @@ void addSwingUpCommand(CLI::App& app) {
          "C/GMRES: the relaxed barrier's weight on the torque limit in the stage cost");
   t->add("--barrier-delta", "barrier_delta", s.barrier_delta,
          "C/GMRES: below this margin to the limit [N m] the barrier is quadratic");
+  t->add("--video-fps", "video_fps", s.video.fps,
+         "--video: target frame rate (a frame every round(1/(fps dt)) periods, played in real time)");
   cmd->add_flag("--no-plot", o->no_plot, "do not draw swingup.png");
+  cmd->add_flag("--video", o->video,
+                "write OUT/video.mp4 (MuJoCo offscreen rendering of arm_view.xml, encoded by ffmpeg)");
   cmd->callback([o, t] {
     t->applyConfig();
     o->s.derivatives_vjp = parseDerivatives("swingup", o->derivatives);
     o->s.formulation = parseFormulation(o->formulation);
     o->s.solver = parseSolverKind(o->solver);
     o->s.ipopt_transcription = parseIpoptTranscription(o->ipopt_transcription);
+    if (o->video) o->s.video.path = o->out + "/video.mp4";
     const SwingUpSummary r = runSwingUpCommand(o->s, o->out, !o->no_plot);
     printSwingUpTable({r}, std::cout);
   });

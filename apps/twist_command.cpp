@@ -62,7 +62,7 @@ void addTwistCommand(CLI::App& app) {
     std::string solver = "cgmres";
     std::string noise = "0,0,0";
     int noise_seed = 1;
-    bool no_plot = false, no_render = false;
+    bool no_plot = false, no_render = false, video = false;
     TwistSettings s;
   };
   auto o = std::make_shared<Options>();
@@ -106,6 +106,9 @@ void addTwistCommand(CLI::App& app) {
                 "friction cones, unilateral normal forces and ANYmal's torque limits in the problem");
   cmd->add_flag("--no-plot", o->no_plot, "do not draw fig4.png and fig5.png");
   cmd->add_flag("--no-render", o->no_render, "do not render snapshots");
+  t->add("--video-fps", "video_fps", o->s.video.fps,
+         "--video: target frame rate (a frame every round(1/(fps dt)) periods, played in real time)");
+  cmd->add_flag("--video", o->video, "write OUT/video.mp4 (MuJoCo offscreen rendering, encoded by ffmpeg)");
   cmd->callback([o, t] {
     t->applyConfig();
     o->s.derivatives_vjp = parseDerivatives("twist", o->derivatives);
@@ -113,6 +116,7 @@ void addTwistCommand(CLI::App& app) {
     parseNoise(o->noise, o->s.measurement);
     if (o->noise_seed < 0) fail("twist: --noise-seed must be >= 0, got ", o->noise_seed);
     o->s.measurement.seed = static_cast<unsigned>(o->noise_seed);
+    if (o->video) o->s.video.path = o->out + "/video.mp4";
     validate(o->s);  // before anything is written
     prepareOutputDirectory(o->out);
     std::cerr << "twist (" << solverKindName(o->s.solver) << "): " << o->s.duration << " s of simulated time at "
@@ -128,6 +132,8 @@ void addTwistCommand(CLI::App& app) {
       figures = plotFigures("plot_twist.py", o->out + "/log.csv", o->out, files);
     }
     recordFigures(o->out + "/summary.json", figures);
+    // A video that failed during the run: the log and summary are written, the run is not ok.
+    if (!r.video.error.empty()) fail(r.video.error);
     std::cout << std::setprecision(4) << "\nANYmal twisting, " << o->s.duration << " s:\n"
               << "  success " << (r.success ? "yes" : "no") << " (" << r.status << ")\n"
               << "  yaw RMS error " << r.yaw_rms_error_rad << " rad, amplitude "

@@ -23,7 +23,7 @@ packages=(
   libmujoco-dev libqhull-dev coinor-libipopt-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   python3-matplotlib
-  libosmesa6-dev libstb-dev
+  libosmesa6-dev libstb-dev ffmpeg
   clang libclang-rt-14-dev
 )
 missing=()

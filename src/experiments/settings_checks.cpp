@@ -80,6 +80,7 @@ void validate(const SwingUpSettings& s) {
   if (s.plant != "rbd" && s.plant != "mujoco") {
     fail("swingup: unknown plant '", s.plant, "' (use rbd or mujoco)");
   }
+  validate(e, s.video);
 #ifndef IDMPC_HAVE_MUJOCO
   if (s.plant == "mujoco") {
     fail("swingup: --plant mujoco needs MuJoCo, and this idmpc was built without it "
@@ -137,6 +138,7 @@ void validate(const TwistSettings& s) {
   checks::range(e, "the push time (--push-time)", s.push_time, 0.0, 1e6, false);
   checks::range(e, "the push duration (--push-duration)", s.push_duration, 0.0, 1e6, false);
   checks::range(e, "the friction coefficient (--mu)", s.friction_mu, 0.0, 10.0, true);
+  validate(e, s.video);
   if (s.inequalities && s.solver != SolverKind::Newton) {
     fail("twist: --inequalities needs --solver newton (C/GMRES's relaxed barrier is not tuned for the twist; docs/inequalities.md)");
   }

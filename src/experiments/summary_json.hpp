@@ -5,6 +5,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "idmpc/experiments/video_recording.hpp"
+
 namespace idmpc::experiments {
 
 template <class Summary>
@@ -18,6 +20,18 @@ void writeTimings(const Summary& r, nlohmann::json& j) {
   j["failures"] = r.failures;
   j["status"] = r.status;
   j["initialization"] = r.initialization;
+}
+
+/// "video": null when none was asked, else the file (as given), its frames and frame rate.
+inline void writeVideo(const VideoRecord& v, nlohmann::json& j) {
+  if (v.path.empty()) {
+    j["video"] = nullptr;
+    return;
+  }
+  j["video"] = {{"path", v.path},          {"frames", v.frames},
+                {"stride", v.stride},      {"frame_rate", v.frame_rate},
+                {"mean_frame_ms", v.mean_frame_ms},
+                {"error", v.error.empty() ? nlohmann::json(nullptr) : nlohmann::json(v.error)}};
 }
 
 }  // namespace idmpc::experiments

@@ -23,6 +23,7 @@
 #ifdef IDMPC_HAVE_MUJOCO
 #include "idmpc/sim/mujoco_sim.hpp"
 #endif
+#include "video_recorder.hpp"
 #include "idmpc/sim/rigid_body_sim.hpp"
 #ifdef IDMPC_HAVE_IPOPT
 #include "idmpc/baselines/ipopt_multiple_shooting.hpp"
@@ -172,6 +173,17 @@ std::string swingUpSolverName(const SwingUpSettings& s) {
 SwingUpSummary runSwingUp(const SwingUpSettings& s, std::vector<SwingUpRow>* log,
                           std::ostream* progress) {
   validate(s);
+#ifdef IDMPC_HAVE_MUJOCO
+  // The video (docs/video.md) first: a missing ffmpeg stops the run before it starts. Side-on,
+  // looking along +y at the x-z plane the arm swings in: the 8 m it sweeps fit the picture.
+  VideoSettings camera;
+  camera.lookat = Vec3(0.0, 0.0, -0.15);
+  camera.distance = 12.0;
+  camera.azimuth = 90.0;
+  camera.elevation = -8.0;
+  VideoRecorder video("swingup", s.video, modelDirectory() + "/arm/arm_view.xml", nullptr, s.sampling_period,
+                      camera, progress);
+#endif
   const Model model = buildChain(4, 1);
   const bool ipopt = s.formulation == Formulation::Ipopt;
   const bool fd = s.formulation == Formulation::ForwardDynamics ||
@@ -248,6 +260,9 @@ SwingUpSummary runSwingUp(const SwingUpSettings& s, std::vector<SwingUpRow>* log
     }
   };
   auto control = [&](double t, const VectorX& q, const VectorX& v) {
+#ifdef IDMPC_HAVE_MUJOCO
+    video.period(q.data());  // the state at t, before the period's step
+#endif
 #ifdef IDMPC_HAVE_IPOPT
     if (ipopt) return (*ipopt_controller)(t, q, v);
 #endif
@@ -259,6 +274,9 @@ SwingUpSummary runSwingUp(const SwingUpSettings& s, std::vector<SwingUpRow>* log
   SwingUpRecorder observe{s, summary.formulation, log, progress};
   const int steps = static_cast<int>(std::round(s.duration / s.sampling_period));
   const LoopStats stats = runClosedLoop(plant, 0.0, s.sampling_period, steps, control, observe);
+#ifdef IDMPC_HAVE_MUJOCO
+  summary.video = video.finish();
+#endif
   summary.failures = stats.failures;
   if (summary.status == "ok") summary.status = stats.status();
   setTimings(stats, summary);
@@ -300,6 +318,7 @@ void writeSwingUp(const std::string& dir, const SwingUpSettings& s, const SwingU
     j["relaxed_barrier"] = {{"weight", s.barrier_weight}, {"delta", s.barrier_delta}};
   }
   writeTimings(r, j);
+  writeVideo(r.video, j);
   j["settings"] = {{"N", s.N},         {"kmax", s.kmax},       {"Tf", s.Tf},
                    {"alpha", s.alpha}, {"sampling_period", s.sampling_period},
                    {"h", s.h},         {"duration", s.duration}, {"plant", s.plant},

@@ -23,9 +23,12 @@
 #include "idmpc/rbd/kinematics.hpp"
 #include "idmpc/rbd/rnea.hpp"
 #ifdef IDMPC_HAVE_MUJOCO
+#include <mujoco/mujoco.h>
+
 #include "idmpc/sim/mujoco_render.hpp"
 #include "idmpc/sim/mujoco_sim.hpp"
 #endif
+#include "video_recorder.hpp"
 
 namespace idmpc::experiments {
 
@@ -337,6 +340,14 @@ TwistSummary runTwist(const TwistSettings& s, std::vector<TwistRow>* log, std::o
   const Model model = loadModel("anymal");
   const int nq = model.nq, nv = model.nv;
   MujocoSim sim(model, modelDirectory() + "/anymal/anymal.xml", s.sim_timestep);
+  // The video (docs/video.md) of the plant itself, from the snapshots' camera; made before the
+  // run, so that a missing ffmpeg stops it before it starts.
+  VideoSettings camera;
+  camera.lookat = Vec3(0.0, 0.0, 0.3);
+  camera.distance = 1.8;
+  camera.azimuth = 150.0;
+  camera.elevation = -25.0;
+  VideoRecorder video("twist", s.video, "", sim.mjModel(), s.sampling_period, camera, progress);
 
   // Start at rest in the standing reference, the foot spheres touching the floor, settled.
   const VectorX v0 = VectorX::Zero(nv);
@@ -406,9 +417,11 @@ TwistSummary runTwist(const TwistSettings& s, std::vector<TwistRow>* log, std::o
     // Snapshots like the paper's Fig. 3, of the state at t (before this period's step): at
     // rest, then at the quarter periods of the twist.
     if (!snapshot_dir.empty()) renderSnapshots(s, t, sim, snapshot_dir, progress);
+    video.period(sim.mjData()->qpos);  // the plant's state at t, posed in a data of its own
     return controlSample(out);
   };
   const LoopStats loop = runClosedLoop(sim, 0.0, s.sampling_period, steps, control, observe);
+  summary.video = video.finish();
   summary.failures = loop.failures;
   if (summary.status == "ok") summary.status = loop.status();
   setTimings(loop, summary);
@@ -459,6 +472,7 @@ void writeTwist(const std::string& dir, const TwistSettings& s, const TwistSumma
   j["min_base_height_m"] = r.min_base_height_m;
   j["max_base_height_m"] = r.max_base_height_m;
   writeTimings(r, j);
+  writeVideo(r.video, j);
   j["mean_contact_error_before_update_m"] = r.mean_contact_error_before_update_m;
   j["final_base_height_m"] = r.final_base_height_m;
   j["steady_height_error_m"] = r.steady_height_error_m;

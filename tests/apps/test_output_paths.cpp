@@ -241,6 +241,52 @@ TEST(Config, SwingUpPerturbationOptionsAreRecordedAndAct) {
   EXPECT_NE(plain, pushed);
 }
 
+// --video (docs/video.md): OUT/video.mp4 at real-time speed, noted in summary.json with its
+// frame count; skipped in a build without OSMesa or without Debian's ffmpeg.
+bool videoUnavailable(const CliRun& run) {
+  return run.err.find("built without OSMesa") != std::string::npos ||
+         run.err.find("is not an executable file") != std::string::npos;
+}
+
+TEST(Video, SwingUpAndTwistWriteVideoAndRecordIt) {
+  const fs::path cwd = freshDir("video");
+  // 0.1 s at 1 kHz, a frame every 20 periods: 5 frames.
+  CliRun run = runIdmpc(cwd, {"swingup", "--duration", "0.1", "--no-plot", "--video", "--out", "s 'v;x'"});
+  if (videoUnavailable(run)) GTEST_SKIP() << run.err;
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_TRUE(fs::is_regular_file(cwd / "s 'v;x'" / "video.mp4"));
+  nlohmann::json v = summary(cwd / "s 'v;x'")["video"];
+  EXPECT_EQ(v["frames"].get<int>(), 5) << v;
+  EXPECT_EQ(v["frame_rate"].get<std::string>(), "50/1");
+  EXPECT_EQ(v["path"].get<std::string>(), "s 'v;x'/video.mp4");
+  EXPECT_TRUE(v["error"].is_null());
+  EXPECT_NE(run.err.find("swingup: video"), std::string::npos) << run.err;
+  // 0.05 s at 400 Hz, a frame every 8 periods: periods 0, 8, 16.
+  run = runIdmpc(cwd, {"twist", "--duration", "0.05", "--threads", "1", "--no-plot", "--no-render", "--video",
+                       "--out", "t"});
+  if (run.err.find("needs MuJoCo") != std::string::npos) GTEST_SKIP() << "built without MuJoCo";
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  v = summary(cwd / "t")["video"];
+  EXPECT_EQ(v["frames"].get<int>(), 3) << v;
+  EXPECT_TRUE(fs::is_regular_file(cwd / "t" / "video.mp4"));
+  // No --video: null.
+  run = runIdmpc(cwd, {"swingup", "--duration", "0.01", "--no-plot", "--out", "n"});
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_TRUE(summary(cwd / "n")["video"].is_null());
+}
+
+// A missing ffmpeg is an error naming it, before the run: no log is written.
+TEST(Video, MissingFfmpegStopsTheRunBeforeItStarts) {
+  const fs::path cwd = freshDir("videonoffmpeg");
+  const CliRun run = runIdmpc(cwd, {"swingup", "--duration", "0.1", "--no-plot", "--video", "--out", "r"},
+                              {"IDMPC_FFMPEG=/nonexistent"});
+  if (run.err.find("built without OSMesa") != std::string::npos) GTEST_SKIP() << run.err;
+  EXPECT_EQ(run.exit_code, 2) << run.err;
+  EXPECT_NE(run.err.find("idmpc: error: video: ffmpeg '/nonexistent' is not an executable file"), std::string::npos)
+      << run.err;
+  EXPECT_FALSE(fs::exists(cwd / "r" / "log.csv"));
+}
+
 }  // namespace
 
 namespace {
@@ -290,6 +336,8 @@ TEST(BadOptions, EveryBadNumberIsRefusedBeforeTheRun) {
       {{"swingup", "--formulation", "ipopt", "--torque-limit", "20"}, "no inequality terms"},
       {{"twist", "--solver", "newton", "--inequalities", "--mu", "0"}, "friction coefficient"},
       {{"twist", "--push-duration", "-1"}, "push duration"},
+      {{"swingup", "--video", "--video-fps", "0"}, "video's frame rate"},
+      {{"twist", "--video-fps", "nan"}, "video's frame rate"},
       // Checked inside the experiment, which used to run after the folder was made.
       {{"swingup", "--plant", "raisim"}, "unknown plant 'raisim'"},
       {{"swingup", "--formulation", "ipopt", "--ipopt-transcription", "double"},

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "idmpc/experiments/solver_choice.hpp"
+#include "idmpc/experiments/video_recording.hpp"
 #include "idmpc/ocp/relaxed_barrier.hpp"
 #include "idmpc/spatial/fwd.hpp"
 
@@ -67,6 +68,9 @@ struct SwingUpSettings {
   /// barrier"): its weight in the stage cost and its delta [N m]. The Newton solver has its
   /// own interior point and ignores them.
   double barrier_weight = RelaxedBarrier{}.weight, barrier_delta = RelaxedBarrier{}.delta;
+  /// A video of the arm (docs/video.md), off by default: a view of models/arm/arm_view.xml
+  /// posed from the plant's q, whichever plant runs.
+  VideoRequest video;
 };
 
 struct SwingUpRow {
@@ -95,6 +99,7 @@ struct SwingUpSummary {
   /// The largest |u_j| applied over the run, and (--torque-limit, either solver) planned at any
   /// stage of any update's plan (-1: not recorded).
   double peak_applied_torque = 0.0, peak_planned_torque = -1.0;
+  VideoRecord video;  ///< what was written of the video, if one was asked
 };
 
 /// Runs the closed loop. `progress` (may be null) gets a line now and then.

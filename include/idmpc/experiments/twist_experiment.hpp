@@ -14,6 +14,7 @@
 #include "idmpc/sim/measurement.hpp"
 #include "idmpc/solvers/cgmres_solver.hpp"
 #include "idmpc/experiments/solver_choice.hpp"
+#include "idmpc/experiments/video_recording.hpp"
 #include "idmpc/spatial/fwd.hpp"
 
 namespace idmpc {
@@ -71,6 +72,8 @@ struct TwistSettings {
   /// Safe torque at the standing configuration (gravity and a quarter of the weight on each
   /// foot) instead of zero, and ANYmal's effort limits as the torque bound.
   bool bound_torque = true;
+  /// A video of the MuJoCo plant (docs/video.md), off by default.
+  VideoRequest video;
 };
 
 struct TwistRow {
@@ -111,6 +114,7 @@ struct TwistSummary {
   int updates = 0, failures = 0;
   std::string status = "ok";
   std::string initialization;  ///< the Newton-GMRES initialisation's status (solverStatusName)
+  VideoRecord video;  ///< what was written of the video, if one was asked
 };
 
 /// theta_ref(t) and its derivative (42), (43).

@@ -3,7 +3,7 @@
 // Headless snapshots of a MuJoCo scene: an offscreen OpenGL context (OSMesa, software
 // rendering, no display needed) is made, the scene is rendered with MuJoCo's own renderer
 // into its offscreen framebuffer, and the pixels are written to a PNG. The context is made
-// and freed on every call: meant for a few snapshots, not for video.
+// and freed on every call: meant for a few snapshots; videos keep one (mujoco_video.hpp).
 
 #include <string>
 
