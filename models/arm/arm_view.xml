@@ -9,12 +9,15 @@
   <option><flag contact="disable"/></option>
   <visual>
     <global offwidth="1920" offheight="1080"/>
+    <!-- Rendered in software (OSMesa): a 1024 shadow map and 2x multisampling instead of
+         MuJoCo's 4096 and 4x take 32 ms a 640 x 480 frame instead of 71 (docs/video.md). -->
+    <quality shadowsize="1024" offsamples="2"/>
     <headlight ambient="0.3 0.3 0.3" diffuse="0.5 0.5 0.5"/>
   </visual>
   <asset>
     <texture name="sky" type="skybox" builtin="gradient" rgb1="0.55 0.7 0.9" rgb2="0.1 0.15 0.25" width="256" height="256"/>
     <texture name="grid" type="2d" builtin="checker" rgb1="0.25 0.28 0.3" rgb2="0.35 0.38 0.4" width="256" height="256"/>
-    <material name="floor" texture="grid" texrepeat="8 8" reflectance="0.1"/>
+    <material name="floor" texture="grid" texrepeat="8 8"/>
     <material name="link" rgba="0.8 0.5 0.1 1"/>
     <material name="tip" rgba="0.2 0.4 0.8 1"/>
   </asset>
