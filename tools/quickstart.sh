@@ -23,8 +23,9 @@ packages=(
   libmujoco-dev libqhull-dev coinor-libipopt-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   python3-matplotlib
-  libosmesa6-dev libstb-dev ffmpeg
+  libosmesa6-dev libstb-dev
   clang libclang-rt-14-dev
+  ffmpeg
 )
 missing=()
 for p in "${packages[@]}"; do

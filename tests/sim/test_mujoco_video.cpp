@@ -79,8 +79,8 @@ class ScopedEnv {
   std::string old_;
 };
 
-// The arm's video view, loaded once per test.
-class ArmView : public ::testing::Test {
+// The arm's video view (models/arm/arm_view.xml), loaded once per test.
+class ArmVideo : public ::testing::Test {
  protected:
   void SetUp() override {
     char error[1000] = "";
@@ -125,7 +125,7 @@ TEST(MujocoVideo, StrideAndExactFrameRate) {
   EXPECT_THROW(idmpc::videoFrameRate(0, 1e-3), idmpc::Error);
 }
 
-TEST_F(ArmView, RefusesOddOrEmptySizes) {
+TEST_F(ArmVideo, RefusesOddOrEmptySizes) {
   const std::string path = testing::TempDir() + "idmpc_video_bad.mp4";
   for (auto [w, h] : {std::pair{161, 120}, std::pair{160, 0}, std::pair{-2, 120}}) {
     settings_.width = w;
@@ -141,7 +141,7 @@ TEST_F(ArmView, RefusesOddOrEmptySizes) {
 
 // 0.3 s at 1 kHz and 50 fps: frames at periods 0, 20, ..., 280, so 15 frames of 1/50 s, the
 // video as long as the run. The folder's name holds a space, quotes and ';' (no shell).
-TEST_F(ArmView, ShortVideoHasTheExpectedFramesAndSize) {
+TEST_F(ArmVideo, ShortVideoHasTheExpectedFramesAndSize) {
   skipWithoutOsmesa();
   const fs::path dir = fs::path(testing::TempDir()) / "idmpc video 'a;b\"c";
   fs::create_directories(dir);
@@ -181,7 +181,7 @@ TEST_F(ArmView, ShortVideoHasTheExpectedFramesAndSize) {
   EXPECT_EQ(fields["r_frame_rate"], "50/1") << out;
 }
 
-TEST_F(ArmView, MissingFfmpegIsAnErrorNamingIt) {
+TEST_F(ArmVideo, MissingFfmpegIsAnErrorNamingIt) {
   skipWithoutOsmesa();
   const ScopedEnv env("IDMPC_FFMPEG", "/nonexistent");
   try {
@@ -198,7 +198,7 @@ TEST_F(ArmView, MissingFfmpegIsAnErrorNamingIt) {
 
 // An "ffmpeg" that exits at once: the frames meet a closed pipe (EPIPE, no SIGPIPE killing
 // the test) or fill its buffer, and finish() reports the exit status either way.
-TEST_F(ArmView, FfmpegThatExitsIsReported) {
+TEST_F(ArmVideo, FfmpegThatExitsIsReported) {
   skipWithoutOsmesa();
   if (::access("/bin/false", X_OK) != 0) GTEST_SKIP() << "no /bin/false";
   const ScopedEnv env("IDMPC_FFMPEG", "/bin/false");
