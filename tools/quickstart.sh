@@ -27,6 +27,7 @@ packages=(
   python3-venv python3-pip python3-setuptools python3-wheel
   libosmesa6-dev libstb-dev
   clang libclang-rt-14-dev
+  ffmpeg
 )
 missing=()
 for p in "${packages[@]}"; do
