@@ -24,7 +24,13 @@ set(IDMPC_PYTHON_INSTALL_DIR "lib/python${Python_VERSION_MAJOR}.${Python_VERSION
     CACHE STRING "Install directory of the Python package, relative to the prefix")
 # The module finds the C++ libraries relative to itself, wherever the prefix is moved: beside the
 # prefix's libraries (cmake --install), or in lib/ inside the package (setup.py's layout).
-file(RELATIVE_PATH to_libs /${IDMPC_PYTHON_INSTALL_DIR} /${CMAKE_INSTALL_LIBDIR})
-set_target_properties(idmpc_python PROPERTIES INSTALL_RPATH "$ORIGIN/${to_libs};$ORIGIN/lib")
+# $ORIGIN/lib first: a package of setup.py's layout must load its own libraries even where
+# $ORIGIN/<to_libs> holds another install's (pip into /usr/local beside a cmake --install).
+set(python_dir ${IDMPC_PYTHON_INSTALL_DIR})
+if(NOT IS_ABSOLUTE "${python_dir}")
+  set(python_dir ${CMAKE_INSTALL_PREFIX}/${python_dir})
+endif()
+file(RELATIVE_PATH to_libs ${python_dir} ${CMAKE_INSTALL_FULL_LIBDIR})
+set_target_properties(idmpc_python PROPERTIES INSTALL_RPATH "$ORIGIN/lib;$ORIGIN/${to_libs}")
 install(TARGETS idmpc_python LIBRARY DESTINATION ${IDMPC_PYTHON_INSTALL_DIR})
 install(FILES idmpc/__init__.py DESTINATION ${IDMPC_PYTHON_INSTALL_DIR})

@@ -26,6 +26,24 @@ def _keyword_settings(cls):
     cls.__init__ = __init__
 
 
+def _holding_terms(cls):
+    """Makes a problem hold its constraint terms: the C++ problem keeps only their C++ parts, and a
+    term written in Python (a subclass of EqualityConstraint or InequalityConstraint) must
+    outlive it with its Python methods, even when the caller's list is emptied."""
+    init = cls.__init__
+
+    def __init__(self, *args, **kwargs):
+        init(self, *args, **kwargs)
+        terms = list(args[4:6]) + [kwargs.get("inequalities"), kwargs.get("constraints")]
+        self._terms = tuple(tuple(t) for t in terms if t is not None)
+
+    __init__.__doc__ = init.__doc__
+    cls.__init__ = __init__
+
+
+for _cls in (InverseDynamicsOcp, ForwardDynamicsOcp):  # noqa: F405
+    _holding_terms(_cls)
+
 for _cls in (InverseDynamicsOcpSettings, ForwardDynamicsOcpSettings, CGmresSettings,  # noqa: F405
              NewtonSettings, NewtonMpcSettings, NmpcSettings):  # noqa: F405
     _keyword_settings(_cls)

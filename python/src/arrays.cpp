@@ -33,6 +33,9 @@ py::array float64Array(py::handle object, const char* function, const char* name
       fail(function, ": argument '", name, "' has dtype ", dtype, "; idmpc takes float64 arrays (pass ", name,
            ".astype(numpy.float64))");
     }
+    if (py::detail::array_descriptor_proxy(proxy->descr)->byteorder == '>') {
+      fail(function, ": argument '", name, "' is big-endian float64; pass ", name, ".astype(numpy.float64)");
+    }
     return py::reinterpret_borrow<py::array>(object);
   }
   const bool numeric = py::isinstance<py::sequence>(object) || py::isinstance<py::float_>(object) ||
@@ -120,15 +123,18 @@ void recordCallbackError(const std::string& message) {
   if (callback_error.empty()) callback_error = message.empty() ? "a Python callback failed" : message;
 }
 
+int callback_depth = 0;  // released() calls in progress: only the outermost clears and raises
+
 void clearCallbackError() {
   std::lock_guard<std::mutex> lock(callback_mutex);
-  callback_error.clear();
+  if (callback_depth++ == 0) callback_error.clear();
 }
 
 void raiseCallbackError() {
   std::string message;
   {
     std::lock_guard<std::mutex> lock(callback_mutex);
+    if (callback_depth > 0 && --callback_depth > 0) return;
     message.swap(callback_error);
   }
   if (!message.empty()) throw Error(message);

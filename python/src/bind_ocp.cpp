@@ -72,6 +72,12 @@ int contactArg(const ContactSchedule& s, py::handle c) {
   return c.cast<int>();
 }
 
+/// Throws idmpc::Error unless 0 <= i <= last (the stage accessors index without a check).
+int stageIndex(int i, int last, const char* function) {
+  if (i < 0 || i > last) fail(function, ": index ", i, " out of range (0 .. ", last, ")");
+  return i;
+}
+
 /// A Python slice of the entries [begin, begin + n) of a vector.
 py::slice span(int begin, int n) { return py::slice(begin, begin + n, 1); }
 
@@ -128,7 +134,12 @@ void bindOcp(py::module_& m) {
                   "A diagonal weight (entries >= 0).")
       .def_static("full", [](py::handle W) { return Weight::full(matrixArg(W, "Weight.full", "W")); }, py::arg("W"),
                   "A full weight (symmetric positive semidefinite).")
-      .def_static("scaled_identity", &Weight::scaledIdentity, py::arg("n"), py::arg("s"), "s times the n x n identity.")
+      .def_static("scaled_identity",
+                  [](int n, double s) {
+                    if (n < 0) fail("Weight.scaled_identity: n must be >= 0, got ", n);
+                    return Weight::scaledIdentity(n, s);
+                  },
+                  py::arg("n"), py::arg("s"), "s times the n x n identity.")
       .def_property_readonly("size", &Weight::size, "Its dimension.");
 
   py::enum_<ConfigurationError>(m, "ConfigurationError", "How a configuration error is measured.")
@@ -368,7 +379,10 @@ void bindOcp(py::module_& m) {
   py::class_<InverseDynamicsOcpSettings>(m, "InverseDynamicsOcpSettings", "The settings of InverseDynamicsOcp.")
       .def(py::init<>(), "The defaults.")
       .def_readwrite("N", &InverseDynamicsOcpSettings::N, "The stages.")
-      .def_readwrite("contacts", &InverseDynamicsOcpSettings::contacts, "The declared contacts (a list of Contact).")
+      .def_property(
+          "contacts", [](const InverseDynamicsOcpSettings& s) { return py::tuple(py::cast(s.contacts)); },
+          [](InverseDynamicsOcpSettings& s, std::vector<Contact> c) { s.contacts = std::move(c); },
+          "The declared contacts: assign a list of Contact (reading gives a tuple, a copy).")
       .def_readwrite("baumgarte", &InverseDynamicsOcpSettings::baumgarte, "Baumgarte's gains.")
       .def_readwrite("derivatives", &InverseDynamicsOcpSettings::derivatives, "How derivatives are formed.")
       .def_readwrite("terminal_ramp", &InverseDynamicsOcpSettings::terminal_ramp, "The terminal cost's ramp (s).")
@@ -393,7 +407,7 @@ void bindOcp(py::module_& m) {
     fail("InverseDynamicsOcp.block: unknown block '", block, "' (a, f, eta, nu or mu)");
   };
   py::class_<InverseDynamicsOcp, OcpProblem>(
-      m, "InverseDynamicsOcp",
+      m, "InverseDynamicsOcp", py::dynamic_attr(),
       "The inverse-dynamics formulation: per stage U_i = [a_i, f_i, eta_i, nu_i, mu_i], RNEA as an equality.")
       .def(py::init([](const Model& model, const CostSum& stage, const CostSum& terminal, InverseDynamicsOcpSettings s,
                        std::vector<std::shared_ptr<InequalityConstraint>> inequalities,
@@ -435,10 +449,10 @@ void bindOcp(py::module_& m) {
       .def("residual_norms",
            [](const InverseDynamicsOcp& p, py::handle F) { return p.residualNorms(vec(F, "residual_norms", "F", p.dimU())); },
            py::arg("F"), "The norms of F's blocks.")
-      .def("q", [](const InverseDynamicsOcp& p, int i) { return toArray(p.q(i)); }, py::arg("i"), "q_i of the last rollout.")
-      .def("v", [](const InverseDynamicsOcp& p, int i) { return toArray(p.v(i)); }, py::arg("i"), "v_i of the last rollout.")
-      .def("u", [](const InverseDynamicsOcp& p, int i) { return toArray(p.u(i)); }, py::arg("i"), "u_i of the last evaluation.")
-      .def("contact_error", [](const InverseDynamicsOcp& p, int i) { return toArray(p.contactError(i)); }, py::arg("i"),
+      .def("q", [](const InverseDynamicsOcp& p, int i) { return toArray(p.q(stageIndex(i, p.N(), "InverseDynamicsOcp.q"))); }, py::arg("i"), "q_i of the last rollout.")
+      .def("v", [](const InverseDynamicsOcp& p, int i) { return toArray(p.v(stageIndex(i, p.N(), "InverseDynamicsOcp.v"))); }, py::arg("i"), "v_i of the last rollout.")
+      .def("u", [](const InverseDynamicsOcp& p, int i) { return toArray(p.u(stageIndex(i, p.N() - 1, "InverseDynamicsOcp.u"))); }, py::arg("i"), "u_i of the last evaluation.")
+      .def("contact_error", [](const InverseDynamicsOcp& p, int i) { return toArray(p.contactError(stageIndex(i, p.N() - 1, "InverseDynamicsOcp.contact_error"))); }, py::arg("i"),
            "The contact error psi of stage i.")
       .def("max_contact_error", &InverseDynamicsOcp::maxContactError, "max_i ||psi_i||.")
       .def("contact_schedule", py::overload_cast<>(&InverseDynamicsOcp::contactSchedule), py::return_value_policy::reference_internal,
@@ -451,7 +465,7 @@ void bindOcp(py::module_& m) {
       .def_readwrite("derivatives", &ForwardDynamicsOcpSettings::derivatives, "How derivatives are formed.")
       .def_readwrite("terminal_ramp", &ForwardDynamicsOcpSettings::terminal_ramp, "The terminal cost's ramp (s).")
       .def_readwrite("barrier", &ForwardDynamicsOcpSettings::barrier, "C/GMRES's relaxed barrier.");
-  py::class_<ForwardDynamicsOcp, OcpProblem>(m, "ForwardDynamicsOcp",
+  py::class_<ForwardDynamicsOcp, OcpProblem>(m, "ForwardDynamicsOcp", py::dynamic_attr(),
                                              "The forward-dynamics formulation: per stage U_i = [u_i, mu_i], ABA in the rollout.")
       .def(py::init([](const Model& model, const CostSum& stage, const CostSum& terminal, ForwardDynamicsOcpSettings s,
                        std::vector<std::shared_ptr<InequalityConstraint>> inequalities,
@@ -487,9 +501,9 @@ void bindOcp(py::module_& m) {
            "The reduced augmented cost: its gradient in u_i is dtau times the rows of F_i.")
       .def("torque", [](ForwardDynamicsOcp& p, py::handle U) { return toArray(p.torque(vec(U, "torque", "U", p.dimU()))); },
            py::arg("U"), "S^T u_0 (nv).")
-      .def("q", [](const ForwardDynamicsOcp& p, int i) { return toArray(p.q(i)); }, py::arg("i"), "q_i of the last rollout.")
-      .def("v", [](const ForwardDynamicsOcp& p, int i) { return toArray(p.v(i)); }, py::arg("i"), "v_i of the last rollout.")
-      .def("a", [](const ForwardDynamicsOcp& p, int i) { return toArray(p.a(i)); }, py::arg("i"), "a_i = FD of the last rollout.");
+      .def("q", [](const ForwardDynamicsOcp& p, int i) { return toArray(p.q(stageIndex(i, p.N(), "ForwardDynamicsOcp.q"))); }, py::arg("i"), "q_i of the last rollout.")
+      .def("v", [](const ForwardDynamicsOcp& p, int i) { return toArray(p.v(stageIndex(i, p.N(), "ForwardDynamicsOcp.v"))); }, py::arg("i"), "v_i of the last rollout.")
+      .def("a", [](const ForwardDynamicsOcp& p, int i) { return toArray(p.a(stageIndex(i, p.N() - 1, "ForwardDynamicsOcp.a"))); }, py::arg("i"), "a_i = FD of the last rollout.");
 
   // Multiple shooting, for the Newton solver.
   py::enum_<HessianMode>(m, "HessianMode", "The stage Hessians of the Newton linearisation.")

@@ -121,7 +121,11 @@ void bindSolvers(py::module_& m) {
       .def("solve",
            [](NewtonSolver& s, double t, py::handle x, double horizon, ShootingIterate& z) {
              const VectorX xv = vec(x, "solve", "x");
-             return released([&] { return s.solve(t, xv, horizon, z); });
+             // On a copy: no other Python thread may see z half-written while the GIL is released.
+             ShootingIterate work = z;
+             const SolverStatus status = released([&] { return s.solve(t, xv, horizon, work); });
+             z = std::move(work);
+             return status;
            },
            py::arg("t"), py::arg("x"), py::arg("horizon"), py::arg("z"), "Iterates from z (updated in place) to a KKT point.")
       .def_property_readonly("kkt_history", &NewtonSolver::kktHistory, "The KKT residual at each iteration's start.")
@@ -154,7 +158,8 @@ void bindSolvers(py::module_& m) {
              return released([&] { return s.initialize(t0, x, z); });
            },
            py::arg("t0"), py::arg("x0"), py::arg("z0") = py::none(), "The offline solve at (t0, x0) from z0 (x0 held if None).")
-      .def_property_readonly("solution", &NewtonMpc::solution, "The current iterate (a copy).")
+      .def_property_readonly("solution", [](const NewtonMpc& s) { return ShootingIterate(s.solution()); },
+                             "The current iterate (a copy: the solver's own changes at every update).")
       .def("solution_u", [](NewtonMpc& s) { return toArray(s.solutionU()); }, "The solution as the single-shooting U.");
 
   py::enum_<ControlStatus>(m, "ControlStatus", "How a control update ended; anything but OK came with the safe torque.")

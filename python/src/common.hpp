@@ -9,6 +9,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/numpy.h>
 
+#include <optional>
 #include <string>
 #include <type_traits>
 
@@ -69,25 +70,28 @@ void raiseCallbackError();
 /// over an error the library met because of the NaN the callback returned).
 template <class F>
 auto released(F&& f) {
-  clearCallbackError();
-  try {
-    if constexpr (std::is_void_v<std::invoke_result_t<F&>>) {
-      {
-        py::gil_scoped_release release;
-        f();
-      }
+  using Result = std::invoke_result_t<F&>;
+  clearCallbackError();  // enters; each path below leaves through one raiseCallbackError()
+  if constexpr (std::is_void_v<Result>) {
+    try {
+      py::gil_scoped_release release;
+      f();
+    } catch (const std::exception&) {
       raiseCallbackError();
-    } else {
-      auto result = [&] {
-        py::gil_scoped_release release;
-        return f();
-      }();
-      raiseCallbackError();
-      return result;
+      throw;
     }
-  } catch (const std::exception&) {
     raiseCallbackError();
-    throw;
+  } else {
+    std::optional<Result> result;
+    try {
+      py::gil_scoped_release release;
+      result.emplace(f());
+    } catch (const std::exception&) {
+      raiseCallbackError();
+      throw;
+    }
+    raiseCallbackError();
+    return std::move(*result);
   }
 }
 

@@ -18,6 +18,8 @@ model_dir = idmpc.model_directory()
 assert model_dir.startswith(sys.prefix), f"models not from the installed package: {model_dir}"
 assert os.path.dirname(idmpc.__file__).startswith(sys.prefix), idmpc.__file__
 print("idmpc", idmpc.__version__, "from", os.path.dirname(idmpc.__file__), "models", model_dir)
-idmpc.load_model("anymal")'
+idmpc.load_model("anymal")
+libraries = [line.split()[-1] for line in open("/proc/self/maps") if "libidmpc_rbd" in line]
+assert libraries and all(p.startswith(sys.prefix) for p in libraries), f"libraries not from the package: {libraries}"'
 env -u PYTHONPATH -u IDMPC_MODEL_DIR "$work/venv/bin/python" -c "$check"
 env -u PYTHONPATH -u IDMPC_MODEL_DIR "$work/venv/bin/python" "$src/examples/python/swingup.py" "$work/swingup.png"

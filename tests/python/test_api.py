@@ -32,7 +32,7 @@ def test_every_public_name_and_method_is_used_somewhere():
     for n, obj in public().items():
         if inspect.isclass(obj) and not issubclass(obj, BaseException):
             unused += [f"{n}.{m}" for m, value in members(obj) if callable(value) and not isinstance(value, obj)
-                       and not re.search(rf"\.{m}\b", text)]
+                       and not re.search(rf"\.{m}\(", text)]  # called, not merely named
     assert not unused, f"bound but never called by a test or example: {unused}"
 
 

@@ -20,6 +20,7 @@ def anymal():
         (lambda q: q[:-1], idmpc.Error, ["rnea", "'q'", "(18,)", "(19,)"]),
         (lambda q: q.reshape(1, -1), idmpc.Error, ["rnea", "'q'", "(1, 19)"]),
         (lambda q: np.repeat(q, 2)[::2], idmpc.Error, ["rnea", "'q'", "not contiguous", "ascontiguousarray"]),
+        (lambda q: q.astype(">f8"), idmpc.Error, ["rnea", "'q'", "big-endian"]),
         (lambda q: None, TypeError, ["rnea", "'q'", "None"]),
         (lambda q: "q", TypeError, ["rnea", "'q'", "str"]),
         (lambda q: [1.0, "x"], TypeError, ["rnea", "'q'"]),
@@ -71,6 +72,30 @@ def test_lists_and_error_types(anymal):
         idmpc.FrameTranslationResidual(model, "LF_FOOT", lambda t: np.zeros(3))
     with pytest.raises(TypeError, match="no setting 'horizon'"):
         idmpc.CGmresSettings(horizon=1.0)
+    with pytest.raises(idmpc.Error, match="n must be >= 0"):
+        idmpc.Weight.scaled_identity(-1, 1.0)
+
+
+def test_indices_are_checked_and_copies_are_copies():
+    model = idmpc.build_chain(2)
+    cost = idmpc.CostSum()
+    cost.add("v", idmpc.VariableResidual(idmpc.KnotVariable.VELOCITY, model.nv), 1.0)
+    ocp = idmpc.InverseDynamicsOcp(model, cost, idmpc.CostSum(), idmpc.InverseDynamicsOcpSettings(N=3))
+    fd = idmpc.ForwardDynamicsOcp(model, cost, idmpc.CostSum(), idmpc.ForwardDynamicsOcpSettings(N=3))
+    ocp.residual(0.0, np.zeros(4), 0.3, np.zeros(ocp.dim_u))
+    fd.residual(0.0, np.zeros(4), 0.3, np.zeros(fd.dim_u))
+    assert ocp.q(3).shape == (2,) and fd.a(2).shape == (2,)
+    for call in (lambda: ocp.q(4), lambda: ocp.v(-1), lambda: ocp.u(3), lambda: ocp.contact_error(3),
+                 lambda: fd.q(4), lambda: fd.v(-1), lambda: fd.a(3)):
+        with pytest.raises(idmpc.Error, match="out of range"):
+            call()
+    settings = idmpc.InverseDynamicsOcpSettings(contacts=[idmpc.Contact("tip")])
+    assert isinstance(settings.contacts, tuple) and settings.contacts[0].frame == "tip"  # read: a copy, not a live list
+    mpc = idmpc.NewtonMpc(idmpc.MultipleShootingProblem(ocp), idmpc.NewtonMpcSettings(Tf=0.3))
+    mpc.initialize(0.0, np.zeros(4))
+    held = mpc.solution
+    held.q = [np.zeros(1)]  # changes the copy only
+    assert mpc.update(0.001, np.zeros(4)) == idmpc.SolverStatus.OK and len(mpc.solution.q) == 4
 
 
 def test_results_are_fresh_and_data_fields_are_views(anymal):

@@ -1,6 +1,8 @@
 """The stage model and the problems from Python: the gradient test of the optimality conditions
 (docs/optimality_conditions.md) on both formulations, the contact schedule, the inequality
 terms and the references, weights and spatial types they are built from."""
+import gc
+
 import numpy as np
 import pytest
 
@@ -241,7 +243,11 @@ def test_constraints_written_in_python():
     terminal.add("q", idmpc.ConfigurationResidual(model, q_ref), 10.0)
     limit, equality = ElbowBelow(model.nv), AccelerationsSum(model.nv)
     assert limit.dim == 1 and limit.describe() == "elbow below 0.4 rad" and equality.dim == 1
-    ocp = idmpc.InverseDynamicsOcp(model, stage, terminal, idmpc.InverseDynamicsOcpSettings(N=10), [limit], [equality])
+    inequalities, constraints = [limit], [equality]
+    ocp = idmpc.InverseDynamicsOcp(model, stage, terminal, idmpc.InverseDynamicsOcpSettings(N=10), inequalities, constraints)
+    del limit, equality
+    inequalities.clear(), constraints.clear()  # the problem holds its Python terms itself
+    gc.collect()
     assert ocp.layout.nmu == 1
     x = np.array([0.1, 0.2, -0.1, 0.0, 0.3, 0.0])
     U = 0.1 * np.sin(np.arange(ocp.dim_u))
