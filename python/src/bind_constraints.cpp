@@ -24,6 +24,33 @@ struct PyKnot {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
+/// Calls the Python override `name` of the constraint `self` (named `who` in messages) on the
+/// knot, with the GIL taken: its value as a vector of `rows` (cols < 0) or a rows x cols matrix.
+/// False, with the error recorded, when the class lacks the method, it raises, or its value
+/// does not fit: nothing is thrown into the library.
+template <class Base>
+bool callOverride(const Base* self, const std::string& who, const char* name, const KnotPoint& x, Eigen::Index rows,
+                  Eigen::Index cols, MatrixX& out) {
+  py::gil_scoped_acquire gil;
+  const std::string where = who + "." + name;
+  try {
+    const py::function fn = py::get_override(self, name);
+    if (!fn) {
+      recordCallbackError(where + ": the Python class defines no " + name + "(x)");
+      return false;
+    }
+    const py::object r = fn(PyKnot(x));
+    out = cols < 0 ? MatrixX(VectorArg(r, where.c_str(), "the value returned", rows).copy())
+                   : matrixArg(r, where.c_str(), "the value returned", rows, cols);
+    return true;
+  } catch (py::error_already_set& e) {
+    recordCallbackError(where + ": the Python method raised " + e.what());
+  } catch (const std::exception& e) {
+    recordCallbackError(where + ": " + e.what());
+  }
+  return false;
+}
+
 class PyInequality : public InequalityConstraint {
  public:
   PyInequality(int dim, std::string name) : dim_(dim), name_(std::move(name)) {
@@ -50,46 +77,11 @@ class PyInequality : public InequalityConstraint {
 
  private:
   bool call(const char* name, const KnotPoint& x, Eigen::Index rows, Eigen::Index cols, MatrixX& out) const {
-    py::gil_scoped_acquire gil;
-    try {
-      const py::function fn = py::get_override(static_cast<const InequalityConstraint*>(this), name);
-      return invoke(fn, name, x, rows, cols, out);
-    } catch (py::error_already_set& e) {
-      recordCallbackError(name_ + "." + name + ": " + e.what());
-      return false;
-    }
+    return callOverride(static_cast<const InequalityConstraint*>(this), name_, name, x, rows, cols, out);
   }
-  bool invoke(const py::function& fn, const char* name, const KnotPoint& x, Eigen::Index rows, Eigen::Index cols,
-              MatrixX& out) const;
   int dim_;
   std::string name_;
 };
-
-/// fn(knot) as a vector of `rows` (cols < 0) or a rows x cols matrix; false with the error recorded.
-bool invokeOn(const std::string& who, const py::function& fn, const char* name, const KnotPoint& x, Eigen::Index rows,
-              Eigen::Index cols, MatrixX& out) {
-  const std::string where = who + "." + name;
-  if (!fn) {
-    recordCallbackError(where + ": the Python class defines no " + name + "(x)");
-    return false;
-  }
-  try {
-    const py::object r = fn(PyKnot(x));
-    out = cols < 0 ? MatrixX(VectorArg(r, where.c_str(), "the value returned", rows).copy())
-                   : matrixArg(r, where.c_str(), "the value returned", rows, cols);
-    return true;
-  } catch (py::error_already_set& e) {
-    recordCallbackError(where + ": the Python method raised " + e.what());
-  } catch (const std::exception& e) {
-    recordCallbackError(where + ": " + e.what());
-  }
-  return false;
-}
-
-bool PyInequality::invoke(const py::function& fn, const char* name, const KnotPoint& x, Eigen::Index rows,
-                          Eigen::Index cols, MatrixX& out) const {
-  return invokeOn(name_, fn, name, x, rows, cols, out);
-}
 
 class PyEquality : public EqualityConstraint {
  public:
@@ -120,17 +112,10 @@ class PyEquality : public EqualityConstraint {
     g.u += w.segment(3 * nv, nu);
     g.f += w.segment(3 * nv + nu, nf);
   }
-  const std::string& name() const { return name_; }
 
  private:
   bool call(const char* name, const KnotPoint& x, Eigen::Index rows, Eigen::Index cols, MatrixX& out) const {
-    py::gil_scoped_acquire gil;
-    try {
-      return invokeOn(name_, py::get_override(static_cast<const EqualityConstraint*>(this), name), name, x, rows, cols, out);
-    } catch (py::error_already_set& e) {
-      recordCallbackError(name_ + "." + name + ": " + e.what());
-      return false;
-    }
+    return callOverride(static_cast<const EqualityConstraint*>(this), name_, name, x, rows, cols, out);
   }
   int dim_;
   std::string name_;

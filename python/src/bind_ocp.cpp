@@ -99,10 +99,6 @@ void iterateList(py::class_<ShootingIterate>& c, const char* name, const char* d
       doc);
 }
 
-VectorX vec(py::handle x, const char* function, const char* name, Eigen::Index n = -1) {
-  return VectorArg(x, function, name, n).copy();
-}
-
 }  // namespace
 
 void bindOcp(py::module_& m) {

@@ -67,6 +67,18 @@ struct FrameForcesArg {
 
 constexpr auto kForces = "forces";
 
+/// One of the nv x nv Jacobians of integrate or difference (configuration.hpp) at (x0, x1): x0 a
+/// configuration, x1 a velocity when its name is "v", else a configuration.
+using TangentMapFn = void (*)(const Model&, ConstVecRef, ConstVecRef, Eigen::Ref<MatrixX>);
+py::array tangentMap(TangentMapFn map, const Model& model, py::handle x0, py::handle x1, const char* function,
+                     const char* name0, const char* name1) {
+  const bool velocity = std::string(name1) == "v";
+  const VectorArg a(x0, function, name0, model.nq), b(x1, function, name1, velocity ? model.nv : model.nq);
+  MatrixX J(model.nv, model.nv);
+  map(model, a, b, J);
+  return toMatrix(J);
+}
+
 
 }  // namespace
 
@@ -347,31 +359,19 @@ void bindRbd(py::module_& m) {
         },
         py::arg("model"), py::arg("q"), "q with its quaternions normalised (a new array).");
   m.def("d_integrate_dq",
-        [](const Model& mo, py::handle q, py::handle v) {
-          MatrixX J(mo.nv, mo.nv);
-          dIntegrateDq(mo, VectorArg(q, "d_integrate_dq", "q", mo.nq), VectorArg(v, "d_integrate_dq", "v", mo.nv), J);
-          return toMatrix(J);
-        },
+        [](const Model& mo, py::handle q, py::handle v) { return tangentMap(&dIntegrateDq, mo, q, v, "d_integrate_dq", "q", "v"); },
         py::arg("model"), py::arg("q"), py::arg("v"), "d (q (+) v) / d q in tangent coordinates (nv x nv).");
   m.def("d_integrate_dv",
-        [](const Model& mo, py::handle q, py::handle v) {
-          MatrixX J(mo.nv, mo.nv);
-          dIntegrateDv(mo, VectorArg(q, "d_integrate_dv", "q", mo.nq), VectorArg(v, "d_integrate_dv", "v", mo.nv), J);
-          return toMatrix(J);
-        },
+        [](const Model& mo, py::handle q, py::handle v) { return tangentMap(&dIntegrateDv, mo, q, v, "d_integrate_dv", "q", "v"); },
         py::arg("model"), py::arg("q"), py::arg("v"), "d (q (+) v) / d v (nv x nv).");
   m.def("d_difference_dq0",
         [](const Model& mo, py::handle q0, py::handle q1) {
-          MatrixX J(mo.nv, mo.nv);
-          dDifferenceDq0(mo, VectorArg(q0, "d_difference_dq0", "q0", mo.nq), VectorArg(q1, "d_difference_dq0", "q1", mo.nq), J);
-          return toMatrix(J);
+          return tangentMap(&dDifferenceDq0, mo, q0, q1, "d_difference_dq0", "q0", "q1");
         },
         py::arg("model"), py::arg("q0"), py::arg("q1"), "d (q1 (-) q0) / d q0 (nv x nv).");
   m.def("d_difference_dq1",
         [](const Model& mo, py::handle q0, py::handle q1) {
-          MatrixX J(mo.nv, mo.nv);
-          dDifferenceDq1(mo, VectorArg(q0, "d_difference_dq1", "q0", mo.nq), VectorArg(q1, "d_difference_dq1", "q1", mo.nq), J);
-          return toMatrix(J);
+          return tangentMap(&dDifferenceDq1, mo, q0, q1, "d_difference_dq1", "q0", "q1");
         },
         py::arg("model"), py::arg("q0"), py::arg("q1"), "d (q1 (-) q0) / d q1 (nv x nv).");
 

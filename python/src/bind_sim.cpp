@@ -12,10 +12,6 @@ namespace idmpc::python {
 
 namespace {
 
-VectorX vec(py::handle x, const char* function, const char* name, Eigen::Index n = -1) {
-  return VectorArg(x, function, name, n).copy();
-}
-
 /// The methods every plant shares, on the concrete class (for its own argument names).
 template <class Sim, class Class>
 void plantMethods(Class& c) {

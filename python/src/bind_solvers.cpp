@@ -14,10 +14,6 @@ namespace idmpc::python {
 
 namespace {
 
-VectorX vec(py::handle x, const char* function, const char* name, Eigen::Index n = -1) {
-  return VectorArg(x, function, name, n).copy();
-}
-
 /// What NmpcController.update returns: ControlOutput with the torque copied.
 struct PyControlOutput {
   py::array_t<double> torque;

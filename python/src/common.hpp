@@ -39,6 +39,11 @@ class VectorArg {
   Eigen::Ref<const VectorX> ref_;
 };
 
+/// A copy of a VectorArg, for the C++ functions that take `const VectorX&`.
+inline VectorX vec(py::handle object, const char* function, const char* name, Eigen::Index size = -1) {
+  return VectorArg(object, function, name, size).copy();
+}
+
 /// The same for a matrix of rows x cols (-1: any), copied (matrix arguments are set-up data).
 MatrixX matrixArg(py::handle object, const char* function, const char* name, Eigen::Index rows = -1,
                   Eigen::Index cols = -1);
