@@ -111,7 +111,8 @@ target_compile_definitions(idmpc_rbd PRIVATE
 idmpc_layer(ocp
   SOURCES src/ocp/reference.cpp src/ocp/residuals.cpp src/ocp/frame_residuals.cpp src/ocp/cost.cpp src/ocp/contact_schedule.cpp
           src/ocp/horizon.cpp src/ocp/inverse_dynamics_stage.cpp src/ocp/forward_dynamics_stage.cpp src/ocp/inverse_dynamics_ocp.cpp
-          src/ocp/forward_dynamics_ocp.cpp src/ocp/stage_linearization.cpp src/ocp/multiple_shooting.cpp
+          src/ocp/forward_dynamics_ocp.cpp src/ocp/stage_linearization.cpp src/ocp/stage_touchdown.cpp src/ocp/gait.cpp
+          src/ocp/multiple_shooting.cpp
           src/ocp/shooting_problem.cpp src/ocp/forward_dynamics_shooting.cpp
           src/ocp/forward_dynamics_linearization.cpp src/ocp/inequalities.cpp
           src/ocp/stage_inequalities.cpp
@@ -175,6 +176,7 @@ idmpc_layer(experiments
           src/experiments/swingup_experiment.cpp src/experiments/sweep_experiment.cpp
           src/experiments/twist_experiment.cpp src/experiments/solver_choice.cpp
           src/experiments/video_recording.cpp
+          src/experiments/walk_experiment.cpp
   PUBLIC idmpc_mpc idmpc_sim
   PRIVATE nlohmann_json::nlohmann_json)
 if(TARGET idmpc_mujoco)

@@ -3,6 +3,7 @@
 
 #include "idmpc/ocp/multiple_shooting.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "idmpc/error.hpp"
@@ -26,6 +27,7 @@ MultipleShootingProblem::MultipleShootingProblem(const InverseDynamicsOcp& ocp)
     lin_.push_back(stage_.createLinearization());
   }
   stage_cost_.assign(static_cast<size_t>(N_), 0.0);
+  warm_.assign(static_cast<size_t>(ocp.contactSchedule().numContacts()), 0);
   Jr_ = MatrixX::Zero(nv_, nv_);
   c_ = VectorX::Zero(m_);
   q_app_ = VectorX::Zero(model_.nq);
@@ -146,7 +148,7 @@ double MultipleShootingProblem::linearize(double t, const VectorX& x, double hor
     const size_t k = static_cast<size_t>(i);
     loadStage(i, t + i * dtau, z);
     stage_cost_[k] =
-        dtau * stage_.linearize(schedule, i, z.q[k], z.v[k], ws_[k], data_[k], lin_[k], interiorPoint(i, z));
+        dtau * stage_.linearize(schedule, i, z.q[k], z.v[k], ws_[k], data_[k], lin_[k], interiorPoint(i, z), dtau);
     LqStage& s = lq.stages[k];
     loadCostAndEqualities(lin_[k], dtau, s);
     linearizeStateEquation(i, dtau, z, s, scratch_[static_cast<size_t>(thread)]);
@@ -163,6 +165,10 @@ double MultipleShootingProblem::linearize(double t, const VectorX& x, double hor
   if (mode != HessianMode::GaussNewton && ni_ > 0) {
     fail("MultipleShootingProblem: LagrangianDifferences Hessians are not available with inequality "
          "terms (docs/inequalities.md); use GaussNewton");
+  }
+  if (mode != HessianMode::GaussNewton && ocp_.contactSchedule().touchdownConstraints()) {
+    fail("MultipleShootingProblem: LagrangianDifferences Hessians are not available with touch-down "
+         "constraints (docs/walking.md); use GaussNewton");
   }
   const double J = linearize(t, x, horizon, z, lq);
   if (mode == HessianMode::GaussNewton) return J;
@@ -291,7 +297,7 @@ MultipleShootingProblem::Evaluation MultipleShootingProblem::evaluate(double t, 
   for (int i = 0; i < N_; ++i) {
     const size_t k = static_cast<size_t>(i);
     loadStage(i, t + i * dtau, z);
-    e.cost += dtau * stage_.valueAndEqualities(schedule, i, z.q[k], z.v[k], ws_[k], data_[k], c_);
+    e.cost += dtau * stage_.valueAndEqualities(schedule, i, z.q[k], z.v[k], ws_[k], data_[k], c_, dtau);
     e.violation += c_.lpNorm<1>() + stateEquationViolation(i, dtau, z);
     addInequalities(i, dtau, data_[k].ineq, z, e);
   }
@@ -328,6 +334,48 @@ const VectorX& MultipleShootingProblem::torque(const VectorX& q, const VectorX& 
   d.f = z.f[0];
   stage_.torque(q, v, ws_[0], d, d.tau);
   return d.tau;
+}
+
+}  // namespace idmpc
+
+namespace idmpc {
+
+void MultipleShootingProblem::warmStartSchedule(ShootingIterate& z) {
+  const ContactSchedule& schedule = ocp_.contactSchedule();
+  const StageInequalities& terms = stage_.inequalities();
+  const double weight = model_.totalMass() * -model_.gravity.z();
+  const double floor = std::sqrt(barrier());
+  for (int i = 0; i < N_; ++i) {
+    const size_t k = static_cast<size_t>(i);
+    bool changed = false;
+    for (int c = 0; c < schedule.numContacts(); ++c) {
+      warm_[static_cast<size_t>(c)] = 0;
+      if (!schedule.active(i, c) || schedule.contact(c).type != ContactType::Point) continue;
+      auto fc = z.f[k].segment<3>(schedule.offset(c));
+      if (fc.lpNorm<Eigen::Infinity>() > 1e-9 * weight) continue;  // not a pinned slot's zero
+      fc.setZero();
+      fc.z() = weight / schedule.numActive(i);
+      warm_[static_cast<size_t>(c)] = 1;
+      changed = true;
+    }
+    if (!changed || ni_ == 0) continue;
+    // The rows' values at the new forces: the contact terms read f alone.
+    StageData& d = data_[k];
+    d.a = z.a[k];
+    d.f = z.f[k];
+    terms.value(&schedule, i, d.point(z.q[k], z.v[k], ws_[k]), d.ineq);
+    int r = 0;
+    for (size_t term = 0; term < terms.terms().size(); ++term) {
+      const int n = terms.terms()[term]->dim(), c = terms.termContact(term);
+      if (c >= 0 && warm_[static_cast<size_t>(c)]) {
+        for (int j = r; j < r + n; ++j) {
+          z.slack[k][j] = std::max(d.ineq[j], floor);
+          z.dual[k][j] = barrier() / z.slack[k][j];
+        }
+      }
+      r += n;
+    }
+  }
 }
 
 }  // namespace idmpc

@@ -112,13 +112,18 @@ void InverseDynamicsStage::equalityJacobian(const ContactSchedule& schedule, int
 
 double InverseDynamicsStage::linearize(const ContactSchedule& schedule, int i, const VectorX& q,
                                        const VectorX& v, StageWorkspace& w, StageData& d,
-                                       StageLinearization& lin, const InteriorPointTerms& ip) const {
+                                       StageLinearization& lin, const InteriorPointTerms& ip,
+                                       double dtau) const {
   if (w.world) fail("InverseDynamicsStage::linearize: the workspace has a separate world pass; use createLinearizationWorkspace()");
   const int nv = model_.nv;
   Data& data = w.dynamics;
+  const bool touchdown = prepareTouchdowns(schedule, i, dtau, w, d);
   if (nc_ > 0) {
     computeRneaDerivatives(model_, data, q, v, d.a, contacts_, d.f, w.dtau_df);
     lin.Jid.rightCols(nc_) = w.dtau_df;
+    for (int c = 0; touchdown && c < schedule.numContacts(); ++c) {
+      if (schedule.touchdown(i, c)) lin.Jid.middleCols(3 * nv + schedule.offset(c), 3).setZero();
+    }
   } else {
     computeRneaDerivatives(model_, data, q, v, d.a);
   }
@@ -130,7 +135,8 @@ double InverseDynamicsStage::linearize(const ContactSchedule& schedule, int i, c
   const KnotPoint x{d.t, q, v, d.a, d.u, d.f, data};
   d.g.setZero();
   lin.Hz.setZero();
-  const double L = cost_.linearize(x, d.cost, d.g, lin.Hz);
+  double L = cost_.linearize(x, d.cost, d.g, lin.Hz);
+  if (touchdown) L += touchdownCost(schedule, i, w, &d.g, &lin.Hz);
   if (inequalities_.rows() > 0) {
     // The inequalities over z, their interior-point terms added to the cost's before u is
     // condensed out of both (docs/inequalities.md, "Condensing").
@@ -145,28 +151,34 @@ double InverseDynamicsStage::linearize(const ContactSchedule& schedule, int i, c
   userConstraints(x, VectorX(), d, false);
   stageEqualities(schedule, i, d, lin.c);
   equalityJacobian(schedule, i, x, w, d, lin);
+  if (touchdown) touchdownRows(schedule, i, q, v, dtau, w, d, lin.c, &lin);
   return L;
 }
 
 double InverseDynamicsStage::valueAndEqualities(const ContactSchedule& schedule, int i, const VectorX& q,
                                                 const VectorX& v, StageWorkspace& w, StageData& d,
-                                                Eigen::Ref<VectorX> c) const {
+                                                Eigen::Ref<VectorX> c, double dtau) const {
   if (w.world) fail("InverseDynamicsStage::valueAndEqualities: the workspace has a separate world pass; use createLinearizationWorkspace()");
   Data& data = w.dynamics;
+  const bool touchdown = prepareTouchdowns(schedule, i, dtau, w, d);
   d.u = rnea(model_, data, q, v, d.a, contacts_, d.f);  // with or without forces: fills oMi
   if (has_disturbance_) d.u -= disturbance_;
   if (world_motions_) worldMotionsFromLocal(model_, data);
   const KnotPoint x{d.t, q, v, d.a, d.u, d.f, data};
-  const double L = cost_.value(x, d.cost);
+  double L = cost_.value(x, d.cost);
+  if (touchdown) L += touchdownCost(schedule, i, w, nullptr, nullptr);
   if (nc_ > 0) contactTerms(schedule, i, VectorX(), w, d, false);
   userConstraints(x, VectorX(), d, false);
   stageEqualities(schedule, i, d, c);
+  if (touchdown) touchdownRows(schedule, i, q, v, dtau, w, d, c, nullptr);
   if (inequalities_.rows() > 0) inequalities_.value(&schedule, i, x, d.ineq);
   return L;
 }
 
 StageWorkspace InverseDynamicsStage::createLinearizationWorkspace() const {
-  return StageWorkspace(model_, nc_, false);
+  StageWorkspace w(model_, nc_, false);
+  if (nc_ > 0) w.touchdown = std::make_unique<TouchdownWorkspace>(model_, nc_);
+  return w;
 }
 
 }  // namespace idmpc

@@ -79,6 +79,7 @@ void NewtonMpc::shift(double t) {
   problem_.shift(z_, newton_.multipliers(), t_, horizon(t_), t, horizon(t), shifted_, shifted_multipliers_);
   std::swap(z_, shifted_);
   std::swap(newton_.multipliers(), shifted_multipliers_);
+  problem_.warmStartSchedule(z_);
 }
 
 SolverStatus NewtonMpc::fail(SolverStatus s) {

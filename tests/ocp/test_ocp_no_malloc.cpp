@@ -7,6 +7,7 @@
 #include <memory>
 
 #include "idmpc/ocp/forward_dynamics_ocp.hpp"
+#include "idmpc/ocp/gait.hpp"
 #include "idmpc/ocp/forward_dynamics_shooting.hpp"
 #include "idmpc/ocp/inverse_dynamics_ocp.hpp"
 #include "idmpc/ocp/multiple_shooting.hpp"
@@ -182,6 +183,52 @@ TEST_P(OcpNoMalloc, NewtonUpdateWithInequalitiesDoesNotAllocate) {
     Eigen::internal::set_is_malloc_allowed(true);
     EXPECT_EQ(operatorNewCount(), news) << "operator new in the update, threads " << threads;
     EXPECT_NE(status, SolverStatus::NonFinite);
+  }
+}
+
+// A trot's schedule changing between updates (docs/walking.md): GaitPlan::fill moves the stance
+// feet, their references and the touch-down stages, and the updates that linearise the
+// touch-down rows allocate nothing, on ANYmal's four feet with their cones.
+TEST_P(OcpNoMalloc, NewtonUpdateThroughAGaitDoesNotAllocate) {
+  if (GetParam() != "anymal") GTEST_SKIP() << "a quadruped's gait";
+  for (int threads : {1, 2}) {
+    OcpCase c = makeOcpCase(GetParam());
+    const Model& model = *c.model;
+    InequalityConstraints terms;
+    for (const Contact& ct : c.contacts) {
+      terms.push_back(std::make_shared<FrictionCone>(c.contacts, ct.frame, 0.6));
+      terms.push_back(std::make_shared<UnilateralContactForce>(c.contacts, ct.frame));
+    }
+    InverseDynamicsOcpSettings s;
+    s.N = 10;
+    s.contacts = c.contacts;
+    s.baumgarte = {20.0, 400.0};
+    s.threads = threads;
+    InverseDynamicsOcp id(model, c.stage, c.terminal, s, c.constraints, terms);
+    MultipleShootingProblem ms(id);
+    NewtonMpcSettings ns;
+    ns.Tf = 0.3;
+    NewtonMpc mpc(ms, ns);
+    std::vector<Vec3> feet;
+    for (const Contact& ct : c.contacts) feet.push_back(ct.p_ref);
+    GaitPlan plan(Gait::standard(GaitKind::Trot, 0.0), feet, 0.0, 0.08);
+    const VectorX q = anymalStanding(model);
+    VectorX x(id.dimX());
+    x << q, VectorX::Zero(model.nv);
+    plan.fill(0.05, 0.03, id.contactSchedule());
+    mpc.initialize(0.05, x);
+    const long news = operatorNewCount();
+    Eigen::internal::set_is_malloc_allowed(false);
+    int touchdowns = 0;
+    for (double t : {0.06, 0.15, 0.27}) {
+      plan.setNextFoothold(0, feet[0] + Vec3(0.05, 0.0, 0.0));
+      plan.fill(t, 0.03, id.contactSchedule());
+      for (int i = 0; i < s.N; ++i) touchdowns += id.contactSchedule().touchdown(i, 0) ? 1 : 0;
+      mpc.update(t, x);
+    }
+    Eigen::internal::set_is_malloc_allowed(true);
+    EXPECT_EQ(operatorNewCount(), news) << "operator new in the updates, threads " << threads;
+    EXPECT_GT(touchdowns, 0);
   }
 }
 

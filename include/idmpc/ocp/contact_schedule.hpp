@@ -53,12 +53,24 @@ class ContactSchedule {
   void setPointReference(int c, const Vec3& p);
   void setSurfaceReference(int c, const SE3& M);
 
+  /// Touch-down constraints (docs/walking.md, "The touch-down constraint"), off by default.
+  /// When on, a point contact inactive at stage i and active at stage i + 1 lands at knot
+  /// i + 1 at rest: stage i imposes pdot(q_{i+1}, v_{i+1}) = 0 in its slot's rows instead of
+  /// pinning f_c (Newton's linearisation, InverseDynamicsStage::linearize).
+  void setTouchdownConstraints(bool on) { touchdown_ = on; }
+  bool touchdownConstraints() const { return touchdown_; }
+  bool touchdown(int stage, int c) const {
+    return touchdown_ && stage + 1 < N_ && contacts_[static_cast<size_t>(checkContact(c))].type == ContactType::Point &&
+           !active(stage, c) && active(stage + 1, c);
+  }
+
  private:
   int checkContact(int c) const;
   size_t slot(int stage, int c) const;
   void checkType(int c, ContactType type, const char* what) const;
 
   int N_ = 0, dim_ = 0;
+  bool touchdown_ = false;
   std::vector<Contact> contacts_;
   std::vector<FrameForce> forces_;
   std::vector<int> offsets_;

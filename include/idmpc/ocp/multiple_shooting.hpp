@@ -41,6 +41,12 @@ class MultipleShootingProblem final : public ShootingProblem {
   double linearize(double t, const VectorX& x, double horizon, const ShootingIterate& z,
                    LqProblem& lq, HessianMode mode, const LqSolution& multipliers) override;
   Evaluation evaluate(double t, const VectorX& x, double horizon, const ShootingIterate& z) override;
+  /// A point contact active at stage i whose force in z is zero (a slot pinned inactive when
+  /// z was made, such as a landing entering the horizon at its end) gets a
+  /// share of the weight, m g / (the stage's active contacts), along the world's z; the
+  /// slacks of its inequality rows their values there, the duals barrier / slack
+  /// (docs/walking.md). Allocates nothing.
+  void warmStartSchedule(ShootingIterate& z) override;
   const VectorX& inequalityValues(int i) const override { return data_.at(static_cast<size_t>(i)).ineq; }
   const MatrixX& inequalityJacobian(int i) const override { return lin_.at(static_cast<size_t>(i)).Gy; }
   /// Eq. (33) at the state of eq. (34): q (+) delay v, v + delay a_0.
@@ -68,6 +74,7 @@ class MultipleShootingProblem final : public ShootingProblem {
   std::vector<StageWorkspace> ws_;
   std::vector<StageLinearization> lin_;
   std::vector<double> stage_cost_;
+  std::vector<char> warm_;  // warmStartSchedule: per contact, whether its slot was started
   MatrixX Jr_;
   VectorX c_, q_app_, v_app_, tau_;
   // LagrangianDifferences: the C/GMRES stage evaluation's data and workspace, U_i, columns.

@@ -114,6 +114,11 @@ class ShootingProblem {
   /// and their rollout.
   virtual void iterateFromU(const VectorX& x, double horizon, const VectorX& U, ShootingIterate& z) const = 0;
 
+  /// After a shift to a new contact schedule (NewtonMpc::update): the variables of slots the
+  /// schedule has made active where the iterate has no load on them get a start that bears
+  /// load (MultipleShootingProblem: docs/walking.md, "Warm start at a landing"). None here.
+  virtual void warmStartSchedule(ShootingIterate&) {}
+
   /// out = z (+) alpha step: q_i (+) alpha dq_i, the others added (out may be z).
   void retract(const ShootingIterate& z, const LqSolution& step, double alpha, ShootingIterate& out);
   /// The solution z (and its multipliers y) of the knot times t_old + i horizon_old / N moved

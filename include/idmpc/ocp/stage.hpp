@@ -42,6 +42,17 @@ struct StageLayout {
 /// keeps one per thread (a stage's passes are consumed within its evaluation, and a shared
 /// workspace stays in cache), the FD problem one per stage (its ABA pass is reused by the
 /// residual's products after the rollout). Sized once.
+/// The touch-down rows' scratch (docs/walking.md): the kinematics pass at the next knot
+/// (q (+) dtau v, v + dtau a), the integrate Jacobians, the point derivatives and the forces
+/// of the touch-down slots as the iterate holds them.
+struct TouchdownWorkspace {
+  Data data;
+  VectorX q_next, v_next, zero, f;
+  MatrixX Jq, Jv;
+  Matrix3X dp, dpdot, dpddot_dq, dpddot_dv;
+  TouchdownWorkspace(const Model& model, int nf);
+};
+
 struct StageWorkspace {
   /// The dynamics pass at the stage's point: RNEA (ID) or ABA (FD), with the derivative
   /// matrices in DerivativeMode::FullMatrix.
@@ -53,6 +64,8 @@ struct StageWorkspace {
   MatrixX dtau_df;
   Matrix3X d3a, d3b, d3c, d3d;
   Matrix6X d6a, d6b, d6c, d6d, Jl;
+  /// Made by InverseDynamicsStage::createLinearizationWorkspace for a stage with contacts.
+  std::unique_ptr<TouchdownWorkspace> touchdown;
 
   StageWorkspace(const Model& model, int nf, bool world_pass);
   /// The pass that costs, constraints and contacts read (KnotPoint::data).
@@ -167,6 +180,8 @@ class StageInequalities {
                     const char* who);
   int rows() const { return rows_; }
   const InequalityConstraints& terms() const { return terms_; }
+  /// The index among the declared contacts of term k's contact, or -1.
+  int termContact(size_t k) const { return contact_.at(k); }
   /// g at x for stage i of `schedule` (null: every contact active).
   void value(const ContactSchedule* schedule, int i, const KnotPoint& x, Eigen::Ref<VectorX> g) const;
   /// The Jacobian over z (rows() x KnotLayout size), overwritten.
@@ -264,14 +279,19 @@ class InverseDynamicsStage {
   /// StageLinearization), from one world pass with the RNEA derivatives whatever the
   /// stage's DerivativeMode; the inequalities' values and Jacobians, and with `ip` their
   /// interior-point terms condensed into H and g. Returns L_i.
+  ///
+  /// A touch-down slot (ContactSchedule::touchdown(i, c), docs/walking.md) has the rows
+  /// pdot_c(q (+) dtau v, v + dtau a) = 0 instead of f_c = 0, its f_c enters neither the
+  /// dynamics nor the cost terms and is held at zero by 1/2 |f_c|^2 in L_i; dtau is the
+  /// stage length (needed, > 0, when the schedule has a touch-down at stage i).
   double linearize(const ContactSchedule& schedule, int i, const VectorX& q, const VectorX& v,
                    StageWorkspace& w, StageData& d, StageLinearization& lin,
-                   const InteriorPointTerms& ip = {}) const;
+                   const InteriorPointTerms& ip = {}, double dtau = 0.0) const;
   /// The value L_i and the equalities c_i of linearize without derivatives (a line search's
   /// trial point), the inequalities' values into d.ineq. c: linearizationEqualities() entries.
   double valueAndEqualities(const ContactSchedule& schedule, int i, const VectorX& q,
                             const VectorX& v, StageWorkspace& w, StageData& d,
-                            Eigen::Ref<VectorX> c) const;
+                            Eigen::Ref<VectorX> c, double dtau = 0.0) const;
 
   /// Eq. (33): ID(q, v, a, f) - d into `tau` (nv), on w.dynamics, with a and f of d
   /// (loadVariables).
@@ -293,6 +313,13 @@ class InverseDynamicsStage {
   void stageEqualities(const ContactSchedule& schedule, int i, const StageData& d,
                        Eigen::Ref<VectorX> c) const;
   void condenseCost(const KnotGradient& gz, StageLinearization& lin) const;
+  bool prepareTouchdowns(const ContactSchedule& schedule, int i, double dtau, StageWorkspace& w,
+                         StageData& d) const;
+  double touchdownCost(const ContactSchedule& schedule, int i, const StageWorkspace& w,
+                       KnotGradient* g, MatrixX* Hz) const;
+  void touchdownRows(const ContactSchedule& schedule, int i, const VectorX& q, const VectorX& v,
+                     double dtau, StageWorkspace& w, const StageData& d, Eigen::Ref<VectorX> c,
+                     StageLinearization* lin) const;
   void equalityJacobian(const ContactSchedule& schedule, int i, const KnotPoint& x, StageWorkspace& w,
                         const StageData& d, StageLinearization& lin) const;
 

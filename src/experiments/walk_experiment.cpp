@@ -1,0 +1,476 @@
+#include "idmpc/experiments/walk_experiment.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <iomanip>
+#include <memory>
+
+#include "idmpc/error.hpp"
+#include "idmpc/experiments/closed_loop.hpp"
+#include "idmpc/experiments/twist_experiment.hpp"
+#include "idmpc/mpc/nmpc_controller.hpp"
+#include "idmpc/ocp/inverse_dynamics_ocp.hpp"
+#include "idmpc/rbd/builders.hpp"
+#include "idmpc/rbd/configuration.hpp"
+#include "idmpc/rbd/kinematics.hpp"
+#ifdef IDMPC_HAVE_MUJOCO
+#include <mujoco/mujoco.h>
+
+#include "idmpc/sim/mujoco_sim.hpp"
+#endif
+#include "video_recorder.hpp"
+
+namespace idmpc::experiments {
+
+namespace {
+
+// The gait's feet order (Gait::standard).
+const char* kFeet[4] = {"LF_FOOT", "LH_FOOT", "RF_FOOT", "RH_FOOT"};
+
+Mat3 yawRotation(double yaw) {
+  Mat3 R = Mat3::Identity();
+  R(0, 0) = R(1, 1) = std::cos(yaw);
+  R(1, 0) = std::sin(yaw);
+  R(0, 1) = -R(1, 0);
+  return R;
+}
+
+double wrapAngle(double a) { return std::atan2(std::sin(a), std::cos(a)); }
+
+// The heading (yaw) of a base quaternion q[3..6] = (x, y, z, w).
+double headingOf(const VectorX& q) {
+  const Mat3 R = Quat(q[6], q[3], q[4], q[5]).normalized().toRotationMatrix();
+  return std::atan2(R(1, 0), R(0, 0));
+}
+
+// The commanded path of the base (docs/walking.md, "References"): from (x0, y0, yaw0) at t0,
+// constant velocity (vx, vy) in the heading frame and yaw rate wz. It is the cost's reference;
+// the loop moves its start along the command every period and keeps it near the measured base.
+struct BasePath {
+  double t0 = 0.0, x0 = 0.0, y0 = 0.0, yaw0 = 0.0;
+  double vx = 0.0, vy = 0.0, wz = 0.0, height = 0.48;
+
+  // Position in the plane and heading at t.
+  void at(double t, double& x, double& y, double& yaw) const {
+    const double dt = t - t0;
+    yaw = yaw0 + wz * dt;
+    if (std::abs(wz * dt) < 1e-9) {
+      x = x0 + (std::cos(yaw0) * vx - std::sin(yaw0) * vy) * dt;
+      y = y0 + (std::sin(yaw0) * vx + std::cos(yaw0) * vy) * dt;
+      return;
+    }
+    const double s = std::sin(yaw) - std::sin(yaw0), c = std::cos(yaw) - std::cos(yaw0);
+    x = x0 + (vx * s + vy * c) / wz;
+    y = y0 + (-vx * c + vy * s) / wz;
+  }
+};
+
+// The command at t: zero while standing, ramped to the full command over ramp seconds.
+void commandAt(const WalkSettings& s, double t, double& vx, double& vy, double& wz) {
+  const double ramp = 1.0;
+  const double k = std::clamp((t - s.stand_time) / ramp, 0.0, 1.0);
+  vx = k * s.vx;
+  vy = k * s.vy;
+  wz = k * s.yaw_rate;
+}
+
+}  // namespace
+
+#ifdef IDMPC_HAVE_MUJOCO
+namespace {
+
+// The walking problem: the twist's stage (configuration, velocity, acceleration, torque and
+// force terms) with the configuration in tangent form along the base path, a swing cost per
+// foot on GaitPlan::footReference, the friction cones, unilateral forces and torque limits.
+std::unique_ptr<InverseDynamicsOcp> makeWalkProblem(const Model& model, const WalkSettings& s,
+                                                    const VectorX& q_stand, const BasePath& path,
+                                                    const GaitPlan& plan) {
+  const int nq = model.nq, nv = model.nv;
+  InverseDynamicsOcpSettings os;
+  os.N = s.N;
+  os.baumgarte = {s.k_v, s.k_q};
+  os.threads = s.threads;
+  os.terminal_ramp = 0.0;
+  for (const char* foot : kFeet) {
+    Contact c;
+    c.frame = foot;
+    os.contacts.push_back(c);
+  }
+  const Reference qref = Reference::function(nq, [q_stand, &path](double t, Eigen::Ref<VectorX> out) {
+    out = q_stand;
+    double x, y, yaw;
+    path.at(t, x, y, yaw);
+    out[0] = x;
+    out[1] = y;
+    out[2] = path.height;
+    out[3] = out[4] = 0.0;
+    out[5] = std::sin(0.5 * yaw);
+    out[6] = std::cos(0.5 * yaw);
+  });
+  const Reference vref = Reference::function(nv, [&path](double, Eigen::Ref<VectorX> out) {
+    out.setZero();
+    out[0] = path.vx;  // the base's velocity in its own axes (conventions)
+    out[1] = path.vy;
+    out[5] = path.wz;
+  });
+  VectorX qw = VectorX::Constant(nv, 1.0);
+  qw.head<6>() << 20, 20, 100, 100, 100, 50;
+  VectorX vw = VectorX::Constant(nv, 0.1);
+  vw.head<6>() << 20, 20, 10, 10, 10, 20;
+  VectorX aw = VectorX::Constant(nv, std::getenv("WALK_AJ") ? std::atof(std::getenv("WALK_AJ")) : 0.01);
+  aw.head<6>().setConstant(0.1);
+  CostSum stage, terminal;
+  const auto q_res = std::make_shared<ConfigurationResidual>(model, qref, ConfigurationError::Tangent);
+  const auto v_res = std::make_shared<VariableResidual>(KnotVariable::Velocity, nv, vref);
+  stage.add("configuration", q_res, Weight::diagonal(qw));
+  stage.add("velocity", v_res, Weight::diagonal(vw));
+  stage.add("acceleration", std::make_shared<VariableResidual>(KnotVariable::Acceleration, nv), Weight::diagonal(aw));
+  stage.add("torque", std::make_shared<VariableResidual>(KnotVariable::Torque, nv), Weight::scaledIdentity(nv, 1e-4));
+  stage.add("force", std::make_shared<VariableResidual>(KnotVariable::Force, 12), Weight::scaledIdentity(12, 1e-4));
+  for (int c = 0; c < 4; ++c) {
+    const Reference pref = Reference::function(3, [&plan, c](double t, Eigen::Ref<VectorX> out) {
+      Vec3 p;
+      plan.footReference(c, t, p);
+      out = p;
+    });
+    const auto swing = std::make_shared<FrameTranslationResidual>(model, kFeet[c], pref);
+    stage.add(std::string("foot ") + kFeet[c], swing, Weight::scaledIdentity(3, s.swing_weight));
+    terminal.add(std::string("foot ") + kFeet[c], swing, Weight::scaledIdentity(3, s.swing_weight));
+  }
+  terminal.add("configuration", q_res, Weight::diagonal(s.terminal_weight * qw));
+  terminal.add("velocity", v_res, Weight::diagonal(s.terminal_weight * vw));
+  InequalityConstraints inequalities;
+  if (s.inequalities) {
+    for (const char* foot : kFeet) {
+      inequalities.push_back(std::make_shared<FrictionCone>(os.contacts, foot, s.friction_mu));
+      inequalities.push_back(std::make_shared<UnilateralContactForce>(os.contacts, foot));
+    }
+    inequalities.push_back(std::make_shared<TorqueLimits>(model));
+  }
+  return std::make_unique<InverseDynamicsOcp>(model, stage, terminal, os, EqualityConstraints{}, inequalities);
+}
+
+Vec3 footPosition(const Model& model, Data& data, int c) {
+  return data.oMf[model.frameIndex(kFeet[c])].p;
+}
+
+// The lowest point of the base box of the MJCF (models/anymal/anymal.xml: centre 0.08 m above
+// the base frame, half sizes 0.2655, 0.135, 0.12): below 0 it would touch the floor, which
+// the simulation does not model (only the feet collide).
+double baseBoxBottom(const VectorX& q) {
+  const Mat3 R = Quat(q[6], q[3], q[4], q[5]).normalized().toRotationMatrix();
+  const Vec3 half(0.2655, 0.135, 0.12);
+  const double centre = q[2] + R(2, 2) * 0.08;
+  return centre - (R.row(2).cwiseAbs().transpose().cwiseProduct(half)).sum();
+}
+
+}  // namespace
+
+WalkSummary runWalk(const WalkSettings& s, std::vector<WalkRow>* log, std::ostream* progress) {
+  // MERGE: validate(s);
+  const Model model = loadModel("anymal");
+  const int nq = model.nq, nv = model.nv;
+  MujocoSim sim(model, modelDirectory() + "/anymal/anymal.xml", s.sim_timestep);
+  VideoSettings camera;
+  camera.lookat = Vec3(0.0, 0.0, 0.3);
+  camera.distance = 2.5;
+  camera.azimuth = 120.0;
+  camera.elevation = -20.0;
+  VideoRecorder video("walk", s.video, "", sim.mjModel(), s.sampling_period, camera, progress);
+
+  // Settle on four feet as the twist does.
+  TwistSettings stand;
+  stand.base_height = s.base_height;
+  stand.sampling_period = s.sampling_period;
+  const VectorX q0 = settleOnFeet(model, stand, sim);
+  const VectorX v0 = VectorX::Zero(nv);
+  if (s.push_force != 0.0) {
+    sim.addExternalWrench({"base", Vec3(0.0, s.push_force, 0.0), Vec3::Zero(), s.push_time,
+                           s.push_time + s.push_duration});
+  }
+
+  Data data(model);
+  forwardKinematics(model, data, q0);
+  updateFramePlacements(model, data);
+  std::vector<Vec3> feet;
+  double ground = 0.0;
+  // The hips of Raibert's heuristic: the standing feet in the heading frame, about the base.
+  std::array<Vec3, 4> hip;
+  const Mat3 R0 = yawRotation(headingOf(q0));
+  for (int c = 0; c < 4; ++c) {
+    feet.push_back(footPosition(model, data, c));
+    ground += feet.back().z() / 4.0;
+    hip[static_cast<size_t>(c)] = R0.transpose() * (feet.back() - q0.head<3>());
+    hip[static_cast<size_t>(c)].z() = 0.0;
+  }
+  GaitPlan plan(Gait::standard(s.gait, s.stand_time, s.period, s.duty), feet, ground, s.swing_height);
+  const Gait& gait = plan.gait();
+
+  BasePath path;
+  path.x0 = q0[0];
+  path.y0 = q0[1];
+  path.yaw0 = headingOf(q0);
+  path.height = s.base_height;
+  VectorX q_stand = twistStandingConfiguration(model, s.base_height);
+  q_stand.head<2>() = q0.head<2>();
+
+  std::unique_ptr<InverseDynamicsOcp> ocp = makeWalkProblem(model, s, q_stand, path, plan);
+  ContactSchedule& schedule = ocp->contactSchedule();
+  const double dtau = s.T / s.N;
+  plan.fill(0.0, dtau, schedule);
+
+  NmpcSettings ns;
+  NewtonController newton = makeNewtonController(*ocp, model, s.sampling_period, s.T, s.newton_iterations, ns);
+  NmpcController& controller = *newton.controller;
+  controller.setSafeTorque(standingTorque(model, q0));
+  SolverStatus init;
+  {
+    VectorX x0(nq + nv);
+    x0 << q0, v0;
+    VectorX U0 = VectorX::Zero(ocp->dimU());
+    const double fz = model.totalMass() * -model.gravity.z() / 4.0;
+    IdBlocks<VectorX> b = ocp->blocks(U0);
+    for (int i = 0; i < s.N; ++i) {
+      for (const char* foot : kFeet) b.f(i, foot)[2] = fz;
+    }
+    ShootingIterate z0 = newton.problem->createIterate();
+    newton.problem->iterateFromU(x0, newton.solver->horizon(0.0), U0, z0);
+    init = newton.solver->initialize(0.0, x0, z0);
+  }
+  if (progress) *progress << "walk: Newton initialisation: " << solverStatusName(init) << "\n";
+
+  WalkSummary summary;
+  summary.initialization = solverStatusName(init);
+  if (init != SolverStatus::Ok) summary.status = std::string("initialization: ") + solverStatusName(init);
+  summary.cmd_vx = s.vx;
+  summary.cmd_vy = s.vy;
+  summary.cmd_yaw_rate = s.yaw_rate;
+  summary.min_base_height_m = q0[2];
+
+  const int steps = static_cast<int>(std::round(s.duration / s.sampling_period));
+  double extra_weight = 0.0;
+  VectorX disturbance = VectorX::Zero(nv);
+  double yaw_unwrapped = path.yaw0, yaw_prev = path.yaw0;
+  // Per foot: the stance phase being measured for slip (its cycle, start, landing point).
+  std::array<int, 4> slip_cycle{-1, -1, -1, -1};
+  std::array<Vec3, 4> slip_origin;
+  std::array<double, 4> slip_start{}, slip_max{};
+  auto closeSlip = [&](int c, double t_end) {
+    if (slip_cycle[c] < 0) return;
+    summary.slips.push_back({c, slip_start[c], t_end, slip_max[c]});
+    summary.max_slip_m = std::max(summary.max_slip_m, slip_max[c]);
+    slip_cycle[c] = -1;
+  };
+  // Velocity statistics over the last half of the run.
+  double sum_vx = 0.0, sum_vy = 0.0, sum_wz = 0.0;
+  int n_mean = 0;
+  const double t_mean = 0.5 * s.duration;
+  const InequalityConstraints& terms = ocp->stage().inequalities().terms();
+
+  auto control = [&](double t, const VectorX& q, const VectorX& v) {
+    // The command and the base path: moved along the command, kept within reach of the base.
+    double vx, vy, wz;
+    commandAt(s, t, vx, vy, wz);
+    {
+      double x, y, yaw;
+      path.at(t, x, y, yaw);
+      const double heading = headingOf(q);
+      yaw_unwrapped += wrapAngle(heading - yaw_prev);
+      yaw_prev = heading;
+      const Eigen::Vector2d d = Eigen::Vector2d(x, y) - q.head<2>();
+      const double reach = 0.15;
+      const Eigen::Vector2d dc = d.norm() > reach ? Eigen::Vector2d(d * (reach / d.norm())) : d;
+      path.t0 = t;
+      path.x0 = q[0] + dc.x();
+      path.y0 = q[1] + dc.y();
+      path.yaw0 = yaw_unwrapped + std::clamp(yaw - yaw_unwrapped, -0.3, 0.3);
+      path.vx = vx;
+      path.vy = vy;
+      path.wz = wz;
+    }
+    // Footholds: a foot in stance in a new cycle has landed where it is; every foot's next
+    // foothold by Raibert's heuristic at its next touch-down.
+    forwardKinematics(model, data, q);
+    updateFramePlacements(model, data);
+    const Mat3 Rb = Quat(q[6], q[3], q[4], q[5]).normalized().toRotationMatrix();
+    const Vec3 v_world = Rb * v.head<3>();
+    for (int c = 0; c < 4; ++c) {
+      const int n = gait.cycle(c, t);
+      const bool on = gait.stance(c, t);
+      if (on && n > plan.landedCycle(c) && !gait.standing()) plan.land(c, n, footPosition(model, data, c));
+      const int n_td = plan.landedCycle(c);  // the swing of this cycle ends at the next landing
+      const double t_td = gait.touchdown(c, n_td);
+      if (!on && t_td - t < 0.3 * gait.swingDuration()) continue;  // late in the swing: keep it
+      double x, y, yaw;
+      path.at(t_td, x, y, yaw);
+      const Mat3 Ry = yawRotation(yaw);
+      const Vec3 r = Ry * hip[static_cast<size_t>(c)];
+      Vec3 v_cmd = Ry * Vec3(path.vx, path.vy, 0.0);
+      v_cmd += Vec3(-path.wz * r.y(), path.wz * r.x(), 0.0);
+      Vec3 p = Vec3(x, y, 0.0) + r + 0.5 * gait.stanceDuration() * v_cmd;
+      Vec3 dv = v_world - Ry * Vec3(path.vx, path.vy, 0.0);
+      dv.z() = 0.0;
+      p += s.raibert_gain * dv;
+      plan.setNextFoothold(c, p);
+    }
+    plan.fill(t, dtau, schedule);
+    // Integral action on the base height, as the twist's.
+    if (s.height_integral_gain > 0.0) {
+      extra_weight += s.height_integral_gain * (s.base_height - q[2]) * s.sampling_period;
+      extra_weight = std::clamp(extra_weight, -s.height_integral_limit, s.height_integral_limit);
+      disturbance.head<3>() = Rb.transpose() * Vec3(0.0, 0.0, -extra_weight);
+      ocp->setDisturbance(disturbance);
+    }
+    const ControlOutput out = controller.update(t, q, v);
+    if (std::getenv("WALK_DEBUG") && std::abs(t - 1.35) < 1e-6) {
+      Data dd(model);
+      const ShootingIterate& zz = newton.solver->solution();
+      for (int k = 0; k <= s.N; ++k) {
+        forwardKinematics(model, dd, zz.q[k]);
+        updateFramePlacements(model, dd);
+        Vec3 pr;
+        plan.footReference(0, t + k * dtau, pr);
+        std::fprintf(stderr, "knot %d t %.3f LF plan z %.4f ref z %.4f active %d td %d\n", k, t + k * dtau,
+                     footPosition(model, dd, 0).z(), pr.z(), k < s.N ? (int)schedule.active(k, 0) : -1,
+                     k < s.N ? (int)schedule.touchdown(k, 0) : -1);
+      }
+    }
+    summary.max_torque_nm = std::max(summary.max_torque_nm, out.torque->tail(nv - 6).cwiseAbs().maxCoeff());
+
+    // What the plan asks (outside the timed update): its cone and torque margins.
+    double cone0 = std::numeric_limits<double>::infinity();
+    if (s.inequalities && out.status == ControlStatus::Ok) {
+      VectorX x(nq + nv);
+      x << q, v;
+      newton.problem->evaluate(t, x, newton.solver->horizon(t), newton.solver->solution());
+      for (int i = 0; i < s.N; ++i) {
+        const VectorX& g = newton.problem->inequalityValues(i);
+        int r = 0;
+        for (const auto& term : terms) {
+          const double m = g.segment(r, term->dim()).minCoeff();
+          if (term->forceSlot() >= 0) {
+            if (std::getenv("WALK_DEBUG") && m < -0.05) {
+              std::fprintf(stderr, "violation t %.4f stage %d term %s row0 %d margin %.3f active %d %d %d %d\n", t, i,
+                           term->describe().c_str(), r, m, (int)schedule.active(i, 0), (int)schedule.active(i, 1),
+                           (int)schedule.active(i, 2), (int)schedule.active(i, 3));
+            }
+            summary.min_plan_contact_margin = std::min(summary.min_plan_contact_margin, m);
+            if (i == 0) cone0 = std::min(cone0, m);
+          } else {
+            summary.min_plan_torque_margin = std::min(summary.min_plan_torque_margin, m);
+          }
+          r += term->dim();
+        }
+      }
+    }
+
+    // Slip of the stance feet, the base, the log.
+    WalkRow row;
+    row.t = t;
+    row.base_pos = q.head<3>();
+    row.base_quat = q.segment<4>(3);
+    row.yaw = yaw_unwrapped;
+    const Mat3 Rh = yawRotation(headingOf(q));
+    row.v_heading = Rh.transpose() * v_world;
+    row.yaw_rate = (Rb * v.segment<3>(3)).z();
+    row.cmd_vx = vx;
+    row.cmd_vy = vy;
+    row.cmd_yaw_rate = wz;
+    const VectorX& f0 = newton.solver->solution().f[0];
+    for (int c = 0; c < 4; ++c) {
+      const Vec3 p = footPosition(model, data, c);
+      row.foot_z[c] = p.z();
+      row.stance[c] = gait.stance(c, t) ? 1 : 0;
+      row.force[c] = schedule.active(0, c) ? Vec3(f0.segment<3>(3 * c)) : Vec3::Zero();
+      const int n = gait.cycle(c, t);
+      if (!row.stance[c] || n != slip_cycle[c]) closeSlip(c, t);
+      if (row.stance[c] && slip_cycle[c] < 0 && p.z() < ground + 0.01 && n == plan.landedCycle(c)) {
+        // The phase is measured from the first period its foot is down.
+        if (n != slip_cycle[c]) {
+          slip_cycle[c] = n;
+          slip_origin[c] = p;
+          slip_start[c] = t;
+          slip_max[c] = 0.0;
+        }
+      }
+      if (slip_cycle[c] >= 0) slip_max[c] = std::max(slip_max[c], (p - slip_origin[c]).head<2>().norm());
+      if (std::getenv("WALK_DEBUG") && c == 0 && t > 0.95 && t < 1.32) {
+        std::fprintf(stderr, "LF t %.4f st %d p %.4f %.4f %.4f hold %.4f %.4f slip %.4f f0 %.1f %.1f %.1f\n", t, row.stance[c], p.x(), p.y(), p.z(),
+                     plan.foothold(0).x(), plan.foothold(0).y(), slip_cycle[c] >= 0 ? slip_max[c] : -1.0,
+                     row.force[0].x(), row.force[0].y(), row.force[0].z());
+      }
+    }
+    row.min_cone_margin = cone0;
+    row.update_ms = out.update_ms;
+    row.iterations = out.gmres_iterations;
+    row.status = static_cast<int>(out.status);
+    if (t >= t_mean) {
+      sum_vx += row.v_heading.x();
+      sum_vy += row.v_heading.y();
+      sum_wz += row.yaw_rate;
+      ++n_mean;
+    }
+    summary.min_base_height_m = std::min(summary.min_base_height_m, q[2]);
+    if (baseBoxBottom(q) <= 0.0) summary.base_contact = true;
+    if (progress && (static_cast<int>(std::lround(t / s.sampling_period)) + 1) % 200 == 0) {
+      *progress << "walk: t = " << std::fixed << std::setprecision(2) << t << " s, x " << q[0] << " y "
+                << q[1] << " z " << std::setprecision(3) << q[2] << ", v " << row.v_heading.x() << " "
+                << row.v_heading.y() << ", yaw rate " << row.yaw_rate << ", update "
+                << std::setprecision(2) << out.update_ms << " ms" << std::defaultfloat << "\n";
+    }
+    if (log) log->push_back(row);
+    video.period(sim.mjData()->qpos);
+    return controlSample(out);
+  };
+  auto observe = [&](const LoopPeriod& p, const Plant&) {
+    // A fallen robot ends the run.
+    return p.q[2] > 0.2;
+  };
+  const LoopStats loop = runClosedLoop(sim, 0.0, s.sampling_period, steps, control, observe);
+  for (int c = 0; c < 4; ++c) closeSlip(c, loop.periods * s.sampling_period);
+  summary.video = video.finish();
+  summary.failures = loop.failures;
+  if (summary.status == "ok") summary.status = loop.status();
+  setTimings(loop, summary);
+  if (n_mean > 0) {
+    summary.mean_vx = sum_vx / n_mean;
+    summary.mean_vy = sum_vy / n_mean;
+    summary.mean_yaw_rate = sum_wz / n_mean;
+  }
+  summary.vx_error_rel = s.vx != 0.0 ? std::abs(summary.mean_vx - s.vx) / std::abs(s.vx) : 0.0;
+  summary.yaw_rate_error_rel =
+      s.yaw_rate != 0.0 ? std::abs(summary.mean_yaw_rate - s.yaw_rate) / std::abs(s.yaw_rate) : 0.0;
+  // Lateral drift: the base's distance across the commanded straight path (no yaw command),
+  // or from the start for a turn on the spot.
+  const VectorX& qf = sim.q();
+  summary.distance_m = (qf.head<2>() - q0.head<2>()).norm();
+  if (log && !log->empty()) {
+    for (const WalkRow& row : *log) {
+      double across;
+      if (s.yaw_rate == 0.0) {
+        const Eigen::Vector2d dir = yawRotation(headingOf(q0)).topLeftCorner<2, 2>() * Eigen::Vector2d(s.vx, s.vy);
+        const Eigen::Vector2d d = row.base_pos.head<2>() - q0.head<2>();
+        across = dir.norm() > 0.0 ? std::abs(dir.x() * d.y() - dir.y() * d.x()) / dir.norm() : d.norm();
+      } else {
+        across = (row.base_pos.head<2>() - q0.head<2>()).norm();
+      }
+      summary.lateral_drift_m = std::max(summary.lateral_drift_m, across);
+    }
+  }
+  const bool velocity_ok = (s.vx == 0.0 || summary.vx_error_rel <= s.velocity_tol) &&
+                           (s.yaw_rate == 0.0 || summary.yaw_rate_error_rel <= s.velocity_tol);
+  summary.success = summary.failures == 0 && loop.periods == steps && summary.min_base_height_m > s.min_height &&
+                    !summary.base_contact && velocity_ok && summary.lateral_drift_m < s.drift_tol &&
+                    summary.max_slip_m <= s.slip_tol && !(summary.min_plan_contact_margin < -s.cone_tol);
+  return summary;
+}
+#else
+WalkSummary runWalk(const WalkSettings&, std::vector<WalkRow>*, std::ostream*) {
+  fail("walk: the closed loop needs MuJoCo, and this idmpc was built without it (install "
+       "libmujoco-dev and libqhull-dev, then rebuild)");
+}
+#endif
+
+}  // namespace idmpc::experiments

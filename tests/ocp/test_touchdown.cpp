@@ -1,0 +1,175 @@
+// The touch-down constraint (docs/walking.md): a foot that lands at knot k + 1 arrives at rest,
+// imposed by stage k on its own (q, v, a). Checked on ANYmal with one foot in the air for the
+// first stages of a short horizon: the rows against finite differences of the foot velocity
+// at the next knot, the linearisation against the problem (objective slope, the equalities'
+// rate), the Riccati step against the dense KKT system, and the solved plan's foot velocity
+// at the touch-down knot, computed from its state by a separate kinematics pass.
+
+#include <gtest/gtest.h>
+
+#include <memory>
+#include <random>
+
+#include "idmpc/experiments/twist_experiment.hpp"
+#include "idmpc/ocp/gait.hpp"
+#include "idmpc/ocp/multiple_shooting.hpp"
+#include "idmpc/rbd/builders.hpp"
+#include "idmpc/rbd/configuration.hpp"
+#include "idmpc/rbd/frame_derivatives.hpp"
+#include "idmpc/solvers/newton_solver.hpp"
+#include "support/finite_differences.hpp"
+#include "support/random_state.hpp"
+#include "support/shooting_checks.hpp"
+
+namespace idmpc::test {
+namespace {
+
+constexpr int kN = 6, kLanding = 3;  // LF swings over stages 0 .. 2 and lands at knot 3
+
+struct Case {
+  Model model = loadModel("anymal");
+  std::unique_ptr<InverseDynamicsOcp> ocp;
+  VectorX x, U;
+  double horizon = 0.12;
+  int foot = 0;
+};
+
+// The twist's problem on a short horizon with LF lifted at the start: its knots move a little
+// off the standing configuration, and the foot has a velocity to lose before it lands.
+std::unique_ptr<Case> makeCase(bool touchdown, std::mt19937& rng) {
+  auto c = std::make_unique<Case>();
+  experiments::TwistSettings ts;
+  ts.N = kN;
+  ts.threads = 1;
+  const VectorX q0 = experiments::twistStandingConfiguration(c->model, ts.base_height);
+  experiments::TwistProblem tp = experiments::makeTwistProblem(c->model, ts, q0);
+  c->ocp = std::move(tp.ocp);
+  c->U = tp.U0;
+  ContactSchedule& schedule = c->ocp->contactSchedule();
+  c->foot = schedule.index("LF_FOOT");
+  for (int i = 0; i < kLanding; ++i) schedule.setActive(i, c->foot, false);
+  schedule.setTouchdownConstraints(touchdown);
+  const int nv = c->model.nv;
+  c->x.resize(c->model.nq + nv);
+  c->x << integrate(c->model, q0, randomVector(nv, rng, 0.01)), randomVector(nv, rng, 0.2);
+  return c;
+}
+
+ShootingIterate perturbedIterate(const Case& c, MultipleShootingProblem& ms, std::mt19937& rng) {
+  ShootingIterate z = ms.createIterate();
+  ms.iterateFromU(c.x, c.horizon, c.U, z);
+  for (size_t i = 1; i < z.q.size(); ++i) {
+    z.q[i] = integrate(c.model, z.q[i], randomVector(c.model.nv, rng, 0.01));
+    z.v[i] += randomVector(c.model.nv, rng, 0.05);
+  }
+  for (size_t i = 0; i < z.a.size(); ++i) {
+    z.a[i] += randomVector(c.model.nv, rng, 0.5);
+    z.f[i] += randomVector(z.f[i].size(), rng, 2.0);
+  }
+  return z;
+}
+
+// The foot's world velocity at (q, v), from a pass of its own.
+Vec3 footVelocity(const Model& model, const VectorX& q, const VectorX& v) {
+  Data d(model);
+  computeKinematicsWorld(model, d, q, v, VectorX::Zero(model.nv));
+  return framePointVelocity(model, d, model.frameIndex("LF_FOOT"));
+}
+
+TEST(Touchdown, ScheduleMarksTheStageBeforeTheLanding) {
+  std::mt19937 rng(1701);
+  const auto c = makeCase(true, rng);
+  const ContactSchedule& s = c->ocp->contactSchedule();
+  for (int i = 0; i < kN; ++i) {
+    for (int k = 0; k < s.numContacts(); ++k) EXPECT_EQ(s.touchdown(i, k), k == c->foot && i == kLanding - 1) << i << " " << k;
+  }
+  const auto off = makeCase(false, rng);
+  for (int i = 0; i < kN; ++i) EXPECT_FALSE(off->ocp->contactSchedule().touchdown(i, off->foot));
+}
+
+// The rows of stage kLanding - 1 and their Jacobian in y = [dq, dv, da, df] against central
+// differences of pdot(q (+) dtau v, v + dtau a) (forces: no effect on them).
+TEST(Touchdown, RowsMatchFiniteDifferences) {
+  std::mt19937 rng(1702);
+  const auto c = makeCase(true, rng);
+  const Model& model = c->model;
+  const int nv = model.nv, nf = 12;
+  const InverseDynamicsStage& stage = c->ocp->stage();
+  const ContactSchedule& schedule = c->ocp->contactSchedule();
+  const double dtau = c->horizon / kN;
+  const int i = kLanding - 1;
+  StageData d = stage.createData();
+  StageWorkspace w = stage.createLinearizationWorkspace();
+  StageLinearization lin = stage.createLinearization();
+  const VectorX q = integrate(model, c->x.head(model.nq), randomVector(nv, rng, 0.05));
+  const VectorX v = randomVector(nv, rng, 0.5);
+  d.a = randomVector(nv, rng, 2.0);
+  d.f = randomVector(nf, rng, 20.0);
+  d.t = 0.0;
+  const VectorX a = d.a;
+  stage.linearize(schedule, i, q, v, w, d, lin, {}, dtau);
+  const int r = stage.layout().nnu + schedule.offset(c->foot);
+
+  auto rows = [&](const VectorX& qq, const VectorX& vv, const VectorX& aa) {
+    return VectorX(footVelocity(model, integrate(model, qq, VectorX(dtau * vv)), vv + dtau * aa));
+  };
+  EXPECT_LT((lin.c.segment<3>(r) - rows(q, v, a)).norm(), 1e-12);
+  const MatrixX Jq = fdConfiguration(model, q, [&](const VectorX& qq) { return rows(qq, v, a); });
+  const MatrixX Jv = fdVector(v, [&](const VectorX& vv) { return rows(q, vv, a); });
+  const MatrixX Ja = fdVector(a, [&](const VectorX& aa) { return rows(q, v, aa); });
+  const MatrixX J = lin.Jc.middleRows(r, 3);
+  EXPECT_LT((J.leftCols(nv) - Jq).norm(), 1e-6 * (1.0 + Jq.norm()));
+  EXPECT_LT((J.middleCols(nv, nv) - Jv).norm(), 1e-6 * (1.0 + Jv.norm()));
+  EXPECT_LT((J.middleCols(2 * nv, nv) - Ja).norm(), 1e-6 * (1.0 + Ja.norm()));
+  EXPECT_EQ(J.rightCols(nf).norm(), 0.0);
+  // The other rows are the standing feet's Baumgarte rows, unchanged by the flag.
+  StageLinearization lin0 = stage.createLinearization();
+  StageData d0 = stage.createData();
+  d0.a = a;
+  d0.f = d.f;
+  ContactSchedule plain = schedule;
+  plain.setTouchdownConstraints(false);
+  stage.linearize(plain, i, q, v, w, d0, lin0, {}, dtau);
+  EXPECT_EQ((lin.c.head(r) - lin0.c.head(r)).norm(), 0.0);
+}
+
+// The linearisation of the multiple-shooting problem with the touch-down: gradient, equality
+// rate, Riccati against dense KKT (the checks of test_newton).
+TEST(Touchdown, LinearisationAndRiccatiStep) {
+  std::mt19937 rng(1703);
+  const auto c = makeCase(true, rng);
+  MultipleShootingProblem ms(*c->ocp);
+  const ShootingIterate z = perturbedIterate(*c, ms, rng);
+  LqProblem lq = ms.createLqProblem();
+  const double J = ms.linearize(0.0, c->x, c->horizon, z, lq);
+  const ShootingProblem::Evaluation e = ms.evaluate(0.0, c->x, c->horizon, z);
+  EXPECT_NEAR(J, e.cost, 1e-12 * std::abs(J));
+  expectObjectiveSlope(ms, 0.0, c->x, c->horizon, z, lq, rng);
+  expectViolationRate(ms, 0.0, c->x, c->horizon, z, lq);
+  expectRiccatiEqualsDenseKkt(ms, lq);
+}
+
+// Solved to a KKT point, the plan's foot is at rest at the touch-down knot and its force slot
+// zero before it; without the constraint the same problem lands the foot moving.
+TEST(Touchdown, SolvedPlanLandsAtRest) {
+  double speed[2];
+  for (const bool on : {true, false}) {
+    std::mt19937 rng(1704);
+    const auto c = makeCase(on, rng);
+    MultipleShootingProblem ms(*c->ocp);
+    ShootingIterate z = ms.createIterate();
+    ms.iterateFromU(c->x, c->horizon, c->U, z);
+    NewtonSolver solver(ms, NewtonSettings{});
+    ASSERT_EQ(solver.solve(0.0, c->x, c->horizon, z), SolverStatus::Ok);
+    speed[on ? 0 : 1] = footVelocity(c->model, z.q[kLanding], z.v[kLanding]).norm();
+    if (on) {
+      EXPECT_LT(z.f[kLanding - 1].segment<3>(3 * c->foot).norm(), 1e-9);
+    }
+  }
+  std::printf("foot speed at the touch-down knot: %.3e m/s with the constraint, %.3e without\n", speed[0], speed[1]);
+  EXPECT_LT(speed[0], 1e-8);
+  EXPECT_GT(speed[1], 1e-3);
+}
+
+}  // namespace
+}  // namespace idmpc::test
