@@ -3,6 +3,8 @@
 // The fields every experiment's summary.json shares (the twin of setTimings in
 // closed_loop.hpp, which fills them).
 
+#include <cmath>
+
 #include <nlohmann/json.hpp>
 
 #include "idmpc/experiments/video_recording.hpp"
@@ -20,6 +22,11 @@ void writeTimings(const Summary& r, nlohmann::json& j) {
   j["failures"] = r.failures;
   j["status"] = r.status;
   j["initialization"] = r.initialization;
+}
+
+/// x, or null when it is not finite (a margin that was never recorded is +inf).
+inline nlohmann::json finiteOrNull(double x) {
+  return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr);
 }
 
 /// "video": null when none was asked, else the file (as given), its frames and frame rate.

@@ -479,9 +479,8 @@ void writeTwist(const std::string& dir, const TwistSettings& s, const TwistSumma
   j["max_torque_nm"] = r.max_torque_nm;
   j["torque_limit_periods"] = r.torque_limit_periods;
   j["extra_weight_n"] = r.extra_weight_n;
-  auto finite = [](double m) { return std::isfinite(m) ? nlohmann::json(m) : nlohmann::json(nullptr); };
-  j["min_plan_contact_margin_n"] = finite(r.min_plan_contact_margin);
-  j["min_plan_torque_margin_nm"] = finite(r.min_plan_torque_margin);
+  j["min_plan_contact_margin_n"] = finiteOrNull(r.min_plan_contact_margin);
+  j["min_plan_torque_margin_nm"] = finiteOrNull(r.min_plan_torque_margin);
   j["inequalities"] = {{"on", s.inequalities}, {"friction_mu", s.friction_mu}};
   j["perturbations"] = {{"noise_angle_rad", s.measurement.sigma_angle},
                         {"noise_position_m", s.measurement.sigma_position},
