@@ -7,6 +7,7 @@
 #include "idmpc/experiments/sweep_experiment.hpp"
 #include "idmpc/experiments/swingup_experiment.hpp"
 #include "idmpc/experiments/twist_experiment.hpp"
+#include "idmpc/experiments/walk_experiment.hpp"
 
 namespace idmpc::experiments {
 
@@ -112,39 +113,88 @@ void validate(const SweepSettings& s) {
   checks::weights(e, s.Qq, s.Qv, s.Qa, s.R);
 }
 
-void validate(const TwistSettings& s) {
-  const char* e = "twist";
+namespace {
+
+/// What the ANYmal closed loops in MuJoCo (twist and walk) share, by the same names: the
+/// loop, the plant's time step (at most 0.5 ms, docs/experiments.md, "Plant"), Baumgarte's
+/// gains, the terminal weight, the solver's threads and iterations, the push, the friction
+/// coefficient, the height integral and the video.
+template <class Settings>
+void anymalLoop(const char* e, const Settings& s) {
   checks::loop(e, s.duration, s.sampling_period);
-  checks::horizon(e, s.N, s.kmax, s.Tf, s.alpha, s.h);
   checks::range(e, "k_v (--kv)", s.k_v, 0.0, 1e6, false);
   checks::range(e, "k_q (--kq)", s.k_q, 0.0, 1e9, false);
   checks::range(e, "the MuJoCo time step (--sim-dt)", s.sim_timestep, 0.0, 5e-4, true);
   if (s.sim_timestep > s.sampling_period) {
-    fail("twist: the MuJoCo time step ", s.sim_timestep, " s exceeds the sampling period ",
+    fail(e, ": the MuJoCo time step ", s.sim_timestep, " s exceeds the sampling period ",
          s.sampling_period, " s");
   }
-  checks::range(e, "the yaw amplitude", s.yaw_amplitude, -1.5, 1.5, false);
-  checks::range(e, "the terminal weight", s.terminal_weight, 0.0, 1e6, false);
-  checks::range(e, "the terminal ramp (--terminal-ramp)", s.terminal_ramp, 0.0, 1e3, false);
+  checks::range(e, "the terminal weight (--terminal-weight)", s.terminal_weight, 0.0, 1e6, false);
   checks::count(e, "threads (0: all cores)", s.threads, 0, 256);
   checks::count(e, "newton_iterations (per update)", s.newton_iterations, 1, 1000);
+  checks::range(e, "the push force (--push)", s.push_force, -1e4, 1e4, false);
+  checks::range(e, "the push time (--push-time)", s.push_time, 0.0, 1e6, false);
+  checks::range(e, "the push duration (--push-duration)", s.push_duration, 0.0, 1e6, false);
+  checks::range(e, "the friction coefficient (--mu)", s.friction_mu, 0.0, 10.0, true);
+  checks::range(e, "the height integral gain (--height-gain)", s.height_integral_gain, 0.0, 1e6,
+                false);
+  checks::range(e, "the height integral limit", s.height_integral_limit, 0.0, 1e4, false);
+  validate(e, s.video);
+}
+
+}  // namespace
+
+void validate(const TwistSettings& s) {
+  const char* e = "twist";
+  anymalLoop(e, s);
+  checks::horizon(e, s.N, s.kmax, s.Tf, s.alpha, s.h);
+  checks::range(e, "the yaw amplitude", s.yaw_amplitude, -1.5, 1.5, false);
+  checks::range(e, "the terminal ramp (--terminal-ramp)", s.terminal_ramp, 0.0, 1e3, false);
   const MeasurementSettings& m = s.measurement;
   checks::range(e, "the angle noise (--noise Q,P,V: Q)", m.sigma_angle, 0.0, 1.0, false);
   checks::range(e, "the position noise (--noise Q,P,V: P)", m.sigma_position, 0.0, 1.0, false);
   checks::range(e, "the velocity noise (--noise Q,P,V: V)", m.sigma_velocity, 0.0, 100.0, false);
   checks::count(e, "the measurement delay (--delay, control periods)", m.delay_periods, 0, 1000);
   checks::range(e, "the base mass scale (--mass-scale)", s.mass_scale, 0.0, 10.0, true);
-  checks::range(e, "the push force (--push)", s.push_force, -1e4, 1e4, false);
-  checks::range(e, "the push time (--push-time)", s.push_time, 0.0, 1e6, false);
-  checks::range(e, "the push duration (--push-duration)", s.push_duration, 0.0, 1e6, false);
-  checks::range(e, "the friction coefficient (--mu)", s.friction_mu, 0.0, 10.0, true);
-  validate(e, s.video);
   if (s.inequalities && s.solver != SolverKind::Newton) {
     fail("twist: --inequalities needs --solver newton (C/GMRES's relaxed barrier is not tuned for the twist; docs/inequalities.md)");
   }
-  checks::range(e, "the height integral gain (--height-gain)", s.height_integral_gain, 0.0, 1e6,
-                false);
-  checks::range(e, "the height integral limit", s.height_integral_limit, 0.0, 1e4, false);
+}
+
+void validate(const WalkSettings& s) {
+  const char* e = "walk";
+  // Newton only: each landing stage's touch-down constraint is a row of the Newton
+  // linearisation, which C/GMRES's continuation does not have.
+  if (s.solver != SolverKind::Newton) {
+    fail("walk: runs the Newton solver only (--solver newton): its touch-down constraint is a "
+         "row of the Newton linearisation, got --solver ", solverKindName(s.solver));
+  }
+  anymalLoop(e, s);
+  checks::count(e, "N (the horizon's stages, --N)", s.N, 1, 10000);
+  checks::range(e, "the horizon T (--T)", s.T, 0.0, 1e3, true);
+  checks::range(e, "the gait period (--period; 0: the gait's own)", s.period, 0.0, 100.0, false);
+  if (s.period > 0.0 && s.period < s.sampling_period) {
+    fail("walk: the gait period (--period) ", s.period, " s is shorter than the sampling period ",
+         s.sampling_period, " s (0 takes the gait's own)");
+  }
+  checks::range(e, "the duty factor (--duty; 0: the gait's own)", s.duty, 0.0, 1.0, false);
+  checks::range(e, "the forward velocity (--vx)", s.vx, -1.5, 1.5, false);
+  checks::range(e, "the lateral velocity (--vy)", s.vy, -1.5, 1.5, false);
+  checks::range(e, "the yaw rate (--yaw-rate)", s.yaw_rate, -2.0, 2.0, false);
+  checks::range(e, "the standing time (--stand-time)", s.stand_time, 0.0, 1e6, false);
+  checks::range(e, "the base height (--base-height)", s.base_height, 0.0, 2.0, true);
+  checks::range(e, "the swing height (--swing-height)", s.swing_height, 0.0, 1.0, false);
+  checks::range(e, "the Raibert gain (--raibert-gain)", s.raibert_gain, 0.0, 10.0, false);
+  checks::range(e, "the swing weight (--swing-weight)", s.swing_weight, 0.0, 1e12, false);
+  checks::range(e, "the minimum base height (--min-height)", s.min_height, 0.0, 2.0, true);
+  if (s.min_height >= s.base_height) {
+    fail("walk: the minimum base height (--min-height) ", s.min_height,
+         " m must be below the base height ", s.base_height, " m");
+  }
+  checks::range(e, "the velocity tolerance (--velocity-tol)", s.velocity_tol, 0.0, 1e3, true);
+  checks::range(e, "the lateral drift tolerance (--drift-tol)", s.drift_tol, 0.0, 1e3, true);
+  checks::range(e, "the slip tolerance (--slip-tol)", s.slip_tol, 0.0, 1e3, true);
+  checks::range(e, "the cone tolerance (--cone-tol)", s.cone_tol, 0.0, 1e6, true);
 }
 
 }  // namespace idmpc::experiments

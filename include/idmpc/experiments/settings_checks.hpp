@@ -12,10 +12,12 @@ namespace idmpc::experiments {
 struct SwingUpSettings;
 struct SweepSettings;
 struct TwistSettings;
+struct WalkSettings;
 
 void validate(const SwingUpSettings& s);
 void validate(const SweepSettings& s);
 void validate(const TwistSettings& s);
+void validate(const WalkSettings& s);  // also declared in walk_experiment.hpp
 
 namespace checks {
 /// finite and lo < x <= hi (lo_open) or lo <= x <= hi.
