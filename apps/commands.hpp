@@ -14,8 +14,14 @@ void addSwingUpCommand(CLI::App& app);
 void addSweepCommand(CLI::App& app);
 /// `idmpc twist`: ANYmal twisting in MuJoCo.
 void addTwistCommand(CLI::App& app);
+/// `idmpc walk`: ANYmal walking in MuJoCo.
+void addWalkCommand(CLI::App& app);
 /// `idmpc main`: the README's main job (the swing-up by all three formulations).
 void addMainCommand(CLI::App& app);
+
+/// In a build without MuJoCo, the command `name` (twist, walk): it takes any arguments and
+/// fails saying that it needs MuJoCo.
+void addMujocoOnlyCommand(CLI::App& app, const std::string& name, const std::string& description);
 
 /// The value of --derivatives: true for "vjp", false for "matrix"; anything else is an
 /// idmpc::Error naming the command.

@@ -146,4 +146,13 @@ bool parseDerivatives(const char* command, const std::string& value) {
   return value == "vjp";
 }
 
+void addMujocoOnlyCommand(CLI::App& app, const std::string& name, const std::string& description) {
+  CLI::App* cmd = app.add_subcommand(name, description);
+  cmd->allow_extras();
+  cmd->callback([name] {
+    fail(name, " needs MuJoCo, and this idmpc was built without it (install libmujoco-dev and "
+         "libqhull-dev, then rebuild)");
+  });
+}
+
 }  // namespace idmpc::apps

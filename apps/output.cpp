@@ -69,7 +69,8 @@ std::vector<Figure> missing(const std::vector<std::string>& files, const std::st
 }  // namespace
 
 std::vector<Figure> plotFigures(const std::string& script, const std::string& input,
-                                const std::string& output, const std::vector<std::string>& files) {
+                                const std::string& output, const std::vector<std::string>& files,
+                                const std::vector<std::string>& extra) {
   const std::string python = plotInterpreter();
   if (python.empty() || python[0] != '/') {
     return missing(files, "the plotting interpreter must be an absolute path, got '" + python +
@@ -86,7 +87,9 @@ std::vector<Figure> plotFigures(const std::string& script, const std::string& in
   }
   const std::string in = fs::absolute(input, ec).string();
   const std::string out = fs::absolute(output, ec).string();
-  const ProcessResult r = runProcess({python, path, in, out});
+  std::vector<std::string> argv = {python, path, in, out};
+  argv.insert(argv.end(), extra.begin(), extra.end());
+  const ProcessResult r = runProcess(argv);
   if (!r.succeeded()) {
     return missing(files, python + " " + script + " " + r.describe() +
                               (r.started ? " (is python3-matplotlib installed?)" : ""));
@@ -116,6 +119,17 @@ void recordFigures(const std::string& path, const std::vector<Figure>& figures) 
   if (!out) fail("cannot write '", path, "'");
   out << j.dump(2) << "\n";
   if (!out) fail("cannot write '", path, "'");
+}
+
+void drawLogFigures(bool plot, const std::string& script, const std::string& out,
+                    const std::vector<std::string>& files, const std::vector<std::string>& extra) {
+  std::vector<Figure> figures;
+  if (plot) {
+    figures = plotFigures(script, out + "/log.csv", out, files, extra);
+  } else {
+    for (const std::string& f : files) figures.push_back({f, false, "--no-plot"});
+  }
+  recordFigures(out + "/summary.json", figures);
 }
 
 }  // namespace idmpc::apps

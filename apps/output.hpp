@@ -19,16 +19,24 @@ struct Figure {
 
 /// Draws figures by running tools/<script> with the plotting interpreter (a CMake setting,
 /// /usr/bin/python3 by default, or $IDMPC_PYTHON as an absolute path) as `interpreter script
-/// input output`, with an argument vector and no shell, and waits for it. `input` and `output`
-/// are made absolute first, so a folder name with a leading '-' is never read as an option.
+/// input output [extra...]`, with an argument vector and no shell, and waits for it. `input`
+/// and `output` are made absolute first, so a folder name with a leading '-' is never read as
+/// an option; `extra` (the script's own further arguments, e.g. a number) follow them as given.
 /// A missing interpreter or script, or a script that fails, is reported on stderr as
 /// `idmpc: error: ...` and in the returned figures; it never throws, because the data files
 /// are already written and the run itself has not failed.
 std::vector<Figure> plotFigures(const std::string& script, const std::string& input,
-                                const std::string& output, const std::vector<std::string>& files);
+                                const std::string& output, const std::vector<std::string>& files,
+                                const std::vector<std::string>& extra = {});
 
 /// Adds `"figures": [{"file", "written", "reason"}]` to the summary.json at `path`.
 void recordFigures(const std::string& path, const std::vector<Figure>& figures);
+
+/// A command's figures of OUT/log.csv into OUT: plotFigures (with `extra`) when `plot`, else
+/// each file not written for "--no-plot"; then recordFigures into OUT/summary.json.
+void drawLogFigures(bool plot, const std::string& script, const std::string& out,
+                    const std::vector<std::string>& files,
+                    const std::vector<std::string>& extra = {});
 
 /// The plotting interpreter: $IDMPC_PYTHON when set, else the one configured at build time.
 std::string plotInterpreter();

@@ -17,13 +17,8 @@ namespace idmpc::apps {
 
 #ifndef IDMPC_HAVE_MUJOCO
 void addTwistCommand(CLI::App& app) {
-  CLI::App* cmd = app.add_subcommand(
-      "twist", "Whole-body twisting of ANYmal on four feet, simulated in MuJoCo (paper 4.3)");
-  cmd->allow_extras();
-  cmd->callback([] {
-    fail("twist needs MuJoCo, and this idmpc was built without it (install libmujoco-dev and "
-         "libqhull-dev, then rebuild)");
-  });
+  addMujocoOnlyCommand(
+      app, "twist", "Whole-body twisting of ANYmal on four feet, simulated in MuJoCo (paper 4.3)");
 }
 #else
 using namespace idmpc::experiments;
@@ -124,14 +119,7 @@ void addTwistCommand(CLI::App& app) {
     std::vector<TwistRow> log;
     const TwistSummary r = runTwist(o->s, &log, &std::cerr, o->no_render ? "" : o->out);
     writeTwist(o->out, o->s, r, log);
-    const std::vector<std::string> files = {"fig4.png", "fig5.png"};
-    std::vector<Figure> figures;
-    if (o->no_plot) {
-      for (const std::string& f : files) figures.push_back({f, false, "--no-plot"});
-    } else {
-      figures = plotFigures("plot_twist.py", o->out + "/log.csv", o->out, files);
-    }
-    recordFigures(o->out + "/summary.json", figures);
+    drawLogFigures(!o->no_plot, "plot_twist.py", o->out, {"fig4.png", "fig5.png"});
     // A video that failed during the run: the log and summary are written, the run is not ok.
     if (!r.video.error.empty()) fail(r.video.error);
     std::cout << std::setprecision(4) << "\nANYmal twisting, " << o->s.duration << " s:\n"
