@@ -6,6 +6,7 @@ add_library(idmpc_apps STATIC
   swingup_command.cpp
   sweep_command.cpp
   twist_command.cpp
+  walk_command.cpp
   main_command.cpp
   guard.cpp
   options.cpp

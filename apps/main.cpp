@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
     idmpc::apps::addSwingUpCommand(app);
     idmpc::apps::addSweepCommand(app);
     idmpc::apps::addTwistCommand(app);
+    idmpc::apps::addWalkCommand(app);
     idmpc::apps::addMainCommand(app);
     try {
       app.parse(argc, argv);
