@@ -36,6 +36,21 @@ def column(rows, name):
     return out
 
 
+def read_rows(path, script):
+    """The log's rows (dicts by column name); exits naming `script` when there are none."""
+    with open(path) as f:
+        rows = list(csv.DictReader(f))
+    if not rows:
+        sys.exit(f"{script}: no rows in {path}")
+    return rows
+
+
+def save(fig, out):
+    fig.tight_layout()
+    fig.savefig(out, dpi=110)
+    plt.close(fig)
+
+
 def positive(values):
     return [v if (math.isfinite(v) and v > 0.0) else float("nan") for v in values]
 
@@ -67,9 +82,7 @@ def fig4(rows, t, out):
     ax.grid(True, which="both", lw=0.3)
 
     fig.suptitle("Twisting motion of the quadruped (cf. paper Fig. 4)")
-    fig.tight_layout()
-    fig.savefig(out, dpi=110)
-    plt.close(fig)
+    save(fig, out)
 
 
 def fig5(rows, t, out):
@@ -86,19 +99,14 @@ def fig5(rows, t, out):
     ax.grid(True, which="both", lw=0.3)
     ax.legend(loc="best", fontsize=8)
     ax.set_title("Residual and contact error at the start of each update (cf. paper Fig. 5)")
-    fig.tight_layout()
-    fig.savefig(out, dpi=110)
-    plt.close(fig)
+    save(fig, out)
 
 
 def main():
     if len(sys.argv) != 3:
         sys.exit("usage: plot_twist.py LOG_CSV OUT_DIR")
     path, out_dir = sys.argv[1], sys.argv[2]
-    with open(path) as f:
-        rows = list(csv.DictReader(f))
-    if not rows:
-        sys.exit(f"plot_twist.py: no rows in {path}")
+    rows = read_rows(path, "plot_twist.py")
     os.makedirs(out_dir, exist_ok=True)
     t = column(rows, "t")
     fig4(rows, t, os.path.join(out_dir, "fig4.png"))
