@@ -166,8 +166,9 @@ void validate(const WalkSettings& s) {
   // Newton only: each landing stage's touch-down constraint is a row of the Newton
   // linearisation, which C/GMRES's continuation does not have.
   if (s.solver != SolverKind::Newton) {
-    fail("walk: runs the Newton solver only (--solver newton): its touch-down constraint is a "
-         "row of the Newton linearisation, got --solver ", solverKindName(s.solver));
+    fail("walk: the walk runs the Newton solver only (--solver newton): its touch-down "
+         "constraint is a row of the Newton linearisation, got --solver ",
+         solverKindName(s.solver));
   }
   anymalLoop(e, s);
   checks::count(e, "N (the horizon's stages, --N)", s.N, 1, 10000);
