@@ -29,11 +29,11 @@ using namespace idmpc::experiments;
 
 namespace {
 
-// A margin that was never recorded (+inf) reads "none".
-std::string margin(double x) {
+// A margin with its unit; one that was never recorded (+inf) reads "none".
+std::string margin(double x, const char* unit) {
   if (std::isinf(x) && x > 0.0) return "none";
   std::ostringstream os;
-  os << std::setprecision(4) << x;
+  os << std::setprecision(4) << x << " " << unit;
   return os.str();
 }
 
@@ -50,8 +50,9 @@ void printSummary(const WalkSettings& s, const WalkSummary& r) {
             << " m, min base height " << r.min_base_height_m << " m"
             << (r.base_contact ? ", the base touched the floor" : "") << "\n"
             << "  max stance slip " << r.max_slip_m << " m (of " << r.slips.size()
-            << " recorded stance phases), min cone margin " << margin(r.min_plan_contact_margin)
-            << " N, min torque margin " << margin(r.min_plan_torque_margin) << " N m\n"
+            << " recorded stance phases), min cone margin "
+            << margin(r.min_plan_contact_margin, "N") << ", min torque margin "
+            << margin(r.min_plan_torque_margin, "N m") << "\n"
             << "  update: mean " << r.mean_update_ms << " ms, median " << r.median_update_ms
             << ", p99 " << r.p99_update_ms << ", max " << r.max_update_ms << " (period "
             << 1e3 * s.sampling_period << " ms), " << r.updates << " updates, " << r.failures
@@ -109,6 +110,8 @@ void addWalkCommand(CLI::App& app) {
          "success: relative error of the mean velocity and yaw rate");
   t->add("--drift-tol", "drift_tol", s.drift_tol, "success: largest lateral drift [m]");
   t->add("--slip-tol", "slip_tol", s.slip_tol, "success: largest stance-foot slip [m]");
+  t->add("--cone-tol", "cone_tol", s.cone_tol,
+         "success: how far a plan's force may leave its cone [N]");
   cmd->add_flag("--no-inequalities", o->no_inequalities,
                 "without friction cones, unilateral normal forces and torque limits");
   cmd->add_flag("--no-plot", o->no_plot, "do not draw the figures");
