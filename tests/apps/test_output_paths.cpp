@@ -338,6 +338,10 @@ TEST(BadOptions, EveryBadNumberIsRefusedBeforeTheRun) {
       {{"twist", "--push-duration", "-1"}, "push duration"},
       {{"swingup", "--video", "--video-fps", "0"}, "video's frame rate"},
       {{"twist", "--video-fps", "nan"}, "video's frame rate"},
+      {{"walk", "--vx", "2"}, "forward velocity (--vx)"},
+      {{"walk", "--solver", "cgmres"}, "Newton solver only"},
+      {{"walk", "--duty", "1.5"}, "duty factor"},
+      {{"walk", "--sim-dt", "0.01"}, "MuJoCo time step"},
       // Checked inside the experiment, which used to run after the folder was made.
       {{"swingup", "--plant", "raisim"}, "unknown plant 'raisim'"},
       {{"swingup", "--formulation", "ipopt", "--ipopt-transcription", "double"},
