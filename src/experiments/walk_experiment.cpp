@@ -2,13 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <iomanip>
 #include <memory>
 
 #include "idmpc/error.hpp"
 #include "idmpc/experiments/closed_loop.hpp"
+#include "idmpc/experiments/settings_checks.hpp"
 #include "idmpc/experiments/twist_experiment.hpp"
 #include "idmpc/mpc/nmpc_controller.hpp"
 #include "idmpc/ocp/inverse_dynamics_ocp.hpp"
@@ -119,7 +118,7 @@ std::unique_ptr<InverseDynamicsOcp> makeWalkProblem(const Model& model, const Wa
   qw.head<6>() << 20, 20, 100, 100, 100, 50;
   VectorX vw = VectorX::Constant(nv, 0.1);
   vw.head<6>() << 20, 20, 10, 10, 10, 20;
-  VectorX aw = VectorX::Constant(nv, std::getenv("WALK_AJ") ? std::atof(std::getenv("WALK_AJ")) : 0.01);
+  VectorX aw = VectorX::Constant(nv, 0.001);
   aw.head<6>().setConstant(0.1);
   CostSum stage, terminal;
   const auto q_res = std::make_shared<ConfigurationResidual>(model, qref, ConfigurationError::Tangent);
@@ -169,7 +168,7 @@ double baseBoxBottom(const VectorX& q) {
 }  // namespace
 
 WalkSummary runWalk(const WalkSettings& s, std::vector<WalkRow>* log, std::ostream* progress) {
-  // MERGE: validate(s);
+  validate(s);
   const Model model = loadModel("anymal");
   const int nq = model.nq, nv = model.nv;
   MujocoSim sim(model, modelDirectory() + "/anymal/anymal.xml", s.sim_timestep);
@@ -221,8 +220,17 @@ WalkSummary runWalk(const WalkSettings& s, std::vector<WalkRow>* log, std::ostre
   const double dtau = s.T / s.N;
   plan.fill(0.0, dtau, schedule);
 
+  // The controller's torque check is a net for a diverged plan: the plan keeps ANYmal's effort
+  // limits by its own inequality rows, up to the real-time iteration's inexactness (a newton
+  // step leaves the plan a fraction of a N m past them at a switch), which the plant clips at
+  // its actuators; past 1.2 times the limits the controller gives the safe torque.
   NmpcSettings ns;
-  NewtonController newton = makeNewtonController(*ocp, model, s.sampling_period, s.T, s.newton_iterations, ns);
+  ns.torque_limit = 1.2 * model.effort_limit;
+  NewtonMpcSettings nms;
+  nms.sampling_period = s.sampling_period;
+  nms.Tf = s.T;
+  nms.iterations = s.newton_iterations;
+  NewtonController newton = makeNewtonController(*ocp, model, nms, ns);
   NmpcController& controller = *newton.controller;
   controller.setSafeTorque(standingTorque(model, q0));
   SolverStatus init;
@@ -324,19 +332,6 @@ WalkSummary runWalk(const WalkSettings& s, std::vector<WalkRow>* log, std::ostre
       ocp->setDisturbance(disturbance);
     }
     const ControlOutput out = controller.update(t, q, v);
-    if (std::getenv("WALK_DEBUG") && std::abs(t - 1.35) < 1e-6) {
-      Data dd(model);
-      const ShootingIterate& zz = newton.solver->solution();
-      for (int k = 0; k <= s.N; ++k) {
-        forwardKinematics(model, dd, zz.q[k]);
-        updateFramePlacements(model, dd);
-        Vec3 pr;
-        plan.footReference(0, t + k * dtau, pr);
-        std::fprintf(stderr, "knot %d t %.3f LF plan z %.4f ref z %.4f active %d td %d\n", k, t + k * dtau,
-                     footPosition(model, dd, 0).z(), pr.z(), k < s.N ? (int)schedule.active(k, 0) : -1,
-                     k < s.N ? (int)schedule.touchdown(k, 0) : -1);
-      }
-    }
     summary.max_torque_nm = std::max(summary.max_torque_nm, out.torque->tail(nv - 6).cwiseAbs().maxCoeff());
 
     // What the plan asks (outside the timed update): its cone and torque margins.
@@ -351,11 +346,6 @@ WalkSummary runWalk(const WalkSettings& s, std::vector<WalkRow>* log, std::ostre
         for (const auto& term : terms) {
           const double m = g.segment(r, term->dim()).minCoeff();
           if (term->forceSlot() >= 0) {
-            if (std::getenv("WALK_DEBUG") && m < -0.05) {
-              std::fprintf(stderr, "violation t %.4f stage %d term %s row0 %d margin %.3f active %d %d %d %d\n", t, i,
-                           term->describe().c_str(), r, m, (int)schedule.active(i, 0), (int)schedule.active(i, 1),
-                           (int)schedule.active(i, 2), (int)schedule.active(i, 3));
-            }
             summary.min_plan_contact_margin = std::min(summary.min_plan_contact_margin, m);
             if (i == 0) cone0 = std::min(cone0, m);
           } else {
@@ -396,11 +386,6 @@ WalkSummary runWalk(const WalkSettings& s, std::vector<WalkRow>* log, std::ostre
         }
       }
       if (slip_cycle[c] >= 0) slip_max[c] = std::max(slip_max[c], (p - slip_origin[c]).head<2>().norm());
-      if (std::getenv("WALK_DEBUG") && c == 0 && t > 0.95 && t < 1.32) {
-        std::fprintf(stderr, "LF t %.4f st %d p %.4f %.4f %.4f hold %.4f %.4f slip %.4f f0 %.1f %.1f %.1f\n", t, row.stance[c], p.x(), p.y(), p.z(),
-                     plan.foothold(0).x(), plan.foothold(0).y(), slip_cycle[c] >= 0 ? slip_max[c] : -1.0,
-                     row.force[0].x(), row.force[0].y(), row.force[0].z());
-      }
     }
     row.min_cone_margin = cone0;
     row.update_ms = out.update_ms;

@@ -58,6 +58,9 @@ void Gait::check() const {
 
 namespace {
 
+// The swing's horizontal motion ends at this fraction of it: the rest is a vertical descent.
+constexpr double kHorizontal = 0.8;
+
 // The phase of foot c at t (before t_start: the phase at t_start).
 double phaseOf(const Gait& g, int foot, double t) {
   const double tt = t < g.t_start ? g.t_start : t;
@@ -127,13 +130,16 @@ void GaitPlan::footReference(int c, double t, Vec3& p, Vec3* vel) const {
   }
   const double t0 = gait_.liftoff(c, n), t1 = gait_.touchdown(c, n), T = t1 - t0;
   const double s = std::clamp((t - t0) / T, 0.0, 1.0);
+  // Horizontal: a smooth step over the first kHorizontal of the swing; vertical: the apex at
+  // s = 2/5, c s^2 (1 - s)^3 with c = apex / ((2/5)^2 (3/5)^3).
+  const double sh = std::min(1.0, s / kHorizontal);
+  const double c3 = apex_ * 3125.0 / 108.0;
   const Vec3 d = next_[k] - hold_[k];
-  const double b = s * s * (1.0 - s) * (1.0 - s);
-  p = hold_[k] + (3.0 * s * s - 2.0 * s * s * s) * d;
-  p.z() += 16.0 * apex_ * b;
+  p = hold_[k] + (3.0 * sh * sh - 2.0 * sh * sh * sh) * d;
+  p.z() += c3 * s * s * (1.0 - s) * (1.0 - s) * (1.0 - s);
   if (vel) {
-    *vel = (6.0 * s * (1.0 - s) / T) * d;
-    vel->z() += 16.0 * apex_ * 2.0 * s * (1.0 - s) * (1.0 - 2.0 * s) / T;
+    *vel = (sh < 1.0 ? 6.0 * sh * (1.0 - sh) / (kHorizontal * T) : 0.0) * d;
+    vel->z() += c3 * s * (1.0 - s) * (1.0 - s) * (2.0 - 5.0 * s) / T;
   }
 }
 

@@ -82,9 +82,21 @@ TEST(Gait, SwingCurveEndsAtRestAndPeaksAtTheApex) {
   plan.footReference(LF, lo + 1e-9, p, &v);
   EXPECT_LT((p - Vec3(0.3, 0.2, 0.02)).norm(), 1e-6);
   EXPECT_LT(v.norm(), 1e-6);
-  plan.footReference(LF, 0.5 * (lo + td), p, &v);
+  // The apex at 2/5 of the swing, the highest point; the horizontal motion done at 4/5.
+  plan.footReference(LF, lo + 0.4 * (td - lo), p, &v);
   EXPECT_NEAR(p.z(), 0.02 + 0.08, 1e-12);
-  EXPECT_NEAR(p.x(), 0.375, 1e-12);
+  EXPECT_NEAR(v.z(), 0.0, 1e-9);
+  for (double s = 0.0; s <= 1.0; s += 0.01) {
+    Vec3 ps;
+    plan.footReference(LF, lo + s * (td - lo), ps);
+    EXPECT_LE(ps.z(), 0.02 + 0.08 + 1e-12);
+    EXPECT_GE(ps.z(), 0.02 - 1e-12);
+    if (s >= 0.8) {
+      EXPECT_LT((ps.head<2>() - next.head<2>()).norm(), 1e-12) << s;
+    }
+  }
+  plan.footReference(LF, lo + 0.95 * (td - lo), p, &v);
+  EXPECT_LT(std::abs(v.z()), 0.1) << "a slow descent at the end";
   plan.footReference(LF, td - 1e-9, p, &v);
   EXPECT_LT((p - Vec3(0.45, 0.25, 0.02)).norm(), 1e-6);
   EXPECT_LT(v.norm(), 1e-6);

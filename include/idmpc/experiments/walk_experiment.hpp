@@ -30,14 +30,14 @@ struct WalkSettings {
   double stand_time = 0.5;
   SolverKind solver = SolverKind::Newton;  // Newton only: the touch-down rows are Newton's
   int newton_iterations = 1;
-  int N = 20;
+  int N = 15;
   double T = 0.3;  // the fixed horizon [s]
   double sampling_period = 2.5e-3, sim_timestep = 5e-4;
   double k_v = 20.0, k_q = 400.0;  // Baumgarte
   double base_height = 0.48;
   double swing_height = 0.08;   // apex of the swing curve above the ground [m]
   double raibert_gain = 0.1;    // foothold += gain (v_measured - v_command) [s]
-  double swing_weight = 2000.0; // the swing feet's frame-translation cost
+  double swing_weight = 1e5;    // the swing feet's frame-translation cost
   double terminal_weight = 10.0;
   double friction_mu = 0.6;
   bool inequalities = true;  // friction cones, unilateral forces, torque limits

@@ -68,9 +68,11 @@ class GaitPlan {
   void setNextFoothold(int c, const Vec3& p);
 
   /// The foot's reference at t: its foothold while it stands in the cycle it landed in, the
-  /// next foothold in a later stance, and during the swing between them
-  ///   p(s) = p0 + (3 s^2 - 2 s^3) (p1 - p0) + 16 apex s^2 (1 - s)^2 e_z,  s in [0, 1],
-  /// which starts and ends at rest. vel: its time derivative, if not null.
+  /// next foothold in a later stance, and during the swing between them, s in [0, 1],
+  ///   p(s) = p0 + (3 r^2 - 2 r^3) (p1 - p0) + c s^2 (1 - s)^3 e_z,  r = min(1, s / 0.8),
+  /// c = apex / ((2/5)^2 (3/5)^3): it starts and ends at rest, peaks at the apex at s = 2/5,
+  /// ends its horizontal motion at s = 0.8 and descends slowly to the ground (docs/walking.md).
+  /// vel: its time derivative, if not null.
   void footReference(int c, double t, Vec3& p, Vec3* vel = nullptr) const;
 
   /// Stage i of `schedule` (time t + i dtau) gets the stance feet of the gait at its time
