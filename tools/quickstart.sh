@@ -56,7 +56,7 @@ if [ "$mode" = test ]; then
   # runtimes; docs/python.md). Any report aborts its test. Without -march=native: with it, GCC takes five
   # times as long over the instrumented sources. The long closed loops are left out here, each
   # of which would take longer instrumented than the rest of the sanitized suite: the ANYmal
-  # twist (with C/GMRES, and with Newton and the cones), its three perturbed runs, the two Ipopt swing-up solves (the Ipopt baseline's
+  # twist (with C/GMRES, and with Newton and the cones), its three perturbed runs, the 2 s walking trot, the two Ipopt swing-up solves (the Ipopt baseline's
   # input checks still run) and the two Newton swing-ups (C/GMRES's swing-up and the Newton
   # solver's shorter closed loops still run).
   asan=${IDMPC_ASAN_BUILD_DIR:-build-asan}
@@ -67,7 +67,7 @@ if [ "$mode" = test ]; then
     LSAN_OPTIONS="suppressions=$PWD/tools/lsan.supp:print_suppressions=0" \
     UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
     ctest --test-dir "$asan" --output-on-failure -j"$jobs" \
-    -E '^(Twist\.ShortTwistStaysUpAndFollowsTheYaw|Twist\.NewtonShortTwistWithConesStaysInsideThem|TwistPerturbed\..*|IpoptSwingUp\..*|NewtonFd\.SwingsUpWithin6s|SwingUp\.NewtonSwingsUpWithin6s|SwingUp\.NewtonSwingsUpWithinATorqueLimit|SwingUp\.CGmresHoldsATorqueLimitByTheRelaxedBarrier)$'
+    -E '^(Twist\.ShortTwistStaysUpAndFollowsTheYaw|Twist\.NewtonShortTwistWithConesStaysInsideThem|TwistPerturbed\..*|IpoptSwingUp\..*|NewtonFd\.SwingsUpWithin6s|SwingUp\.NewtonSwingsUpWithin6s|SwingUp\.NewtonSwingsUpWithinATorqueLimit|SwingUp\.CGmresHoldsATorqueLimitByTheRelaxedBarrier|Walk\.ShortTrotStaysUp)$'
 
   # The libFuzzer harnesses of the URDF loader and the YAML settings reader (tests/fuzz/),
   # built with clang, each run for 30 s from its seed corpus.

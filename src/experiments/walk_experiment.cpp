@@ -132,7 +132,7 @@ std::unique_ptr<InverseDynamicsOcp> makeWalkProblem(const Model& model, const Wa
     const Reference pref = Reference::function(3, [&plan, c](double t, Eigen::Ref<VectorX> out) {
       Vec3 p;
       plan.footReference(c, t, p);
-      out = p;
+      for (int k = 0; k < 3; ++k) out[k] = p[k];  // (GCC 12 misreads a vectorised Vec3 copy here)
     });
     const auto swing = std::make_shared<FrameTranslationResidual>(model, kFeet[c], pref);
     stage.add(std::string("foot ") + kFeet[c], swing, Weight::scaledIdentity(3, s.swing_weight));

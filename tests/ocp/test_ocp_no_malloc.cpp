@@ -189,10 +189,9 @@ TEST_P(OcpNoMalloc, NewtonUpdateWithInequalitiesDoesNotAllocate) {
 // A trot's schedule changing between updates (docs/walking.md): GaitPlan::fill moves the stance
 // feet, their references and the touch-down stages, and the updates that linearise the
 // touch-down rows allocate nothing, on ANYmal's four feet with their cones.
-TEST_P(OcpNoMalloc, NewtonUpdateThroughAGaitDoesNotAllocate) {
-  if (GetParam() != "anymal") GTEST_SKIP() << "a quadruped's gait";
+TEST(GaitNoMalloc, NewtonUpdateThroughAGaitDoesNotAllocate) {
   for (int threads : {1, 2}) {
-    OcpCase c = makeOcpCase(GetParam());
+    OcpCase c = makeOcpCase("anymal");
     const Model& model = *c.model;
     InequalityConstraints terms;
     for (const Contact& ct : c.contacts) {
