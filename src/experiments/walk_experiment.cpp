@@ -172,9 +172,13 @@ WalkSummary runWalk(const WalkSettings& s, std::vector<WalkRow>* log, std::ostre
   const Model model = loadModel("anymal");
   const int nq = model.nq, nv = model.nv;
   MujocoSim sim(model, modelDirectory() + "/anymal/anymal.xml", s.sim_timestep);
+  // A fixed camera on the middle of the commanded straight path, far enough back to see it
+  // all (the video follows no body).
   VideoSettings camera;
-  camera.lookat = Vec3(0.0, 0.0, 0.3);
-  camera.distance = 2.5;
+  const double reach = 0.5 * std::hypot(s.vx, s.vy) * std::max(0.0, s.duration - s.stand_time);
+  camera.lookat = Vec3(0.5 * s.vx * std::max(0.0, s.duration - s.stand_time),
+                       0.5 * s.vy * std::max(0.0, s.duration - s.stand_time), 0.3);
+  camera.distance = std::max(2.5, 1.6 * reach);
   camera.azimuth = 120.0;
   camera.elevation = -20.0;
   VideoRecorder video("walk", s.video, "", sim.mjModel(), s.sampling_period, camera, progress);
