@@ -79,7 +79,7 @@ void addWalkCommand(CLI::App& app) {
   t->add("--yaw-rate", "yaw_rate", s.yaw_rate, "commanded yaw rate [rad/s]");
   t->add("--duration", "duration", s.duration, "simulated time [s]");
   t->add("--stand-time", "stand_time", s.stand_time,
-         "standing on four feet before the gait starts, the command ramping in [s]");
+         "standing on four feet before the gait starts (the command then ramps in over 1 s) [s]");
   t->add("--out", "out", o->out, "output directory");
   t->add("--solver", "solver", o->solver, "newton (the only solver of the walk)");
   t->add("--newton-iterations", "newton_iterations", s.newton_iterations,

@@ -275,6 +275,10 @@ WalkSummary runWalk(const WalkSettings& s, std::vector<WalkRow>* log, std::ostre
     summary.max_slip_m = std::max(summary.max_slip_m, slip_max[c]);
     slip_cycle[c] = -1;
   };
+  // The commanded path from the start (the ramped command integrated, without the loop's
+  // corrections): the lateral drift is the base's distance across it, or from the start for a
+  // turn on the spot.
+  double cmd_x = q0[0], cmd_y = q0[1], cmd_yaw = headingOf(q0);
   // Velocity statistics over the last half of the run.
   double sum_vx = 0.0, sum_vy = 0.0, sum_wz = 0.0;
   int n_mean = 0;
@@ -308,10 +312,10 @@ WalkSummary runWalk(const WalkSettings& s, std::vector<WalkRow>* log, std::ostre
     updateFramePlacements(model, data);
     const Mat3 Rb = Quat(q[6], q[3], q[4], q[5]).normalized().toRotationMatrix();
     const Vec3 v_world = Rb * v.head<3>();
-    for (int c = 0; c < 4; ++c) {
+    for (int c = 0; c < 4 && !gait.standing(); ++c) {  // a standing gait keeps its feet
       const int n = gait.cycle(c, t);
       const bool on = gait.stance(c, t);
-      if (on && n > plan.landedCycle(c) && !gait.standing()) plan.land(c, n, footPosition(model, data, c));
+      if (on && n > plan.landedCycle(c)) plan.land(c, n, footPosition(model, data, c));
       const int n_td = plan.landedCycle(c);  // the swing of this cycle ends at the next landing
       const double t_td = gait.touchdown(c, n_td);
       if (!on && t_td - t < 0.3 * gait.swingDuration()) continue;  // late in the swing: keep it
@@ -347,7 +351,13 @@ WalkSummary runWalk(const WalkSettings& s, std::vector<WalkRow>* log, std::ostre
       for (int i = 0; i < s.N; ++i) {
         const VectorX& g = newton.problem->inequalityValues(i);
         int r = 0;
-        for (const auto& term : terms) {
+        for (size_t k = 0; k < terms.size(); ++k) {
+          const auto& term = terms[k];
+          const int contact = ocp->stage().inequalities().termContact(k);
+          if (contact >= 0 && !schedule.active(i, contact)) {  // dropped: its rows read 1
+            r += term->dim();
+            continue;
+          }
           const double m = g.segment(r, term->dim()).minCoeff();
           if (term->forceSlot() >= 0) {
             summary.min_plan_contact_margin = std::min(summary.min_plan_contact_margin, m);
@@ -401,6 +411,16 @@ WalkSummary runWalk(const WalkSettings& s, std::vector<WalkRow>* log, std::ostre
       sum_wz += row.yaw_rate;
       ++n_mean;
     }
+    {
+      const Eigen::Vector2d d = q.head<2>() - Eigen::Vector2d(cmd_x, cmd_y);
+      const Eigen::Vector2d dir = yawRotation(cmd_yaw).topLeftCorner<2, 2>() * Eigen::Vector2d(s.vx, s.vy);
+      const double across = dir.norm() > 0.0 ? std::abs(dir.x() * d.y() - dir.y() * d.x()) / dir.norm() : d.norm();
+      summary.lateral_drift_m = std::max(summary.lateral_drift_m, across);
+      const Eigen::Vector2d step = yawRotation(cmd_yaw).topLeftCorner<2, 2>() * Eigen::Vector2d(vx, vy);
+      cmd_x += s.sampling_period * step.x();
+      cmd_y += s.sampling_period * step.y();
+      cmd_yaw += s.sampling_period * wz;
+    }
     summary.min_base_height_m = std::min(summary.min_base_height_m, q[2]);
     if (baseBoxBottom(q) <= 0.0) summary.base_contact = true;
     if (progress && (static_cast<int>(std::lround(t / s.sampling_period)) + 1) % 200 == 0) {
@@ -429,28 +449,15 @@ WalkSummary runWalk(const WalkSettings& s, std::vector<WalkRow>* log, std::ostre
     summary.mean_yaw_rate = sum_wz / n_mean;
   }
   summary.vx_error_rel = s.vx != 0.0 ? std::abs(summary.mean_vx - s.vx) / std::abs(s.vx) : 0.0;
+  summary.vy_error_rel = s.vy != 0.0 ? std::abs(summary.mean_vy - s.vy) / std::abs(s.vy) : 0.0;
   summary.yaw_rate_error_rel =
       s.yaw_rate != 0.0 ? std::abs(summary.mean_yaw_rate - s.yaw_rate) / std::abs(s.yaw_rate) : 0.0;
-  // Lateral drift: the base's distance across the commanded straight path (no yaw command),
-  // or from the start for a turn on the spot.
-  const VectorX& qf = sim.q();
-  summary.distance_m = (qf.head<2>() - q0.head<2>()).norm();
-  if (log && !log->empty()) {
-    for (const WalkRow& row : *log) {
-      double across;
-      if (s.yaw_rate == 0.0) {
-        const Eigen::Vector2d dir = yawRotation(headingOf(q0)).topLeftCorner<2, 2>() * Eigen::Vector2d(s.vx, s.vy);
-        const Eigen::Vector2d d = row.base_pos.head<2>() - q0.head<2>();
-        across = dir.norm() > 0.0 ? std::abs(dir.x() * d.y() - dir.y() * d.x()) / dir.norm() : d.norm();
-      } else {
-        across = (row.base_pos.head<2>() - q0.head<2>()).norm();
-      }
-      summary.lateral_drift_m = std::max(summary.lateral_drift_m, across);
-    }
-  }
+  summary.distance_m = (sim.q().head<2>() - q0.head<2>()).norm();
   const bool velocity_ok = (s.vx == 0.0 || summary.vx_error_rel <= s.velocity_tol) &&
+                           (s.vy == 0.0 || summary.vy_error_rel <= s.velocity_tol) &&
                            (s.yaw_rate == 0.0 || summary.yaw_rate_error_rel <= s.velocity_tol);
-  summary.success = summary.failures == 0 && loop.periods == steps && summary.min_base_height_m > s.min_height &&
+  summary.success = init == SolverStatus::Ok && summary.failures == 0 && loop.periods == steps &&
+                    summary.min_base_height_m > s.min_height &&
                     !summary.base_contact && velocity_ok && summary.lateral_drift_m < s.drift_tol &&
                     summary.max_slip_m <= s.slip_tol && !(summary.min_plan_contact_margin < -s.cone_tol);
   return summary;

@@ -110,6 +110,7 @@ void writeWalk(const std::string& dir, const WalkSettings& s, const WalkSummary&
   // Means over the last half of the run, in the heading frame.
   j["achieved"] = {{"vx", r.mean_vx}, {"vy", r.mean_vy}, {"yaw_rate", r.mean_yaw_rate}};
   j["vx_error_rel"] = r.vx_error_rel;
+  j["vy_error_rel"] = r.vy_error_rel;
   j["yaw_rate_error_rel"] = r.yaw_rate_error_rel;
   j["lateral_drift_m"] = r.lateral_drift_m;
   j["distance_m"] = r.distance_m;

@@ -36,7 +36,7 @@ Gait Gait::standard(GaitKind kind, double t_start, double period, double duty) {
     case GaitKind::Pace: g = {0.5, 0.6, {0.0, 0.0, 0.5, 0.5}, t_start}; break;  // LF+LH, RF+RH
     // Foot c lifts off at (duty - offset_c) periods after t_start, modulo one: RH at 0.05,
     // RF at 0.3, LH at 0.55, LF at 0.8, a lateral-sequence walk with three feet always down.
-    case GaitKind::Crawl: g = {1.2, 0.8, {0.0, 0.75, 0.5, 0.25}, t_start}; break;
+    case GaitKind::Crawl: g = {1.2, 0.8, {0.0, 0.25, 0.5, 0.75}, t_start}; break;
   }
   if (kind != GaitKind::Stand) {
     if (period > 0.0) g.period = period;
@@ -69,10 +69,13 @@ double phaseOf(const Gait& g, int foot, double t) {
 
 }  // namespace
 
-// A foot whose offset puts it past its stance at t_start (offset >= duty) would swing at once;
-// the standard gaits have none, and phaseOf shifts every foot's cycle so that its first
-// stance covers t_start.
-int Gait::cycle(int foot, double t) const { return static_cast<int>(std::floor(phaseOf(*this, foot, t))); }
+// Before t_start the phase is held at its value there (phaseOf). A foot whose offset is at
+// least the duty factor would start in its swing; the standard gaits have none. A standing
+// gait has one endless stance: cycle 0.
+int Gait::cycle(int foot, double t) const {
+  if (standing()) return 0;
+  return static_cast<int>(std::floor(phaseOf(*this, foot, t)));
+}
 
 bool Gait::stance(int foot, double t) const {
   if (standing() || t < t_start) return true;

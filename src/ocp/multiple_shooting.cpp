@@ -336,10 +336,6 @@ const VectorX& MultipleShootingProblem::torque(const VectorX& q, const VectorX& 
   return d.tau;
 }
 
-}  // namespace idmpc
-
-namespace idmpc {
-
 void MultipleShootingProblem::warmStartSchedule(ShootingIterate& z) {
   const ContactSchedule& schedule = ocp_.contactSchedule();
   const StageInequalities& terms = stage_.inequalities();

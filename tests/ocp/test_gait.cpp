@@ -58,7 +58,10 @@ TEST(Gait, StandardGaitsHaveTheirPairsAndSequences) {
     }
   }
   const Gait stand = Gait::standard(GaitKind::Stand, t0);
-  for (double t = 0.0; t < 3.0; t += 0.01) EXPECT_TRUE(stand.stance(RF, t));
+  for (double t = 0.0; t < 3.0; t += 0.01) {
+    EXPECT_TRUE(stand.stance(RF, t));
+    EXPECT_EQ(stand.cycle(RF, t), 0) << "one endless stance";
+  }
   EXPECT_THROW(Gait::standard(GaitKind::Trot, t0, 0.5, 1.5), Error);
   EXPECT_THROW(parseGaitKind("gallop"), Error);
   EXPECT_EQ(parseGaitKind("crawl"), GaitKind::Crawl);
@@ -107,6 +110,11 @@ TEST(Gait, SwingCurveEndsAtRestAndPeaksAtTheApex) {
     plan.footReference(LF, t - 1e-6, pm);
     EXPECT_LT((v - (pp - pm) / 2e-6).norm(), 1e-6 * (1.0 + v.norm())) << t;
   }
+  // A standing gait's feet stay on their footholds whatever the next ones are.
+  GaitPlan standing(Gait::standard(GaitKind::Stand, 0.0), standingFeet(), 0.02, 0.08);
+  standing.setNextFoothold(LF, next);
+  standing.footReference(LF, 5.0, p);
+  EXPECT_LT((p - Vec3(0.3, 0.2, 0.02)).norm(), 1e-15);
   // Landed in cycle 1, the foot stands on the new foothold.
   plan.footReference(LF, td + 1e-3, p);
   EXPECT_LT((p - Vec3(0.45, 0.25, 0.02)).norm(), 1e-15);

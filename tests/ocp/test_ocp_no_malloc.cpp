@@ -219,15 +219,18 @@ TEST(GaitNoMalloc, NewtonUpdateThroughAGaitDoesNotAllocate) {
     const long news = operatorNewCount();
     Eigen::internal::set_is_malloc_allowed(false);
     int touchdowns = 0;
+    SolverStatus status[3];
+    int k = 0;
     for (double t : {0.06, 0.15, 0.27}) {
       plan.setNextFoothold(0, feet[0] + Vec3(0.05, 0.0, 0.0));
       plan.fill(t, 0.03, id.contactSchedule());
       for (int i = 0; i < s.N; ++i) touchdowns += id.contactSchedule().touchdown(i, 0) ? 1 : 0;
-      mpc.update(t, x);
+      status[k++] = mpc.update(t, x);
     }
     Eigen::internal::set_is_malloc_allowed(true);
     EXPECT_EQ(operatorNewCount(), news) << "operator new in the updates, threads " << threads;
     EXPECT_GT(touchdowns, 0);
+    for (SolverStatus st : status) EXPECT_NE(st, SolverStatus::NonFinite) << solverStatusName(st);
   }
 }
 

@@ -171,5 +171,81 @@ TEST(Touchdown, SolvedPlanLandsAtRest) {
   EXPECT_GT(speed[1], 1e-3);
 }
 
+// The warm start after a shift (MultipleShootingProblem::warmStartSchedule): a slot the
+// schedule makes active whose force is zero gets m g / n_active along z, its cone and normal
+// force rows' slacks their values there and duals barrier / slack; every other variable is
+// left as it was.
+TEST(Touchdown, WarmStartGivesALandingSlotALoad) {
+  std::mt19937 rng(1705);
+  const Model model = loadModel("anymal");
+  experiments::TwistSettings ts;
+  ts.N = kN;
+  ts.threads = 1;
+  ts.inequalities = true;
+  const VectorX q0 = experiments::twistStandingConfiguration(model, ts.base_height);
+  experiments::TwistProblem tp = experiments::makeTwistProblem(model, ts, q0);
+  ContactSchedule& schedule = tp.ocp->contactSchedule();
+  const int lf = schedule.index("LF_FOOT");
+  for (int i = 0; i < kLanding; ++i) schedule.setActive(i, lf, false);
+  MultipleShootingProblem ms(*tp.ocp);
+  ASSERT_GT(ms.ni(), 0);
+  VectorX x(model.nq + model.nv);
+  x << q0, VectorX::Zero(model.nv);
+  ShootingIterate z = ms.createIterate();
+  ms.iterateFromU(x, 0.12, tp.U0, z);
+  for (int i = 0; i < kN; ++i) {
+    z.slack[i] = VectorX::Constant(ms.ni(), 0.5);
+    z.dual[i] = VectorX::Constant(ms.ni(), 0.002);
+  }
+  // Stage kLanding: LF's first stance stage, as a shifted plan leaves it (zero force); stage 0:
+  // an inactive slot with a leftover force, which stays; the later stages: active slots with
+  // a load.
+  z.f[kLanding].segment<3>(3 * lf).setZero();
+  z.f[0].segment<3>(3 * lf) = Vec3(1.0, -2.0, 3.0);
+  const ShootingIterate before = z;
+  ms.warmStartSchedule(z);
+  const double share = model.totalMass() * -model.gravity.z() / 4.0;
+  EXPECT_LT((z.f[kLanding].segment<3>(3 * lf) - Vec3(0.0, 0.0, share)).norm(), 1e-12);
+  EXPECT_EQ(z.f[0].segment<3>(3 * lf), Vec3(1.0, -2.0, 3.0)) << "an inactive slot is the rows' business";
+  for (int i = 0; i < kN; ++i) {
+    for (int c = 0; c < 4; ++c) {
+      if (c == lf && (i == kLanding || i == 0)) continue;
+      EXPECT_EQ(z.f[i].segment<3>(3 * c), before.f[i].segment<3>(3 * c)) << i << " " << c;
+    }
+  }
+  // The landing slot's rows: slack = its row's value (the cone rows mu f_z - |f_t| combinations
+  // and f_z, all positive at a vertical load), duals barrier / slack; the other rows as they were.
+  const StageInequalities& terms = tp.ocp->stage().inequalities();
+  int r = 0, changed = 0;
+  for (size_t k = 0; k < terms.terms().size(); ++k) {
+    const int n = terms.terms()[k]->dim();
+    for (int j = r; j < r + n; ++j) {
+      for (int i = 0; i < kN; ++i) {
+        if (i == kLanding && terms.termContact(k) == lf) {
+          EXPECT_GT(z.slack[i][j], 1.0) << "a vertical load is well inside the cone";
+          EXPECT_NEAR(z.slack[i][j] * z.dual[i][j], ms.barrier(), 1e-15);
+          ++changed;
+        } else {
+          EXPECT_EQ(z.slack[i][j], 0.5);
+          EXPECT_EQ(z.dual[i][j], 0.002);
+        }
+      }
+    }
+    r += n;
+  }
+  EXPECT_GT(changed, 0);
+  // The values are the rows' own: the problem evaluated at the new forces gives them.
+  ms.evaluate(0.0, x, 0.12, z);
+  const VectorX& g = ms.inequalityValues(kLanding);
+  r = 0;
+  for (size_t k = 0; k < terms.terms().size(); ++k) {
+    const int n = terms.terms()[k]->dim();
+    if (terms.termContact(k) == lf) {
+      EXPECT_LT((z.slack[kLanding].segment(r, n) - g.segment(r, n)).norm(), 1e-9);
+    }
+    r += n;
+  }
+}
+
 }  // namespace
 }  // namespace idmpc::test

@@ -26,7 +26,7 @@ struct WalkSettings {
   /// The command: forward and lateral velocity in the heading frame [m/s], yaw rate [rad/s].
   double vx = 0.0, vy = 0.0, yaw_rate = 0.0;
   double duration = 10.0;
-  /// Standing on four feet before the gait starts [s] (and the command ramps in over it).
+  /// Standing on four feet before the gait starts [s]; the command then ramps in over 1 s.
   double stand_time = 0.5;
   SolverKind solver = SolverKind::Newton;  // Newton only: the touch-down rows are Newton's
   int newton_iterations = 1;
@@ -61,7 +61,7 @@ struct WalkRow {
   double yaw;
   Vec3 v_heading;  // base velocity in the heading (yaw) frame: forward, lateral, vertical
   double yaw_rate;
-  double cmd_vx, cmd_vy, cmd_yaw_rate;  // the command at t (ramped in during stand_time)
+  double cmd_vx, cmd_vy, cmd_yaw_rate;  // the command at t (ramped in over 1 s after stand_time)
   std::array<double, 4> foot_z;         // LF, LH, RF, RH foot heights [m]
   std::array<int, 4> stance;            // the gait's stance flags at t
   std::array<Vec3, 4> force;            // the plan's f_0 per foot (world, N)
@@ -85,11 +85,14 @@ struct WalkSummary {
   double cmd_vx = 0.0, cmd_vy = 0.0, cmd_yaw_rate = 0.0;
   /// Means over the last half of the run (heading frame).
   double mean_vx = 0.0, mean_vy = 0.0, mean_yaw_rate = 0.0;
-  double vx_error_rel = 0.0, yaw_rate_error_rel = 0.0;  // |mean - cmd| / |cmd| (0 without a command)
-  double lateral_drift_m = 0.0;   // largest distance from the commanded path, across it
+  /// |mean - cmd| / |cmd| (0 without a command).
+  double vx_error_rel = 0.0, vy_error_rel = 0.0, yaw_rate_error_rel = 0.0;
+  /// Largest distance of the base across the commanded path from the start (the ramped
+  /// command integrated), or from the start for a turn on the spot.
+  double lateral_drift_m = 0.0;
   double distance_m = 0.0;        // base travel in the plane
   double min_base_height_m = 0.0;
-  bool base_contact = false;      // any MuJoCo contact of a non-foot geom with the floor
+  bool base_contact = false;      // the MJCF's base box reaching the floor (only the feet collide)
   double max_slip_m = 0.0;
   std::vector<StanceSlip> slips;
   double min_plan_contact_margin = std::numeric_limits<double>::infinity();

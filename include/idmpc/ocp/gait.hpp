@@ -28,14 +28,14 @@ struct Gait {
   double t_start = 0.0;
 
   /// A quadruped's gait with feet ordered LF, LH, RF, RH: trot (diagonal pairs, period 0.5 s,
-  /// duty 0.6), pace (lateral pairs, 0.5 s, 0.6), crawl (one foot at a time LF, RH, RF, LH,
-  /// 1.2 s, 0.8) or stand (duty 1). period or duty <= 0 keep the gait's own.
+  /// duty 0.6), pace (lateral pairs, 0.5 s, 0.6), crawl (one foot at a time, lift-offs RH,
+  /// RF, LH, LF; 1.2 s, 0.8) or stand (duty 1). period or duty <= 0 keep the gait's own.
   static Gait standard(GaitKind kind, double t_start, double period = 0.0, double duty = 0.0);
 
   int numFeet() const { return static_cast<int>(offsets.size()); }
   /// idmpc::Error naming what is wrong (period, duty, offsets).
   void check() const;
-  /// The foot's cycle index n at t and whether it stands there.
+  /// The foot's cycle index n at t (0 for a standing gait) and whether it stands there.
   int cycle(int foot, double t) const;
   bool stance(int foot, double t) const;
   /// Lift-off and touch-down times of cycle n of a foot.

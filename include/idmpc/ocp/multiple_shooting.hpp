@@ -42,10 +42,12 @@ class MultipleShootingProblem final : public ShootingProblem {
                    LqProblem& lq, HessianMode mode, const LqSolution& multipliers) override;
   Evaluation evaluate(double t, const VectorX& x, double horizon, const ShootingIterate& z) override;
   /// A point contact active at stage i whose force in z is zero (a slot pinned inactive when
-  /// z was made, such as a landing entering the horizon at its end) gets a
-  /// share of the weight, m g / (the stage's active contacts), along the world's z; the
-  /// slacks of its inequality rows their values there, the duals barrier / slack
-  /// (docs/walking.md). Allocates nothing.
+  /// z was made, such as a landing entering the horizon at its end) gets a share of the
+  /// weight, m g / (the stage's active contacts), along the world's z; the slacks of its
+  /// inequality rows their values there (at least sqrt(barrier)), the duals barrier / slack.
+  /// (docs/walking.md, "Warm start at a landing".)
+  /// Allocates nothing; the inequality values of inequalityValues(i) are stale until the
+  /// next evaluation.
   void warmStartSchedule(ShootingIterate& z) override;
   const VectorX& inequalityValues(int i) const override { return data_.at(static_cast<size_t>(i)).ineq; }
   const MatrixX& inequalityJacobian(int i) const override { return lin_.at(static_cast<size_t>(i)).Gy; }

@@ -38,10 +38,6 @@ struct StageLayout {
   int size = 0;
 };
 
-/// The rigid-body passes and the products' scratch of one stage evaluation. The ID problem
-/// keeps one per thread (a stage's passes are consumed within its evaluation, and a shared
-/// workspace stays in cache), the FD problem one per stage (its ABA pass is reused by the
-/// residual's products after the rollout). Sized once.
 /// The touch-down rows' scratch (docs/walking.md): the kinematics pass at the next knot
 /// (q (+) dtau v, v + dtau a), the integrate Jacobians, the point derivatives and the forces
 /// of the touch-down slots as the iterate holds them.
@@ -53,6 +49,10 @@ struct TouchdownWorkspace {
   TouchdownWorkspace(const Model& model, int nf);
 };
 
+/// The rigid-body passes and the products' scratch of one stage evaluation. The ID problem
+/// keeps one per thread (a stage's passes are consumed within its evaluation, and a shared
+/// workspace stays in cache), the FD problem one per stage (its ABA pass is reused by the
+/// residual's products after the rollout). Sized once.
 struct StageWorkspace {
   /// The dynamics pass at the stage's point: RNEA (ID) or ABA (FD), with the derivative
   /// matrices in DerivativeMode::FullMatrix.
