@@ -28,6 +28,7 @@ ForwardDynamicsShootingProblem::ForwardDynamicsShootingProblem(const ForwardDyna
   stage_cost_.assign(static_cast<size_t>(N_), 0.0);
   c_ = VectorX::Zero(m_);
   tau_ = VectorX::Zero(nv_);
+  affine_ = stage_.inequalities().affineRows(KnotLayout(nv_, nu_, 0).a(), nv_);
 }
 
 // The configuration rows of ShootingProblem, and v_{i+1} = v_i + dtau a_i(q_i, v_i, u_i)

@@ -28,6 +28,7 @@ MultipleShootingProblem::MultipleShootingProblem(const InverseDynamicsOcp& ocp)
   }
   stage_cost_.assign(static_cast<size_t>(N_), 0.0);
   warm_.assign(static_cast<size_t>(ocp.contactSchedule().numContacts()), 0);
+  affine_ = stage_.inequalities().affineRows(KnotLayout(nv_, nv_, nf_).u(), nv_);
   Jr_ = MatrixX::Zero(nv_, nv_);
   c_ = VectorX::Zero(m_);
   q_app_ = VectorX::Zero(model_.nq);

@@ -54,6 +54,7 @@ ShootingProblem::ShootingProblem(const Model& model, const TerminalStage& termin
       nu_(nu),
       m_(m),
       ni_(ni),
+      affine_(static_cast<size_t>(std::max(ni, 0)), 0),
       terminal_data_(terminal.createData()),
       terminal_ws_(terminal.createWorkspace()) {
   if (threads > 1) pool_ = std::make_unique<ParallelFor>(threads);

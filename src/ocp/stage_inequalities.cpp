@@ -43,6 +43,22 @@ StageInequalities::StageInequalities(InequalityConstraints terms, const Model& m
   }
 }
 
+std::vector<char> StageInequalities::affineRows(int dependent, int n) const {
+  std::vector<char> affine;
+  affine.reserve(static_cast<size_t>(rows_));
+  int r = 0;
+  for (const auto& t : terms_) {
+    for (int j = 0; j < t->dim(); ++j, ++r) {
+      bool reads_dependent = false;
+      for (const int* c = supportBegin(r); c != supportEnd(r); ++c) {
+        reads_dependent = reads_dependent || (*c >= dependent && *c < dependent + n);
+      }
+      affine.push_back(t->affine() && !reads_dependent ? 1 : 0);
+    }
+  }
+  return affine;
+}
+
 bool StageInequalities::dropped(const ContactSchedule* schedule, int i, size_t term) const {
   return schedule && contact_[term] >= 0 && !schedule->active(i, contact_[term]);
 }

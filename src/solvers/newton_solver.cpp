@@ -131,13 +131,16 @@ double NewtonSolver::inequalityResidual(const ShootingIterate& z) const {
 // The slacks' and duals' steps from the LQ step (docs/inequalities.md, "Condensing"): with
 // sigma = lambda / s and the linearised g_i + G_i dy_i - s_i - ds_i = 0,
 //   ds = G dy + g - s,   dlambda = mu / s - lambda - sigma ds,
-// and the largest step lengths of the fraction-to-the-boundary rule.
+// and the largest step lengths of the fraction-to-the-boundary rule: on the slacks, and on
+// the values of the affine rows that are feasible, which move by alpha dg = alpha (ds - (g -
+// s)) exactly (docs/inequalities.md, "Affine rows").
 void NewtonSolver::interiorPointStep(const ShootingIterate& z) {
   alpha_primal_ = alpha_dual_ = 1.0;
   const int ni = problem_.ni();
   if (ni == 0) return;
   const double mu = problem_.barrier(), tau = settings_.fraction_to_boundary;
   const int nx = problem_.nx();
+  const std::vector<char>& affine = problem_.affineInequalities();
   for (int i = 0; i < problem_.N(); ++i) {
     const size_t k = static_cast<size_t>(i);
     dy_.head(nx) = step_.dx[k];
@@ -147,10 +150,15 @@ void NewtonSolver::interiorPointStep(const ShootingIterate& z) {
     VectorX& ds = ds_[k];
     VectorX& dl = ddual_[k];
     ds.noalias() = problem_.inequalityJacobian(i) * dy_;
-    ds += problem_.inequalityValues(i) - s;
+    const VectorX& g = problem_.inequalityValues(i);
+    ds += g - s;
     for (int r = 0; r < ni; ++r) {
       dl[r] = mu / s[r] - lam[r] - lam[r] / s[r] * ds[r];
       if (ds[r] < 0.0) alpha_primal_ = std::min(alpha_primal_, -tau * s[r] / ds[r]);
+      const double dg = ds[r] - (g[r] - s[r]);
+      if (affine[static_cast<size_t>(r)] && g[r] > 0.0 && dg < 0.0) {
+        alpha_primal_ = std::min(alpha_primal_, -tau * g[r] / dg);
+      }
       if (dl[r] < 0.0) alpha_dual_ = std::min(alpha_dual_, -tau * lam[r] / dl[r]);
     }
   }

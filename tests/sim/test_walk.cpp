@@ -27,9 +27,10 @@ TEST(Walk, ShortTrotStaysUp) {
   EXPECT_GT(r.min_base_height_m, s.min_height);
   EXPECT_FALSE(r.base_contact);
   EXPECT_LE(r.max_slip_m, s.slip_tol);
-  // The plans' forces leave their cones by a fraction of a newton at the switches (the real-time
-  // iteration's interior point, docs/walking.md, "Results"): within 1 N of them.
-  EXPECT_GE(r.min_plan_contact_margin, -1.0);
+  // Every plan's force in its cone: the solver keeps the affine rows feasible
+  // (docs/inequalities.md, "Affine rows"). (The run's success also asks for the commanded
+  // velocity, which 2 s of a ramped command do not reach.)
+  EXPECT_GE(r.min_plan_contact_margin, -s.cone_tol);
   // The feet did step: each foot has stance phases that ended and swings between them.
   int phases[4] = {0, 0, 0, 0};
   for (const experiments::StanceSlip& p : r.slips) ++phases[p.foot];

@@ -239,6 +239,73 @@ TEST_P(InteriorPointTest, CondensedStepEqualsTheDenseBarrierKkt) {
   }
 }
 
+// The affine rows (docs/inequalities.md, "Affine rows"): every term's rows but the torque
+// limits of the inverse-dynamics formulation (u = ID(...) is condensed out), each moving by
+// exactly its linearisation along a large step; and the real-time iteration keeps every
+// feasible one feasible, g >= (1 - tau) g_before, from slacks far above g (g + 50), where the slacks'
+// own rule alone would let g cross zero.
+TEST_P(InteriorPointTest, AffineRowsStayFeasible) {
+  std::mt19937 rng(1303);
+  IpCase c = makeIpCase(GetParam(), rng);
+  ShootingProblem& ms = *c.ms;
+  const auto* id = dynamic_cast<const InverseDynamicsOcp*>(c.with.get());
+  const StageInequalities& terms =
+      id ? id->stage().inequalities() : dynamic_cast<const ForwardDynamicsOcp&>(*c.with).stage().inequalities();
+  const std::vector<char>& affine = ms.affineInequalities();
+  ASSERT_EQ(static_cast<int>(affine.size()), ms.ni());
+  int r = 0, n_affine = 0;
+  for (const auto& t : terms.terms()) {
+    const bool torque = dynamic_cast<const TorqueLimits*>(t.get()) != nullptr;
+    for (int j = 0; j < t->dim(); ++j, ++r) {
+      EXPECT_EQ(affine[static_cast<size_t>(r)] != 0, !(id && torque)) << t->describe();
+      n_affine += affine[static_cast<size_t>(r)];
+    }
+  }
+  ASSERT_GT(n_affine, 0);
+
+  ShootingIterate z = perturbedIterate(c, rng);
+  LqProblem lq = ms.createLqProblem();
+  ms.linearize(c.t, c.x, c.horizon, z, lq);
+  const int ny = ms.nx() + ms.nw();
+  for (int i : {0, ms.N() - 1}) {
+    const VectorX g = ms.inequalityValues(i);
+    const VectorX dy = randomVector(ny, rng, 0.5);
+    const VectorX predicted = g + ms.inequalityJacobian(i) * dy;
+    ms.evaluate(c.t, c.x, c.horizon, moved(ms, z, i, dy));
+    const VectorX& moved_g = ms.inequalityValues(i);
+    for (int j = 0; j < ms.ni(); ++j) {
+      if (affine[static_cast<size_t>(j)]) EXPECT_NEAR(moved_g[j], predicted[j], 1e-9 * (1 + std::abs(g[j]))) << j;
+    }
+  }
+
+  ms.evaluate(c.t, c.x, c.horizon, z);
+  for (int i = 0; i < ms.N(); ++i) {
+    const VectorX& g = ms.inequalityValues(i);
+    for (int j = 0; j < ms.ni(); ++j) z.slack[static_cast<size_t>(i)][j] = std::max(g[j], 0.0) + 50.0;
+  }
+  NewtonSettings settings;
+  NewtonSolver solver(ms, settings);
+  const double tau = settings.fraction_to_boundary;
+  int checked = 0;
+  for (int iteration = 0; iteration < 6; ++iteration) {
+    ms.evaluate(c.t, c.x, c.horizon, z);
+    std::vector<VectorX> before;
+    for (int i = 0; i < ms.N(); ++i) before.push_back(ms.inequalityValues(i));
+    ASSERT_EQ(solver.iterate(c.t, c.x, c.horizon, z, 1, false, HessianMode::GaussNewton), SolverStatus::Ok);
+    ms.evaluate(c.t, c.x, c.horizon, z);
+    for (int i = 0; i < ms.N(); ++i) {
+      const VectorX& g = ms.inequalityValues(i);
+      const VectorX& g0 = before[static_cast<size_t>(i)];
+      for (int j = 0; j < ms.ni(); ++j) {
+        if (!affine[static_cast<size_t>(j)] || g0[j] <= 0.0) continue;
+        ++checked;
+        EXPECT_GE(g[j], (1 - tau) * g0[j] - 1e-12 * (1 + g0[j])) << "iteration " << iteration << " stage " << i << " row " << j;
+      }
+    }
+  }
+  EXPECT_GT(checked, 0);
+}
+
 INSTANTIATE_TEST_SUITE_P(Problems, InteriorPointTest, ::testing::Values("arm", "arm-fd", "anymal"));
 
 // The swing-up arm's offline problem with a torque limit below the peak torque of its

@@ -38,6 +38,11 @@ class InequalityConstraint {
   /// default is every column. The stage's interior-point terms visit only these
   /// (docs/inequalities.md, "Condensing").
   virtual std::vector<int> support(const KnotLayout& layout) const;
+  /// Whether g is affine in z (q through its tangent coordinates), so that a step moves it by
+  /// exactly alpha times its linearisation. The Newton solver keeps such a row, once
+  /// feasible, feasible at every iterate (docs/inequalities.md, "Affine rows"). The default
+  /// is false.
+  virtual bool affine() const { return false; }
 };
 
 using InequalityConstraints = std::vector<std::shared_ptr<const InequalityConstraint>>;
@@ -57,6 +62,7 @@ class JointPositionLimits : public InequalityConstraint {
   void value(const KnotPoint& x, Eigen::Ref<VectorX> g) const override;
   void jacobian(const KnotPoint& x, Eigen::Ref<MatrixX> J) const override;
   std::vector<int> support(const KnotLayout& layout) const override;
+  bool affine() const override { return true; }  // q_j (+) dq_j = q_j + dq_j: 1-dof joints
 
  private:
   struct Row {
@@ -77,6 +83,7 @@ class JointVelocityLimits : public InequalityConstraint {
   void value(const KnotPoint& x, Eigen::Ref<VectorX> g) const override;
   void jacobian(const KnotPoint& x, Eigen::Ref<MatrixX> J) const override;
   std::vector<int> support(const KnotLayout& layout) const override;
+  bool affine() const override { return true; }
 
  private:
   int nv_;
@@ -101,6 +108,9 @@ class TorqueLimits : public InequalityConstraint {
   void value(const KnotPoint& x, Eigen::Ref<VectorX> g) const override;
   void jacobian(const KnotPoint& x, Eigen::Ref<MatrixX> J) const override;
   std::vector<int> support(const KnotLayout& layout) const override;
+  /// Affine in z; where u is a function of the stage's variables (the ID formulation), the
+  /// stage does not count its rows as affine.
+  bool affine() const override { return true; }
 
  private:
   int index(const KnotPoint& x, size_t k) const;
@@ -128,6 +138,7 @@ class UnilateralContactForce : public InequalityConstraint {
   void jacobian(const KnotPoint& x, Eigen::Ref<MatrixX> J) const override;
   int forceSlot() const override { return slot_; }
   std::vector<int> support(const KnotLayout& layout) const override;
+  bool affine() const override { return true; }
 
  private:
   std::string frame_;
@@ -155,6 +166,7 @@ class FrictionCone : public InequalityConstraint {
   void jacobian(const KnotPoint& x, Eigen::Ref<MatrixX> J) const override;
   int forceSlot() const override { return slot_; }
   std::vector<int> support(const KnotLayout& layout) const override;
+  bool affine() const override { return form_ == FrictionConeForm::Pyramid; }
   double mu() const { return mu_; }
 
  private:

@@ -77,6 +77,10 @@ class ShootingProblem {
   virtual const VectorX& inequalityValues(int i) const = 0;
   /// Their Jacobian over y_i = [dx_i, dw_i] (ni() x (nx + nw)) at the last linearize.
   virtual const MatrixX& inequalityJacobian(int i) const = 0;
+  /// Per inequality row (ni()), 1 where g is affine in y_i, so that a step of length alpha
+  /// moves it by exactly alpha G_i dy_i (StageInequalities::affineRows); the solver keeps
+  /// these rows feasible (docs/inequalities.md, "Affine rows").
+  const std::vector<char>& affineInequalities() const { return affine_; }
   /// The interior point's start (docs/inequalities.md, "Initialisation"): every slack that is
   /// not positive and finite (or every slack, with only_invalid false) set to
   /// max(g_ir, sqrt(barrier)), its dual to barrier / s_ir; the same for a dual that is not
@@ -181,6 +185,7 @@ class ShootingProblem {
   const Model& model_;
   const TerminalStage& terminal_;
   int N_, nv_, na_, nf_, nu_, m_, ni_;
+  std::vector<char> affine_;  // set by the formulation's constructor; all 0 otherwise
   double barrier_ = 1e-3;
   std::vector<StateScratch> scratch_;  // per thread
   std::unique_ptr<ParallelFor> pool_;  // null for one thread

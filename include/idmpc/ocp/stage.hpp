@@ -189,6 +189,10 @@ class StageInequalities {
   /// The columns of z where row r may be nonzero (InequalityConstraint::support).
   const int* supportBegin(int r) const { return support_.data() + support_begin_[static_cast<size_t>(r)]; }
   const int* supportEnd(int r) const { return support_.data() + support_begin_[static_cast<size_t>(r) + 1]; }
+  /// Per row, 1 where g is affine in the stage's variables y: its term is affine in z
+  /// (InequalityConstraint::affine) and reads none of z's columns [dependent, dependent + n),
+  /// the block the stage condenses out through the dynamics (u = ID(...) or a = FD(...)).
+  std::vector<char> affineRows(int dependent, int n) const;
 
  private:
   bool dropped(const ContactSchedule* schedule, int i, size_t term) const;

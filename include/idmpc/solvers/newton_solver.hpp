@@ -41,7 +41,8 @@ struct NewtonSettings {
   double barrier_decrease = 0.2;
   double barrier_superlinear = 1.5;
   double barrier_kappa = 10.0;
-  /// The fraction-to-the-boundary rule: s + alpha ds >= (1 - tau) s, the same for the duals.
+  /// The fraction-to-the-boundary rule: s + alpha ds >= (1 - tau) s, the same for the duals
+  /// and for the values g of the feasible affine rows (docs/inequalities.md, "Affine rows").
   double fraction_to_boundary = 0.995;
 };
 
