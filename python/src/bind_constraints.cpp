@@ -4,7 +4,10 @@
 // the GIL taken, maybe on a worker thread of the stage loop, where nothing may be thrown: an
 // error is recorded (recordCallbackError) and NaN returned.
 
+#include <pybind11/stl.h>
+
 #include <limits>
+#include <vector>
 
 #include "common.hpp"
 #include "idmpc/error.hpp"
@@ -53,11 +56,16 @@ bool callOverride(const Base* self, const std::string& who, const char* name, co
 
 class PyInequality : public InequalityConstraint {
  public:
-  PyInequality(int dim, std::string name) : dim_(dim), name_(std::move(name)) {
+  PyInequality(int dim, std::string name, bool affine, std::vector<int> support)
+      : dim_(dim), name_(std::move(name)), affine_(affine), support_(std::move(support)) {
     if (dim < 1) fail("InequalityConstraint: dim must be >= 1, got ", dim);
   }
   int dim() const override { return dim_; }
   std::string describe() const override { return name_; }
+  bool affine() const override { return affine_; }
+  std::vector<int> support(const KnotLayout& layout) const override {
+    return support_.empty() ? InequalityConstraint::support(layout) : support_;
+  }
   void value(const KnotPoint& x, Eigen::Ref<VectorX> g) const override {
     MatrixX out;
     if (call("value", x, dim_, -1, out)) {
@@ -81,6 +89,8 @@ class PyInequality : public InequalityConstraint {
   }
   int dim_;
   std::string name_;
+  bool affine_;
+  std::vector<int> support_;  // empty: every column
 };
 
 class PyEquality : public EqualityConstraint {
@@ -142,9 +152,15 @@ void bindConstraints(py::module_& m) {
       m, "InequalityConstraint",
       "An inequality term g(x) >= 0 of every stage. Built-in terms derive from it; subclass it in Python as "
       "EqualityConstraint (value(x): g, jacobian(x): dg/dz).")
-      .def(py::init_alias<int, std::string>(), py::arg("dim"), py::arg("name") = "Python inequality constraint",
-           "A term of `dim` rows, named in messages.")
+      .def(py::init_alias<int, std::string, bool, std::vector<int>>(), py::arg("dim"),
+           py::arg("name") = "Python inequality constraint", py::arg("affine") = false,
+           py::arg("support") = std::vector<int>{},
+           "A term of `dim` rows, named in messages. affine=True declares g affine in z; support lists the columns "
+           "of z where the Jacobian may be nonzero (empty: all). The Newton solver keeps the feasible rows of an "
+           "affine term feasible where they read no condensed column, u in the ID formulation "
+           "(docs/inequalities.md, \"Affine rows\").")
       .def_property_readonly("dim", &InequalityConstraint::dim, "Its rows.")
+      .def_property_readonly("affine", &InequalityConstraint::affine, "Whether g is affine in z.")
       .def("describe", &InequalityConstraint::describe, "A short name for messages.");
 }
 

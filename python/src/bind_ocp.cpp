@@ -527,6 +527,13 @@ void bindOcp(py::module_& m) {
       .def_property_readonly("nw", &ShootingProblem::nw, "The stage variables' size.")
       .def_property_readonly("m", &ShootingProblem::m, "The stage equalities.")
       .def_property_readonly("ni", &ShootingProblem::ni, "The inequality rows per stage.")
+      .def_property_readonly(
+          "affine_inequalities",
+          [](const ShootingProblem& p) {
+            const std::vector<char>& a = p.affineInequalities();
+            return std::vector<bool>(a.begin(), a.end());
+          },
+          "Per inequality row, whether g is affine in the stage's variables (docs/inequalities.md).")
       .def("create_iterate", &ShootingProblem::createIterate, "An iterate of this problem's sizes (zeros).")
       .def("iterate_at_state",
            [](const ShootingProblem& p, py::handle x) {

@@ -42,6 +42,17 @@ def anymal_ocp(inequalities=False, N=4):
     return model, ocp, np.concatenate([q0, v0])
 
 
+def test_affine_inequality_rows():
+    """The rows the Newton solver keeps feasible: all but the ID torque limits' and the smooth cone's."""
+    model, ocp, _ = anymal_ocp(inequalities=True)
+    problem = idmpc.MultipleShootingProblem(ocp)
+    torque, velocity, position = idmpc.TorqueLimits(model, 40.0), idmpc.JointVelocityLimits(model), idmpc.JointPositionLimits(model)
+    assert torque.affine and velocity.affine and position.affine  # in z; the ID stage condenses u = ID(...)
+    expected = [False] * torque.dim + [True] * (velocity.dim + position.dim)
+    expected += [True] * (4 * 4 + 1) + [False]  # four pyramids, a unilateral force, the smooth cone
+    assert problem.affine_inequalities == expected
+
+
 def gradient_test(ocp, x, U, indices, horizon, t=0.1):
     """Rows of F = (1 / dtau) d(augmented cost) / dU, by central differences."""
     F = ocp.residual(t, x, horizon, U)
@@ -205,7 +216,7 @@ class ElbowBelow(idmpc.InequalityConstraint):
     """g = 0.4 - q_2 >= 0: a joint limit written in Python."""
 
     def __init__(self, nv):
-        super().__init__(1, "elbow below 0.4 rad")
+        super().__init__(1, "elbow below 0.4 rad", affine=True, support=[1])
         self.nv = nv
 
     def value(self, x):
@@ -255,6 +266,10 @@ def test_constraints_written_in_python():
     F = ocp.residual(0.1, x, 0.5, U)
     np.testing.assert_allclose(F[ocp.block(3, "mu")], U[ocp.block(3, "a")][:2].sum(), atol=1e-14)  # row (22): C
     problem = idmpc.MultipleShootingProblem(ocp)
+    assert problem.affine_inequalities == [True]  # declared so, and it reads dq_2 alone
+    unsupported = idmpc.InequalityConstraint(1, "reads all of z", affine=True)
+    reads_u = idmpc.InverseDynamicsOcp(model, stage, terminal, idmpc.InverseDynamicsOcpSettings(N=10), [unsupported])
+    assert idmpc.MultipleShootingProblem(reads_u).affine_inequalities == [False]  # u = ID(...) is condensed
     z = problem.iterate_at_state(x)
     status = idmpc.NewtonSolver(problem, idmpc.NewtonSettings(kkt_tolerance=1e-7)).solve(0.0, x, 1.0, z)
     assert status == idmpc.SolverStatus.OK
