@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "idmpc/error.hpp"
 #include "idmpc/rbd/configuration.hpp"
@@ -28,6 +29,7 @@ MultipleShootingProblem::MultipleShootingProblem(const InverseDynamicsOcp& ocp)
   }
   stage_cost_.assign(static_cast<size_t>(N_), 0.0);
   warm_.assign(static_cast<size_t>(ocp.contactSchedule().numContacts()), 0);
+  was_active_.assign(static_cast<size_t>(N_ * ocp.contactSchedule().numContacts()), 0);
   affine_ = stage_.inequalities().affineRows(KnotLayout(nv_, nv_, nf_).u(), nv_);
   Jr_ = MatrixX::Zero(nv_, nv_);
   c_ = VectorX::Zero(m_);
@@ -340,25 +342,42 @@ const VectorX& MultipleShootingProblem::torque(const VectorX& q, const VectorX& 
 void MultipleShootingProblem::warmStartSchedule(ShootingIterate& z) {
   const ContactSchedule& schedule = ocp_.contactSchedule();
   const StageInequalities& terms = stage_.inequalities();
+  const int nc = schedule.numContacts();
   const double weight = model_.totalMass() * -model_.gravity.z();
   const double floor = std::sqrt(barrier());
   for (int i = 0; i < N_; ++i) {
     const size_t k = static_cast<size_t>(i);
+    StageData& d = data_[k];
+    // The rows' values at the shifted forces (the contact terms read f alone).
+    if (ni_ > 0) {
+      d.a = z.a[k];
+      d.f = z.f[k];
+      terms.value(&schedule, i, d.point(z.q[k], z.v[k], ws_[k]), d.ineq);
+    }
     bool changed = false;
-    for (int c = 0; c < schedule.numContacts(); ++c) {
+    for (int c = 0; c < nc; ++c) {
+      const size_t slot = static_cast<size_t>(i * nc + c);
+      const bool active = schedule.active(i, c), landed = have_schedule_ && !was_active_[slot];
+      was_active_[slot] = active ? 1 : 0;
       warm_[static_cast<size_t>(c)] = 0;
-      if (!schedule.active(i, c) || schedule.contact(c).type != ContactType::Point) continue;
+      if (!active || schedule.contact(c).type != ContactType::Point) continue;
       auto fc = z.f[k].segment<3>(schedule.offset(c));
-      if (fc.lpNorm<Eigen::Infinity>() > 1e-9 * weight) continue;  // not a pinned slot's zero
+      // Its rows' smallest value at the shifted force.
+      double margin = std::numeric_limits<double>::infinity();
+      int r = 0;
+      for (size_t term = 0; term < terms.terms().size(); ++term) {
+        const int n = terms.terms()[term]->dim();
+        if (terms.termContact(term) == c) margin = std::min(margin, d.ineq.segment(r, n).minCoeff());
+        r += n;
+      }
+      const bool reset = fc.lpNorm<Eigen::Infinity>() <= 1e-9 * weight || margin < 0.0 || (landed && margin < floor);
+      if (!reset) continue;
       fc.setZero();
       fc.z() = weight / schedule.numActive(i);
       warm_[static_cast<size_t>(c)] = 1;
       changed = true;
     }
     if (!changed || ni_ == 0) continue;
-    // The rows' values at the new forces: the contact terms read f alone.
-    StageData& d = data_[k];
-    d.a = z.a[k];
     d.f = z.f[k];
     terms.value(&schedule, i, d.point(z.q[k], z.v[k], ws_[k]), d.ineq);
     int r = 0;
@@ -373,6 +392,7 @@ void MultipleShootingProblem::warmStartSchedule(ShootingIterate& z) {
       r += n;
     }
   }
+  have_schedule_ = true;
 }
 
 }  // namespace idmpc

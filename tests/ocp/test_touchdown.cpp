@@ -174,7 +174,8 @@ TEST(Touchdown, SolvedPlanLandsAtRest) {
 // The warm start after a shift (MultipleShootingProblem::warmStartSchedule): a slot the
 // schedule makes active whose force is zero gets m g / n_active along z, its cone and normal
 // force rows' slacks their values there and duals barrier / slack; every other variable is
-// left as it was.
+// left as it was. At the next call, so does a slot that became active since the last one, and
+// an active slot whose force is outside its cone.
 TEST(Touchdown, WarmStartGivesALandingSlotALoad) {
   std::mt19937 rng(1705);
   const Model model = loadModel("anymal");
@@ -244,6 +245,26 @@ TEST(Touchdown, WarmStartGivesALandingSlotALoad) {
       EXPECT_LT((z.slack[kLanding].segment(r, n) - g.segment(r, n)).norm(), 1e-9);
     }
     r += n;
+  }
+
+  // The next update: the landing has moved one stage earlier, into a slot whose force is a
+  // pinning's leftover (not zero, and on the cone's edge), and a shift has left RF's force at
+  // stage kLanding + 1 outside its cone. Both get the load; LF's slot at kLanding, active in
+  // the last call too, and every other slot keep their forces.
+  const int rf = schedule.index("RF_FOOT");
+  schedule.setActive(kLanding - 1, lf, true);
+  z.f[kLanding - 1].segment<3>(3 * lf) = Vec3(0.0, 4e-4, 1e-3);
+  z.f[kLanding + 1].segment<3>(3 * rf) = Vec3(50.0, 0.0, 10.0);  // |f_x| > mu f_z / sqrt 2
+  const ShootingIterate second = z;
+  ms.warmStartSchedule(z);
+  const double share_now = model.totalMass() * -model.gravity.z() / 4.0;
+  EXPECT_LT((z.f[kLanding - 1].segment<3>(3 * lf) - Vec3(0.0, 0.0, share_now)).norm(), 1e-12) << "landed";
+  EXPECT_LT((z.f[kLanding + 1].segment<3>(3 * rf) - Vec3(0.0, 0.0, share_now)).norm(), 1e-12) << "outside";
+  for (int i = 0; i < kN; ++i) {
+    for (int c = 0; c < 4; ++c) {
+      if ((c == lf && i == kLanding - 1) || (c == rf && i == kLanding + 1)) continue;
+      EXPECT_EQ(z.f[i].segment<3>(3 * c), second.f[i].segment<3>(3 * c)) << i << " " << c;
+    }
   }
 }
 

@@ -274,7 +274,9 @@ TEST_P(InteriorPointTest, AffineRowsStayFeasible) {
     ms.evaluate(c.t, c.x, c.horizon, moved(ms, z, i, dy));
     const VectorX& moved_g = ms.inequalityValues(i);
     for (int j = 0; j < ms.ni(); ++j) {
-      if (affine[static_cast<size_t>(j)]) EXPECT_NEAR(moved_g[j], predicted[j], 1e-9 * (1 + std::abs(g[j]))) << j;
+      if (affine[static_cast<size_t>(j)]) {
+        EXPECT_NEAR(moved_g[j], predicted[j], 1e-9 * (1 + std::abs(g[j]))) << j;
+      }
     }
   }
 

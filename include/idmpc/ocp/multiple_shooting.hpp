@@ -41,10 +41,12 @@ class MultipleShootingProblem final : public ShootingProblem {
   double linearize(double t, const VectorX& x, double horizon, const ShootingIterate& z,
                    LqProblem& lq, HessianMode mode, const LqSolution& multipliers) override;
   Evaluation evaluate(double t, const VectorX& x, double horizon, const ShootingIterate& z) override;
-  /// A point contact active at stage i whose force in z is zero (a slot pinned inactive when
-  /// z was made, such as a landing entering the horizon at its end) gets a share of the
-  /// weight, m g / (the stage's active contacts), along the world's z; the slacks of its
-  /// inequality rows their values there (at least sqrt(barrier)), the duals barrier / slack.
+  /// A point contact active at stage i gets a share of the weight, m g / (the stage's active
+  /// contacts), along the world's z when its force in z is zero (a slot pinned inactive when
+  /// z was made), when the previous call's schedule had it inactive there (a landing entering
+  /// the stage: its force is a leftover of the pinning or of the touch-down stage), or when
+  /// the force is outside one of its inequality rows. The slacks of its rows are then set to
+  /// their values there (at least sqrt(barrier)), the duals to barrier / slack.
   /// (docs/walking.md, "Warm start at a landing".)
   /// Allocates nothing; the inequality values of inequalityValues(i) are stale until the
   /// next evaluation.
@@ -77,6 +79,8 @@ class MultipleShootingProblem final : public ShootingProblem {
   std::vector<StageLinearization> lin_;
   std::vector<double> stage_cost_;
   std::vector<char> warm_;  // warmStartSchedule: per contact, whether its slot was started
+  std::vector<char> was_active_;  // warmStartSchedule: the last call's schedule (N x contacts)
+  bool have_schedule_ = false;    // whether was_active_ holds one
   MatrixX Jr_;
   VectorX c_, q_app_, v_app_, tau_;
   // LagrangianDifferences: the C/GMRES stage evaluation's data and workspace, U_i, columns.
