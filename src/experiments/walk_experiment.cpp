@@ -142,10 +142,7 @@ std::unique_ptr<InverseDynamicsOcp> makeWalkProblem(const Model& model, const Wa
   terminal.add("velocity", v_res, Weight::diagonal(s.terminal_weight * vw));
   InequalityConstraints inequalities;
   if (s.inequalities) {
-    for (const char* foot : kFeet) {
-      inequalities.push_back(std::make_shared<FrictionCone>(os.contacts, foot, s.friction_mu));
-      inequalities.push_back(std::make_shared<UnilateralContactForce>(os.contacts, foot));
-    }
+    inequalities = contactForceTerms(os.contacts, s.friction_mu);
     inequalities.push_back(std::make_shared<TorqueLimits>(model));
   }
   return std::make_unique<InverseDynamicsOcp>(model, stage, terminal, os, EqualityConstraints{}, inequalities);

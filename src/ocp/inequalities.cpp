@@ -3,6 +3,7 @@
 #include "idmpc/ocp/inequalities.hpp"
 
 #include <cmath>
+#include <memory>
 
 #include "idmpc/error.hpp"
 #include "idmpc/rbd/contact.hpp"
@@ -179,6 +180,16 @@ int pointContactSlot(const std::vector<Contact>& contacts, const std::string& fr
     slot += contactDim(c.type);
   }
   fail(who, ": no declared contact at frame '", frame, "' (", contacts.size(), " contacts declared)");
+}
+
+InequalityConstraints contactForceTerms(const std::vector<Contact>& contacts, double mu) {
+  InequalityConstraints terms;
+  for (const Contact& c : contacts) {
+    if (c.type != ContactType::Point) continue;
+    terms.push_back(std::make_shared<FrictionCone>(contacts, c.frame, mu));
+    terms.push_back(std::make_shared<UnilateralContactForce>(contacts, c.frame));
+  }
+  return terms;
 }
 
 namespace {

@@ -167,6 +167,28 @@ TEST(Inequalities, ConesAreInnerApproximations) {
   EXPECT_GT(accepted, 100);
 }
 
+// contactForceTerms: per point contact, in order, its pyramid and its normal force on its own
+// slot; a surface contact gets none.
+TEST(Inequalities, ContactForceTermsCoverEveryPointContact) {
+  Anymal r;
+  std::vector<Contact> contacts = r.c.contacts;
+  const InequalityConstraints terms = contactForceTerms(contacts, 0.6);
+  ASSERT_EQ(terms.size(), 2 * contacts.size());
+  for (size_t k = 0; k < contacts.size(); ++k) {
+    const int slot = pointContactSlot(contacts, contacts[k].frame, "test");
+    const auto* cone = dynamic_cast<const FrictionCone*>(terms[2 * k].get());
+    ASSERT_NE(cone, nullptr);
+    EXPECT_EQ(cone->mu(), 0.6);
+    EXPECT_EQ(cone->forceSlot(), slot);
+    EXPECT_TRUE(cone->affine());
+    ASSERT_NE(dynamic_cast<const UnilateralContactForce*>(terms[2 * k + 1].get()), nullptr);
+    EXPECT_EQ(terms[2 * k + 1]->forceSlot(), slot);
+  }
+  contacts[1].type = ContactType::Surface;
+  EXPECT_EQ(contactForceTerms(contacts, 0.6).size(), 2 * contacts.size() - 2);
+  EXPECT_THROW(contactForceTerms(contacts, -1.0), Error);
+}
+
 TEST(Inequalities, BadInputNamesWhatIsWrong) {
   Anymal r;
   const std::vector<Contact>& contacts = r.c.contacts;

@@ -151,13 +151,9 @@ TEST_P(OcpNoMalloc, NewtonUpdateWithInequalitiesDoesNotAllocate) {
     for (int j = 1; j < model.nbodies; ++j) {
       if (model.joints[j].nv == 1) model.setLimits(model.joint_names[j], -3.0, 3.0, 20.0, 500.0);
     }
-    InequalityConstraints terms = {std::make_shared<TorqueLimits>(model, 200.0),
-                                   std::make_shared<JointVelocityLimits>(model)};
-    for (const Contact& ct : c.contacts) {
-      if (ct.type != ContactType::Point) continue;
-      terms.push_back(std::make_shared<FrictionCone>(c.contacts, ct.frame, 0.6));
-      terms.push_back(std::make_shared<UnilateralContactForce>(c.contacts, ct.frame));
-    }
+    InequalityConstraints terms = contactForceTerms(c.contacts, 0.6);
+    terms.push_back(std::make_shared<TorqueLimits>(model, 200.0));
+    terms.push_back(std::make_shared<JointVelocityLimits>(model));
     InverseDynamicsOcpSettings s;
     s.N = 5;
     s.contacts = c.contacts;
@@ -193,11 +189,7 @@ TEST(GaitNoMalloc, NewtonUpdateThroughAGaitDoesNotAllocate) {
   for (int threads : {1, 2}) {
     OcpCase c = makeOcpCase("anymal");
     const Model& model = *c.model;
-    InequalityConstraints terms;
-    for (const Contact& ct : c.contacts) {
-      terms.push_back(std::make_shared<FrictionCone>(c.contacts, ct.frame, 0.6));
-      terms.push_back(std::make_shared<UnilateralContactForce>(c.contacts, ct.frame));
-    }
+    const InequalityConstraints terms = contactForceTerms(c.contacts, 0.6);
     InverseDynamicsOcpSettings s;
     s.N = 10;
     s.contacts = c.contacts;

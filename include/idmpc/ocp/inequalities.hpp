@@ -179,4 +179,9 @@ class FrictionCone : public InequalityConstraint {
   std::vector<double> cos_, sin_;  // the pyramid's face directions
 };
 
+/// A FrictionCone (the pyramid of 4 faces, coefficient mu) and a UnilateralContactForce for
+/// every point contact among `contacts`, in their order: the terms that keep a legged robot's
+/// planned forces on the ground without slipping. idmpc::Error for a bad mu (FrictionCone).
+InequalityConstraints contactForceTerms(const std::vector<Contact>& contacts, double mu);
+
 }  // namespace idmpc
