@@ -6,6 +6,7 @@
 
 #include <pybind11/stl.h>
 
+#include <algorithm>
 #include <limits>
 #include <vector>
 
@@ -59,6 +60,12 @@ class PyInequality : public InequalityConstraint {
   PyInequality(int dim, std::string name, bool affine, std::vector<int> support)
       : dim_(dim), name_(std::move(name)), affine_(affine), support_(std::move(support)) {
     if (dim < 1) fail("InequalityConstraint: dim must be >= 1, got ", dim);
+    std::vector<int> sorted = support_;
+    std::sort(sorted.begin(), sorted.end());
+    for (size_t k = 0; k < sorted.size(); ++k) {
+      if (sorted[k] < 0) fail("InequalityConstraint: support names column ", sorted[k], ", which is negative");
+      if (k > 0 && sorted[k] == sorted[k - 1]) fail("InequalityConstraint: support names column ", sorted[k], " twice");
+    }
   }
   int dim() const override { return dim_; }
   std::string describe() const override { return name_; }

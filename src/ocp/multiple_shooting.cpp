@@ -339,6 +339,20 @@ const VectorX& MultipleShootingProblem::torque(const VectorX& q, const VectorX& 
   return d.tau;
 }
 
+// d.ineq's rows of the contact terms of stage i at d.f (the other rows as they were).
+void MultipleShootingProblem::contactRowValues(int i, const ShootingIterate& z, StageData& d) {
+  const ContactSchedule& schedule = ocp_.contactSchedule();
+  const StageInequalities& terms = stage_.inequalities();
+  const size_t k = static_cast<size_t>(i);
+  const KnotPoint x = d.point(z.q[k], z.v[k], ws_[k]);
+  int r = 0;
+  for (size_t term = 0; term < terms.terms().size(); ++term) {
+    const int n = terms.terms()[term]->dim(), c = terms.termContact(term);
+    if (c >= 0 && schedule.active(i, c)) terms.terms()[term]->value(x, d.ineq.segment(r, n));
+    r += n;
+  }
+}
+
 void MultipleShootingProblem::warmStartSchedule(ShootingIterate& z) {
   const ContactSchedule& schedule = ocp_.contactSchedule();
   const StageInequalities& terms = stage_.inequalities();
@@ -348,11 +362,10 @@ void MultipleShootingProblem::warmStartSchedule(ShootingIterate& z) {
   for (int i = 0; i < N_; ++i) {
     const size_t k = static_cast<size_t>(i);
     StageData& d = data_[k];
-    // The rows' values at the shifted forces (the contact terms read f alone).
+    // The contact terms' values at the shifted forces (they read f alone).
     if (ni_ > 0) {
-      d.a = z.a[k];
       d.f = z.f[k];
-      terms.value(&schedule, i, d.point(z.q[k], z.v[k], ws_[k]), d.ineq);
+      contactRowValues(i, z, d);
     }
     bool changed = false;
     for (int c = 0; c < nc; ++c) {
@@ -370,7 +383,8 @@ void MultipleShootingProblem::warmStartSchedule(ShootingIterate& z) {
         if (terms.termContact(term) == c) margin = std::min(margin, d.ineq.segment(r, n).minCoeff());
         r += n;
       }
-      const bool reset = fc.lpNorm<Eigen::Infinity>() <= 1e-9 * weight || margin < 0.0 || (landed && margin < floor);
+      const bool reset = fc.lpNorm<Eigen::Infinity>() <= 1e-9 * weight || margin < -1e-12 * weight ||
+                         (landed && margin < floor);
       if (!reset) continue;
       fc.setZero();
       fc.z() = weight / schedule.numActive(i);
@@ -379,7 +393,7 @@ void MultipleShootingProblem::warmStartSchedule(ShootingIterate& z) {
     }
     if (!changed || ni_ == 0) continue;
     d.f = z.f[k];
-    terms.value(&schedule, i, d.point(z.q[k], z.v[k], ws_[k]), d.ineq);
+    contactRowValues(i, z, d);
     int r = 0;
     for (size_t term = 0; term < terms.terms().size(); ++term) {
       const int n = terms.terms()[term]->dim(), c = terms.termContact(term);

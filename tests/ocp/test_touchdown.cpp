@@ -7,8 +7,10 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <memory>
 #include <random>
+#include <utility>
 
 #include "idmpc/experiments/twist_experiment.hpp"
 #include "idmpc/ocp/gait.hpp"
@@ -188,6 +190,8 @@ TEST(Touchdown, WarmStartGivesALandingSlotALoad) {
   ContactSchedule& schedule = tp.ocp->contactSchedule();
   const int lf = schedule.index("LF_FOOT");
   for (int i = 0; i < kLanding; ++i) schedule.setActive(i, lf, false);
+  const int rh = schedule.index("RH_FOOT");
+  schedule.setActive(kN - 1, rh, false);  // RH lands at the last stage before the second call
   MultipleShootingProblem ms(*tp.ocp);
   ASSERT_GT(ms.ni(), 0);
   VectorX x(model.nq + model.nv);
@@ -247,24 +251,42 @@ TEST(Touchdown, WarmStartGivesALandingSlotALoad) {
     r += n;
   }
 
-  // The next update: the landing has moved one stage earlier, into a slot whose force is a
-  // pinning's leftover (not zero, and on the cone's edge), and a shift has left RF's force at
-  // stage kLanding + 1 outside its cone. Both get the load; LF's slot at kLanding, active in
-  // the last call too, and every other slot keep their forces.
-  const int rf = schedule.index("RF_FOOT");
+  // The next update. LF's landing has moved one stage earlier, into a slot whose force is a
+  // pinning's leftover (not zero, and on the cone's edge); RH lands at the last stage with a
+  // force well inside its cone; a shift has left RF's force at stage kLanding + 1 outside its
+  // cone, and LH's at stage 1 inside but within sqrt(barrier) of a face. LF's and RF's slots
+  // get the load, with their rows' slacks and duals; RH's (landed, inside), LH's (not landed)
+  // and every other slot keep their forces.
+  const int rf = schedule.index("RF_FOOT"), lh = schedule.index("LH_FOOT");
+  const double mu = 0.6 / std::sqrt(2.0);  // the 4-face pyramid's |f_x| bound per unit f_z
   schedule.setActive(kLanding - 1, lf, true);
+  schedule.setActive(kN - 1, rh, true);
   z.f[kLanding - 1].segment<3>(3 * lf) = Vec3(0.0, 4e-4, 1e-3);
+  z.f[kN - 1].segment<3>(3 * rh) = Vec3(1.0, -1.0, 50.0);
   z.f[kLanding + 1].segment<3>(3 * rf) = Vec3(50.0, 0.0, 10.0);  // |f_x| > mu f_z / sqrt 2
+  z.f[1].segment<3>(3 * lh) = Vec3(mu * 10.0 - 0.01, 0.0, 10.0);  // 0.01 inside a face
+  ASSERT_LT(0.01, std::sqrt(ms.barrier()));
   const ShootingIterate second = z;
   ms.warmStartSchedule(z);
-  const double share_now = model.totalMass() * -model.gravity.z() / 4.0;
-  EXPECT_LT((z.f[kLanding - 1].segment<3>(3 * lf) - Vec3(0.0, 0.0, share_now)).norm(), 1e-12) << "landed";
-  EXPECT_LT((z.f[kLanding + 1].segment<3>(3 * rf) - Vec3(0.0, 0.0, share_now)).norm(), 1e-12) << "outside";
+  EXPECT_LT((z.f[kLanding - 1].segment<3>(3 * lf) - Vec3(0.0, 0.0, share)).norm(), 1e-12) << "landed";
+  EXPECT_LT((z.f[kLanding + 1].segment<3>(3 * rf) - Vec3(0.0, 0.0, share)).norm(), 1e-12) << "outside";
   for (int i = 0; i < kN; ++i) {
     for (int c = 0; c < 4; ++c) {
       if ((c == lf && i == kLanding - 1) || (c == rf && i == kLanding + 1)) continue;
       EXPECT_EQ(z.f[i].segment<3>(3 * c), second.f[i].segment<3>(3 * c)) << i << " " << c;
     }
+  }
+  r = 0;
+  for (size_t k = 0; k < terms.terms().size(); ++k) {
+    const int n = terms.terms()[k]->dim(), c = terms.termContact(k);
+    for (int j = r; j < r + n; ++j) {
+      for (const auto& [i, reset] : {std::pair{kLanding - 1, lf}, std::pair{kLanding + 1, rf}}) {
+        if (c != reset) continue;
+        EXPECT_GT(z.slack[i][j], 1.0) << i << " " << j;
+        EXPECT_NEAR(z.slack[i][j] * z.dual[i][j], ms.barrier(), 1e-15);
+      }
+    }
+    r += n;
   }
 }
 

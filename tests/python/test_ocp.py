@@ -288,3 +288,7 @@ def test_constraints_written_in_python():
             idmpc.NewtonSolver(idmpc.MultipleShootingProblem(broken)).solve(0.0, x, 1.0, problem.iterate_at_state(x))
     with pytest.raises(idmpc.Error, match="dim must be >= 1"):
         idmpc.InequalityConstraint(0)
+    with pytest.raises(idmpc.Error, match="support names column 1 twice"):
+        idmpc.InequalityConstraint(1, support=[1, 1])
+    with pytest.raises(idmpc.Error, match="negative"):
+        idmpc.InequalityConstraint(1, support=[-2])

@@ -12,6 +12,7 @@
 #include <memory>
 #include <random>
 #include <string>
+#include <vector>
 
 #include "idmpc/error.hpp"
 #include "idmpc/experiments/chain_problem.hpp"
@@ -243,7 +244,7 @@ TEST_P(InteriorPointTest, CondensedStepEqualsTheDenseBarrierKkt) {
 // limits of the inverse-dynamics formulation (u = ID(...) is condensed out), each moving by
 // exactly its linearisation along a large step; and the real-time iteration keeps every
 // feasible one feasible, g >= (1 - tau) g_before, from slacks far above g (g + 50), where the slacks'
-// own rule alone would let g cross zero.
+// own rule alone would let g cross zero; and the steps stay long.
 TEST_P(InteriorPointTest, AffineRowsStayFeasible) {
   std::mt19937 rng(1303);
   IpCase c = makeIpCase(GetParam(), rng);
@@ -289,11 +290,14 @@ TEST_P(InteriorPointTest, AffineRowsStayFeasible) {
   NewtonSolver solver(ms, settings);
   const double tau = settings.fraction_to_boundary;
   int checked = 0;
+  std::vector<double> alphas;
   for (int iteration = 0; iteration < 6; ++iteration) {
     ms.evaluate(c.t, c.x, c.horizon, z);
     std::vector<VectorX> before;
     for (int i = 0; i < ms.N(); ++i) before.push_back(ms.inequalityValues(i));
     ASSERT_EQ(solver.iterate(c.t, c.x, c.horizon, z, 1, false, HessianMode::GaussNewton), SolverStatus::Ok);
+    ASSERT_EQ(solver.stepHistory().size(), 1u);
+    alphas.push_back(solver.stepHistory().back());
     ms.evaluate(c.t, c.x, c.horizon, z);
     for (int i = 0; i < ms.N(); ++i) {
       const VectorX& g = ms.inequalityValues(i);
@@ -306,6 +310,9 @@ TEST_P(InteriorPointTest, AffineRowsStayFeasible) {
     }
   }
   EXPECT_GT(checked, 0);
+  // And the rule does not stall the iteration: every step is a good part of the Newton step
+  // (0.57 to 1 on these problems).
+  for (double a : alphas) EXPECT_GT(a, 0.1);
 }
 
 INSTANTIATE_TEST_SUITE_P(Problems, InteriorPointTest, ::testing::Values("arm", "arm-fd", "anymal"));

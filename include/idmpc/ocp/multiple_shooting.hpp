@@ -78,6 +78,7 @@ class MultipleShootingProblem final : public ShootingProblem {
   std::vector<StageWorkspace> ws_;
   std::vector<StageLinearization> lin_;
   std::vector<double> stage_cost_;
+  void contactRowValues(int i, const ShootingIterate& z, StageData& d);
   std::vector<char> warm_;  // warmStartSchedule: per contact, whether its slot was started
   std::vector<char> was_active_;  // warmStartSchedule: the last call's schedule (N x contacts)
   bool have_schedule_ = false;    // whether was_active_ holds one
