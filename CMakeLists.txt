@@ -49,6 +49,8 @@ pkg_check_modules(URDFDOM REQUIRED IMPORTED_TARGET urdfdom)
 pkg_check_modules(TINYXML REQUIRED IMPORTED_TARGET tinyxml)
 pkg_check_modules(CONSOLE_BRIDGE REQUIRED IMPORTED_TARGET console_bridge)
 find_package(Threads REQUIRED)
+# The robot file (src/rbd/robot_file.cpp) and the settings files of the command line.
+find_package(yaml-cpp REQUIRED)
 
 add_library(idmpc_warnings INTERFACE)
 target_compile_options(idmpc_warnings INTERFACE -Wall -Wextra -Wpedantic -Wno-maybe-uninitialized)
@@ -98,12 +100,16 @@ idmpc_layer(rbd
     src/rbd/minv.cpp
     src/rbd/configuration.cpp
     src/rbd/urdf.cpp
+    src/rbd/srdf.cpp
+    src/rbd/reduced_model.cpp
+    src/rbd/yaml_document.cpp
+    src/rbd/robot_file.cpp
     src/rbd/builders.cpp
     src/rbd/rnea_derivatives.cpp
     src/rbd/aba_derivatives.cpp
     src/rbd/frame_derivatives.cpp
   PUBLIC Eigen3::Eigen
-  PRIVATE PkgConfig::URDFDOM PkgConfig::TINYXML PkgConfig::CONSOLE_BRIDGE)
+  PRIVATE PkgConfig::URDFDOM PkgConfig::TINYXML PkgConfig::CONSOLE_BRIDGE yaml-cpp)
 target_compile_definitions(idmpc_rbd PRIVATE
   IDMPC_SOURCE_MODEL_DIR="${CMAKE_CURRENT_SOURCE_DIR}/models"
   IDMPC_INSTALL_MODEL_DIR="${IDMPC_INSTALL_MODEL_DIR}")
@@ -153,7 +159,7 @@ if(mujoco_FOUND)
   message(STATUS "idmpc: MuJoCo ${mujoco_VERSION} found; building idmpc::mujoco")
   # PUBLIC: a user of MujocoSim may work on its mjModel/mjData with MuJoCo's own API.
   idmpc_layer(mujoco SOURCES src/sim/mujoco_sim.cpp src/sim/mujoco_offscreen.cpp src/sim/mujoco_render.cpp
-    src/sim/mujoco_video.cpp
+    src/sim/mujoco_video.cpp src/sim/mjcf_generator.cpp
     PUBLIC idmpc_sim mujoco::mujoco)
   # Headless PNG snapshots (renderMujocoPng) and videos (MujocoVideoWriter) need OSMesa;
   # without it the snapshots return false and a video is an idmpc::Error.

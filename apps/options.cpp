@@ -7,40 +7,15 @@
 #include <sstream>
 #include <vector>
 
-#include <yaml-cpp/eventhandler.h>
-#include <yaml-cpp/parser.h>
-
 #include "idmpc/error.hpp"
+#include "idmpc/rbd/yaml_document.hpp"
 
 namespace idmpc::apps {
 
 namespace {
 
-// Receives the events of a YAML document and keeps none of them (applyConfigText counts the
-// documents with it).
-class DocumentCounter : public YAML::EventHandler {
- public:
-  void OnDocumentStart(const YAML::Mark&) override {}
-  void OnDocumentEnd() override {}
-  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
-  void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
-  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t, const std::string&) override {}
-  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
-                       YAML::EmitterStyle::value) override {}
-  void OnSequenceEnd() override {}
-  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
-                  YAML::EmitterStyle::value) override {}
-  void OnMapEnd() override {}
-};
-
-int lineOf(const YAML::Node& n) { return n.Mark().line + 1; }
-
-const char* kindOf(const YAML::Node& n) {
-  if (n.IsSequence()) return "a sequence";
-  if (n.IsMap()) return "a map";
-  if (n.IsNull()) return "empty";
-  return "a scalar";
-}
+int lineOf(const YAML::Node& n) { return yamlLine(n); }
+const char* kindOf(const YAML::Node& n) { return yamlKind(n); }
 
 }  // namespace
 
@@ -57,41 +32,13 @@ void OptionTable::declare(const std::string& key, Entry entry) {
 
 void OptionTable::applyConfig() const {
   if (config_.empty()) return;
-  std::ifstream in(config_, std::ios::binary);
-  if (!in) fail(command_, ": cannot read config '", config_, "': no such readable file");
-  std::string text(kMaxConfigBytes + 1, '\0');
-  in.read(text.data(), static_cast<std::streamsize>(text.size()));
-  if (in.bad()) fail(command_, ": cannot read config '", config_, "': read error (a folder?)");
-  text.resize(static_cast<std::size_t>(in.gcount()));
-  if (text.size() > kMaxConfigBytes) {
-    fail(command_, ": config '", config_, "' is longer than ", kMaxConfigBytes,
-         " bytes; a settings file is a few lines");
-  }
+  const std::string text = readYamlFile(config_, command_, "config");
   applyConfigText(text, config_);
 }
 
 void OptionTable::applyConfigText(const std::string& text, const std::string& source) const {
   const std::string where = command_ + ": config '" + source + "'";
-  // The documents are counted first, at most two, and only the first is loaded. Debian's
-  // yaml-cpp 0.7 YAML::LoadAll never returns on some invalid text (",-" and others found by
-  // tests/fuzz/fuzz_config: its parser reports an empty document again and again without
-  // reading on, and LoadAll collects them until memory runs out); each call of
-  // HandleNextDocument does return.
-  int documents = 0;
-  YAML::Node root;
-  try {
-    std::istringstream in(text);
-    YAML::Parser parser(in);
-    DocumentCounter counter;
-    while (documents < 2 && parser.HandleNextDocument(counter)) ++documents;
-    if (documents > 1) {
-      fail(where, " holds 2 YAML documents or more (or text yaml-cpp reads as such); one is "
-           "expected");
-    }
-    if (documents == 1) root = YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    fail(where, ": not valid YAML: ", e.what());
-  }
+  const YAML::Node root = loadYamlDocument(text, where);
   if (root.IsNull()) return;  // an empty file sets nothing
   if (!root.IsMap()) {
     fail(where, " must be a map of `key: value` lines, but its top level is ", kindOf(root));

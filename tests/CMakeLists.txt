@@ -21,6 +21,8 @@ endfunction()
 idmpc_add_test(test_spatial rbd/test_spatial.cpp)
 idmpc_add_test(test_lie rbd/test_lie.cpp)
 idmpc_add_test(test_urdf_errors rbd/test_urdf_errors.cpp)
+idmpc_add_test(test_srdf rbd/test_srdf.cpp)
+target_link_libraries(test_srdf PRIVATE GTest::gmock)
 idmpc_add_test(test_size_errors rbd/test_size_errors.cpp)
 idmpc_add_test(test_model rbd/test_model.cpp)
 idmpc_add_test(test_rnea_derivatives rbd/test_rnea_derivatives.cpp)
@@ -56,6 +58,8 @@ if(mujoco_FOUND)
   target_link_libraries(test_walk PRIVATE idmpc_experiments)
   idmpc_add_test(test_mujoco_video sim/test_mujoco_video.cpp)
   target_link_libraries(test_mujoco_video PRIVATE idmpc_mujoco)
+  idmpc_add_test(test_mjcf_generator sim/test_mjcf_generator.cpp)
+  target_link_libraries(test_mjcf_generator PRIVATE idmpc_mujoco)
 endif()
 if(TARGET idmpc_ipopt)
   idmpc_add_test(test_ipopt_nmpc baselines/test_ipopt_nmpc.cpp)
@@ -83,7 +87,7 @@ target_compile_options(test_no_malloc PRIVATE -UNDEBUG $<$<BOOL:${IDMPC_NATIVE}>
 target_compile_definitions(test_no_malloc PRIVATE EIGEN_RUNTIME_NO_MALLOC
   IDMPC_SOURCE_MODEL_DIR="${PROJECT_SOURCE_DIR}/models" IDMPC_INSTALL_MODEL_DIR="${IDMPC_INSTALL_MODEL_DIR}")
 target_link_libraries(test_no_malloc PRIVATE Eigen3::Eigen Threads::Threads PkgConfig::URDFDOM PkgConfig::TINYXML
-  PkgConfig::CONSOLE_BRIDGE GTest::gtest_main)
+  PkgConfig::CONSOLE_BRIDGE yaml-cpp GTest::gtest_main)
 gtest_discover_tests(test_no_malloc DISCOVERY_TIMEOUT 60)
 
 # The installed package must be usable by another CMake project.

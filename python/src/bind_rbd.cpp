@@ -17,6 +17,9 @@
 #include "idmpc/rbd/minv.hpp"
 #include "idmpc/rbd/rnea.hpp"
 #include "idmpc/rbd/rnea_derivatives.hpp"
+#include "idmpc/rbd/reduced_model.hpp"
+#include "idmpc/rbd/robot_file.hpp"
+#include "idmpc/rbd/srdf.hpp"
 #include "idmpc/rbd/urdf.hpp"
 
 namespace idmpc::python {
@@ -169,7 +172,14 @@ void bindRbd(py::module_& m) {
       .def("has_free_flyer_root", &Model::hasFreeFlyerRoot, "Whether body 1 is a free-flyer on the world.")
       .def("total_mass", &Model::totalMass, "The sum of the bodies' masses (kg).")
       .def("has_frame", &Model::hasFrame, py::arg("name"), "Whether a frame has this name.")
-      .def("frame_index", &Model::frameIndex, py::arg("name"), "The index of a frame (idmpc.Error if none).")
+      .def("frame_index",
+           [](const Model& mo, const std::string& name, py::object kind) {
+             return kind.is_none() ? mo.frameIndex(name) : mo.frameIndex(name, kind.cast<FrameKind>());
+           },
+           py::arg("name"), py::arg("kind") = py::none(),
+           "The index of a frame; with `kind`, of that kind. A name shared by frames that do not coincide is "
+           "ambiguous (idmpc.Error naming them): choose with `kind` or 'name@kind'.")
+      .def_readonly("load_warnings", &Model::load_warnings, "What the loader found odd but usable.")
       .def("has_joint", &Model::hasJoint, py::arg("name"), "Whether a joint has this name.")
       .def("joint_index", &Model::jointIndex, py::arg("name"), "The body index of a joint (idmpc.Error if none).")
       .def("describe", &Model::describe, "A readable description of the tree, limits and frames.")
@@ -203,20 +213,68 @@ void bindRbd(py::module_& m) {
   m.def("build_chain", &buildChain, py::arg("n"), py::arg("n_passive") = 0,
         "The paper's planar chain of n links (1 m, 1 kg), the last n_passive joints passive; angles from the upward vertical.");
   m.def("model_directory", &modelDirectory, "The directory of idmpc's model files.");
-  m.def("load_model", &loadModel, py::arg("spec"),
+  m.def("load_model", &loadModel, py::arg("spec"), py::arg("strict") = false,
         "A model by name: 'chain:N', 'chain:N:P', 'arm', 'anymal', 'odd', or a URDF path (append '@floating' for a free-flyer).");
+  auto urdfOptions = [](bool floating, std::vector<std::string> passive, bool strict, const std::string& mimic) {
+    UrdfOptions o;
+    o.root = floating ? RootJoint::FreeFlyer : RootJoint::Fixed;
+    o.passive_joints = std::move(passive);
+    o.strict = strict;
+    if (mimic != "lock" && mimic != "independent") {
+      fail("load_urdf: mimic must be 'lock' or 'independent', got '", mimic, "'");
+    }
+    o.mimic = mimic == "lock" ? MimicJoints::Lock : MimicJoints::Independent;
+    return o;
+  };
   m.def("load_urdf",
-        [](const std::string& path, bool floating, std::vector<std::string> passive) {
-          return loadUrdf(path, UrdfOptions{floating ? RootJoint::FreeFlyer : RootJoint::Fixed, std::move(passive)});
+        [urdfOptions](const std::string& path, bool floating, std::vector<std::string> passive, bool strict,
+                      const std::string& mimic) {
+          return loadUrdf(path, urdfOptions(floating, std::move(passive), strict, mimic));
         },
         py::arg("path"), py::arg("floating") = false, py::arg("passive_joints") = std::vector<std::string>{},
-        "A model from a URDF file, with a free-flyer root when `floating`; fixed joints become frames.");
+        py::arg("strict") = false, py::arg("mimic") = "lock",
+        "A model from a URDF file, with a free-flyer root when `floating`; fixed joints become frames. "
+        "Warnings are in model.load_warnings (errors when `strict`); mimic joints are locked ('lock') or "
+        "kept ('independent').");
   m.def("load_urdf_from_string",
-        [](const std::string& xml, bool floating, std::vector<std::string> passive) {
-          return loadUrdfFromString(xml, UrdfOptions{floating ? RootJoint::FreeFlyer : RootJoint::Fixed, std::move(passive)});
+        [urdfOptions](const std::string& xml, bool floating, std::vector<std::string> passive, bool strict,
+                      const std::string& mimic) {
+          return loadUrdfFromString(xml, urdfOptions(floating, std::move(passive), strict, mimic));
         },
         py::arg("xml"), py::arg("floating") = false, py::arg("passive_joints") = std::vector<std::string>{},
-        "The same from the text of a URDF.");
+        py::arg("strict") = false, py::arg("mimic") = "lock", "The same from the text of a URDF.");
+  m.def("lock_joints",
+        [](const Model& mo, const std::vector<std::string>& names, py::handle q) {
+          const VectorArg qa(q, "lock_joints", "q_reference", mo.nq);
+          return lockJoints(mo, names, qa.ref());
+        },
+        py::arg("model"), py::arg("joints"), py::arg("q_reference"),
+        "The model with the named joints locked at their values in q_reference (Pinocchio's buildReducedModel).");
+
+  py::enum_<FootKind>(m, "FootKind", "A point foot (a sphere) or a surface foot (a rectangular sole).")
+      .value("POINT", FootKind::Point)
+      .value("SURFACE", FootKind::Surface);
+  py::class_<RobotFoot>(m, "RobotFoot", "A foot of a robot file.")
+      .def_readonly("name", &RobotFoot::name, "The contact frame.")
+      .def_readonly("kind", &RobotFoot::kind)
+      .def_readonly("radius", &RobotFoot::radius, "A point foot's sphere radius (m).")
+      .def_readonly("sole_length", &RobotFoot::sole_length, "A surface foot's sole, along the frame's x (m).")
+      .def_readonly("sole_width", &RobotFoot::sole_width, "... along its y (m).");
+  py::class_<RobotDescription>(m, "RobotDescription", "A robot as its robot file describes it.")
+      .def_readonly("name", &RobotDescription::name)
+      .def_readonly("path", &RobotDescription::path)
+      .def_readonly("urdf_path", &RobotDescription::urdf_path)
+      .def_readonly("srdf_path", &RobotDescription::srdf_path)
+      .def_readonly("model", &RobotDescription::model, "The model (a copy).")
+      .def_property_readonly("q_standing", [](const RobotDescription& r) { return toArray(r.q_standing); },
+                             "The standing configuration, the lowest foot on the ground.")
+      .def_readonly("standing_height", &RobotDescription::standing_height, "The root body's height when standing (m).")
+      .def_readonly("feet", &RobotDescription::feet)
+      .def_readonly("locked_joints", &RobotDescription::locked_joints)
+      .def_readonly("srdf_states", &RobotDescription::srdf_states)
+      .def("describe", &RobotDescription::describe);
+  m.def("load_robot_file", &loadRobotFile, py::arg("path"), py::arg("strict") = false,
+        "A robot from its YAML robot file (docs/robot_file.md).");
 
   // Dynamics. Each returns a fresh array; Data keeps the same values in its fields.
   m.def("rnea",

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "idmpc/error.hpp"
+#include "idmpc/rbd/robot_file.hpp"
 #include "idmpc/rbd/urdf.hpp"
 
 #ifndef IDMPC_SOURCE_MODEL_DIR
@@ -80,7 +81,10 @@ std::string modelDirectory() {
   return IDMPC_INSTALL_MODEL_DIR;
 }
 
-Model loadModel(const std::string& spec) {
+Model loadModel(const std::string& spec, bool strict) {
+  UrdfOptions options;
+  options.strict = strict;
+  if (isRobotFile(spec)) return loadRobotFile(spec, strict).model;
   if (spec.rfind("chain:", 0) == 0) {
     std::vector<int> parts;
     std::stringstream ss(spec.substr(6));
@@ -101,19 +105,20 @@ Model loadModel(const std::string& spec) {
   }
   if (spec == "arm") return buildChain(4, 1);
   if (spec == "anymal") {
-    return loadUrdf(modelDirectory() + "/anymal/anymal.urdf", UrdfOptions{RootJoint::FreeFlyer, {}});
+    options.root = RootJoint::FreeFlyer;
+    return loadUrdf(modelDirectory() + "/anymal/anymal.urdf", options);
   }
-  if (spec == "odd") return loadUrdf(modelDirectory() + "/test/odd_joints.urdf");
+  if (spec == "odd") return loadUrdf(modelDirectory() + "/test/odd_joints.urdf", options);
   const std::string suffix = "@floating";
   if (spec.size() > suffix.size() &&
       spec.compare(spec.size() - suffix.size(), suffix.size(), suffix) == 0) {
-    return loadUrdf(spec.substr(0, spec.size() - suffix.size()),
-                    UrdfOptions{RootJoint::FreeFlyer, {}});
+    options.root = RootJoint::FreeFlyer;
+    return loadUrdf(spec.substr(0, spec.size() - suffix.size()), options);
   }
-  if (spec.size() > 5 && spec.compare(spec.size() - 5, 5, ".urdf") == 0) return loadUrdf(spec);
+  if (spec.size() > 5 && spec.compare(spec.size() - 5, 5, ".urdf") == 0) return loadUrdf(spec, options);
   fail("unknown model '", spec,
-       "': use chain:N[:P], arm, anymal, odd, or a path to a .urdf file (add @floating for a "
-       "free-flyer root)");
+       "': use chain:N[:P], arm, anymal, odd, a path to a .urdf file (add @floating for a "
+       "free-flyer root), or a robot file (.yaml)");
 }
 
 }  // namespace idmpc

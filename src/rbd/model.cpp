@@ -117,10 +117,9 @@ int Model::addBody(int parent, JointKind kind, const Vec3& axis, const SE3& pare
   actuated_dofs.clear();
   for (int k = 0; k < nv; ++k) (passive_v[k] ? passive_dofs : actuated_dofs).push_back(k);
 
+  // A joint and its child link may share a name: the two frames coincide.
   frames.push_back(Frame{joint_name, id, SE3::Identity(), FrameKind::Joint});
-  if (body_name != joint_name) {
-    frames.push_back(Frame{body_name, id, SE3::Identity(), FrameKind::Body});
-  }
+  frames.push_back(Frame{body_name, id, SE3::Identity(), FrameKind::Body});
   return id;
 }
 
@@ -130,7 +129,12 @@ void Model::appendInertia(int body, const Inertia& inertia) {
 }
 
 int Model::addFrame(const Frame& frame) {
-  if (hasFrame(frame.name)) fail("Model::addFrame: a frame named '", frame.name, "' exists");
+  for (const Frame& f : frames) {
+    if (f.name == frame.name && f.kind == frame.kind) {
+      fail("Model::addFrame: a ", frameKindName(frame.kind), " frame named '", frame.name,
+           "' exists");
+    }
+  }
   if (frame.body < 0 || frame.body >= nbodies) {
     fail("Model::addFrame: frame '", frame.name, "': body index ", frame.body, " out of range");
   }
@@ -187,16 +191,67 @@ bool Model::hasFrame(const std::string& name) const {
   for (const Frame& f : frames) {
     if (f.name == name) return true;
   }
+  const size_t at = name.rfind('@');
+  if (at == std::string::npos) return false;
+  const std::string kind = name.substr(at + 1), base = name.substr(0, at);
+  for (const Frame& f : frames) {
+    if (f.name == base && kind == frameKindName(f.kind)) return true;
+  }
   return false;
 }
 
-int Model::frameIndex(const std::string& name) const {
+int Model::frameIndex(const std::string& name, FrameKind kind) const {
   for (size_t k = 0; k < frames.size(); ++k) {
-    if (frames[k].name == name) return static_cast<int>(k);
+    if (frames[k].name == name && frames[k].kind == kind) return static_cast<int>(k);
   }
   std::ostringstream os;
-  os << "unknown frame '" << name << "'; the model has:";
-  for (const Frame& f : frames) os << " " << f.name;
+  os << "unknown " << frameKindName(kind) << " frame '" << name << "'; the model's "
+     << frameKindName(kind) << " frames are:";
+  for (const Frame& f : frames) {
+    if (f.kind == kind) os << " " << f.name;
+  }
+  throw Error(os.str());
+}
+
+int Model::frameIndex(const std::string& name) const {
+  std::vector<int> found;
+  for (size_t k = 0; k < frames.size(); ++k) {
+    if (frames[k].name == name) found.push_back(static_cast<int>(k));
+  }
+  if (found.empty()) {
+    // name@kind: the frame of that kind.
+    const size_t at = name.rfind('@');
+    if (at != std::string::npos) {
+      const std::string kind = name.substr(at + 1);
+      for (FrameKind k : {FrameKind::Body, FrameKind::Joint, FrameKind::Fixed, FrameKind::Operational}) {
+        if (kind == frameKindName(k)) return frameIndex(name.substr(0, at), k);
+      }
+    }
+    std::ostringstream os;
+    os << "unknown frame '" << name << "'; the model has:";
+    for (const Frame& f : frames) os << " " << f.name;
+    throw Error(os.str());
+  }
+  const Frame& first = frames[found.front()];
+  bool coincide = true;
+  for (int k : found) {
+    const Frame& f = frames[k];
+    coincide = coincide && f.body == first.body && f.placement.R.isApprox(first.placement.R, 1e-12) &&
+               (f.placement.p - first.placement.p).norm() <= 1e-12;
+  }
+  if (coincide) return found.front();
+  std::ostringstream os;
+  os << "frame name '" << name << "' is ambiguous: it names";
+  for (size_t k = 0; k < found.size(); ++k) {
+    const Frame& f = frames[found[k]];
+    os << (k == 0 ? " " : ", ") << "a " << frameKindName(f.kind) << " frame on body '"
+       << body_names[f.body] << "'";
+  }
+  os << ", which do not coincide; choose one as";
+  for (size_t k = 0; k < found.size(); ++k) {
+    os << (k == 0 ? " '" : " or '") << name << "@" << frameKindName(frames[found[k]].kind) << "'";
+  }
+  os << " (frameIndex(name, FrameKind) in C++)";
   throw Error(os.str());
 }
 
@@ -217,11 +272,9 @@ int Model::jointIndex(const std::string& name) const {
   throw Error(os.str());
 }
 
-namespace {
 const char* frameKindName(FrameKind k) {
   return enumName(k, {"body", "joint", "fixed", "operational"});
 }
-}  // namespace
 
 // ", q in [lo, hi] (soft [..]), |v| <= .., |u| <= ..", "none" for infinite bounds.
 void Model::describeLimits(std::ostream& os, int iq, int iv) const {

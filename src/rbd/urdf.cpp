@@ -5,7 +5,9 @@
 #include <cmath>
 #include <cstdlib>
 #include <limits>
+#include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <map>
 #include <set>
 #include <sstream>
@@ -16,6 +18,11 @@
 #include <urdf_parser/urdf_parser.h>
 
 #include "idmpc/error.hpp"
+#include "idmpc/rbd/aba.hpp"
+#include "idmpc/rbd/configuration.hpp"
+#include "idmpc/rbd/crba.hpp"
+#include "idmpc/rbd/data.hpp"
+#include "idmpc/rbd/rnea.hpp"
 
 namespace idmpc {
 namespace {
@@ -37,6 +44,8 @@ class CapturedLog : public console_bridge::OutputHandler {
 struct XmlJoint {
   std::string name, type, parent, child;
   int line = 0;
+  bool mimic = false;  // has a <mimic> element
+  double mimic_offset = 0.0;
 };
 
 // The structure of the document, read with tinyxml before urdfdom sees it, so that every
@@ -257,6 +266,18 @@ void checkInertialText(const TiXmlElement* link, const std::string& name,
   const TiXmlElement* in = link->FirstChildElement("inertial");
   if (in == nullptr) return;
   const std::string at = "link '" + name + "' <inertial>";
+  // urdfdom reads the first of each and drops the rest without a word.
+  if (in->NextSiblingElement("inertial") != nullptr) {
+    fail("URDF '", source, "': link '", name, "' has a second <inertial> (line ",
+         in->NextSiblingElement("inertial")->Row(), "); a link has one");
+  }
+  for (const char* child : {"mass", "inertia", "origin"}) {
+    const TiXmlElement* first = in->FirstChildElement(child);
+    if (first != nullptr && first->NextSiblingElement(child) != nullptr) {
+      fail("URDF '", source, "': ", at, " has a second <", child, "> (line ",
+           first->NextSiblingElement(child)->Row(), ")");
+    }
+  }
   const TiXmlElement* mass = in->FirstChildElement("mass");
   if (mass == nullptr) fail("URDF '", source, "': ", at, " has no <mass>");
   strictNumber(mass->Attribute("value"), at + " <mass value>", source);
@@ -271,7 +292,8 @@ void checkInertialText(const TiXmlElement* link, const std::string& name,
   }
 }
 
-XmlStructure readStructure(const std::string& xml, const std::string& source) {
+XmlStructure readStructure(const std::string& xml, const UrdfOptions& options,
+                           const std::string& source) {
   MarkupScan(xml, source).run();
   TiXmlDocument doc;
   doc.Parse(xml.c_str());
@@ -290,6 +312,10 @@ XmlStructure readStructure(const std::string& xml, const std::string& source) {
     if (!link_names.insert(name).second) {
       fail("URDF '", source, "': link '", name, "' is defined twice (line ", e->Row(), ")");
     }
+    if (std::string(name) == "universe") {
+      fail("URDF '", source, "': link 'universe' (line ", e->Row(), ") has the name of idmpc's "
+           "world frame; rename the link");
+    }
     checkInertialText(e, name, source);
     s.links.push_back(name);
   }
@@ -305,13 +331,19 @@ XmlStructure readStructure(const std::string& xml, const std::string& source) {
     const char* type = e->Attribute("type");
     if (name == nullptr) fail("URDF '", source, "': <joint> at line ", j.line, " has no name");
     j.name = name;
-    if (link_names.count(j.name) != 0) {
-      fail("URDF '", source, "': joint '", j.name, "' has the name of a link; idmpc keeps a "
-           "frame for every joint and link, so their names must differ");
+    if (j.name == "universe" || (j.name == "root_joint" && options.root == RootJoint::FreeFlyer)) {
+      fail("URDF '", source, "': joint '", j.name, "' (line ", j.line, ") has the name idmpc gives ",
+           j.name == "universe" ? "the world frame" : "the free-flyer root joint", "; rename the joint");
     }
-    if (e->FirstChildElement("mimic") != nullptr) {
-      fail("URDF '", source, "': joint '", j.name, "' has a <mimic> element, which idmpc does "
-           "not support (it would couple two coordinates); model the pair as one joint");
+    if (const TiXmlElement* mimic = e->FirstChildElement("mimic")) {
+      j.mimic = true;
+      if (mimic->Attribute("offset") != nullptr) {
+        j.mimic_offset = strictNumber(mimic->Attribute("offset"),
+                                      "joint '" + j.name + "' <mimic offset>", source);
+      }
+      if (mimic->Attribute("multiplier") != nullptr) {
+        strictNumber(mimic->Attribute("multiplier"), "joint '" + j.name + "' <mimic multiplier>", source);
+      }
     }
     if (type == nullptr) fail("URDF '", source, "': joint '", j.name, "' has no type");
     j.type = type;
@@ -401,11 +433,39 @@ SE3 toSE3(const urdf::Pose& pose) {
              Vec3(pose.position.x, pose.position.y, pose.position.z));
 }
 
-// The link's inertia in its own frame; checks mass and positive definiteness.
-// A point mass (zero inertia) is allowed on a link attached by a fixed joint: it merges into
-// its parent.
-Inertia linkInertia(const urdf::Link& link, const std::string& source,
-                    bool point_mass_allowed = false) {
+// What the loader reports as odd but usable: printed once, kept in the model, or an error
+// under UrdfOptions::strict.
+class Warnings {
+ public:
+  Warnings(Model& model, const UrdfOptions& options, const std::string& source)
+      : model_(model), options_(options), source_(source) {}
+  template <typename... Args>
+  void add(const Args&... args) {
+    std::ostringstream os;
+    os << "URDF '" << source_ << "': ";
+    detail::appendAll(os, args...);
+    if (options_.strict) fail(os.str(), " (strict: warnings are errors)");
+    if (options_.print_warnings) std::cerr << "idmpc: warning: " << os.str() << "\n";
+    model_.load_warnings.push_back(os.str());
+  }
+
+ private:
+  Model& model_;
+  const UrdfOptions& options_;
+  const std::string& source_;
+};
+
+// Mass below which a link is reported as tiny (a dummy link: docs/conventions.md, "Models and
+// URDF").
+constexpr double kTinyMass = 1e-4;
+// The range of masses (kg) and lengths (m) a file may give; docs/conventions.md, "Models and URDF".
+constexpr double kMinMass = 1e-15, kMaxMass = 1e12, kMaxLength = 1e6;
+
+// The link's inertia in its own frame. A negative or non-finite mass is an error; what is odd
+// but usable is a warning: a mass under kTinyMass, a massless link with a rotational inertia
+// (kept as it is), principal moments that violate the triangle inequality or are negative
+// (the merged body is checked after merging, in checkMergedInertias).
+Inertia linkInertia(const urdf::Link& link, const std::string& source, Warnings& warnings) {
   if (!link.inertial) return Inertia::Zero();
   const urdf::Inertial& in = *link.inertial;
   if (!std::isfinite(in.mass) || in.mass < 0.0) {
@@ -415,30 +475,41 @@ Inertia linkInertia(const urdf::Link& link, const std::string& source,
   Mat3 I;
   I << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
   if (!I.allFinite()) fail("URDF '", source, "': link '", link.name, "' has a non-finite inertia");
-  if (in.mass == 0.0 && I.isZero(0.0)) return Inertia::Zero();
-  if (in.mass == 0.0) {
-    fail("URDF '", source, "': link '", link.name, "' has mass 0 but a non-zero inertia; a "
-         "rotational inertia needs a mass");
-  }
-  if (!I.isZero(0.0) || !point_mass_allowed) {
-    const Eigen::SelfAdjointEigenSolver<Mat3> eig(I);
-    const Vec3 l = eig.eigenvalues();  // ascending
-    if (l.minCoeff() <= 0.0) {
-      fail("URDF '", source, "': link '", link.name, "' has mass ", in.mass,
-           " and an inertia that is not positive definite (principal moments ", l.transpose(),
-           ")", point_mass_allowed ? "" : "; a point mass is allowed only on a fixed joint");
-    }
-    // A rigid body's principal moments satisfy the triangle inequality I1 + I2 >= I3.
-    if (l[0] + l[1] < l[2] * (1.0 - 1e-9)) {
-      fail("URDF '", source, "': link '", link.name, "' has principal moments of inertia ",
-           l.transpose(), " that violate the triangle inequality (", l[0], " + ", l[1], " < ",
-           l[2], "): no rigid body has them");
-    }
-  }
   const SE3 lMc = toSE3(in.origin);
   if (!lMc.p.allFinite() || !lMc.R.allFinite()) {
     fail("URDF '", source, "': link '", link.name, "' has a non-finite inertial origin");
   }
+  // Beyond these, products in the dynamics overflow or lose every digit (a mass of 1e308, a
+  // denormal 1e-320 that ABA divides by).
+  if (in.mass != 0.0 && !(in.mass >= kMinMass && in.mass <= kMaxMass)) {
+    fail("URDF '", source, "': link '", link.name, "' has mass ", in.mass, " kg, outside [", kMinMass,
+         ", ", kMaxMass, "] (or 0), the range the dynamics compute with");
+  }
+  if (I.cwiseAbs().maxCoeff() > kMaxMass || lMc.p.norm() > kMaxLength) {
+    fail("URDF '", source, "': link '", link.name, "' has an inertia entry above ", kMaxMass,
+         " kg m^2 or a centre of mass farther than ", kMaxLength, " m");
+  }
+  if (in.mass == 0.0 && I.isZero(0.0)) return Inertia::Zero();
+  if (in.mass > 0.0 && in.mass < kTinyMass) {
+    warnings.add("link '", link.name, "' has a tiny mass (", in.mass, " kg), as a dummy link has");
+  }
+  if (in.mass == 0.0) {
+    warnings.add("link '", link.name, "' has mass 0 but a rotational inertia; it is kept as given");
+  }
+  if (!I.isZero(0.0)) {
+    const Eigen::SelfAdjointEigenSolver<Mat3> eig(I);
+    const Vec3 l = eig.eigenvalues();  // ascending
+    if (l[0] < -1e-12 * l.cwiseAbs().maxCoeff()) {
+      warnings.add("link '", link.name, "' has an inertia that is not positive semi-definite "
+                   "(principal moments ", l.transpose(), "); the body it merges into is checked");
+    } else if (l[0] + l[1] < l[2] * (1.0 - 1e-9)) {
+      // A rigid body's principal moments satisfy the triangle inequality I1 + I2 >= I3.
+      warnings.add("link '", link.name, "' has principal moments of inertia ", l.transpose(),
+                   " that violate the triangle inequality (", l[0], " + ", l[1], " < ", l[2],
+                   "); no rigid body has them");
+    }
+  }
+  // With m = 0, I about the link origin is the given I (the centre of mass plays no role).
   return Inertia::FromMassComInertia(in.mass, lMc.p, lMc.R * I * lMc.R.transpose());
 }
 
@@ -459,18 +530,29 @@ urdf::ModelInterfaceSharedPtr parseWithUrdfdom(const std::string& xml, const std
 // The body and placement (bMl) of every link placed so far.
 using LinkBodies = std::map<std::string, std::pair<int, SE3>>;
 
+// The state of one load: the model built so far, the file, and where each link went.
+struct Loader {
+  Model& model;
+  const urdf::ModelInterface& urdf_model;
+  const UrdfOptions& options;
+  const std::string& source;
+  Warnings& warnings;
+  LinkBodies link_body;
+  std::vector<std::vector<std::string>> body_links;  // the links merged into each body
+};
+
 // The root link: a free-flyer body or a frame on the world.
-void addRootLink(Model& model, const urdf::ModelInterface& urdf_model, const std::string& root,
-                 const UrdfOptions& options, const std::string& source, LinkBodies& link_body) {
-  const urdf::LinkConstSharedPtr link = urdf_model.getLink(root);
-  const Inertia Y = linkInertia(*link, source);
-  if (options.root == RootJoint::FreeFlyer) {
-    const int b = model.addBody(0, JointKind::FreeFlyer, Vec3::Zero(), SE3::Identity(), Y,
-                                "root_joint", root);
-    link_body[root] = {b, SE3::Identity()};
+void addRootLink(Loader& L, const std::string& root) {
+  const urdf::LinkConstSharedPtr link = L.urdf_model.getLink(root);
+  const Inertia Y = linkInertia(*link, L.source, L.warnings);
+  if (L.options.root == RootJoint::FreeFlyer) {
+    const int b = L.model.addBody(0, JointKind::FreeFlyer, Vec3::Zero(), SE3::Identity(), Y,
+                                  "root_joint", root);
+    L.link_body[root] = {b, SE3::Identity()};
+    L.body_links.push_back({root});
   } else {
-    model.addFrame(Frame{root, 0, SE3::Identity(), FrameKind::Fixed});
-    link_body[root] = {0, SE3::Identity()};
+    L.model.addFrame(Frame{root, 0, SE3::Identity(), FrameKind::Body});
+    L.link_body[root] = {0, SE3::Identity()};
   }
 }
 
@@ -515,43 +597,95 @@ void setSoftLimits(Model& model, const XmlJoint& xj, const urdf::JointSafety& sa
   model.setSoftLimits(xj.name, safety.soft_lower_limit, safety.soft_upper_limit);
 }
 
-// One joint and its child link: a fixed joint merges the child into the parent body
-// (docs/conventions.md, "Models and URDF"), a moving one adds a body.
-void addJoint(Model& model, const urdf::ModelInterface& urdf_model, const XmlJoint& xj,
-              const UrdfOptions& options, const std::string& source, LinkBodies& link_body) {
-  const urdf::JointConstSharedPtr joint = urdf_model.getJoint(xj.name);
-  const urdf::LinkConstSharedPtr child = urdf_model.getLink(xj.child);
-  const auto [parent_body, bMp] = link_body.at(xj.parent);
-  const SE3 bMj = bMp * toSE3(joint->parent_to_joint_origin_transform);
-  const Inertia Y = linkInertia(*child, source, xj.type == "fixed");
-  if (xj.type == "fixed") {
-    if (parent_body == 0 && Y.m > 0.0 && options.root == RootJoint::Fixed) {
+// A mimic joint's reference position: offset + multiplier * 0, moved into its range.
+double mimicReference(const XmlJoint& xj, const urdf::Joint& joint) {
+  double q = xj.mimic_offset;
+  if (joint.limits && xj.type != "continuous" && joint.limits->lower < joint.limits->upper) {
+    q = std::clamp(q, joint.limits->lower, joint.limits->upper);
+  }
+  return q;
+}
+
+// The joint's own motion at position q, for a 1-dof joint about or along a unit axis.
+SE3 jointMotion(const std::string& type, const Vec3& axis, double q) {
+  if (type == "prismatic") return SE3(Mat3::Identity(), q * axis);
+  return SE3(Eigen::AngleAxisd(q, axis).toRotationMatrix(), Vec3::Zero());
+}
+
+// One joint and its child link: a fixed (or locked mimic) joint merges the child into the
+// parent body (docs/conventions.md, "Models and URDF"), a moving one adds a body.
+void addJoint(Loader& L, const XmlJoint& xj) {
+  Model& model = L.model;
+  const urdf::JointConstSharedPtr joint = L.urdf_model.getJoint(xj.name);
+  const urdf::LinkConstSharedPtr child = L.urdf_model.getLink(xj.child);
+  const auto [parent_body, bMp] = L.link_body.at(xj.parent);
+  SE3 bMj = bMp * toSE3(joint->parent_to_joint_origin_transform);
+  if (!(toSE3(joint->parent_to_joint_origin_transform).p.norm() <= kMaxLength)) {
+    fail("URDF '", L.source, "': joint '", xj.name, "' has an <origin> farther than ", kMaxLength,
+         " m from its parent link");
+  }
+  const Inertia Y = linkInertia(*child, L.source, L.warnings);
+  const Vec3 axis(joint->axis.x, joint->axis.y, joint->axis.z);
+  const bool moving = xj.type != "fixed";
+  if (moving && !(axis.norm() > 1e-9)) {
+    fail("URDF '", L.source, "': joint '", xj.name, "' has a zero axis");
+  }
+  // A <mimic> on a fixed joint has nothing to couple; on a moving joint it is locked unless
+  // the options keep it.
+  const bool locked = moving && xj.mimic && L.options.mimic == MimicJoints::Lock;
+  if (locked) {
+    const double q = mimicReference(xj, *joint);
+    L.warnings.add("joint '", xj.name, "' mimics another joint: it is locked at q = ", q,
+                   " (UrdfOptions::mimic = Independent keeps it as a joint)");
+    bMj = bMj * jointMotion(xj.type, axis.normalized(), q);
+  }
+  if (!moving || locked) {
+    if (parent_body == 0 && L.options.root == RootJoint::Fixed) {
       // Mass fixed to the world plays no role in the dynamics.
     } else {
       model.appendInertia(parent_body, Y.transformedBy(bMj));
+      L.body_links[parent_body - 1].push_back(xj.child);
     }
     model.addFrame(Frame{xj.name, parent_body, bMj, FrameKind::Fixed});
-    model.addFrame(Frame{xj.child, parent_body, bMj, FrameKind::Fixed});
-    link_body[xj.child] = {parent_body, bMj};
+    model.addFrame(Frame{xj.child, parent_body, bMj, FrameKind::Body});
+    L.link_body[xj.child] = {parent_body, bMj};
     return;
-  }
-  const Vec3 axis(joint->axis.x, joint->axis.y, joint->axis.z);
-  if (!(axis.norm() > 1e-9)) {
-    fail("URDF '", source, "': joint '", xj.name, "' has a zero axis");
   }
   const JointKind kind = xj.type == "prismatic" ? JointKind::Prismatic : JointKind::Revolute;
   const int b = model.addBody(parent_body, kind, axis, bMj, Y, xj.name, xj.child);
-  if (joint->limits) setJointLimits(model, xj, *joint->limits, source);
-  if (joint->safety && joint->limits) setSoftLimits(model, xj, *joint->safety, source);
-  link_body[xj.child] = {b, SE3::Identity()};
+  L.body_links.push_back({xj.child});
+  if (joint->limits) setJointLimits(model, xj, *joint->limits, L.source);
+  if (joint->safety && joint->limits) setSoftLimits(model, xj, *joint->safety, L.source);
+  L.link_body[xj.child] = {b, SE3::Identity()};
 }
 
-// Every moving body must carry mass somewhere in its subtree, else M is singular. Bodies
-// come after their parents, so one backward sweep sums the subtrees (O(n)).
+// Each moving body, with every link merged into it, must have a positive semi-definite
+// rotational inertia about its centre of mass (docs/conventions.md, "Models and URDF").
+void checkMergedInertias(const Loader& L) {
+  const Model& model = L.model;
+  for (int i = 1; i < model.nbodies; ++i) {
+    const Mat3 Ic = model.inertias[i].inertiaAboutCom();
+    const Eigen::SelfAdjointEigenSolver<Mat3> eig(Ic);
+    const Vec3 l = eig.eigenvalues();
+    const double scale = model.inertias[i].I.cwiseAbs().maxCoeff();
+    if (l[0] < -1e-10 * scale) {
+      std::ostringstream links;
+      for (const std::string& name : L.body_links[i - 1]) links << " '" << name << "'";
+      fail("URDF '", L.source, "': the moving body '", model.body_names[i], "' (joint '",
+           model.joint_names[i], "'; links", links.str(), ") has mass ", model.inertias[i].m,
+           " and a rotational inertia that is not positive semi-definite (principal moments ",
+           l.transpose(), ")");
+    }
+  }
+}
+
+// Every moving body must carry inertia (a mass, or a massless link's rotational inertia)
+// somewhere in its subtree, else M is singular. Bodies come after their parents, so one
+// backward sweep sums the subtrees (O(n)).
 void checkSubtreeMasses(const Model& model, const std::string& source) {
   std::vector<double> subtree_mass(static_cast<size_t>(model.nbodies), 0.0);
   for (int i = model.nbodies - 1; i > 0; --i) {
-    subtree_mass[i] += model.inertias[i].m;
+    subtree_mass[i] += model.inertias[i].m + model.inertias[i].I.cwiseAbs().sum();
     subtree_mass[model.parents[i]] += subtree_mass[i];
     if (!(subtree_mass[i] > 0.0)) {
       fail("URDF '", source, "': the moving body '", model.body_names[i], "' (joint '",
@@ -613,17 +747,55 @@ void checkMassMatrix(const Model& model, const std::string& source) {
   }
 }
 
+// The dynamics at the neutral configuration, at rest, must be finite, with a positive
+// definite M: huge or denormal numbers pass every check above and still make CRBA or ABA
+// overflow (a mass of 1e308, a joint origin at 1e308, a mass of 1e-320). The message names
+// the extreme values of the file, one of which is the cause.
+void checkNeutralDynamics(const Model& model, const std::string& source) {
+  Data data(model);
+  const VectorX q = neutralConfiguration(model);
+  const VectorX zero = VectorX::Zero(model.nv);
+  const char* failed = nullptr;
+  if (!rnea(model, data, q, zero, zero).allFinite()) {
+    failed = "the gravity torque (RNEA) is not finite";
+  } else if (!crba(model, data, q).allFinite()) {
+    failed = "the mass matrix (CRBA) is not finite";
+  } else if (Eigen::LLT<MatrixX>(data.M.selfadjointView<Eigen::Upper>()).info() != Eigen::Success) {
+    failed = "the mass matrix (CRBA) is not positive definite";
+  } else if (!aba(model, data, q, zero, zero).allFinite()) {
+    failed = "the free fall acceleration (ABA) is not finite";
+  }
+  if (failed == nullptr) return;
+  int heaviest = 1, lightest = 1, farthest = 1;
+  for (int i = 1; i < model.nbodies; ++i) {
+    const double m = model.inertias[i].m;
+    if (m > model.inertias[heaviest].m) heaviest = i;
+    if (m > 0.0 && (model.inertias[lightest].m <= 0.0 || m < model.inertias[lightest].m)) lightest = i;
+    if (model.joint_placements[i].p.norm() > model.joint_placements[farthest].p.norm()) farthest = i;
+  }
+  fail("URDF '", source, "': at the neutral configuration ", failed, "; the file's extreme values: "
+       "the heaviest body '", model.body_names[heaviest], "' has ", model.inertias[heaviest].m,
+       " kg, the lightest '", model.body_names[lightest], "' ", model.inertias[lightest].m,
+       " kg, and joint '", model.joint_names[farthest], "' is placed ",
+       model.joint_placements[farthest].p.norm(), " m from its parent");
+}
+
 }  // namespace
 
 Model loadUrdfFromString(const std::string& xml, const UrdfOptions& options,
                          const std::string& source) {
-  const XmlStructure s = readStructure(xml, source);
+  if (xml.size() > kMaxUrdfBytes) {
+    fail("URDF '", source, "' has ", xml.size(), " bytes, more than the ", kMaxUrdfBytes,
+         " the loader reads");
+  }
+  const XmlStructure s = readStructure(xml, options, source);
   const std::string root = findRoot(s, source);
   const urdf::ModelInterfaceSharedPtr urdf_model = parseWithUrdfdom(xml, source);
 
   Model model;
-  LinkBodies link_body;
-  addRootLink(model, *urdf_model, root, options, source, link_body);
+  Warnings warnings(model, options, source);
+  Loader loader{model, *urdf_model, options, source, warnings, {}, {}};
+  addRootLink(loader, root);
   // Depth-first over the document order of the joints.
   std::map<std::string, std::vector<const XmlJoint*>> children;
   for (const XmlJoint& j : s.joints) children[j.parent].push_back(&j);
@@ -637,12 +809,14 @@ Model loadUrdfFromString(const std::string& xml, const UrdfOptions& options,
   while (!stack.empty()) {
     const XmlJoint& xj = *stack.back();
     stack.pop_back();
-    addJoint(model, *urdf_model, xj, options, source, link_body);
+    addJoint(loader, xj);
     pushChildren(xj.child);
   }
 
+  checkMergedInertias(loader);
   checkSubtreeMasses(model, source);
   checkMassMatrix(model, source);
+  checkNeutralDynamics(model, source);
   for (const std::string& name : options.passive_joints) {
     if (!model.hasJoint(name)) {
       fail("URDF '", source, "': passive joint '", name, "' is not a moving joint of the model");
@@ -653,11 +827,24 @@ Model loadUrdfFromString(const std::string& xml, const UrdfOptions& options,
 }
 
 Model loadUrdf(const std::string& path, const UrdfOptions& options) {
-  std::ifstream in(path);
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {
+    fail("URDF file '", path, "' is a directory, not a file");
+  }
+  std::ifstream in(path, std::ios::binary);
   if (!in) fail("URDF file '", path, "' cannot be opened (missing or unreadable)");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return loadUrdfFromString(ss.str(), options, path);
+  // Read in chunks, at most one past the limit (a device such as /dev/zero never ends).
+  std::string text;
+  std::vector<char> chunk(size_t{1} << 20);
+  while (text.size() <= kMaxUrdfBytes && in) {
+    in.read(chunk.data(), static_cast<std::streamsize>(chunk.size()));
+    text.append(chunk.data(), static_cast<size_t>(in.gcount()));
+  }
+  if (text.size() > kMaxUrdfBytes) {
+    fail("URDF file '", path, "' is larger than ", kMaxUrdfBytes >> 20, " MiB, the most the loader reads");
+  }
+  if (text.empty()) fail("URDF file '", path, "' is empty");
+  return loadUrdfFromString(text, options, path);
 }
 
 }  // namespace idmpc

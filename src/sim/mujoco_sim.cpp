@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
+#include <memory>
 #include <string>
 #include <utility>
 
@@ -14,15 +16,51 @@
 
 namespace idmpc {
 
-MujocoSim::MujocoSim(const Model& model, const std::string& mjcf_path, double timestep)
-    : model_(model) {
+namespace {
+
+mjModel* loadFile(const std::string& path) {
   char error[1000] = "";
-  m_ = mj_loadXML(mjcf_path.c_str(), nullptr, error, sizeof(error));
-  if (m_ == nullptr) fail("MujocoSim: cannot load '", mjcf_path, "': ", error);
+  mjModel* m = mj_loadXML(path.c_str(), nullptr, error, sizeof(error));
+  if (m == nullptr) fail("MujocoSim: cannot load '", path, "': ", error);
+  return m;
+}
+
+mjModel* loadText(const std::string& xml) {
+  // MuJoCo 2.2.2 reads a model from memory through its virtual file system: the text becomes
+  // a file of the VFS (an mjVFS is about 2 MB, so it lives on the heap).
+  constexpr const char* kName = "idmpc_mjcf_text.xml";
+  const auto vfs = std::make_unique<mjVFS>();
+  mj_defaultVFS(vfs.get());
+  if (xml.empty() || xml.size() > static_cast<size_t>(std::numeric_limits<int>::max()) ||
+      mj_makeEmptyFileVFS(vfs.get(), kName, static_cast<int>(xml.size())) != 0) {
+    mj_deleteVFS(vfs.get());
+    fail("MujocoSim: cannot hold an MJCF text of ", xml.size(), " bytes");
+  }
+  std::memcpy(vfs->filedata[mj_findFileVFS(vfs.get(), kName)], xml.data(), xml.size());
+  char error[1000] = "";
+  mjModel* m = mj_loadXML(kName, vfs.get(), error, sizeof(error));
+  mj_deleteVFS(vfs.get());
+  if (m == nullptr) fail("MujocoSim: cannot load the MJCF text: ", error);
+  return m;
+}
+
+}  // namespace
+
+MujocoSim::MujocoSim(const Model& model, const std::string& mjcf_path, double timestep)
+    : MujocoSim(model, loadFile(mjcf_path), "'" + mjcf_path + "'", timestep) {}
+
+std::unique_ptr<MujocoSim> MujocoSim::fromMjcfText(const Model& model,
+                                                   const std::string& xml,
+                                                   double timestep) {
+  return std::unique_ptr<MujocoSim>(new MujocoSim(model, loadText(xml), "the MJCF text", timestep));
+}
+
+MujocoSim::MujocoSim(const Model& model, mjModel_* m, const std::string& source, double timestep)
+    : model_(model), m_(m) {
   if (timestep > 0.0) m_->opt.timestep = timestep;
   d_ = mj_makeData(m_);
   try {
-    mapJoints(mjcf_path);
+    mapJoints(source);
   } catch (...) {
     // The destructor does not run for a constructor that throws.
     mj_deleteData(d_);
@@ -32,10 +70,10 @@ MujocoSim::MujocoSim(const Model& model, const std::string& mjcf_path, double ti
   fromMujoco(q_, v_);
 }
 
-void MujocoSim::mapJoints(const std::string& mjcf_path) {
+void MujocoSim::mapJoints(const std::string& source) {
   const Model& model = model_;
   if (m_->nv != model.nv || m_->nq != model.nq) {
-    fail("MujocoSim: '", mjcf_path, "' has nq = ", m_->nq, ", nv = ", m_->nv,
+    fail("MujocoSim: ", source, " has nq = ", m_->nq, ", nv = ", m_->nv,
          " but the model has nq = ", model.nq, ", nv = ", model.nv);
   }
   for (int i = 1; i < model.nbodies; ++i) {
@@ -49,7 +87,7 @@ void MujocoSim::mapJoints(const std::string& mjcf_path) {
       jid = mj_name2id(m_, mjOBJ_JOINT, model.joint_names[i].c_str());
     }
     if (jid < 0) {
-      fail("MujocoSim: '", mjcf_path, "' has no joint for '", model.joint_names[i], "'");
+      fail("MujocoSim: ", source, " has no joint for '", model.joint_names[i], "'");
     }
     map_.push_back({j.idx_q, j.idx_v, j.nv, m_->jnt_qposadr[jid], m_->jnt_dofadr[jid],
                     j.kind == JointKind::FreeFlyer, model.passive_v[j.idx_v]});

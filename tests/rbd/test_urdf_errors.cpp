@@ -232,7 +232,7 @@ TEST(UrdfErrors, NonPositiveDefiniteInertiaOnMovingBody) {
       robot(link("base") + bad_link + joint("j", "revolute", "base", "wobbly_link"));
   const std::string msg = errorMessage([&] { load(xml); });
   EXPECT_MESSAGE_HAS(msg, "wobbly_link");
-  EXPECT_MESSAGE_HAS(msg, "positive definite");
+  EXPECT_MESSAGE_HAS(msg, "positive semi-definite");
 }
 
 TEST(UrdfErrors, SingularInertiaWithMass) {
@@ -415,7 +415,8 @@ TEST(UrdfValid, SmallRobotLoads) {
     EXPECT_TRUE(model.hasFrame(name)) << name;
   }
   const Frame& tool = model.frames[model.frameIndex("tool")];
-  EXPECT_EQ(tool.kind, FrameKind::Fixed);
+  EXPECT_EQ(tool.kind, FrameKind::Body);  // a link, merged
+  EXPECT_EQ(model.frames[model.frameIndex("upper_to_tool")].kind, FrameKind::Fixed);
   EXPECT_EQ(tool.body, model.jointIndex("shoulder"));
   EXPECT_LT((tool.placement.p - Vec3(0.5, 0.0, 0.0)).norm(), 1e-15);
   EXPECT_LT((tool.placement.R * Vec3::UnitX() - Vec3::UnitY()).norm(), 1e-15);  // yaw 90 deg
@@ -520,15 +521,6 @@ std::vector<BadUrdf> badUrdfs() {
        {"arm", "ixx", "nan"}},
       {"nan_com", arm(inertialLink("arm", "1", kUnit, "      <origin xyz=\"nan 0 0\"/>\n")),
        {"arm", "origin xyz", "nan 0 0"}},
-      {"joint_named_as_link",
-       robot(base + link("arm") + joint("arm", "revolute", "base", "arm")),
-       {"joint 'arm'", "name of a link"}},
-      {"triangle_inequality",
-       arm(inertialLink("arm", "1", "ixx=\"0.01\" ixy=\"0\" ixz=\"0\" iyy=\"0.01\" iyz=\"0\" izz=\"0.05\"")),
-       {"arm", "triangle inequality"}},
-      {"massless_with_inertia", arm(inertialLink("arm", "0", kUnit)),
-       {"arm", "mass 0", "non-zero inertia"}},
-      {"mimic", arm(link("arm"), "revolute", "    <mimic joint=\"j0\"/>\n"), {"j1", "mimic"}},
       {"limit_lower_above_upper",
        robot(base + link("arm") +
              "  <joint name=\"j1\" type=\"revolute\">\n    <parent link=\"base\"/>\n"
@@ -596,12 +588,11 @@ TEST(UrdfHostile, PointMassOnAFixedJointMergesIntoItsParent) {
   ASSERT_EQ(m.nv, 1);
   EXPECT_NEAR(m.inertias[1].m, 3.0, 1e-12);  // the arm's 1 kg and the payload's 2
   EXPECT_NEAR(m.inertias[1].com().x(), 0.2, 1e-12);  // (1 * 0 + 2 * 0.3) / 3
-  // On a moving joint the same point mass is refused: its body would have no rotational
-  // inertia of its own.
+  // On a moving joint, on its axis, the same point mass leaves the joint without inertia.
   const std::string moving = robot(
       link("base") + inertialLink("arm", "2", "ixx=\"0\" ixy=\"0\" ixz=\"0\" iyy=\"0\" iyz=\"0\" izz=\"0\"") +
       joint("j1", "revolute", "base", "arm"));
-  EXPECT_MESSAGE_HAS(errorMessage([&] { load(moving); }), "point mass is allowed only on a fixed joint");
+  EXPECT_MESSAGE_HAS(errorMessage([&] { load(moving); }), "moves no inertia of its own along its axis");
 }
 
 TEST(UrdfHostile, BodiesOutOfDepthFirstOrderAreRefused) {
@@ -647,6 +638,213 @@ TEST(UrdfHostile, LongChainsLoadInLinearTime) {
   }
   const Model m = load(robot(body));
   EXPECT_EQ(m.nv, 2999);
+}
+
+}  // namespace
+}  // namespace idmpc
+
+// ------------------------------------------------------------------ idioms of real robot files
+
+namespace idmpc {
+namespace {
+namespace idioms {
+
+std::string inertial(double mass, const std::string& inertia, const std::string& origin = "0 0 0") {
+  return "    <inertial>\n      <origin xyz=\"" + origin + "\"/>\n      <mass value=\"" + std::to_string(mass) +
+         "\"/>\n      <inertia " + inertia + "/>\n    </inertial>\n";
+}
+std::string linkWith(const std::string& name, const std::string& inertial_text) {
+  return "  <link name=\"" + name + "\">\n" + inertial_text + "  </link>\n";
+}
+const char* kBox = "ixx=\"0.1\" ixy=\"0\" ixz=\"0\" iyy=\"0.1\" iyz=\"0\" izz=\"0.1\"";
+
+bool anyWarningHas(const Model& model, const std::string& piece) {
+  for (const std::string& w : model.load_warnings) {
+    if (contains(w, piece)) return true;
+  }
+  return false;
+}
+
+UrdfOptions quiet(RootJoint root = RootJoint::Fixed) {
+  UrdfOptions o;
+  o.root = root;
+  o.print_warnings = false;
+  return o;
+}
+UrdfOptions strictOptions(RootJoint root = RootJoint::Fixed) {
+  UrdfOptions o = quiet(root);
+  o.strict = true;
+  return o;
+}
+
+}  // namespace idioms
+
+TEST(UrdfIdioms, DummyRootLinkMergesIntoTheTrunk) {
+  using namespace idioms;
+  // Go1's root: a 1e-6 kg link whose inertia is not a rigid body's, fixed to the real trunk.
+  const std::string xml = robot(
+      linkWith("base", "    <inertial>\n      <mass value=\"1e-6\"/>\n      <inertia ixx=\"1e-6\" ixy=\"1e-6\" "
+                       "ixz=\"1e-6\" iyy=\"1e-6\" iyz=\"1e-6\" izz=\"1e-6\"/>\n    </inertial>\n") +
+      linkWith("trunk", inertial(5.0, kBox)) + link("thigh") + joint("floating_base", "fixed", "base", "trunk") +
+      joint("hip", "revolute", "trunk", "thigh"));
+  const Model model = load(xml, quiet(RootJoint::FreeFlyer));
+  EXPECT_EQ(model.nv, 7);
+  EXPECT_NEAR(model.inertias[1].m, 5.0 + 1e-6, 1e-12);
+  EXPECT_TRUE(anyWarningHas(model, "tiny mass")) << ::testing::PrintToString(model.load_warnings);
+  EXPECT_TRUE(anyWarningHas(model, "triangle inequality"));
+  EXPECT_EQ(model.frames[model.frameIndex("trunk")].kind, FrameKind::Body);
+  EXPECT_EQ(model.frames[model.frameIndex("floating_base")].kind, FrameKind::Fixed);
+  const std::string msg = errorMessage([&] { load(xml, strictOptions(RootJoint::FreeFlyer)); });
+  EXPECT_MESSAGE_HAS(msg, "strict");
+  EXPECT_MESSAGE_HAS(msg, "'base'");
+}
+
+TEST(UrdfIdioms, AJointAndALinkShareAName) {
+  using namespace idioms;
+  // ANYmal C: link LF_HAA (the drive, fixed to the base) is the parent of joint LF_HAA.
+  std::string haa = joint("LF_HAA", "revolute", "LF_HAA", "LF_HIP");
+  haa.replace(haa.find("<axis xyz=\"0 0 1\"/>"), 19, "<axis xyz=\"1 0 0\"/>");
+  const std::string xml = robot(link("base") + link("LF_HAA") + link("LF_HIP") + link("LF_KFE") +
+                                joint("base_LF_HAA", "fixed", "base", "LF_HAA") + haa +
+                                // a joint and its own child link of one name coincide
+                                joint("LF_KFE", "revolute", "LF_HIP", "LF_KFE"));
+  const Model model = load(xml, quiet());
+  EXPECT_EQ(model.nv, 2);
+  const std::string msg = errorMessage([&] { model.frameIndex("LF_HAA"); });
+  EXPECT_MESSAGE_HAS(msg, "ambiguous");
+  EXPECT_MESSAGE_HAS(msg, "joint frame on body 'LF_HIP'");
+  EXPECT_MESSAGE_HAS(msg, "body frame on body 'universe'");
+  EXPECT_MESSAGE_HAS(msg, "LF_HAA@joint");
+  const Frame& j = model.frames[model.frameIndex("LF_HAA@joint")];
+  EXPECT_EQ(j.kind, FrameKind::Joint);
+  EXPECT_EQ(model.body_names[j.body], "LF_HIP");
+  EXPECT_EQ(model.frameIndex("LF_HAA", FrameKind::Body), model.frameIndex("LF_HAA@body"));
+  EXPECT_EQ(model.frames[model.frameIndex("LF_HAA@body")].body, 0);
+  EXPECT_EQ(model.frameIndex("LF_KFE"), model.frameIndex("LF_KFE@joint"));
+  EXPECT_MESSAGE_HAS(errorMessage([&] { model.frameIndex("LF_HAA@operational"); }), "operational");
+}
+
+TEST(UrdfIdioms, MimicJointIsLockedWithAWarning) {
+  using namespace idioms;
+  auto slide = [](const std::string& name, const std::string& child, const std::string& extra) {
+    std::string j = joint(name, "prismatic", "hand", child, extra);
+    j.replace(j.find("lower=\"-1\""), 10, "lower=\"0\"");
+    return j;
+  };
+  const std::string xml =
+      robot(link("hand") + link("finger_left") + link("finger_right") +
+            slide("finger_joint1", "finger_left", "") +
+            slide("finger_joint2", "finger_right", "    <mimic joint=\"finger_joint1\" offset=\"0.25\"/>\n"));
+  const Model locked = load(xml, quiet());
+  EXPECT_EQ(locked.nv, 1);
+  ASSERT_EQ(locked.load_warnings.size(), 1u);
+  EXPECT_MESSAGE_HAS(locked.load_warnings[0], "'finger_joint2'");
+  EXPECT_MESSAGE_HAS(locked.load_warnings[0], "locked at q = 0.25");
+  const Frame& f = locked.frames[locked.frameIndex("finger_right")];
+  EXPECT_EQ(f.kind, FrameKind::Body);
+  EXPECT_NEAR(f.placement.p.z(), 0.1 + 0.25, 1e-12);  // origin 0.1, then 0.25 along z
+  EXPECT_NEAR(locked.totalMass(), 1.0, 1e-12);  // the locked finger merges into the world
+  UrdfOptions independent = quiet();
+  independent.mimic = MimicJoints::Independent;
+  const Model free = load(xml, independent);
+  EXPECT_EQ(free.nv, 2);
+  EXPECT_TRUE(free.load_warnings.empty());
+  EXPECT_MESSAGE_HAS(errorMessage([&] { load(xml, strictOptions()); }), "finger_joint2");
+}
+
+TEST(UrdfIdioms, MasslessFootWithAnInertiaKeepsIt) {
+  using namespace idioms;
+  // Bolt's feet: mass 0 and a small inertia, on a fixed joint.
+  const std::string xml = robot(link("base") + link("shank") + linkWith("foot", inertial(0.0, kBox)) +
+                                joint("knee", "revolute", "base", "shank") +
+                                joint("ankle", "fixed", "shank", "foot"));
+  const Model model = load(xml, quiet());
+  EXPECT_TRUE(anyWarningHas(model, "mass 0"));
+  EXPECT_NEAR(model.inertias[1].m, 1.0, 1e-12);
+  EXPECT_NEAR(model.inertias[1].inertiaAboutCom()(0, 0), 0.01 + 0.1, 1e-12);
+}
+
+TEST(UrdfIdioms, TriangleInequalityBrokenByRoundingWarns) {
+  using namespace idioms;
+  // Romeo: principal moments that miss I1 + I2 >= I3 in the last digits.
+  const std::string xml = robot(link("base") + linkWith("arm", inertial(1.0, "ixx=\"0.1\" ixy=\"0\" ixz=\"0\" "
+                                                                          "iyy=\"0.1\" iyz=\"0\" izz=\"0.2000001\"")) +
+                                joint("j", "revolute", "base", "arm"));
+  const Model model = load(xml, quiet());
+  EXPECT_TRUE(anyWarningHas(model, "triangle inequality"));
+  EXPECT_MESSAGE_HAS(errorMessage([&] { load(xml, strictOptions()); }), "triangle inequality");
+}
+
+TEST(UrdfIdioms, PointMassOnAMovingJoint) {
+  using namespace idioms;
+  // A pendulum bob: 2 kg, no rotational inertia, 0.5 m from a revolute axis (z).
+  const std::string xml = robot(link("base") + linkWith("bob", inertial(2.0, "ixx=\"0\" ixy=\"0\" ixz=\"0\" iyy=\"0\" "
+                                                                          "iyz=\"0\" izz=\"0\"", "0.5 0 0")) +
+                                joint("swing", "revolute", "base", "bob"));
+  const Model model = load(xml, quiet());
+  EXPECT_TRUE(model.load_warnings.empty()) << ::testing::PrintToString(model.load_warnings);
+  EXPECT_NEAR(model.inertias[1].I(2, 2), 2.0 * 0.25, 1e-12);
+}
+
+TEST(UrdfIdioms, MergedInertiaThatIsNotPositiveSemiDefiniteIsAnError) {
+  using namespace idioms;
+  // A light link whose fixed child has a negative moment larger than the link's own.
+  const std::string xml = robot(link("base") + linkWith("arm", inertial(1.0, kBox)) +
+                                linkWith("bad", inertial(1.0, "ixx=\"0.1\" ixy=\"0\" ixz=\"0\" iyy=\"0.1\" "
+                                                              "iyz=\"0\" izz=\"-0.5\"")) +
+                                joint("j", "revolute", "base", "arm") + joint("arm_bad", "fixed", "arm", "bad"));
+  const std::string msg = errorMessage([&] { load(xml, quiet()); });
+  EXPECT_MESSAGE_HAS(msg, "positive semi-definite");
+  EXPECT_MESSAGE_HAS(msg, "'arm'");
+  EXPECT_MESSAGE_HAS(msg, "'bad'");
+}
+
+TEST(UrdfIdioms, DataThatWouldBeLostIsAnError) {
+  using namespace idioms;
+  const std::string two_inertials =
+      robot(link("base") + linkWith("arm", inertial(1.0, kBox) + inertial(2.0, kBox)) + joint("j", "revolute", "base", "arm"));
+  EXPECT_MESSAGE_HAS(errorMessage([&] { load(two_inertials); }), "second <inertial>");
+  std::string two_masses = inertial(1.0, kBox);
+  two_masses.insert(two_masses.find("      <inertia"), "      <mass value=\"3\"/>\n");
+  EXPECT_MESSAGE_HAS(errorMessage([&] { load(robot(link("base") + linkWith("arm", two_masses) +
+                                                   joint("j", "revolute", "base", "arm"))); }),
+                     "second <mass>");
+  EXPECT_MESSAGE_HAS(errorMessage([&] { load(robot(link("universe") + link("arm") +
+                                                   joint("j", "revolute", "universe", "arm"))); }),
+                     "'universe'");
+  EXPECT_MESSAGE_HAS(errorMessage([&] {
+                       load(robot(link("base") + link("arm") + joint("root_joint", "revolute", "base", "arm")),
+                            quiet(RootJoint::FreeFlyer));
+                     }),
+                     "'root_joint'");
+}
+
+TEST(UrdfIdioms, NumbersThatBreakTheDynamicsAreErrors) {
+  using namespace idioms;
+  const std::string huge = robot(link("base") + linkWith("arm", inertial(1e308, kBox, "0.1 0 0")) +
+                                 joint("j", "revolute", "base", "arm"));
+  const std::string msg = errorMessage([&] { load(huge, quiet()); });
+  EXPECT_MESSAGE_HAS(msg, "1e+308");
+  EXPECT_MESSAGE_HAS(msg, "'arm'");
+  std::string far = robot(link("base") + link("arm") + link("tip") + joint("j", "revolute", "base", "arm") +
+                          joint("k", "revolute", "arm", "tip"));
+  far.replace(far.rfind("0 0 0.1"), 7, "1e308 0 0");
+  EXPECT_MESSAGE_HAS(errorMessage([&] { load(far, quiet()); }), "'k'");
+  // A denormal point mass on a slide: M = 1e-320 factors, but ABA divides by it.
+  std::string denormal = robot(link("base") + linkWith("arm", inertial(0.0, "ixx=\"0\" ixy=\"0\" ixz=\"0\" "
+                                                                        "iyy=\"0\" iyz=\"0\" izz=\"0\"")) +
+                               joint("j", "prismatic", "base", "arm"));
+  denormal.replace(denormal.find("0.000000"), 8, "1e-320");
+  const std::string tiny_msg = errorMessage([&] { load(denormal, quiet()); });
+  EXPECT_MESSAGE_HAS(tiny_msg, "'arm'");
+  EXPECT_MESSAGE_HAS(tiny_msg, "outside");
+}
+
+TEST(UrdfIdioms, FilesThatAreNotURDFsNameWhatIsWrong) {
+  const std::string dir = std::filesystem::temp_directory_path().string();
+  EXPECT_MESSAGE_HAS(errorMessage([&] { loadUrdf(dir); }), "is a directory");
+  EXPECT_MESSAGE_HAS(errorMessage([] { loadUrdf("/dev/zero"); }), "larger than 64 MiB");
+  EXPECT_MESSAGE_HAS(errorMessage([] { loadUrdf("/dev/null"); }), "is empty");
 }
 
 }  // namespace

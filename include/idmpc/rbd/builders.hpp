@@ -19,8 +19,9 @@ std::string modelDirectory();
 
 /// A model by name: "chain:N" or "chain:N:P" (buildChain), "arm" (the four-link arm with a
 /// passive tip joint, chain:4:1), "anymal" (models/anymal/anymal.urdf on a free-flyer),
-/// "odd" (models/test/odd_joints.urdf), or a path to a URDF file (fixed base; append
-/// "@floating" for a free-flyer root). Throws idmpc::Error on an unknown name.
-Model loadModel(const std::string& spec);
+/// "odd" (models/test/odd_joints.urdf), a path to a URDF file (fixed base; append
+/// "@floating" for a free-flyer root), or a robot file (.yaml: its model, rbd/robot_file.hpp).
+/// `strict` makes every loader warning an error. Throws idmpc::Error on an unknown name.
+Model loadModel(const std::string& spec, bool strict = false);
 
 }  // namespace idmpc

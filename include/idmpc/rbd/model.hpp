@@ -33,9 +33,12 @@ struct JointModel {
   bool placement_rotation_identity = false;  // parentMjoint has no rotation
 };
 
-/// What a frame marks: a moving body's own frame, a moving joint, a link merged through a
-/// fixed joint (or the fixed joint itself), or a frame a user added.
+/// What a frame marks: a link (a moving body's own link, or a link merged into a body through
+/// a fixed joint), a moving joint, a fixed joint, or a frame a user added. A joint and a link
+/// may share a name; their frames then differ in kind (docs/conventions.md, "Frames").
 enum class FrameKind { Body, Joint, Fixed, Operational };
+
+const char* frameKindName(FrameKind kind);
 
 struct Frame {
   std::string name;
@@ -58,7 +61,8 @@ class Model {
               const Inertia& inertia, const std::string& joint_name, const std::string& body_name);
   /// Adds inertia (in the body's frame) to body i, e.g. a link merged through a fixed joint.
   void appendInertia(int body, const Inertia& inertia);
-  /// Adds a frame; returns its index. Throws idmpc::Error if the name exists or the body not.
+  /// Adds a frame; returns its index. Throws idmpc::Error if a frame of the same name and kind
+  /// exists, or the body does not.
   int addFrame(const Frame& frame);
   /// Marks the joint named `joint_name` passive (no actuator). Throws if unknown.
   void setPassive(const std::string& joint_name);
@@ -101,6 +105,8 @@ class Model {
 
   std::vector<Frame> frames;
   Vec3 gravity = Vec3(0.0, 0.0, -9.81);
+  /// What the loader found odd but usable (each also printed once to stderr when loaded).
+  std::vector<std::string> load_warnings;
 
   int npassive() const { return static_cast<int>(passive_dofs.size()); }
   int nactuated() const { return nv - npassive(); }
@@ -109,9 +115,16 @@ class Model {
   }
   double totalMass() const;
 
+  /// Whether frameIndex(name) finds a frame (it may still be ambiguous).
   bool hasFrame(const std::string& name) const;
-  /// Index of the frame called `name`; throws idmpc::Error naming it (and the choices) if none.
+  /// Index of the frame called `name`. When frames of several kinds share the name, they must
+  /// coincide (same body and placement; the first is returned), or the lookup is ambiguous and
+  /// throws idmpc::Error naming the candidates. `name@kind` (kind: body, joint, fixed,
+  /// operational) chooses one, unless a frame is literally called so. Throws idmpc::Error
+  /// naming the frame (and the choices) if there is none.
   int frameIndex(const std::string& name) const;
+  /// Index of the frame called `name` of the given kind; throws idmpc::Error if none.
+  int frameIndex(const std::string& name, FrameKind kind) const;
   bool hasJoint(const std::string& name) const;
   /// Body index of the joint called `name`; throws idmpc::Error if unknown.
   int jointIndex(const std::string& name) const;

@@ -2,7 +2,9 @@
 
 // MuJoCo as the closed-loop plant: an engine no part of idmpc wrote, with contacts. The
 // robot is loaded from an MJCF whose joints carry the names of the idmpc model's joints (a
-// free joint for a free-flyer root). States are read and written in idmpc's layout:
+// free joint for a free-flyer root): a user's file, or a text such as the one generateMjcf
+// writes from the model alone (sim/mjcf_generator.hpp). States are read and written in
+// idmpc's layout:
 //   idmpc free-flyer: q = [p, quat xyzw], v = [R^T pdot, omega_local]
 //   MuJoCo free joint: qpos = [p, quat wxyz], qvel = [pdot (world), omega_local].
 // Torques on the actuated joints are applied as generalized forces (qfrc_applied), held
@@ -14,6 +16,7 @@
 // the state itself when accelerations blow up) are caught after every step: failure() says
 // which, and the state is no longer trusted.
 
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -30,6 +33,12 @@ class MujocoSim final : public Plant {
   /// Throws idmpc::Error if the file cannot be loaded, sizes disagree or a joint is missing.
   /// timestep > 0 overrides the MJCF's.
   MujocoSim(const Model& model, const std::string& mjcf_path, double timestep = 0.0);
+  /// The same from the text of an MJCF, e.g. generateMjcf(model, options), loaded through
+  /// MuJoCo's virtual file system (no file is written; a file the text refers to, such as a
+  /// mesh, is read from disk relative to the working directory).
+  static std::unique_ptr<MujocoSim> fromMjcfText(const Model& model,
+                                                 const std::string& xml,
+                                                 double timestep = 0.0);
   ~MujocoSim();
   MujocoSim(const MujocoSim&) = delete;
   MujocoSim& operator=(const MujocoSim&) = delete;
@@ -80,7 +89,9 @@ class MujocoSim final : public Plant {
     int idx_q, idx_v, nv, mj_qpos, mj_dof;
     bool free, passive;
   };
-  void mapJoints(const std::string& mjcf_path);
+  /// Takes ownership of the loaded m; `source` names it in messages.
+  MujocoSim(const Model& model, mjModel_* m, const std::string& source, double timestep);
+  void mapJoints(const std::string& source);
   int bodyId(const std::string& body) const;
   void applyWrenches();
   void recomputeConstants();

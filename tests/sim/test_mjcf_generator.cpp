@@ -1,0 +1,358 @@
+// generateMjcf (sim/mjcf_generator.hpp) against idmpc's own dynamics: the text written from a
+// Model alone compiles in MuJoCo, and with contacts off mj_inverse and mj_fullM equal rnea and
+// crba on random states of every model. Then the actuators and joint ranges, the foot sites
+// and geoms at the frames' placements, massless bodies and point masses, the errors, and a
+// short drop of ANYmal onto the floor through MujocoSim::fromMjcfText.
+
+#include <gtest/gtest.h>
+
+#include <cctype>
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "idmpc/error.hpp"
+#include "idmpc/rbd/builders.hpp"
+#include "idmpc/rbd/configuration.hpp"
+#include "idmpc/rbd/crba.hpp"
+#include "idmpc/rbd/data.hpp"
+#include "idmpc/rbd/kinematics.hpp"
+#include "idmpc/rbd/rnea.hpp"
+#include "idmpc/sim/mjcf_generator.hpp"
+#include "idmpc/sim/mujoco_sim.hpp"
+#include "support/mujoco_reference.hpp"
+#include "support/random_state.hpp"
+
+namespace idmpc::test {
+namespace {
+
+constexpr int kStates = 20;
+constexpr double kTol = 1e-9;
+constexpr double kAnymalFootRadius = 0.031;
+
+const std::vector<std::string> kAnymalFeet = {"LF_FOOT", "RF_FOOT", "LH_FOOT", "RH_FOOT"};
+
+// The feet each model gets: ANYmal's four, a sphere and a box elsewhere.
+MjcfOptions optionsFor(const std::string& name) {
+  MjcfOptions options;
+  if (name == "anymal") {
+    for (const std::string& foot : kAnymalFeet) {
+      options.feet.push_back(MjcfFoot::sphere(foot, kAnymalFootRadius));
+    }
+  } else if (name == "odd") {
+    options.feet.push_back(MjcfFoot::box("tool_frame", Vec3(0.02, 0.03, 0.01)));
+    options.feet.push_back(MjcfFoot::sphere("link_b1b", 0.02));
+  } else {
+    options.feet.push_back(MjcfFoot::sphere("tip", 0.05));
+  }
+  return options;
+}
+
+// Dynamics of the generated model against rnea and crba; the largest errors, for the record.
+struct Errors {
+  double rnea = 0.0, crba = 0.0;
+};
+
+Errors compareDynamics(const Model& model, MujocoReference& mj, unsigned seed) {
+  Data data(model);
+  std::mt19937 rng(seed);
+  Errors worst;
+  for (int k = 0; k < kStates; ++k) {
+    const State s = randomState(model, rng);
+    const VectorX tau = rnea(model, data, s.q, s.v, s.a);
+    const VectorX tau_mj = mj.inverseDynamics(s.q, s.v, s.a);
+    const MatrixX M = crba(model, data, s.q);
+    const MatrixX M_mj = mj.massMatrix(s.q);
+    worst.rnea = std::max(worst.rnea, relativeError(tau_mj, tau));
+    worst.crba = std::max(worst.crba, relativeError(M_mj, M));
+    EXPECT_LT(relativeError(tau_mj, tau), kTol) << "state " << k << "\nidmpc  " << tau.transpose()
+                                                << "\nmujoco " << tau_mj.transpose();
+    EXPECT_LT(relativeError(M_mj, M), kTol) << "state " << k;
+  }
+  return worst;
+}
+
+class GeneratedMjcf : public ::testing::TestWithParam<std::string> {
+ protected:
+  void SetUp() override {
+    model_ = std::make_unique<Model>(loadModel(GetParam()));
+    options_ = optionsFor(GetParam());
+    xml_ = generateMjcf(*model_, options_);
+    mj_ = std::make_unique<MujocoReference>(*model_, MjcfSource{xml_, true});
+  }
+  std::unique_ptr<Model> model_;
+  MjcfOptions options_;
+  std::string xml_;
+  std::unique_ptr<MujocoReference> mj_;
+};
+
+TEST_P(GeneratedMjcf, CompilesWithTheModelsSizesAndNames) {
+  const mjModel* m = mj_->model();
+  EXPECT_EQ(m->nq, model_->nq);
+  EXPECT_EQ(m->nv, model_->nv);
+  EXPECT_EQ(m->nbody, model_->nbodies);
+  EXPECT_EQ(m->njnt, model_->nbodies - 1);
+  EXPECT_EQ(m->opt.timestep, options_.timestep);
+  EXPECT_EQ(m->opt.integrator, mjINT_EULER);
+  EXPECT_EQ(m->opt.cone, mjCONE_ELLIPTIC);
+  for (int i = 1; i < model_->nbodies; ++i) {
+    EXPECT_GE(mj_name2id(m, mjOBJ_BODY, model_->body_names[i].c_str()), 1)
+        << model_->body_names[i];
+    const int jid = mj_name2id(m, mjOBJ_JOINT, model_->joint_names[i].c_str());
+    ASSERT_GE(jid, 0) << model_->joint_names[i];
+    EXPECT_EQ(m->jnt_bodyid[jid], mj_name2id(m, mjOBJ_BODY, model_->body_names[i].c_str()));
+    EXPECT_EQ(m->dof_damping[m->jnt_dofadr[jid]], 0.0);
+    EXPECT_EQ(m->dof_armature[m->jnt_dofadr[jid]], 0.0);
+    EXPECT_EQ(m->dof_frictionloss[m->jnt_dofadr[jid]], 0.0);
+  }
+  // Only the feet and the floor are geoms.
+  EXPECT_EQ(m->ngeom, static_cast<int>(options_.feet.size()) + 1);
+  EXPECT_EQ(m->nsite, static_cast<int>(options_.feet.size()));
+}
+
+TEST_P(GeneratedMjcf, InverseDynamicsAndMassMatrixAreIdmpcs) {
+  const Errors e = compareDynamics(*model_, *mj_, 1);
+  std::printf("[ measured ] %s: max relative error rnea %.2e, crba %.2e\n", GetParam().c_str(),
+              e.rnea, e.crba);
+}
+
+TEST_P(GeneratedMjcf, OneMotorPerActuatedJointWithItsRange) {
+  const mjModel* m = mj_->model();
+  int actuated = 0;
+  for (int i = 1; i < model_->nbodies; ++i) {
+    const JointModel& j = model_->joints[i];
+    const std::string& name = model_->joint_names[i];
+    const int jid = mj_name2id(m, mjOBJ_JOINT, name.c_str());
+    if (j.nv == 1) {
+      const double lo = model_->lower_position_limit[j.idx_q];
+      const double hi = model_->upper_position_limit[j.idx_q];
+      const bool limited = std::isfinite(lo) && std::isfinite(hi);
+      EXPECT_EQ(m->jnt_limited[jid] != 0, limited) << name;
+      if (limited) {
+        EXPECT_EQ(m->jnt_range[2 * jid], lo) << name;
+        EXPECT_EQ(m->jnt_range[2 * jid + 1], hi) << name;
+      }
+    }
+    const int aid = mj_name2id(m, mjOBJ_ACTUATOR, name.c_str());
+    if (j.nv != 1 || model_->passive_v[j.idx_v]) {
+      EXPECT_LT(aid, 0) << name << " is passive or not 1-dof but has a motor";
+      continue;
+    }
+    ++actuated;
+    ASSERT_GE(aid, 0) << name;
+    EXPECT_EQ(m->actuator_trntype[aid], mjTRN_JOINT);
+    EXPECT_EQ(m->actuator_trnid[2 * aid], jid);
+    EXPECT_EQ(m->actuator_gear[6 * aid], 1.0);
+    const double effort = model_->effort_limit[j.idx_v];
+    ASSERT_TRUE(std::isfinite(effort) && effort > 0.0) << name;
+    EXPECT_TRUE(m->actuator_ctrllimited[aid]) << name;
+    EXPECT_TRUE(m->actuator_forcelimited[aid]) << name;
+    EXPECT_EQ(m->actuator_ctrlrange[2 * aid], -effort) << name;
+    EXPECT_EQ(m->actuator_ctrlrange[2 * aid + 1], effort) << name;
+    EXPECT_EQ(m->actuator_forcerange[2 * aid + 1], effort) << name;
+  }
+  EXPECT_EQ(m->nu, actuated);
+  EXPECT_EQ(m->nu, model_->nactuated());
+}
+
+TEST_P(GeneratedMjcf, FootSitesAndGeomsAreAtTheFrames) {
+  const mjModel* m = mj_->model();
+  Data data(*model_);
+  std::mt19937 rng(3);
+  for (int k = 0; k < 5; ++k) {
+    const State s = randomState(*model_, rng);
+    forwardKinematics(*model_, data, s.q);
+    updateFramePlacements(*model_, data);
+    mj_->update(s.q, s.v);
+    for (const MjcfFoot& foot : options_.feet) {
+      const int f = model_->frameIndex(foot.frame);
+      const std::string& name = model_->frames[f].name;
+      const SE3& oMf = data.oMf[f];
+      EXPECT_LT((mj_->position(name) - oMf.p).norm(), 1e-12) << name;
+      EXPECT_LT((mj_->rotation(name) - oMf.R).norm(), 1e-12) << name;
+      const int g = mj_name2id(m, mjOBJ_GEOM, name.c_str());
+      ASSERT_GE(g, 0) << name;
+      const Vec3 geom_p = Eigen::Map<const Vec3>(mj_->data()->geom_xpos + 3 * g);
+      EXPECT_LT((geom_p - oMf.p).norm(), 1e-12) << name;
+      if (foot.shape == MjcfFoot::Shape::Sphere) {
+        EXPECT_EQ(m->geom_type[g], mjGEOM_SPHERE);
+        EXPECT_EQ(m->geom_size[3 * g], foot.radius);
+      } else {
+        EXPECT_EQ(m->geom_type[g], mjGEOM_BOX);
+        EXPECT_EQ(Vec3(Eigen::Map<const Vec3>(m->geom_size + 3 * g)), foot.box_half_size);
+      }
+      EXPECT_EQ(m->geom_friction[3 * g], options_.friction);
+    }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Models,
+                         GeneratedMjcf,
+                         ::testing::Values("anymal", "odd", "chain:6:2", "arm"),
+                         [](const auto& info) {
+                           std::string n = info.param;
+                           for (char& c : n) {
+                             if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+                           }
+                           return n;
+                         });
+
+// A tree with what MuJoCo refuses as it is: a massless body between two joints (a universal
+// joint), a massless body with two children, a point mass (no rotational inertia), a thin rod
+// (one zero principal moment) and a thin plate (A + B = C), on a free-flyer.
+Model awkwardModel() {
+  Model model;
+  const Inertia none = Inertia::Zero();
+  const Inertia box = Inertia::FromMassComInertia(
+      2.0, Vec3(0.01, -0.02, 0.03), Vec3(0.02, 0.03, 0.04).asDiagonal());
+  const Mat3 tilt = Eigen::AngleAxisd(0.4, Vec3(1.0, 2.0, -0.5).normalized()).toRotationMatrix();
+  const int base = model.addBody(0, JointKind::FreeFlyer, Vec3::UnitZ(), SE3::Identity(), box,
+                                 "root_joint", "base");
+  const int cross = model.addBody(base, JointKind::Revolute, Vec3::UnitX(),
+                                  SE3(tilt, Vec3(0.2, 0.0, -0.1)), none, "u_x", "cross");
+  const int point = model.addBody(cross, JointKind::Revolute, Vec3::UnitY(),
+                                  SE3(Mat3::Identity(), Vec3(0.0, 0.05, 0.0)),
+                                  Inertia::FromMassComInertia(0.5, Vec3(0.0, 0.0, -0.3), Mat3::Zero()),
+                                  "u_y", "point_mass");
+  const int hub = model.addBody(base, JointKind::Prismatic, Vec3(0.0, 0.6, 0.8),
+                                SE3(tilt.transpose(), Vec3(-0.2, 0.1, 0.0)), none, "slide", "hub");
+  const Mat3 rod = Vec3(0.01, 0.01, 0.0).asDiagonal();
+  const Mat3 plate = Vec3(0.01, 0.02, 0.03).asDiagonal();
+  model.addBody(hub, JointKind::Revolute, Vec3(0.0, 0.0, 1.0), SE3(tilt, Vec3(0.0, 0.1, 0.0)),
+                Inertia::FromMassComInertia(0.3, Vec3(0.0, 0.0, 0.1), tilt * rod * tilt.transpose()),
+                "rod_joint", "rod");
+  model.addBody(hub, JointKind::Revolute, Vec3(1.0, 0.0, 0.0), SE3(Mat3::Identity(), Vec3(0.0, -0.1, 0.0)),
+                Inertia::FromMassComInertia(0.4, Vec3(0.05, 0.0, 0.0), plate), "plate_joint", "plate");
+  model.addFrame(Frame{"toe", point, SE3(Mat3::Identity(), Vec3(0.0, 0.0, -0.3)), FrameKind::Operational});
+  return model;
+}
+
+TEST(GeneratedMjcfMassless, BoundedBodiesCompileAndKeepTheDynamics) {
+  const Model model = awkwardModel();
+  MjcfOptions options;
+  options.feet.push_back(MjcfFoot::sphere("toe", 0.02));
+  const std::string xml = generateMjcf(model, options);
+  MujocoReference mj(model, MjcfSource{xml, true});
+  // The bounded bodies got 1e-12 of the largest mass (2 kg) and the absolute bound 1e-13 on
+  // their moments (1e-12 of the largest, 0.04 kg m^2, is below it); the others are unchanged.
+  const mjModel* m = mj.model();
+  const int cross = mj_name2id(m, mjOBJ_BODY, "cross");
+  EXPECT_NEAR(m->body_mass[cross], 2e-12, 1e-24);
+  EXPECT_EQ(m->body_mass[mj_name2id(m, mjOBJ_BODY, "base")], 2.0);
+  EXPECT_EQ(m->body_mass[mj_name2id(m, mjOBJ_BODY, "point_mass")], 0.5);
+  const Errors e = compareDynamics(model, mj, 5);
+  std::printf("[ measured ] massless and degenerate bodies: max relative error rnea %.2e, crba %.2e\n",
+              e.rnea, e.crba);
+}
+
+TEST(GeneratedMjcfErrors, BadFeetAndInertiasAreErrors) {
+  const Model anymal = loadModel("anymal");
+  MjcfOptions options;
+  options.feet.push_back(MjcfFoot::sphere("NO_SUCH_FOOT", 0.03));
+  try {
+    generateMjcf(anymal, options);
+    FAIL() << "an unknown foot frame was accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("NO_SUCH_FOOT"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("feet[0]"), std::string::npos) << e.what();
+  }
+  options.feet = {MjcfFoot::sphere("LF_FOOT", 0.0)};
+  EXPECT_THROW(generateMjcf(anymal, options), Error);
+  options.feet = {MjcfFoot::box("LF_FOOT", Vec3(0.01, -0.01, 0.01))};
+  EXPECT_THROW(generateMjcf(anymal, options), Error);
+  options.feet = {MjcfFoot::sphere("LF_FOOT", 0.03), MjcfFoot::sphere("LF_FOOT", 0.03)};
+  EXPECT_THROW(generateMjcf(anymal, options), Error);
+  options.feet.clear();
+  options.timestep = 0.0;
+  EXPECT_THROW(generateMjcf(anymal, options), Error);
+  // odd's root link is welded to the world: not a foot.
+  const Model odd = loadModel("odd");
+  EXPECT_THROW(generateMjcf(odd, MjcfOptions{{MjcfFoot::sphere("root", 0.03)}}), Error);
+
+  // Principal moments (1, 1, 3) are no rigid body's, and MuJoCo refuses them.
+  Model bad;
+  bad.addBody(0, JointKind::Revolute, Vec3::UnitZ(), SE3::Identity(),
+              Inertia::FromMassComInertia(1.0, Vec3::Zero(), Vec3(1.0, 1.0, 3.0).asDiagonal()),
+              "j", "b");
+  EXPECT_THROW(generateMjcf(bad), Error);
+  // A free-flyer placed away from the world origin cannot be a MuJoCo free joint.
+  Model offset;
+  offset.addBody(0, JointKind::FreeFlyer, Vec3::UnitZ(), SE3(Mat3::Identity(), Vec3(0.0, 0.0, 1.0)),
+                 Inertia::FromMassComInertia(1.0, Vec3::Zero(), Mat3::Identity()), "root_joint",
+                 "base");
+  EXPECT_THROW(generateMjcf(offset), Error);
+}
+
+TEST(GeneratedMjcfSim, MujocoSimFromTheTextKeepsItsErrors) {
+  const Model anymal = loadModel("anymal");
+  EXPECT_THROW(MujocoSim::fromMjcfText(anymal, "<mujoco><worldbody>"), Error);
+  EXPECT_THROW(MujocoSim::fromMjcfText(anymal, ""), Error);
+  // Another model's text: the sizes disagree.
+  EXPECT_THROW(MujocoSim::fromMjcfText(anymal, generateMjcf(loadModel("arm"))), Error);
+}
+
+// ANYmal dropped from 5 cm with zero torque: it lands on its feet, which stop on the floor.
+TEST(GeneratedMjcfSim, AnymalFallsOntoItsFeetAndStops) {
+  const Model model = loadModel("anymal");
+  MjcfOptions options;
+  for (const std::string& foot : kAnymalFeet) {
+    options.feet.push_back(MjcfFoot::sphere(foot, kAnymalFootRadius));
+  }
+  const std::unique_ptr<MujocoSim> sim = MujocoSim::fromMjcfText(model, generateMjcf(model, options));
+  EXPECT_EQ(sim->timestep(), options.timestep);
+
+  // The standing posture of models/anymal/anymal.xml, with the spheres 5 cm above the floor.
+  VectorX q = neutralConfiguration(model);
+  const double hfe = 0.4, kfe = -0.806;
+  for (const char* leg : {"LF", "RF", "LH", "RH"}) {
+    const bool front = leg[1] == 'F', left = leg[0] == 'L';
+    const std::string prefix(leg);
+    q[model.joints[model.jointIndex(prefix + "_HAA")].idx_q] = left ? 0.0315 : -0.0315;
+    q[model.joints[model.jointIndex(prefix + "_HFE")].idx_q] = front ? hfe : -hfe;
+    q[model.joints[model.jointIndex(prefix + "_KFE")].idx_q] = front ? kfe : -kfe;
+  }
+  Data data(model);
+  forwardKinematics(model, data, q);
+  updateFramePlacements(model, data);
+  double lowest = std::numeric_limits<double>::infinity();
+  for (const std::string& foot : kAnymalFeet) {
+    lowest = std::min(lowest, data.oMf[model.frameIndex(foot)].p.z());
+  }
+  const double drop = 0.05;
+  q[2] += kAnymalFootRadius + drop - lowest;
+  sim->reset(q, VectorX::Zero(model.nv));
+  EXPECT_NEAR(sim->lowestCollisionPoint(), drop, 1e-12);
+  for (const std::string& foot : kAnymalFeet) {
+    EXPECT_NEAR(sim->position(foot).z(), kAnymalFootRadius + drop, 0.01) << foot;
+  }
+
+  const double z0 = sim->q()[2];
+  const VectorX zero = VectorX::Zero(model.nv);
+  std::vector<Vec3> feet_before;
+  for (int k = 0; k < 20; ++k) {
+    if (k == 19) {
+      for (const std::string& foot : kAnymalFeet) feet_before.push_back(sim->position(foot));
+    }
+    sim->step(zero, 0.01);
+  }
+  ASSERT_TRUE(sim->failure().empty()) << sim->failure();
+  ASSERT_TRUE(sim->q().allFinite() && sim->v().allFinite());
+  EXPECT_NEAR(sim->time(), 0.2, 1e-9);
+  // The base fell by more than the drop, and the feet rest on the floor: in contact, at most
+  // a few millimetres into it, and (nearly) still over the last 10 ms.
+  EXPECT_LT(sim->q()[2], z0 - drop);
+  EXPECT_GE(sim->mjData()->ncon, 4);
+  EXPECT_GT(sim->lowestCollisionPoint(), -0.005);
+  EXPECT_LT(sim->lowestCollisionPoint(), 0.001);
+  for (size_t k = 0; k < kAnymalFeet.size(); ++k) {
+    const Vec3 p = sim->position(kAnymalFeet[k]);
+    EXPECT_NEAR(p.z(), kAnymalFootRadius, 0.005) << kAnymalFeet[k];
+    EXPECT_LT((p - feet_before[k]).norm(), 0.005) << kAnymalFeet[k];
+  }
+}
+
+}  // namespace
+}  // namespace idmpc::test
