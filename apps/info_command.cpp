@@ -17,8 +17,9 @@ namespace {
 // The group states of an SRDF (name, group, each joint's values) and the number of disabled
 // collision pairs; with a model, the joints of each state that the model does not have.
 void printSrdf(std::ostream& os, const Srdf& srdf, const Model* model) {
-  os << "srdf " << srdf.source << " (robot '" << srdf.robot << "'): " << srdf.group_states.size()
-     << " group states, " << srdf.disabled_collisions.size() << " disabled collision pairs\n";
+  os << "srdf " << srdf.source << " (robot '" << srdf.robot << "'): group states "
+     << srdf.group_states.size() << ", disabled collision pairs " << srdf.disabled_collisions.size()
+     << "\n";
   const auto precision = os.precision(12);
   for (const SrdfGroupState& state : srdf.group_states) {
     os << "  state " << state.name << " (group " << state.group << "), "

@@ -256,25 +256,70 @@ void bindRbd(py::module_& m) {
       .value("SURFACE", FootKind::Surface);
   py::class_<RobotFoot>(m, "RobotFoot", "A foot of a robot file.")
       .def_readonly("name", &RobotFoot::name, "The contact frame.")
-      .def_readonly("kind", &RobotFoot::kind)
+      .def_readonly("kind", &RobotFoot::kind, "POINT or SURFACE.")
       .def_readonly("radius", &RobotFoot::radius, "A point foot's sphere radius (m).")
       .def_readonly("sole_length", &RobotFoot::sole_length, "A surface foot's sole, along the frame's x (m).")
       .def_readonly("sole_width", &RobotFoot::sole_width, "... along its y (m).");
   py::class_<RobotDescription>(m, "RobotDescription", "A robot as its robot file describes it.")
-      .def_readonly("name", &RobotDescription::name)
-      .def_readonly("path", &RobotDescription::path)
-      .def_readonly("urdf_path", &RobotDescription::urdf_path)
-      .def_readonly("srdf_path", &RobotDescription::srdf_path)
+      .def_readonly("name", &RobotDescription::name, "The robot's name.")
+      .def_readonly("path", &RobotDescription::path, "The robot file.")
+      .def_readonly("urdf_path", &RobotDescription::urdf_path, "The URDF it names, resolved.")
+      .def_readonly("srdf_path", &RobotDescription::srdf_path, "The SRDF it names, resolved ('' when none).")
       .def_readonly("model", &RobotDescription::model, "The model (a copy).")
       .def_property_readonly("q_standing", [](const RobotDescription& r) { return toArray(r.q_standing); },
                              "The standing configuration, the lowest foot on the ground.")
       .def_readonly("standing_height", &RobotDescription::standing_height, "The root body's height when standing (m).")
-      .def_readonly("feet", &RobotDescription::feet)
-      .def_readonly("locked_joints", &RobotDescription::locked_joints)
-      .def_readonly("srdf_states", &RobotDescription::srdf_states)
-      .def("describe", &RobotDescription::describe);
+      .def_readonly("feet", &RobotDescription::feet, "The feet (RobotFoot), in file order.")
+      .def_readonly("locked_joints", &RobotDescription::locked_joints, "The joints locked at the standing q.")
+      .def_readonly("srdf_states", &RobotDescription::srdf_states, "The SRDF's group states.")
+      .def("describe", &RobotDescription::describe, "The files, feet, standing height and the model, as text.");
   m.def("load_robot_file", &loadRobotFile, py::arg("path"), py::arg("strict") = false,
         "A robot from its YAML robot file (docs/robot_file.md).");
+
+  // SRDF: the group states and the disabled collision pairs (docs/conventions.md, "SRDF").
+  py::class_<SrdfGroupState>(m, "SrdfGroupState", "A named configuration of a group (SRDF <group_state>).")
+      .def_readonly("name", &SrdfGroupState::name, "The state's name.")
+      .def_readonly("group", &SrdfGroupState::group, "The group it sets.")
+      .def_readonly("joint_values", &SrdfGroupState::joint_values,
+                    "The values of each joint, a dict by joint name (seven for a free-flyer: x y z qx qy qz qw).")
+      .def("__repr__", [](const SrdfGroupState& s) {
+        return "SrdfGroupState('" + s.name + "', group='" + s.group + "', joints=" +
+               std::to_string(s.joint_values.size()) + ")";
+      });
+  py::class_<Srdf>(m, "Srdf", "What idmpc reads of an SRDF: the robot's name, the group states and the disabled collision pairs.")
+      .def_readonly("source", &Srdf::source, "The path it was read from, or the source given with the text.")
+      .def_readonly("robot", &Srdf::robot, "The robot's name ('' if the file gives none).")
+      .def_readonly("group_states", &Srdf::group_states, "The group states in file order (copies).")
+      .def_property_readonly(
+          "disabled_collisions",
+          [](const Srdf& s) {
+            py::list pairs;
+            for (const SrdfDisabledCollision& p : s.disabled_collisions) pairs.append(py::make_tuple(p.link1, p.link2, p.reason));
+            return pairs;
+          },
+          "The disabled collision pairs in file order, as (link1, link2, reason) tuples (reason '' if none given).")
+      .def("has_group_state", &Srdf::hasGroupState, py::arg("name"), "Whether the SRDF has a group state of this name.")
+      .def("group_state", &Srdf::groupState, py::arg("name"),
+           "The group state of this name (a copy; idmpc.Error listing the states if none).")
+      .def("__repr__", [](const Srdf& s) {
+        return "Srdf('" + s.robot + "', states=" + std::to_string(s.group_states.size()) +
+               ", disabled_collisions=" + std::to_string(s.disabled_collisions.size()) + ")";
+      });
+  m.def("read_srdf", &readSrdf, py::arg("path"),
+        "An SRDF file's group states and disabled collision pairs (idmpc.Error naming the element and value).");
+  m.def("read_srdf_from_string", &readSrdfFromString, py::arg("xml"), py::arg("source") = "<string>",
+        "The same from the text of an SRDF; `source` names it in messages.");
+  m.def("group_state_configuration",
+        [](const Model& mo, const Srdf& srdf, const std::string& name, bool return_skipped) -> py::object {
+          std::vector<std::string> skipped;
+          py::array_t<double> q = toArray(groupStateConfiguration(mo, srdf, name, &skipped));
+          if (return_skipped) return py::make_tuple(q, skipped);
+          return q;
+        },
+        py::arg("model"), py::arg("srdf"), py::arg("name"), py::arg("return_skipped") = false,
+        "The configuration q (nq) of a group state: the neutral configuration with the state's values written in. "
+        "Joints the model lacks are skipped ((q, skipped names) when `return_skipped`); 'root_joint' names the "
+        "model's free-flyer; a value outside its joint's range is an idmpc.Error.");
 
   // Dynamics. Each returns a fresh array; Data keeps the same values in its fields.
   m.def("rnea",

@@ -110,8 +110,8 @@ class NestingScan {
 
   bool startsNoCase(size_t k, const char* word) const {
     for (size_t i = 0; word[i] != '\0'; ++i) {
-      if (k + i >= x_.size() ||
-          std::tolower(static_cast<unsigned char>(x_[k + i])) != static_cast<unsigned char>(word[i])) {
+      if (k + i >= x_.size() || std::tolower(static_cast<unsigned char>(x_[k + i])) !=
+                                    static_cast<unsigned char>(word[i])) {
         return false;
       }
     }
@@ -209,6 +209,11 @@ class NestingScan {
   std::vector<std::string> open_;  // the names of the open elements
 };
 
+// A text for a message: at most 60 characters of it.
+std::string shown(const std::string& text) {
+  return text.size() <= 60 ? text : text.substr(0, 57) + "...";
+}
+
 // A joint's value attribute: one or more finite numbers separated by white space, each token
 // read whole (std::from_chars: no locale, no hexadecimal; one leading '+' is allowed).
 std::vector<double> jointValues(const char* text, const std::string& where) {
@@ -222,7 +227,7 @@ std::vector<double> jointValues(const char* text, const std::string& where) {
     double x = 0.0;
     const auto [end, ec] = std::from_chars(first, last, x);
     if (ec != std::errc() || end != last || !std::isfinite(x)) {
-      fail(where, ": '", token, "' is not a finite number");
+      fail(where, ": '", shown(token), "' is not a finite number");
     }
     values.push_back(x);
   }
@@ -238,7 +243,9 @@ const char* attribute(const TiXmlElement* e, const char* name) {
 
 SrdfGroupState readGroupState(const TiXmlElement* e, const Srdf& srdf, const std::string& source) {
   const char* name = attribute(e, "name");
-  if (name == nullptr) fail("SRDF '", source, "': <group_state> at line ", e->Row(), " has no name");
+  if (name == nullptr) {
+    fail("SRDF '", source, "': <group_state> at line ", e->Row(), " has no name");
+  }
   if (srdf.hasGroupState(name)) {
     fail("SRDF '", source, "': group_state '", name, "' is defined twice (line ", e->Row(), ")");
   }
@@ -257,7 +264,7 @@ SrdfGroupState readGroupState(const TiXmlElement* e, const Srdf& srdf, const std
       fail(in, ": <joint name=\"", joint, "\"> at line ", j->Row(), " has no value");
     }
     std::ostringstream where;
-    where << in << ": <joint name=\"" << joint << "\" value=\"" << value << "\"> at line "
+    where << in << ": <joint name=\"" << joint << "\" value=\"" << shown(value) << "\"> at line "
           << j->Row();
     if (!state.joint_values.emplace(joint, jointValues(value, where.str())).second) {
       fail(in, ": joint '", joint, "' is listed twice (line ", j->Row(), ")");

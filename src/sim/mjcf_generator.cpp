@@ -21,13 +21,9 @@ namespace {
 // and at least the absolute bound (docs/conventions.md, "Generated MuJoCo models").
 constexpr double kBoundRelative = 1e-12;
 constexpr double kBoundAbsolute = 1e-13;
-// A triangle-inequality violation of the principal moments this small (relative to the
-// largest) is rounding, and is closed; a larger one is an error.
-constexpr double kTriangleRounding = 1e-9;
-// Below this smallest moment, or this triangle margin, relative to the largest moment, the
-// inertia is written by its principal moments: MuJoCo's own decomposition of a fullinertia
-// could then give a negative moment or break the triangle inequality by its rounding.
-constexpr double kFullInertiaMargin = 2.0;
+// Rounding, relative to the largest principal moment: a negative moment or a violation of
+// the triangle inequality this small is closed; a larger one is an error.
+constexpr double kRounding = 1e-9;
 // The foot contacts: torsional and rolling friction as models/anymal/anymal.xml.
 constexpr const char* kFrictionTorsionRolling = " 0.005 0.0001";
 
@@ -64,12 +60,23 @@ std::string escaped(const std::string& s) {
   std::string out;
   for (const char c : s) {
     switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      case '\'': out += "&apos;"; break;
-      default: out += c;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      case '\'':
+        out += "&apos;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
@@ -84,15 +91,17 @@ int footFrame(const Model& model, const MjcfFoot& foot, size_t k) {
   }
 }
 
-// A body's <inertial>: mass, centre of mass (body axes) and the rotational inertia about it,
-// either as it is (fullinertia) or as principal moments (ascending) about principal axes.
+// A body's <inertial>: mass, centre of mass and the principal moments of the rotational
+// inertia about it, about principal axes, all in body axes. MuJoCo keeps exactly these
+// (body_mass, body_ipos, body_inertia, body_iquat); a fullinertia would instead go through
+// MuJoCo's own iterative decomposition, which rounds at up to ~1e-10 relative (7e-11 measured
+// on the odd model's mass matrix) and can fail its own positivity and triangle checks for a
+// rod or a plate.
 struct Inertial {
   double mass = 0.0;
   Vec3 com = Vec3::Zero();
-  Mat3 inertia_com = Mat3::Zero();
   Vec3 moments = Vec3::Zero();
   Mat3 axes = Mat3::Identity();  // a rotation: its columns are the principal axes
-  bool principal = false;        // write moments and axes (diaginertia, quat)
 };
 
 Inertial decompose(const Model& model, int i) {
@@ -110,12 +119,16 @@ Inertial decompose(const Model& model, int i) {
   in.mass = Y.m;
   in.com = Y.com();
   const Mat3 Ic = Y.inertiaAboutCom();
-  in.inertia_com = 0.5 * (Ic + Ic.transpose());
-  const Eigen::SelfAdjointEigenSolver<Mat3> eig(in.inertia_com);
-  in.moments = eig.eigenvalues();
-  in.axes = eig.eigenvectors();
-  if (in.axes.determinant() < 0.0) in.axes.col(2) *= -1.0;
-  if (in.moments[0] < -kTriangleRounding * std::abs(in.moments[2])) {
+  const Mat3 I = 0.5 * (Ic + Ic.transpose());
+  if (Mat3(I.diagonal().asDiagonal()) == I) {
+    in.moments = I.diagonal();  // already principal in body axes: no rotation written
+  } else {
+    const Eigen::SelfAdjointEigenSolver<Mat3> eig(I);
+    in.moments = eig.eigenvalues();
+    in.axes = eig.eigenvectors();
+    if (in.axes.determinant() < 0.0) in.axes.col(2) *= -1.0;
+  }
+  if (in.moments.minCoeff() < -kRounding * in.moments.cwiseAbs().maxCoeff()) {
     fail("generateMjcf: body '", name, "': the inertia about the centre of mass is not positive ",
          "semi-definite (principal moments ", in.moments.transpose(), ")");
   }
@@ -126,20 +139,18 @@ Inertial decompose(const Model& model, int i) {
 // Raises a mass or principal moment under the bound to the bound, and closes a rounding-size
 // triangle-inequality violation (MuJoCo requires A + B >= C).
 void bound(Inertial& in, double mass_bound, double moment_bound, const std::string& name) {
-  Vec3& d = in.moments;  // ascending
-  if (in.mass < mass_bound || d[0] < moment_bound) in.principal = true;
   in.mass = std::max(in.mass, mass_bound);
+  Vec3& d = in.moments;
   d = d.cwiseMax(moment_bound);
-  if (d[0] + d[1] < d[2]) {
-    if (d[2] - (d[0] + d[1]) > kTriangleRounding * d[2]) {
+  Eigen::Index c = 0;
+  d.maxCoeff(&c);
+  const double others = d[(c + 1) % 3] + d[(c + 2) % 3];
+  if (others < d[c]) {
+    if (d[c] - others > kRounding * d[c]) {
       fail("generateMjcf: body '", name, "': the principal moments ", d.transpose(),
            " break the triangle inequality A + B >= C, which MuJoCo requires");
     }
-    d[2] = d[0] + d[1];
-    in.principal = true;
-  }
-  if (d[0] < kFullInertiaMargin * d[2] || d[0] + d[1] - d[2] < kFullInertiaMargin * d[2]) {
-    in.principal = true;
+    d[c] = others;
   }
 }
 
@@ -149,7 +160,7 @@ std::vector<Inertial> inertials(const Model& model) {
   for (int i = 1; i < model.nbodies; ++i) {
     all[i] = decompose(model, i);
     largest_mass = std::max(largest_mass, all[i].mass);
-    largest_moment = std::max(largest_moment, all[i].moments[2]);
+    largest_moment = std::max(largest_moment, all[i].moments.maxCoeff());
   }
   const double mass_bound = std::max(kBoundRelative * largest_mass, kBoundAbsolute);
   const double moment_bound = std::max(kBoundRelative * largest_moment, kBoundAbsolute);
@@ -244,16 +255,8 @@ void writeJoint(std::ostream& os, const std::string& pad, const Model& model, in
 
 void writeInertial(std::ostream& os, const std::string& pad, const Inertial& in) {
   os << pad << "<inertial pos=\"" << vector3(in.com) << "\" mass=\"" << number(in.mass) << "\"";
-  if (in.principal) {
-    if (!in.axes.isIdentity(0.0)) os << " quat=\"" << quaternion(in.axes) << "\"";
-    os << " diaginertia=\"" << vector3(in.moments) << "\"";
-  } else {
-    // MuJoCo's order: ixx iyy izz ixy ixz iyz.
-    const Mat3& I = in.inertia_com;
-    os << " fullinertia=\"" << number(I(0, 0)) << " " << number(I(1, 1)) << " " << number(I(2, 2))
-       << " " << number(I(0, 1)) << " " << number(I(0, 2)) << " " << number(I(1, 2)) << "\"";
-  }
-  os << "/>\n";
+  if (!in.axes.isIdentity(0.0)) os << " quat=\"" << quaternion(in.axes) << "\"";
+  os << " diaginertia=\"" << vector3(in.moments) << "\"/>\n";
 }
 
 void writeFoot(std::ostream& os,
@@ -332,7 +335,8 @@ std::string generateMjcf(const Model& model, const MjcfOptions& options) {
 
   std::ostringstream os;
   os << "<!-- Written by idmpc::generateMjcf from an idmpc Model (docs/conventions.md,\n"
-     << "     \"Generated MuJoCo models\"): body frames are joint frames, only the feet collide. -->\n";
+     << "     \"Generated MuJoCo models\"): body frames are joint frames, only the feet\n"
+     << "     collide. -->\n";
   os << "<mujoco model=\"" << escaped(options.model_name) << "\">\n";
   os << "  <compiler angle=\"radian\" inertiafromgeom=\"false\"/>\n";
   os << "  <option timestep=\"" << number(options.timestep) << "\" gravity=\""

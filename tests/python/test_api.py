@@ -93,6 +93,8 @@ def instances_of_every_class():
     anymal_ocp = idmpc.InverseDynamicsOcp(model, idmpc.CostSum(), idmpc.CostSum(),
                                           idmpc.InverseDynamicsOcpSettings(N=2, contacts=contacts))
     newton_mpc = idmpc.NewtonMpc(problem)
+    srdf = idmpc.read_srdf(idmpc.model_directory() + "/anymal_c/anymal.srdf")
+    robot = idmpc.load_robot_file(idmpc.model_directory() + "/go1/go1.yaml")
     controller = idmpc.NmpcController(ocp, arm)
     out = controller.update(0.0, x[:4], x[4:])
     assert isinstance(out, idmpc.ControlOutput) and isinstance(newton_mpc, idmpc.MpcSolver)
@@ -140,6 +142,7 @@ def instances_of_every_class():
         "UnilateralContactForce": idmpc.UnilateralContactForce(contacts, "LF_FOOT"),
         "FrictionCone": idmpc.FrictionCone(contacts, "LF_FOOT", 0.5),
         "EqualityConstraint": idmpc.EqualityConstraint(2), "KnotPoint": knot_point(),
+        "Srdf": srdf, "SrdfGroupState": srdf.group_states[0], "RobotDescription": robot, "RobotFoot": robot.feet[0],
     }
     if hasattr(idmpc, "MujocoSim"):
         out["MujocoSim"] = idmpc.MujocoSim(arm, idmpc.model_directory() + "/arm/arm.xml")

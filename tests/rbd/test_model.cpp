@@ -220,7 +220,7 @@ TEST_F(AnymalTest, JointsAndFeet) {
     }
     ASSERT_TRUE(m.hasFrame(leg + "_FOOT")) << leg;
     const Frame& foot = m.frames[m.frameIndex(leg + "_FOOT")];
-    EXPECT_EQ(foot.kind, FrameKind::Fixed);
+    EXPECT_EQ(foot.kind, FrameKind::Body);
     EXPECT_EQ(foot.body, m.jointIndex(leg + "_KFE"));  // merged into the shank
   }
 }
@@ -290,7 +290,7 @@ TEST(OddJoints, ToolFrameIsFixedOnHand) {
   const Model m = loadModel("odd");
   ASSERT_TRUE(m.hasFrame("tool_frame"));
   const Frame& tool = m.frames[m.frameIndex("tool_frame")];
-  EXPECT_EQ(tool.kind, FrameKind::Fixed);
+  EXPECT_EQ(tool.kind, FrameKind::Body);
   EXPECT_EQ(m.body_names[tool.body], "hand");
   EXPECT_EQ(tool.body, m.jointIndex("wrist"));
   // hand_to_tool: xyz 0 0 0.12, rpy 0.1 -0.2 0.3.
@@ -305,7 +305,7 @@ TEST(OddJoints, MassiveFixedChildrenAreMerged) {
   const int arm = m.jointIndex("tilt_a");
   EXPECT_EQ(m.body_names[arm], "arm_a1");
   EXPECT_EQ(m.frames[m.frameIndex("weight")].body, arm);
-  EXPECT_EQ(m.frames[m.frameIndex("weight")].kind, FrameKind::Fixed);
+  EXPECT_EQ(m.frames[m.frameIndex("weight")].kind, FrameKind::Body);
   EXPECT_NEAR(m.inertias[arm].m, 1.3, 1e-14);
   // mount (0.4 kg) into column (1.2 kg).
   EXPECT_NEAR(m.inertias[m.jointIndex("yaw_b")].m, 1.6, 1e-14);

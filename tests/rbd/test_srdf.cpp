@@ -124,12 +124,16 @@ TEST(ShippedSrdf, AnymalStandingValuesAndFirstPair) {
 // ANYmal B on a free-flyer named root_joint, its legs limited to +-9.42 rad.
 class AnymalStateTest : public ::testing::Test {
  protected:
-  static void SetUpTestSuite() { model_ = new Model(loadModel(modelFile("anymal/anymal.urdf@floating"))); }
+  static void SetUpTestSuite() {
+    model_ = new Model(loadModel(modelFile("anymal/anymal.urdf@floating")));
+  }
   static void TearDownTestSuite() {
     delete model_;
     model_ = nullptr;
   }
-  static int iq(const std::string& joint) { return model_->joints[model_->jointIndex(joint)].idx_q; }
+  static int iq(const std::string& joint) {
+    return model_->joints[model_->jointIndex(joint)].idx_q;
+  }
   static Model* model_;
 };
 Model* AnymalStateTest::model_ = nullptr;
@@ -219,8 +223,8 @@ TEST(SrdfConfiguration, RootJointNamesTheFreeFlyerWhateverItsName) {
 
 TEST_F(AnymalStateTest, BadStatesNameTheJointAndValue) {
   auto message = [&](const std::string& joints) {
-    const Srdf srdf =
-        readSrdfFromString(robot("<group_state name=\"bad\" group=\"g\">" + joints + "</group_state>"));
+    const Srdf srdf = readSrdfFromString(
+        robot("<group_state name=\"bad\" group=\"g\">" + joints + "</group_state>"));
     return errorMessage([&] { groupStateConfiguration(*model_, srdf, "bad"); });
   };
   // Outside the position range: joint, value and range.
@@ -340,7 +344,8 @@ TEST(SrdfErrors, JointsNameTheStateJointAndValue) {
                           "+-1", "+"}) {
     EXPECT_THAT(jointError(std::string("<joint name=\"LF_HAA\" value=\"") + bad + "\"/>"),
                 AllOf(HasSubstr("group_state 's'"), HasSubstr("<joint name=\"LF_HAA\""),
-                      HasSubstr("at line 4"), HasSubstr(std::string("'") + bad + "' is not a finite number")));
+                      HasSubstr("at line 4"),
+                      HasSubstr(std::string("'") + bad + "' is not a finite number")));
   }
   EXPECT_THAT(jointError("<joint name=\"root_joint\" value=\"0 0 x 0 0 0 1\"/>"),
               AllOf(HasSubstr("value=\"0 0 x 0 0 0 1\""), HasSubstr("'x' is not a finite number")));

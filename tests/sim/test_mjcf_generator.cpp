@@ -6,8 +6,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <memory>
 #include <random>
@@ -206,28 +208,52 @@ INSTANTIATE_TEST_SUITE_P(Models,
 Model awkwardModel() {
   Model model;
   const Inertia none = Inertia::Zero();
-  const Inertia box = Inertia::FromMassComInertia(
-      2.0, Vec3(0.01, -0.02, 0.03), Vec3(0.02, 0.03, 0.04).asDiagonal());
   const Mat3 tilt = Eigen::AngleAxisd(0.4, Vec3(1.0, 2.0, -0.5).normalized()).toRotationMatrix();
-  const int base = model.addBody(0, JointKind::FreeFlyer, Vec3::UnitZ(), SE3::Identity(), box,
-                                 "root_joint", "base");
-  const int cross = model.addBody(base, JointKind::Revolute, Vec3::UnitX(),
-                                  SE3(tilt, Vec3(0.2, 0.0, -0.1)), none, "u_x", "cross");
-  const int point = model.addBody(cross, JointKind::Revolute, Vec3::UnitY(),
-                                  SE3(Mat3::Identity(), Vec3(0.0, 0.05, 0.0)),
-                                  Inertia::FromMassComInertia(0.5, Vec3(0.0, 0.0, -0.3), Mat3::Zero()),
-                                  "u_y", "point_mass");
+  const Inertia box = Inertia::FromMassComInertia(2.0, Vec3(0.01, -0.02, 0.03),
+                                                  Vec3(0.02, 0.03, 0.04).asDiagonal());
+  const Inertia point_mass = Inertia::FromMassComInertia(0.5, Vec3(0.0, 0.0, -0.3), Mat3::Zero());
+  const Mat3 rod_axes = tilt * Vec3(0.01, 0.01, 0.0).asDiagonal() * tilt.transpose();
+  const Inertia rod = Inertia::FromMassComInertia(0.3, Vec3(0.0, 0.0, 0.1), rod_axes);
+  const Inertia plate = Inertia::FromMassComInertia(0.4, Vec3(0.05, 0.0, 0.0),
+                                                    Vec3(0.01, 0.02, 0.03).asDiagonal());
+  auto at = [](const Mat3& R, double x, double y, double z) { return SE3(R, Vec3(x, y, z)); };
+  const Mat3 E = Mat3::Identity();
+
+  const int base =
+      model.addBody(0, JointKind::FreeFlyer, Vec3::UnitZ(), SE3(), box, "root_joint", "base");
+  const int cross = model.addBody(base, JointKind::Revolute, Vec3::UnitX(), at(tilt, 0.2, 0, -0.1),
+                                  none, "u_x", "cross");
+  const int tip = model.addBody(cross, JointKind::Revolute, Vec3::UnitY(), at(E, 0, 0.05, 0),
+                                point_mass, "u_y", "point_mass");
   const int hub = model.addBody(base, JointKind::Prismatic, Vec3(0.0, 0.6, 0.8),
-                                SE3(tilt.transpose(), Vec3(-0.2, 0.1, 0.0)), none, "slide", "hub");
-  const Mat3 rod = Vec3(0.01, 0.01, 0.0).asDiagonal();
-  const Mat3 plate = Vec3(0.01, 0.02, 0.03).asDiagonal();
-  model.addBody(hub, JointKind::Revolute, Vec3(0.0, 0.0, 1.0), SE3(tilt, Vec3(0.0, 0.1, 0.0)),
-                Inertia::FromMassComInertia(0.3, Vec3(0.0, 0.0, 0.1), tilt * rod * tilt.transpose()),
-                "rod_joint", "rod");
-  model.addBody(hub, JointKind::Revolute, Vec3(1.0, 0.0, 0.0), SE3(Mat3::Identity(), Vec3(0.0, -0.1, 0.0)),
-                Inertia::FromMassComInertia(0.4, Vec3(0.05, 0.0, 0.0), plate), "plate_joint", "plate");
-  model.addFrame(Frame{"toe", point, SE3(Mat3::Identity(), Vec3(0.0, 0.0, -0.3)), FrameKind::Operational});
+                                at(tilt.transpose(), -0.2, 0.1, 0), none, "slide", "hub");
+  model.addBody(hub, JointKind::Revolute, Vec3::UnitZ(), at(tilt, 0, 0.1, 0), rod, "rod_joint",
+                "rod");
+  model.addBody(hub, JointKind::Revolute, Vec3::UnitX(), at(E, 0, -0.1, 0), plate, "plate_joint",
+                "plate");
+  model.addFrame(Frame{"toe", tip, at(E, 0, 0, -0.3), FrameKind::Operational});
   return model;
+}
+
+// What MuJoCo 2.2.2 refuses, which the bounds avoid: a moving body without mass, a point mass,
+// a rod (one zero principal moment). A mass and moments of 1e-12 load.
+TEST(GeneratedMjcfMassless, MujocoRefusesMovingBodiesWithoutMassOrAMoment) {
+  const Model chain = loadModel("chain:2");
+  auto text = [](const std::string& inertial) {
+    return "<mujoco><compiler angle='radian' inertiafromgeom='false'/><worldbody><body>"
+           "<joint name='joint1' type='hinge' axis='0 1 0'/>" + inertial +
+           "<body pos='0 0 1'><joint name='joint2' type='hinge' axis='0 1 0'/>"
+           "<inertial pos='0 0 0.5' mass='1' diaginertia='0.1 0.1 0.01'/></body>"
+           "</body></worldbody></mujoco>";
+  };
+  for (const char* refused : {"<inertial pos='0 0 0' mass='0' diaginertia='0 0 0'/>",
+                              "<inertial pos='0 0 0.5' mass='1' diaginertia='0 0 0'/>",
+                              "<inertial pos='0 0 0.5' mass='1' diaginertia='0.1 0.1 0'/>"}) {
+    EXPECT_THROW(MujocoReference(chain, MjcfSource{text(refused), true}), std::runtime_error)
+        << refused;
+  }
+  const std::string tiny = "<inertial pos='0 0 0' mass='1e-12' diaginertia='1e-12 1e-12 1e-12'/>";
+  EXPECT_NO_THROW(MujocoReference(chain, MjcfSource{text(tiny), true}));
 }
 
 TEST(GeneratedMjcfMassless, BoundedBodiesCompileAndKeepTheDynamics) {
@@ -243,9 +269,17 @@ TEST(GeneratedMjcfMassless, BoundedBodiesCompileAndKeepTheDynamics) {
   EXPECT_NEAR(m->body_mass[cross], 2e-12, 1e-24);
   EXPECT_EQ(m->body_mass[mj_name2id(m, mjOBJ_BODY, "base")], 2.0);
   EXPECT_EQ(m->body_mass[mj_name2id(m, mjOBJ_BODY, "point_mass")], 0.5);
+  auto moments = [m](const char* body) {
+    return Vec3(Eigen::Map<const Vec3>(m->body_inertia + 3 * mj_name2id(m, mjOBJ_BODY, body)));
+  };
+  EXPECT_EQ(moments("cross"), Vec3::Constant(1e-13));
+  EXPECT_EQ(moments("point_mass"), Vec3::Constant(1e-13));
+  EXPECT_EQ(moments("rod").minCoeff(), 1e-13);
+  EXPECT_LT((moments("plate") - Vec3(0.01, 0.02, 0.03)).norm(), 1e-16);
+  EXPECT_LT((moments("base") - Vec3(0.02, 0.03, 0.04)).norm(), 1e-16);
   const Errors e = compareDynamics(model, mj, 5);
-  std::printf("[ measured ] massless and degenerate bodies: max relative error rnea %.2e, crba %.2e\n",
-              e.rnea, e.crba);
+  std::printf("[ measured ] massless and degenerate bodies: max relative error rnea %.2e, "
+              "crba %.2e\n", e.rnea, e.crba);
 }
 
 TEST(GeneratedMjcfErrors, BadFeetAndInertiasAreErrors) {
@@ -288,69 +322,102 @@ TEST(GeneratedMjcfErrors, BadFeetAndInertiasAreErrors) {
 
 TEST(GeneratedMjcfSim, MujocoSimFromTheTextKeepsItsErrors) {
   const Model anymal = loadModel("anymal");
+  // The file constructor as before.
+  const MujocoSim from_file(anymal, modelDirectory() + "/anymal/anymal.xml");
+  EXPECT_EQ(from_file.timestep(), 5e-4);
+  try {
+    MujocoSim missing(anymal, "/nonexistent/robot.xml");
+    FAIL() << "a missing file was loaded";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("'/nonexistent/robot.xml'"), std::string::npos);
+  }
   EXPECT_THROW(MujocoSim::fromMjcfText(anymal, "<mujoco><worldbody>"), Error);
   EXPECT_THROW(MujocoSim::fromMjcfText(anymal, ""), Error);
   // Another model's text: the sizes disagree.
   EXPECT_THROW(MujocoSim::fromMjcfText(anymal, generateMjcf(loadModel("arm"))), Error);
 }
 
-// ANYmal dropped from 5 cm with zero torque: it lands on its feet, which stop on the floor.
-TEST(GeneratedMjcfSim, AnymalFallsOntoItsFeetAndStops) {
-  const Model model = loadModel("anymal");
-  MjcfOptions options;
-  for (const std::string& foot : kAnymalFeet) {
-    options.feet.push_back(MjcfFoot::sphere(foot, kAnymalFootRadius));
-  }
-  const std::unique_ptr<MujocoSim> sim = MujocoSim::fromMjcfText(model, generateMjcf(model, options));
-  EXPECT_EQ(sim->timestep(), options.timestep);
+// ANYmal through MujocoSim::fromMjcfText with spheres at its feet, reset in the standing
+// posture of models/anymal/anymal.xml with the spheres `drop` above the floor.
+struct DroppedAnymal {
+  Model model = loadModel("anymal");
+  std::unique_ptr<MujocoSim> sim;
+  VectorX q_stand;
+  double drop = 0.02;
 
-  // The standing posture of models/anymal/anymal.xml, with the spheres 5 cm above the floor.
-  VectorX q = neutralConfiguration(model);
-  const double hfe = 0.4, kfe = -0.806;
-  for (const char* leg : {"LF", "RF", "LH", "RH"}) {
-    const bool front = leg[1] == 'F', left = leg[0] == 'L';
-    const std::string prefix(leg);
-    q[model.joints[model.jointIndex(prefix + "_HAA")].idx_q] = left ? 0.0315 : -0.0315;
-    q[model.joints[model.jointIndex(prefix + "_HFE")].idx_q] = front ? hfe : -hfe;
-    q[model.joints[model.jointIndex(prefix + "_KFE")].idx_q] = front ? kfe : -kfe;
-  }
-  Data data(model);
-  forwardKinematics(model, data, q);
-  updateFramePlacements(model, data);
-  double lowest = std::numeric_limits<double>::infinity();
-  for (const std::string& foot : kAnymalFeet) {
-    lowest = std::min(lowest, data.oMf[model.frameIndex(foot)].p.z());
-  }
-  const double drop = 0.05;
-  q[2] += kAnymalFootRadius + drop - lowest;
-  sim->reset(q, VectorX::Zero(model.nv));
-  EXPECT_NEAR(sim->lowestCollisionPoint(), drop, 1e-12);
-  for (const std::string& foot : kAnymalFeet) {
-    EXPECT_NEAR(sim->position(foot).z(), kAnymalFootRadius + drop, 0.01) << foot;
-  }
-
-  const double z0 = sim->q()[2];
-  const VectorX zero = VectorX::Zero(model.nv);
-  std::vector<Vec3> feet_before;
-  for (int k = 0; k < 20; ++k) {
-    if (k == 19) {
-      for (const std::string& foot : kAnymalFeet) feet_before.push_back(sim->position(foot));
+  DroppedAnymal() {
+    MjcfOptions options;
+    for (const std::string& foot : kAnymalFeet) {
+      options.feet.push_back(MjcfFoot::sphere(foot, kAnymalFootRadius));
     }
-    sim->step(zero, 0.01);
+    sim = MujocoSim::fromMjcfText(model, generateMjcf(model, options));
+    q_stand = neutralConfiguration(model);
+    for (const std::string leg : {"LF", "RF", "LH", "RH"}) {
+      const bool front = leg[1] == 'F', left = leg[0] == 'L';
+      q_stand[model.joints[model.jointIndex(leg + "_HAA")].idx_q] = left ? 0.0315 : -0.0315;
+      q_stand[model.joints[model.jointIndex(leg + "_HFE")].idx_q] = front ? 0.4 : -0.4;
+      q_stand[model.joints[model.jointIndex(leg + "_KFE")].idx_q] = front ? -0.806 : 0.806;
+    }
+    Data data(model);
+    forwardKinematics(model, data, q_stand);
+    updateFramePlacements(model, data);
+    double lowest = std::numeric_limits<double>::infinity();
+    for (const std::string& foot : kAnymalFeet) {
+      lowest = std::min(lowest, data.oMf[model.frameIndex(foot)].p.z());
+    }
+    q_stand[2] += kAnymalFootRadius + drop - lowest;
+    sim->reset(q_stand, VectorX::Zero(model.nv));
   }
-  ASSERT_TRUE(sim->failure().empty()) << sim->failure();
-  ASSERT_TRUE(sim->q().allFinite() && sim->v().allFinite());
-  EXPECT_NEAR(sim->time(), 0.2, 1e-9);
-  // The base fell by more than the drop, and the feet rest on the floor: in contact, at most
-  // a few millimetres into it, and (nearly) still over the last 10 ms.
-  EXPECT_LT(sim->q()[2], z0 - drop);
-  EXPECT_GE(sim->mjData()->ncon, 4);
-  EXPECT_GT(sim->lowestCollisionPoint(), -0.005);
-  EXPECT_LT(sim->lowestCollisionPoint(), 0.001);
-  for (size_t k = 0; k < kAnymalFeet.size(); ++k) {
-    const Vec3 p = sim->position(kAnymalFeet[k]);
-    EXPECT_NEAR(p.z(), kAnymalFootRadius, 0.005) << kAnymalFeet[k];
-    EXPECT_LT((p - feet_before[k]).norm(), 0.005) << kAnymalFeet[k];
+};
+
+// With zero torque the feet land and stay on the floor. The legs then fold (nothing holds the
+// joints, and only the feet collide), so the base keeps sinking.
+TEST(GeneratedMjcfSim, AnymalLandsOnItsFeetWithZeroTorque) {
+  DroppedAnymal a;
+  MujocoSim& sim = *a.sim;
+  EXPECT_EQ(sim.timestep(), MjcfOptions().timestep);
+  EXPECT_NEAR(sim.lowestCollisionPoint(), a.drop, 1e-12);
+  const double z0 = sim.q()[2];
+  const VectorX zero = VectorX::Zero(a.model.nv);
+  bool touched = false;
+  for (int k = 0; k < 20; ++k) {
+    sim.step(zero, 0.01);
+    ASSERT_TRUE(sim.failure().empty()) << sim.failure();
+    ASSERT_TRUE(sim.q().allFinite() && sim.v().allFinite());
+    touched = touched || sim.mjData()->ncon >= 4;
+    if (!touched) continue;
+    // From the touch-down on, every sphere is on the floor (to its penetration).
+    for (const std::string& foot : kAnymalFeet) {
+      EXPECT_NEAR(sim.position(foot).z(), kAnymalFootRadius, 0.005) << foot << " at " << sim.time();
+    }
+  }
+  EXPECT_TRUE(touched);
+  EXPECT_NEAR(sim.time(), 0.2, 1e-9);
+  EXPECT_LT(sim.q()[2], z0 - a.drop);
+}
+
+// Held by stiff joint springs around the standing posture, the robot lands and stops.
+TEST(GeneratedMjcfSim, AnymalLandsAndStopsWhenItsJointsAreHeld) {
+  DroppedAnymal a;
+  MujocoSim& sim = *a.sim;
+  const Model& model = a.model;
+  const double kp = 1000.0, kd = 20.0;
+  VectorX tau = VectorX::Zero(model.nv);
+  for (int k = 0; k < 200; ++k) {
+    for (int i = 2; i < model.nbodies; ++i) {  // the leg joints (body 1 is the base)
+      const JointModel& j = model.joints[i];
+      tau[j.idx_v] = kp * (a.q_stand[j.idx_q] - sim.q()[j.idx_q]) - kd * sim.v()[j.idx_v];
+    }
+    sim.step(tau, 1e-3);
+  }
+  ASSERT_TRUE(sim.failure().empty()) << sim.failure();
+  ASSERT_TRUE(sim.q().allFinite() && sim.v().allFinite());
+  EXPECT_GE(sim.mjData()->ncon, 4);
+  EXPECT_LT(sim.v().norm(), 0.2);
+  // Standing: the base about as high as it started less the drop, the spheres on the floor.
+  EXPECT_NEAR(sim.q()[2], a.q_stand[2] - a.drop, 0.02);
+  for (const std::string& foot : kAnymalFeet) {
+    EXPECT_NEAR(sim.position(foot).z(), kAnymalFootRadius, 0.005) << foot;
   }
 }
 

@@ -41,7 +41,7 @@ struct Srdf {
 constexpr std::size_t kMaxSrdfBytes = std::size_t{64} << 20;
 
 /// Reads an SRDF file. Every bad input throws idmpc::Error naming the element and the value:
-/// a missing or unreadable file, a file over kMaxSrdfBytes, malformed XML, elements nested
+/// a missing, unreadable or empty file, a file over kMaxSrdfBytes, malformed XML, elements nested
 /// deeper than 200 levels, no <robot>, a <group_state> without name or group or a name used
 /// twice, a <joint> without name or value or listed twice in a state, a value that is not a
 /// list of finite numbers (each read whole: "1.5x" is refused), a <disable_collisions>

@@ -12,9 +12,10 @@
 //    about the joint's axis, with its position range when both ends are finite, or a
 //    <freejoint> for a free-flyer child of the world (whose placement must be the identity,
 //    because a free joint's qpos is the body's placement in the world);
-//  - the body's <inertial>: mass, centre of mass and the rotational inertia about it, in body
-//    axes (fullinertia), or its principal moments and axes (diaginertia, quat) where MuJoCo's
-//    own decomposition would be unsafe (see "Massless bodies" below);
+//  - the body's <inertial>: mass, centre of mass and the principal moments (diaginertia) and
+//    axes (quat, left out when the body axes are principal) of the rotational inertia about
+//    the centre of mass, in body axes: what MuJoCo stores, so nothing is rounded on the way
+//    (a fullinertia goes through MuJoCo's own decomposition, which rounds at ~1e-10);
 //  - no damping, armature, friction loss or joint stiffness, and no geom but the feet, so that
 //    with contacts disabled MuJoCo's M(q) and h(q, v) are idmpc's;
 //  - <compiler angle="radian" inertiafromgeom="false"/>, the option's timestep and gravity,
@@ -27,12 +28,13 @@
 // Massless bodies. MuJoCo 2.2.2's compiler refuses a moving body whose mass, or any of whose
 // principal moments of inertia, is below mjMINVAL = 1e-15 ("mass and inertia of moving bodies
 // must be larger than mjMINVAL"), and principal moments that break the triangle inequality
-// A + B >= C; idmpc allows massless intermediate bodies and point masses. Such a body gets a
-// mass and principal moments of 1e-12 of the model's largest body mass and largest principal
-// moment (at least 1e-13), at its centre of mass (its origin when massless): M(q) and h(q, v)
-// then change by about 1e-12 relative, far below the 1e-9 the tests ask. Only bodies under
-// these bounds are changed. A triangle-inequality violation of rounding size (1e-9 relative)
-// is closed; a larger one (a non-physical inertia) is an idmpc::Error.
+// A + B >= C; idmpc allows massless intermediate bodies and point masses. A mass under
+// 1e-12 of the model's largest body mass, or a principal moment under 1e-12 of its largest
+// principal moment (each bound at least 1e-13), is raised to that bound, at the body's centre
+// of mass (its origin when massless) and about its principal axes. M(q) and h(q, v) then
+// change by about 1e-12 relative, far below the 1e-9 the tests ask; the other bodies are
+// written as they are. A triangle-inequality violation of rounding size (1e-9 relative) is
+// closed; a larger one (a non-physical inertia) is an idmpc::Error.
 
 #include <string>
 #include <vector>
@@ -48,8 +50,8 @@ struct MjcfFoot {
   enum class Shape { Sphere, Box };
   std::string frame;  // a frame of the model on a moving body (model.frameIndex)
   Shape shape = Shape::Sphere;
-  double radius = 0.0;                    // Sphere: > 0
-  Vec3 box_half_size = Vec3::Zero();      // Box: every entry > 0
+  double radius = 0.0;                // Sphere: > 0
+  Vec3 box_half_size = Vec3::Zero();  // Box: every entry > 0
 
   static MjcfFoot sphere(const std::string& frame, double radius) {
     return {frame, Shape::Sphere, radius, Vec3::Zero()};
@@ -61,10 +63,10 @@ struct MjcfFoot {
 
 struct MjcfOptions {
   std::vector<MjcfFoot> feet;
-  bool floor = true;        // a plane at z = 0, normal +z
-  double timestep = 5e-4;   // s, > 0
-  double friction = 1.0;    // sliding friction of the feet and the floor, > 0 (MuJoCo takes
-                            // the larger of the two); torsional 0.005, rolling 1e-4
+  bool floor = true;       // a plane at z = 0, normal +z
+  double timestep = 5e-4;  // s, > 0
+  double friction = 1.0;   // sliding friction of the feet and the floor, > 0 (MuJoCo takes
+                           // the larger of the two); torsional 0.005, rolling 1e-4
   std::string model_name = "idmpc";
 };
 

@@ -33,9 +33,9 @@ class MujocoSim final : public Plant {
   /// Throws idmpc::Error if the file cannot be loaded, sizes disagree or a joint is missing.
   /// timestep > 0 overrides the MJCF's.
   MujocoSim(const Model& model, const std::string& mjcf_path, double timestep = 0.0);
-  /// The same from the text of an MJCF, e.g. generateMjcf(model, options), loaded through
-  /// MuJoCo's virtual file system (no file is written; a file the text refers to, such as a
-  /// mesh, is read from disk relative to the working directory).
+  /// The same from the text of an MJCF, e.g. generateMjcf(model, options), loaded from memory
+  /// as a file of MuJoCo's VFS: nothing is written to disk. A file the text refers to, such as
+  /// a mesh, is read from disk relative to the working directory.
   static std::unique_ptr<MujocoSim> fromMjcfText(const Model& model,
                                                  const std::string& xml,
                                                  double timestep = 0.0);
