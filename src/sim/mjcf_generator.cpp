@@ -185,9 +185,10 @@ void checkOptions(const MjcfOptions& options) {
            "'): the sphere radius must be finite and > 0, got ", foot.radius);
     }
     if (foot.shape == MjcfFoot::Shape::Box &&
-        (!(foot.box_half_size.minCoeff() > 0.0) || !foot.box_half_size.allFinite())) {
+        (!(foot.box_half_size.minCoeff() > 0.0) || !foot.box_half_size.allFinite() || !foot.offset.allFinite())) {
       fail("generateMjcf: options.feet[", k, "] ('", foot.frame,
-           "'): the box half sizes must be finite and > 0, got ", foot.box_half_size.transpose());
+           "'): the box half sizes must be finite and > 0 and its offset finite, got ", foot.box_half_size.transpose(),
+           " at ", foot.offset.transpose());
     }
   }
 }
@@ -269,12 +270,13 @@ void writeFoot(std::ostream& os,
   const std::string name = escaped(f.name);
   const std::string where = placementAttributes(f.placement);
   os << pad << "<geom name=\"" << name << "\"";
+  const std::string shape_where = placementAttributes(f.placement * SE3(Mat3::Identity(), foot.offset));
   if (foot.shape == MjcfFoot::Shape::Sphere) {
     os << " type=\"sphere\" size=\"" << number(foot.radius) << "\"";
   } else {
     os << " type=\"box\" size=\"" << vector3(foot.box_half_size) << "\"";
   }
-  os << where << " friction=\"" << number(friction) << kFrictionTorsionRolling
+  os << shape_where << " friction=\"" << number(friction) << kFrictionTorsionRolling
      << "\" condim=\"3\" rgba=\"0.1 0.1 0.1 1\"/>\n";
   os << pad << "<site name=\"" << name << "\"" << where << " size=\"0.01\" rgba=\"1 0 0 1\"/>\n";
 }
@@ -369,6 +371,22 @@ std::string generateMjcf(const Model& model, const MjcfOptions& options) {
   if (!motors.str().empty()) os << "  <actuator>\n" << motors.str() << "  </actuator>\n";
   os << "</mujoco>\n";
   return os.str();
+}
+
+MjcfOptions mjcfOptionsFor(const RobotDescription& robot) {
+  constexpr double kSoleHalfThickness = 0.005;
+  MjcfOptions options;
+  options.model_name = robot.name;
+  for (const RobotFoot& foot : robot.feet) {
+    if (foot.kind == FootKind::Point) {
+      options.feet.push_back(MjcfFoot::sphere(foot.name, foot.radius));
+    } else {
+      options.feet.push_back(MjcfFoot::box(foot.name,
+                                           Vec3(0.5 * foot.sole_length, 0.5 * foot.sole_width, kSoleHalfThickness),
+                                           Vec3(0.0, 0.0, kSoleHalfThickness)));
+    }
+  }
+  return options;
 }
 
 }  // namespace idmpc

@@ -23,6 +23,7 @@
 #include "idmpc/rbd/data.hpp"
 #include "idmpc/rbd/kinematics.hpp"
 #include "idmpc/rbd/rnea.hpp"
+#include "idmpc/rbd/robot_file.hpp"
 #include "idmpc/sim/mjcf_generator.hpp"
 #include "idmpc/sim/mujoco_sim.hpp"
 #include "support/mujoco_reference.hpp"
@@ -80,8 +81,15 @@ Errors compareDynamics(const Model& model, MujocoReference& mj, unsigned seed) {
 class GeneratedMjcf : public ::testing::TestWithParam<std::string> {
  protected:
   void SetUp() override {
-    model_ = std::make_unique<Model>(loadModel(GetParam()));
-    options_ = optionsFor(GetParam());
+    if (isRobotFile(GetParam())) {
+      // A robot file of models/: its model and its feet.
+      const RobotDescription robot = loadRobotFile(modelDirectory() + "/" + GetParam());
+      model_ = std::make_unique<Model>(robot.model);
+      options_ = mjcfOptionsFor(robot);
+    } else {
+      model_ = std::make_unique<Model>(loadModel(GetParam()));
+      options_ = optionsFor(GetParam());
+    }
     xml_ = generateMjcf(*model_, options_);
     mj_ = std::make_unique<MujocoReference>(*model_, MjcfSource{xml_, true});
   }
@@ -178,7 +186,7 @@ TEST_P(GeneratedMjcf, FootSitesAndGeomsAreAtTheFrames) {
       const int g = mj_name2id(m, mjOBJ_GEOM, name.c_str());
       ASSERT_GE(g, 0) << name;
       const Vec3 geom_p = Eigen::Map<const Vec3>(mj_->data()->geom_xpos + 3 * g);
-      EXPECT_LT((geom_p - oMf.p).norm(), 1e-12) << name;
+      EXPECT_LT((geom_p - oMf.p - oMf.R * foot.offset).norm(), 1e-12) << name;
       if (foot.shape == MjcfFoot::Shape::Sphere) {
         EXPECT_EQ(m->geom_type[g], mjGEOM_SPHERE);
         EXPECT_EQ(m->geom_size[3 * g], foot.radius);
@@ -193,9 +201,12 @@ TEST_P(GeneratedMjcf, FootSitesAndGeomsAreAtTheFrames) {
 
 INSTANTIATE_TEST_SUITE_P(Models,
                          GeneratedMjcf,
-                         ::testing::Values("anymal", "odd", "chain:6:2", "arm"),
+                         ::testing::Values("anymal", "odd", "chain:6:2", "arm", "anymal/anymal.yaml",
+                                           "anymal_c/anymal_c.yaml", "go1/go1.yaml", "solo12/solo12.yaml",
+                                           "talos/talos.yaml", "panda/panda.yaml"),
                          [](const auto& info) {
-                           std::string n = info.param;
+                           std::string n = info.param.substr(0, info.param.find('/'));
+                           if (n != info.param) n += "_file";
                            for (char& c : n) {
                              if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
                            }

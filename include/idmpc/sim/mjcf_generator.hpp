@@ -40,24 +40,26 @@
 #include <vector>
 
 #include "idmpc/rbd/model.hpp"
+#include "idmpc/rbd/robot_file.hpp"
 #include "idmpc/spatial/fwd.hpp"
 
 namespace idmpc {
 
 /// A contact shape at a frame of the model: a sphere centred at the frame's origin, or a box
-/// centred there with its half sizes along the frame's axes.
+/// with its half sizes along the frame's axes, centred at `offset` in the frame.
 struct MjcfFoot {
   enum class Shape { Sphere, Box };
   std::string frame;  // a frame of the model on a moving body (model.frameIndex)
   Shape shape = Shape::Sphere;
   double radius = 0.0;                // Sphere: > 0
   Vec3 box_half_size = Vec3::Zero();  // Box: every entry > 0
+  Vec3 offset = Vec3::Zero();         // the shape's centre in the frame, finite
 
   static MjcfFoot sphere(const std::string& frame, double radius) {
-    return {frame, Shape::Sphere, radius, Vec3::Zero()};
+    return {frame, Shape::Sphere, radius, Vec3::Zero(), Vec3::Zero()};
   }
-  static MjcfFoot box(const std::string& frame, const Vec3& half_size) {
-    return {frame, Shape::Box, 0.0, half_size};
+  static MjcfFoot box(const std::string& frame, const Vec3& half_size, const Vec3& offset = Vec3::Zero()) {
+    return {frame, Shape::Box, 0.0, half_size, offset};
   }
 };
 
@@ -78,5 +80,9 @@ struct MjcfOptions {
 /// non-finite mass or inertia, an inertia that is not positive semi-definite or breaks the
 /// triangle inequality (beyond rounding).
 std::string generateMjcf(const Model& model, const MjcfOptions& options = {});
+
+/// The MuJoCo plant of a robot file (docs/robot_file.md): a sphere of the foot's radius at each
+/// point foot, a 10 mm thick box of the sole's size above each surface foot's sole plane.
+MjcfOptions mjcfOptionsFor(const RobotDescription& robot);
 
 }  // namespace idmpc
