@@ -101,6 +101,7 @@ idmpc_layer(rbd
     src/rbd/configuration.cpp
     src/rbd/urdf.cpp
     src/rbd/srdf.cpp
+    src/rbd/xml_scan.cpp
     src/rbd/reduced_model.cpp
     src/rbd/yaml_document.cpp
     src/rbd/robot_file.cpp

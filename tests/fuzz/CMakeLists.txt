@@ -18,7 +18,7 @@ target_compile_options(idmpc_fuzz_rbd PUBLIC ${instrument} $<$<BOOL:${IDMPC_NATI
 target_compile_definitions(idmpc_fuzz_rbd PRIVATE
   IDMPC_SOURCE_MODEL_DIR="${PROJECT_SOURCE_DIR}/models" IDMPC_INSTALL_MODEL_DIR="${IDMPC_INSTALL_MODEL_DIR}")
 target_link_libraries(idmpc_fuzz_rbd PUBLIC Eigen3::Eigen PkgConfig::URDFDOM PkgConfig::TINYXML
-  PkgConfig::CONSOLE_BRIDGE)
+  PkgConfig::CONSOLE_BRIDGE yaml-cpp)
 
 add_custom_target(idmpc_fuzzers)
 function(idmpc_add_fuzzer name corpus)
@@ -42,6 +42,7 @@ target_link_libraries(fuzz_urdf PRIVATE idmpc_fuzz_rbd)
 # Debian's yaml-cpp.
 find_package(CLI11 REQUIRED CONFIG)
 find_package(yaml-cpp REQUIRED)
-idmpc_add_fuzzer(fuzz_config yaml fuzz_config.cpp ${PROJECT_SOURCE_DIR}/apps/options.cpp)
+idmpc_add_fuzzer(fuzz_config yaml fuzz_config.cpp ${PROJECT_SOURCE_DIR}/apps/options.cpp
+  ${PROJECT_SOURCE_DIR}/src/rbd/yaml_document.cpp)
 target_include_directories(fuzz_config PRIVATE ${PROJECT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR}/apps)
 target_link_libraries(fuzz_config PRIVATE CLI11::CLI11 yaml-cpp)
