@@ -338,17 +338,19 @@ Inertia linkInertia(const urdf::Link& link, const std::string& source, Warnings&
   return Inertia::FromMassComInertia(in.mass, lMc.p, lMc.R * I * lMc.R.transpose());
 }
 
-// urdfdom's model of the file; any warning or error it reports is an error.
-urdf::ModelInterfaceSharedPtr parseWithUrdfdom(const std::string& xml, const std::string& source) {
+// urdfdom's model of the file, and what it logged. It refuses every malformed joint, link
+// name or tree; it reads on after a visual, collision or material it cannot parse (the
+// inertials were checked before it, in checkInertialText), which loses nothing the dynamics
+// use: the caller reports that log as a warning.
+urdf::ModelInterfaceSharedPtr parseWithUrdfdom(const std::string& xml, const std::string& source,
+                                               std::string& log_text) {
   CapturedLog log;
   urdf::ModelInterfaceSharedPtr urdf_model = urdf::parseURDF(xml);
   if (!urdf_model) {
     fail("URDF '", source, "': urdfdom rejected the file: ",
          log.text().empty() ? std::string("no reason given") : log.text());
   }
-  // urdfdom reads on after some errors (an inertial it cannot parse is zeroed): every
-  // warning or error it reports about the file is an error here.
-  if (!log.text().empty()) fail("URDF '", source, "': ", log.text());
+  log_text = log.text();
   return urdf_model;
 }
 
@@ -615,10 +617,14 @@ Model loadUrdfFromString(const std::string& xml, const UrdfOptions& options,
   }
   const XmlStructure s = readStructure(xml, options, source);
   const std::string root = findRoot(s, source);
-  const urdf::ModelInterfaceSharedPtr urdf_model = parseWithUrdfdom(xml, source);
+  std::string urdfdom_log;
+  const urdf::ModelInterfaceSharedPtr urdf_model = parseWithUrdfdom(xml, source, urdfdom_log);
 
   Model model;
   Warnings warnings(model, options, source);
+  if (!urdfdom_log.empty()) {
+    warnings.add("urdfdom: ", urdfdom_log, " (visuals, collisions and materials play no role in the dynamics)");
+  }
   Loader loader{model, *urdf_model, options, source, warnings, {}, {}};
   addRootLink(loader, root);
   // Depth-first over the document order of the joints.

@@ -775,6 +775,21 @@ TEST(UrdfIdioms, TriangleInequalityBrokenByRoundingWarns) {
   EXPECT_MESSAGE_HAS(errorMessage([&] { load(xml, strictOptions()); }), "triangle inequality");
 }
 
+TEST(UrdfIdioms, AVisualUrdfdomCannotReadIsAWarning) {
+  using namespace idioms;
+  // urdfdom logs these and reads on; the dynamics do not use them.
+  const std::string xml =
+      robot("  <link name=\"base\">\n    <visual><geometry><mesh/></geometry></visual>\n  </link>\n" +
+            std::string("  <link name=\"arm\">\n") + inertial(1.0, kBox) +
+            "    <visual><geometry><box size=\"1 1 1\"/></geometry><material name=\"nowhere\"/></visual>\n"
+            "  </link>\n" + joint("j", "revolute", "base", "arm"));
+  const Model model = load(xml, quiet());
+  EXPECT_EQ(model.nv, 1);
+  EXPECT_TRUE(anyWarningHas(model, "filename")) << ::testing::PrintToString(model.load_warnings);
+  EXPECT_TRUE(anyWarningHas(model, "'nowhere'"));
+  EXPECT_MESSAGE_HAS(errorMessage([&] { load(xml, strictOptions()); }), "urdfdom");
+}
+
 TEST(UrdfIdioms, PointMassOnAMovingJoint) {
   using namespace idioms;
   // A pendulum bob: 2 kg, no rotational inertia, 0.5 m from a revolute axis (z).

@@ -43,7 +43,8 @@ constexpr size_t kMaxUrdfBytes = size_t{64} << 20;
 /// inertia is not positive semi-definite, a mass matrix that is singular or not finite.
 /// Warnings (Model::load_warnings) for what is odd but usable: principal moments that violate
 /// the triangle inequality, a link inertia that is not positive semi-definite before merging,
-/// a massless link with a rotational inertia, a mass under 1e-4 kg, a locked mimic joint.
+/// a massless link with a rotational inertia, a mass under 1e-4 kg, a locked mimic joint, a
+/// visual, collision or material urdfdom could not read.
 Model loadUrdf(const std::string& path, const UrdfOptions& options = {});
 /// The same from the text of a URDF; `source` names it in messages.
 Model loadUrdfFromString(const std::string& xml, const UrdfOptions& options = {},
