@@ -185,6 +185,7 @@ idmpc_layer(experiments
           src/experiments/solver_choice.cpp
           src/experiments/video_recording.cpp
           src/experiments/walk_experiment.cpp
+          src/experiments/output_file.cpp
   PUBLIC idmpc_mpc idmpc_sim
   PRIVATE nlohmann_json::nlohmann_json)
 if(TARGET idmpc_mujoco)

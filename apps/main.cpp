@@ -5,11 +5,32 @@
 // means a check is missing, and the message asks for a report.
 
 #include <iostream>
+#include <string>
 
 #include <CLI/CLI.hpp>
 
 #include "commands.hpp"
 #include "guard.hpp"
+#include "idmpc/error.hpp"
+
+namespace {
+
+// The first argument names a command unless it is an option (--help). CLI11 alone would say
+// only "A subcommand is required" for a misspelt one (README, "Option values").
+void checkCommandName(const CLI::App& app, int argc, char** argv) {
+  std::string names;
+  bool known = false;
+  for (const CLI::App* cmd : app.get_subcommands([](const CLI::App*) { return true; })) {
+    names += (names.empty() ? "" : ", ") + cmd->get_name();
+    known = known || (argc > 1 && cmd->get_name() == argv[1]);
+  }
+  if (argc < 2) idmpc::fail("no command given (the commands: ", names, ")");
+  if (!known && argv[1][0] != '-') {
+    idmpc::fail("unknown command '", argv[1], "' (the commands: ", names, ")");
+  }
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   return idmpc::apps::runGuarded(std::cerr, [&]() -> int {
@@ -21,6 +42,7 @@ int main(int argc, char** argv) {
     idmpc::apps::addTwistCommand(app);
     idmpc::apps::addWalkCommand(app);
     idmpc::apps::addMainCommand(app);
+    checkCommandName(app, argc, argv);
     try {
       app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {

@@ -7,6 +7,7 @@
 #include <memory>
 
 #include "commands.hpp"
+#include "options.hpp"
 #include "idmpc/error.hpp"
 #include "idmpc/experiments/settings_checks.hpp"
 #include "idmpc/experiments/swingup_experiment.hpp"
@@ -25,15 +26,24 @@ void addMainCommand(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "main", "The main job: the swing-up by C/GMRES (ID), C/GMRES (FD) and Ipopt (multiple and single "
       "shooting), compared");
-  cmd->add_option("--out", *out, "output directory")->capture_default_str();
+  cmd->add_option("--out", *out, "output directory")->capture_default_str()->check(nonEmptyValue());
   cmd->add_option("--duration", *duration, "simulated time of the C/GMRES runs [s]")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(nonEmptyValue());
   cmd->add_option("--ipopt-duration", *ipopt_duration,
                   "simulated time of the two Ipopt runs [s] (their updates take 10-1000x longer)")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(nonEmptyValue());
   cmd->callback([out, duration, ipopt_duration] {
     // An empty --out would put the runs at the filesystem root ("/swingup-id").
     if (out->empty()) fail("main: the output folder (--out) must not be empty");
+    // Each duration by its own option: validate(SwingUpSettings) below knows only the
+    // swing-up's --duration (docs/experiments.md, "At least one update").
+    const double period = SwingUpSettings{}.sampling_period;
+    checks::loop("main", *duration, period, "the C/GMRES runs' duration (--duration)",
+                 "the sampling period");
+    checks::loop("main", *ipopt_duration, period, "the Ipopt runs' duration (--ipopt-duration)",
+                 "the sampling period");
     std::vector<SwingUpSettings> runs(5);
     runs[0].formulation = Formulation::InverseDynamics;
     runs[1].formulation = Formulation::ForwardDynamics;

@@ -19,6 +19,34 @@ const char* kindOf(const YAML::Node& n) { return yamlKind(n); }
 
 }  // namespace
 
+bool isDecimalInteger(const std::string& text) {
+  std::size_t k = text.empty() || (text[0] != '+' && text[0] != '-') ? 0 : 1;
+  const std::size_t digits = text.size() - k;
+  if (digits == 0 || (digits > 1 && text[k] == '0')) return false;
+  for (; k < text.size(); ++k) {
+    if (text[k] < '0' || text[k] > '9') return false;
+  }
+  return true;
+}
+
+CLI::Validator nonEmptyValue() {
+  return CLI::Validator(
+      [](std::string& value) -> std::string {
+        return value.empty() ? "must not be empty (an empty value is not read as 0)" : "";
+      },
+      "", "non-empty");
+}
+
+CLI::Validator decimalIntegerValue() {
+  return CLI::Validator(
+      [](std::string& value) -> std::string {
+        if (value.empty() || isDecimalInteger(value)) return "";  // empty: nonEmptyValue says it
+        return "must be a decimal integer with no leading zero (not octal 010 or hexadecimal "
+               "0x10), got '" + value + "'";
+      },
+      "", "decimal integer");
+}
+
 OptionTable::OptionTable(CLI::App* cmd, std::string command)
     : cmd_(cmd), command_(std::move(command)) {
   cmd_->add_option("--config", config_, "YAML file with settings (command-line options win)");
@@ -79,6 +107,24 @@ void OptionTable::applyEntry(const YAML::Node& key_node, const YAML::Node& value
     }
   } else if (!value.IsScalar()) {
     fail(where, ": key '", key, "' must be ", entry.type, ", got ", kindOf(value));
+  }
+  // As on the command line (README, "Option values"): '' is not a value, and an integer is
+  // decimal; yaml-cpp would read 010 as octal 8 and 0x10 as 16.
+  if (value.IsScalar() && value.Scalar().empty()) {
+    fail(where, ": key '", key, "' must not be empty");
+  }
+  if (entry.integer) {
+    const auto checkDecimal = [&](const YAML::Node& n) {
+      if (!isDecimalInteger(n.Scalar())) {
+        fail(where, ": key '", key, "' must be ", entry.type, ", got '", n.Scalar(),
+             "' (decimal, with no leading zero: not octal 010 or hexadecimal 0x10)");
+      }
+    };
+    if (value.IsScalar()) {
+      checkDecimal(value);
+    } else {
+      for (const YAML::Node& item : value) checkDecimal(item);
+    }
   }
   try {
     entry.set(value, entry.option->count() == 0);  // given on the command line: it wins

@@ -20,6 +20,18 @@
 
 namespace idmpc::apps {
 
+/// True for a decimal integer as the program reads one: an optional sign and digits with no
+/// leading zero ("12", "-3", "0"; not "010", which C and YAML 1.1 read as octal 8, nor "0x10"
+/// or "1e3"). README, "Option values".
+bool isDecimalInteger(const std::string& text);
+
+/// Refuses an empty value: CLI11 converts '' to 0 (README, "Option values"). Every option of
+/// the program carries it.
+CLI::Validator nonEmptyValue();
+
+/// Refuses an integer that isDecimalInteger does not accept. Every integer option carries it.
+CLI::Validator decimalIntegerValue();
+
 class OptionTable {
  public:
   /// Config files longer than this are refused before they are parsed.
@@ -42,7 +54,10 @@ class OptionTable {
                   "int or double");
     CLI::Option* opt = cmd_->add_option(flag, field, help)->capture_default_str();
     constexpr bool list = std::is_same_v<T, std::vector<int>> || std::is_same_v<T, std::vector<double>>;
-    declare(key, {opt, typeName<T>(), list, [&field](const YAML::Node& n, bool assign) {
+    constexpr bool integer = std::is_same_v<T, int> || std::is_same_v<T, std::vector<int>>;
+    opt->check(nonEmptyValue());
+    if constexpr (integer) opt->check(decimalIntegerValue());
+    declare(key, {opt, typeName<T>(), list, integer, [&field](const YAML::Node& n, bool assign) {
                    // Converted (and so checked) even when the command line wins.
                    T value;
                    if constexpr (list) {
@@ -67,7 +82,9 @@ class OptionTable {
   /// for a YAML syntax error, more than one document, a top level that is not a map, a key
   /// that is not a scalar, a duplicated or unknown key, a value that is missing, a sequence or
   /// a map (for a list option: anything but a flat sequence of at most kMaxListLength
-  /// scalars, or one scalar), and a value of the wrong type.
+  /// scalars, or one scalar), an empty value (''), an integer that is not decimal
+  /// (isDecimalInteger: `N: 010` is refused, not read as octal 8), and a value of the wrong
+  /// type.
   void applyConfigText(const std::string& text, const std::string& source) const;
 
  private:
@@ -75,6 +92,7 @@ class OptionTable {
     CLI::Option* option = nullptr;
     const char* type = "";  // "an integer", ... for messages
     bool list = false;      // a sequence of scalars (or one scalar) is expected
+    bool integer = false;   // int or a list of int: each scalar must be isDecimalInteger
     std::function<void(const YAML::Node&, bool)> set;
   };
   template <class T>

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "idmpc/error.hpp"
+#include "idmpc/experiments/output_file.hpp"
 #include "process.hpp"
 
 #ifndef IDMPC_SOURCE_TOOLS_DIR
@@ -25,15 +26,32 @@ namespace idmpc::apps {
 
 namespace fs = std::filesystem;
 
-void prepareOutputDirectory(const std::string& dir) {
+OutputFolder::OutputFolder(const std::string& dir) {
   if (dir.empty()) fail("the output folder (--out) must not be empty");
   std::error_code ec;
   const fs::path path(dir);
   if (fs::exists(path, ec) && !fs::is_directory(path, ec)) {
     fail("the output folder '", dir, "' exists and is not a folder");
   }
+  // The levels this run adds: the folder and each missing parent above it.
+  for (fs::path p = path; !p.empty() && !fs::exists(p, ec); p = p.parent_path()) {
+    created_.push_back(p);
+    if (p == p.parent_path()) break;
+  }
   fs::create_directories(path, ec);
-  if (ec) fail("cannot create the output folder '", dir, "': ", ec.message());
+  if (ec) {
+    created_.clear();  // nothing of ours to tidy: whatever exists now was made by someone else
+    fail("cannot create the output folder '", dir, "': ", ec.message());
+  }
+}
+
+OutputFolder::~OutputFolder() {
+  // Only what this run created and left empty goes: a run that wrote any file keeps its
+  // folder whether it succeeded or not.
+  for (const fs::path& p : created_) {
+    std::error_code ec;
+    if (fs::is_directory(p, ec) && fs::is_empty(p, ec) && !ec) fs::remove(p, ec);
+  }
 }
 
 std::string plotInterpreter() {
@@ -115,10 +133,7 @@ void recordFigures(const std::string& path, const std::vector<Figure>& figures) 
     list.push_back({{"file", f.file}, {"written", f.written}, {"reason", f.reason}});
   }
   j["figures"] = list;
-  std::ofstream out(path);
-  if (!out) fail("cannot write '", path, "'");
-  out << j.dump(2) << "\n";
-  if (!out) fail("cannot write '", path, "'");
+  experiments::writeOutputFile("", path, [&](std::ostream& out) { out << j.dump(2) << "\n"; });
 }
 
 void drawLogFigures(bool plot, const std::string& script, const std::string& out,

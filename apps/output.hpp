@@ -1,14 +1,28 @@
 #pragma once
 
+#include <filesystem>
 #include <string>
 #include <vector>
 
 namespace idmpc::apps {
 
-/// Creates the output folder `dir` (and its parents) exactly as named: any character the
-/// filesystem accepts is kept, none is interpreted. Throws idmpc::Error naming the folder when
-/// it is empty, exists as something other than a folder, or cannot be created.
-void prepareOutputDirectory(const std::string& dir);
+/// The output folder of one run. The constructor creates `dir` (and its parents) exactly as
+/// named: any character the filesystem accepts is kept, none is interpreted. It throws
+/// idmpc::Error naming the folder when it is empty, exists as something other than a folder,
+/// or cannot be created. The destructor removes every folder the constructor created that is
+/// still empty, deepest first, so a run that fails before it writes anything (a missing
+/// model) leaves no empty folder behind (README, "Output folders and figures"). A folder that
+/// existed before is never removed.
+class OutputFolder {
+ public:
+  explicit OutputFolder(const std::string& dir);
+  ~OutputFolder();
+  OutputFolder(const OutputFolder&) = delete;
+  OutputFolder& operator=(const OutputFolder&) = delete;
+
+ private:
+  std::vector<std::filesystem::path> created_;  // from `dir` up to its highest new parent
+};
 
 /// What became of one figure a command draws.
 struct Figure {

@@ -48,7 +48,7 @@ void addSweepCommand(CLI::App& app) {
       o->s.newton = k == SolverKind::Newton;
     }
     validate(o->s);  // before anything is written
-    prepareOutputDirectory(o->out);
+    const OutputFolder folder(o->out);
     const SweepResult r = runSweep(o->s, &std::cerr);
     writeSweep(o->out, o->s, r);
     recordFigures(o->out + "/summary.json",

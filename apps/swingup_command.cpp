@@ -48,7 +48,7 @@ void printSwingUpTable(const std::vector<SwingUpSummary>& rows, std::ostream& os
 
 SwingUpSummary runSwingUpCommand(SwingUpSettings s, const std::string& out, bool plot) {
   validate(s);  // before anything is written
-  prepareOutputDirectory(out);
+  const OutputFolder folder(out);
   std::vector<SwingUpRow> log;
   std::cerr << "swingup: " << formulationName(s.formulation) << " ("
             << (s.formulation == Formulation::Ipopt ? ipoptTranscriptionName(s.ipopt_transcription)

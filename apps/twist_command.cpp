@@ -113,7 +113,7 @@ void addTwistCommand(CLI::App& app) {
     o->s.measurement.seed = static_cast<unsigned>(o->noise_seed);
     if (o->video) o->s.video.path = o->out + "/video.mp4";
     validate(o->s);  // before anything is written
-    prepareOutputDirectory(o->out);
+    const OutputFolder folder(o->out);
     std::cerr << "twist (" << solverKindName(o->s.solver) << "): " << o->s.duration << " s of simulated time at "
               << 1.0 / o->s.sampling_period << " Hz, writing " << o->out << "\n";
     std::vector<TwistRow> log;

@@ -44,8 +44,11 @@ void printSummary(const WalkSettings& s, const WalkSummary& r) {
             << "  commanded vx " << r.cmd_vx << " m/s, vy " << r.cmd_vy << " m/s, yaw rate "
             << r.cmd_yaw_rate << " rad/s\n"
             << "  achieved  vx " << r.mean_vx << " m/s, vy " << r.mean_vy << " m/s, yaw rate "
-            << r.mean_yaw_rate << " rad/s (means over the last half; relative errors "
-            << r.vx_error_rel << ", " << r.yaw_rate_error_rel << ")\n"
+            << r.mean_yaw_rate << " rad/s (means over the last half)\n"
+            << "  errors    vx " << r.vx_error << " m/s, vy " << r.vy_error << " m/s, yaw rate "
+            << r.yaw_rate_error << " rad/s (each may reach max(" << 100.0 * s.velocity_tol
+            << " % of its command, " << s.velocity_floor << " m/s or " << s.yaw_rate_floor
+            << " rad/s))\n"
             << "  lateral drift " << r.lateral_drift_m << " m, distance " << r.distance_m
             << " m, min base height " << r.min_base_height_m << " m"
             << (r.base_contact ? ", the base touched the floor" : "") << "\n"
@@ -108,6 +111,10 @@ void addWalkCommand(CLI::App& app) {
   t->add("--min-height", "min_height", s.min_height, "success: the base stays above this [m]");
   t->add("--velocity-tol", "velocity_tol", s.velocity_tol,
          "success: relative error of the mean velocity and yaw rate");
+  t->add("--velocity-floor", "velocity_floor", s.velocity_floor,
+         "success: the mean velocities' error may always reach this [m/s]");
+  t->add("--yaw-rate-floor", "yaw_rate_floor", s.yaw_rate_floor,
+         "success: the mean yaw rate's error may always reach this [rad/s]");
   t->add("--drift-tol", "drift_tol", s.drift_tol, "success: largest lateral drift [m]");
   t->add("--slip-tol", "slip_tol", s.slip_tol, "success: largest stance-foot slip [m]");
   t->add("--cone-tol", "cone_tol", s.cone_tol,
@@ -126,7 +133,7 @@ void addWalkCommand(CLI::App& app) {
     s.inequalities = !o->no_inequalities;
     if (o->video) s.video.path = o->out + "/video.mp4";
     validate(s);  // before anything is written
-    prepareOutputDirectory(o->out);
+    const OutputFolder folder(o->out);
     std::cerr << "walk (" << gaitKindName(s.gait) << ", " << solverKindName(s.solver) << "): vx "
               << s.vx << " m/s, vy " << s.vy << " m/s, yaw rate " << s.yaw_rate << " rad/s, "
               << s.duration << " s of simulated time at " << 1.0 / s.sampling_period

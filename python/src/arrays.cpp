@@ -101,6 +101,16 @@ Mat3 mat3Arg(py::handle object, const char* function, const char* name) {
   return matrixArg(object, function, name, 3, 3);
 }
 
+Mat3 rotationArg(py::handle object, const char* function, const char* name) {
+  const Mat3 R = mat3Arg(object, function, name);
+  const double orthogonality = (R.transpose() * R - Mat3::Identity()).cwiseAbs().maxCoeff();
+  if (!(orthogonality <= 1e-9) || !(R.determinant() > 0.0)) {
+    fail(function, ": ", name, " is not a rotation matrix (max |R^T R - I| = ", orthogonality,
+         ", det R = ", R.determinant(), ")");
+  }
+  return R;
+}
+
 py::array_t<double> toArray(const Eigen::Ref<const VectorX>& x) {
   py::array_t<double> a(x.size());
   Eigen::Map<VectorX>(a.mutable_data(), x.size()) = x;

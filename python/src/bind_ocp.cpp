@@ -382,7 +382,8 @@ void bindOcp(py::module_& m) {
       .def_readwrite("baumgarte", &InverseDynamicsOcpSettings::baumgarte, "Baumgarte's gains.")
       .def_readwrite("derivatives", &InverseDynamicsOcpSettings::derivatives, "How derivatives are formed.")
       .def_readwrite("terminal_ramp", &InverseDynamicsOcpSettings::terminal_ramp, "The terminal cost's ramp (s).")
-      .def_readwrite("threads", &InverseDynamicsOcpSettings::threads, "Threads for the stage evaluations (0: all).")
+      .def_readwrite("threads", &InverseDynamicsOcpSettings::threads,
+                     "Threads for the stage evaluations (0: all; lowered to the cores and N).")
       .def_readwrite("barrier", &InverseDynamicsOcpSettings::barrier, "C/GMRES's relaxed barrier.");
 
   const auto id_block = [](const InverseDynamicsOcp& p, int i, const std::string& block, py::handle contact) {
@@ -523,6 +524,8 @@ void bindOcp(py::module_& m) {
       .def_readonly("barrier", &ShootingProblem::Evaluation::barrier, "The barrier term.");
   py::class_<ShootingProblem>(m, "ShootingProblem", "A multiple-shooting problem, as the Newton solver sees it.")
       .def_property_readonly("N", &ShootingProblem::N, "The stages.")
+      .def_property_readonly("threads", &ShootingProblem::threads,
+                             "The threads of the stage loop (the request lowered to the cores and N).")
       .def_property_readonly("nx", &ShootingProblem::nx, "The state's tangent size 2 nv.")
       .def_property_readonly("nw", &ShootingProblem::nw, "The stage variables' size.")
       .def_property_readonly("m", &ShootingProblem::m, "The stage equalities.")

@@ -165,7 +165,11 @@ void bindRbd(py::module_& m) {
       .def_property_readonly("velocity_limit", [](const Model& mo) { return toArray(mo.velocity_limit); }, "Per v index.")
       .def_property_readonly("effort_limit", [](const Model& mo) { return toArray(mo.effort_limit); }, "Per v index.")
       .def_property("gravity", [](const Model& mo) { return toArray(mo.gravity); },
-                    [](Model& mo, py::handle g) { mo.gravity = vec3Arg(g, "Model.gravity", "value"); },
+                    [](Model& mo, py::handle g) {
+                      const Vec3 gravity = vec3Arg(g, "Model.gravity", "value");
+                      if (!gravity.allFinite()) fail("Model.gravity: must be finite, got (", gravity.transpose(), ")");
+                      mo.gravity = gravity;
+                    },
                     "The gravity vector (world, m/s^2).")
       .def_property_readonly("npassive", &Model::npassive, "The number of passive dofs.")
       .def_property_readonly("nactuated", &Model::nactuated, "The number of actuated dofs.")

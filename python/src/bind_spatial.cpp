@@ -2,9 +2,11 @@
 
 #include <pybind11/operators.h>
 
+#include <cmath>
 #include <sstream>
 
 #include "common.hpp"
+#include "idmpc/error.hpp"
 #include "idmpc/spatial/inertia.hpp"
 #include "idmpc/spatial/lie.hpp"
 
@@ -69,19 +71,23 @@ void bindSpatial(py::module_& m) {
       .def("__repr__", [](const Force& s) { return pairRepr<Force>("Force", s.f, s.n); });
 
   py::class_<SE3>(m, "SE3", "A rigid transform aMb: rotation R (b to a) and translation p (b's origin in a).")
-      .def(py::init([](py::handle R, py::handle p) { return SE3(R.is_none() ? Mat3(Mat3::Identity()) : mat3Arg(R, "SE3", "rotation"), optionalVec3(p, "SE3", "translation")); }),
+      .def(py::init([](py::handle R, py::handle p) { return SE3(R.is_none() ? Mat3(Mat3::Identity()) : rotationArg(R, "SE3", "rotation"), optionalVec3(p, "SE3", "translation")); }),
            py::arg("rotation") = py::none(), py::arg("translation") = py::none(),
            "A placement from a rotation matrix (3x3) and a translation (3).")
       .def_static("identity", &SE3::Identity, "The identity placement.")
       .def_static("from_quaternion",
                   [](py::handle xyzw, py::handle p) {
-                    return SE3(quatToRotation(Vec4(VectorArg(xyzw, "SE3.from_quaternion", "xyzw", 4).ref())),
+                    const Vec4 quat = VectorArg(xyzw, "SE3.from_quaternion", "xyzw", 4).ref();
+                    if (!(quat.norm() > 1e-12) || !quat.allFinite()) {
+                      fail("SE3.from_quaternion: xyzw = (", quat.transpose(), ") is zero or not finite");
+                    }
+                    return SE3(quatToRotation(quat),
                                optionalVec3(p, "SE3.from_quaternion", "translation"));
                   },
                   py::arg("xyzw"), py::arg("translation") = py::none(),
                   "A placement from a quaternion (x, y, z, w; normalised here) and a translation.")
       .def_property("rotation", [](const SE3& M) { return toMatrix(M.R); },
-                    [](SE3& M, py::handle R) { M.R = mat3Arg(R, "SE3.rotation", "value"); }, "The rotation matrix (3x3).")
+                    [](SE3& M, py::handle R) { M.R = rotationArg(R, "SE3.rotation", "value"); }, "The rotation matrix (3x3).")
       .def_property("translation", [](const SE3& M) { return toArray(M.p); },
                     [](SE3& M, py::handle p) { M.p = vec3Arg(p, "SE3.translation", "value"); }, "The translation (3).")
       .def("quaternion", [](const SE3& M) { return toArray(rotationToQuat(M.R)); }, "The rotation as a quaternion (x, y, z, w), w >= 0.")
@@ -116,8 +122,15 @@ void bindSpatial(py::module_& m) {
       .def(py::init<>(), "The zero inertia.")
       .def_static("from_mass_com_inertia",
                   [](double mass, py::handle com, py::handle I) {
-                    return Inertia::FromMassComInertia(mass, vec3Arg(com, "Inertia.from_mass_com_inertia", "com"),
-                                                       mat3Arg(I, "Inertia.from_mass_com_inertia", "inertia"));
+                    const Vec3 c = vec3Arg(com, "Inertia.from_mass_com_inertia", "com");
+                    const Mat3 Ic = mat3Arg(I, "Inertia.from_mass_com_inertia", "inertia");
+                    if (!(mass >= 0.0) || !std::isfinite(mass)) {
+                      fail("Inertia.from_mass_com_inertia: mass must be finite and >= 0, got ", mass);
+                    }
+                    if (!c.allFinite() || !Ic.allFinite() || !Ic.isApprox(Ic.transpose(), 1e-12)) {
+                      fail("Inertia.from_mass_com_inertia: com and inertia must be finite, the inertia symmetric");
+                    }
+                    return Inertia::FromMassComInertia(mass, c, Ic);
                   },
                   py::arg("mass"), py::arg("com"), py::arg("inertia"),
                   "An inertia from the mass, the centre of mass and the rotational inertia about the centre of mass.")

@@ -49,6 +49,8 @@ MatrixX matrixArg(py::handle object, const char* function, const char* name, Eig
                   Eigen::Index cols = -1);
 Vec3 vec3Arg(py::handle object, const char* function, const char* name);
 Mat3 mat3Arg(py::handle object, const char* function, const char* name);
+/// A 3x3 rotation: orthonormal to 1e-9 with det +1, else idmpc::Error naming the argument.
+Mat3 rotationArg(py::handle object, const char* function, const char* name);
 
 /// Fresh numpy arrays holding a copy.
 py::array_t<double> toArray(const Eigen::Ref<const VectorX>& x);

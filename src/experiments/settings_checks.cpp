@@ -1,13 +1,18 @@
 #include "idmpc/experiments/settings_checks.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <ostream>
+#include <string>
+#include <vector>
 
 #include "idmpc/error.hpp"
 #include "idmpc/experiments/sweep_experiment.hpp"
 #include "idmpc/experiments/swingup_experiment.hpp"
 #include "idmpc/experiments/twist_experiment.hpp"
 #include "idmpc/experiments/walk_experiment.hpp"
+#include "idmpc/util/parallel_for.hpp"
 
 namespace idmpc::experiments {
 
@@ -26,9 +31,16 @@ void count(const char* experiment, const char* name, long long x, long long lo, 
   if (x < lo || x > hi) fail(experiment, ": ", name, " must be in [", lo, ", ", hi, "], got ", x);
 }
 
-void loop(const char* experiment, double duration, double sampling_period) {
-  range(experiment, "the sampling period (--dt)", sampling_period, 0.0, 1.0, true);
-  range(experiment, "the duration", duration, 0.0, 1e6, true);
+void loop(const char* experiment, double duration, double sampling_period,
+          const char* duration_name, const char* period_name) {
+  range(experiment, period_name, sampling_period, 0.0, 1.0, true);
+  range(experiment, duration_name, duration, 0.0, 1e6, true);
+  // A run shorter than one period makes no control update, and its summary would describe
+  // a controller that never ran (docs/experiments.md, "At least one update").
+  if (duration < sampling_period) {
+    fail(experiment, ": ", duration_name, " ", duration, " s is shorter than one control period: ",
+         period_name, " is ", sampling_period, " s, so the run would make no control update");
+  }
   const double periods = duration / sampling_period;
   if (periods > 1e7) {
     fail(experiment, ": ", duration, " s at a period of ", sampling_period, " s is ", periods,
@@ -54,6 +66,18 @@ void weights(const char* experiment, double Qq, double Qv, double Qa, double R) 
 
 }  // namespace checks
 
+namespace {
+
+// Any count >= 0: one above the cores is lowered where the team is built, with a note
+// (noteLoweredThreads; docs/layers.md, "Threads").
+void threadCount(const char* experiment, int threads) {
+  if (threads < 0) {
+    fail(experiment, ": threads (--threads; 0: all cores) must be >= 0, got ", threads);
+  }
+}
+
+}  // namespace
+
 void validate(const SwingUpSettings& s) {
   const char* e = "swingup";
   checks::loop(e, s.duration, s.sampling_period);
@@ -64,7 +88,7 @@ void validate(const SwingUpSettings& s) {
   if (s.q0.size() != 4) fail("swingup: q0 must have 4 entries, got ", s.q0.size());
   for (double q : s.q0) checks::range(e, "an entry of q0", q, -1e3, 1e3, false);
   checks::count(e, "newton_iterations (per update)", s.newton_iterations, 1, 1000);
-  checks::count(e, "threads (0: all cores)", s.threads, 0, 256);
+  threadCount(e, s.threads);
   if (s.solver == SolverKind::Newton && s.formulation == Formulation::Ipopt) {
     fail("swingup: --solver newton runs the id or fd formulation (--formulation ipopt is its own solver)");
   }
@@ -95,9 +119,12 @@ void validate(const SwingUpSettings& s) {
 
 void validate(const SweepSettings& s) {
   const char* e = "sweep";
-  checks::loop(e, s.duration, s.sampling_period);
+  // The sweep's period is fixed (no option): its name carries no flag.
+  checks::loop(e, s.duration, s.sampling_period, "the duration per cell (--duration)",
+               "the sampling period");
   checks::horizon(e, s.N, s.kmax, s.Tf, s.alpha, s.h);
   if (s.joints.empty()) fail("sweep: no nJ values (--joints)");
+  if (s.passive.empty()) fail("sweep: no nP values (--passive)");
   int max_joints = 0;
   for (int nj : s.joints) {
     checks::count(e, "an nJ value (--joints)", nj, 1, 256);
@@ -109,6 +136,23 @@ void validate(const SweepSettings& s) {
       fail("sweep: nP = ", np, " passive joints leave no actuated joint in any of the chains "
            "(nJ at most ", max_joints, ")");
     }
+  }
+  // A sweep that runs no cell would write empty tables and succeed (docs/experiments.md,
+  // "Which cells run").
+  bool any = false;
+  for (int nj : s.joints) {
+    for (int np : s.passive) any = any || sweepRunsCell(nj, np);
+  }
+  if (!any) {
+    const auto list = [](const std::vector<int>& values) {
+      std::string text;
+      for (int x : values) text += (text.empty() ? "" : ",") + std::to_string(x);
+      return text;
+    };
+    fail("sweep: no cell to run: nJ <= 32 runs only the paper's cells (nJ = 4: nP 0, 2; nJ = 8: "
+         "nP 0, 2, 4; nJ = 16: nP 0 to 6, even; nJ = 24 and 32: nP 0 to 8, even), nJ > 32 every "
+         "nP < nJ, and no pair of --joints ", list(s.joints), " and --passive ", list(s.passive),
+         " is one");
   }
   checks::weights(e, s.Qq, s.Qv, s.Qa, s.R);
 }
@@ -130,7 +174,7 @@ void anymalLoop(const char* e, const Settings& s) {
          s.sampling_period, " s");
   }
   checks::range(e, "the terminal weight (--terminal-weight)", s.terminal_weight, 0.0, 1e6, false);
-  checks::count(e, "threads (0: all cores)", s.threads, 0, 256);
+  threadCount(e, s.threads);
   checks::count(e, "newton_iterations (per update)", s.newton_iterations, 1, 1000);
   checks::range(e, "the push force (--push)", s.push_force, -1e4, 1e4, false);
   checks::range(e, "the push time (--push-time)", s.push_time, 0.0, 1e6, false);
@@ -193,9 +237,19 @@ void validate(const WalkSettings& s) {
          " m must be below the base height ", s.base_height, " m");
   }
   checks::range(e, "the velocity tolerance (--velocity-tol)", s.velocity_tol, 0.0, 1e3, true);
+  checks::range(e, "the velocity floor (--velocity-floor)", s.velocity_floor, 0.0, 10.0, true);
+  checks::range(e, "the yaw rate floor (--yaw-rate-floor)", s.yaw_rate_floor, 0.0, 10.0, true);
   checks::range(e, "the lateral drift tolerance (--drift-tol)", s.drift_tol, 0.0, 1e3, true);
   checks::range(e, "the slip tolerance (--slip-tol)", s.slip_tol, 0.0, 1e3, true);
   checks::range(e, "the cone tolerance (--cone-tol)", s.cone_tol, 0.0, 1e6, true);
+}
+
+void noteLoweredThreads(int threads, std::ostream* out) {
+  static std::atomic<bool> noted{false};
+  const int cores = hardwareThreads();
+  if (out == nullptr || threads <= cores || noted.exchange(true)) return;
+  *out << "idmpc: note: --threads " << threads << " lowered to " << cores
+       << ", the machine's cores\n";
 }
 
 }  // namespace idmpc::experiments

@@ -3,11 +3,11 @@
 
 #include "idmpc/experiments/closed_loop.hpp"
 #include "idmpc/experiments/settings_checks.hpp"
+#include "idmpc/experiments/output_file.hpp"
 #include "idmpc/experiments/statistics.hpp"
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <iomanip>
 #include <memory>
 #include <sstream>
@@ -71,7 +71,7 @@ SweepCell runCell(const SweepSettings& s, int nj, int np, const std::string& kin
     x0 << qref, v0;
     cell.initialization = solverStatusName(newton_parts.solver->initialize(0.0, x0));
   } else {
-    cgmres = std::make_unique<NmpcController>(*ocp, model.nq, model.nv,
+    cgmres = std::make_unique<NmpcController>(*ocp, model,
                                               chainNmpcSettings(s.sampling_period, s.h, s.kmax, s.Tf, s.alpha));
     cell.initialization = solverStatusName(cgmres->initialize(0.0, qref, v0, VectorX::Zero(ocp->dimU())));
   }
@@ -112,14 +112,23 @@ const SweepCell* findCell(const SweepResult& r, const std::string& f, int nj, in
 
 bool isPaperCell(int nj, int np) { return paper(kPaperId, nj, np) > 0.0; }
 
+bool sweepRunsCell(int nj, int np) {
+  return np >= 0 && np < nj && (nj > 32 || isPaperCell(nj, np));
+}
+
 SweepResult runSweep(const SweepSettings& s, std::ostream* progress) {
   validate(s);
   SweepResult r;
   for (int nj : s.joints) {
     if (nj < 1) fail("sweep: nJ must be >= 1, got ", nj);
     for (int np : s.passive) {
-      if (np < 0 || np >= nj) continue;
-      if (!isPaperCell(nj, np) && nj <= 32) continue;
+      if (!sweepRunsCell(nj, np)) {
+        if (progress) {
+          *progress << "sweep: nJ = " << nj << ", nP = " << np << " skipped (not one of the "
+                    << "cells a sweep runs; docs/experiments.md, \"Which cells run\")\n";
+        }
+        continue;
+      }
       // Alternate the formulations cell by cell so that machine drift hits both alike.
       std::vector<std::string> kinds;
       if (s.cgmres) kinds = {"id", "fd"};
@@ -241,12 +250,9 @@ void writeSweep(const std::string& dir, const SweepSettings& s, const SweepResul
                    {"duration", s.duration},
                    {"derivatives", s.derivatives_vjp ? "vjp" : "matrix"},
                    {"weights", {{"Qq", s.Qq}, {"Qv", s.Qv}, {"Qa", s.Qa}, {"R", s.R}}}};
-  std::ofstream out(dir + "/summary.json");
-  if (!out) fail("sweep: cannot write ", dir, "/summary.json");
-  out << j.dump(2) << "\n";
-  std::ofstream md(dir + "/tables.md");
-  if (!md) fail("sweep: cannot write ", dir, "/tables.md");
-  md << sweepTables(s, r);
+  writeOutputFile("sweep", dir + "/summary.json",
+                  [&](std::ostream& out) { out << j.dump(2) << "\n"; });
+  writeOutputFile("sweep", dir + "/tables.md", [&](std::ostream& md) { md << sweepTables(s, r); });
 }
 
 }  // namespace idmpc::experiments

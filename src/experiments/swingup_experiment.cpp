@@ -2,12 +2,12 @@
 
 #include "idmpc/experiments/closed_loop.hpp"
 #include "idmpc/experiments/settings_checks.hpp"
+#include "idmpc/experiments/output_file.hpp"
 #include "idmpc/experiments/statistics.hpp"
 #include "summary_json.hpp"
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <iomanip>
 #include <memory>
 #include <ostream>
@@ -173,6 +173,7 @@ std::string swingUpSolverName(const SwingUpSettings& s) {
 SwingUpSummary runSwingUp(const SwingUpSettings& s, std::vector<SwingUpRow>* log,
                           std::ostream* progress) {
   validate(s);
+  noteLoweredThreads(s.threads, progress);
 #ifdef IDMPC_HAVE_MUJOCO
   // The video (docs/video.md) first: a missing ffmpeg stops the run before it starts. Side-on,
   // looking along +y at the x-z plane the arm swings in: the 8 m it sweeps fit the picture.
@@ -201,8 +202,9 @@ SwingUpSummary runSwingUp(const SwingUpSettings& s, std::vector<SwingUpRow>* log
                       : makeNewtonController(static_cast<InverseDynamicsOcp&>(*ocp), model, s.sampling_period,
                                              s.Tf, s.newton_iterations, NmpcSettings{});
   } else if (!ipopt) {
+    // Bounded by the model's effort limits, as the Newton controller is (NmpcSettings::torque_limit).
     cgmres_controller = std::make_unique<NmpcController>(
-        *ocp, model.nq, model.nv, chainNmpcSettings(s.sampling_period, s.h, s.kmax, s.Tf, s.alpha, s.zeta));
+        *ocp, model, chainNmpcSettings(s.sampling_period, s.h, s.kmax, s.Tf, s.alpha, s.zeta));
   }
   NmpcController* controller = newton ? newton_parts.controller.get() : cgmres_controller.get();
 
@@ -282,16 +284,16 @@ SwingUpSummary runSwingUp(const SwingUpSettings& s, std::vector<SwingUpRow>* log
   setTimings(stats, summary);
   summary.final_q_error = plant.q().cwiseAbs().maxCoeff();
   summary.time_to_upright_s = observe.upright_since;
-  summary.success = observe.upright_since >= 0.0 &&
+  // A run without a successful update has shown nothing (docs/experiments.md, "At least one
+  // update").
+  summary.success = summary.updates > 0 && observe.upright_since >= 0.0 &&
                     observe.upright_since <= s.duration - s.hold + 1e-9 && summary.failures == 0;
   return summary;
 }
 
 void writeSwingUp(const std::string& dir, const SwingUpSettings& s, const SwingUpSummary& r,
                   const std::vector<SwingUpRow>& log) {
-  {
-    std::ofstream csv(dir + "/log.csv");
-    if (!csv) fail("swingup: cannot write ", dir, "/log.csv");
+  writeOutputFile("swingup", dir + "/log.csv", [&](std::ostream& csv) {
     csv << "t,q1,q2,q3,q4,v1,v2,v3,v4,u1,u2,u3,u4,residual_norm_before_update,update_ms,status\n";
     csv << std::setprecision(9);
     for (const SwingUpRow& row : log) {
@@ -302,7 +304,7 @@ void writeSwingUp(const std::string& dir, const SwingUpSettings& s, const SwingU
       csv << "," << row.residual_norm_before_update << "," << row.update_ms << "," << row.status
           << "\n";
     }
-  }
+  });
   nlohmann::json j;
   j["formulation"] = r.formulation;
   j["solver"] = r.solver;
@@ -330,9 +332,8 @@ void writeSwingUp(const std::string& dir, const SwingUpSettings& s, const SwingU
                         {"push_force_n", s.push_force},
                         {"push_time_s", s.push_time},
                         {"push_duration_s", s.push_duration}};
-  std::ofstream out(dir + "/summary.json");
-  if (!out) fail("swingup: cannot write ", dir, "/summary.json");
-  out << j.dump(2) << "\n";
+  writeOutputFile("swingup", dir + "/summary.json",
+                  [&](std::ostream& out) { out << j.dump(2) << "\n"; });
 }
 
 }  // namespace idmpc::experiments

@@ -2,12 +2,12 @@
 
 #include "idmpc/experiments/closed_loop.hpp"
 #include "idmpc/experiments/settings_checks.hpp"
+#include "idmpc/experiments/output_file.hpp"
 #include "idmpc/experiments/statistics.hpp"
 #include "summary_json.hpp"
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <iomanip>
 #include <limits>
 #include <memory>
@@ -334,6 +334,7 @@ void recordPlanMargins(ShootingProblem& problem, const NewtonMpc& newton, const 
 TwistSummary runTwist(const TwistSettings& s, std::vector<TwistRow>* log, std::ostream* progress,
                       const std::string& snapshot_dir) {
   validate(s);
+  noteLoweredThreads(s.threads, progress);
   const Model model = loadModel("anymal");
   const int nq = model.nq, nv = model.nv;
   MujocoSim sim(model, modelDirectory() + "/anymal/anymal.xml", s.sim_timestep);
@@ -424,7 +425,9 @@ TwistSummary runTwist(const TwistSettings& s, std::vector<TwistRow>* log, std::o
   setTimings(loop, summary);
   observe.finish(loop.periods);
   summary.extra_weight_n = extra_weight;
-  summary.success = summary.failures == 0 &&
+  // A run without a successful update has shown nothing (docs/experiments.md, "At least one
+  // update").
+  summary.success = summary.updates > 0 && summary.failures == 0 &&
                     std::abs(summary.min_base_height_m - s.base_height) <= s.height_tol &&
                     std::abs(summary.max_base_height_m - s.base_height) <= s.height_tol &&
                     summary.max_foot_slip_m <= s.slip_tol &&
@@ -440,9 +443,7 @@ TwistSummary runTwist(const TwistSettings&, std::vector<TwistRow>*, std::ostream
 
 void writeTwist(const std::string& dir, const TwistSettings& s, const TwistSummary& r,
                 const std::vector<TwistRow>& log) {
-  {
-    std::ofstream csv(dir + "/log.csv");
-    if (!csv) fail("twist: cannot write ", dir, "/log.csv");
+  writeOutputFile("twist", dir + "/log.csv", [&](std::ostream& csv) {
     // The residual columns are of F at the start of each update (docs/experiments.md).
     csv << "t,x,y,z,qx,qy,qz,qw,yaw,yaw_ref,qz_ref,qw_ref,residual_norm_before_update,"
            "residual_baumgarte_before_update,residual_without_baumgarte_before_update,"
@@ -460,7 +461,7 @@ void writeTwist(const std::string& dir, const TwistSettings& s, const TwistSumma
           << row.plan_yaw_end << "," << row.plan_yaw_end_ref << "," << row.max_slip << ","
           << row.status << "\n";
     }
-  }
+  });
   nlohmann::json j;
   j["success"] = r.success;
   j["yaw_rms_error_rad"] = r.yaw_rms_error_rad;
@@ -496,9 +497,8 @@ void writeTwist(const std::string& dir, const TwistSettings& s, const TwistSumma
                    {"duration", s.duration}, {"threads", s.threads},
                    {"derivatives", s.derivatives_vjp ? "vjp" : "matrix"},
                    {"solver", solverKindName(s.solver)}, {"newton_iterations", s.newton_iterations}};
-  std::ofstream out(dir + "/summary.json");
-  if (!out) fail("twist: cannot write ", dir, "/summary.json");
-  out << j.dump(2) << "\n";
+  writeOutputFile("twist", dir + "/summary.json",
+                  [&](std::ostream& out) { out << j.dump(2) << "\n"; });
 }
 
 }  // namespace idmpc::experiments

@@ -77,6 +77,16 @@ void commandAt(const WalkSettings& s, double t, double& vx, double& vy, double& 
 
 }  // namespace
 
+bool velocityWithinTolerance(const WalkSettings& s, double mean_vx, double mean_vy,
+                             double mean_yaw_rate) {
+  // |mean - command| <= max(relative tolerance, absolute floor) (docs/walking.md, "Success").
+  const auto within = [&](double mean, double command, double floor) {
+    return std::abs(mean - command) <= std::max(s.velocity_tol * std::abs(command), floor);
+  };
+  return within(mean_vx, s.vx, s.velocity_floor) && within(mean_vy, s.vy, s.velocity_floor) &&
+         within(mean_yaw_rate, s.yaw_rate, s.yaw_rate_floor);
+}
+
 #ifdef IDMPC_HAVE_MUJOCO
 namespace {
 
@@ -166,6 +176,7 @@ double baseBoxBottom(const VectorX& q) {
 
 WalkSummary runWalk(const WalkSettings& s, std::vector<WalkRow>* log, std::ostream* progress) {
   validate(s);
+  noteLoweredThreads(s.threads, progress);
   const Model model = loadModel("anymal");
   const int nq = model.nq, nv = model.nv;
   MujocoSim sim(model, modelDirectory() + "/anymal/anymal.xml", s.sim_timestep);
@@ -449,11 +460,16 @@ WalkSummary runWalk(const WalkSettings& s, std::vector<WalkRow>* log, std::ostre
   summary.vy_error_rel = s.vy != 0.0 ? std::abs(summary.mean_vy - s.vy) / std::abs(s.vy) : 0.0;
   summary.yaw_rate_error_rel =
       s.yaw_rate != 0.0 ? std::abs(summary.mean_yaw_rate - s.yaw_rate) / std::abs(s.yaw_rate) : 0.0;
+  summary.vx_error = std::abs(summary.mean_vx - s.vx);
+  summary.vy_error = std::abs(summary.mean_vy - s.vy);
+  summary.yaw_rate_error = std::abs(summary.mean_yaw_rate - s.yaw_rate);
   summary.distance_m = (sim.q().head<2>() - q0.head<2>()).norm();
-  const bool velocity_ok = (s.vx == 0.0 || summary.vx_error_rel <= s.velocity_tol) &&
-                           (s.vy == 0.0 || summary.vy_error_rel <= s.velocity_tol) &&
-                           (s.yaw_rate == 0.0 || summary.yaw_rate_error_rel <= s.velocity_tol);
-  summary.success = init == SolverStatus::Ok && summary.failures == 0 && loop.periods == steps &&
+  const bool velocity_ok =
+      velocityWithinTolerance(s, summary.mean_vx, summary.mean_vy, summary.mean_yaw_rate);
+  // A run without a successful update has shown nothing (docs/experiments.md, "At least one
+  // update").
+  summary.success = summary.updates > 0 && init == SolverStatus::Ok && summary.failures == 0 &&
+                    loop.periods == steps &&
                     summary.min_base_height_m > s.min_height &&
                     !summary.base_contact && velocity_ok && summary.lateral_drift_m < s.drift_tol &&
                     summary.max_slip_m <= s.slip_tol && !(summary.min_plan_contact_margin < -s.cone_tol);

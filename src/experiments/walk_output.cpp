@@ -3,9 +3,9 @@
 
 #include "idmpc/experiments/walk_experiment.hpp"
 
+#include "idmpc/experiments/output_file.hpp"
 #include "summary_json.hpp"
 
-#include <fstream>
 #include <iomanip>
 #include <string>
 
@@ -20,9 +20,7 @@ namespace {
 // The gait's feet order (Gait::standard).
 constexpr const char* kFeet[4] = {"LF", "LH", "RF", "RH"};
 
-void writeLog(const std::string& path, const std::vector<WalkRow>& log) {
-  std::ofstream csv(path);
-  if (!csv) fail("walk: cannot write ", path);
+void writeLog(std::ostream& csv, const std::vector<WalkRow>& log) {
   csv << "t,x,y,z,qx,qy,qz,qw,yaw,v_forward,v_lateral,v_vertical,yaw_rate,cmd_vx,cmd_vy,"
          "cmd_yaw_rate";
   for (const char* f : kFeet) {
@@ -46,7 +44,6 @@ void writeLog(const std::string& path, const std::vector<WalkRow>& log) {
     csv << "," << row.min_cone_margin << "," << row.update_ms << "," << row.iterations << ","
         << row.status << "\n";
   }
-  if (!csv) fail("walk: cannot write ", path);
 }
 
 nlohmann::json settingsJson(const WalkSettings& s) {
@@ -81,6 +78,8 @@ nlohmann::json settingsJson(const WalkSettings& s) {
           {"height_integral_limit", s.height_integral_limit},
           {"min_height", s.min_height},
           {"velocity_tol", s.velocity_tol},
+          {"velocity_floor", s.velocity_floor},
+          {"yaw_rate_floor", s.yaw_rate_floor},
           {"drift_tol", s.drift_tol},
           {"slip_tol", s.slip_tol},
           {"cone_tol", s.cone_tol},
@@ -99,7 +98,7 @@ void writeWalk(const std::string& dir, const WalkSettings& s, const WalkSummary&
       fail("walk: a stance slip names foot ", slip.foot, " (the feet are 0 to 3: LF, LH, RF, RH)");
     }
   }
-  writeLog(dir + "/log.csv", log);
+  writeOutputFile("walk", dir + "/log.csv", [&](std::ostream& csv) { writeLog(csv, log); });
 
   nlohmann::json j;
   j["success"] = r.success;
@@ -112,6 +111,9 @@ void writeWalk(const std::string& dir, const WalkSettings& s, const WalkSummary&
   j["vx_error_rel"] = r.vx_error_rel;
   j["vy_error_rel"] = r.vy_error_rel;
   j["yaw_rate_error_rel"] = r.yaw_rate_error_rel;
+  j["vx_error"] = r.vx_error;
+  j["vy_error"] = r.vy_error;
+  j["yaw_rate_error"] = r.yaw_rate_error;
   j["lateral_drift_m"] = r.lateral_drift_m;
   j["distance_m"] = r.distance_m;
   j["min_base_height_m"] = r.min_base_height_m;
@@ -130,11 +132,8 @@ void writeWalk(const std::string& dir, const WalkSettings& s, const WalkSummary&
   j["max_torque_nm"] = r.max_torque_nm;
   j["settings"] = settingsJson(s);
 
-  const std::string path = dir + "/summary.json";
-  std::ofstream out(path);
-  if (!out) fail("walk: cannot write ", path);
-  out << j.dump(2) << "\n";
-  if (!out) fail("walk: cannot write ", path);
+  writeOutputFile("walk", dir + "/summary.json",
+                  [&](std::ostream& out) { out << j.dump(2) << "\n"; });
 }
 
 }  // namespace idmpc::experiments

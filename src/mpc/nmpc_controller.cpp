@@ -38,6 +38,11 @@ void NmpcController::checkSettings() {
   if (!(settings.delay >= 0.0) || !std::isfinite(settings.delay)) {
     fail("NmpcController: delay must be finite and >= 0, got ", settings.delay);
   }
+  // The solvers refuse a prediction past the longest horizon, Tf (update must not throw).
+  const double longest = solver_->horizon(std::numeric_limits<double>::max());
+  if (settings.delay > longest) {
+    fail("NmpcController: delay ", settings.delay, " s is longer than the horizon, ", longest, " s");
+  }
   if (settings_.torque_limit.size() == 0) {
     settings_.torque_limit = VectorX::Constant(nv, std::numeric_limits<double>::infinity());
   }
@@ -115,23 +120,32 @@ ControlOutput NmpcController::update(double t, const VectorX& q, const VectorX& 
     out.status = ControlStatus::NonFiniteInput;
     return finish(out);
   }
+  // A free-flyer's quaternion (nq = nv + 1: q[3:7]) far from unit, a zero one above all, is no
+  // measurement the algorithms can read (they would throw, and update never throws).
+  if (nq_ == nv_ + 1 && !(std::abs(q.segment<4>(3).norm() - 1.0) <= 0.1)) {
+    out.status = ControlStatus::NonFiniteInput;
+    return finish(out);
+  }
   if (failed_ && settings_.latch_failure) {
     out.status = ControlStatus::SolverFailure;
     return finish(out);
   }
   x_ << q, v;
-  const SolverStatus s = solver_->update(t, x_);
+  // An idmpc::Error from inside a solver (an iterate the algorithms refuse, such as a diverged
+  // quaternion) is a failure of this update, never an exception out of the control loop.
+  SolverStatus s = SolverStatus::Ok;
+  const VectorX* tau = nullptr;
+  try {
+    s = solver_->update(t, x_);
+    // The torque at the application time (eq. 34 when a delay is set, then eq. 33).
+    if (s == SolverStatus::Ok) tau = &solver_->appliedTorque(x_, settings_.delay);
+  } catch (const Error&) {
+    s = SolverStatus::Diverged;
+  }
   out.solver_status = s;
   out.residual_norm = solver_->residualNorm();
   out.gmres_iterations = solver_->lastIterations();
-  if (s != SolverStatus::Ok) {
-    failed_ = true;
-    out.status = ControlStatus::SolverFailure;
-    return finish(out);
-  }
-  // The torque at the application time (eq. 34 when a delay is set, then eq. 33).
-  const VectorX* tau = &solver_->appliedTorque(x_, settings_.delay);
-  if (!tau->allFinite()) {
+  if (s != SolverStatus::Ok || !tau->allFinite()) {
     failed_ = true;
     out.status = ControlStatus::SolverFailure;
     return finish(out);

@@ -1,12 +1,14 @@
 #include "idmpc/ocp/forward_dynamics_ocp.hpp"
 
 #include <cmath>
+#include <utility>
 
 #include "idmpc/error.hpp"
 #include "idmpc/rbd/aba.hpp"
 #include "idmpc/rbd/aba_derivatives.hpp"
 #include "idmpc/rbd/configuration.hpp"
 #include "idmpc/ocp/horizon.hpp"
+#include "idmpc/util/memory.hpp"
 
 namespace idmpc {
 
@@ -43,6 +45,11 @@ ForwardDynamicsOcp::ForwardDynamicsOcp(const Model& model,
   nu_ = stage_.nu();
   m_ = stage_.m();
   stage_size_ = stage_.size();
+  // Refused before the stages are allocated: one stage's measured bytes times N
+  // (docs/layers.md, "Threads").
+  checkStageMemory("ForwardDynamicsOcp", "the stage data and ABA workspaces", N_, bytesOf([&] {
+                     return std::make_pair(stage_.createData(), stage_.createWorkspace());
+                   }));
   data_.reserve(static_cast<size_t>(N_));
   ws_.reserve(static_cast<size_t>(N_));
   for (int i = 0; i < N_; ++i) {

@@ -4,9 +4,12 @@
 
 #include "idmpc/ocp/forward_dynamics_shooting.hpp"
 
+#include <tuple>
+
 #include "idmpc/error.hpp"
 #include "idmpc/rbd/aba.hpp"
 #include "idmpc/rbd/configuration.hpp"
+#include "idmpc/util/memory.hpp"
 
 namespace idmpc {
 
@@ -17,6 +20,15 @@ ForwardDynamicsShootingProblem::ForwardDynamicsShootingProblem(const ForwardDyna
       stage_(ocp.stage()),
       acceleration_weight_(ocp.settings().acceleration_weight) {
   if (threads < 1) fail("ForwardDynamicsShootingProblem: threads must be at least 1, got ", threads);
+  // Refused before the stages are allocated: one stage's measured bytes times N
+  // (docs/layers.md, "Threads").
+  checkStageMemory("ForwardDynamicsShootingProblem",
+                   "the stage data, workspaces and linearisations",
+                   N_,
+                   bytesOf([&] {
+                     return std::make_tuple(
+                         stage_.createData(), stage_.createWorkspace(), stage_.createLinearization());
+                   }));
   data_.reserve(static_cast<size_t>(N_));
   ws_.reserve(static_cast<size_t>(N_));
   lin_.reserve(static_cast<size_t>(N_));

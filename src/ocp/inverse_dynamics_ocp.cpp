@@ -2,11 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
-#include <thread>
 
 #include "idmpc/error.hpp"
 #include "idmpc/ocp/horizon.hpp"
 #include "idmpc/rbd/configuration.hpp"
+#include "idmpc/util/memory.hpp"
 
 namespace idmpc {
 
@@ -38,15 +38,18 @@ InverseDynamicsOcp::InverseDynamicsOcp(const Model& model,
       terminal_ws_(terminal_.createWorkspace()),
       traj_(model, N_),
       costates_(model.nv) {
+  // Refused before the stages are allocated: one stage's measured bytes times N
+  // (docs/layers.md, "Threads").
+  checkStageMemory(
+      "InverseDynamicsOcp", "the stage data", N_, bytesOf([&] { return stage_.createData(); }));
   data_.reserve(static_cast<size_t>(N_));
   for (int i = 0; i < N_; ++i) data_.push_back(stage_.createData());
   const int nv = model.nv;
   tmp_nv_ = VectorX::Zero(nv);
   applied_ = VectorX::Zero(nv);
   torque_ = VectorX::Zero(nv);
-  int threads = settings_.threads;
-  if (threads <= 0) threads = std::max(1u, std::thread::hardware_concurrency());
-  threads = std::min(threads, N_);
+  // At most the cores and the stages (docs/layers.md, "Threads").
+  const int threads = teamSize(settings_.threads, N_);
   for (int k = 0; k < threads; ++k) ws_.push_back(stage_.createWorkspace());
   if (threads > 1) pool_ = std::make_unique<ParallelFor>(threads);
 }

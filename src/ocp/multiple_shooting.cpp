@@ -6,9 +6,11 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <tuple>
 
 #include "idmpc/error.hpp"
 #include "idmpc/rbd/configuration.hpp"
+#include "idmpc/util/memory.hpp"
 
 namespace idmpc {
 
@@ -19,6 +21,16 @@ MultipleShootingProblem::MultipleShootingProblem(const InverseDynamicsOcp& ocp)
       stage_(ocp.stage()),
       eval_data_(ocp.stage().createData()),
       eval_ws_(ocp.stage().createWorkspace()) {
+  // Refused before the stages are allocated: one stage's measured bytes times N
+  // (docs/layers.md, "Threads").
+  checkStageMemory("MultipleShootingProblem",
+                   "the stage data, workspaces and linearisations",
+                   N_,
+                   bytesOf([&] {
+                     return std::make_tuple(stage_.createData(),
+                                            stage_.createLinearizationWorkspace(),
+                                            stage_.createLinearization());
+                   }));
   data_.reserve(static_cast<size_t>(N_));
   ws_.reserve(static_cast<size_t>(N_));
   lin_.reserve(static_cast<size_t>(N_));
@@ -311,6 +323,9 @@ MultipleShootingProblem::Evaluation MultipleShootingProblem::evaluate(double t, 
 const VectorX& MultipleShootingProblem::appliedTorque(const VectorX& x, double delay,
                                                       const ShootingIterate& z) {
   checkVector(x, model_.nq + nv_, "MultipleShootingProblem::appliedTorque: x");
+  if (!(delay >= 0.0) || !std::isfinite(delay)) {
+    fail("MultipleShootingProblem::appliedTorque: the delay must be finite and >= 0, got ", delay);
+  }
   if (delay > 0.0) {
     step_ = delay * x.tail(nv_);
     integrate(model_, x.head(model_.nq), step_, q_app_);

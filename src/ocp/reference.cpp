@@ -1,5 +1,7 @@
 #include "idmpc/ocp/reference.hpp"
 
+#include <cmath>
+
 #include <Eigen/Eigenvalues>
 
 #include <algorithm>
@@ -68,7 +70,9 @@ void Reference::evaluate(double t, Eigen::Ref<VectorX> out) const {
 
 Weight Weight::diagonal(VectorX d) {
   for (Eigen::Index k = 0; k < d.size(); ++k) {
-    if (!(d[k] >= 0.0)) fail("Weight::diagonal: entry ", k, " is negative or not finite (", d[k], ")");
+    if (!(d[k] >= 0.0) || !std::isfinite(d[k])) {
+      fail("Weight::diagonal: entry ", k, " is negative or not finite (", d[k], ")");
+    }
   }
   Weight w;
   w.diag_ = true;

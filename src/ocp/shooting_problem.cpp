@@ -57,8 +57,11 @@ ShootingProblem::ShootingProblem(const Model& model, const TerminalStage& termin
       affine_(static_cast<size_t>(std::max(ni, 0)), 0),
       terminal_data_(terminal.createData()),
       terminal_ws_(terminal.createWorkspace()) {
+  // At most the cores and the stages (docs/layers.md, "Threads"); a count below 1 is the
+  // formulation's to refuse.
+  threads = teamSize(std::max(threads, 1), N_);
   if (threads > 1) pool_ = std::make_unique<ParallelFor>(threads);
-  scratch_.assign(static_cast<size_t>(std::max(threads, 1)), StateScratch(model_));
+  scratch_.assign(static_cast<size_t>(threads), StateScratch(model_));
   terminal_Hz_ = MatrixX::Zero(3 * nv_, 3 * nv_);
   phi_ = VectorX::Zero(model_.nq);
   step_ = VectorX::Zero(nv_);

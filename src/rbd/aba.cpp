@@ -160,6 +160,7 @@ const VectorX& aba(const Model& model, Data& data, ConstVecRef q, ConstVecRef v,
 const VectorX& minvTimes(const Model& model, Data& data, ConstVecRef q, ConstVecRef w) {
   const detail::PassTag pass_tag(data, Data::kAbaFactorisation, q);
   detail::checkSize(__func__, "q", q.size(), model.nq);
+  detail::checkRootQuaternion(__func__, model, q);
   detail::checkSize(__func__, "w", w.size(), model.nv);
   data.tmp2_nv.setZero();
   abaImpl<false, false>(model, data, q, data.tmp2_nv, w);

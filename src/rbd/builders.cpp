@@ -23,6 +23,14 @@ namespace idmpc {
 
 Model buildChain(int n, int n_passive) {
   if (n < 1) fail("buildChain: the number of joints must be at least 1, got ", n);
+  // The limit (docs/conventions.md, "Models and URDF"): a Data holds about 12 nv^2 doubles
+  // (9.6 GB at 10,000 links), and Model::addBody grows each per-dof array by a copy, so that
+  // building is quadratic (0.6 s at 10,000 links, minutes at 100,000).
+  constexpr int kMaxLinks = 10000;
+  if (n > kMaxLinks) {
+    fail("buildChain: at most ", kMaxLinks, " links, got ", n,
+         " (a Data of n links holds about 12 n^2 doubles, 9.6 GB at ", kMaxLinks, ")");
+  }
   if (n_passive < 0 || n_passive > n) {
     fail("buildChain: the number of passive joints must be in [0, ", n, "], got ", n_passive);
   }

@@ -5,6 +5,7 @@
 
 #include <Eigen/Core>
 
+#include <cmath>
 #include <exception>
 #include <vector>
 
@@ -21,6 +22,18 @@ inline void checkSize(const char* function, const char* argument, Eigen::Index g
   }
 }
 
+/// A free-flyer root's quaternion must be a unit one, to within 0.1 (the algorithms read it as
+/// it is; a zero quaternion would read as the identity). A NaN passes: it propagates to the
+/// result, for a solver to report as a status (docs/layers.md, "Errors and statuses").
+inline void checkRootQuaternion(const char* function, const Model& model, const Eigen::Ref<const VectorX>& q) {
+  if (!model.hasFreeFlyerRoot()) return;
+  const double n = q.segment<4>(3).norm();
+  if (std::abs(n - 1.0) > 0.1) {
+    fail(function, ": the free-flyer quaternion q[3:7] = (", q.segment<4>(3).transpose(), ") has norm ", n,
+         "; a unit quaternion (x y z w) is expected");
+  }
+}
+
 /// The state arguments of an algorithm: q (nq), v (nv) and a third nv vector, a or tau.
 inline void checkState(const char* function, const Model& model,
                        const Eigen::Ref<const VectorX>& q, const Eigen::Ref<const VectorX>& v,
@@ -28,6 +41,7 @@ inline void checkState(const char* function, const Model& model,
   checkSize(function, "q", q.size(), model.nq);
   checkSize(function, "v", v.size(), model.nv);
   checkSize(function, x_name, x.size(), model.nv);
+  checkRootQuaternion(function, model, q);
 }
 
 /// Records, when the algorithm that declares it returns (after the inner calls it makes), what

@@ -125,7 +125,14 @@ void normalizeConfiguration(const Model& model, Eigen::Ref<VectorX> q) {
   detail::checkSize(__func__, "q", q.size(), model.nq);
   for (int i = 1; i < model.nbodies; ++i) {
     const JointModel& j = model.joints[i];
-    if (j.kind == JointKind::FreeFlyer) q.segment<4>(j.idx_q + 3).normalize();
+    if (j.kind != JointKind::FreeFlyer) continue;
+    const double n = q.segment<4>(j.idx_q + 3).norm();
+    // A zero quaternion has no direction to normalise to (Eigen would leave it zero).
+    if (!(n > 1e-12) || !std::isfinite(n)) {
+      fail("normalizeConfiguration: joint '", model.joint_names[i], "' has the quaternion (",
+           q.segment<4>(j.idx_q + 3).transpose(), "), which is zero or not finite");
+    }
+    q.segment<4>(j.idx_q + 3) /= n;
   }
 }
 

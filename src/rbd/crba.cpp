@@ -11,6 +11,7 @@ namespace idmpc {
 const MatrixX& crba(const Model& model, Data& data, ConstVecRef q) {
   const detail::PassTag pass_tag(data, Data::kPlacements | Data::kJointJacobians, q, true);
   detail::checkSize(__func__, "q", q.size(), model.nq);
+  detail::checkRootQuaternion(__func__, model, q);
   computeJointJacobians(model, data, q);
   for (int i = 1; i < model.nbodies; ++i) {
     data.Ycrb[i] = model.inertias[i].transformedBy(data.oMi[i]);

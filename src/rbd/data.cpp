@@ -1,9 +1,28 @@
 #include "idmpc/rbd/data.hpp"
 
+#include <string>
+
+#include "idmpc/util/memory.hpp"
+
 namespace idmpc {
 
+namespace {
+
+// The model's body count, after refusing a Data the machine cannot hold (docs/layers.md,
+// "Threads"): the six nv x nv matrices (M, Minv and the derivatives of RNEA and ABA) and
+// M^-1's 6 x nv columns per body dominate.
+int checkedBodies(const Model& model) {
+  const double nv = model.nv, nb = model.nbodies;
+  checkMemory("Data", "the workspace of a model of nv = " + std::to_string(model.nv) + " and " +
+                          std::to_string(model.nbodies - 1) + " bodies",
+              8.0 * (6 * nv * nv + 6 * nv * nb + 60 * nb));
+  return model.nbodies;
+}
+
+}  // namespace
+
 Data::Data(const Model& model)
-    : liMi(model.nbodies),
+    : liMi(checkedBodies(model)),
       oMi(model.nbodies),
       v(model.nbodies),
       a(model.nbodies),

@@ -8,6 +8,7 @@ namespace idmpc {
 void forwardKinematics(const Model& model, Data& data, ConstVecRef q) {
   const detail::PassTag pass_tag(data, Data::kPlacements, q, true);
   detail::checkSize(__func__, "q", q.size(), model.nq);
+  detail::checkRootQuaternion(__func__, model, q);
   kernels::localForwardPass<kernels::Order::Position, true, false>(
       model, data, q.data(), nullptr, nullptr, data.a, kernels::NoStep());
 }
@@ -15,6 +16,7 @@ void forwardKinematics(const Model& model, Data& data, ConstVecRef q) {
 void forwardKinematics(const Model& model, Data& data, ConstVecRef q, ConstVecRef v) {
   const detail::PassTag pass_tag(data, Data::kPlacements | Data::kVelocities, q);
   detail::checkSize(__func__, "q", q.size(), model.nq);
+  detail::checkRootQuaternion(__func__, model, q);
   detail::checkSize(__func__, "v", v.size(), model.nv);
   kernels::localForwardPass<kernels::Order::Velocity, true, false>(
       model, data, q.data(), v.data(), nullptr, data.a, kernels::NoStep());
@@ -24,6 +26,7 @@ void forwardKinematics(const Model& model, Data& data, ConstVecRef q, ConstVecRe
   const detail::PassTag pass_tag(data,
                                  Data::kPlacements | Data::kVelocities | Data::kAccelerations, q);
   detail::checkSize(__func__, "q", q.size(), model.nq);
+  detail::checkRootQuaternion(__func__, model, q);
   detail::checkSize(__func__, "v", v.size(), model.nv);
   detail::checkSize(__func__, "a", a.size(), model.nv);
   kernels::localForwardPass<kernels::Order::Acceleration, true, false>(
@@ -100,6 +103,7 @@ Motion frameClassicalAcceleration(const Model& model, const Data& data, int fram
 void computeJointJacobians(const Model& model, Data& data, ConstVecRef q) {
   const detail::PassTag pass_tag(data, Data::kPlacements | Data::kJointJacobians, q, true);
   detail::checkSize(__func__, "q", q.size(), model.nq);
+  detail::checkRootQuaternion(__func__, model, q);
   forwardKinematics(model, data, q);
   for (int i = 1; i < model.nbodies; ++i) {
     const JointModel& j = model.joints[i];

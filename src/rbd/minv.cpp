@@ -106,6 +106,7 @@ void minvForwardPass(const Model& model, Data& data) {
 const MatrixX& computeMinverse(const Model& model, Data& data, ConstVecRef q) {
   const detail::PassTag pass_tag(data, Data::kPlacements | Data::kJointJacobians, q, true);
   detail::checkSize(__func__, "q", q.size(), model.nq);
+  detail::checkRootQuaternion(__func__, model, q);
   computeJointJacobians(model, data, q);
   data.Minv.setZero();  // entries outside a body's subtree start at zero in the forward pass
   for (int i = 1; i < model.nbodies; ++i) {

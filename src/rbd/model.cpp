@@ -87,6 +87,10 @@ int Model::addBody(int parent, JointKind kind, const Vec3& axis, const SE3& pare
          " out of range [0, ", nbodies, ")");
   }
   if (hasJoint(joint_name)) fail("Model::addBody: a joint named '", joint_name, "' exists");
+  if (!(inertia.m >= 0.0) || !std::isfinite(inertia.m) || !inertia.h.allFinite() || !inertia.I.allFinite()) {
+    fail("Model::addBody: joint '", joint_name, "': the inertia of body '", body_name,
+         "' has a negative or non-finite mass (", inertia.m, ") or a non-finite entry");
+  }
   const JointModel j = makeJoint(kind, axis, parent_body_M_joint, joint_name, nq, nv);
   const int id = nbodies++;
   parents.push_back(parent);

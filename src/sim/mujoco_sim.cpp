@@ -57,6 +57,10 @@ std::unique_ptr<MujocoSim> MujocoSim::fromMjcfText(const Model& model,
 
 MujocoSim::MujocoSim(const Model& model, mjModel_* m, const std::string& source, double timestep)
     : model_(model), m_(m) {
+  if (!(timestep >= 0.0) || !std::isfinite(timestep)) {
+    mj_deleteModel(m_);
+    fail("MujocoSim: the timestep must be finite and > 0 (or 0 for the MJCF's), got ", timestep);
+  }
   if (timestep > 0.0) m_->opt.timestep = timestep;
   d_ = mj_makeData(m_);
   try {
@@ -161,12 +165,22 @@ void MujocoSim::step(const VectorX& tau, double dt) {
     fail("MujocoSim::step: tau has ", tau.size(), " entries, nv = ", model_.nv);
   }
   if (!(dt > 0.0) || !std::isfinite(dt)) fail("MujocoSim::step: dt must be > 0, got ", dt);
+  const double steps = std::max(1.0, std::round(dt / m_->opt.timestep));
+  if (steps > kMaxSubsteps) {
+    fail("MujocoSim::step: dt = ", dt, " s needs ", steps, " steps of ", m_->opt.timestep,
+         " s; one step takes at most ", kMaxSubsteps);
+  }
+  if (!tau.allFinite() && failure_.empty()) {
+    failure_ = "MujocoSim: a non-finite torque at t = " + std::to_string(d_->time) +
+               " s; the state is the last finite one";
+  }
+  if (!failure_.empty()) return;
   for (int k = 0; k < m_->nv; ++k) d_->qfrc_applied[k] = 0.0;
   for (const JointMap& j : map_) {
     if (j.free || j.passive) continue;
     d_->qfrc_applied[j.mj_dof] = tau[j.idx_v];
   }
-  const int n = std::max(1, static_cast<int>(std::round(dt / m_->opt.timestep)));
+  const int n = static_cast<int>(steps);
   for (int k = 0; k < n && failure_.empty(); ++k) {
     const double t = d_->time;  // MuJoCo's reset after a bad step zeroes the time
     applyWrenches();

@@ -31,6 +31,7 @@ void RigidBodySim::reset(const VectorX& q, const VectorX& v) {
   q_ = q;
   v_ = v;
   t_ = 0.0;
+  failure_.clear();
 }
 
 bool RigidBodySim::wrenchesAt(double t) const {
@@ -68,10 +69,22 @@ void RigidBodySim::step(const VectorX& tau_in, double dt) {
     fail("RigidBodySim::step: tau has ", tau_in.size(), " entries, nv = ", model_.nv);
   }
   if (!(dt > 0.0) || !std::isfinite(dt)) fail("RigidBodySim::step: dt must be > 0, got ", dt);
+  const double substeps = std::max(1.0, std::ceil(dt / max_substep_ - 1e-9));
+  if (substeps > kMaxSubsteps) {
+    fail("RigidBodySim::step: dt = ", dt, " s needs ", substeps, " sub-steps of at most ", max_substep_,
+         " s; one step takes at most ", kMaxSubsteps);
+  }
+  if (!failure_.empty()) return;  // the state is no longer trusted (see Plant)
+  if (!tau_in.allFinite()) {
+    failure_ = "RigidBodySim: a non-finite torque at t = " + std::to_string(t_) + " s; the state is the last finite one";
+    return;
+  }
   tau_ = tau_in;
   for (int k : model_.passive_dofs) tau_[k] = 0.0;  // no actuator (see Plant)
-  const int n = std::max(1, static_cast<int>(std::ceil(dt / max_substep_ - 1e-9)));
+  const int n = static_cast<int>(substeps);
   const double h = dt / n;
+  q_prev_ = q_;  // the last finite state, should this step leave it
+  v_prev_ = v_;
   for (int s = 0; s < n; ++s) {
     const double ts = t_ + s * h;  // the wrenches of the sub-step's start (as MujocoSim)
     // RK4 on (q, v) (a vector space for fixed-base models).
@@ -93,6 +106,12 @@ void RigidBodySim::step(const VectorX& tau_in, double dt) {
     v_ += (h / 6.0) * (k1v_ + 2.0 * k2v_ + 2.0 * k3v_ + k4v_);
   }
   t_ += dt;
+  if (!q_.allFinite() || !v_.allFinite()) {
+    q_ = q_prev_;
+    v_ = v_prev_;
+    failure_ = "RigidBodySim: the state stopped being finite at t = " + std::to_string(t_) +
+               " s; the state is the last finite one";
+  }
 }
 
 int RigidBodySim::bodyIndex(const std::string& body, const char* function) const {

@@ -1,8 +1,10 @@
 #include "idmpc/solvers/cgmres_solver.hpp"
 
 #include <cmath>
+#include <string>
 
 #include "idmpc/error.hpp"
+#include "idmpc/util/memory.hpp"
 
 namespace idmpc {
 
@@ -11,6 +13,13 @@ const char* solverStatusName(SolverStatus s) {
 }
 
 namespace {
+
+// The doubles of a Gmres(n, kmax): the basis V (n x (kmax + 1)), the Hessenberg matrix H
+// ((kmax + 1) x kmax) and the vectors beside them.
+double gmresDoubles(double n, double kmax) {
+  return n * (kmax + 1) + (kmax + 1) * kmax + 5 * kmax + 2 * n + 2;
+}
+
 CGmresSettings checked(CGmresSettings s, int n) {
   if (!(s.sampling_period > 0.0)) fail("CGmresSettings: sampling_period must be > 0, got ", s.sampling_period);
   if (!(s.h > 0.0)) fail("CGmresSettings: h must be > 0, got ", s.h);
@@ -20,7 +29,21 @@ CGmresSettings checked(CGmresSettings s, int n) {
   if (s.kmax > n) s.kmax = n;
   if (!(s.Tf > 0.0)) fail("CGmresSettings: Tf must be > 0, got ", s.Tf);
   if (!(s.alpha >= 0.0)) fail("CGmresSettings: alpha must be >= 0, got ", s.alpha);
+  // NaN would switch the divergence check off (every comparison with it is false).
+  if (!(s.divergence_threshold > 0.0)) {
+    fail("CGmresSettings: divergence_threshold must be > 0 (inf for no check), got ", s.divergence_threshold);
+  }
   if (s.newton_kmax <= 0 || s.newton_kmax > n) s.newton_kmax = n;
+  // Refused before the members are allocated (docs/layers.md, "Threads"): the two Krylov
+  // bases dominate, the initialisation's of n x (n + 1) unless newton_kmax is set, and the
+  // solver's eleven vectors of n.
+  const double bytes = 8.0 * (gmresDoubles(n, s.kmax) + gmresDoubles(n, s.newton_kmax) + 11.0 * n);
+  checkMemory("CGmresSolver",
+              "the Krylov bases of GMRES (kmax = " + std::to_string(s.kmax) +
+                  ") and of the Newton-GMRES initialisation (newton_kmax = " +
+                  std::to_string(s.newton_kmax) + ") for dimU = " + std::to_string(n) + " unknowns",
+              bytes,
+              "; use fewer stages N or a smaller newton_kmax");
   return s;
 }
 bool finite(const VectorX& x) { return x.allFinite(); }
@@ -45,6 +68,10 @@ CGmresSolver::CGmresSolver(OcpProblem& ocp, CGmresSettings settings)
       x_app_(VectorX::Zero(ocp.dimX())) {}
 
 const VectorX& CGmresSolver::appliedTorque(const VectorX& x, double delay) {
+  // The prediction (eq. 34) extrapolates the plan; past its horizon it has no meaning.
+  if (!(delay >= 0.0 && delay <= settings_.Tf)) {
+    fail("CGmresSolver::appliedTorque: the delay must be in [0, Tf = ", settings_.Tf, "] s, got ", delay);
+  }
   if (delay > 0.0) {
     ocp_.predictState(x, U_, delay, x_app_);
     return ocp_.appliedTorque(x_app_, U_);

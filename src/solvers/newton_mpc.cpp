@@ -111,6 +111,10 @@ const VectorX& NewtonMpc::solutionU() {
 }
 
 const VectorX& NewtonMpc::appliedTorque(const VectorX& x, double delay) {
+  // The prediction extrapolates the plan; past its horizon it has no meaning.
+  if (!(delay >= 0.0 && delay <= settings_.Tf)) {
+    idmpc::fail("NewtonMpc::appliedTorque: the delay must be in [0, Tf = ", settings_.Tf, "] s, got ", delay);
+  }
   return problem_.appliedTorque(x, delay, z_);
 }
 

@@ -6,12 +6,33 @@
 #include <cmath>
 
 #include "idmpc/error.hpp"
+#include "idmpc/util/memory.hpp"
 
 namespace idmpc {
 
+namespace {
+
+// Refuses, before the members are allocated, a problem whose per-stage blocks the machine
+// cannot hold (docs/layers.md, "Threads"): per stage the two LqProblems (the step's and the
+// Gauss-Newton copy), the two LqSolutions, the Riccati recursion's cost-to-go and gains, the
+// trial iterate and the interior point's steps.
+const NewtonSettings& checkMemoryFor(const ShootingProblem& p, const NewtonSettings& settings) {
+  const double nx = p.nx(), nw = p.nw(), m = p.m(), ni = p.ni();
+  const double lq_stage = 2 * nx * nx + 2 * nx * nw + nw * nw + m * (nx + nw) + 2 * nx + nw + m;
+  const double solution = 2 * nx + nw + m;
+  const double riccati = nx * nx + nx + (nw + m) * (nx + 1);
+  const double iterate = p.model().nq + nx + nw + 2 * ni;
+  const double doubles = 2 * lq_stage + 2 * solution + riccati + iterate + 2 * ni;
+  checkStageMemory(
+      "NewtonSolver", "the LQ subproblems, Riccati gains and iterates", p.N(), 8.0 * doubles);
+  return settings;
+}
+
+}  // namespace
+
 NewtonSolver::NewtonSolver(ShootingProblem& problem, NewtonSettings settings)
     : problem_(problem),
-      settings_(settings),
+      settings_(checkMemoryFor(problem, settings)),
       lq_(problem.createLqProblem()),
       step_(problem.N(), problem.nx(), problem.nw(), problem.m()),
       multipliers_(problem.N(), problem.nx(), problem.nw(), problem.m()),

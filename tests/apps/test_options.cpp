@@ -116,6 +116,13 @@ TEST(ConfigText, EveryBadFileIsAClearError) {
       {"N: " + std::string(5000, '[') + std::string(5000, ']') + "\n", "not valid YAML"},
       {"a: &x [1]\nN: *x\n", "unknown key 'a'"},
       {"N: &x [1]\n", "got a sequence"},
+      // Issue 32, item 8: yaml-cpp read 010 as octal 8 and 0x10 as 16; integers are decimal.
+      {"N: 010\n", "key 'N' must be an integer, got '010' (decimal, with no leading zero"},
+      {"N: -007\n", "got '-007'"},
+      {"N: 0x10\n", "got '0x10'"},
+      // Issue 32, item 4: an empty value is not a value.
+      {"out: ''\n", "key 'out' must not be empty"},
+      {"sampling_period: \"\"\n", "key 'sampling_period' must not be empty"},
   };
   for (const auto& [text, piece] : cases) {
     const std::string what = errorOf(text);
@@ -123,6 +130,42 @@ TEST(ConfigText, EveryBadFileIsAClearError) {
     EXPECT_NE(what.find("config 'bad.yaml'"), std::string::npos) << what;
     EXPECT_NE(what.find(piece), std::string::npos) << text.substr(0, 60) << "\n -> " << what;
   }
+}
+
+// Integers are read as decimal, and a leading zero is refused rather than read as octal
+// (README, "Option values").
+TEST(DecimalInteger, AcceptsDecimalOnly) {
+  for (const char* ok : {"0", "12", "-3", "+7", "-0", "2147483647"}) {
+    EXPECT_TRUE(idmpc::apps::isDecimalInteger(ok)) << ok;
+  }
+  for (const char* bad : {"", "+", "-", "010", "00", "-01", "0x10", "1e3", "1.5", " 12", "12 ",
+                          "1_0", "0b1"}) {
+    EXPECT_FALSE(idmpc::apps::isDecimalInteger(bad)) << bad;
+  }
+}
+
+// The message CLI11 gives for `args`, "" when they parse.
+std::string parseError(const std::vector<std::string>& args) {
+  try {
+    Command c(args);
+  } catch (const CLI::ParseError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+// Issue 32, items 4 and 8 on the command line: CLI11 alone read '' as 0 and 010 as octal 8.
+TEST(CommandLine, EmptyValuesAndNonDecimalIntegersNameTheOption) {
+  EXPECT_NE(parseError({"--dt", ""}).find("--dt: must not be empty"), std::string::npos);
+  EXPECT_NE(parseError({"--N", ""}).find("--N: must not be empty"), std::string::npos);
+  EXPECT_NE(parseError({"--out", ""}).find("--out: must not be empty"), std::string::npos);
+  EXPECT_NE(parseError({"--q0", "1", ""}).find("--q0: must not be empty"), std::string::npos);
+  EXPECT_NE(parseError({"--N", "010"}).find("--N: must be a decimal integer"), std::string::npos);
+  EXPECT_NE(parseError({"--N", "0x10"}).find("got '0x10'"), std::string::npos);
+  EXPECT_EQ(parseError({"--N", "-12", "--dt", "0.5"}), "");
+  Command c({"--N", "10", "--dt", "0.05"});
+  EXPECT_EQ(c.f.N, 10);
+  EXPECT_DOUBLE_EQ(c.f.dt, 0.05);
 }
 
 TEST(ConfigFile, UnreadableOrOversizedFilesAreRefused) {

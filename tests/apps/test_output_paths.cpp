@@ -347,7 +347,31 @@ TEST(BadOptions, EveryBadNumberIsRefusedBeforeTheRun) {
       {{"swingup", "--formulation", "ipopt", "--ipopt-transcription", "double"},
        "unknown Ipopt transcription 'double'"},
       // The Ipopt run's settings, which used to be checked after the ID and FD runs wrote.
-      {{"main", "--duration", "0.005", "--ipopt-duration", "0"}, "duration"},
+      // Issue 32, item 18: the message names the option.
+      {{"main", "--duration", "0.005", "--ipopt-duration", "0"}, "(--ipopt-duration)"},
+      // Issue 32, item 3: a run shorter than one control period makes no update, and used
+      // to report its summary (twist and walk: success true).
+      {{"twist", "--duration", "1e-9"}, "(--duration) 1e-09 s is shorter than one control period"},
+      {{"walk", "--duration", "0.001"},
+       "(--dt) is 0.0025 s, so the run would make no control update"},
+      {{"swingup", "--duration", "1e-9"}, "shorter than one control period"},
+      {{"sweep", "--duration", "1e-9"}, "shorter than one control period"},
+      {{"main", "--duration", "1e-9"},
+       "the C/GMRES runs' duration (--duration) 1e-09 s is shorter"},
+      // Issue 32, item 4: an empty value used to run as 0.
+      {{"walk", "--vx", ""}, "--vx: must not be empty"},
+      {{"swingup", "--Qv", ""}, "--Qv: must not be empty"},
+      {{"main", "--ipopt-duration", ""}, "--ipopt-duration: must not be empty"},
+      // Issue 32, item 8: integers are decimal (010 was read as octal 8).
+      {{"swingup", "--N", "010"}, "--N: must be a decimal integer"},
+      // Issue 32, item 5: a sweep with no cell used to write empty tables and exit 0.
+      {{"sweep", "--joints", "4", "--passive", "1"}, "sweep: no cell to run"},
+      // Issue 32, item 17: the walk's velocity floors.
+      {{"walk", "--velocity-floor", "0"}, "velocity floor (--velocity-floor)"},
+      {{"walk", "--yaw-rate-floor", "nan"}, "yaw rate floor (--yaw-rate-floor)"},
+      // Issue 32, item 18: a misspelt command.
+      {{"frobnicate"},
+       "unknown command 'frobnicate' (the commands: info, swingup, sweep, twist, walk, main)"},
   };
   const fs::path cwd = freshDir("badoptions");
   for (const auto& [args, piece] : cases) {
@@ -362,6 +386,116 @@ TEST(BadOptions, EveryBadNumberIsRefusedBeforeTheRun) {
     EXPECT_NE(run.err.find(piece), std::string::npos) << line << "\n" << run.err;
     EXPECT_FALSE(fs::exists(cwd / "run")) << line << ": an output folder was written";
   }
+}
+
+}  // namespace
+
+namespace {
+
+// Issue 32, item 5: YAML `passive: []` ran no cell and exited 0; item 8: `N: 010` was octal.
+TEST(Config, EmptyListsAndLeadingZerosAreRefused) {
+  const fs::path cwd = freshDir("configrefused");
+  std::ofstream(cwd / "empty.yaml") << "passive: []\nduration: 0.002\nout: run\n";
+  CliRun run = runIdmpc(cwd, {"sweep", "--config", "empty.yaml", "--no-plot"});
+  EXPECT_EQ(run.exit_code, 2) << run.err;
+  EXPECT_NE(run.err.find("idmpc: error: sweep: no nP values (--passive)"), std::string::npos)
+      << run.err;
+  std::ofstream(cwd / "octal.yaml") << "N: 010\nduration: 0.002\nout: run\n";
+  run = runIdmpc(cwd, {"swingup", "--config", "octal.yaml", "--no-plot"});
+  EXPECT_EQ(run.exit_code, 2) << run.err;
+  EXPECT_NE(run.err.find("key 'N' must be an integer, got '010'"), std::string::npos) << run.err;
+  EXPECT_FALSE(fs::exists(cwd / "run"));
+}
+
+// Issue 32, item 18: no command, or an unknown one, lists the commands.
+TEST(Commands, MissingOrUnknownCommandListsThem) {
+  const fs::path cwd = freshDir("commands");
+  CliRun run = runIdmpc(cwd, {});
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find("idmpc: error: no command given (the commands: info, swingup"),
+            std::string::npos)
+      << run.err;
+  run = runIdmpc(cwd, {"swingupp", "--duration", "0.005"});
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find("idmpc: error: unknown command 'swingupp'"), std::string::npos) << run.err;
+}
+
+// Issue 32, item 6: every output file is flushed and checked. Each file of each command is
+// sent to /dev/full (a symbolic link in the output folder): the run fails with an error that
+// names the file, where it used to exit 0 (or report a JSON parse error for summary.json).
+TEST(WriteErrors, EveryFileNamesItselfWhenItCannotBeWritten) {
+  if (!fs::exists("/dev/full")) GTEST_SKIP() << "no /dev/full";
+  const std::vector<std::string> sweep = {"sweep",     "--duration", "0.002", "--joints",
+                                          "4",         "--passive",  "0",     "--no-plot"};
+  const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
+      {{"swingup", "--duration", "0.005", "--no-plot"}, "log.csv"},
+      {{"swingup", "--duration", "0.005", "--no-plot"}, "summary.json"},
+      {sweep, "tables.md"},
+      {sweep, "summary.json"},
+      {{"twist", "--duration", "0.005", "--threads", "1", "--no-plot", "--no-render"}, "log.csv"},
+      {{"walk", "--duration", "0.005", "--threads", "1", "--no-plot"}, "summary.json"},
+  };
+  const fs::path cwd = freshDir("writeerrors");
+  int k = 0;
+  for (const auto& [args, file] : cases) {
+    const std::string out = "run" + std::to_string(k++);
+    fs::create_directories(cwd / out);
+    fs::create_symlink("/dev/full", cwd / out / file);
+    std::vector<std::string> argv = args;
+    argv.push_back("--out=" + out);
+    const CliRun run = runIdmpc(cwd, argv);
+    if (run.err.find("needs MuJoCo") != std::string::npos) continue;  // a build without it
+    const std::string line = args[0] + " " + file;
+    EXPECT_EQ(run.exit_code, 2) << line << "\n" << run.err;
+    EXPECT_NE(run.err.find("idmpc: error: " + args[0] + ": cannot write '" + out + "/" + file +
+                           "': No space left on device"),
+              std::string::npos)
+        << line << "\n" << run.err;
+  }
+}
+
+// Issue 32, item 7: a run that fails before it writes anything (here the model is missing)
+// removes the folders it created; a folder that was there before stays.
+TEST(OutputFolder, FailedRunLeavesNoEmptyFolder) {
+  const fs::path cwd = freshDir("failedrun");
+  const std::vector<std::string> no_models = {"IDMPC_MODEL_DIR=/nonexistent"};
+  fs::create_directories(cwd / "existing");
+  const std::vector<std::vector<std::string>> cases = {
+      {"swingup", "--plant", "mujoco", "--duration", "0.005", "--no-plot", "--out", "a/b/c"},
+      {"swingup", "--plant", "mujoco", "--duration", "0.005", "--no-plot", "--out", "existing"},
+      {"twist", "--duration", "0.005", "--no-plot", "--no-render", "--out", "t"},
+      {"walk", "--duration", "0.005", "--no-plot", "--out", "w"},
+  };
+  for (const std::vector<std::string>& args : cases) {
+    const CliRun run = runIdmpc(cwd, args, no_models);
+    if (run.err.find("needs MuJoCo") != std::string::npos) continue;  // a build without it
+    EXPECT_EQ(run.exit_code, 2) << args[0] << "\n" << run.err;
+    EXPECT_NE(run.err.find("idmpc: error:"), std::string::npos) << run.err;
+    EXPECT_NE(run.err.find("/nonexistent/"), std::string::npos) << run.err;
+  }
+  std::vector<std::string> entries;
+  for (const auto& e : fs::directory_iterator(cwd)) entries.push_back(e.path().filename().string());
+  EXPECT_EQ(entries, std::vector<std::string>{"existing"});
+}
+
+// Issue 32, item 17: the walk's velocity bar has an absolute floor. A command of 1e-320 m/s
+// failed (its relative error was infinite); a zero command checks the forward speed too.
+TEST(WalkCommand, VelocityBarHasAnAbsoluteFloor) {
+  const fs::path cwd = freshDir("walkfloor");
+  CliRun run = runIdmpc(cwd, {"walk", "--vx", "1e-320", "--duration", "0.01", "--threads", "1",
+                              "--no-plot", "--out", "tiny"});
+  if (run.err.find("needs MuJoCo") != std::string::npos) GTEST_SKIP() << "built without MuJoCo";
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  nlohmann::json j = summary(cwd / "tiny");
+  EXPECT_TRUE(j["success"].get<bool>()) << j.dump(2);
+  EXPECT_LE(j["vx_error"].get<double>(), 0.02);
+  // The same standing robot against a floor below its residual motion (a few um/s) fails.
+  run = runIdmpc(cwd, {"walk", "--vx", "0", "--velocity-floor", "1e-9", "--duration", "0.01",
+                       "--threads", "1", "--no-plot", "--out", "zero"});
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  j = summary(cwd / "zero");
+  EXPECT_FALSE(j["success"].get<bool>()) << j.dump(2);
+  EXPECT_GT(j["vx_error"].get<double>(), 1e-9);
 }
 
 }  // namespace

@@ -103,6 +103,9 @@ TEST(WalkSettingsCheck, EachBadSettingIsRefusedByName) {
       {"minimum base height", [](WalkSettings& s) { s.min_height = 0.0; }},
       {"below the base height", [](WalkSettings& s) { s.min_height = 0.5; }},
       {"velocity tolerance", [](WalkSettings& s) { s.velocity_tol = 0.0; }},
+      {"velocity floor (--velocity-floor)", [](WalkSettings& s) { s.velocity_floor = 0.0; }},
+      {"yaw rate floor (--yaw-rate-floor)", [](WalkSettings& s) { s.yaw_rate_floor = kNan; }},
+      {"shorter than one control period", [](WalkSettings& s) { s.duration = 1e-3; }},
       {"drift tolerance", [](WalkSettings& s) { s.drift_tol = 0.0; }},
       {"slip tolerance", [](WalkSettings& s) { s.slip_tol = 0.0; }},
       {"cone tolerance", [](WalkSettings& s) { s.cone_tol = 0.0; }},
@@ -116,6 +119,37 @@ TEST(WalkSettingsCheck, EachBadSettingIsRefusedByName) {
     EXPECT_EQ(message.rfind("walk: ", 0), 0u) << c.piece << ": " << message;
     EXPECT_NE(message.find(c.piece), std::string::npos) << c.piece << ": " << message;
   }
+}
+
+// Issue 32, item 17: |mean - command| <= max(velocity_tol |command|, floor) for each of vx,
+// vy and the yaw rate (docs/walking.md, "Success"). The check was relative only: a command
+// of 1e-320 m/s failed, and a zero command did not check its component at all.
+TEST(WalkSuccess, VelocityBarIsRelativeWithAnAbsoluteFloor) {
+  using idmpc::experiments::velocityWithinTolerance;
+  WalkSettings s;  // velocity_tol 0.1, floors 0.02 m/s and 0.02 rad/s
+  EXPECT_TRUE(velocityWithinTolerance(s, 0.0, 0.0, 0.0));
+  EXPECT_TRUE(velocityWithinTolerance(s, 0.019, -0.019, 0.019));
+  EXPECT_FALSE(velocityWithinTolerance(s, 0.021, 0.0, 0.0));   // zero command, moving forward
+  EXPECT_FALSE(velocityWithinTolerance(s, 0.0, -0.021, 0.0));  // ... sideways
+  EXPECT_FALSE(velocityWithinTolerance(s, 0.0, 0.0, 0.021));   // ... turning
+  s.vx = 1e-320;
+  EXPECT_TRUE(velocityWithinTolerance(s, 0.0, 0.0, 0.0));
+  EXPECT_TRUE(velocityWithinTolerance(s, -0.01, 0.0, 0.0));
+  s.vx = 0.5;  // 10 % of it, 0.05 m/s, is above the floor
+  EXPECT_TRUE(velocityWithinTolerance(s, 0.46, 0.0, 0.0));
+  EXPECT_TRUE(velocityWithinTolerance(s, 0.54, 0.0, 0.0));
+  EXPECT_FALSE(velocityWithinTolerance(s, 0.44, 0.0, 0.0));
+  EXPECT_FALSE(velocityWithinTolerance(s, 0.5, 0.03, 0.0));  // the lateral floor still holds
+  s.vx = 0.0;
+  s.yaw_rate = -0.5;
+  EXPECT_TRUE(velocityWithinTolerance(s, 0.0, 0.0, -0.46));
+  EXPECT_FALSE(velocityWithinTolerance(s, 0.0, 0.0, -0.44));
+  EXPECT_FALSE(velocityWithinTolerance(s, 0.0, 0.0, 0.5));
+  s.yaw_rate = 0.0;
+  s.velocity_floor = 0.1;
+  s.yaw_rate_floor = 0.001;
+  EXPECT_TRUE(velocityWithinTolerance(s, 0.09, -0.09, 0.0009));
+  EXPECT_FALSE(velocityWithinTolerance(s, 0.0, 0.0, 0.0011));
 }
 
 TEST(WalkSettingsCheck, TheRefusalGivesTheValue) {
@@ -188,6 +222,9 @@ WalkSummary syntheticSummary() {
   r.mean_yaw_rate = 0.24;
   r.vx_error_rel = 0.06;
   r.yaw_rate_error_rel = 0.04;
+  r.vx_error = 0.03;
+  r.vy_error = 0.02;
+  r.yaw_rate_error = 0.01;
   r.lateral_drift_m = 0.03;
   r.distance_m = 4.5;
   r.min_base_height_m = 0.44;
@@ -279,6 +316,9 @@ TEST(WalkOutput, SummaryParsesBackWithEveryField) {
   EXPECT_DOUBLE_EQ(j.at("achieved").at("yaw_rate").get<double>(), 0.24);
   EXPECT_DOUBLE_EQ(j.at("vx_error_rel").get<double>(), 0.06);
   EXPECT_DOUBLE_EQ(j.at("yaw_rate_error_rel").get<double>(), 0.04);
+  EXPECT_DOUBLE_EQ(j.at("vx_error").get<double>(), 0.03);
+  EXPECT_DOUBLE_EQ(j.at("vy_error").get<double>(), 0.02);
+  EXPECT_DOUBLE_EQ(j.at("yaw_rate_error").get<double>(), 0.01);
   EXPECT_DOUBLE_EQ(j.at("lateral_drift_m").get<double>(), 0.03);
   EXPECT_DOUBLE_EQ(j.at("distance_m").get<double>(), 4.5);
   EXPECT_DOUBLE_EQ(j.at("min_base_height_m").get<double>(), 0.44);
@@ -309,8 +349,10 @@ TEST(WalkOutput, SummaryParsesBackWithEveryField) {
   EXPECT_DOUBLE_EQ(set.at("T").get<double>(), s.T);
   EXPECT_DOUBLE_EQ(set.at("raibert_gain").get<double>(), s.raibert_gain);
   EXPECT_DOUBLE_EQ(set.at("slip_tol").get<double>(), s.slip_tol);
-  // WalkSettings' 34 fields and the video request's fps, width and height.
-  EXPECT_EQ(set.size(), 37u) << set.dump(2);
+  EXPECT_DOUBLE_EQ(set.at("velocity_floor").get<double>(), 0.02);
+  EXPECT_DOUBLE_EQ(set.at("yaw_rate_floor").get<double>(), 0.02);
+  // WalkSettings' 36 fields and the video request's fps, width and height.
+  EXPECT_EQ(set.size(), 39u) << set.dump(2);
 }
 
 TEST(WalkOutput, AFolderThatCannotBeWrittenIsAnErrorNamingTheFile) {
@@ -322,6 +364,25 @@ TEST(WalkOutput, AFolderThatCannotBeWrittenIsAnErrorNamingTheFile) {
   } catch (const idmpc::Error& e) {
     EXPECT_NE(std::string(e.what()).find("walk: cannot write"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("log.csv"), std::string::npos) << e.what();
+  }
+}
+
+// Issue 32, item 6: a write that fails (a full disk) names the file; the stream's buffer
+// used to hide it until the file was closed, unchecked.
+TEST(WalkOutput, AFullDiskIsAnErrorNamingTheFile) {
+  if (!fs::exists("/dev/full")) GTEST_SKIP() << "no /dev/full";
+  for (const char* file : {"log.csv", "summary.json"}) {
+    const fs::path dir = freshDir(std::string("full_") + file);
+    fs::create_symlink("/dev/full", dir / file);
+    try {
+      idmpc::experiments::writeWalk(dir.string(), WalkSettings{}, syntheticSummary(),
+                                    syntheticLog());
+      FAIL() << "writeWalk wrote " << file << " into /dev/full";
+    } catch (const idmpc::Error& e) {
+      const std::string expected =
+          "walk: cannot write '" + (dir / file).string() + "': No space left on device";
+      EXPECT_EQ(e.what(), expected);
+    }
   }
 }
 

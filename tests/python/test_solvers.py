@@ -1,6 +1,10 @@
 """The solvers, the controller and the plants from Python: the Newton solver to a KKT point, the
 Newton real-time iteration swinging the arm up in closed loop, C/GMRES driven by hand, and the
 simulators against each other."""
+import inspect
+import subprocess
+import sys
+
 import numpy as np
 import pytest
 
@@ -157,3 +161,32 @@ def test_iterates_from_a_single_shooting_solution():
     np.testing.assert_allclose(z.q[5], ocp.q(5), atol=1e-14)
     empty = problem.create_iterate()
     assert len(empty.a) == 5 and len(empty.f) == 5 and empty.f[0].size == 0
+
+
+def test_thread_requests_are_lowered_and_sizes_checked_before_allocating():
+    """More threads than cores are lowered to the cores (docs/layers.md, "Threads"): before,
+    InverseDynamicsOcpSettings(N=1000, threads=1000) started 1000 threads, and
+    ForwardDynamicsShootingProblem(ocp, 10**6) hung once a thread could not be created. And the
+    swing-up's C/GMRES at N = 10000 (a Newton-GMRES basis of 40 GB) is refused with the figure
+    under a 1 GB address-space margin, instead of a MemoryError. In a subprocess with a timeout,
+    so that a hang fails the test and the limit stays there."""
+    code = "import os, resource\nimport numpy as np\nimport idmpc\n" + inspect.getsource(swingup_ocp) + """
+cores = os.cpu_count()
+model = idmpc.load_model("arm")
+ocp = idmpc.InverseDynamicsOcp(model, idmpc.CostSum(), idmpc.CostSum(),
+                               idmpc.InverseDynamicsOcpSettings(N=1000, threads=1000))
+assert ocp.threads == min(cores, 1000), ocp.threads
+fd = idmpc.ForwardDynamicsShootingProblem(swingup_ocp(model, fd=True, N=50), 10**6)
+assert fd.threads == min(cores, 50), fd.threads
+big = swingup_ocp(model, N=10000)
+size = open("/proc/self/statm").read().split()[0]
+margin = int(size) * os.sysconf("SC_PAGE_SIZE") + 10**9
+resource.setrlimit(resource.RLIMIT_AS, (margin, resource.getrlimit(resource.RLIMIT_AS)[1]))
+try:
+    idmpc.CGmresSolver(big, idmpc.CGmresSettings())
+    raise SystemExit("no error")
+except idmpc.Error as e:
+    assert "would need about 40 GB" in str(e) and "ulimit -v" in str(e), str(e)
+"""
+    run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert run.returncode == 0, run.stderr

@@ -432,5 +432,25 @@ TEST(GeneratedMjcfSim, AnymalLandsAndStopsWhenItsJointsAreHeld) {
   }
 }
 
+// MujocoSim refuses a bad timestep and a step of too many sub-steps, and reports a non-finite
+// torque as a failure with the last finite state (docs/conventions.md, Plants).
+TEST(GeneratedMjcfSim, NonFiniteInputIsRefusedOrAFailure) {
+  const Model model = buildChain(2, 0);
+  const std::string xml = generateMjcf(model);
+  for (double bad : {std::nan(""), -1e-3, std::numeric_limits<double>::infinity()}) {
+    EXPECT_THROW(MujocoSim::fromMjcfText(model, xml, bad), Error) << bad;
+  }
+  auto sim = MujocoSim::fromMjcfText(model, xml);
+  sim->reset(VectorX::Constant(2, 0.2), VectorX::Zero(2));
+  EXPECT_THROW(sim->step(VectorX::Zero(2), 1e9), Error);
+  sim->step(VectorX::Zero(2), 0.01);
+  const VectorX q = sim->q();
+  sim->step(VectorX::Constant(2, std::nan("")), 0.01);
+  EXPECT_NE(sim->failure().find("non-finite torque"), std::string::npos) << sim->failure();
+  EXPECT_EQ(sim->q(), q);
+  sim->reset(VectorX::Constant(2, 0.2), VectorX::Zero(2));
+  EXPECT_TRUE(sim->failure().empty());
+}
+
 }  // namespace
 }  // namespace idmpc::test

@@ -143,5 +143,32 @@ TEST(RigidBodySim, BadPerturbationsAreErrors) {
   EXPECT_DOUBLE_EQ(sim.bodyMass("link1"), model.inertias[1].m);  // nothing changed
 }
 
+// A plant never returns a NaN state: a non-finite torque, or a step that overflows, leaves the
+// last finite state and reports a failure; a dt needing more than kMaxSubsteps is an error.
+TEST(RigidBodySim, NonFiniteInputIsAFailureNotANaNState) {
+  const Model model = buildChain(2, 0);
+  RigidBodySim sim(model, 1e-3);
+  const VectorX q0 = VectorX::Constant(2, 0.3), v0 = VectorX::Zero(2);
+  sim.reset(q0, v0);
+  sim.step(VectorX::Zero(2), 0.01);
+  EXPECT_TRUE(sim.failure().empty());
+  const VectorX q1 = sim.q();
+  sim.step(VectorX::Constant(2, std::nan("")), 0.01);
+  EXPECT_NE(sim.failure().find("non-finite torque"), std::string::npos) << sim.failure();
+  EXPECT_EQ(sim.q(), q1);
+  EXPECT_TRUE(sim.v().allFinite());
+  sim.step(VectorX::Zero(2), 0.01);  // still failed: the state stays
+  EXPECT_EQ(sim.q(), q1);
+  sim.reset(q0, v0);  // a reset clears it
+  EXPECT_TRUE(sim.failure().empty());
+  // A torque that overflows the state within the step.
+  sim.step(VectorX::Constant(2, 1e300), 0.01);
+  EXPECT_NE(sim.failure().find("stopped being finite"), std::string::npos) << sim.failure();
+  EXPECT_TRUE(sim.q().allFinite());
+  sim.reset(q0, v0);
+  expectErrorNaming([&] { sim.step(VectorX::Zero(2), 1e9); }, "sub-steps");
+  EXPECT_EQ(sim.q(), q0);  // nothing ran
+}
+
 }  // namespace
 }  // namespace idmpc::test

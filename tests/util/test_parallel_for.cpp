@@ -1,14 +1,20 @@
 // The thread team of the stage evaluations: every item runs exactly once per loop, on a
-// thread id in range, whether the workers are spinning, asleep or never get scheduled.
+// thread id in range, whether the workers are spinning, asleep or never get scheduled; a
+// worker that cannot be started is an idmpc::Error, with the others stopped and joined.
 
 #include <gtest/gtest.h>
+#include <malloc.h>
 
 #include <atomic>
 #include <chrono>
+#include <cstdlib>
+#include <string>
 #include <thread>
 #include <vector>
 
+#include "idmpc/error.hpp"
 #include "idmpc/util/parallel_for.hpp"
+#include "support/child_process.hpp"
 
 namespace idmpc::test {
 namespace {
@@ -67,6 +73,42 @@ TEST(ParallelFor, DestroyingASleepingTeamReturns) {
     std::this_thread::sleep_for(std::chrono::microseconds(k % 2 == 0 ? 0 : 3000));
   }
   SUCCEED();  // a hang here is the failure (ctest's timeout)
+}
+
+// A worker whose thread cannot be created (here: no address space left for its stack, as
+// under `ulimit -v`) is an idmpc::Error naming it, and the workers already started are
+// stopped and joined. Before, the constructor threw with the started workers asleep on the
+// condition variable, whose destructor then waited for them forever (docs/layers.md,
+// "Threads"). In a child process: the limit stays there, and an alarm ends a hang.
+TEST(ParallelFor, AWorkerThatCannotStartIsAnErrorAndTheStartedOnesAreJoined) {
+  const std::string failure = runInChild(
+      [] {
+        // The message is built under the limit: keep the heap's free space instead of giving
+        // it back, so that a small allocation then needs no new address space.
+        mallopt(M_TRIM_THRESHOLD, 64 << 20);
+        mallopt(M_MMAP_THRESHOLD, 64 << 20);
+        std::free(std::malloc(4 << 20));
+        // 1023 workers' stacks (8 MB each by default) cannot fit in a 64 MB margin.
+        if (!limitAddressSpace(64.0 * (1 << 20))) return std::string("setrlimit failed");
+        std::string message;
+        try {
+          ParallelFor pool(1024);
+          return std::string("all 1023 workers started within a 64 MB address-space margin");
+        } catch (const Error& e) {
+          message = e.what();
+        } catch (const std::exception& e) {
+          return std::string("not an idmpc::Error: ") + e.what();
+        }
+        liftAddressSpaceLimit();
+        if (message.find("ParallelFor: cannot start worker thread") == std::string::npos) {
+          return "unexpected message: " + message;
+        }
+        const int threads = threadCount();
+        if (threads != 1) return std::to_string(threads) + " threads still run after: " + message;
+        return std::string();
+      },
+      60);
+  EXPECT_EQ(failure, "");
 }
 
 }  // namespace

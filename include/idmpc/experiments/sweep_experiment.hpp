@@ -29,6 +29,10 @@ struct SweepSettings {
 /// The paper's cells: nJ = 4: nP 0, 2; 8: 0-4; 16: 0-6; 24 and 32: 0-8.
 bool isPaperCell(int nj, int np);
 
+/// The cells runSweep runs (docs/experiments.md, "Which cells run"): 0 <= nP < nJ, and for
+/// nJ <= 32 only the paper's.
+bool sweepRunsCell(int nj, int np);
+
 struct SweepCell {
   bool diverged = false;
   std::string initialization;  ///< the Newton-GMRES initialisation's status (solverStatusName)

@@ -45,11 +45,13 @@ struct WalkSettings {
   double push_force = 0.0;   // N, a lateral (world y) push on the base ...
   double push_time = 3.0, push_duration = 0.1;
   double height_integral_gain = 1000.0, height_integral_limit = 150.0;
-  // Success: the base above min_height and no base contact; with a command, the mean velocity
-  // over the last half of the run within velocity_tol (relative) of it; lateral drift below
-  // drift_tol; no stance foot slipping more than slip_tol; every plan's force in its cone
-  // (to cone_tol N).
+  // Success: the base above min_height and no base contact; each of the mean forward and
+  // lateral velocity and yaw rate over the last half of the run within
+  // max(velocity_tol |command|, floor) of its command (velocityWithinTolerance; the floor is
+  // velocity_floor [m/s] or yaw_rate_floor [rad/s]); lateral drift below drift_tol; no stance
+  // foot slipping more than slip_tol; every plan's force in its cone (to cone_tol N).
   double min_height = 0.35, velocity_tol = 0.1, drift_tol = 0.1, slip_tol = 0.02, cone_tol = 1e-6;
+  double velocity_floor = 0.02, yaw_rate_floor = 0.02;
   VideoRequest video;
 };
 
@@ -87,6 +89,8 @@ struct WalkSummary {
   double mean_vx = 0.0, mean_vy = 0.0, mean_yaw_rate = 0.0;
   /// |mean - cmd| / |cmd| (0 without a command).
   double vx_error_rel = 0.0, vy_error_rel = 0.0, yaw_rate_error_rel = 0.0;
+  /// |mean - cmd| [m/s, rad/s], which the success bar checks (velocityWithinTolerance).
+  double vx_error = 0.0, vy_error = 0.0, yaw_rate_error = 0.0;
   /// Largest distance of the base across the commanded path from the start (the ramped
   /// command integrated), or from the start for a turn on the spot.
   double lateral_drift_m = 0.0;
@@ -103,6 +107,13 @@ struct WalkSummary {
   int updates = 0, failures = 0;
   VideoRecord video;
 };
+
+/// The velocity bar of a walk's success (docs/walking.md, "Success"): true when the mean
+/// forward and lateral velocity are each within max(velocity_tol |command|, velocity_floor)
+/// of their commands and the mean yaw rate within max(velocity_tol |command|, yaw_rate_floor)
+/// of its own. The floor checks a zero command and a tiny one alike.
+bool velocityWithinTolerance(const WalkSettings& s, double mean_vx, double mean_vy,
+                             double mean_yaw_rate);
 
 /// The closed loop in MuJoCo (idmpc::Error in a build without it).
 WalkSummary runWalk(const WalkSettings& s, std::vector<WalkRow>* log, std::ostream* progress);

@@ -19,7 +19,8 @@ namespace idmpc {
 enum class ControlStatus {
   Ok,                  // solution updated, torque from it
   NotInitialized,      // initialize() was not called: safe torque
-  NonFiniteInput,      // q, v or t not finite (or wrong size): safe torque, solution kept
+  NonFiniteInput,      // q, v or t not finite (or wrong size, or a free-flyer quaternion whose
+                       // norm is off 1 by more than 0.1): safe torque, solution kept
   SolverFailure,       // the solver lost the solution (non-finite or diverged): safe torque
   TorqueLimit,         // the planned torque exceeds the bound on some dof: safe torque
 };

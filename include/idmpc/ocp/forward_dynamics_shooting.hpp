@@ -20,7 +20,8 @@ namespace idmpc {
 
 class ForwardDynamicsShootingProblem final : public ShootingProblem {
  public:
-  /// `ocp` must outlive this problem; `threads` for the stage derivatives (>= 1).
+  /// `ocp` must outlive this problem; `threads` for the stage derivatives (>= 1; lowered to
+  /// the cores and N, see threads()).
   explicit ForwardDynamicsShootingProblem(const ForwardDynamicsOcp& ocp, int threads = 1);
 
   const ForwardDynamicsOcp& ocp() const { return ocp_; }

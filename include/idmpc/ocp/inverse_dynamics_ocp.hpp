@@ -43,7 +43,8 @@ struct InverseDynamicsOcpSettings {
   /// The terminal cost is weighted by min(1, T / terminal_ramp) for a horizon T (0: always
   /// 1, the paper's problem); see terminalWeight in ocp/horizon.hpp.
   double terminal_ramp = 0.0;
-  /// Threads for the stage evaluations of one residual (0: all hardware threads). Stages are
+  /// Threads for the stage evaluations of one residual (0: all hardware threads), lowered to
+  /// the hardware threads and to N (teamSize, docs/layers.md, "Threads"). Stages are
   /// independent once the rollout is done and each has its own StageData; user constraints
   /// must then be safe to call concurrently.
   int threads = 1;
@@ -76,7 +77,7 @@ class InverseDynamicsOcp : public OcpProblem {
   const StageLayout& layout() const { return stage_.layout(); }
   const Model& model() const { return model_; }
   const InverseDynamicsOcpSettings& settings() const { return settings_; }
-  /// The number of threads the stage evaluations use.
+  /// The number of threads the stage evaluations use (settings' threads after teamSize).
   int threads() const { return pool_ ? pool_->threads() : 1; }
   /// The stage model every stage uses, and what stage i (0 .. N-1) computed in the last
   /// residual() or augmentedCost(): u_i, Psi_i, C_i, the Hamiltonian gradient, the cost

@@ -61,6 +61,9 @@ class ShootingProblem {
   ShootingProblem& operator=(const ShootingProblem&) = delete;
 
   int N() const { return N_; }
+  /// The threads of the stage loop: the requested count after teamSize (at most the cores and
+  /// N; docs/layers.md, "Threads").
+  int threads() const { return pool_ ? pool_->threads() : 1; }
   int nx() const { return 2 * nv_; }
   /// The stage variables: [da, df] (ID) or [du] (FD).
   int nw() const { return na_ + nf_ + nu_; }

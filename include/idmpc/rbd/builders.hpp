@@ -10,7 +10,8 @@ namespace idmpc {
 /// long along its local z, 0.1 m x 0.1 m in section, 1 kg, uniform (a box). At q = 0 the
 /// chain points straight up (+z) and gravity is -z, so angles are from the upward vertical.
 /// The last `n_passive` joints (tip side) are passive. Joints are "joint1".."jointN", bodies
-/// "link1".."linkN", and a frame "tip" sits at the end of the last link.
+/// "link1".."linkN", and a frame "tip" sits at the end of the last link. 1 <= n <= 10,000
+/// (idmpc::Error beyond: docs/conventions.md, "Models and URDF").
 Model buildChain(int n, int n_passive = 0);
 
 /// The directory of idmpc's model files: $IDMPC_MODEL_DIR if set, else the source tree's

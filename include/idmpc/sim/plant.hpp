@@ -28,8 +28,12 @@ class Plant {
   /// non-finite entries.
   virtual void reset(const VectorX& q, const VectorX& v) = 0;
   /// Advances by dt > 0 under tau (nv), held constant (zero-order hold). Throws idmpc::Error on
-  /// a wrong size or dt.
+  /// a wrong size or a dt that is not finite and positive or needs more than kMaxSubsteps
+  /// sub-steps. A non-finite tau, or a state that stops being finite, leaves the last finite
+  /// state in place and sets failure(): a plant never returns a NaN state silently.
   virtual void step(const VectorX& tau, double dt) = 0;
+  /// The most sub-steps one step takes (dt = 1e9 s at 1 ms would be 1e12).
+  static constexpr double kMaxSubsteps = 1e7;
   /// The state after the last reset or step.
   virtual const VectorX& q() const = 0;
   virtual const VectorX& v() const = 0;

@@ -31,6 +31,7 @@ class RigidBodySim final : public Plant {
   const VectorX& q() const override { return q_; }
   const VectorX& v() const override { return v_; }
   double time() const override { return t_; }
+  const std::string& failure() const override { return failure_; }
 
   /// Adds a wrench window (see ExternalWrench). Throws idmpc::Error for an unknown body, a
   /// non-finite entry or t_end < t_begin.
@@ -61,7 +62,8 @@ class RigidBodySim final : public Plant {
   double max_substep_;
   double t_ = 0.0;
   std::vector<Window> wrenches_;
-  VectorX q_, v_, k1q_, k1v_, k2q_, k2v_, k3q_, k3v_, k4q_, k4v_, qt_, vt_, tau_, tau_total_;
+  std::string failure_;
+  VectorX q_, v_, k1q_, k1v_, k2q_, k2v_, k3q_, k3v_, k4q_, k4v_, qt_, vt_, tau_, tau_total_, q_prev_, v_prev_;
 };
 
 }  // namespace idmpc

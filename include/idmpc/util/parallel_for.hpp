@@ -13,31 +13,63 @@
 // preempted while it holds an item), the caller runs the next loops by itself for a while.
 // docs/layers.md, "Threads".
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
 #include <cstdint>
+#include <exception>
 #include <mutex>
 #include <thread>
 #include <vector>
 
+#include "idmpc/error.hpp"
+
 namespace idmpc {
+
+/// The machine's hardware threads (std::thread::hardware_concurrency), at least 1.
+inline int hardwareThreads() {
+  return static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+}
+
+/// The size of a team for a loop of `items` items, from a request of `requested` threads (0:
+/// all hardware threads): at most the hardware threads and the items, at least 1. Threads
+/// beyond the cores only take turns on them: 256 threads made the twist 2.3 times slower on
+/// 2 cores. Every setting's thread count goes through this where its team is built
+/// (docs/layers.md, "Threads").
+inline int teamSize(int requested, int items) {
+  const int cores = hardwareThreads();
+  const int threads = requested <= 0 ? cores : std::min(requested, cores);
+  return std::max(1, std::min(threads, items));
+}
 
 class ParallelFor {
  public:
-  /// threads >= 1 (1: everything runs on the caller).
+  /// threads >= 1 (1: everything runs on the caller), as given: teamSize lowers a setting to
+  /// the cores. Throws idmpc::Error when the team cannot be allocated or a worker's thread
+  /// cannot be started (no memory for its stack, a limit on threads or processes), after
+  /// stopping and joining the workers already started (docs/layers.md, "Threads").
   explicit ParallelFor(int threads) : threads_(threads < 1 ? 1 : threads) {
-    for (int w = 1; w < threads_; ++w) workers_.emplace_back([this, w] { workerLoop(w); });
-  }
-  ~ParallelFor() {
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      stop_ = true;
-      generation_.fetch_add(1, std::memory_order_acq_rel);
+    const size_t wanted = static_cast<size_t>(threads_ - 1);
+    try {
+      workers_.reserve(wanted);
+      for (int w = 1; w < threads_; ++w) workers_.emplace_back([this, w] { workerLoop(w); });
+    } catch (const std::exception& e) {
+      // Leaving with the workers still running would destroy the condition variable they
+      // sleep on (glibc's pthread_cond_destroy then waits for them forever) and joinable
+      // std::threads (std::terminate): stop and join them first.
+      stopWorkers();
+      if (workers_.capacity() < wanted) {
+        fail("ParallelFor: cannot allocate a team of ", threads_, " threads (", e.what(), ")");
+      }
+      if (workers_.empty()) {
+        fail("ParallelFor: cannot start worker thread 1 of ", wanted, " (", e.what(), ")");
+      }
+      fail("ParallelFor: cannot start worker thread ", workers_.size() + 1, " of ", wanted, " (",
+           e.what(), "); the ", workers_.size(), " started were stopped and joined");
     }
-    wake_.notify_all();
-    for (std::thread& t : workers_) t.join();
   }
+  ~ParallelFor() { stopWorkers(); }
   ParallelFor(const ParallelFor&) = delete;
   ParallelFor& operator=(const ParallelFor&) = delete;
 
@@ -84,6 +116,18 @@ class ParallelFor {
   }
 
  private:
+  // Wakes every worker with the stop flag set and joins it (the destructor, and a constructor
+  // that could not start them all).
+  void stopWorkers() {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      stop_ = true;
+      generation_.fetch_add(1, std::memory_order_acq_rel);
+    }
+    wake_.notify_all();
+    for (std::thread& t : workers_) t.join();
+  }
+
   // Whether the team helps: the loop's wall time against what the caller alone would have
   // taken (its own items' time per item, times n). A team slower than that, as on a machine
   // with more runnable threads than cores where a worker holding an item is preempted, runs
