@@ -53,15 +53,19 @@ if [ "$mode" = test ]; then
 
   # The same suite built with AddressSanitizer and UndefinedBehaviorSanitizer (-O1, with
   # assertions), without the Python module (an interpreter would have to preload the sanitizer
-  # runtimes; docs/python.md). Any report aborts its test. Without -march=native: with it, GCC takes five
-  # times as long over the instrumented sources. The long closed loops are left out here, each
-  # of which would take longer instrumented than the rest of the sanitized suite: the ANYmal
-  # twist (with C/GMRES, and with Newton and the cones), its three perturbed runs, the 2 s walking trot, the two Ipopt swing-up solves (the Ipopt baseline's
-  # input checks still run) and the two Newton swing-ups (C/GMRES's swing-up and the Newton
-  # solver's shorter closed loops still run).
+  # runtimes; docs/python.md), and without MuJoCo and Ipopt: this is also the configuration
+  # without the optional dependencies, whose tests must pass or skip (the MuJoCo plant, its
+  # closed loops and the Ipopt baseline are not built in it; the normal build above tests
+  # them). Any report aborts its test. Without -march=native: with it, GCC takes five times as
+  # long over the instrumented sources. The long closed loops that remain are left out here,
+  # each of which would take longer instrumented than the rest of the sanitized suite: the
+  # Newton swing-ups and the relaxed-barrier torque-limit swing-up (C/GMRES's swing-up and the
+  # Newton solver's shorter closed loops still run); the names of the MuJoCo and Ipopt loops
+  # stay in the list for a sanitized build configured with them.
   asan=${IDMPC_ASAN_BUILD_DIR:-build-asan}
   cmake -S . -B "$asan" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" \
-    -DIDMPC_SANITIZE=ON -DIDMPC_NATIVE=OFF -DIDMPC_BUILD_BENCHMARKS=OFF -DIDMPC_BUILD_PYTHON=OFF >/dev/null
+    -DIDMPC_SANITIZE=ON -DIDMPC_NATIVE=OFF -DIDMPC_BUILD_BENCHMARKS=OFF -DIDMPC_BUILD_PYTHON=OFF \
+    -DIDMPC_WITH_MUJOCO=OFF -DIDMPC_WITH_IPOPT=OFF >/dev/null
   cmake --build "$asan" -j"$jobs"
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:check_initialization_order=1:strict_init_order=1 \
     LSAN_OPTIONS="suppressions=$PWD/tools/lsan.supp:print_suppressions=0" \

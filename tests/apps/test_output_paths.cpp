@@ -245,6 +245,7 @@ TEST(Config, SwingUpPerturbationOptionsAreRecordedAndAct) {
 // frame count; skipped in a build without OSMesa or without Debian's ffmpeg.
 bool videoUnavailable(const CliRun& run) {
   return run.err.find("built without OSMesa") != std::string::npos ||
+         run.err.find("built without it") != std::string::npos ||  // without MuJoCo
          run.err.find("is not an executable file") != std::string::npos;
 }
 
@@ -280,7 +281,10 @@ TEST(Video, MissingFfmpegStopsTheRunBeforeItStarts) {
   const fs::path cwd = freshDir("videonoffmpeg");
   const CliRun run = runIdmpc(cwd, {"swingup", "--duration", "0.1", "--no-plot", "--video", "--out", "r"},
                               {"IDMPC_FFMPEG=/nonexistent"});
-  if (run.err.find("built without OSMesa") != std::string::npos) GTEST_SKIP() << run.err;
+  if (run.err.find("built without OSMesa") != std::string::npos ||
+      run.err.find("built without it") != std::string::npos) {
+    GTEST_SKIP() << run.err;  // no OSMesa, or no MuJoCo
+  }
   EXPECT_EQ(run.exit_code, 2) << run.err;
   EXPECT_NE(run.err.find("idmpc: error: video: ffmpeg '/nonexistent' is not an executable file"), std::string::npos)
       << run.err;
