@@ -65,7 +65,8 @@ Model lockJoints(const Model& model, const std::vector<std::string>& joint_names
     nbMb[i] = nbMj * jointMotion(j, q_reference[j.idx_q]);
     // Mass fixed to the world plays no role in the dynamics.
     if (new_body[i] != 0) reduced.appendInertia(new_body[i], model.inertias[i].transformedBy(nbMb[i]));
-    reduced.addFrame(Frame{model.joint_names[i], new_body[i], nbMj, FrameKind::Fixed});
+    // The joint frame moves with the joint (liMi = placement * X_J(q)): it is fixed at the locked q.
+    reduced.addFrame(Frame{model.joint_names[i], new_body[i], nbMb[i], FrameKind::Fixed});
     reduced.addFrame(Frame{model.body_names[i], new_body[i], nbMb[i], FrameKind::Body});
   }
   for (size_t k = 1; k < model.frames.size(); ++k) {

@@ -244,8 +244,11 @@ RobotDescription loadRobotFile(const std::string& path, bool strict) {
       if (!model.hasJoint(joint)) r.refuse(value, "'effort_limits' names joint '", joint, "', which the model lacks");
       const JointModel& j = model.joints[model.jointIndex(joint)];
       if (j.nv != 1) r.refuse(value, "'effort_limits': joint '", joint, "' is not a 1-dof joint");
+      // setLimits resets the soft range to the range: the URDF's <safety_controller> is kept.
+      const double soft_lo = model.soft_lower_position_limit[j.idx_q], soft_hi = model.soft_upper_position_limit[j.idx_q];
       model.setLimits(joint, model.lower_position_limit[j.idx_q], model.upper_position_limit[j.idx_q],
                       model.velocity_limit[j.idx_v], r.positive(value, "effort_limits: " + joint));
+      model.setSoftLimits(joint, soft_lo, soft_hi);
     }
   }
 

@@ -16,6 +16,7 @@
 #include "idmpc/rbd/builders.hpp"
 #include "idmpc/rbd/configuration.hpp"
 #include "idmpc/rbd/crba.hpp"
+#include "idmpc/rbd/kinematics.hpp"
 #include "idmpc/rbd/reduced_model.hpp"
 #include "idmpc/rbd/rnea.hpp"
 #include "idmpc/rbd/rnea_derivatives.hpp"
@@ -134,7 +135,24 @@ TEST(LockJoints, ReducedTalosHasTheFullDynamicsWithTheJointsHeld) {
     }
     EXPECT_LT(relativeError(crba(reduced, reduced_data, qr), M_sub), 1e-9) << "state " << s;
   }
-  // The locked joints' frames stay where they were.
+  // Every frame stays where it was at q_ref: the locked joints' frames (now fixed frames), the
+  // merged links and the operational frames.
+  Data full_at_ref(full), reduced_at_ref(reduced);
+  forwardKinematics(full, full_at_ref, q_ref);
+  forwardKinematics(reduced, reduced_at_ref, reducedConfiguration(full, reduced, q_ref));
+  int compared = 0;
+  for (size_t k = 0; k < full.frames.size(); ++k) {
+    const Frame& f = full.frames[k];
+    FrameKind kind = f.kind;
+    const bool locked = f.kind == FrameKind::Joint && !reduced.hasJoint(f.name);
+    if (locked) kind = FrameKind::Fixed;
+    const SE3 expected = framePlacement(full, full_at_ref, static_cast<int>(k));
+    const SE3 got = framePlacement(reduced, reduced_at_ref, reduced.frameIndex(f.name, kind));
+    EXPECT_LT((got.p - expected.p).norm(), 1e-12) << f.name;
+    EXPECT_LT((got.R - expected.R).cwiseAbs().maxCoeff(), 1e-12) << f.name;
+    ++compared;
+  }
+  EXPECT_EQ(compared, static_cast<int>(full.frames.size()));
   const std::string msg = [&] {
     try {
       lockJoints(full, {"no_such_joint"}, q_ref);
@@ -213,6 +231,28 @@ TEST_F(RobotFileErrors, OverridesAndStrict) {
   const RobotDescription robot = loadRobotFile(path);
   const Model& m = robot.model;
   EXPECT_DOUBLE_EQ(m.effort_limit[m.joints[m.jointIndex("FL_HAA")].idx_v], 1.5);
+  // The override keeps the rest of the joint's limits, a <safety_controller>'s soft range among
+  // them (Solo's FL_HAA given one here).
+  {
+    std::string text;
+    {
+      std::ifstream in(dir_ / "solo12.urdf");
+      text.assign(std::istreambuf_iterator<char>(in), {});
+    }
+    const std::string limit = "<limit effort=\"1000\" lower=\"-10\" upper=\"10\" velocity=\"1000\"/>";
+    const size_t at = text.find(limit, text.find("<joint name=\"FL_HAA\""));
+    ASSERT_NE(at, std::string::npos);
+    text.insert(at + limit.size(), "<safety_controller soft_lower_limit=\"-2\" soft_upper_limit=\"3\" k_velocity=\"1\"/>");
+    std::ofstream(dir_ / "soft.urdf") << text;
+    std::ofstream(dir_ / "soft.yaml") << "urdf: soft.urdf\neffort_limits: {FL_HAA: 50}\n";
+    const Model soft = loadRobotFile((dir_ / "soft.yaml").string()).model;
+    const JointModel& j = soft.joints[soft.jointIndex("FL_HAA")];
+    EXPECT_DOUBLE_EQ(soft.effort_limit[j.idx_v], 50.0);
+    EXPECT_DOUBLE_EQ(soft.soft_lower_position_limit[j.idx_q], -2.0);
+    EXPECT_DOUBLE_EQ(soft.soft_upper_position_limit[j.idx_q], 3.0);
+    EXPECT_DOUBLE_EQ(soft.lower_position_limit[j.idx_q], -10.0);
+    EXPECT_DOUBLE_EQ(soft.velocity_limit[j.idx_v], 1000.0);
+  }
   EXPECT_NEAR(robot.q_standing[m.joints[m.jointIndex("FL_HAA")].idx_q], 0.0, 1e-12);  // not standing's 0.1
   // A file whose URDF warns loads, and refuses under strict.
   std::string urdf;

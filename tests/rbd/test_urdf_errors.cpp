@@ -845,7 +845,7 @@ TEST(UrdfIdioms, NumbersThatBreakTheDynamicsAreErrors) {
                           joint("k", "revolute", "arm", "tip"));
   far.replace(far.rfind("0 0 0.1"), 7, "1e308 0 0");
   EXPECT_MESSAGE_HAS(errorMessage([&] { load(far, quiet()); }), "'k'");
-  // A denormal point mass on a slide: M = 1e-320 factors, but ABA divides by it.
+  // A denormal point mass on a slide (ABA would divide by it): refused by the mass range.
   std::string denormal = robot(link("base") + linkWith("arm", inertial(0.0, "ixx=\"0\" ixy=\"0\" ixz=\"0\" "
                                                                         "iyy=\"0\" iyz=\"0\" izz=\"0\"")) +
                                joint("j", "prismatic", "base", "arm"));
