@@ -61,7 +61,9 @@ if [ "$mode" = test ]; then
   # each of which would take longer instrumented than the rest of the sanitized suite: the
   # Newton swing-ups and the relaxed-barrier torque-limit swing-up (C/GMRES's swing-up and the
   # Newton solver's shorter closed loops still run); the names of the MuJoCo and Ipopt loops
-  # stay in the list for a sanitized build configured with them.
+  # stay in the list for a sanitized build configured with them. Also left out: the test that
+  # measures the stages' memory with glibc's mallinfo2 under RLIMIT_AS, since ASan's allocator
+  # reports nothing to mallinfo2 and reserves its own shadow memory (the normal build runs it).
   asan=${IDMPC_ASAN_BUILD_DIR:-build-asan}
   cmake -S . -B "$asan" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" \
     -DIDMPC_SANITIZE=ON -DIDMPC_NATIVE=OFF -DIDMPC_BUILD_BENCHMARKS=OFF -DIDMPC_BUILD_PYTHON=OFF \
@@ -71,7 +73,7 @@ if [ "$mode" = test ]; then
     LSAN_OPTIONS="suppressions=$PWD/tools/lsan.supp:print_suppressions=0" \
     UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
     ctest --test-dir "$asan" --output-on-failure -j"$jobs" \
-    -E '^(Twist\.ShortTwistStaysUpAndFollowsTheYaw|Twist\.NewtonShortTwistWithConesStaysInsideThem|TwistPerturbed\..*|IpoptSwingUp\..*|NewtonFd\.SwingsUpWithin6s|SwingUp\.NewtonSwingsUpWithin6s|SwingUp\.NewtonSwingsUpWithinATorqueLimit|SwingUp\.CGmresHoldsATorqueLimitByTheRelaxedBarrier|Walk\.ShortTrotStaysUp)$'
+    -E '^(Twist\.ShortTwistStaysUpAndFollowsTheYaw|Twist\.NewtonShortTwistWithConesStaysInsideThem|TwistPerturbed\..*|IpoptSwingUp\..*|NewtonFd\.SwingsUpWithin6s|SwingUp\.NewtonSwingsUpWithin6s|SwingUp\.NewtonSwingsUpWithinATorqueLimit|SwingUp\.CGmresHoldsATorqueLimitByTheRelaxedBarrier|Walk\.ShortTrotStaysUp|Memory\.StagesBeyondWhatTheProcessCanGetAreRefusedBeforeTheyAreAllocated)$'
 
   # The libFuzzer harnesses of the URDF loader and the YAML settings reader (tests/fuzz/),
   # built with clang, each run for 30 s from its seed corpus.
