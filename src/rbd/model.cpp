@@ -1,5 +1,6 @@
 #include "idmpc/rbd/model.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <iomanip>
 #include <limits>
@@ -218,11 +219,10 @@ int Model::frameIndex(const std::string& name, FrameKind kind) const {
 }
 
 int Model::frameIndex(const std::string& name) const {
-  std::vector<int> found;
-  for (size_t k = 0; k < frames.size(); ++k) {
-    if (frames[k].name == name) found.push_back(static_cast<int>(k));
-  }
-  if (found.empty()) {
+  // The first frame of the name; any other of that name must coincide with it.
+  const auto named = [&name](const Frame& f) { return f.name == name; };
+  const auto first_it = std::find_if(frames.begin(), frames.end(), named);
+  if (first_it == frames.end()) {
     // name@kind: the frame of that kind.
     const size_t at = name.rfind('@');
     if (at != std::string::npos) {
@@ -236,26 +236,25 @@ int Model::frameIndex(const std::string& name) const {
     for (const Frame& f : frames) os << " " << f.name;
     throw Error(os.str());
   }
-  const Frame& first = frames[found.front()];
+  const Frame& first = *first_it;
+  const auto coincides = [&first](const Frame& f) {
+    return f.body == first.body && f.placement.R.isApprox(first.placement.R, 1e-12) &&
+           (f.placement.p - first.placement.p).norm() <= 1e-12;
+  };
   bool coincide = true;
-  for (int k : found) {
-    const Frame& f = frames[k];
-    coincide = coincide && f.body == first.body && f.placement.R.isApprox(first.placement.R, 1e-12) &&
-               (f.placement.p - first.placement.p).norm() <= 1e-12;
-  }
-  if (coincide) return found.front();
+  for (auto it = first_it + 1; it != frames.end(); ++it) coincide = coincide && (!named(*it) || coincides(*it));
+  if (coincide) return static_cast<int>(first_it - frames.begin());
   std::ostringstream os;
   os << "frame name '" << name << "' is ambiguous: it names";
-  for (size_t k = 0; k < found.size(); ++k) {
-    const Frame& f = frames[found[k]];
-    os << (k == 0 ? " " : ", ") << "a " << frameKindName(f.kind) << " frame on body '"
-       << body_names[f.body] << "'";
+  std::ostringstream choices;
+  bool more = false;
+  for (const Frame& f : frames) {
+    if (!named(f)) continue;
+    os << (more ? ", " : " ") << "a " << frameKindName(f.kind) << " frame on body '" << body_names[f.body] << "'";
+    choices << (more ? " or '" : " '") << name << "@" << frameKindName(f.kind) << "'";
+    more = true;
   }
-  os << ", which do not coincide; choose one as";
-  for (size_t k = 0; k < found.size(); ++k) {
-    os << (k == 0 ? " '" : " or '") << name << "@" << frameKindName(frames[found[k]].kind) << "'";
-  }
-  os << " (frameIndex(name, FrameKind) in C++)";
+  os << ", which do not coincide; choose one as" << choices.str() << " (frameIndex(name, FrameKind) in C++)";
   throw Error(os.str());
 }
 

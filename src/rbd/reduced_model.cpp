@@ -77,26 +77,33 @@ Model lockJoints(const Model& model, const std::vector<std::string>& joint_names
   return reduced;
 }
 
+namespace {
+// The entries of `full_x` (indexed by idx_q and nq, or idx_v and nv, as `offset` and `size`
+// pick) of the joints `reduced` kept, in the reduced model's order.
+template <typename Offset, typename Size>
+VectorX reducedEntries(const Model& full, const Model& reduced, const Eigen::Ref<const VectorX>& full_x,
+                       Eigen::Index n, Offset offset, Size size) {
+  VectorX x(n);
+  for (int i = 1; i < reduced.nbodies; ++i) {
+    const JointModel& j = reduced.joints[i];
+    x.segment(offset(j), size(j)) = full_x.segment(offset(full.joints[full.jointIndex(reduced.joint_names[i])]), size(j));
+  }
+  return x;
+}
+}  // namespace
+
 VectorX reducedConfiguration(const Model& full, const Model& reduced,
                              const Eigen::Ref<const VectorX>& q_full) {
   if (q_full.size() != full.nq) fail("reducedConfiguration: q has ", q_full.size(), " entries, nq = ", full.nq);
-  VectorX q(reduced.nq);
-  for (int i = 1; i < reduced.nbodies; ++i) {
-    const JointModel& j = reduced.joints[i];
-    q.segment(j.idx_q, j.nq) = q_full.segment(full.joints[full.jointIndex(reduced.joint_names[i])].idx_q, j.nq);
-  }
-  return q;
+  return reducedEntries(full, reduced, q_full, reduced.nq, [](const JointModel& j) { return j.idx_q; },
+                        [](const JointModel& j) { return j.nq; });
 }
 
 VectorX reducedVelocity(const Model& full, const Model& reduced,
                         const Eigen::Ref<const VectorX>& v_full) {
   if (v_full.size() != full.nv) fail("reducedVelocity: v has ", v_full.size(), " entries, nv = ", full.nv);
-  VectorX v(reduced.nv);
-  for (int i = 1; i < reduced.nbodies; ++i) {
-    const JointModel& j = reduced.joints[i];
-    v.segment(j.idx_v, j.nv) = v_full.segment(full.joints[full.jointIndex(reduced.joint_names[i])].idx_v, j.nv);
-  }
-  return v;
+  return reducedEntries(full, reduced, v_full, reduced.nv, [](const JointModel& j) { return j.idx_v; },
+                        [](const JointModel& j) { return j.nv; });
 }
 
 }  // namespace idmpc

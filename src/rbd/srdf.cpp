@@ -4,7 +4,6 @@
 #include <cctype>
 #include <charconv>
 #include <cmath>
-#include <fstream>
 #include <sstream>
 #include <system_error>
 
@@ -145,21 +144,7 @@ Srdf readSrdfFromString(const std::string& xml, const std::string& source) {
 }
 
 Srdf readSrdf(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) fail("SRDF file '", path, "' cannot be opened (missing or unreadable)");
-  // Read in blocks, so that a file over the limit (or a device without end) is refused after
-  // kMaxSrdfBytes + 1 bytes, without a buffer of that size.
-  std::string text;
-  char block[1 << 16];
-  while (in.read(block, sizeof block), in.gcount() > 0) {
-    text.append(block, static_cast<size_t>(in.gcount()));
-    if (text.size() > kMaxSrdfBytes) {
-      fail("SRDF file '", path, "' is larger than ", kMaxSrdfBytes, " bytes (64 MiB)");
-    }
-  }
-  if (in.bad()) fail("SRDF file '", path, "' cannot be read (a directory?)");
-  if (text.empty()) fail("SRDF file '", path, "' is empty");
-  return readSrdfFromString(text, path);
+  return readSrdfFromString(detail::readXmlFile(path, "SRDF", kMaxSrdfBytes), path);
 }
 
 VectorX groupStateConfiguration(const Model& model, const Srdf& srdf,

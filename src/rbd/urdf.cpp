@@ -7,8 +7,6 @@
 #include <cmath>
 #include <cstdlib>
 #include <limits>
-#include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <map>
 #include <set>
@@ -658,24 +656,7 @@ Model loadUrdfFromString(const std::string& xml, const UrdfOptions& options,
 }
 
 Model loadUrdf(const std::string& path, const UrdfOptions& options) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) {
-    fail("URDF file '", path, "' is a directory, not a file");
-  }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) fail("URDF file '", path, "' cannot be opened (missing or unreadable)");
-  // Read in chunks, at most one past the limit (a device such as /dev/zero never ends).
-  std::string text;
-  std::vector<char> chunk(size_t{1} << 20);
-  while (text.size() <= kMaxUrdfBytes && in) {
-    in.read(chunk.data(), static_cast<std::streamsize>(chunk.size()));
-    text.append(chunk.data(), static_cast<size_t>(in.gcount()));
-  }
-  if (text.size() > kMaxUrdfBytes) {
-    fail("URDF file '", path, "' is larger than ", kMaxUrdfBytes >> 20, " MiB, the most the loader reads");
-  }
-  if (text.empty()) fail("URDF file '", path, "' is empty");
-  return loadUrdfFromString(text, options, path);
+  return loadUrdfFromString(detail::readXmlFile(path, "URDF", kMaxUrdfBytes), options, path);
 }
 
 }  // namespace idmpc

@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <cctype>
 #include <cstddef>
+#include <filesystem>
+#include <fstream>
+#include <system_error>
 #include <utility>
 #include <vector>
 
@@ -195,5 +198,26 @@ class MarkupScan {
 }  // namespace
 
 void checkXmlMarkup(const std::string& xml, const std::string& what) { MarkupScan(xml, what).run(); }
+
+std::string readXmlFile(const std::string& path, const char* kind, size_t max_bytes) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {
+    fail(kind, " file '", path, "' cannot be read: it is a directory, not a file");
+  }
+  std::ifstream in(path, std::ios::binary);
+  if (!in) fail(kind, " file '", path, "' cannot be opened (missing or unreadable)");
+  std::string text;
+  std::vector<char> block(size_t{1} << 16);
+  while (in.read(block.data(), static_cast<std::streamsize>(block.size())), in.gcount() > 0) {
+    text.append(block.data(), static_cast<size_t>(in.gcount()));
+    if (text.size() > max_bytes) {
+      fail(kind, " file '", path, "' is larger than ", max_bytes >> 20, " MiB (larger than ", max_bytes,
+           " bytes, the most the reader takes)");
+    }
+  }
+  if (in.bad()) fail(kind, " file '", path, "' cannot be read");
+  if (text.empty()) fail(kind, " file '", path, "' is empty");
+  return text;
+}
 
 }  // namespace idmpc::detail
