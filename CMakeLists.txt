@@ -129,7 +129,7 @@ idmpc_layer(solvers SOURCES src/solvers/cgmres_solver.cpp src/solvers/riccati.cp
 # mpc/: the controller.
 idmpc_layer(mpc SOURCES src/mpc/nmpc_controller.cpp PUBLIC idmpc_solvers)
 # sim/: the plants (a leaf beside the optimal-control layers: it sees only rbd).
-idmpc_layer(sim SOURCES src/sim/rigid_body_sim.cpp src/sim/measurement.cpp PUBLIC idmpc_rbd)
+idmpc_layer(sim SOURCES src/sim/plant.cpp src/sim/rigid_body_sim.cpp src/sim/measurement.cpp PUBLIC idmpc_rbd)
 
 # Everything that needs no optional dependency, as one target.
 add_library(idmpc INTERFACE)

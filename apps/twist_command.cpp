@@ -133,8 +133,8 @@ void addTwistCommand(CLI::App& app) {
               << "  at the start of the updates: mean ||F|| " << r.mean_residual_norm_before_update
               << ", mean contact error " << r.mean_contact_error_before_update_m << " m, "
               << r.updates << " updates\n"
-              << "  final base height " << r.final_base_height_m << " m, max |tau| "
-              << r.max_torque_nm << " N m, " << r.torque_limit_periods
+              << "  final base height " << r.final_base_height_m << " m, max |tau| commanded "
+              << r.max_commanded_torque_nm << " N m, applied " << r.max_applied_torque_nm << " N m, " << r.torque_limit_periods
               << " periods past the torque limit\n";
   });
 }

@@ -56,6 +56,8 @@ void printSummary(const WalkSettings& s, const WalkSummary& r) {
             << " recorded stance phases), min cone margin "
             << margin(r.min_plan_contact_margin, "N") << ", min torque margin "
             << margin(r.min_plan_torque_margin, "N m") << "\n"
+            << "  max |tau| commanded " << r.max_commanded_torque_nm << " N m, applied "
+            << r.max_applied_torque_nm << " N m (saturated at the effort limits)\n"
             << "  update: mean " << r.mean_update_ms << " ms, median " << r.median_update_ms
             << ", p99 " << r.p99_update_ms << ", max " << r.max_update_ms << " (period "
             << 1e3 * s.sampling_period << " ms), " << r.updates << " updates, " << r.failures

@@ -57,7 +57,22 @@ struct FrameForcesArg {
   FrameForcesArg(const Model& model, py::handle forces_in, py::handle f_in, const char* function) {
     if (forces_in.is_none() && f_in.is_none()) return;
     if (forces_in.is_none() || f_in.is_none()) fail(function, ": give both 'forces' and 'f', or neither");
-    forces = forces_in.cast<std::vector<FrameForce>>();
+    try {
+      forces = forces_in.cast<std::vector<FrameForce>>();
+    } catch (const py::cast_error&) {
+      const auto type_name = [](py::handle h) { return py::type::handle_of(h).attr("__name__").cast<std::string>(); };
+      if (py::isinstance<py::sequence>(forces_in) && !py::isinstance<py::str>(forces_in)) {
+        const auto items = forces_in.cast<py::sequence>();
+        for (size_t k = 0; k < items.size(); ++k) {
+          if (!py::isinstance<FrameForce>(items[k])) {
+            fail(function, ": 'forces'[", k, "] is a ", type_name(items[k]),
+                 ", not a FrameForce (idmpc.FrameForce(model, frame, type))");
+          }
+        }
+      }
+      fail(function, ": 'forces' must be a list of FrameForce (idmpc.FrameForce(model, frame, type)), got a ",
+           type_name(forces_in));
+    }
     for (const FrameForce& c : forces) {
       if (c.frame < 0 || c.frame >= static_cast<int>(model.frames.size())) {
         fail(function, ": a force's frame index ", c.frame, " is out of range (", model.frames.size(), " frames)");

@@ -63,7 +63,12 @@ void bindSim(py::module_& m) {
       .def_property_readonly("q", [](const Plant& p) { return toArray(p.q()); }, "The configuration (a copy).")
       .def_property_readonly("v", [](const Plant& p) { return toArray(p.v()); }, "The velocity (a copy).")
       .def_property_readonly("time", &Plant::time, "The simulated time, s.")
-      .def_property_readonly("failure", &Plant::failure, "Empty while the simulation is trustworthy.");
+      .def_property_readonly("failure", &Plant::failure, "Empty while the simulation is trustworthy.")
+      .def("set_effort_limit",
+           [](Plant& p, py::handle limit) { p.setEffortLimit(vec(limit, "set_effort_limit", "limit")); },
+           py::arg("limit"), "Saturates every later step's torque at +-limit (nv entries; model.effort_limit).")
+      .def_property_readonly("applied_torque", [](const Plant& p) { return toArray(p.appliedTorque()); },
+                             "The torque the last step applied, after saturation (empty before a step).");
 
   py::class_<RigidBodySim, Plant> rbs(m, "RigidBodySim", "ABA with RK4 sub-steps, for fixed-base models (no contacts).");
   rbs.def(py::init<const Model&, double>(), py::arg("model"), py::arg("max_substep"),

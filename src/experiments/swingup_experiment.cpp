@@ -57,7 +57,8 @@ namespace {
 
 // The settings' perturbations, on either plant (the same API, bodies named as the links).
 template <class Sim>
-std::unique_ptr<Plant> perturbed(std::unique_ptr<Sim> sim, const SwingUpSettings& s) {
+std::unique_ptr<Plant> perturbed(std::unique_ptr<Sim> sim, const Model& model, const SwingUpSettings& s) {
+  sim->setEffortLimit(model.effort_limit);  // the motors saturate (docs/conventions.md)
   if (s.mass_scale != 1.0) sim->scaleBodyMass("link4", s.mass_scale);
   if (s.push_force != 0.0) {
     sim->addExternalWrench({"link4", Vec3(s.push_force, 0.0, 0.0), Vec3::Zero(), s.push_time,
@@ -73,10 +74,10 @@ std::unique_ptr<Plant> makeSwingUpPlant(const Model& model, const SwingUpSetting
   if (s.plant == "mujoco") {
     return perturbed(std::make_unique<MujocoSim>(model, modelDirectory() + "/arm/arm.xml",
                                                  std::min(1e-4, s.sampling_period / 10.0)),
-                     s);
+                     model, s);
   }
 #endif
-  return perturbed(std::make_unique<RigidBodySim>(model, s.sampling_period / 10.0), s);
+  return perturbed(std::make_unique<RigidBodySim>(model, s.sampling_period / 10.0), model, s);
 }
 
 // What the swing-up records of each control period: the log row, whether the arm is upright

@@ -338,6 +338,7 @@ TwistSummary runTwist(const TwistSettings& s, std::vector<TwistRow>* log, std::o
   const Model model = loadModel("anymal");
   const int nq = model.nq, nv = model.nv;
   MujocoSim sim(model, modelDirectory() + "/anymal/anymal.xml", s.sim_timestep);
+  sim.setEffortLimit(model.effort_limit);  // the motors saturate (docs/conventions.md, Plants)
   // The video (docs/video.md) of the plant itself, from the snapshots' camera; made before the
   // run, so that a missing ffmpeg stops it before it starts.
   VideoSettings camera;
@@ -411,7 +412,7 @@ TwistSummary runTwist(const TwistSettings& s, std::vector<TwistRow>* log, std::o
     const ControlOutput out = controller.update(t, q_meas, v_meas);
     if (newton && s.inequalities) recordPlanMargins(*newton_parts.problem, *newton_parts.solver, ocp, t, q_meas, v_meas, summary);
     if (out.status == ControlStatus::TorqueLimit) ++summary.torque_limit_periods;
-    summary.max_torque_nm = std::max(summary.max_torque_nm, out.torque->tail(nv - 6).cwiseAbs().maxCoeff());
+    summary.max_commanded_torque_nm = std::max(summary.max_commanded_torque_nm, out.torque->tail(nv - 6).cwiseAbs().maxCoeff());
     // Snapshots like the paper's Fig. 3, of the state at t (before this period's step): at
     // rest, then at the quarter periods of the twist.
     if (!snapshot_dir.empty()) renderSnapshots(s, t, sim, snapshot_dir, progress);
@@ -423,6 +424,7 @@ TwistSummary runTwist(const TwistSettings& s, std::vector<TwistRow>* log, std::o
   summary.failures = loop.failures;
   if (summary.status == "ok") summary.status = loop.status();
   setTimings(loop, summary);
+  summary.max_applied_torque_nm = loop.max_applied_torque;
   observe.finish(loop.periods);
   summary.extra_weight_n = extra_weight;
   // A run without a successful update has shown nothing (docs/experiments.md, "At least one
@@ -474,7 +476,8 @@ void writeTwist(const std::string& dir, const TwistSettings& s, const TwistSumma
   j["mean_contact_error_before_update_m"] = r.mean_contact_error_before_update_m;
   j["final_base_height_m"] = r.final_base_height_m;
   j["steady_height_error_m"] = r.steady_height_error_m;
-  j["max_torque_nm"] = r.max_torque_nm;
+  j["max_commanded_torque_nm"] = r.max_commanded_torque_nm;
+  j["max_applied_torque_nm"] = r.max_applied_torque_nm;
   j["torque_limit_periods"] = r.torque_limit_periods;
   j["extra_weight_n"] = r.extra_weight_n;
   j["min_plan_contact_margin_n"] = finiteOrNull(r.min_plan_contact_margin);

@@ -180,6 +180,7 @@ WalkSummary runWalk(const WalkSettings& s, std::vector<WalkRow>* log, std::ostre
   const Model model = loadModel("anymal");
   const int nq = model.nq, nv = model.nv;
   MujocoSim sim(model, modelDirectory() + "/anymal/anymal.xml", s.sim_timestep);
+  sim.setEffortLimit(model.effort_limit);  // the motors saturate (docs/conventions.md, Plants)
   // A fixed camera on the middle of the commanded straight path, far enough back to see it
   // all (the video follows no body).
   VideoSettings camera;
@@ -348,7 +349,7 @@ WalkSummary runWalk(const WalkSettings& s, std::vector<WalkRow>* log, std::ostre
       ocp->setDisturbance(disturbance);
     }
     const ControlOutput out = controller.update(t, q, v);
-    summary.max_torque_nm = std::max(summary.max_torque_nm, out.torque->tail(nv - 6).cwiseAbs().maxCoeff());
+    summary.max_commanded_torque_nm = std::max(summary.max_commanded_torque_nm, out.torque->tail(nv - 6).cwiseAbs().maxCoeff());
 
     // What the plan asks (outside the timed update): its cone and torque margins.
     double cone0 = std::numeric_limits<double>::infinity();
@@ -451,6 +452,7 @@ WalkSummary runWalk(const WalkSettings& s, std::vector<WalkRow>* log, std::ostre
   summary.failures = loop.failures;
   if (summary.status == "ok") summary.status = loop.status();
   setTimings(loop, summary);
+  summary.max_applied_torque_nm = loop.max_applied_torque;
   if (n_mean > 0) {
     summary.mean_vx = sum_vx / n_mean;
     summary.mean_vy = sum_vy / n_mean;

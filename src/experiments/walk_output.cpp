@@ -129,7 +129,8 @@ void writeWalk(const std::string& dir, const WalkSettings& s, const WalkSummary&
   j["slips"] = slips;
   j["min_plan_contact_margin_n"] = finiteOrNull(r.min_plan_contact_margin);
   j["min_plan_torque_margin_nm"] = finiteOrNull(r.min_plan_torque_margin);
-  j["max_torque_nm"] = r.max_torque_nm;
+  j["max_commanded_torque_nm"] = r.max_commanded_torque_nm;
+  j["max_applied_torque_nm"] = r.max_applied_torque_nm;
   j["settings"] = settingsJson(s);
 
   writeOutputFile("walk", dir + "/summary.json",

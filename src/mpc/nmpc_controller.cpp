@@ -79,8 +79,9 @@ NmpcController::NmpcController(MpcSolver& solver, const Model& model, NmpcSettin
 }
 
 void NmpcController::setSafeTorque(const VectorX& tau) {
-  if (tau.size() != nv_ || !tau.allFinite()) {
-    fail("NmpcController::setSafeTorque: need ", nv_, " finite entries, got ", tau.size());
+  if (tau.size() != nv_) fail("NmpcController::setSafeTorque: need ", nv_, " entries, got ", tau.size());
+  for (int k = 0; k < nv_; ++k) {
+    if (!std::isfinite(tau[k])) fail("NmpcController::setSafeTorque: entry ", k, " is ", tau[k], ", not finite");
   }
   for (int k = 0; k < nv_; ++k) {
     if (std::abs(tau[k]) > settings_.torque_limit[k]) {
@@ -139,7 +140,9 @@ ControlOutput NmpcController::update(double t, const VectorX& q, const VectorX& 
     s = solver_->update(t, x_);
     // The torque at the application time (eq. 34 when a delay is set, then eq. 33).
     if (s == SolverStatus::Ok) tau = &solver_->appliedTorque(x_, settings_.delay);
-  } catch (const Error&) {
+  } catch (const std::exception&) {
+    // The solvers turn their own idmpc::Errors into statuses; what still arrives here (out of
+    // memory, a solver of the user's) fails this update too.
     s = SolverStatus::Diverged;
   }
   out.solver_status = s;

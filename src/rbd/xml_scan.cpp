@@ -62,6 +62,8 @@ class MarkupScan {
         k = endTagEnd(k);
       } else if (k + 1 < x_.size() && xmlNameStart(x_[k + 1])) {
         k = startTagEnd(k);
+      } else if (startsNoCase(k, "<!doctype")) {
+        k = doctypeEnd(k);
       } else {
         // <!DOCTYPE, <?name, an end tag outside every element, '<' before a space: tinyxml
         // reads each as an unknown node up to the next '>'.
@@ -102,6 +104,17 @@ class MarkupScan {
       if (k + i >= x_.size() || std::tolower(static_cast<unsigned char>(x_[k + i])) != word[i]) return false;
     }
     return true;
+  }
+  // A DOCTYPE without an internal subset is skipped, as tinyxml does. One with a subset
+  // ('[' ... ']') declares entities tinyxml would not expand: "&m;" would stay in the text and
+  // the subset's own '>' would end the DOCTYPE early, so the document would read wrong.
+  size_t doctypeEnd(size_t k) const {
+    const size_t gt = x_.find('>', k), bracket = x_.find('[', k);
+    if (bracket != std::string::npos && (gt == std::string::npos || bracket < gt)) {
+      refuse(k, "a DOCTYPE with an internal subset ('[ ... ]': entity or element declarations); "
+                "XML entities are not expanded, write the values in place");
+    }
+    return gt == std::string::npos ? gt : gt + 1;
   }
   // The position after the first `end` from k, or npos.
   size_t after(size_t k, const char* end) const {

@@ -175,10 +175,11 @@ void MujocoSim::step(const VectorX& tau, double dt) {
                " s; the state is the last finite one";
   }
   if (!failure_.empty()) return;
+  const VectorX& applied = saturate(tau, model_.passive_dofs);  // see Plant
   for (int k = 0; k < m_->nv; ++k) d_->qfrc_applied[k] = 0.0;
   for (const JointMap& j : map_) {
     if (j.free || j.passive) continue;
-    d_->qfrc_applied[j.mj_dof] = tau[j.idx_v];
+    d_->qfrc_applied[j.mj_dof] = applied[j.idx_v];
   }
   const int n = static_cast<int>(steps);
   for (int k = 0; k < n && failure_.empty(); ++k) {

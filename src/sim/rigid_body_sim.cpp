@@ -79,8 +79,7 @@ void RigidBodySim::step(const VectorX& tau_in, double dt) {
     failure_ = "RigidBodySim: a non-finite torque at t = " + std::to_string(t_) + " s; the state is the last finite one";
     return;
   }
-  tau_ = tau_in;
-  for (int k : model_.passive_dofs) tau_[k] = 0.0;  // no actuator (see Plant)
+  tau_ = saturate(tau_in, model_.passive_dofs);  // no actuator on passive dofs (see Plant)
   const int n = static_cast<int>(substeps);
   const double h = dt / n;
   q_prev_ = q_;  // the last finite state, should this step leave it

@@ -134,10 +134,26 @@ SolverStatus CGmresSolver::initialize(double t0, const VectorX& x0, const Vector
 
 SolverStatus CGmresSolver::update(double t, const VectorX& x) {
   if (!initialized_) return SolverStatus::NotInitialized;
+  U_backup_ = U_;
+  try {
+    return advance(t, x);
+  } catch (const Error&) {
+    // An iterate the algorithms refuse (a diverged quaternion, say): this update failed; U is
+    // the last good solution (advance changes it last) and GMRES restarts from Udot = 0.
+    U_ = U_backup_;
+    Udot_.setZero();
+    return SolverStatus::Diverged;
+  } catch (...) {
+    U_ = U_backup_;
+    Udot_.setZero();
+    throw;
+  }
+}
+
+SolverStatus CGmresSolver::advance(double t, const VectorX& x) {
   const double h = settings_.h;
   const double T = horizon(t);
   const double Th = horizon(t + h);
-  U_backup_ = U_;
   // F(U, x, t) and F(U, x + h xdot, t + h); GMRES evaluates F(U + h Udot, x + h xdot, t + h)
   // itself, for its initial residual.
   ocp_.residual(t, x, T, U_, F_);

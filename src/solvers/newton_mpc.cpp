@@ -93,15 +93,25 @@ SolverStatus NewtonMpc::update(double t, const VectorX& x) {
   if (x.size() != dimX() || !x.allFinite() || !std::isfinite(t)) return SolverStatus::NonFinite;
   backup_ = z_;
   multipliers_backup_ = newton_.multipliers();
-  shift(t);
-  t_ = t;
-  const SolverStatus s = newton_.iterate(t, x, horizon(t), z_, settings_.iterations,
-                                         settings_.line_search, settings_.hessian);
+  SolverStatus s = SolverStatus::Ok;
+  try {
+    shift(t);
+    s = newton_.iterate(t, x, horizon(t), z_, settings_.iterations, settings_.line_search,
+                        settings_.hessian);
+  } catch (const Error&) {
+    // An iterate the algorithms refuse (a diverged quaternion, say): this update failed, and the
+    // solution goes back to the last good one, as for any other failure.
+    return fail(SolverStatus::Diverged);
+  } catch (...) {
+    fail(SolverStatus::Diverged);  // out of memory: the solver stays usable, the error goes on
+    throw;
+  }
   residual_norm_ = newton_.kktHistory().empty() ? 0.0 : newton_.kktHistory().front();
   if (s == SolverStatus::NonFinite || !std::isfinite(residual_norm_)) return fail(SolverStatus::NonFinite);
   if (residual_norm_ > settings_.divergence_threshold) return fail(SolverStatus::Diverged);
   if (s != SolverStatus::Ok) return fail(s);
   if (!ShootingProblem::allFinite(z_)) return fail(SolverStatus::NonFinite);
+  t_ = t;  // the solution's time: a failed update keeps the last good solution and its time
   return SolverStatus::Ok;
 }
 

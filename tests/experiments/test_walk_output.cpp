@@ -231,7 +231,8 @@ WalkSummary syntheticSummary() {
   r.max_slip_m = 0.007;
   r.slips = {StanceSlip{0, 1.0, 1.3, 0.002}, StanceSlip{3, 1.25, 1.55, 0.007}};
   r.min_plan_torque_margin = 12.5;  // the contact margin stays +inf: null in the JSON
-  r.max_torque_nm = 61.0;
+  r.max_commanded_torque_nm = 61.0;
+  r.max_applied_torque_nm = 60.0;
   r.mean_update_ms = 1.5;
   r.median_update_ms = 1.4;
   r.p99_update_ms = 2.2;
@@ -332,7 +333,8 @@ TEST(WalkOutput, SummaryParsesBackWithEveryField) {
   EXPECT_DOUBLE_EQ(j.at("slips")[1].at("slip_m").get<double>(), 0.007);
   EXPECT_TRUE(j.at("min_plan_contact_margin_n").is_null());  // +inf
   EXPECT_DOUBLE_EQ(j.at("min_plan_torque_margin_nm").get<double>(), 12.5);
-  EXPECT_DOUBLE_EQ(j.at("max_torque_nm").get<double>(), 61.0);
+  EXPECT_DOUBLE_EQ(j.at("max_commanded_torque_nm").get<double>(), 61.0);
+  EXPECT_DOUBLE_EQ(j.at("max_applied_torque_nm").get<double>(), 60.0);
   EXPECT_DOUBLE_EQ(j.at("p99_update_ms").get<double>(), 2.2);
   EXPECT_DOUBLE_EQ(j.at("max_update_ms").get<double>(), 2.4);
   EXPECT_EQ(j.at("updates"), 3);

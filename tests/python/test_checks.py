@@ -66,3 +66,29 @@ def test_plants_report_a_non_finite_torque_and_refuse_a_huge_step():
     np.testing.assert_array_equal(sim.q, q)
     with pytest.raises(idmpc.Error, match="sub-steps"):
         sim.step(np.zeros(2), 1e9)
+
+
+def test_plants_saturate_at_an_effort_limit():
+    arm = idmpc.build_chain(2)
+    sim = idmpc.RigidBodySim(arm, 1e-3)
+    sim.set_effort_limit(np.array([1.0, 2.0]))
+    sim.reset(np.zeros(2), np.zeros(2))
+    sim.step(np.array([5.0, -5.0]), 0.01)
+    np.testing.assert_array_equal(sim.applied_torque, [1.0, -2.0])
+    with pytest.raises(idmpc.Error, match="entry 0 = -1 must be >= 0"):
+        sim.set_effort_limit(np.array([-1.0, 2.0]))
+
+
+def test_messages_name_the_wrong_argument():
+    arm = idmpc.load_model("arm")
+    solver = idmpc.CGmresSolver(idmpc.InverseDynamicsOcp(arm, idmpc.CostSum(), idmpc.CostSum(),
+                                                         idmpc.InverseDynamicsOcpSettings(N=3)))
+    controller = idmpc.NmpcController(solver, arm, idmpc.NmpcSettings())
+    with pytest.raises(idmpc.Error, match="entry 2 is nan, not finite"):
+        controller.set_safe_torque(np.array([0.0, 0.0, math.nan, 0.0]))
+    data = idmpc.Data(arm)
+    z = np.zeros(arm.nv)
+    with pytest.raises(idmpc.Error, match="'forces' must be a list of FrameForce.*got a int"):
+        idmpc.rnea(arm, data, np.zeros(arm.nq), z, z, forces=3, f=np.zeros(3))
+    with pytest.raises(idmpc.Error, match=r"'forces'\[1\] is a str, not a FrameForce"):
+        idmpc.rnea(arm, data, np.zeros(arm.nq), z, z, forces=[idmpc.FrameForce(arm, 0), "tip"], f=np.zeros(6))

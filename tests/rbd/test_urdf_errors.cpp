@@ -566,6 +566,12 @@ std::vector<BadUrdf> badUrdfs() {
        {"line 1", "inside a value of the XML declaration"}},
       {"nul_byte", robot("") + std::string(1, '\0') + "<a>", {"line 4", "NUL byte"}},
       {"unquoted_attribute", robot("  <link name=base/>\n"), {"line 3", "without quotes", "<link>"}},
+      // Entities tinyxml does not expand: "&m;" would stay in the value, and the subset's first
+      // '>' would end the DOCTYPE (the file used to read as "no <robot> element").
+      {"doctype_entities",
+       "<?xml version=\"1.0\"?>\n<!DOCTYPE robot [\n<!ENTITY m \"2.0\">\n]>\n" +
+           robot(base).substr(std::string("<?xml version=\"1.0\"?>\n").size()),
+       {"line 2", "DOCTYPE with an internal subset", "entities are not expanded"}},
   };
 }
 
@@ -575,6 +581,14 @@ TEST(UrdfHostile, EveryBadFileIsAnErrorNamingWhatIsWrong) {
     const std::string msg = errorMessage([&] { load(c.xml); });
     for (const std::string& piece : c.pieces) EXPECT_MESSAGE_HAS(msg, piece);
   }
+}
+
+// A DOCTYPE without declarations is harmless: skipped, as tinyxml does.
+TEST(UrdfHostile, ADoctypeWithoutAnInternalSubsetLoads) {
+  const std::string xml = "<?xml version=\"1.0\"?>\n<!DOCTYPE robot SYSTEM \"robot.dtd\">\n" +
+                          robot(link("base") + link("arm") + joint("j1", "revolute", "base", "arm"))
+                              .substr(std::string("<?xml version=\"1.0\"?>\n").size());
+  EXPECT_EQ(load(xml).nv, 1);
 }
 
 TEST(UrdfHostile, PointMassOnAFixedJointMergesIntoItsParent) {

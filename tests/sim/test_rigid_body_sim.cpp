@@ -170,5 +170,39 @@ TEST(RigidBodySim, NonFiniteInputIsAFailureNotANaNState) {
   EXPECT_EQ(sim.q(), q0);  // nothing ran
 }
 
+// Actuator saturation: with an effort limit set, a torque past it moves the arm exactly as the
+// limit itself does, the applied torque is the clamped one (zero on the passive dof, whatever its limit), and a
+// bad limit is an error naming it.
+TEST(RigidBodySim, EffortLimitSaturatesTheTorqueAsAMotorWould) {
+  const Model model = buildChain(3, 1);  // joint3 (dof 2) passive
+  RigidBodySim limited(model, 1e-3), reference(model, 1e-3);
+  VectorX limit(3);
+  limit << 5.0, 5.0, std::numeric_limits<double>::infinity();
+  limited.setEffortLimit(limit);
+  EXPECT_EQ(limited.appliedTorque().size(), 0) << "no step yet";
+  const VectorX q0 = someConfiguration(), v0 = VectorX::Zero(3);
+  limited.reset(q0, v0);
+  reference.reset(q0, v0);
+  VectorX tau(3), clamped(3);
+  tau << 7.0, -40.0, 300.0;
+  clamped << 5.0, -5.0, 0.0;
+  limited.step(tau, 0.01);
+  reference.step(clamped, 0.01);
+  EXPECT_EQ(limited.appliedTorque(), clamped);
+  EXPECT_EQ(limited.q(), reference.q());
+  EXPECT_EQ(limited.v(), reference.v());
+  // Without a limit the torque is applied as given: the unsaturated run differs.
+  RigidBodySim free_run(model, 1e-3);
+  free_run.reset(q0, v0);
+  free_run.step(tau, 0.01);
+  EXPECT_EQ(free_run.appliedTorque()[1], -40.0);
+  EXPECT_GT((free_run.q() - reference.q()).norm(), 1e-6);
+  expectErrorNaming([&] { limited.setEffortLimit(VectorX::Ones(2)); }, "need 3 entries");
+  limit[1] = std::nan("");
+  expectErrorNaming([&] { limited.setEffortLimit(limit); }, "entry 1 = nan must be >= 0");
+  limit[1] = -1.0;
+  expectErrorNaming([&] { limited.setEffortLimit(limit); }, "entry 1 = -1 must be >= 0");
+}
+
 }  // namespace
 }  // namespace idmpc::test

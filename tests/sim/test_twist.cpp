@@ -274,13 +274,14 @@ TEST(TwistPerturbed, NoiseFromTheStartIsSurvivedThanksToTheTerminalRamp) {
   EXPECT_TRUE(r.success) << r.status << ", height " << r.min_base_height_m << " .. "
                          << r.max_base_height_m << ", slip " << r.max_foot_slip_m;
   EXPECT_EQ(r.torque_limit_periods, 0);
-  EXPECT_LE(r.max_torque_nm, 80.0);
+  EXPECT_LE(r.max_commanded_torque_nm, 80.0);
+  EXPECT_LE(r.max_applied_torque_nm, r.max_commanded_torque_nm);
 
   s.terminal_ramp = 0.0;
   s.duration = 0.1;
   const experiments::TwistSummary without = experiments::runTwist(s, nullptr, nullptr);
   EXPECT_GT(without.failures, 0) << "the ramp is not what keeps the loop stable";
-  EXPECT_LE(without.max_torque_nm, 80.0);  // bounded even while it fails
+  EXPECT_LE(without.max_commanded_torque_nm, 80.0);  // bounded even while it fails
 }
 
 // A base 20 % heavier than the model: the integral action on the base height (an estimated

@@ -173,5 +173,59 @@ TEST(CGmresSolver, ZetaSetsTheResidualDecayOfOneUpdate) {
   EXPECT_THROW(CGmresSolver(*ocp, bad), Error);
 }
 
+// A problem that throws an idmpc::Error from its n-th residual evaluation on (as the
+// algorithms do for an iterate they refuse, a diverged quaternion say), else the chain's.
+class ThrowingProblem final : public OcpProblem {
+ public:
+  ThrowingProblem(OcpProblem& inner, int throw_at) : inner_(inner), throw_at_(throw_at) {}
+  int dimU() const override { return inner_.dimU(); }
+  int dimX() const override { return inner_.dimX(); }
+  void residual(double t, const VectorX& x, double T, const VectorX& U, VectorX& F) override {
+    if (++calls_ == throw_at_) fail("ThrowingProblem: refused");
+    inner_.residual(t, x, T, U, F);
+  }
+  void predictState(const VectorX& x, const VectorX& U, double h, VectorX& xh) override {
+    inner_.predictState(x, U, h, xh);
+  }
+  const VectorX& appliedTorque(const VectorX& x, const VectorX& U) override { return inner_.appliedTorque(x, U); }
+  int calls_ = 0;
+
+ private:
+  OcpProblem& inner_;
+  int throw_at_;
+};
+
+// An exception from inside the problem, at any evaluation of an update (F, F at x + h xdot,
+// or inside GMRES), is a Diverged status, never an exception, and leaves the last good
+// solution; the next update runs as if the failed one had not happened.
+TEST(CGmresSolver, AnErrorInsideAnUpdateIsAFailureThatKeepsTheLastGoodSolution) {
+  const Model model = buildChain(4, 1);
+  const std::unique_ptr<OcpProblem> chain = experiments::makeChainProblem(
+      model, VectorX::Zero(model.nq), experiments::ChainProblemSettings{10, 1.0, 0.1, 0.005, 1e-4, false, true});
+  std::mt19937 rng(77);
+  const VectorX U0 = randomVector(chain->dimU(), rng, 0.01);
+  VectorX x = VectorX::Zero(8);
+  x[0] = 0.1;
+  CGmresSettings cs;
+  cs.kmax = 5;
+  // The reference: two good updates.
+  CGmresSolver reference(*chain, cs);
+  reference.setSolution(U0);
+  ASSERT_EQ(reference.update(0.2, x), SolverStatus::Ok);
+  const VectorX U_ref1 = reference.solution();
+  ASSERT_EQ(reference.update(0.2 + cs.sampling_period, x), SolverStatus::Ok);
+  for (int throw_at : {1, 2, 4}) {  // F, F(x + h xdot), a GMRES product
+    ThrowingProblem problem(*chain, throw_at);
+    CGmresSolver solver(problem, cs);
+    solver.setSolution(U0);
+    EXPECT_EQ(solver.update(0.2, x), SolverStatus::Diverged) << "throw at evaluation " << throw_at;
+    EXPECT_EQ(solver.solution(), U0) << "throw at evaluation " << throw_at;
+    problem.calls_ = 1000;  // no more throws
+    ASSERT_EQ(solver.update(0.2, x), SolverStatus::Ok);
+    EXPECT_LT((solver.solution() - U_ref1).norm(), 1e-12 * (1.0 + U_ref1.norm()))
+        << "the retried update starts from Udot = 0, as the reference's first";
+  }
+}
+
 }  // namespace
 }  // namespace idmpc::test

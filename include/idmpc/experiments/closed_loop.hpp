@@ -6,6 +6,7 @@
 // experiments report the same way (update times and residuals of the periods whose update
 // succeeded, failures and the time of the first).
 
+#include <algorithm>
 #include <string>
 #include <vector>
 
@@ -49,6 +50,9 @@ struct LoopStats {
   std::vector<double> update_ms;     ///< of the periods that succeeded
   double residual_sum = 0.0;         ///< of residual_norm_before_update, same periods
   std::string plant_failure;         ///< the plant's failure() that stopped the loop, if any
+  /// The largest |entry| of the plant's appliedTorque() over the steps: the torque after the
+  /// plant's saturation, zero on dofs without an actuator (Plant::setEffortLimit).
+  double max_applied_torque = 0.0;
   double meanResidual() const { return update_ms.empty() ? 0.0 : residual_sum / update_ms.size(); }
   /// "ok", "failure at t = ..." or "plant failure: ..." (for summaries).
   std::string status() const;
@@ -76,6 +80,9 @@ LoopStats runClosedLoop(Plant& plant, double t0, double dt, int periods, Control
       stats.residual_sum += sample.residual_norm_before_update;
     }
     plant.step(*sample.torque, dt);
+    if (plant.appliedTorque().size() > 0) {
+      stats.max_applied_torque = std::max(stats.max_applied_torque, plant.appliedTorque().cwiseAbs().maxCoeff());
+    }
     if (!plant.failure().empty()) {
       // The plant's state is no longer the robot's motion: stop before observing it, and
       // say why.

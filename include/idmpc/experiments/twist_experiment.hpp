@@ -103,7 +103,10 @@ struct TwistSummary {
   double mean_residual_norm_before_update = 0.0, mean_contact_error_before_update_m = 0.0;
   double final_base_height_m = 0.0;       ///< at the end of the run
   double steady_height_error_m = 0.0;     ///< mean |height - base_height| over the last second
-  double max_torque_nm = 0.0;             ///< largest |tau| applied to an actuated joint
+  /// The largest |tau| the controller commanded on an actuated joint, and the largest the
+  /// plant applied after saturating at the URDF's effort limits (Plant::setEffortLimit).
+  double max_commanded_torque_nm = 0.0;
+  double max_applied_torque_nm = 0.0;
   int torque_limit_periods = 0;           ///< periods whose plan exceeded the torque bound
   double extra_weight_n = 0.0;            ///< the integral action's final estimate
   /// With inequality terms (Newton): the smallest value over every update's plan, every stage,

@@ -101,7 +101,10 @@ struct WalkSummary {
   std::vector<StanceSlip> slips;
   double min_plan_contact_margin = std::numeric_limits<double>::infinity();
   double min_plan_torque_margin = std::numeric_limits<double>::infinity();
-  double max_torque_nm = 0.0;
+  /// The largest |tau| the controller commanded on an actuated joint, and the largest the
+  /// plant applied after saturating at the URDF's effort limits (Plant::setEffortLimit).
+  double max_commanded_torque_nm = 0.0;
+  double max_applied_torque_nm = 0.0;
   double mean_update_ms = 0.0, median_update_ms = 0.0, p99_update_ms = 0.0, max_update_ms = 0.0;
   double mean_residual_norm_before_update = 0.0;
   int updates = 0, failures = 0;

@@ -3,9 +3,11 @@
 // What a closed loop acts on: a simulated (or real) robot that takes a generalized torque and
 // reports its state in idmpc's layout (docs/conventions.md). Every plant applies the same
 // passive-joint semantics: the entries of tau on passive dofs (and on a free-flyer's six) are
-// ignored, since no actuator can apply them.
+// ignored, since no actuator can apply them. With an effort limit set, every plant saturates
+// the torque as motors at their peak torque do (docs/conventions.md, Plants).
 
 #include <string>
+#include <vector>
 
 #include "idmpc/spatial/fwd.hpp"
 
@@ -42,8 +44,24 @@ class Plant {
   /// MuJoCo's own instability warnings), and the state must not be used as a result.
   virtual const std::string& failure() const { return no_failure_; }
 
+  /// Actuator saturation, off until set: every later step applies each entry of tau clamped to
+  /// [-limit_k, limit_k] (an infinite entry leaves its dof unbounded). Model::effort_limit is
+  /// the URDF's. Throws idmpc::Error unless limit has nv entries, each >= 0 and not NaN.
+  void setEffortLimit(const VectorX& limit);
+  /// The torque the last step applied: tau after the saturation, entries on passive and
+  /// free-flyer dofs zero. Empty before the first step.
+  const VectorX& appliedTorque() const { return applied_; }
+
+ protected:
+  /// The torque a step applies for tau (size nv, finite, already checked by the plant):
+  /// saturated, passive and free-flyer entries zeroed; it is appliedTorque() afterwards.
+  /// `unactuated` lists the dofs no actuator drives.
+  const VectorX& saturate(const VectorX& tau, const std::vector<int>& unactuated);
+
  private:
   std::string no_failure_;
+  VectorX effort_limit_;  ///< empty: no saturation
+  VectorX applied_;
 };
 
 }  // namespace idmpc

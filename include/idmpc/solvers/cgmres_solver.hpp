@@ -71,6 +71,8 @@ class CGmresSolver final : public MpcSolver {
   bool initialized() const override { return initialized_; }
 
  private:
+  // One update (update() turns an idmpc::Error from the algorithms into a failure status).
+  SolverStatus advance(double t, const VectorX& x);
   OcpProblem& ocp_;
   CGmresSettings settings_;
   int n_;
