@@ -125,7 +125,7 @@ idmpc_layer(ocp
           src/ocp/stage_inequalities.cpp
   PUBLIC idmpc_rbd Threads::Threads)
 # solvers/: C/GMRES.
-idmpc_layer(solvers SOURCES src/solvers/cgmres_solver.cpp src/solvers/riccati.cpp src/solvers/newton_solver.cpp src/solvers/newton_mpc.cpp PUBLIC idmpc_ocp)
+idmpc_layer(solvers SOURCES src/solvers/horizon_law.cpp src/solvers/solver_factory.cpp src/solvers/cgmres_solver.cpp src/solvers/riccati.cpp src/solvers/newton_solver.cpp src/solvers/newton_mpc.cpp PUBLIC idmpc_ocp)
 # mpc/: the controller.
 idmpc_layer(mpc SOURCES src/mpc/nmpc_controller.cpp PUBLIC idmpc_solvers)
 # sim/: the plants (a leaf beside the optimal-control layers: it sees only rbd).

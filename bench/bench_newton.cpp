@@ -231,7 +231,7 @@ void BM_update(benchmark::State& state) {
   const int problem = static_cast<int>(state.range(0));
   Fixture fx(problem, static_cast<int>(state.range(1)));
   NewtonMpcSettings s;
-  s.Tf = fx.horizon;
+  s.horizon.Tf = fx.horizon;
   s.sampling_period = problem == 0 ? 2.5e-3 : 1e-3;
   NewtonMpc mpc(*fx.ms, s);
   mpc.initialize(fx.t, fx.x, fx.z);

@@ -14,6 +14,7 @@
 #include "idmpc/rbd/kinematics.hpp"
 #include "idmpc/rbd/urdf.hpp"
 #include "idmpc/sim/rigid_body_sim.hpp"
+#include "idmpc/solvers/cgmres_solver.hpp"
 
 using namespace idmpc;
 
@@ -43,16 +44,17 @@ int main(int argc, char** argv) try {
   ocp_settings.terminal_ramp = 0.2;  // docs/optimality_conditions.md, terminal cost at short horizons
   InverseDynamicsOcp ocp(model, stage, terminal, ocp_settings);
 
-  NmpcSettings settings;  // 1 kHz, horizon growing to 0.5 s; torques bounded by the URDF's efforts
-  settings.solver.sampling_period = 1e-3;
-  settings.solver.Tf = 0.5;
-  settings.solver.kmax = 8;
-  NmpcController controller(ocp, model, settings);
+  CGmresSettings settings;  // 1 kHz, horizon growing to 0.5 s
+  settings.sampling_period = 1e-3;
+  settings.horizon.Tf = 0.5;
+  settings.kmax = 8;
+  CGmresSolver solver(ocp, settings);
+  NmpcController controller(solver, model);  // torques bounded by the URDF's efforts
   RigidBodySim sim(model, 1e-3);
   VectorX q = VectorX::Zero(model.nq), v = VectorX::Zero(nv);
   q << 0.0, 0.3, 0.0, 1.5, 0.0, 1.34, 0.0;  // tool 5.7 cm from the start of the circle
   sim.reset(q, v);
-  controller.initialize(0.0, q, v, VectorX::Zero(ocp.dimU()));
+  controller.initialize(0.0, q, v);  // from U = 0
 
   Data data(model);
   double worst = 0.0;  // the largest position error over the last two seconds

@@ -37,6 +37,7 @@ target_link_libraries(test_touchdown PRIVATE idmpc_experiments)
 idmpc_add_test(test_cost ocp/test_cost.cpp)
 idmpc_add_test(test_inequalities ocp/test_inequalities.cpp)
 idmpc_add_test(test_nmpc mpc/test_nmpc.cpp)
+idmpc_add_test(test_solver_double mpc/test_solver_double.cpp)
 target_link_libraries(test_nmpc PRIVATE idmpc_experiments)
 idmpc_add_test(test_measurement sim/test_measurement.cpp)
 idmpc_add_test(test_rigid_body_sim sim/test_rigid_body_sim.cpp)
@@ -78,12 +79,11 @@ endif()
 # Eigen heap allocation inside the algorithms is checked.
 get_target_property(IDMPC_RBD_SOURCES idmpc_rbd SOURCES)
 get_target_property(IDMPC_OCP_SOURCES idmpc_ocp SOURCES)
-set(IDMPC_LIB_SOURCES ${IDMPC_RBD_SOURCES} ${IDMPC_OCP_SOURCES})
+get_target_property(IDMPC_SOLVERS_SOURCES idmpc_solvers SOURCES)
+set(IDMPC_LIB_SOURCES ${IDMPC_RBD_SOURCES} ${IDMPC_OCP_SOURCES} ${IDMPC_SOLVERS_SOURCES})
 list(TRANSFORM IDMPC_LIB_SOURCES PREPEND ${PROJECT_SOURCE_DIR}/)
 add_executable(test_no_malloc rbd/test_no_malloc.cpp ocp/test_ocp_no_malloc.cpp support/random_state.cpp
-  ocp/ocp_fixtures.cpp ${IDMPC_LIB_SOURCES} ${PROJECT_SOURCE_DIR}/src/solvers/cgmres_solver.cpp
-  ${PROJECT_SOURCE_DIR}/src/solvers/riccati.cpp ${PROJECT_SOURCE_DIR}/src/solvers/newton_solver.cpp
-  ${PROJECT_SOURCE_DIR}/src/solvers/newton_mpc.cpp)
+  ocp/ocp_fixtures.cpp ${IDMPC_LIB_SOURCES})
 target_include_directories(test_no_malloc PRIVATE ${PROJECT_SOURCE_DIR}/include ${CMAKE_CURRENT_SOURCE_DIR})
 # Eigen checks the malloc guard with eigen_assert, so this target keeps assertions on.
 target_compile_options(test_no_malloc PRIVATE -UNDEBUG $<$<BOOL:${IDMPC_NATIVE}>:-march=native>)

@@ -35,8 +35,8 @@ stage.add("acceleration", idmpc.VariableResidual(idmpc.KnotVariable.ACCELERATION
 stage.add("torque", idmpc.VariableResidual(idmpc.KnotVariable.TORQUE, nv), 1e-4)
 terminal.add("reach", reach, w_reach)
 ocp = idmpc.InverseDynamicsOcp(model, stage, terminal, idmpc.InverseDynamicsOcpSettings(N=20, terminal_ramp=0.2))
-solver = idmpc.CGmresSettings(sampling_period=dt, Tf=0.5, kmax=8)
-controller = idmpc.NmpcController(ocp, model, idmpc.NmpcSettings(solver=solver))  # torques within the URDF's efforts
+solver = idmpc.CGmresSolver(ocp, idmpc.CGmresSettings(sampling_period=dt, horizon=idmpc.HorizonLaw(Tf=0.5, alpha=1.0), kmax=8))
+controller = idmpc.NmpcController(solver, model)  # torques within the URDF's efforts
 sim = idmpc.RigidBodySim(model, max_substep=dt)
 q = np.array([0.0, 0.3, 0.0, 1.5, 0.0, 1.34, 0.0])  # the tool 5.7 cm from the start of the circle
 sim.reset(q, np.zeros(nv))

@@ -63,14 +63,19 @@ void bindSolvers(py::module_& m) {
       .def_property_readonly("residual_norm", &MpcSolver::residualNorm, "The optimality residual at the last update's start.")
       .def_property_readonly("last_iterations", &MpcSolver::lastIterations, "The inner iterations of the last update.");
 
+  py::class_<HorizonLaw>(m, "HorizonLaw", "Eq. (37): T(t) = max(floor, Tf (1 - exp(-alpha t))); alpha = 0: Tf.")
+      .def(py::init<>(), "Tf = 1 s, alpha = 1 / s, floor = 0.")
+      .def_readwrite("Tf", &HorizonLaw::Tf, "The final horizon length, s.")
+      .def_readwrite("alpha", &HorizonLaw::alpha, "The growth rate, 1/s (0: fixed).")
+      .def_readwrite("floor", &HorizonLaw::floor, "The shortest horizon, s.")
+      .def("at", &HorizonLaw::at, py::arg("t"), "T(t).");
   py::class_<CGmresSettings>(m, "CGmresSettings", "The settings of the C/GMRES method.")
       .def(py::init<>(), "The defaults.")
       .def_readwrite("sampling_period", &CGmresSettings::sampling_period, "dt of (36), s.")
       .def_readwrite("h", &CGmresSettings::h, "The forward-difference step.")
       .def_readwrite("zeta", &CGmresSettings::zeta, "The stabilisation (0: 1 / sampling_period).")
       .def_readwrite("kmax", &CGmresSettings::kmax, "GMRES iterations per update.")
-      .def_readwrite("Tf", &CGmresSettings::Tf, "The final horizon length, s.")
-      .def_readwrite("alpha", &CGmresSettings::alpha, "The horizon's growth rate, 1/s (0: fixed).")
+      .def_readwrite("horizon", &CGmresSettings::horizon, "The horizon law of eq. (37).")
       .def_readwrite("orthogonalization", &CGmresSettings::orthogonalization, "Of the Krylov basis.")
       .def_readwrite("newton_max_iterations", &CGmresSettings::newton_max_iterations, "Of the initialisation.")
       .def_readwrite("newton_tolerance", &CGmresSettings::newton_tolerance, "Of the initialisation.")
@@ -133,9 +138,7 @@ void bindSolvers(py::module_& m) {
   py::class_<NewtonMpcSettings>(m, "NewtonMpcSettings", "The settings of the Newton real-time iteration.")
       .def(py::init<>(), "The defaults.")
       .def_readwrite("sampling_period", &NewtonMpcSettings::sampling_period, "The control period, s.")
-      .def_readwrite("Tf", &NewtonMpcSettings::Tf, "The horizon, s.")
-      .def_readwrite("alpha", &NewtonMpcSettings::alpha, "The horizon's growth rate (0: fixed).")
-      .def_readwrite("min_horizon_ratio", &NewtonMpcSettings::min_horizon_ratio, "The smallest horizon over Tf.")
+      .def_readwrite("horizon", &NewtonMpcSettings::horizon, "The horizon law of eq. (37).")
       .def_readwrite("iterations", &NewtonMpcSettings::iterations, "Newton iterations per update.")
       .def_readwrite("line_search", &NewtonMpcSettings::line_search, "Whether the updates search.")
       .def_readwrite("hessian", &NewtonMpcSettings::hessian, "The updates' Hessians.")
@@ -173,7 +176,6 @@ void bindSolvers(py::module_& m) {
       .def_readonly("iterations", &PyControlOutput::iterations, "The solver's inner iterations.");
   py::class_<NmpcSettings>(m, "NmpcSettings", "The settings of NmpcController.")
       .def(py::init<>(), "The defaults.")
-      .def_readwrite("solver", &NmpcSettings::solver, "C/GMRES's settings (for the OcpProblem constructor).")
       .def_readwrite("delay", &NmpcSettings::delay, "The measurement-to-torque latency, s (eq. 34).")
       .def_readwrite("latch_failure", &NmpcSettings::latch_failure, "Keep the safe torque after a failure until reset().")
       .def_property("torque_limit", [](const NmpcSettings& s) { return toArray(s.torque_limit); },
@@ -181,20 +183,18 @@ void bindSolvers(py::module_& m) {
                     "The bound |tau_k| <= limit_k (empty: the model's efforts).");
   py::class_<NmpcController>(m, "NmpcController",
                              "Measured (q, v) in, torque out; never raises in update(), never NaN, never past the bound.")
-      .def(py::init<OcpProblem&, const Model&, NmpcSettings>(), py::arg("ocp"), py::arg("model"),
-           py::arg("settings") = NmpcSettings{}, py::keep_alive<1, 2>(), py::keep_alive<1, 3>(),
-           "A C/GMRES controller of `ocp`, the torque bounded by the model's efforts unless settings give a bound.")
       .def(py::init<MpcSolver&, const Model&, NmpcSettings>(), py::arg("solver"), py::arg("model"),
            py::arg("settings") = NmpcSettings{}, py::keep_alive<1, 2>(), py::keep_alive<1, 3>(),
-           "A controller around another solver (NewtonMpc, or a CGmresSolver of your own), initialised through its API.")
+           "A controller around `solver` (CGmresSolver, NewtonMpc), the torque bounded by the model's efforts "
+           "unless settings give a bound.")
       .def("initialize",
            [](NmpcController& c, double t0, py::handle q0, py::handle v0, py::handle U0) {
              const VectorX q = vec(q0, "initialize", "q0"), v = vec(v0, "initialize", "v0");
-             const VectorX U = U0.is_none() ? VectorX(VectorX::Zero(c.solver().dimU())) : vec(U0, "initialize", "U0");
+             const VectorX U = U0.is_none() ? VectorX() : vec(U0, "initialize", "U0");
              return released([&] { return c.initialize(t0, q, v, U); });
            },
            py::arg("t0"), py::arg("q0"), py::arg("v0"), py::arg("U0") = py::none(),
-           "C/GMRES's Newton-GMRES initialisation from U0 (zeros if None).")
+           "The solver's offline solve from the single-shooting guess U0 (None: the solver's own guess).")
       .def("update",
            [](NmpcController& c, double t, py::handle q, py::handle v) {
              const VectorX qv = measurement(q, "q"), vv = measurement(v, "v");
@@ -209,7 +209,7 @@ void bindSolvers(py::module_& m) {
            py::arg("tau"), "The torque output on any failure (default zero).")
       .def_property_readonly("safe_torque", [](const NmpcController& c) { return toArray(c.safeTorque()); }, "The safe torque.")
       .def_property_readonly("torque_limit", [](const NmpcController& c) { return toArray(c.torqueLimit()); }, "The bound.")
-      .def_property_readonly("solver", py::overload_cast<>(&NmpcController::mpcSolver), py::return_value_policy::reference_internal,
+      .def_property_readonly("solver", py::overload_cast<>(&NmpcController::solver), py::return_value_policy::reference_internal,
                              "The solver, whichever it is.")
       .def("failed", &NmpcController::failed, "Whether a failure is latched.")
       .def("reset", &NmpcController::reset, "Clears a latched failure.");

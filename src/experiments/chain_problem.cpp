@@ -42,16 +42,4 @@ std::unique_ptr<OcpProblem> makeChainProblem(const Model& model, const VectorX& 
   return std::make_unique<InverseDynamicsOcp>(model, stage, terminal, is, EqualityConstraints{}, limits);
 }
 
-NmpcSettings chainNmpcSettings(double sampling_period, double h, int kmax, double Tf,
-                               double alpha, double zeta) {
-  NmpcSettings ns;
-  ns.solver.sampling_period = sampling_period;
-  ns.solver.h = h;
-  ns.solver.zeta = zeta;
-  ns.solver.kmax = kmax;
-  ns.solver.Tf = Tf;
-  ns.solver.alpha = alpha;
-  return ns;
-}
-
 }  // namespace idmpc::experiments

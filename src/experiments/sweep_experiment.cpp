@@ -60,22 +60,11 @@ SweepCell runCell(const SweepSettings& s, int nj, int np, const std::string& kin
       makeChainProblem(model, qref, {s.N, s.Qq, s.Qv, s.Qa, s.R, fd, s.derivatives_vjp});
   const VectorX v0 = VectorX::Zero(model.nv);
   SweepCell cell;
-  NewtonController newton_parts;
-  std::unique_ptr<NmpcController> cgmres;
-  if (newton) {
-    newton_parts = fd ? makeNewtonController(static_cast<ForwardDynamicsOcp&>(*ocp), model, s.sampling_period,
-                                             s.Tf, 1, NmpcSettings{})
-                      : makeNewtonController(static_cast<InverseDynamicsOcp&>(*ocp), model, s.sampling_period,
-                                             s.Tf, 1, NmpcSettings{});
-    VectorX x0(model.nq + model.nv);
-    x0 << qref, v0;
-    cell.initialization = solverStatusName(newton_parts.solver->initialize(0.0, x0));
-  } else {
-    cgmres = std::make_unique<NmpcController>(*ocp, model,
-                                              chainNmpcSettings(s.sampling_period, s.h, s.kmax, s.Tf, s.alpha));
-    cell.initialization = solverStatusName(cgmres->initialize(0.0, qref, v0, VectorX::Zero(ocp->dimU())));
-  }
-  NmpcController& controller = newton ? *newton_parts.controller : *cgmres;
+  const ExperimentSolver es{newton ? SolverKind::Newton : SolverKind::CGmres, s.sampling_period, s.Tf, s.alpha, s.h, s.kmax};
+  const MpcSolverStack stack = makeMpcSolver(*ocp, experimentSolverSettings(es));
+  NmpcController controller(*stack.solver, model);
+  // From U = 0 for C/GMRES, the state held for Newton: each solver's own guess.
+  cell.initialization = solverStatusName(controller.initialize(0.0, qref, v0));
   RigidBodySim plant(model, s.sampling_period / 10.0);
   plant.reset(qref, v0);
   const int steps = static_cast<int>(std::round(s.duration / s.sampling_period));

@@ -133,7 +133,7 @@ class IpoptSwingUpController {
 
   ControlSample operator()(double t, const VectorX& q, const VectorX& v) {
     x_ << q, v;
-    const double T = std::max(s_.Tf * (1.0 - std::exp(-s_.alpha * t)), 1e-6);
+    const double T = HorizonLaw{s_.Tf, s_.alpha, 1e-6}.at(t);  // Ipopt needs T > 0
     ControlSample c;
     bool ok = false;
     if (single_) {
@@ -195,19 +195,15 @@ SwingUpSummary runSwingUp(const SwingUpSettings& s, std::vector<SwingUpRow>* log
   const std::unique_ptr<OcpProblem> ocp = makeChainProblem(model, VectorX::Zero(model.nq), cs);
 
   const bool newton = s.solver == SolverKind::Newton && !ipopt;
-  NewtonController newton_parts;
-  std::unique_ptr<NmpcController> cgmres_controller;
-  if (newton) {
-    newton_parts = fd ? makeNewtonController(static_cast<ForwardDynamicsOcp&>(*ocp), model, s.sampling_period,
-                                             s.Tf, s.newton_iterations, NmpcSettings{}, s.threads)
-                      : makeNewtonController(static_cast<InverseDynamicsOcp&>(*ocp), model, s.sampling_period,
-                                             s.Tf, s.newton_iterations, NmpcSettings{});
-  } else if (!ipopt) {
-    // Bounded by the model's effort limits, as the Newton controller is (NmpcSettings::torque_limit).
-    cgmres_controller = std::make_unique<NmpcController>(
-        *ocp, model, chainNmpcSettings(s.sampling_period, s.h, s.kmax, s.Tf, s.alpha, s.zeta));
+  // Ipopt runs outside the MpcSolver stack (IpoptSwingUpController); the others are one
+  // solver of either kind in the one controller, bounded by the model's effort limits.
+  MpcSolverStack stack;
+  std::unique_ptr<NmpcController> controller;
+  if (!ipopt) {
+    stack = makeMpcSolver(*ocp, experimentSolverSettings({s.solver, s.sampling_period, s.Tf, s.alpha, s.h, s.kmax,
+                                                          s.zeta, s.newton_iterations, s.threads}));
+    controller = std::make_unique<NmpcController>(*stack.solver, model);
   }
-  NmpcController* controller = newton ? newton_parts.controller.get() : cgmres_controller.get();
 
   VectorX q0(4);
   for (int k = 0; k < 4; ++k) q0[k] = s.q0[k];
@@ -216,14 +212,8 @@ SwingUpSummary runSwingUp(const SwingUpSettings& s, std::vector<SwingUpRow>* log
   std::unique_ptr<IpoptSwingUpController> ipopt_controller;
   if (ipopt) ipopt_controller = std::make_unique<IpoptSwingUpController>(s, *ocp);
 #endif
-  SolverStatus init = SolverStatus::Ok;
-  if (newton) {
-    VectorX x0(model.nq + model.nv);
-    x0 << q0, v0;
-    init = newton_parts.solver->initialize(0.0, x0);
-  } else if (!ipopt) {
-    init = controller->initialize(0.0, q0, v0, VectorX::Zero(ocp->dimU()));
-  }
+  // From U = 0 for C/GMRES, the state held for Newton: each solver's own guess.
+  const SolverStatus init = ipopt ? SolverStatus::Ok : controller->initialize(0.0, q0, v0);
 
   const std::unique_ptr<Plant> plant_owner = makeSwingUpPlant(model, s);
   Plant& plant = *plant_owner;
@@ -246,7 +236,7 @@ SwingUpSummary runSwingUp(const SwingUpSettings& s, std::vector<SwingUpRow>* log
     if (ipopt || s.torque_limit <= 0.0) return;
     x_now << q, v;
     if (!newton) {
-      const CGmresSolver& solver = controller->solver();
+      const CGmresSolver& solver = *stack.cgmres;
       ocp->residual(t, x_now, solver.horizon(t), solver.solution(), F_plan);
       for (int i = 0; i < s.N; ++i) {
         const StageData& d = fd ? static_cast<ForwardDynamicsOcp&>(*ocp).stageData(i)
@@ -255,8 +245,8 @@ SwingUpSummary runSwingUp(const SwingUpSettings& s, std::vector<SwingUpRow>* log
       }
       return;
     }
-    ShootingProblem& p = *newton_parts.problem;
-    p.evaluate(t, x_now, s.Tf, newton_parts.solver->solution());
+    ShootingProblem& p = *stack.problem;
+    p.evaluate(t, x_now, s.Tf, stack.newton->solution());
     for (int i = 0; i < p.N(); ++i) {
       const double margin = p.inequalityValues(i).minCoeff();
       summary.peak_planned_torque = std::max(summary.peak_planned_torque, s.torque_limit - margin);

@@ -135,8 +135,8 @@ TwistProblem makeTwistProblem(const Model& model, const TwistSettings& s, const 
   problem.solver.sampling_period = s.sampling_period;
   problem.solver.h = s.h;
   problem.solver.kmax = s.kmax;
-  problem.solver.Tf = s.Tf;
-  problem.solver.alpha = s.alpha;
+  problem.solver.horizon.Tf = s.Tf;
+  problem.solver.horizon.alpha = s.alpha;
   problem.solver.newton_max_iterations = 20;
   problem.solver.newton_tolerance = 1e-6;
 
@@ -207,9 +207,9 @@ void renderSnapshots(const TwistSettings& s, double t, MujocoSim& sim, const std
 class TwistRecorder {
  public:
   TwistRecorder(const Model& model, const TwistSettings& s, InverseDynamicsOcp& ocp,
-                NmpcController& controller, NewtonMpc* newton, const std::vector<Vec3>& feet,
+                const MpcSolverStack& stack, const std::vector<Vec3>& feet,
                 TwistSummary& summary, std::vector<TwistRow>* log, std::ostream* progress)
-      : model_(model), s_(s), ocp_(ocp), controller_(controller), newton_(newton), feet_(feet),
+      : model_(model), s_(s), ocp_(ocp), solver_(*stack.solver), cgmres_(stack.cgmres), newton_(stack.newton), feet_(feet),
         summary_(summary), log_(log), progress_(progress), data_(model),
         x_(model.nq + model.nv) {}
 
@@ -218,7 +218,7 @@ class TwistRecorder {
   /// to all three"), kept so that the log's split of ||F|| is of that same F.
   void beforeUpdate(const VectorX& q_meas, const VectorX& v_meas) {
     x_ << q_meas, v_meas;
-    U_before_ = newton_ ? newton_->solutionU() : controller_.solver().solution();
+    U_before_ = newton_ ? newton_->solutionU() : cgmres_->solution();
   }
 
   bool operator()(const LoopPeriod& p, const Plant&) {
@@ -227,7 +227,7 @@ class TwistRecorder {
     // F(U, x, t) with U the solution the update started from and x the measured state, as
     // the update's first evaluation (cgmres_solver.hpp, residualNorm); its contact error too.
     // For Newton, U is its solution as the C/GMRES problem's U (the same optimum).
-    const double horizon = controller_.mpcSolver().horizon(t);
+    const double horizon = solver_.horizon(t);
     ocp_.residual(t, x_, horizon, U_before_, F_);
     const ResidualNorms norms = ocp_.residualNorms(F_);
     double psi = 0.0;
@@ -260,7 +260,7 @@ class TwistRecorder {
       const double T = horizon;
       log_->push_back({t, q.head<3>(), q.segment<4>(3), yaw, yaw_ref, norms.total,
                        norms.baumgarte, norms.without_baumgarte, psi, p.control.update_ms,
-                       newton_ ? 0.0 : controller_.solver().lastGmresRelativeResidual(), yawOf(ocp_.q(s_.N)),
+                       newton_ ? 0.0 : cgmres_->lastGmresRelativeResidual(), yawOf(ocp_.q(s_.N)),
                        yawReference(s_, t + T), slip, p.control.status});
     }
     if (progress_ && (p.k + 1) % 200 == 0) {
@@ -285,8 +285,9 @@ class TwistRecorder {
   const Model& model_;
   const TwistSettings& s_;
   InverseDynamicsOcp& ocp_;
-  NmpcController& controller_;
-  NewtonMpc* newton_;  // null for C/GMRES
+  const MpcSolver& solver_;
+  const CGmresSolver* cgmres_;  // null for Newton
+  NewtonMpc* newton_;           // null for C/GMRES
   const std::vector<Vec3>& feet_;
   TwistSummary& summary_;
   std::vector<TwistRow>* log_;
@@ -356,31 +357,18 @@ TwistSummary runTwist(const TwistSettings& s, std::vector<TwistRow>* log, std::o
   TwistProblem problem = makeTwistProblem(model, s, q0);
   InverseDynamicsOcp& ocp = *problem.ocp;
   NmpcSettings ns;
-  ns.solver = problem.solver;
   if (!s.bound_torque) ns.torque_limit = VectorX::Constant(nv, std::numeric_limits<double>::infinity());
   const bool newton = s.solver == SolverKind::Newton;
-  NewtonController newton_parts;
-  std::unique_ptr<NmpcController> cgmres_controller;
-  if (newton) {
-    newton_parts = makeNewtonController(ocp, model, s.sampling_period, s.Tf, s.newton_iterations, ns);
-  } else {
-    cgmres_controller = std::make_unique<NmpcController>(ocp, model, ns);
-  }
-  NmpcController& controller = newton ? *newton_parts.controller : *cgmres_controller;
+  MpcSolverSettings solver_settings =
+      experimentSolverSettings({s.solver, s.sampling_period, s.Tf, s.alpha, s.h, s.kmax, 0.0, s.newton_iterations});
+  solver_settings.cgmres = problem.solver;
+  const MpcSolverStack stack = makeMpcSolver(ocp, solver_settings);
+  NmpcController controller(*stack.solver, model, ns);
   if (s.bound_torque) controller.setSafeTorque(standingTorque(model, q0));
-  SolverStatus init;
-  if (newton) {
-    VectorX x0(nq + nv);
-    x0 << q0, v0;
-    ShootingIterate z0 = newton_parts.problem->createIterate();
-    newton_parts.problem->iterateFromU(x0, newton_parts.solver->horizon(0.0), problem.U0, z0);
-    init = newton_parts.solver->initialize(0.0, x0, z0);
-  } else {
-    init = controller.initialize(0.0, q0, v0, problem.U0);
-  }
+  const SolverStatus init = controller.initialize(0.0, q0, v0, problem.U0);
   if (progress) {
     *progress << "twist: " << (newton ? "Newton" : "Newton-GMRES") << " initialisation: "
-              << solverStatusName(init) << ", residual " << controller.mpcSolver().residualNorm() << "\n";
+              << solverStatusName(init) << ", residual " << controller.solver().residualNorm() << "\n";
   }
 
   TwistSummary summary;
@@ -395,8 +383,7 @@ TwistSummary runTwist(const TwistSettings& s, std::vector<TwistRow>* log, std::o
   // while the base is low.
   double extra_weight = 0.0;
   VectorX disturbance = VectorX::Zero(nv);
-  TwistRecorder observe(model, s, ocp, controller, newton ? newton_parts.solver.get() : nullptr,
-                        problem.feet, summary, log, progress);
+  TwistRecorder observe(model, s, ocp, stack, problem.feet, summary, log, progress);
   auto control = [&](double t, const VectorX& q, const VectorX& v) {
     sensor.measure(q, v, q_meas, v_meas);
     if (s.height_integral_gain > 0.0 && q_meas.allFinite()) {
@@ -410,7 +397,7 @@ TwistSummary runTwist(const TwistSettings& s, std::vector<TwistRow>* log, std::o
     }
     observe.beforeUpdate(q_meas, v_meas);
     const ControlOutput out = controller.update(t, q_meas, v_meas);
-    if (newton && s.inequalities) recordPlanMargins(*newton_parts.problem, *newton_parts.solver, ocp, t, q_meas, v_meas, summary);
+    if (newton && s.inequalities) recordPlanMargins(*stack.problem, *stack.newton, ocp, t, q_meas, v_meas, summary);
     if (out.status == ControlStatus::TorqueLimit) ++summary.torque_limit_periods;
     summary.max_commanded_torque_nm = std::max(summary.max_commanded_torque_nm, out.torque->tail(nv - 6).cwiseAbs().maxCoeff());
     // Snapshots like the paper's Fig. 3, of the state at t (before this period's step): at

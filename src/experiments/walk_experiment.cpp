@@ -239,27 +239,22 @@ WalkSummary runWalk(const WalkSettings& s, std::vector<WalkRow>* log, std::ostre
   // its actuators; past 1.2 times the limits the controller gives the safe torque.
   NmpcSettings ns;
   ns.torque_limit = 1.2 * model.effort_limit;
-  NewtonMpcSettings nms;
-  nms.sampling_period = s.sampling_period;
-  nms.Tf = s.T;
-  nms.iterations = s.newton_iterations;
-  NewtonController newton = makeNewtonController(*ocp, model, nms, ns);
-  NmpcController& controller = *newton.controller;
+  MpcSolverSettings solver_settings;
+  solver_settings.kind = SolverKind::Newton;
+  solver_settings.newton.sampling_period = s.sampling_period;
+  solver_settings.newton.horizon.Tf = s.T;
+  solver_settings.newton.iterations = s.newton_iterations;
+  const MpcSolverStack newton = makeMpcSolver(*ocp, solver_settings);
+  NmpcController controller(*newton.solver, model, ns);
   controller.setSafeTorque(standingTorque(model, q0));
-  SolverStatus init;
-  {
-    VectorX x0(nq + nv);
-    x0 << q0, v0;
-    VectorX U0 = VectorX::Zero(ocp->dimU());
-    const double fz = model.totalMass() * -model.gravity.z() / 4.0;
-    IdBlocks<VectorX> b = ocp->blocks(U0);
-    for (int i = 0; i < s.N; ++i) {
-      for (const char* foot : kFeet) b.f(i, foot)[2] = fz;
-    }
-    ShootingIterate z0 = newton.problem->createIterate();
-    newton.problem->iterateFromU(x0, newton.solver->horizon(0.0), U0, z0);
-    init = newton.solver->initialize(0.0, x0, z0);
+  // From rest, a quarter of the weight on each foot.
+  VectorX U0 = VectorX::Zero(ocp->dimU());
+  const double fz = model.totalMass() * -model.gravity.z() / 4.0;
+  IdBlocks<VectorX> b = ocp->blocks(U0);
+  for (int i = 0; i < s.N; ++i) {
+    for (const char* foot : kFeet) b.f(i, foot)[2] = fz;
   }
+  const SolverStatus init = controller.initialize(0.0, q0, v0, U0);
   if (progress) *progress << "walk: Newton initialisation: " << solverStatusName(init) << "\n";
 
   WalkSummary summary;
@@ -356,7 +351,7 @@ WalkSummary runWalk(const WalkSettings& s, std::vector<WalkRow>* log, std::ostre
     if (s.inequalities && out.status == ControlStatus::Ok) {
       VectorX x(nq + nv);
       x << q, v;
-      newton.problem->evaluate(t, x, newton.solver->horizon(t), newton.solver->solution());
+      newton.problem->evaluate(t, x, newton.newton->horizon(t), newton.newton->solution());
       for (int i = 0; i < s.N; ++i) {
         const VectorX& g = newton.problem->inequalityValues(i);
         int r = 0;
@@ -391,7 +386,7 @@ WalkSummary runWalk(const WalkSettings& s, std::vector<WalkRow>* log, std::ostre
     row.cmd_vx = vx;
     row.cmd_vy = vy;
     row.cmd_yaw_rate = wz;
-    const VectorX& f0 = newton.solver->solution().f[0];
+    const VectorX& f0 = newton.newton->solution().f[0];
     for (int c = 0; c < 4; ++c) {
       const Vec3 p = footPosition(model, data, c);
       row.foot_z[c] = p.z();

@@ -12,23 +12,6 @@ const char* controlStatusName(ControlStatus s) {
   return enumName(s, {"ok", "not initialized", "non-finite input", "solver failure", "torque beyond the limit"});
 }
 
-NmpcController::NmpcController(OcpProblem& ocp, int nq, int nv, NmpcSettings settings)
-    : nq_(nq),
-      nv_(nv),
-      settings_(settings),
-      own_cgmres_(std::make_unique<CGmresSolver>(ocp, settings.solver)),
-      solver_(own_cgmres_.get()),
-      x_(VectorX::Zero(nq + nv)),
-      torque_(VectorX::Zero(nv)),
-      safe_torque_(VectorX::Zero(nv)) {
-  checkSettings();
-}
-
-CGmresSolver& NmpcController::cgmres() const {
-  if (!own_cgmres_) fail("NmpcController: this controller runs another solver than C/GMRES");
-  return *own_cgmres_;
-}
-
 void NmpcController::checkSettings() {
   const int nq = nq_, nv = nv_;
   if (solver_->dimX() != nq + nv) {
@@ -64,9 +47,6 @@ NmpcSettings withEffortLimits(const Model& model, NmpcSettings settings) {
 }
 }  // namespace
 
-NmpcController::NmpcController(OcpProblem& ocp, const Model& model, NmpcSettings settings)
-    : NmpcController(ocp, model.nq, model.nv, withEffortLimits(model, std::move(settings))) {}
-
 NmpcController::NmpcController(MpcSolver& solver, const Model& model, NmpcSettings settings)
     : nq_(model.nq),
       nv_(model.nv),
@@ -100,7 +80,7 @@ SolverStatus NmpcController::initialize(double t0, const VectorX& q0, const Vect
   }
   x_ << q0, v0;
   failed_ = false;
-  return cgmres().initialize(t0, x_, U0);
+  return solver_->initialize(t0, x_, U0);
 }
 
 ControlOutput NmpcController::update(double t, const VectorX& q, const VectorX& v) {

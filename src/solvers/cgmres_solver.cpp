@@ -27,8 +27,7 @@ CGmresSettings checked(CGmresSettings s, int n) {
   if (!(s.zeta > 0.0)) fail("CGmresSettings: zeta must be > 0, got ", s.zeta);
   if (s.kmax < 1) fail("CGmresSettings: kmax must be >= 1, got ", s.kmax);
   if (s.kmax > n) s.kmax = n;
-  if (!(s.Tf > 0.0)) fail("CGmresSettings: Tf must be > 0, got ", s.Tf);
-  if (!(s.alpha >= 0.0)) fail("CGmresSettings: alpha must be >= 0, got ", s.alpha);
+  s.horizon.check("CGmresSettings");
   // NaN would switch the divergence check off (every comparison with it is false).
   if (!(s.divergence_threshold > 0.0)) {
     fail("CGmresSettings: divergence_threshold must be > 0 (inf for no check), got ", s.divergence_threshold);
@@ -69,8 +68,8 @@ CGmresSolver::CGmresSolver(OcpProblem& ocp, CGmresSettings settings)
 
 const VectorX& CGmresSolver::appliedTorque(const VectorX& x, double delay) {
   // The prediction (eq. 34) extrapolates the plan; past its horizon it has no meaning.
-  if (!(delay >= 0.0 && delay <= settings_.Tf)) {
-    fail("CGmresSolver::appliedTorque: the delay must be in [0, Tf = ", settings_.Tf, "] s, got ", delay);
+  if (!(delay >= 0.0 && delay <= settings_.horizon.Tf)) {
+    fail("CGmresSolver::appliedTorque: the delay must be in [0, Tf = ", settings_.horizon.Tf, "] s, got ", delay);
   }
   if (delay > 0.0) {
     ocp_.predictState(x, U_, delay, x_app_);
@@ -80,8 +79,7 @@ const VectorX& CGmresSolver::appliedTorque(const VectorX& x, double delay) {
 }
 
 double CGmresSolver::horizon(double t) const {
-  if (settings_.alpha == 0.0) return settings_.Tf;
-  return settings_.Tf * (1.0 - std::exp(-settings_.alpha * t));
+  return settings_.horizon.at(t);
 }
 
 void CGmresSolver::setSolution(const VectorX& U) {
@@ -92,11 +90,13 @@ void CGmresSolver::setSolution(const VectorX& U) {
 }
 
 SolverStatus CGmresSolver::initialize(double t0, const VectorX& x0, const VectorX& U0) {
-  if (U0.size() != n_) fail("CGmresSolver::initialize: U0 has size ", U0.size(), ", expected ", n_);
+  if (U0.size() != n_ && U0.size() != 0) {
+    fail("CGmresSolver::initialize: U0 has size ", U0.size(), ", expected ", n_, " (or 0 for the current solution)");
+  }
   if (x0.size() != ocp_.dimX()) {
     fail("CGmresSolver::initialize: x0 has size ", x0.size(), ", expected ", ocp_.dimX());
   }
-  U_ = U0;
+  if (U0.size() != 0) U_ = U0;
   Udot_.setZero();
   const double T = horizon(t0);
   const double h = settings_.h;

@@ -16,13 +16,8 @@ const NewtonMpcSettings& checked(const NewtonMpcSettings& s) {
   if (!(s.sampling_period > 0.0) || !std::isfinite(s.sampling_period)) {
     idmpc::fail("NewtonMpc: sampling_period must be positive and finite, got ", s.sampling_period);
   }
-  if (!(s.Tf > 0.0) || !std::isfinite(s.Tf)) idmpc::fail("NewtonMpc: Tf must be positive and finite, got ", s.Tf);
-  if (!(s.alpha >= 0.0) || !std::isfinite(s.alpha)) {
-    idmpc::fail("NewtonMpc: alpha must be finite and >= 0, got ", s.alpha);
-  }
-  if (!(s.min_horizon_ratio > 0.0 && s.min_horizon_ratio <= 1.0)) {
-    idmpc::fail("NewtonMpc: min_horizon_ratio must be in (0, 1], got ", s.min_horizon_ratio);
-  }
+  s.horizon.check("NewtonMpc");
+  if (!(s.horizon.floor > 0.0)) idmpc::fail("NewtonMpc: horizon.floor must be > 0, got ", s.horizon.floor);
   if (s.iterations < 1) idmpc::fail("NewtonMpc: iterations must be at least 1, got ", s.iterations);
   if (!(s.divergence_threshold > 0.0)) {
     idmpc::fail("NewtonMpc: divergence_threshold must be positive, got ", s.divergence_threshold);
@@ -49,11 +44,7 @@ NewtonMpc::NewtonMpc(ShootingProblem& problem, NewtonMpcSettings settings)
       multipliers_backup_(problem.N(), problem.nx(), problem.nw(), problem.m()),
       shifted_multipliers_(multipliers_backup_) {}
 
-double NewtonMpc::horizon(double t) const {
-  const NewtonMpcSettings& s = settings_;
-  const double T = s.alpha == 0.0 ? s.Tf : s.Tf * (1.0 - std::exp(-s.alpha * t));
-  return std::max(T, s.min_horizon_ratio * s.Tf);
-}
+double NewtonMpc::horizon(double t) const { return settings_.horizon.at(t); }
 
 SolverStatus NewtonMpc::initialize(double t0, const VectorX& x0, const ShootingIterate& z0) {
   checkVector(x0, dimX(), "NewtonMpc::initialize: x0");
@@ -68,9 +59,13 @@ SolverStatus NewtonMpc::initialize(double t0, const VectorX& x0, const ShootingI
   return s;
 }
 
-SolverStatus NewtonMpc::initialize(double t0, const VectorX& x0) {
+SolverStatus NewtonMpc::initialize(double t0, const VectorX& x0, const VectorX& U0) {
   checkVector(x0, dimX(), "NewtonMpc::initialize: x0");
-  problem_.iterateAtState(x0, shifted_);
+  if (U0.size() == 0) {
+    problem_.iterateAtState(x0, shifted_);
+  } else {
+    problem_.iterateFromU(x0, horizon(t0), U0, shifted_);
+  }
   return initialize(t0, x0, shifted_);
 }
 
@@ -122,8 +117,8 @@ const VectorX& NewtonMpc::solutionU() {
 
 const VectorX& NewtonMpc::appliedTorque(const VectorX& x, double delay) {
   // The prediction extrapolates the plan; past its horizon it has no meaning.
-  if (!(delay >= 0.0 && delay <= settings_.Tf)) {
-    idmpc::fail("NewtonMpc::appliedTorque: the delay must be in [0, Tf = ", settings_.Tf, "] s, got ", delay);
+  if (!(delay >= 0.0 && delay <= settings_.horizon.Tf)) {
+    idmpc::fail("NewtonMpc::appliedTorque: the delay must be in [0, Tf = ", settings_.horizon.Tf, "] s, got ", delay);
   }
   return problem_.appliedTorque(x, delay, z_);
 }

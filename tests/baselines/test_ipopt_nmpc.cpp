@@ -165,8 +165,8 @@ TEST_F(IpoptSwingUp, WarmStartNeedsFewerIterations) {
 
   // The optimum of the shifted problem by Newton-GMRES on F = 0 (fixed horizon kHorizon).
   CGmresSettings ns;
-  ns.alpha = 0.0;
-  ns.Tf = kHorizon;
+  ns.horizon.alpha = 0.0;
+  ns.horizon.Tf = kHorizon;
   ns.newton_tolerance = 1e-6;
   ns.newton_kmax = 20;
   ns.newton_max_iterations = 200;

@@ -21,7 +21,7 @@
 
 namespace {
 
-using idmpc::experiments::SolverKind;
+using idmpc::SolverKind;
 using idmpc::experiments::StanceSlip;
 using idmpc::experiments::WalkRow;
 using idmpc::experiments::WalkSettings;

@@ -22,12 +22,20 @@
 #include "idmpc/rbd/rnea.hpp"
 #include "idmpc/sim/rigid_body_sim.hpp"
 #include "idmpc/solvers/gmres.hpp"
+#include "idmpc/solvers/solver_factory.hpp"
 #include "ocp/ocp_fixtures.hpp"
-#include "idmpc/experiments/solver_choice.hpp"
 #include "support/random_state.hpp"
 
 namespace idmpc::test {
 namespace {
+
+// The controller's settings without a torque bound (nv entries of +inf), for the tests that
+// set their own or none.
+NmpcSettings unbounded(int nv) {
+  NmpcSettings ns;
+  ns.torque_limit = VectorX::Constant(nv, std::numeric_limits<double>::infinity());
+  return ns;
+}
 
 TEST(SwingUp, CGmresInverseDynamicsSwingsUpWithin10s) {
   experiments::SwingUpSettings s;  // the paper's settings
@@ -84,7 +92,7 @@ TEST(SwingUp, CGmresHoldsATorqueLimitByTheRelaxedBarrier) {
 // Gauss-Newton step per update, fixed horizon Tf, docs/newton.md) swings the arm up too.
 TEST(SwingUp, NewtonSwingsUpWithin6s) {
   experiments::SwingUpSettings s;
-  s.solver = experiments::SolverKind::Newton;
+  s.solver = SolverKind::Newton;
   s.duration = 6.0;
   std::vector<experiments::SwingUpRow> log;
   const experiments::SwingUpSummary r = experiments::runSwingUp(s, &log, nullptr);
@@ -104,7 +112,7 @@ TEST(SwingUp, NewtonSwingsUpWithin6s) {
 // plan's within it to 1e-6 relative.
 TEST(SwingUp, NewtonSwingsUpWithinATorqueLimit) {
   experiments::SwingUpSettings s;
-  s.solver = experiments::SolverKind::Newton;
+  s.solver = SolverKind::Newton;
   s.duration = 7.5;
   s.torque_limit = 50.0;
   std::vector<experiments::SwingUpRow> log;
@@ -131,35 +139,38 @@ TEST(NewtonMpc, FailuresKeepTheLastGoodSolutionAndGiveTheSafeTorque) {
       model, VectorX::Zero(4), experiments::ChainProblemSettings{10, 1.0, 0.1, 0.005, 1e-4, false, true});
   auto& ocp = dynamic_cast<InverseDynamicsOcp&>(*p);
   NewtonMpcSettings ns;
-  ns.Tf = 1.0;
+  ns.horizon.Tf = 1.0;
   ns.divergence_threshold = 1e3;
-  experiments::NewtonController c = experiments::makeNewtonController(ocp, model, ns, NmpcSettings{});
-  NmpcController& controller = *c.controller;
+  MpcSolverSettings ms;
+  ms.kind = SolverKind::Newton;
+  ms.newton = ns;
+  const MpcSolverStack c = makeMpcSolver(ocp, ms);
+  ASSERT_NE(c.newton, nullptr);
+  NmpcController controller(*c.solver, model);
   VectorX x = VectorX::Zero(8);
   x[0] = 0.3;
-  ASSERT_EQ(c.solver->initialize(0.0, x), SolverStatus::Ok);
+  ASSERT_EQ(controller.initialize(0.0, x.head(4), x.tail(4)), SolverStatus::Ok);
   const ControlOutput ok = controller.update(1e-3, x.head(4), x.tail(4));
   ASSERT_EQ(ok.status, ControlStatus::Ok);
-  const ShootingIterate good = c.solver->solution();
+  const ShootingIterate good = c.newton->solution();
   VectorX q = x.head(4);
   q[1] = std::nan("");
   const ControlOutput nan = controller.update(2e-3, q, x.tail(4));
   EXPECT_EQ(nan.status, ControlStatus::NonFiniteInput);
   EXPECT_EQ(*nan.torque, controller.safeTorque());
-  EXPECT_EQ(c.solver->solution().a[0], good.a[0]);
+  EXPECT_EQ(c.newton->solution().a[0], good.a[0]);
   const VectorX v_far = VectorX::Constant(4, 1e4);
   const ControlOutput far = controller.update(2e-3, x.head(4), v_far);
   EXPECT_EQ(far.status, ControlStatus::SolverFailure);
   EXPECT_EQ(far.solver_status, SolverStatus::Diverged) << far.residual_norm;
   EXPECT_EQ(*far.torque, controller.safeTorque());
-  EXPECT_EQ(c.solver->solution().a[0], good.a[0]) << "the last good solution";
-  EXPECT_EQ(c.solver->solution().q[3], good.q[3]);
+  EXPECT_EQ(c.newton->solution().a[0], good.a[0]) << "the last good solution";
+  EXPECT_EQ(c.newton->solution().q[3], good.q[3]);
   const ControlOutput latched = controller.update(3e-3, x.head(4), x.tail(4));
   EXPECT_EQ(latched.status, ControlStatus::SolverFailure);
   controller.reset();
   EXPECT_EQ(controller.update(3e-3, x.head(4), x.tail(4)).status, ControlStatus::Ok);
-  EXPECT_THROW(controller.solver(), Error) << "no C/GMRES solver behind this controller";
-  EXPECT_THROW(controller.initialize(0.0, x.head(4), x.tail(4), VectorX::Zero(ocp.dimU())), Error);
+  EXPECT_EQ(&controller.solver(), c.newton);
 }
 
 // The same controller against the arm simulated by MuJoCo (models/arm/arm.xml).
@@ -186,11 +197,12 @@ TEST(SwingUp, PassiveTorqueOfEq33VanishesAtAConvergedSolution) {
   const std::unique_ptr<OcpProblem> problem =
       experiments::makeChainProblem(model, VectorX::Zero(model.nq), experiments::ChainProblemSettings());
   auto& ocp = dynamic_cast<InverseDynamicsOcp&>(*problem);
-  NmpcSettings ns;  // the paper's: Tf = 1.5, alpha = 1, kmax = 5, 1 ms
-  ns.solver.Tf = 1.5;
-  ns.solver.newton_tolerance = 1e-10;
-  NmpcController controller(ocp, 4, 4, ns);
-  CGmresSolver newton(ocp, ns.solver);
+  CGmresSettings cs;  // the paper's: Tf = 1.5, alpha = 1, kmax = 5, 1 ms
+  cs.horizon.Tf = 1.5;
+  cs.newton_tolerance = 1e-10;
+  CGmresSolver controller_solver(ocp, cs);
+  NmpcController controller(controller_solver, model, unbounded(4));
+  CGmresSolver newton(ocp, cs);
   RigidBodySim plant(model, 1e-4);
   Data data(model);
   VectorX q0(4);
@@ -205,7 +217,7 @@ TEST(SwingUp, PassiveTorqueOfEq33VanishesAtAConvergedSolution) {
     const VectorX q = plant.q(), v = plant.v();
     const ControlOutput out = controller.update(t, q, v);
     ASSERT_EQ(out.status, ControlStatus::Ok) << t;
-    const VectorX tau_tracked = ocp.torque(q, v, controller.solver().solution());
+    const VectorX tau_tracked = ocp.torque(q, v, controller_solver.solution());
     max_passive = std::max(max_passive, std::abs(tau_tracked[3]));
     max_actuated = std::max(max_actuated, tau_tracked.head(3).cwiseAbs().maxCoeff());
     if (k == 500 || k == 1000 || k == 1499) {
@@ -213,7 +225,7 @@ TEST(SwingUp, PassiveTorqueOfEq33VanishesAtAConvergedSolution) {
       x << q, v;
       ASSERT_GT(std::abs(rnea(model, data, q, v, VectorX::Zero(4))[3]), 0.1)
           << "at rest (a = 0) the arm would need a passive torque here";
-      ASSERT_EQ(newton.initialize(t, x, controller.solver().solution()), SolverStatus::Ok)
+      ASSERT_EQ(newton.initialize(t, x, controller_solver.solution()), SolverStatus::Ok)
           << t << ": " << newton.residualNorm();
       const VectorX& U = newton.solution();
       VectorX F;
@@ -272,22 +284,25 @@ TEST(NmpcController, DelayAppliesEq33AtTheStatePredictedOverTheDelay) {
       for (int k = 0; k < ocp.contactSchedule().numContacts(); ++k) B0.f(i, k)[2] = 100.0;
     }
     const double delay = 0.02;
-    NmpcSettings ns;
-    ns.solver.kmax = 10;
-    ns.solver.Tf = 0.5;
-    NmpcController plain(ocp, nq, nv, ns);
+    CGmresSettings cs;
+    NmpcSettings ns = unbounded(nv);
+    cs.kmax = 10;
+    cs.horizon.Tf = 0.5;
+    CGmresSolver plain_solver(ocp, cs);
+    NmpcController plain(plain_solver, model, ns);
     ns.delay = delay;
-    NmpcController delayed(ocp, nq, nv, ns);
-    plain.solver().setSolution(U0);
-    delayed.solver().setSolution(U0);
+    CGmresSolver delayed_solver(ocp, cs);
+    NmpcController delayed(delayed_solver, model, ns);
+    plain_solver.setSolution(U0);
+    delayed_solver.setSolution(U0);
     const double t = 0.4;
     const ControlOutput o1 = plain.update(t, q, v);
     const VectorX tau_plain = *o1.torque;
     const ControlOutput o2 = delayed.update(t, q, v);
     ASSERT_EQ(o1.status, ControlStatus::Ok) << name;
     ASSERT_EQ(o2.status, ControlStatus::Ok) << name;
-    const VectorX& U = delayed.solver().solution();
-    ASSERT_EQ(U, plain.solver().solution()) << name;  // the delay does not change the solve
+    const VectorX& U = delayed_solver.solution();
+    ASSERT_EQ(U, plain_solver.solution()) << name;  // the delay does not change the solve
     // Eq. (34) written out, then eq. (33) with the passive entries removed.
     const VectorX q_app = integrate(model, q, delay * v);
     const VectorX v_app = v + delay * ocp.blocks(U).a(0);
@@ -309,10 +324,12 @@ TEST(NmpcController, DivergedSolverGivesSafeTorque) {
   InverseDynamicsOcpSettings s;
   s.N = 10;
   InverseDynamicsOcp ocp(*c.model, c.stage, c.terminal, s);
-  NmpcSettings ns;
-  ns.solver.kmax = 5;
-  ns.solver.divergence_threshold = 1e3;
-  NmpcController controller(ocp, 4, 4, ns);
+  CGmresSettings cs;
+  NmpcSettings ns = unbounded(4);
+  cs.kmax = 5;
+  cs.divergence_threshold = 1e3;
+  CGmresSolver controller_solver(ocp, cs);
+  NmpcController controller(controller_solver, *c.model, ns);
   const VectorX q0 = VectorX::Constant(4, 0.1), v0 = VectorX::Zero(4);
   ASSERT_EQ(controller.initialize(0.5, q0, v0, VectorX::Zero(ocp.dimU())), SolverStatus::Ok);
   VectorX safe(4);
@@ -320,14 +337,14 @@ TEST(NmpcController, DivergedSolverGivesSafeTorque) {
   controller.setSafeTorque(safe);
   ControlOutput out = controller.update(0.5, q0, v0);
   ASSERT_EQ(out.status, ControlStatus::Ok);
-  ASSERT_LT(out.residual_norm, 1e-3 * ns.solver.divergence_threshold);
+  ASSERT_LT(out.residual_norm, 1e-3 * cs.divergence_threshold);
   // The residual the next update starts from, computed here: finite and far above the threshold.
   const VectorX v_bad = VectorX::Constant(4, 300.0);
   VectorX x_bad(8), F;
   x_bad << q0, v_bad;
-  ocp.residual(0.501, x_bad, controller.solver().horizon(0.501), controller.solver().solution(), F);
+  ocp.residual(0.501, x_bad, controller_solver.horizon(0.501), controller_solver.solution(), F);
   ASSERT_TRUE(F.allFinite());
-  ASSERT_GT(F.norm(), 10.0 * ns.solver.divergence_threshold);
+  ASSERT_GT(F.norm(), 10.0 * cs.divergence_threshold);
   out = controller.update(0.501, q0, v_bad);
   EXPECT_EQ(out.solver_status, SolverStatus::Diverged) << solverStatusName(out.solver_status);
   EXPECT_EQ(out.status, ControlStatus::SolverFailure);
@@ -349,10 +366,12 @@ TEST(NmpcController, TorqueBeyondTheLimitGivesSafeTorqueAndStatus) {
   InverseDynamicsOcpSettings s;
   s.N = 10;
   InverseDynamicsOcp ocp(*c.model, c.stage, c.terminal, s);
-  NmpcSettings ns;
-  ns.solver.kmax = 5;
+  CGmresSettings cs;
+  NmpcSettings ns = unbounded(4);
+  cs.kmax = 5;
   const VectorX q0 = VectorX::Constant(4, 0.3), v0 = VectorX::Constant(4, 0.2);
-  NmpcController free_controller(ocp, 4, 4, ns);
+  CGmresSolver free_controller_solver(ocp, cs);
+  NmpcController free_controller(free_controller_solver, *c.model, ns);
   ASSERT_EQ(free_controller.initialize(0.5, q0, v0, VectorX::Zero(ocp.dimU())), SolverStatus::Ok);
   ControlOutput out = free_controller.update(0.5, q0, v0);
   ASSERT_EQ(out.status, ControlStatus::Ok);
@@ -365,7 +384,8 @@ TEST(NmpcController, TorqueBeyondTheLimitGivesSafeTorqueAndStatus) {
     NmpcSettings bounded = ns;
     bounded.torque_limit = VectorX::Constant(4, std::numeric_limits<double>::infinity());
     bounded.torque_limit[k_max] = factor * std::abs(tau[k_max]);
-    NmpcController controller(ocp, 4, 4, bounded);
+    CGmresSolver controller_solver(ocp, cs);
+    NmpcController controller(controller_solver, *c.model, bounded);
     VectorX safe = VectorX::Zero(4);
     safe[k_max] = 0.25 * std::abs(tau[k_max]);
     controller.setSafeTorque(safe);
@@ -387,11 +407,13 @@ TEST(NmpcController, TorqueBeyondTheLimitGivesSafeTorqueAndStatus) {
   NmpcSettings bad = ns;
   bad.torque_limit = VectorX::Constant(4, 1.0);
   bad.torque_limit[2] = 0.0;
-  EXPECT_THROW(NmpcController(ocp, 4, 4, bad), Error);
+  CGmresSolver solver(ocp, cs);
+  EXPECT_THROW(NmpcController(solver, *c.model, bad), Error);
   bad.torque_limit = VectorX::Constant(3, 1.0);
-  EXPECT_THROW(NmpcController(ocp, 4, 4, bad), Error);
+  EXPECT_THROW(NmpcController(solver, *c.model, bad), Error);
   bad.torque_limit = VectorX::Constant(4, 1.0);
-  NmpcController bounded(ocp, 4, 4, bad);
+  CGmresSolver bounded_solver(ocp, cs);
+  NmpcController bounded(bounded_solver, *c.model, bad);
   EXPECT_THROW(bounded.setSafeTorque(VectorX::Constant(4, 2.0)), Error);
 }
 
@@ -403,12 +425,13 @@ TEST(NmpcController, ModelEffortLimitsAreTheDefaultBound) {
   InverseDynamicsOcpSettings s;
   s.N = 10;
   InverseDynamicsOcp ocp(*c.model, c.stage, c.terminal, s);
-  const NmpcController controller(ocp, model, NmpcSettings{});
+  CGmresSolver solver(ocp, CGmresSettings{});
+  const NmpcController controller(solver, model);
   EXPECT_EQ(controller.torqueLimit()[model.joints[2].idx_v], 7.5);
   EXPECT_EQ(controller.torqueLimit()[model.joints[1].idx_v], model.effort_limit[model.joints[1].idx_v]);
   model.setLimits(model.joint_names[1], -1.0, 1.0, 10.0, std::numeric_limits<double>::infinity());
-  const NmpcController unbounded(ocp, model, NmpcSettings{});
-  EXPECT_EQ(unbounded.torqueLimit()[model.joints[1].idx_v], std::numeric_limits<double>::infinity());
+  const NmpcController free(solver, model);
+  EXPECT_EQ(free.torqueLimit()[model.joints[1].idx_v], std::numeric_limits<double>::infinity());
 }
 
 // A diverged update leaves the last good solution in place (and Udot zero), as the solver
@@ -418,19 +441,21 @@ TEST(NmpcController, DivergedSolverKeepsTheLastGoodSolution) {
   InverseDynamicsOcpSettings s;
   s.N = 10;
   InverseDynamicsOcp ocp(*c.model, c.stage, c.terminal, s);
-  NmpcSettings ns;
-  ns.solver.kmax = 5;
-  ns.solver.divergence_threshold = 1e3;
-  NmpcController controller(ocp, 4, 4, ns);
+  CGmresSettings cs;
+  NmpcSettings ns = unbounded(4);
+  cs.kmax = 5;
+  cs.divergence_threshold = 1e3;
+  CGmresSolver controller_solver(ocp, cs);
+  NmpcController controller(controller_solver, *c.model, ns);
   const VectorX q0 = VectorX::Constant(4, 0.1), v0 = VectorX::Zero(4);
   ASSERT_EQ(controller.initialize(0.5, q0, v0, VectorX::Zero(ocp.dimU())), SolverStatus::Ok);
   ASSERT_EQ(controller.update(0.5, q0, v0).status, ControlStatus::Ok);
-  const VectorX good = controller.solver().solution();
+  const VectorX good = controller_solver.solution();
   const ControlOutput out = controller.update(0.501, q0, VectorX::Constant(4, 300.0));
   ASSERT_EQ(out.solver_status, SolverStatus::Diverged);
-  EXPECT_EQ(controller.solver().solution(), good)
-      << "moved by " << (controller.solver().solution() - good).norm();
-  EXPECT_EQ(controller.solver().solutionRate().norm(), 0.0);
+  EXPECT_EQ(controller_solver.solution(), good)
+      << "moved by " << (controller_solver.solution() - good).norm();
+  EXPECT_EQ(controller_solver.solutionRate().norm(), 0.0);
 }
 
 // reset() clears a latched failure: from a finite state the next update is Ok again, from the
@@ -440,9 +465,11 @@ TEST(NmpcController, ResetAfterALatchedFailureGivesOkAgain) {
   InverseDynamicsOcpSettings s;
   s.N = 10;
   InverseDynamicsOcp ocp(*c.model, c.stage, c.terminal, s);
-  NmpcSettings ns;
-  ns.solver.kmax = 5;
-  NmpcController controller(ocp, 4, 4, ns);
+  CGmresSettings cs;
+  NmpcSettings ns = unbounded(4);
+  cs.kmax = 5;
+  CGmresSolver controller_solver(ocp, cs);
+  NmpcController controller(controller_solver, *c.model, ns);
   const VectorX q0 = VectorX::Constant(4, 0.1), v0 = VectorX::Zero(4);
   VectorX x0(8);
   x0 << q0, v0;
@@ -451,7 +478,7 @@ TEST(NmpcController, ResetAfterALatchedFailureGivesOkAgain) {
   safe << 1.0, -2.0, 3.0, 0.0;
   controller.setSafeTorque(safe);
   ASSERT_EQ(controller.update(0.5, q0, v0).status, ControlStatus::Ok);
-  const VectorX kept = controller.solver().solution();
+  const VectorX kept = controller_solver.solution();
   ControlOutput out = controller.update(0.501, q0, VectorX::Constant(4, 1e200));
   ASSERT_EQ(out.status, ControlStatus::SolverFailure);
   ASSERT_TRUE(controller.failed());
@@ -460,19 +487,19 @@ TEST(NmpcController, ResetAfterALatchedFailureGivesOkAgain) {
     ASSERT_EQ(out.status, ControlStatus::SolverFailure) << "not latched";
   }
   // The failed update (a non-finite residual) and the latched ones kept the solution.
-  EXPECT_EQ(controller.solver().solution(), kept);
+  EXPECT_EQ(controller_solver.solution(), kept);
   controller.reset();
   EXPECT_FALSE(controller.failed());
   for (int k = 0; k < 5; ++k) {
     const double t = 0.505 + 1e-3 * k;
     VectorX F;
-    ocp.residual(t, x0, controller.solver().horizon(t), controller.solver().solution(), F);
+    ocp.residual(t, x0, controller_solver.horizon(t), controller_solver.solution(), F);
     out = controller.update(t, q0, v0);
     ASSERT_EQ(out.status, ControlStatus::Ok) << k;
     EXPECT_EQ(out.solver_status, SolverStatus::Ok);
     EXPECT_NEAR(out.residual_norm, F.norm(), 1e-12 * F.norm());  // from the kept solution on
     ASSERT_TRUE(out.torque->allFinite());
-    EXPECT_LT((*out.torque - ocp.appliedTorque(x0, controller.solver().solution())).norm(), 1e-12);
+    EXPECT_LT((*out.torque - ocp.appliedTorque(x0, controller_solver.solution())).norm(), 1e-12);
     EXPECT_GT((*out.torque - safe).norm(), 0.1);
   }
 }
@@ -482,9 +509,11 @@ TEST(NmpcController, NonFiniteStateGivesSafeTorqueAndStatus) {
   InverseDynamicsOcpSettings s;
   s.N = 10;
   InverseDynamicsOcp ocp(*c.model, c.stage, c.terminal, s);
-  NmpcSettings ns;
-  ns.solver.kmax = 5;
-  NmpcController controller(ocp, 4, 4, ns);
+  CGmresSettings cs;
+  NmpcSettings ns = unbounded(4);
+  cs.kmax = 5;
+  CGmresSolver controller_solver(ocp, cs);
+  NmpcController controller(controller_solver, *c.model, ns);
   const VectorX q0 = VectorX::Constant(4, 0.1), v0 = VectorX::Zero(4);
   // Before initialisation: the safe torque and a status.
   ControlOutput out = controller.update(0.0, q0, v0);

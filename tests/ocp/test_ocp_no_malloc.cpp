@@ -122,7 +122,7 @@ TEST_P(OcpNoMalloc, NewtonUpdateDoesNotAllocate) {
     InverseDynamicsOcp id(model, c.stage, c.terminal, s, c.constraints);
     MultipleShootingProblem ms(id);
     NewtonMpcSettings ns;
-    ns.Tf = 0.5;
+    ns.horizon.Tf = 0.5;
     NewtonMpc mpc(ms, ns);
     std::mt19937 rng(62);
     const State st = randomState(model, rng, 0.5);
@@ -163,7 +163,7 @@ TEST_P(OcpNoMalloc, NewtonUpdateWithInequalitiesDoesNotAllocate) {
     MultipleShootingProblem ms(id);
     ASSERT_GT(ms.ni(), 0);
     NewtonMpcSettings ns;
-    ns.Tf = 0.5;
+    ns.horizon.Tf = 0.5;
     NewtonMpc mpc(ms, ns);
     std::mt19937 rng(64);
     const State st = randomState(model, rng, 0.1);
@@ -198,7 +198,7 @@ TEST(GaitNoMalloc, NewtonUpdateThroughAGaitDoesNotAllocate) {
     InverseDynamicsOcp id(model, c.stage, c.terminal, s, c.constraints, terms);
     MultipleShootingProblem ms(id);
     NewtonMpcSettings ns;
-    ns.Tf = 0.3;
+    ns.horizon.Tf = 0.3;
     NewtonMpc mpc(ms, ns);
     std::vector<Vec3> feet;
     for (const Contact& ct : c.contacts) feet.push_back(ct.p_ref);
@@ -238,7 +238,7 @@ TEST_P(OcpNoMalloc, NewtonUpdateOfTheFdProblemDoesNotAllocate) {
     ForwardDynamicsOcp fd(model, c.stage, c.terminal, s, c.constraints);
     ForwardDynamicsShootingProblem ms(fd, threads);
     NewtonMpcSettings ns;
-    ns.Tf = 0.1;
+    ns.horizon.Tf = 0.1;
     NewtonMpc mpc(ms, ns);
     std::mt19937 rng(63);
     const State st = randomState(model, rng, 0.5);

@@ -95,7 +95,7 @@ def instances_of_every_class():
     newton_mpc = idmpc.NewtonMpc(problem)
     srdf = idmpc.read_srdf(idmpc.model_directory() + "/anymal_c/anymal.srdf")
     robot = idmpc.load_robot_file(idmpc.model_directory() + "/go1/go1.yaml")
-    controller = idmpc.NmpcController(ocp, arm)
+    controller = idmpc.NmpcController(idmpc.CGmresSolver(ocp), arm)
     out = controller.update(0.0, x[:4], x[4:])
     assert isinstance(out, idmpc.ControlOutput) and isinstance(newton_mpc, idmpc.MpcSolver)
     assert isinstance(problem, idmpc.ShootingProblem) and isinstance(ocp, idmpc.OcpProblem)
@@ -112,6 +112,7 @@ def instances_of_every_class():
     assert idmpc.DerivativeMode.FULL_MATRIX != idmpc.InverseDynamicsOcpSettings().derivatives
     assert idmpc.NewtonSettings().hessian == idmpc.HessianMode.GAUSS_NEWTON
     assert idmpc.CGmresSettings().orthogonalization == idmpc.Orthogonalization.MODIFIED
+    assert idmpc.HorizonLaw(Tf=2.0, alpha=0.0).at(5.0) == 2.0
     assert idmpc.LimitRange.SOFT != idmpc.LimitRange.HARD
     out = {
         "Model": model, "Data": data, "JointModel": model.joints[1], "Frame": model.frames[0],
@@ -126,7 +127,7 @@ def instances_of_every_class():
         "ForwardDynamicsOcp": fd, "ShootingIterate": z, "ShootingEvaluation": problem.evaluate(0.0, x, 0.1, z),
         "ShootingProblem": problem, "MultipleShootingProblem": problem,
         "ForwardDynamicsShootingProblem": idmpc.ForwardDynamicsShootingProblem(fd),
-        "MpcSolver": newton_mpc, "CGmresSettings": idmpc.CGmresSettings(), "CGmresSolver": idmpc.CGmresSolver(ocp),
+        "MpcSolver": newton_mpc, "HorizonLaw": idmpc.HorizonLaw(), "CGmresSettings": idmpc.CGmresSettings(), "CGmresSolver": idmpc.CGmresSolver(ocp),
         "NewtonSettings": idmpc.NewtonSettings(), "NewtonSolver": idmpc.NewtonSolver(problem),
         "NewtonMpcSettings": idmpc.NewtonMpcSettings(), "NewtonMpc": newton_mpc, "ControlOutput": out,
         "NmpcSettings": idmpc.NmpcSettings(), "NmpcController": controller,

@@ -70,8 +70,8 @@ def test_lists_and_error_types(anymal):
         idmpc.CostSum().add("v", idmpc.VariableResidual(idmpc.KnotVariable.VELOCITY, model.nv), np.ones(3))
     with pytest.raises(TypeError, match="Reference.function"):
         idmpc.FrameTranslationResidual(model, "LF_FOOT", lambda t: np.zeros(3))
-    with pytest.raises(TypeError, match="no setting 'horizon'"):
-        idmpc.CGmresSettings(horizon=1.0)
+    with pytest.raises(TypeError, match="no setting 'horizn'"):
+        idmpc.CGmresSettings(horizn=1.0)
     with pytest.raises(idmpc.Error, match="n must be >= 0"):
         idmpc.Weight.scaled_identity(-1, 1.0)
 
@@ -91,7 +91,7 @@ def test_indices_are_checked_and_copies_are_copies():
             call()
     settings = idmpc.InverseDynamicsOcpSettings(contacts=[idmpc.Contact("tip")])
     assert isinstance(settings.contacts, tuple) and settings.contacts[0].frame == "tip"  # read: a copy, not a live list
-    mpc = idmpc.NewtonMpc(idmpc.MultipleShootingProblem(ocp), idmpc.NewtonMpcSettings(Tf=0.3))
+    mpc = idmpc.NewtonMpc(idmpc.MultipleShootingProblem(ocp), idmpc.NewtonMpcSettings(horizon=idmpc.HorizonLaw(Tf=0.3, alpha=0.0, floor=1e-3)))
     mpc.initialize(0.0, np.zeros(4))
     held = mpc.solution
     held.q = [np.zeros(1)]  # changes the copy only
@@ -119,7 +119,7 @@ def test_the_controller_answers_bad_measurements_with_a_status():
     cost = idmpc.CostSum()
     cost.add("v", idmpc.VariableResidual(idmpc.KnotVariable.VELOCITY, model.nv), 1.0)
     ocp = idmpc.InverseDynamicsOcp(model, cost, idmpc.CostSum(), idmpc.InverseDynamicsOcpSettings(N=5))
-    controller = idmpc.NmpcController(ocp, model)
+    controller = idmpc.NmpcController(idmpc.CGmresSolver(ocp), model)
     q = np.zeros(model.nq)
     out = controller.update(0.0, q, q)
     assert out.status == idmpc.ControlStatus.NOT_INITIALIZED and np.all(out.torque == 0)

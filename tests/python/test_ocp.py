@@ -206,7 +206,8 @@ def test_a_failing_python_reference_raises_from_every_thread():
         with pytest.raises(idmpc.Error, match="the reference broke"):
             ocp.augmented_cost(0.0, x, 0.4, U)
         np.testing.assert_array_equal(ocp.residual(0.0, x, 0.04, U).shape, (ocp.dim_u,))  # and it recovers
-    controller = idmpc.NmpcController(ocp, model, idmpc.NmpcSettings(solver=idmpc.CGmresSettings(Tf=0.4, alpha=0.0)))
+    solver = idmpc.CGmresSolver(ocp, idmpc.CGmresSettings(horizon=idmpc.HorizonLaw(Tf=0.4, alpha=0.0)))
+    controller = idmpc.NmpcController(solver, model)
     with pytest.raises(idmpc.Error, match="the reference broke"):
         controller.initialize(0.0, np.zeros(3), np.zeros(3))
     assert len(calls) > 0

@@ -62,7 +62,7 @@ def test_newton_real_time_iteration_swings_the_arm_up():
     ocp = swingup_ocp(model)
     problem = idmpc.MultipleShootingProblem(ocp)
     dt = 1e-3
-    mpc = idmpc.NewtonMpc(problem, idmpc.NewtonMpcSettings(sampling_period=dt, Tf=1.5))
+    mpc = idmpc.NewtonMpc(problem, idmpc.NewtonMpcSettings(sampling_period=dt, horizon=idmpc.HorizonLaw(Tf=1.5, alpha=0.0, floor=1e-3)))
     q, v = np.array([np.pi, 0, 0, 0.0]), np.zeros(4)
     assert mpc.initialize(0.0, np.concatenate([q, v])) in (idmpc.SolverStatus.OK, idmpc.SolverStatus.NOT_CONVERGED)
     assert mpc.initialized() and mpc.horizon(0.0) == pytest.approx(1.5) and mpc.dim_x == 8
@@ -89,7 +89,7 @@ def test_newton_real_time_iteration_swings_the_arm_up():
 def test_cgmres_by_hand_and_the_controller_api():
     model = idmpc.load_model("arm")
     ocp = swingup_ocp(model, fd=True, N=10)
-    settings = idmpc.CGmresSettings(sampling_period=1e-3, Tf=0.5, alpha=1.0, kmax=10)
+    settings = idmpc.CGmresSettings(sampling_period=1e-3, horizon=idmpc.HorizonLaw(Tf=0.5, alpha=1.0), kmax=10)
     solver = idmpc.CGmresSolver(ocp, settings)
     x = np.array([0.2, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0])
     assert solver.initialize(0.0, x) == idmpc.SolverStatus.OK and solver.initialized()
@@ -108,10 +108,10 @@ def test_cgmres_by_hand_and_the_controller_api():
     out = controller.update(0.001, x[:4], x[4:])  # the gravity torque is past 1e-6 N m
     assert out.status == idmpc.ControlStatus.TORQUE_LIMIT and np.all(out.torque == 0.0)
     controller.reset()
-    with pytest.raises(idmpc.Error):
-        controller.initialize(0.0, x[:4], x[4:])  # a controller around another solver
+    assert controller.initialize(0.0, x[:4], x[4:]) == idmpc.SolverStatus.OK  # through the solver
+    assert controller.solver is not None and controller.solver.initialized()
     settings = idmpc.NmpcSettings(delay=0.002)
-    assert settings.delay == 0.002 and settings.latch_failure and settings.solver.kmax == 5
+    assert settings.delay == 0.002 and settings.latch_failure
 
 
 def test_the_plants_agree_and_take_pushes():

@@ -182,7 +182,7 @@ TEST(Twist, LogResidualIsTheControllersBeforeTheUpdate) {
               1e-12 * r.mean_residual_norm_before_update);
 }
 
-void checkShortTwist(experiments::SolverKind solver, bool inequalities = false) {
+void checkShortTwist(SolverKind solver, bool inequalities = false) {
   experiments::TwistSettings s;
   s.duration = 4.0;
   s.solver = solver;
@@ -243,16 +243,16 @@ void checkShortTwist(experiments::SolverKind solver, bool inequalities = false) 
   ::testing::Test::RecordProperty("mean_update_ms", std::to_string(r.mean_update_ms));
 }
 
-TEST(Twist, ShortTwistStaysUpAndFollowsTheYaw) { checkShortTwist(experiments::SolverKind::CGmres); }
+TEST(Twist, ShortTwistStaysUpAndFollowsTheYaw) { checkShortTwist(SolverKind::CGmres); }
 
 // The same bars for the Newton real-time iteration (one Gauss-Newton step per update on the
 // multiple-shooting form of the same problem, docs/newton.md).
-TEST(Twist, NewtonShortTwistStaysUpAndFollowsTheYaw) { checkShortTwist(experiments::SolverKind::Newton); }
+TEST(Twist, NewtonShortTwistStaysUpAndFollowsTheYaw) { checkShortTwist(SolverKind::Newton); }
 
 // With friction cones (mu = 0.6, the inscribed pyramid), unilateral normal forces and
 // ANYmal's torque limits in the problem, by the interior point method (docs/inequalities.md).
 TEST(Twist, NewtonShortTwistWithConesStaysInsideThem) {
-  checkShortTwist(experiments::SolverKind::Newton, true);
+  checkShortTwist(SolverKind::Newton, true);
 }
 
 // Perturbations the controller's model does not know (docs/experiments.md, "Perturbed

@@ -31,7 +31,7 @@ VectorX advancedState(const Model& model, const VectorX& x, const VectorX& a0, d
 
 /// T(t) of eq. (37), written out.
 double horizonOf(const CGmresSettings& s, double t) {
-  return s.alpha == 0.0 ? s.Tf : s.Tf * (1.0 - std::exp(-s.alpha * t));
+  return s.horizon.alpha == 0.0 ? s.horizon.Tf : s.horizon.Tf * (1.0 - std::exp(-s.horizon.alpha * t));
 }
 
 struct Eq35Case {
@@ -73,7 +73,7 @@ TEST_P(CGmresEq35Test, UdotSatisfiesTheContinuationEquation) {
     std::unique_ptr<OcpProblem> problem = experiments::makeChainProblem(
         model, VectorX::Zero(model.nq), experiments::ChainProblemSettings{10, 1.0, 0.1, 0.005, 1e-4, false, true});
     ocp.reset(dynamic_cast<InverseDynamicsOcp*>(problem.release()));
-    cs.Tf = 1.5;  // the horizon grows (alpha = 1): F_t is not zero
+    cs.horizon.Tf = 1.5;  // the horizon grows (alpha = 1): F_t is not zero
     U = randomVector(ocp->dimU(), rng, 0.3);
     x << M_PI - 0.5, 0.3, -0.2, 0.4, randomVector(4, rng, 1.0);
   }
@@ -139,8 +139,8 @@ TEST(CGmresSolver, ZetaSetsTheResidualDecayOfOneUpdate) {
     CGmresSettings cs;
     cs.sampling_period = dt;
     cs.zeta = zeta;
-    cs.alpha = 0.0;  // fixed horizon Tf
-    cs.Tf = 1.0;
+    cs.horizon.alpha = 0.0;  // fixed horizon Tf
+    cs.horizon.Tf = 1.0;
     cs.kmax = ocp->dimU();
     CGmresSolver solver(*ocp, cs);
     solver.setSolution(U);

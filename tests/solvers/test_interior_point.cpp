@@ -55,7 +55,7 @@ IpCase makeIpCase(const std::string& name, std::mt19937& rng, int N = 5) {
     c.x.resize(c.model->nq + c.model->nv);
     c.x << integrate(*c.model, q0, randomVector(c.model->nv, rng, 0.02)), randomVector(c.model->nv, rng, 0.2);
     c.t = 2.5;
-    c.horizon = plain.solver.Tf;
+    c.horizon = plain.solver.horizon.Tf;
   } else {
     const bool fd = name == "arm-fd";
     c.model = std::make_unique<Model>(buildChain(4, 1));

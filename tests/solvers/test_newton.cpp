@@ -47,7 +47,7 @@ Case makeCase(const std::string& name, std::mt19937& rng) {
     c.x.resize(c.model->nq + c.model->nv);
     c.x << integrate(*c.model, q0, randomVector(c.model->nv, rng, 0.02)), randomVector(c.model->nv, rng, 0.2);
     c.t = 2.5;  // the yaw reference moves
-    c.horizon = tp.solver.Tf;
+    c.horizon = tp.solver.horizon.Tf;
     return c;
   }
   const bool arm = name == "arm";
@@ -170,8 +170,8 @@ TEST_P(NewtonTest, OptimumEqualsTheCGmresOne) {
       << (solver.stepHistory().empty() ? 0.0 : solver.stepHistory().back());
 
   CGmresSettings cs;
-  cs.Tf = c.horizon;
-  cs.alpha = 0.0;  // T = Tf at every t
+  cs.horizon.Tf = c.horizon;
+  cs.horizon.alpha = 0.0;  // T = Tf at every t
   cs.newton_tolerance = 1e-9;
   cs.newton_max_iterations = 100;
   CGmresSolver cgmres(*c.ocp, cs);

@@ -196,7 +196,7 @@ TEST(NewtonFd, RefusesLagrangianHessiansAndBadIterates) {
 TEST(NewtonFd, SwingsUpWithin6s) {
   experiments::SwingUpSettings s;
   s.formulation = experiments::Formulation::ForwardDynamics;
-  s.solver = experiments::SolverKind::Newton;
+  s.solver = SolverKind::Newton;
   s.duration = 6.0;
   std::vector<experiments::SwingUpRow> log;
   const experiments::SwingUpSummary r = experiments::runSwingUp(s, &log, nullptr);

@@ -29,10 +29,6 @@ struct ChainProblemSettings {
   RelaxedBarrier barrier = {};
 };
 
-/// The C/GMRES settings both chain experiments (swing-up, sweep) use.
-NmpcSettings chainNmpcSettings(double sampling_period, double h, int kmax, double Tf,
-                               double alpha, double zeta = 0.0);
-
 /// The model must outlive the problem.
 std::unique_ptr<OcpProblem> makeChainProblem(const Model& model, const VectorX& q_ref,
                                              const ChainProblemSettings& s);

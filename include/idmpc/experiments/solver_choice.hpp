@@ -1,44 +1,26 @@
 #pragma once
 
-// Which solver an experiment's controller runs (docs/newton.md): C/GMRES (the paper's) or the
-// Newton-type real-time iteration on the multiple-shooting problem.
+// The solver settings the experiments share (docs/newton.md): the solver kind, the control
+// period, the horizon (Tf and, for C/GMRES, its growth alpha; the Newton horizon is Tf,
+// fixed), C/GMRES's forward-difference step, GMRES size and stabilisation, and the Newton
+// iterations per update. The solver itself comes from solvers/solver_factory.hpp.
 
-#include <memory>
-#include <string>
-
-#include "idmpc/mpc/nmpc_controller.hpp"
-#include "idmpc/ocp/inverse_dynamics_ocp.hpp"
-#include "idmpc/ocp/forward_dynamics_shooting.hpp"
-#include "idmpc/ocp/multiple_shooting.hpp"
-#include "idmpc/solvers/newton_mpc.hpp"
+#include "idmpc/solvers/solver_factory.hpp"
 
 namespace idmpc::experiments {
 
-enum class SolverKind { CGmres, Newton };
-const char* solverKindName(SolverKind k);
-/// "cgmres" or "newton"; anything else is an idmpc::Error.
-SolverKind parseSolverKind(const std::string& s);
-
-/// The Newton controller's parts over an InverseDynamicsOcp or a ForwardDynamicsOcp: the
-/// multiple-shooting problem, the real-time iteration and the controller around it (which
-/// must not outlive `ocp`).
-struct NewtonController {
-  std::unique_ptr<ShootingProblem> problem;
-  std::unique_ptr<NewtonMpc> solver;
-  std::unique_ptr<NmpcController> controller;
+struct ExperimentSolver {
+  SolverKind kind = SolverKind::CGmres;
+  double sampling_period = 1e-3;
+  double Tf = 1.0;
+  double alpha = 1.0;
+  double h = 1e-8;
+  int kmax = 5;
+  double zeta = 0.0;
+  int newton_iterations = 1;
+  int threads = 1;  ///< of the forward-dynamics multiple-shooting problem (MpcSolverSettings)
 };
 
-NewtonController makeNewtonController(InverseDynamicsOcp& ocp, const Model& model,
-                                      const NewtonMpcSettings& newton, const NmpcSettings& nmpc);
-/// The same with the experiments' Newton settings: the control period, the fixed horizon Tf
-/// and `iterations` Newton steps per update, the rest NewtonMpcSettings' defaults.
-NewtonController makeNewtonController(InverseDynamicsOcp& ocp, const Model& model,
-                                      double sampling_period, double Tf, int iterations,
-                                      const NmpcSettings& nmpc);
-/// The forward-dynamics formulation under the same solver (ForwardDynamicsShootingProblem,
-/// stage derivatives on `threads`, 0: all cores), with the experiments' Newton settings.
-NewtonController makeNewtonController(ForwardDynamicsOcp& ocp, const Model& model,
-                                      double sampling_period, double Tf, int iterations,
-                                      const NmpcSettings& nmpc, int threads = 1);
+MpcSolverSettings experimentSolverSettings(const ExperimentSolver& e);
 
 }  // namespace idmpc::experiments

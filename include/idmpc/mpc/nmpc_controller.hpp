@@ -1,7 +1,7 @@
 #pragma once
 
-// The NMPC controller: measured (q, v) at time t in, one solver update (C/GMRES, or any
-// MpcSolver such as the Newton real-time iteration), torque out. It never
+// The NMPC controller: measured (q, v) at time t in, one update of its MpcSolver (C/GMRES,
+// the Newton real-time iteration, or any other), torque out. It never
 // throws inside the control loop, never outputs NaN and never a torque beyond its bound: on a
 // non-finite measurement, a lost solution or a planned torque past the bound it returns a
 // status and the safe torque.
@@ -9,9 +9,7 @@
 #include <chrono>
 #include <memory>
 
-#include "idmpc/ocp/ocp_problem.hpp"
 #include "idmpc/rbd/model.hpp"
-#include "idmpc/solvers/cgmres_solver.hpp"
 #include "idmpc/solvers/mpc_solver.hpp"
 
 namespace idmpc {
@@ -41,7 +39,6 @@ struct ControlOutput {
 };
 
 struct NmpcSettings {
-  CGmresSettings solver;  // for the C/GMRES controller (the OcpProblem constructors)
   /// Latency between the measurement and the application of the torque (eq. 34), s.
   double delay = 0.0;
   /// After a solver failure, keep outputting the safe torque until reset (true), or try to
@@ -49,45 +46,35 @@ struct NmpcSettings {
   bool latch_failure = true;
   /// |tau_k| <= torque_limit_k for every dof (nv entries, +inf for none); past it the
   /// controller outputs the safe torque with status TorqueLimit and keeps solving (the plan
-  /// may come back). Empty: the model's effort limits with the Model constructor, else none.
+  /// may come back). Empty: the model's effort limits.
   VectorX torque_limit;
 };
 
 class NmpcController {
  public:
-  /// nq, nv: the model's sizes (x = [q; v]). The safe torque defaults to zero.
-  NmpcController(OcpProblem& ocp, int nq, int nv, NmpcSettings settings);
-  /// The same for `model`, bounding the torque by its effort limits unless settings gives one.
-  NmpcController(OcpProblem& ocp, const Model& model, NmpcSettings settings);
-  /// A controller around another solver (settings.solver unused), which must outlive it and be
-  /// initialised through its own API.
-  NmpcController(MpcSolver& solver, const Model& model, NmpcSettings settings);
-
-  /// Newton-GMRES initialisation at t0 from the guess U0 (see CGmresSolver::initialize).
-  /// Throws idmpc::Error for a controller around another solver.
-  SolverStatus initialize(double t0, const VectorX& q0, const VectorX& v0, const VectorX& U0);
+  /// A controller around `solver` (any MpcSolver: CGmresSolver, NewtonMpc, one of the user's),
+  /// which must outlive it, for `model`'s state x = [q; v]. The torque is bounded by the
+  /// model's effort limits unless settings gives a bound. Throws idmpc::Error for settings out
+  /// of range or a solver whose state is not the model's. The safe torque defaults to zero.
+  NmpcController(MpcSolver& solver, const Model& model, NmpcSettings settings = {});
+  /// The solver's offline solve at (t0, [q0; v0]) from the guess U0 (MpcSolver::initialize;
+  /// empty: the solver's own guess), and the failure latch cleared.
+  SolverStatus initialize(double t0, const VectorX& q0, const VectorX& v0, const VectorX& U0 = VectorX());
   /// One control update. Never throws for run-time conditions.
   ControlOutput update(double t, const VectorX& q, const VectorX& v);
-
   void setSafeTorque(const VectorX& tau);
   const VectorX& safeTorque() const { return safe_torque_; }
   const VectorX& torqueLimit() const { return settings_.torque_limit; }
-  /// The C/GMRES solver (idmpc::Error for a controller around another solver).
-  const CGmresSolver& solver() const { return cgmres(); }
-  CGmresSolver& solver() { return cgmres(); }
-  /// The solver, whichever it is.
-  MpcSolver& mpcSolver() { return *solver_; }
-  const MpcSolver& mpcSolver() const { return *solver_; }
+  const MpcSolver& solver() const { return *solver_; }
+  MpcSolver& solver() { return *solver_; }
   bool failed() const { return failed_; }
   void reset() { failed_ = false; }
 
  private:
-  CGmresSolver& cgmres() const;
   void checkSettings();
 
   int nq_, nv_;
   NmpcSettings settings_;
-  std::unique_ptr<CGmresSolver> own_cgmres_;
   MpcSolver* solver_;
   VectorX x_, torque_, safe_torque_;
   bool failed_ = false;

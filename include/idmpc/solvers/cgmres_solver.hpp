@@ -6,11 +6,12 @@
 // with forward differences of step h for the products (kmax + 3 residual evaluations per
 // update: F, F at x + h xdot, the warm start and one per GMRES step), warm-started from the
 // previous Udot, and then U += Udot dt (36). The
-// horizon grows smoothly as T(t) = Tf (1 - exp(-alpha t)) (37). The solver sees only F and
-// sizes (OcpProblem).
+// horizon grows smoothly as T(t) = Tf (1 - exp(-alpha t)) (37, HorizonLaw). The solver sees
+// only F and sizes (OcpProblem).
 
 #include "idmpc/ocp/ocp_problem.hpp"
 #include "idmpc/solvers/gmres.hpp"
+#include "idmpc/solvers/horizon_law.hpp"
 #include "idmpc/solvers/mpc_solver.hpp"
 
 namespace idmpc {
@@ -20,8 +21,7 @@ struct CGmresSettings {
   double h = 1e-8;                // forward-difference step
   double zeta = 0.0;              // stabilisation; 0 means 1 / sampling_period
   int kmax = 5;                   // GMRES iterations per update
-  double Tf = 1.0;                // final horizon length, s
-  double alpha = 1.0;             // horizon growth rate, 1/s (0: fixed horizon Tf)
+  HorizonLaw horizon{1.0, 1.0, 0.0};  // eq. (37): grows from T = 0
   Orthogonalization orthogonalization = Orthogonalization::Modified;  // of the Krylov basis
   // Newton-GMRES initialisation.
   int newton_max_iterations = 50;
@@ -43,8 +43,10 @@ class CGmresSolver final : public MpcSolver {
   /// T(t) of eq. (37).
   double horizon(double t) const override;
 
-  /// Newton-GMRES on F(U, x0, t0) = 0 from the guess U0; sets the solution and Udot = 0.
-  SolverStatus initialize(double t0, const VectorX& x0, const VectorX& U0);
+  /// Newton-GMRES on F(U, x0, t0) = 0 from the guess U0 (empty: the current solution); sets
+  /// the solution and Udot = 0.
+  using MpcSolver::initialize;
+  SolverStatus initialize(double t0, const VectorX& x0, const VectorX& U0) override;
   /// Sets the solution without solving (e.g. a known solution).
   void setSolution(const VectorX& U);
 

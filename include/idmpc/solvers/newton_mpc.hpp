@@ -8,6 +8,7 @@
 // NmpcController as CGmresSolver does (MpcSolver).
 
 #include "idmpc/ocp/shooting_problem.hpp"
+#include "idmpc/solvers/horizon_law.hpp"
 #include "idmpc/solvers/mpc_solver.hpp"
 #include "idmpc/solvers/newton_solver.hpp"
 
@@ -15,12 +16,10 @@ namespace idmpc {
 
 struct NewtonMpcSettings {
   double sampling_period = 1e-3;  // s, the controller's period (documents the shift)
-  /// The horizon T(t) = Tf (1 - exp(-alpha t)) of eq. (37), at least min_horizon_ratio Tf.
-  /// alpha = 0 (the default): the fixed horizon Tf, since a Newton solve needs no growing
-  /// horizon to start from a known solution.
-  double Tf = 1.0;
-  double alpha = 0.0;
-  double min_horizon_ratio = 1e-3;
+  /// Eq. (37). alpha = 0 (the default): the fixed horizon Tf, since a Newton solve needs no
+  /// growing horizon to start from a known solution; with alpha > 0 the floor keeps the
+  /// problem's length positive.
+  HorizonLaw horizon{1.0, 0.0, 1e-3};
   int iterations = 1;        // Newton iterations per update
   bool line_search = false;  // in the updates (the initialisation always searches)
   HessianMode hessian = HessianMode::GaussNewton;  // in the updates
@@ -42,9 +41,12 @@ class NewtonMpc final : public MpcSolver {
   double horizon(double t) const override;
 
   /// The offline solve (NewtonSolver::solve with settings.initialization) at (t0, x0) from
-  /// the guess z0, or from x0 held at every knot; sets the solution whatever the status.
+  /// the guess z0; sets the solution whatever the status.
   SolverStatus initialize(double t0, const VectorX& x0, const ShootingIterate& z0);
-  SolverStatus initialize(double t0, const VectorX& x0);
+  /// The same from the single-shooting guess U0 (ShootingProblem::iterateFromU), or from x0
+  /// held at every knot when U0 is empty.
+  using MpcSolver::initialize;
+  SolverStatus initialize(double t0, const VectorX& x0, const VectorX& U0) override;
 
   SolverStatus update(double t, const VectorX& x) override;
   const VectorX& appliedTorque(const VectorX& x, double delay) override;

@@ -13,6 +13,7 @@
 #include <idmpc/rbd/builders.hpp>
 #include <idmpc/sim/measurement.hpp>
 #include <idmpc/sim/mujoco_sim.hpp>
+#include <idmpc/solvers/cgmres_solver.hpp>
 
 using namespace idmpc;
 
@@ -24,9 +25,8 @@ int main() try {
   sim.scaleBodyMass("base", 1.2);
   sim.addExternalWrench({"base", Vec3(0.0, 30.0, 0.0), Vec3::Zero(), 0.3, 0.4});
   experiments::TwistProblem problem = experiments::makeTwistProblem(model, s, q0);
-  NmpcSettings settings;
-  settings.solver = problem.solver;
-  NmpcController controller(*problem.ocp, model, settings);
+  CGmresSolver solver(*problem.ocp, problem.solver);
+  NmpcController controller(solver, model);
   controller.setSafeTorque(experiments::standingTorque(model, q0));
   if (controller.initialize(0.0, q0, VectorX::Zero(model.nv), problem.U0) != SolverStatus::Ok) return 1;
   MeasurementSettings noise;
