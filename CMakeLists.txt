@@ -145,9 +145,9 @@ endif()
 if(IPOPT_FOUND)
   message(STATUS "idmpc: Ipopt ${IPOPT_VERSION} found; building idmpc::ipopt")
   idmpc_layer(ipopt SOURCES src/baselines/ipopt_application.cpp src/baselines/ipopt_nmpc.cpp
-    src/baselines/ipopt_multiple_shooting.cpp PUBLIC idmpc_ocp PRIVATE PkgConfig::IPOPT)
+    src/baselines/ipopt_multiple_shooting.cpp src/baselines/ipopt_mpc.cpp PUBLIC idmpc_solvers PRIVATE PkgConfig::IPOPT)
 else()
-  message(STATUS "idmpc: Ipopt not used; the Ipopt baseline (swingup --formulation ipopt) is skipped")
+  message(STATUS "idmpc: Ipopt not used; the Ipopt baseline (swingup --solver ipopt) is skipped")
 endif()
 
 # The MuJoCo plant (sim/ layer), built when MuJoCo is found.

@@ -1,6 +1,6 @@
 // `idmpc main`: the README's main job. The paper's swing-up by C/GMRES (ID), C/GMRES (FD) and
 // the Ipopt baseline in both transcriptions (docs/experiments.md, "Ipopt transcriptions"),
-// each written to OUT/swingup-<formulation>/ (Ipopt: swingup-ipopt-<transcription>/), then a
+// each written to OUT/swingup-<formulation>[-<solver>]/ (no suffix for C/GMRES), then a
 // comparison table.
 
 #include <iostream>
@@ -47,20 +47,19 @@ void addMainCommand(CLI::App& app) {
     std::vector<SwingUpSettings> runs(5);
     runs[0].formulation = Formulation::InverseDynamics;
     runs[1].formulation = Formulation::ForwardDynamics;
-    runs[2].formulation = runs[3].formulation = Formulation::Ipopt;
-    runs[2].ipopt_transcription = IpoptTranscription::Multiple;
-    runs[3].ipopt_transcription = IpoptTranscription::Single;
+    runs[2].formulation = Formulation::InverseDynamics;  // Ipopt on the multiple-shooting problem
+    runs[3].formulation = Formulation::ForwardDynamics;  // Ipopt by the paper's single shooting
+    runs[2].solver = runs[3].solver = SolverKind::Ipopt;
     runs[4].formulation = Formulation::InverseDynamics;  // the Newton real-time iteration
     runs[4].solver = SolverKind::Newton;
     for (SwingUpSettings& s : runs) {
-      s.duration = s.formulation == Formulation::Ipopt ? *ipopt_duration : *duration;
+      s.duration = s.solver == SolverKind::Ipopt ? *ipopt_duration : *duration;
       validate(s);  // all of them before the first run writes anything
     }
     std::vector<SwingUpSummary> rows;
     for (const SwingUpSettings& s : runs) {
       std::string dir = *out + "/swingup-" + formulationName(s.formulation);
-      if (s.formulation == Formulation::Ipopt) dir += std::string("-") + ipoptTranscriptionName(s.ipopt_transcription);
-      if (s.solver == SolverKind::Newton) dir += "-newton";
+      if (s.solver != SolverKind::CGmres) dir += std::string("-") + solverKindName(s.solver);
       rows.push_back(runSwingUpCommand(s, dir, true));
     }
     std::cout << "\nSwing-up of the four-link arm (joint 4 passive) at 1 kHz, " << *duration

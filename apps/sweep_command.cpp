@@ -44,6 +44,7 @@ void addSweepCommand(CLI::App& app) {
       o->s.cgmres = o->s.newton = true;
     } else {
       const SolverKind k = parseSolverKind(o->solver);
+      if (k == SolverKind::Ipopt) fail("sweep: --solver is cgmres, newton or both (the sweep times the library's solvers)");
       o->s.cgmres = k == SolverKind::CGmres;
       o->s.newton = k == SolverKind::Newton;
     }

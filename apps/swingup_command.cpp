@@ -21,7 +21,6 @@ namespace {
 struct SwingUpOptions {
   std::string formulation = "id";
   std::string solver = "cgmres";
-  std::string ipopt_transcription = "multiple";
   std::string out = "out/swingup";
   bool no_plot = false, video = false;
   std::string derivatives = "vjp";
@@ -50,10 +49,8 @@ SwingUpSummary runSwingUpCommand(SwingUpSettings s, const std::string& out, bool
   validate(s);  // before anything is written
   const OutputFolder folder(out);
   std::vector<SwingUpRow> log;
-  std::cerr << "swingup: " << formulationName(s.formulation) << " ("
-            << (s.formulation == Formulation::Ipopt ? ipoptTranscriptionName(s.ipopt_transcription)
-                                                    : solverKindName(s.solver))
-            << "), " << s.duration
+  std::cerr << "swingup: " << formulationName(s.formulation) << " (" << solverKindName(s.solver) << "), "
+            << s.duration
             << " s of simulated time, writing " << out << "\n";
   const SwingUpSummary r = runSwingUp(s, &log, &std::cerr);
   writeSwingUp(out, s, r, log);
@@ -72,8 +69,10 @@ void addSwingUpCommand(CLI::App& app) {
       "swingup", "Swing-up of the four-link arm with a passive tip joint (paper section 4.1)");
   auto t = std::make_shared<OptionTable>(cmd, "swingup");
   SwingUpSettings& s = o->s;
-  t->add("--formulation", "formulation", o->formulation, "id, fd or ipopt");
-  t->add("--solver", "solver", o->solver, "cgmres or newton (the Newton real-time iteration, on --formulation id or fd)");
+  t->add("--formulation", "formulation", o->formulation, "id (inverse dynamics) or fd (forward dynamics)");
+  t->add("--solver", "solver", o->solver,
+         "cgmres, newton (the Newton real-time iteration) or ipopt (the baseline: multiple shooting with "
+         "--formulation id, the paper's single shooting with fd)");
   t->add("--newton-iterations", "newton_iterations", s.newton_iterations,
          "Newton iterations per update (--solver newton)");
   t->add("--threads", "threads", s.threads, "threads for the stage evaluations (0: all cores)");
@@ -92,9 +91,6 @@ void addSwingUpCommand(CLI::App& app) {
   t->add("--R", "R", s.R, "torque weight");
   t->add("--q0", "q0", s.q0, "initial configuration (4 angles from upright)");
   t->add("--ipopt-tol", "ipopt_tol", s.ipopt_tol, "Ipopt tolerance");
-  t->add("--ipopt-transcription", "ipopt_transcription", o->ipopt_transcription,
-         "multiple (multiple shooting, exact sparse Jacobians, Gauss-Newton Hessian) or single "
-         "(the paper's single shooting, L-BFGS)");
   t->add("--derivatives", "derivatives", o->derivatives, "vjp or matrix");
   t->add("--plant", "plant", s.plant, "rbd (ABA + RK4) or mujoco");
   t->add("--mass-scale", "mass_scale", s.mass_scale,
@@ -117,7 +113,6 @@ void addSwingUpCommand(CLI::App& app) {
     o->s.derivatives_vjp = parseDerivatives("swingup", o->derivatives);
     o->s.formulation = parseFormulation(o->formulation);
     o->s.solver = parseSolverKind(o->solver);
-    o->s.ipopt_transcription = parseIpoptTranscription(o->ipopt_transcription);
     if (o->video) o->s.video.path = o->out + "/video.mp4";
     const SwingUpSummary r = runSwingUpCommand(o->s, o->out, !o->no_plot);
     printSwingUpTable({r}, std::cout);

@@ -89,12 +89,9 @@ void validate(const SwingUpSettings& s) {
   for (double q : s.q0) checks::range(e, "an entry of q0", q, -1e3, 1e3, false);
   checks::count(e, "newton_iterations (per update)", s.newton_iterations, 1, 1000);
   threadCount(e, s.threads);
-  if (s.solver == SolverKind::Newton && s.formulation == Formulation::Ipopt) {
-    fail("swingup: --solver newton runs the id or fd formulation (--formulation ipopt is its own solver)");
-  }
   checks::range(e, "the torque limit (--torque-limit)", s.torque_limit, 0.0, 1e4, false);
-  if (s.torque_limit > 0.0 && s.formulation == Formulation::Ipopt) {
-    fail("swingup: --torque-limit is for --formulation id or fd (the Ipopt baseline has no inequality terms)");
+  if (s.torque_limit > 0.0 && s.solver == SolverKind::Ipopt) {
+    fail("swingup: --torque-limit is for --solver cgmres or newton (the Ipopt baseline has no inequality terms)");
   }
   checks::range(e, "the relaxed barrier's weight (--barrier-weight)", s.barrier_weight, 0.0, 1e6, true);
   checks::range(e, "the relaxed barrier's delta (--barrier-delta)", s.barrier_delta, 0.0, 1e4, true);
@@ -113,7 +110,7 @@ void validate(const SwingUpSettings& s) {
   }
 #endif
 #ifndef IDMPC_HAVE_IPOPT
-  if (s.formulation == Formulation::Ipopt) fail("swingup: idmpc was built without Ipopt");
+  if (s.solver == SolverKind::Ipopt) fail("swingup: --solver ipopt needs Ipopt, and this idmpc was built without it");
 #endif
 }
 
@@ -200,6 +197,10 @@ void validate(const TwistSettings& s) {
   checks::range(e, "the velocity noise (--noise Q,P,V: V)", m.sigma_velocity, 0.0, 100.0, false);
   checks::count(e, "the measurement delay (--delay, control periods)", m.delay_periods, 0, 1000);
   checks::range(e, "the base mass scale (--mass-scale)", s.mass_scale, 0.0, 10.0, true);
+  if (s.solver == SolverKind::Ipopt) {
+    fail("twist: --solver ipopt is not available for the twist: the Ipopt baseline needs a configuration that is a "
+         "vector space, and ANYmal has a free-flyer (use cgmres or newton)");
+  }
   if (s.inequalities && s.solver != SolverKind::Newton) {
     fail("twist: --inequalities needs --solver newton (C/GMRES's relaxed barrier is not tuned for the twist; docs/inequalities.md)");
   }

@@ -26,31 +26,21 @@
 #include "video_recorder.hpp"
 #include "idmpc/sim/rigid_body_sim.hpp"
 #ifdef IDMPC_HAVE_IPOPT
-#include "idmpc/baselines/ipopt_multiple_shooting.hpp"
-#include "idmpc/baselines/ipopt_nmpc.hpp"
+#include "idmpc/baselines/ipopt_mpc.hpp"
 #endif
 
 namespace idmpc::experiments {
 
-const char* formulationName(Formulation f) {
-  return enumName(f, {"id", "fd", "ipopt"});
-}
+const char* formulationName(Formulation f) { return enumName(f, {"id", "fd"}); }
 
 Formulation parseFormulation(const std::string& s) {
   if (s == "id") return Formulation::InverseDynamics;
   if (s == "fd") return Formulation::ForwardDynamics;
-  if (s == "ipopt") return Formulation::Ipopt;
-  fail("unknown formulation '", s, "' (use id, fd or ipopt)");
-}
-
-const char* ipoptTranscriptionName(IpoptTranscription t) {
-  return enumName(t, {"multiple", "single"});
-}
-
-IpoptTranscription parseIpoptTranscription(const std::string& s) {
-  if (s == "multiple") return IpoptTranscription::Multiple;
-  if (s == "single") return IpoptTranscription::Single;
-  fail("unknown Ipopt transcription '", s, "' (use multiple or single)");
+  if (s == "ipopt") {
+    fail("'ipopt' is a solver, not a formulation: use --solver ipopt with --formulation id (Ipopt on the "
+         "multiple-shooting problem) or fd (the paper's single shooting)");
+  }
+  fail("unknown formulation '", s, "' (use id or fd)");
 }
 
 namespace {
@@ -111,62 +101,21 @@ struct SwingUpRecorder {
   }
 };
 
+// The swing-up's solver: C/GMRES or Newton from the library's factory, or the Ipopt baseline
+// (validate() has refused Ipopt in a build without it).
+MpcSolverStack makeSwingUpSolver(const SwingUpSettings& s, OcpProblem& ocp) {
 #ifdef IDMPC_HAVE_IPOPT
-// The Ipopt baseline in the loop (docs/experiments.md, "Ipopt transcriptions"): at every
-// period the horizon problem at the measured state with the horizon max(T(t), 1e-6) of eq.
-// (37), by either transcription; a failed solve gives zero torque.
-class IpoptSwingUpController {
- public:
-  IpoptSwingUpController(const SwingUpSettings& s, OcpProblem& ocp)
-      : s_(s), tau_(VectorX::Zero(ocp.dimX() / 2)), x_(ocp.dimX()) {
-    if (s.ipopt_transcription == IpoptTranscription::Single) {
-      IpoptNmpcSettings is;
-      is.tol = s.ipopt_tol;
-      single_ = std::make_unique<IpoptNmpc>(static_cast<ForwardDynamicsOcp&>(ocp), is);
-      single_->setSolution(VectorX::Zero(ocp.dimU()));
-    } else {
-      IpoptMultipleShootingSettings ms;
-      ms.tol = s.ipopt_tol;
-      multiple_ = std::make_unique<IpoptMultipleShooting>(static_cast<InverseDynamicsOcp&>(ocp), ms);
-    }
+  if (s.solver == SolverKind::Ipopt) {
+    IpoptMpcSettings is;
+    is.horizon = {s.Tf, s.alpha, 1e-6};
+    is.ipopt.tol = s.ipopt_tol;
+    MpcSolverStack stack;
+    stack.solver = makeIpoptMpc(ocp, is);
+    return stack;
   }
-
-  ControlSample operator()(double t, const VectorX& q, const VectorX& v) {
-    x_ << q, v;
-    const double T = HorizonLaw{s_.Tf, s_.alpha, 1e-6}.at(t);  // Ipopt needs T > 0
-    ControlSample c;
-    bool ok = false;
-    if (single_) {
-      const IpoptNmpcResult r = single_->solve(t, x_, T);
-      c.update_ms = r.wall_ms;
-      c.residual_norm_before_update = r.start_residual_norm;
-      ok = r.status != IpoptNmpcStatus::Failed;
-      if (ok) tau_ = single_->torque();
-    } else {
-      const IpoptMultipleShootingResult r = multiple_->solve(t, x_, T);
-      c.update_ms = r.wall_ms;
-      c.residual_norm_before_update = r.start_residual_norm;
-      ok = r.status != IpoptNmpcStatus::Failed;
-      if (ok) tau_ = multiple_->torque(q, v);  // eq. (33) at the measured state
-    }
-    if (!ok) tau_.setZero();
-    c.status = ok ? 0 : 1;
-    c.torque = &tau_;
-    return c;
-  }
-
- private:
-  const SwingUpSettings& s_;
-  std::unique_ptr<IpoptNmpc> single_;
-  std::unique_ptr<IpoptMultipleShooting> multiple_;
-  VectorX tau_, x_;
-};
 #endif
-
-// The solver's name in the summary: cgmres or newton, for Ipopt its transcription.
-std::string swingUpSolverName(const SwingUpSettings& s) {
-  if (s.formulation != Formulation::Ipopt) return solverKindName(s.solver);
-  return std::string("ipopt-") + ipoptTranscriptionName(s.ipopt_transcription);
+  return makeMpcSolver(ocp, experimentSolverSettings({s.solver, s.sampling_period, s.Tf, s.alpha, s.h, s.kmax,
+                                                      s.zeta, s.newton_iterations, s.threads}));
 }
 
 }  // namespace
@@ -187,40 +136,36 @@ SwingUpSummary runSwingUp(const SwingUpSettings& s, std::vector<SwingUpRow>* log
                       camera, progress);
 #endif
   const Model model = buildChain(4, 1);
-  const bool ipopt = s.formulation == Formulation::Ipopt;
-  const bool fd = s.formulation == Formulation::ForwardDynamics ||
-                  (ipopt && s.ipopt_transcription == IpoptTranscription::Single);
+  const bool ipopt = s.solver == SolverKind::Ipopt;
+  const bool fd = s.formulation == Formulation::ForwardDynamics;
   ChainProblemSettings cs{s.N, s.Qq, s.Qv, s.Qa, s.R, fd, s.derivatives_vjp, s.threads, s.torque_limit};
   cs.barrier = {s.barrier_weight, s.barrier_delta};
   const std::unique_ptr<OcpProblem> ocp = makeChainProblem(model, VectorX::Zero(model.nq), cs);
 
-  const bool newton = s.solver == SolverKind::Newton && !ipopt;
-  // Ipopt runs outside the MpcSolver stack (IpoptSwingUpController); the others are one
-  // solver of either kind in the one controller, bounded by the model's effort limits.
-  MpcSolverStack stack;
-  std::unique_ptr<NmpcController> controller;
-  if (!ipopt) {
-    stack = makeMpcSolver(*ocp, experimentSolverSettings({s.solver, s.sampling_period, s.Tf, s.alpha, s.h, s.kmax,
-                                                          s.zeta, s.newton_iterations, s.threads}));
-    controller = std::make_unique<NmpcController>(*stack.solver, model);
+  const bool newton = s.solver == SolverKind::Newton;
+  const MpcSolverStack stack = makeSwingUpSolver(s, *ocp);
+  // C/GMRES and Newton bounded by the model's effort limits and latched on a failure; the
+  // Ipopt baseline as the paper ran it, unbounded, its failed solves zero torque and the next
+  // period solving again (the plant saturates the torque whatever the solver).
+  NmpcSettings ns;
+  if (ipopt) {
+    ns.torque_limit = VectorX::Constant(model.nv, std::numeric_limits<double>::infinity());
+    ns.latch_failure = false;
   }
+  NmpcController controller(*stack.solver, model, ns);
 
   VectorX q0(4);
   for (int k = 0; k < 4; ++k) q0[k] = s.q0[k];
   const VectorX v0 = VectorX::Zero(model.nv);
-#ifdef IDMPC_HAVE_IPOPT
-  std::unique_ptr<IpoptSwingUpController> ipopt_controller;
-  if (ipopt) ipopt_controller = std::make_unique<IpoptSwingUpController>(s, *ocp);
-#endif
-  // From U = 0 for C/GMRES, the state held for Newton: each solver's own guess.
-  const SolverStatus init = ipopt ? SolverStatus::Ok : controller->initialize(0.0, q0, v0);
+  // From U = 0 for C/GMRES and Ipopt, the state held for Newton: each solver's own guess.
+  const SolverStatus init = controller.initialize(0.0, q0, v0);
 
   const std::unique_ptr<Plant> plant_owner = makeSwingUpPlant(model, s);
   Plant& plant = *plant_owner;
   plant.reset(q0, v0);
   SwingUpSummary summary;
   summary.formulation = formulationName(s.formulation);
-  summary.solver = swingUpSolverName(s);
+  summary.solver = solverKindName(s.solver);
   summary.status = "ok";
   if (!ipopt) {
     summary.initialization = solverStatusName(init);
@@ -256,12 +201,8 @@ SwingUpSummary runSwingUp(const SwingUpSettings& s, std::vector<SwingUpRow>* log
 #ifdef IDMPC_HAVE_MUJOCO
     video.period(q.data());  // the state at t, before the period's step
 #endif
-#ifdef IDMPC_HAVE_IPOPT
-    if (ipopt) return (*ipopt_controller)(t, q, v);
-#endif
-    ControlSample c = controlSample(controller->update(t, q, v));
+    ControlSample c = controlSample(controller.update(t, q, v));
     recordPlan(t, q, v);
-    summary.peak_applied_torque = std::max(summary.peak_applied_torque, c.torque->lpNorm<Eigen::Infinity>());
     return c;
   };
   SwingUpRecorder observe{s, summary.formulation, log, progress};
@@ -271,6 +212,7 @@ SwingUpSummary runSwingUp(const SwingUpSettings& s, std::vector<SwingUpRow>* log
   summary.video = video.finish();
 #endif
   summary.failures = stats.failures;
+  summary.peak_applied_torque = stats.max_applied_torque;  // after the plant's saturation
   if (summary.status == "ok") summary.status = stats.status();
   setTimings(stats, summary);
   summary.final_q_error = plant.q().cwiseAbs().maxCoeff();
@@ -317,8 +259,7 @@ void writeSwingUp(const std::string& dir, const SwingUpSettings& s, const SwingU
                    {"h", s.h},         {"duration", s.duration}, {"plant", s.plant},
                    {"derivatives", s.derivatives_vjp ? "vjp" : "matrix"},
                    {"solver", r.solver},       {"newton_iterations", s.newton_iterations}, {"threads", s.threads},
-                   {"ipopt_tol", s.ipopt_tol},
-                   {"ipopt_transcription", ipoptTranscriptionName(s.ipopt_transcription)}};
+                   {"ipopt_tol", s.ipopt_tol}};
   j["perturbations"] = {{"tip_mass_scale", s.mass_scale},
                         {"push_force_n", s.push_force},
                         {"push_time_s", s.push_time},

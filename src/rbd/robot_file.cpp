@@ -163,98 +163,95 @@ bool isRobotFile(const std::string& spec) {
   return ends(".yaml") || ends(".yml");
 }
 
-RobotDescription loadRobotFile(const std::string& path, bool strict) {
-  const FileReader r(path);
-  const YAML::Node root = loadYamlDocument(readYamlFile(path, "robot file", "robot file"),
-                                           "robot file '" + path + "'");
-  if (root.IsNull()) fail("robot file '", path, "' is empty; it needs at least 'urdf' and 'feet'");
-  RobotDescription robot;
-  robot.path = path;
+namespace {
+
+// The file's top-level keys, read but not yet applied. yaml-cpp's default node tests true:
+// what the file gives is kept apart by the has_ flags.
+struct RobotFileKeys {
   UrdfOptions options;
-  options.root = RootJoint::FreeFlyer;
-  options.strict = strict;
-  // yaml-cpp's default node tests true: what the file gives is kept apart.
   YAML::Node standing, feet, efforts;
   bool has_standing = false, has_feet = false, has_efforts = false;
+};
+
+RobotFileKeys readKeys(const FileReader& r, const YAML::Node& root, RobotDescription& robot) {
+  RobotFileKeys k;
+  k.options.root = RootJoint::FreeFlyer;
   for (const auto& [key, value] :
        r.entries(root, "the robot file", {"name", "urdf", "srdf", "standing", "root", "locked", "mimic",
                                           "strict", "effort_limits", "feet"})) {
     if (key == "name") robot.name = r.text(value, key);
     if (key == "urdf") robot.urdf_path = r.resolve(r.text(value, key));
     if (key == "srdf") robot.srdf_path = r.resolve(r.text(value, key));
-    if (key == "standing") {
-      standing = value;
-      has_standing = true;
-    }
+    if (key == "standing") k.standing = value, k.has_standing = true;
     if (key == "root") {
       const std::string t = r.text(value, key);
       if (t != "floating" && t != "fixed") r.refuse(value, "'root' must be floating or fixed, got '", t, "'");
-      options.root = t == "floating" ? RootJoint::FreeFlyer : RootJoint::Fixed;
+      k.options.root = t == "floating" ? RootJoint::FreeFlyer : RootJoint::Fixed;
     }
     if (key == "locked") robot.locked_joints = r.names(value, key);
     if (key == "mimic") {
       const std::string t = r.text(value, key);
       if (t != "lock" && t != "independent") r.refuse(value, "'mimic' must be lock or independent, got '", t, "'");
-      options.mimic = t == "lock" ? MimicJoints::Lock : MimicJoints::Independent;
+      k.options.mimic = t == "lock" ? MimicJoints::Lock : MimicJoints::Independent;
     }
-    if (key == "strict") options.strict = options.strict || r.boolean(value, key);
-    if (key == "effort_limits") {
-      efforts = value;
-      has_efforts = true;
-    }
-    if (key == "feet") {
-      feet = value;
-      has_feet = true;
-    }
+    if (key == "strict") k.options.strict = r.boolean(value, key);
+    if (key == "effort_limits") k.efforts = value, k.has_efforts = true;
+    if (key == "feet") k.feet = value, k.has_feet = true;
   }
-  if (robot.urdf_path.empty()) fail("robot file '", path, "' has no 'urdf'");
-  if (robot.name.empty()) robot.name = std::filesystem::path(path).stem().string();
+  return k;
+}
 
-  const Model full = loadUrdf(robot.urdf_path, options);
-  VectorX q_full = neutralConfiguration(full);
+// The full model's standing configuration: the SRDF state 'standing' names (or "standing"
+// when the SRDF has one), the numbers 'standing' gives, else the neutral configuration.
+VectorX standingConfiguration(const FileReader& r, const RobotFileKeys& k, const Model& full,
+                              RobotDescription& robot) {
+  VectorX q = neutralConfiguration(full);
+  const bool numbers = k.has_standing && k.standing.IsSequence();
   if (!robot.srdf_path.empty()) {
     const Srdf srdf = readSrdf(robot.srdf_path);
     for (const SrdfGroupState& s : srdf.group_states) robot.srdf_states.push_back(s.name);
-    const std::string state = has_standing && standing.IsScalar() ? standing.Scalar() : "standing";
-    if (!(has_standing && standing.IsSequence()) && (has_standing || srdf.hasGroupState(state))) {
+    const std::string state = k.has_standing && k.standing.IsScalar() ? k.standing.Scalar() : "standing";
+    if (!numbers && (k.has_standing || srdf.hasGroupState(state))) {
       try {
-        q_full = groupStateConfiguration(full, srdf, state);
+        q = groupStateConfiguration(full, srdf, state);
       } catch (const Error& e) {
-        if (has_standing) r.refuse(standing, e.what());
+        if (k.has_standing) r.refuse(k.standing, e.what());
         throw;
       }
     }
-  } else if (has_standing && standing.IsScalar()) {
-    r.refuse(standing, "'standing' names a state '", standing.Scalar(), "' but the file gives no 'srdf'");
+  } else if (k.has_standing && k.standing.IsScalar()) {
+    r.refuse(k.standing, "'standing' names a state '", k.standing.Scalar(), "' but the file gives no 'srdf'");
   }
-  if (has_standing && standing.IsSequence()) {
-    const std::vector<double> x = r.numbers(standing, "standing");
+  if (numbers) {
+    const std::vector<double> x = r.numbers(k.standing, "standing");
     if (static_cast<int>(x.size()) != full.nq) {
-      r.refuse(standing, "'standing' has ", x.size(), " numbers, the model's nq = ", full.nq);
+      r.refuse(k.standing, "'standing' has ", x.size(), " numbers, the model's nq = ", full.nq);
     }
-    q_full = Eigen::Map<const VectorX>(x.data(), full.nq);
-    normalizeConfiguration(full, q_full);
+    q = Eigen::Map<const VectorX>(x.data(), full.nq);
+    normalizeConfiguration(full, q);
   }
-  robot.model = lockJoints(full, robot.locked_joints, q_full);
-  robot.q_standing = reducedConfiguration(full, robot.model, q_full);
-  Model& model = robot.model;
+  return q;
+}
 
-  if (has_efforts) {
-    for (const auto& [joint, value] : r.entries(efforts, "'effort_limits'", {})) {
-      if (!model.hasJoint(joint)) r.refuse(value, "'effort_limits' names joint '", joint, "', which the model lacks");
-      const JointModel& j = model.joints[model.jointIndex(joint)];
-      if (j.nv != 1) r.refuse(value, "'effort_limits': joint '", joint, "' is not a 1-dof joint");
-      // setLimits resets the soft range to the range: the URDF's <safety_controller> is kept.
-      const double soft_lo = model.soft_lower_position_limit[j.idx_q], soft_hi = model.soft_upper_position_limit[j.idx_q];
-      model.setLimits(joint, model.lower_position_limit[j.idx_q], model.upper_position_limit[j.idx_q],
-                      model.velocity_limit[j.idx_v], r.positive(value, "effort_limits: " + joint));
-      model.setSoftLimits(joint, soft_lo, soft_hi);
-    }
+void applyEffortLimits(const FileReader& r, const YAML::Node& efforts, Model& model) {
+  for (const auto& [joint, value] : r.entries(efforts, "'effort_limits'", {})) {
+    if (!model.hasJoint(joint)) r.refuse(value, "'effort_limits' names joint '", joint, "', which the model lacks");
+    const JointModel& j = model.joints[model.jointIndex(joint)];
+    if (j.nv != 1) r.refuse(value, "'effort_limits': joint '", joint, "' is not a 1-dof joint");
+    // setLimits resets the soft range to the range: the URDF's <safety_controller> is kept.
+    const double soft_lo = model.soft_lower_position_limit[j.idx_q], soft_hi = model.soft_upper_position_limit[j.idx_q];
+    model.setLimits(joint, model.lower_position_limit[j.idx_q], model.upper_position_limit[j.idx_q],
+                    model.velocity_limit[j.idx_v], r.positive(value, "effort_limits: " + joint));
+    model.setSoftLimits(joint, soft_lo, soft_hi);
   }
+}
 
-  if (has_feet && !feet.IsSequence()) r.refuse(feet, "'feet' must be a list of feet");
+// The feet, each at its frame (a frame of its own, "<name>" or "<frame>_contact", when it is
+// named otherwise or offset from the frame).
+void addFeet(const FileReader& r, const RobotFileKeys& k, Model& model, std::vector<RobotFoot>& feet) {
+  if (k.has_feet && !k.feet.IsSequence()) r.refuse(k.feet, "'feet' must be a list of feet");
   std::set<std::string> foot_names;
-  for (const YAML::Node& node : has_feet ? feet : YAML::Node(YAML::NodeType::Sequence)) {
+  for (const YAML::Node& node : k.has_feet ? k.feet : YAML::Node(YAML::NodeType::Sequence)) {
     FootEntry e = readFoot(r, node);
     if (!foot_names.insert(e.foot.name).second) r.refuse(node, "foot '", e.foot.name, "' is given twice");
     int frame = -1;
@@ -272,10 +269,13 @@ RobotDescription loadRobotFile(const std::string& path, bool strict) {
       e.foot.name = name;
       model.addFrame(Frame{name, f.body, f.placement * SE3(Mat3::Identity(), e.offset), FrameKind::Operational});
     }
-    robot.feet.push_back(e.foot);
+    feet.push_back(e.foot);
   }
+}
 
-  // The standing height: the lowest foot on the ground.
+// The standing height: the lowest foot on the ground (a floating base is lowered onto it).
+void setStandingHeight(RobotDescription& robot) {
+  const Model& model = robot.model;
   Data data(model);
   forwardKinematics(model, data, robot.q_standing);
   double lowest = std::numeric_limits<double>::infinity();
@@ -287,6 +287,29 @@ RobotDescription loadRobotFile(const std::string& path, bool strict) {
   } else {
     robot.standing_height = data.oMi[model.nbodies > 1 ? 1 : 0].p.z() - lowest;
   }
+}
+
+}  // namespace
+
+RobotDescription loadRobotFile(const std::string& path, bool strict) {
+  const FileReader r(path);
+  const YAML::Node root = loadYamlDocument(readYamlFile(path, "robot file", "robot file"),
+                                           "robot file '" + path + "'");
+  if (root.IsNull()) fail("robot file '", path, "' is empty; it needs at least 'urdf' and 'feet'");
+  RobotDescription robot;
+  robot.path = path;
+  RobotFileKeys keys = readKeys(r, root, robot);
+  keys.options.strict = keys.options.strict || strict;
+  if (robot.urdf_path.empty()) fail("robot file '", path, "' has no 'urdf'");
+  if (robot.name.empty()) robot.name = std::filesystem::path(path).stem().string();
+
+  const Model full = loadUrdf(robot.urdf_path, keys.options);
+  const VectorX q_full = standingConfiguration(r, keys, full, robot);
+  robot.model = lockJoints(full, robot.locked_joints, q_full);
+  robot.q_standing = reducedConfiguration(full, robot.model, q_full);
+  if (keys.has_efforts) applyEffortLimits(r, keys.efforts, robot.model);
+  addFeet(r, keys, robot.model, robot.feet);
+  setStandingHeight(robot);
   return robot;
 }
 

@@ -9,12 +9,13 @@
 
 namespace idmpc {
 
-const char* solverKindName(SolverKind k) { return enumName(k, {"cgmres", "newton"}); }
+const char* solverKindName(SolverKind k) { return enumName(k, {"cgmres", "newton", "ipopt"}); }
 
 SolverKind parseSolverKind(const std::string& s) {
   if (s == "cgmres") return SolverKind::CGmres;
   if (s == "newton") return SolverKind::Newton;
-  fail("unknown solver '", s, "' (use cgmres or newton)");
+  if (s == "ipopt") return SolverKind::Ipopt;
+  fail("unknown solver '", s, "' (use cgmres, newton or ipopt)");
 }
 
 namespace {
@@ -33,6 +34,9 @@ std::unique_ptr<ShootingProblem> multipleShooting(OcpProblem& ocp, int threads) 
 
 MpcSolverStack makeMpcSolver(OcpProblem& ocp, const MpcSolverSettings& settings) {
   MpcSolverStack stack;
+  if (settings.kind == SolverKind::Ipopt) {
+    fail("makeMpcSolver: the Ipopt baseline is built by makeIpoptMpc (baselines/ipopt_mpc.hpp, idmpc::ipopt)");
+  }
   if (settings.kind == SolverKind::CGmres) {
     auto solver = std::make_unique<CGmresSolver>(ocp, settings.cgmres);
     stack.cgmres = solver.get();

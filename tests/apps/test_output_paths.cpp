@@ -337,7 +337,9 @@ TEST(BadOptions, EveryBadNumberIsRefusedBeforeTheRun) {
       {{"swingup", "--mass-scale", "0"}, "mass scale"},
       {{"swingup", "--push", "nan"}, "push force"},
       {{"swingup", "--torque-limit", "-5"}, "torque limit"},
-      {{"swingup", "--formulation", "ipopt", "--torque-limit", "20"}, "no inequality terms"},
+      {{"swingup", "--solver", "ipopt", "--torque-limit", "20"}, "no inequality terms"},
+      {{"twist", "--solver", "ipopt"}, "not available for the twist"},
+      {{"sweep", "--solver", "ipopt"}, "cgmres, newton or both"},
       {{"twist", "--solver", "newton", "--inequalities", "--mu", "0"}, "friction coefficient"},
       {{"twist", "--push-duration", "-1"}, "push duration"},
       {{"swingup", "--video", "--video-fps", "0"}, "video's frame rate"},
@@ -348,8 +350,9 @@ TEST(BadOptions, EveryBadNumberIsRefusedBeforeTheRun) {
       {{"walk", "--sim-dt", "0.01"}, "MuJoCo time step"},
       // Checked inside the experiment, which used to run after the folder was made.
       {{"swingup", "--plant", "raisim"}, "unknown plant 'raisim'"},
-      {{"swingup", "--formulation", "ipopt", "--ipopt-transcription", "double"},
-       "unknown Ipopt transcription 'double'"},
+      // The formulation and the solver are two choices (issue 30): ipopt is a solver.
+      {{"swingup", "--formulation", "ipopt"}, "'ipopt' is a solver, not a formulation: use --solver ipopt"},
+      {{"swingup", "--solver", "ipopts"}, "unknown solver 'ipopts' (use cgmres, newton or ipopt)"},
       // The Ipopt run's settings, which used to be checked after the ID and FD runs wrote.
       // Issue 32, item 18: the message names the option.
       {{"main", "--duration", "0.005", "--ipopt-duration", "0"}, "(--ipopt-duration)"},

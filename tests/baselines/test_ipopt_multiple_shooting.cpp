@@ -119,8 +119,8 @@ TEST(IpoptMultipleShooting, WarmStartNeedsFewerIterations) {
 // succeeds, the passive joint gets no torque, and the summary says which transcription ran.
 TEST(IpoptMultipleShooting, ClosedLoopSwingUpRuns) {
   experiments::SwingUpSettings s;
-  s.formulation = experiments::Formulation::Ipopt;
-  s.ipopt_transcription = experiments::IpoptTranscription::Multiple;
+  s.formulation = experiments::Formulation::InverseDynamics;
+  s.solver = SolverKind::Ipopt;
   s.duration = 0.5;
   std::vector<experiments::SwingUpRow> log;
   const experiments::SwingUpSummary r = experiments::runSwingUp(s, &log, nullptr);
@@ -129,7 +129,8 @@ TEST(IpoptMultipleShooting, ClosedLoopSwingUpRuns) {
   EXPECT_EQ(r.status, "ok");
   EXPECT_EQ(r.failures, 0);
   EXPECT_EQ(r.updates, 500);
-  EXPECT_EQ(r.solver, "ipopt-multiple");
+  EXPECT_EQ(r.solver, "ipopt");
+  EXPECT_EQ(r.formulation, "id");
   ASSERT_EQ(log.size(), 500u);
   double moved = 0.0;
   for (const experiments::SwingUpRow& row : log) {

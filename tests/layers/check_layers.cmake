@@ -8,7 +8,7 @@ set(allowed_ocp spatial util rbd ocp)
 set(allowed_solvers spatial util rbd ocp solvers)
 set(allowed_mpc spatial util rbd ocp solvers mpc)
 set(allowed_sim spatial util rbd sim)
-set(allowed_baselines spatial util rbd ocp baselines)
+set(allowed_baselines spatial util rbd ocp solvers baselines)
 set(allowed_experiments spatial util rbd ocp solvers mpc sim baselines experiments)
 set(layers spatial util rbd ocp solvers mpc sim baselines experiments)
 

@@ -1,8 +1,10 @@
 #pragma once
 
 // The paper's first experiment (section 4.1, docs/experiments.md): swing-up of the four-link arm
-// with a passive tip joint, in closed loop at 1 kHz, by C/GMRES on the inverse-dynamics
-// formulation, C/GMRES on the forward-dynamics formulation, or the Ipopt baseline.
+// with a passive tip joint, in closed loop at 1 kHz. Two independent choices: the formulation
+// (inverse or forward dynamics) and the solver (C/GMRES, the Newton real-time iteration, or the
+// Ipopt baseline, which runs the ID formulation's multiple-shooting problem and the FD
+// formulation by the paper's single shooting).
 
 #include <string>
 #include <vector>
@@ -14,22 +16,16 @@
 
 namespace idmpc::experiments {
 
-enum class Formulation { InverseDynamics, ForwardDynamics, Ipopt };
+enum class Formulation { InverseDynamics, ForwardDynamics };
 const char* formulationName(Formulation f);
+/// "id" or "fd"; anything else is an idmpc::Error ("ipopt" says it is a solver now).
 Formulation parseFormulation(const std::string& s);
-
-/// The Ipopt baseline's transcription (docs/experiments.md, "Ipopt transcriptions"): the
-/// multiple-shooting problem of the ID formulation with exact sparse Jacobians and the
-/// Gauss-Newton Hessian (IpoptMultipleShooting), or the paper's single shooting over the FD
-/// torques with L-BFGS (IpoptNmpc).
-enum class IpoptTranscription { Multiple, Single };
-const char* ipoptTranscriptionName(IpoptTranscription t);
-/// "multiple" or "single"; anything else is an idmpc::Error.
-IpoptTranscription parseIpoptTranscription(const std::string& s);
 
 struct SwingUpSettings {
   Formulation formulation = Formulation::InverseDynamics;
-  /// C/GMRES, or the Newton real-time iteration (either formulation; not for Ipopt).
+  /// C/GMRES, the Newton real-time iteration or Ipopt, on either formulation (Ipopt: the
+  /// multiple-shooting problem of the ID formulation, single shooting of the FD one;
+  /// docs/experiments.md, "Ipopt transcriptions").
   SolverKind solver = SolverKind::CGmres;
   int newton_iterations = 1;  // Newton iterations per update
   /// Threads for the stage evaluations (C/GMRES's residual and the Newton linearisation):
@@ -51,7 +47,6 @@ struct SwingUpSettings {
   // Plant: "rbd" (ABA + RK4) or "mujoco".
   std::string plant = "rbd";
   double ipopt_tol = 0.005;
-  IpoptTranscription ipopt_transcription = IpoptTranscription::Multiple;
   bool derivatives_vjp = true;
   // Success: within these of upright for the final `hold` seconds.
   double success_q_tol = 0.05, success_v_tol = 0.1, hold = 2.0;
@@ -96,7 +91,8 @@ struct SwingUpSummary {
   /// The Newton-GMRES initialisation's status (solverStatusName; "-" for Ipopt). A run whose
   /// initialisation did not converge is reported so, whatever the closed loop did after.
   std::string initialization = "-";
-  /// The largest |u_j| applied over the run, and (--torque-limit, either solver) planned at any
+  /// The largest |u_j| the plant applied over the run (after its saturation at the effort
+  /// limits), and (--torque-limit, either solver) planned at any
   /// stage of any update's plan (-1: not recorded).
   double peak_applied_torque = 0.0, peak_planned_torque = -1.0;
   VideoRecord video;  ///< what was written of the video, if one was asked

@@ -15,10 +15,12 @@
 
 namespace idmpc {
 
-enum class SolverKind { CGmres, Newton };
+/// The library's two solvers, and the Ipopt baseline: an MpcSolver too (IpoptMpc), built by
+/// the optional idmpc::ipopt library (baselines/ipopt_mpc.hpp: makeIpoptMpc), not here.
+enum class SolverKind { CGmres, Newton, Ipopt };
 
 const char* solverKindName(SolverKind k);
-/// "cgmres" or "newton"; anything else is an idmpc::Error that lists both.
+/// "cgmres", "newton" or "ipopt"; anything else is an idmpc::Error that lists them.
 SolverKind parseSolverKind(const std::string& s);
 
 struct MpcSolverSettings {
@@ -40,7 +42,7 @@ struct MpcSolverStack {
 
 /// The solver `settings.kind` for `ocp`. Under Newton, ocp must be an InverseDynamicsOcp
 /// (MultipleShootingProblem) or a ForwardDynamicsOcp (ForwardDynamicsShootingProblem);
-/// another OcpProblem is an idmpc::Error, as are settings out of range.
+/// another OcpProblem is an idmpc::Error, as are settings out of range and SolverKind::Ipopt.
 MpcSolverStack makeMpcSolver(OcpProblem& ocp, const MpcSolverSettings& settings);
 
 }  // namespace idmpc
