@@ -23,8 +23,4 @@ void addMainCommand(CLI::App& app);
 /// fails saying that it needs MuJoCo.
 void addMujocoOnlyCommand(CLI::App& app, const std::string& name, const std::string& description);
 
-/// The value of --derivatives: true for "vjp", false for "matrix"; anything else is an
-/// idmpc::Error naming the command.
-bool parseDerivatives(const char* command, const std::string& value);
-
 }  // namespace idmpc::apps

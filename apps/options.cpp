@@ -59,9 +59,8 @@ void OptionTable::declare(const std::string& key, Entry entry) {
 }
 
 void OptionTable::applyConfig() const {
-  if (config_.empty()) return;
-  const std::string text = readYamlFile(config_, command_, "config");
-  applyConfigText(text, config_);
+  if (!config_.empty()) applyConfigText(readYamlFile(config_, command_, "config"), config_);
+  for (const auto& finish : finishers_) finish();
 }
 
 void OptionTable::applyConfigText(const std::string& text, const std::string& source) const {
@@ -132,11 +131,6 @@ void OptionTable::applyEntry(const YAML::Node& key_node, const YAML::Node& value
     fail(where, ": key '", key, "' must be ", entry.type, ", got '",
          value.IsScalar() ? value.Scalar() : YAML::Dump(value), "'");
   }
-}
-
-bool parseDerivatives(const char* command, const std::string& value) {
-  if (value != "vjp" && value != "matrix") fail(command, ": --derivatives must be vjp or matrix, got '", value, "'");
-  return value == "vjp";
 }
 
 void addMujocoOnlyCommand(CLI::App& app, const std::string& name, const std::string& description) {

@@ -9,6 +9,7 @@
 // key and the line (docs/layers.md, "Checks").
 
 #include <cstddef>
+#include <deque>
 #include <functional>
 #include <map>
 #include <string>
@@ -17,6 +18,8 @@
 
 #include <CLI/CLI.hpp>
 #include <yaml-cpp/yaml.h>
+
+#include "idmpc/experiments/settings_table.hpp"
 
 namespace idmpc::apps {
 
@@ -74,7 +77,28 @@ class OptionTable {
     return opt;
   }
 
-  /// Applies the --config file, if one was given. Throws idmpc::Error for an unreadable or
+  /// Declares every setting of an experiment's table (experiments/settings_table.hpp) for the
+  /// fields of `s`, which must outlive the table. A choice is read as its name and set when
+  /// applyConfig() runs (a wrong name is the experiment's idmpc::Error then).
+  template <class S>
+  void addSettings(const experiments::SettingsTable<S>& table, S& s) {
+    for (const experiments::Setting<S>& setting : table) {
+      std::visit(
+          [&](const auto& access) {
+            using A = std::decay_t<decltype(access)>;
+            if constexpr (std::is_same_v<A, experiments::SettingChoice<S>>) {
+              std::string& text = choices_.emplace_back(access.get(s));
+              add(setting.flag, setting.key, text, setting.help);
+              finishers_.push_back([&s, &text, set = access.set] { set(s, text); });
+            } else {
+              add(setting.flag, setting.key, access(s), setting.help);
+            }
+          },
+          setting.access);
+    }
+  }
+
+  /// Applies the --config file, if one was given, then sets the choices of addSettings. Throws idmpc::Error for an unreadable or
   /// oversized file and for everything applyConfigText refuses.
   void applyConfig() const;
 
@@ -111,6 +135,8 @@ class OptionTable {
   std::string command_;
   std::string config_;
   std::map<std::string, Entry> entries_;
+  std::deque<std::string> choices_;  // the text of each choice option (stable references)
+  std::vector<std::function<void()>> finishers_;
 };
 
 }  // namespace idmpc::apps

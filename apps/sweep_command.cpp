@@ -18,7 +18,6 @@ using namespace idmpc::experiments;
 void addSweepCommand(CLI::App& app) {
   struct Options {
     std::string out = "out/sweep";
-    std::string derivatives = "vjp";
     std::string solver = "cgmres";
     bool no_plot = false;
     SweepSettings s;
@@ -27,19 +26,13 @@ void addSweepCommand(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "sweep", "ID versus FD time per update against the number of joints (paper section 4.2)");
   auto t = std::make_shared<OptionTable>(cmd, "sweep");
+  t->addSettings(sweepSettingsTable(), o->s);
   t->add("--out", "out", o->out, "output directory");
-  t->add("--duration", "duration", o->s.duration, "simulated time per cell [s]");
-  t->add("--derivatives", "derivatives", o->derivatives, "vjp or matrix");
   t->add("--solver", "solver", o->solver,
          "cgmres (ID and FD cells), newton (the Newton real-time iteration, ID and FD cells) or both");
-  t->add("--joints", "joints", o->s.joints, "the nJ values");
-  t->add("--passive", "passive", o->s.passive, "the nP values");
-  t->add("--N", "N", o->s.N, "horizon stages");
-  t->add("--kmax", "kmax", o->s.kmax, "GMRES iterations per update");
   cmd->add_flag("--no-plot", o->no_plot, "do not draw sweep.png");
   cmd->callback([o, t] {
     t->applyConfig();
-    o->s.derivatives_vjp = parseDerivatives("sweep", o->derivatives);
     if (o->solver == "both") {
       o->s.cgmres = o->s.newton = true;
     } else {

@@ -53,8 +53,6 @@ void parseNoise(const std::string& text, MeasurementSettings& m) {
 void addTwistCommand(CLI::App& app) {
   struct Options {
     std::string out = "out/twist";
-    std::string derivatives = "vjp";
-    std::string solver = "cgmres";
     std::string noise = "0,0,0";
     int noise_seed = 1;
     bool no_plot = false, no_render = false, video = false;
@@ -64,50 +62,18 @@ void addTwistCommand(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "twist", "Whole-body twisting of ANYmal on four feet, simulated in MuJoCo (paper 4.3)");
   auto t = std::make_shared<OptionTable>(cmd, "twist");
-  t->add("--duration", "duration", o->s.duration, "simulated time [s]");
+  t->addSettings(twistSettingsTable(), o->s);
   t->add("--out", "out", o->out, "output directory");
-  t->add("--solver", "solver", o->solver, "cgmres or newton (the Newton real-time iteration)");
-  t->add("--newton-iterations", "newton_iterations", o->s.newton_iterations,
-         "Newton iterations per update (--solver newton)");
-  t->add("--N", "N", o->s.N, "horizon stages");
-  t->add("--kmax", "kmax", o->s.kmax, "GMRES iterations per update");
-  t->add("--Tf", "Tf", o->s.Tf, "final horizon length [s]");
-  t->add("--alpha", "alpha", o->s.alpha, "horizon growth rate [1/s]");
-  t->add("--dt", "sampling_period", o->s.sampling_period, "sampling period [s]");
-  t->add("--terminal-weight", "terminal_weight", o->s.terminal_weight,
-         "terminal cost = the stage cost's q and v terms times this");
-  t->add("--terminal-ramp", "terminal_ramp", o->s.terminal_ramp,
-         "the terminal cost grows with the horizon up to this length [s] (0: off)");
-  t->add("--kv", "k_v", o->s.k_v, "Baumgarte velocity gain");
-  t->add("--kq", "k_q", o->s.k_q, "Baumgarte position gain");
-  t->add("--sim-dt", "sim_timestep", o->s.sim_timestep, "MuJoCo time step [s]");
-  t->add("--yaw-amplitude", "yaw_amplitude", o->s.yaw_amplitude, "yaw amplitude [rad]");
-  t->add("--threads", "threads", o->s.threads, "threads for the stage evaluations (0: all cores)");
-  t->add("--derivatives", "derivatives", o->derivatives, "vjp or matrix");
   t->add("--noise", "noise", o->noise,
          "measurement noise Q,P,V: joint and base angles [rad], base position [m], velocities");
   t->add("--noise-seed", "noise_seed", o->noise_seed, "seed of the measurement noise");
-  t->add("--delay", "delay", o->s.measurement.delay_periods,
-         "measurement delay [control periods]");
-  t->add("--mass-scale", "mass_scale", o->s.mass_scale,
-         "the simulated base's mass times this (the controller's model keeps 1)");
-  t->add("--push", "push", o->s.push_force, "lateral push on the base [N] for 0.1 s");
-  t->add("--push-time", "push_time", o->s.push_time, "start of the push [s]");
-  t->add("--push-duration", "push_duration", o->s.push_duration, "length of the push [s]");
-  t->add("--mu", "friction_mu", o->s.friction_mu, "friction coefficient of the cones (--inequalities)");
-  t->add("--height-gain", "height_integral_gain", o->s.height_integral_gain,
-         "integral action on the base height [N/(m s)] (0: off)");
   cmd->add_flag("--inequalities", o->s.inequalities,
                 "friction cones, unilateral normal forces and ANYmal's torque limits in the problem");
   cmd->add_flag("--no-plot", o->no_plot, "do not draw fig4.png and fig5.png");
   cmd->add_flag("--no-render", o->no_render, "do not render snapshots");
-  t->add("--video-fps", "video_fps", o->s.video.fps,
-         "--video: target frame rate (a frame every round(1/(fps dt)) periods, played in real time)");
   cmd->add_flag("--video", o->video, "write OUT/video.mp4 (MuJoCo offscreen rendering, encoded by ffmpeg)");
   cmd->callback([o, t] {
     t->applyConfig();
-    o->s.derivatives_vjp = parseDerivatives("twist", o->derivatives);
-    o->s.solver = parseSolverKind(o->solver);
     parseNoise(o->noise, o->s.measurement);
     if (o->noise_seed < 0) fail("twist: --noise-seed must be >= 0, got ", o->noise_seed);
     o->s.measurement.seed = static_cast<unsigned>(o->noise_seed);

@@ -69,69 +69,21 @@ void printSummary(const WalkSettings& s, const WalkSummary& r) {
 void addWalkCommand(CLI::App& app) {
   struct Options {
     std::string out = "out/walk";
-    std::string gait = "trot";
-    std::string solver = "newton";
     bool no_plot = false, no_inequalities = false, video = false;
     WalkSettings s;
   };
   auto o = std::make_shared<Options>();
-  WalkSettings& s = o->s;
   CLI::App* cmd = app.add_subcommand("walk", kWalkHelp);
   auto t = std::make_shared<OptionTable>(cmd, "walk");
-  t->add("--gait", "gait", o->gait, "trot, crawl, pace or stand");
-  t->add("--vx", "vx", s.vx, "commanded forward velocity (heading frame) [m/s]");
-  t->add("--vy", "vy", s.vy, "commanded lateral velocity (heading frame) [m/s]");
-  t->add("--yaw-rate", "yaw_rate", s.yaw_rate, "commanded yaw rate [rad/s]");
-  t->add("--duration", "duration", s.duration, "simulated time [s]");
-  t->add("--stand-time", "stand_time", s.stand_time,
-         "standing on four feet before the gait starts (the command then ramps in over 1 s) [s]");
+  t->addSettings(walkSettingsTable(), o->s);
   t->add("--out", "out", o->out, "output directory");
-  t->add("--solver", "solver", o->solver, "newton (the only solver of the walk)");
-  t->add("--newton-iterations", "newton_iterations", s.newton_iterations,
-         "Newton iterations per update");
-  t->add("--N", "N", s.N, "horizon stages");
-  t->add("--T", "T", s.T, "horizon length [s]");
-  t->add("--dt", "sampling_period", s.sampling_period, "sampling period [s]");
-  t->add("--sim-dt", "sim_timestep", s.sim_timestep, "MuJoCo time step [s]");
-  t->add("--period", "period", s.period, "gait period [s] (0: the gait's own)");
-  t->add("--duty", "duty", s.duty, "duty factor, the stance fraction of a cycle (0: the gait's own)");
-  t->add("--swing-height", "swing_height", s.swing_height, "apex of the swing curve [m]");
-  t->add("--raibert-gain", "raibert_gain", s.raibert_gain,
-         "foothold += gain (v_measured - v_command) [s]");
-  t->add("--swing-weight", "swing_weight", s.swing_weight, "weight of the swing feet's tracking");
-  t->add("--terminal-weight", "terminal_weight", s.terminal_weight, "terminal cost weight");
-  t->add("--base-height", "base_height", s.base_height, "reference base height [m]");
-  t->add("--kv", "k_v", s.k_v, "Baumgarte velocity gain");
-  t->add("--kq", "k_q", s.k_q, "Baumgarte position gain");
-  t->add("--mu", "friction_mu", s.friction_mu, "friction coefficient of the cones");
-  t->add("--threads", "threads", s.threads, "threads for the stage evaluations (0: all cores)");
-  t->add("--push", "push", s.push_force, "lateral (world y) push on the base [N]");
-  t->add("--push-time", "push_time", s.push_time, "start of the push [s]");
-  t->add("--push-duration", "push_duration", s.push_duration, "length of the push [s]");
-  t->add("--height-gain", "height_integral_gain", s.height_integral_gain,
-         "integral action on the base height [N/(m s)] (0: off)");
-  t->add("--min-height", "min_height", s.min_height, "success: the base stays above this [m]");
-  t->add("--velocity-tol", "velocity_tol", s.velocity_tol,
-         "success: relative error of the mean velocity and yaw rate");
-  t->add("--velocity-floor", "velocity_floor", s.velocity_floor,
-         "success: the mean velocities' error may always reach this [m/s]");
-  t->add("--yaw-rate-floor", "yaw_rate_floor", s.yaw_rate_floor,
-         "success: the mean yaw rate's error may always reach this [rad/s]");
-  t->add("--drift-tol", "drift_tol", s.drift_tol, "success: largest lateral drift [m]");
-  t->add("--slip-tol", "slip_tol", s.slip_tol, "success: largest stance-foot slip [m]");
-  t->add("--cone-tol", "cone_tol", s.cone_tol,
-         "success: how far a plan's force may leave its cone [N]");
   cmd->add_flag("--no-inequalities", o->no_inequalities,
                 "without friction cones, unilateral normal forces and torque limits");
   cmd->add_flag("--no-plot", o->no_plot, "do not draw the figures");
-  t->add("--video-fps", "video_fps", s.video.fps,
-         "--video: target frame rate (a frame every round(1/(fps dt)) periods, played in real time)");
   cmd->add_flag("--video", o->video, "write OUT/video.mp4 (MuJoCo offscreen rendering, encoded by ffmpeg)");
   cmd->callback([o, t] {
     t->applyConfig();
     WalkSettings& s = o->s;
-    s.gait = parseGaitKind(o->gait);
-    s.solver = parseSolverKind(o->solver);
     s.inequalities = !o->no_inequalities;
     if (o->video) s.video.path = o->out + "/video.mp4";
     validate(s);  // before anything is written

@@ -7,6 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "idmpc/experiments/settings_table.hpp"
 #include "idmpc/experiments/video_recording.hpp"
 
 namespace idmpc::experiments {
@@ -22,6 +23,14 @@ void writeTimings(const Summary& r, nlohmann::json& j) {
   j["failures"] = r.failures;
   j["status"] = r.status;
   j["initialization"] = r.initialization;
+}
+
+/// Every setting of `table` in s, by its key ("settings" of summary.json).
+template <class S>
+nlohmann::json settingsJson(const SettingsTable<S>& table, const S& s) {
+  nlohmann::json j = nlohmann::json::object();
+  forEachValue(table, s, [&](const Setting<S>& setting, const auto& value) { j[setting.key] = value; });
+  return j;
 }
 
 /// x, or null when it is not finite (a margin that was never recorded is +inf).

@@ -5,6 +5,7 @@
 #include "idmpc/experiments/settings_checks.hpp"
 #include "idmpc/experiments/output_file.hpp"
 #include "idmpc/experiments/statistics.hpp"
+#include "summary_json.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -231,14 +232,8 @@ void writeSweep(const std::string& dir, const SweepSettings& s, const SweepResul
       j["paper"]["fd"][std::to_string(nj)][std::to_string(np)] = kPaperFd.at(nj).at(np);
     }
   }
-  j["settings"] = {{"N", s.N},
-                   {"kmax", s.kmax},
-                   {"Tf", s.Tf},
-                   {"alpha", s.alpha},
-                   {"sampling_period", s.sampling_period},
-                   {"duration", s.duration},
-                   {"derivatives", s.derivatives_vjp ? "vjp" : "matrix"},
-                   {"weights", {{"Qq", s.Qq}, {"Qv", s.Qv}, {"Qa", s.Qa}, {"R", s.R}}}};
+  j["settings"] = settingsJson(sweepSettingsTable(), s);
+  j["settings"]["solvers"] = {{"cgmres", s.cgmres}, {"newton", s.newton}};
   writeOutputFile("sweep", dir + "/summary.json",
                   [&](std::ostream& out) { out << j.dump(2) << "\n"; });
   writeOutputFile("sweep", dir + "/tables.md", [&](std::ostream& md) { md << sweepTables(s, r); });

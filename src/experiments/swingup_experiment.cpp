@@ -254,12 +254,7 @@ void writeSwingUp(const std::string& dir, const SwingUpSettings& s, const SwingU
   }
   writeTimings(r, j);
   writeVideo(r.video, j);
-  j["settings"] = {{"N", s.N},         {"kmax", s.kmax},       {"Tf", s.Tf},
-                   {"alpha", s.alpha}, {"sampling_period", s.sampling_period},
-                   {"h", s.h},         {"duration", s.duration}, {"plant", s.plant},
-                   {"derivatives", s.derivatives_vjp ? "vjp" : "matrix"},
-                   {"solver", r.solver},       {"newton_iterations", s.newton_iterations}, {"threads", s.threads},
-                   {"ipopt_tol", s.ipopt_tol}};
+  j["settings"] = settingsJson(swingUpSettingsTable(), s);
   j["perturbations"] = {{"tip_mass_scale", s.mass_scale},
                         {"push_force_n", s.push_force},
                         {"push_time_s", s.push_time},

@@ -480,13 +480,7 @@ void writeTwist(const std::string& dir, const TwistSettings& s, const TwistSumma
                         {"push_time_s", s.push_time},
                         {"push_duration_s", s.push_duration}};
   j["height_integral_gain"] = s.height_integral_gain;
-  j["settings"] = {{"N", s.N},          {"kmax", s.kmax},        {"Tf", s.Tf},
-                   {"alpha", s.alpha},  {"sampling_period", s.sampling_period},
-                   {"terminal_weight", s.terminal_weight}, {"terminal_ramp", s.terminal_ramp},
-                   {"k_v", s.k_v},      {"k_q", s.k_q},          {"sim_timestep", s.sim_timestep},
-                   {"duration", s.duration}, {"threads", s.threads},
-                   {"derivatives", s.derivatives_vjp ? "vjp" : "matrix"},
-                   {"solver", solverKindName(s.solver)}, {"newton_iterations", s.newton_iterations}};
+  j["settings"] = settingsJson(twistSettingsTable(), s);
   writeOutputFile("twist", dir + "/summary.json",
                   [&](std::ostream& out) { out << j.dump(2) << "\n"; });
 }

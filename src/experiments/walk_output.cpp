@@ -46,46 +46,13 @@ void writeLog(std::ostream& csv, const std::vector<WalkRow>& log) {
   }
 }
 
-nlohmann::json settingsJson(const WalkSettings& s) {
-  return {{"gait", gaitKindName(s.gait)},
-          {"period", s.period},
-          {"duty", s.duty},
-          {"vx", s.vx},
-          {"vy", s.vy},
-          {"yaw_rate", s.yaw_rate},
-          {"duration", s.duration},
-          {"stand_time", s.stand_time},
-          {"solver", solverKindName(s.solver)},
-          {"newton_iterations", s.newton_iterations},
-          {"N", s.N},
-          {"T", s.T},
-          {"sampling_period", s.sampling_period},
-          {"sim_timestep", s.sim_timestep},
-          {"k_v", s.k_v},
-          {"k_q", s.k_q},
-          {"base_height", s.base_height},
-          {"swing_height", s.swing_height},
-          {"raibert_gain", s.raibert_gain},
-          {"swing_weight", s.swing_weight},
-          {"terminal_weight", s.terminal_weight},
-          {"friction_mu", s.friction_mu},
-          {"inequalities", s.inequalities},
-          {"threads", s.threads},
-          {"push_force", s.push_force},
-          {"push_time", s.push_time},
-          {"push_duration", s.push_duration},
-          {"height_integral_gain", s.height_integral_gain},
-          {"height_integral_limit", s.height_integral_limit},
-          {"min_height", s.min_height},
-          {"velocity_tol", s.velocity_tol},
-          {"velocity_floor", s.velocity_floor},
-          {"yaw_rate_floor", s.yaw_rate_floor},
-          {"drift_tol", s.drift_tol},
-          {"slip_tol", s.slip_tol},
-          {"cone_tol", s.cone_tol},
-          {"video_fps", s.video.fps},
-          {"video_width", s.video.width},
-          {"video_height", s.video.height}};
+// The table's settings, and what no option sets.
+nlohmann::json walkSettingsJson(const WalkSettings& s) {
+  nlohmann::json j = settingsJson(walkSettingsTable(), s);
+  j["inequalities"] = s.inequalities;
+  j["video_width"] = s.video.width;
+  j["video_height"] = s.video.height;
+  return j;
 }
 
 }  // namespace
@@ -131,7 +98,7 @@ void writeWalk(const std::string& dir, const WalkSettings& s, const WalkSummary&
   j["min_plan_torque_margin_nm"] = finiteOrNull(r.min_plan_torque_margin);
   j["max_commanded_torque_nm"] = r.max_commanded_torque_nm;
   j["max_applied_torque_nm"] = r.max_applied_torque_nm;
-  j["settings"] = settingsJson(s);
+  j["settings"] = walkSettingsJson(s);
 
   writeOutputFile("walk", dir + "/summary.json",
                   [&](std::ostream& out) { out << j.dump(2) << "\n"; });

@@ -33,12 +33,11 @@ void range(const char* experiment, const char* name, double x, double lo, double
            bool lo_open);
 void count(const char* experiment, const char* name, long long x, long long lo, long long hi);
 /// The closed loop: sampling period in (0, 1] s, duration in (0, 1e6] s, at least one and at
-/// most 1e7 control periods; the horizon: N, kmax, Tf, alpha, h. The names are the settings
-/// as messages give them, with their options.
+/// most 1e7 control periods. The names are the settings as messages give them, with their
+/// options.
 void loop(const char* experiment, double duration, double sampling_period,
           const char* duration_name = "the duration (--duration)",
           const char* period_name = "the sampling period (--dt)");
-void horizon(const char* experiment, int N, int kmax, double Tf, double alpha, double h);
 }  // namespace checks
 
 }  // namespace idmpc::experiments

@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "idmpc/experiments/settings_table.hpp"
+
 namespace idmpc::experiments {
 
 struct SweepSettings {
@@ -25,6 +27,9 @@ struct SweepSettings {
   /// docs/newton.md), or both.
   bool cgmres = true, newton = false;
 };
+
+/// Every setting of the sweep with its key, flag, name, help and range (settings_table.hpp).
+const SettingsTable<SweepSettings>& sweepSettingsTable();
 
 /// The paper's cells: nJ = 4: nP 0, 2; 8: 0-4; 16: 0-6; 24 and 32: 0-8.
 bool isPaperCell(int nj, int np);

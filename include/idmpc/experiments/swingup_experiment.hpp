@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "idmpc/experiments/settings_table.hpp"
 #include "idmpc/experiments/solver_choice.hpp"
 #include "idmpc/experiments/video_recording.hpp"
 #include "idmpc/ocp/relaxed_barrier.hpp"
@@ -97,6 +98,9 @@ struct SwingUpSummary {
   double peak_applied_torque = 0.0, peak_planned_torque = -1.0;
   VideoRecord video;  ///< what was written of the video, if one was asked
 };
+
+/// Every setting of the swing-up with its key, flag, name, help and range (settings_table.hpp).
+const SettingsTable<SwingUpSettings>& swingUpSettingsTable();
 
 /// Runs the closed loop. `progress` (may be null) gets a line now and then.
 SwingUpSummary runSwingUp(const SwingUpSettings& s, std::vector<SwingUpRow>* log,

@@ -13,6 +13,7 @@
 #include "idmpc/ocp/inverse_dynamics_ocp.hpp"
 #include "idmpc/sim/measurement.hpp"
 #include "idmpc/solvers/cgmres_solver.hpp"
+#include "idmpc/experiments/settings_table.hpp"
 #include "idmpc/experiments/solver_choice.hpp"
 #include "idmpc/experiments/video_recording.hpp"
 #include "idmpc/spatial/fwd.hpp"
@@ -75,6 +76,9 @@ struct TwistSettings {
   /// A video of the MuJoCo plant (docs/video.md), off by default.
   VideoRequest video;
 };
+
+/// Every setting of the twist with its key, flag, name, help and range (settings_table.hpp).
+const SettingsTable<TwistSettings>& twistSettingsTable();
 
 struct TwistRow {
   double t;

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "idmpc/experiments/settings_table.hpp"
 #include "idmpc/experiments/solver_choice.hpp"
 #include "idmpc/experiments/video_recording.hpp"
 #include "idmpc/ocp/gait.hpp"
@@ -54,6 +55,9 @@ struct WalkSettings {
   double velocity_floor = 0.02, yaw_rate_floor = 0.02;
   VideoRequest video;
 };
+
+/// Every setting of the walk with its key, flag, name, help and range (settings_table.hpp).
+const SettingsTable<WalkSettings>& walkSettingsTable();
 
 /// One control period.
 struct WalkRow {
