@@ -148,9 +148,12 @@ const SettingsTable<TwistSettings>& twistSettingsTable() {
   return table;
 }
 
-const SettingsTable<WalkSettings>& walkSettingsTable() {
+namespace {
+
+// The walk's command and run.
+SettingsTable<WalkSettings> walkRunSettings() {
   using S = WalkSettings;
-  static const SettingsTable<S> table = {
+  return {
       {"gait", "--gait", "the gait", "trot, crawl, pace or stand", choice(&S::gait, gaitKindName, parseGaitKind)},
       {"solver", "--solver", "the solver", "newton (the only solver of the walk)",
        choice(&S::solver, solverKindName, parseSolverKind)},
@@ -163,6 +166,13 @@ const SettingsTable<WalkSettings>& walkSettingsTable() {
       {"stand_time", "--stand-time", "the standing time",
        "standing on four feet before the gait starts (the command then ramps in over 1 s) [s]", field(&S::stand_time),
        in(0.0, 1e6)},
+  };
+}
+
+// The walk's problem and its solver.
+SettingsTable<WalkSettings> walkProblemSettings() {
+  using S = WalkSettings;
+  return {
       {"newton_iterations", "--newton-iterations", "newton_iterations (per update)", "Newton iterations per update",
        field(&S::newton_iterations), in(1, 1000)},
       {"N", "--N", "N (the horizon's stages)", "horizon stages", field(&S::N), in(1, 10000)},
@@ -200,6 +210,13 @@ const SettingsTable<WalkSettings>& walkSettingsTable() {
        "integral action on the base height [N/(m s)] (0: off)", field(&S::height_integral_gain), in(0.0, 1e6)},
       {"height_integral_limit", "--height-limit", "the height integral limit",
        "bound of the integral action's extra weight [N]", field(&S::height_integral_limit), in(0.0, 1e4)},
+  };
+}
+
+// The walk's success criteria and its video.
+SettingsTable<WalkSettings> walkSuccessSettings() {
+  using S = WalkSettings;
+  return {
       {"min_height", "--min-height", "the minimum base height", "success: the base stays above this [m]",
        field(&S::min_height), above(0.0, 2.0)},
       {"velocity_tol", "--velocity-tol", "the velocity tolerance",
@@ -220,6 +237,13 @@ const SettingsTable<WalkSettings>& walkSettingsTable() {
        "--video: target frame rate (a frame every round(1/(fps dt)) periods, played in real time)",
        field(&S::video, &VideoRequest::fps), above(0.0, 1000.0)},
   };
+}
+
+}  // namespace
+
+const SettingsTable<WalkSettings>& walkSettingsTable() {
+  static const SettingsTable<WalkSettings> table = join<WalkSettings>(
+      {walkRunSettings(), walkProblemSettings(), walkSuccessSettings()});
   return table;
 }
 

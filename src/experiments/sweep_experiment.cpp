@@ -141,66 +141,81 @@ SweepResult runSweep(const SweepSettings& s, std::ostream* progress) {
   return r;
 }
 
+namespace {
+
+// One markdown table of the sweep: a row per nJ, a column per nP, cellText(nJ, nP) in each.
+template <class CellText>
+void writeTable(std::ostream& os, const SweepSettings& s, const char* title, CellText&& cellText) {
+  os << "\n" << title << "\n\n| nJ \\ nP |";
+  for (int np : s.passive) os << " " << np << " |";
+  os << "\n|---|";
+  for (size_t k = 0; k < s.passive.size(); ++k) os << "---|";
+  os << "\n";
+  for (int nj : s.joints) {
+    os << "| " << nj << " |";
+    for (int np : s.passive) os << " " << cellText(nj, np) << " |";
+    os << "\n";
+  }
+}
+
+// A cell's mean update (or "diverged", "-" when it did not run), the paper's beside it.
+template <class PaperTable>
+std::string measuredCell(const SweepResult& r, const std::string& kind, int nj, int np, const PaperTable& paper_table) {
+  const SweepCell* cell = findCell(r, kind, nj, np);
+  if (!cell) return "-";
+  std::ostringstream c;
+  c << std::fixed << std::setprecision(2);
+  if (cell->diverged) {
+    c << "diverged";
+  } else {
+    c << cell->mean_ms;
+  }
+  const double p = paper(paper_table, nj, np);
+  if (p > 0.0) c << " (paper " << std::setprecision(1) << p << ")";
+  return c.str();
+}
+
+// The ratio of two kinds' mean update in a cell ("-" where one is missing or diverged), with
+// the paper's ratio of C/GMRES (ID) to (FD) beside it when asked.
+std::string ratioCell(const SweepResult& r, const std::string& num, const std::string& den, bool with_paper, int nj,
+                      int np) {
+  const SweepCell* a = findCell(r, num, nj, np);
+  const SweepCell* b = findCell(r, den, nj, np);
+  if (!a || !b) return "-";
+  std::ostringstream c;
+  c << std::fixed << std::setprecision(2);
+  if (a->diverged || b->diverged) {
+    c << "-";
+  } else {
+    c << a->mean_ms / b->mean_ms;
+  }
+  const double p = paper(kPaperFd, nj, np);
+  if (with_paper && p > 0.0) c << " (paper " << paper(kPaperId, nj, np) / p << ")";
+  return c.str();
+}
+
+}  // namespace
+
 std::string sweepTables(const SweepSettings& s, const SweepResult& r) {
   std::ostringstream os;
   os << std::fixed;
-  auto table = [&](const char* title, auto&& cellText) {
-    os << "\n" << title << "\n\n| nJ \\ nP |";
-    for (int np : s.passive) os << " " << np << " |";
-    os << "\n|---|";
-    for (size_t k = 0; k < s.passive.size(); ++k) os << "---|";
-    os << "\n";
-    for (int nj : s.joints) {
-      os << "| " << nj << " |";
-      for (int np : s.passive) os << " " << cellText(nj, np) << " |";
-      os << "\n";
-    }
-  };
-  auto measured = [&](const std::string& f, int nj, int np, const auto& paper_table) {
-    const auto fit = r.cells.find(f);
-    std::ostringstream c;
-    c << std::fixed << std::setprecision(2);
-    if (fit == r.cells.end() || !fit->second.count(nj) || !fit->second.at(nj).count(np)) return std::string("-");
-    const SweepCell& cell = fit->second.at(nj).at(np);
-    if (cell.diverged) {
-      c << "diverged";
-    } else {
-      c << cell.mean_ms;
-    }
-    const double p = paper(paper_table, nj, np);
-    if (p > 0.0) c << " (paper " << std::setprecision(1) << p << ")";
-    return c.str();
-  };
   os << "Mean wall time per update [ms], including the torque of eq. (33); N = " << s.N
      << ", kmax = " << s.kmax << ", derivatives: " << (s.derivatives_vjp ? "vjp" : "matrix")
      << ". In brackets the paper's figures (its machines).\n";
+  auto measured = [&](const char* title, const char* kind, const auto& paper_table) {
+    writeTable(os, s, title, [&](int nj, int np) { return measuredCell(r, kind, nj, np, paper_table); });
+  };
   if (r.cells.count("id")) {
-    table("Table 1: C/GMRES (ID)", [&](int nj, int np) { return measured("id", nj, np, kPaperId); });
-    table("Table 2: C/GMRES (FD)", [&](int nj, int np) { return measured("fd", nj, np, kPaperFd); });
+    measured("Table 1: C/GMRES (ID)", "id", kPaperId);
+    measured("Table 2: C/GMRES (FD)", "fd", kPaperFd);
   }
   if (r.cells.count("newton-id")) {
-    table("Newton (ID), real-time iteration", [&](int nj, int np) { return measured("newton-id", nj, np, kNone); });
-    table("Newton (FD), real-time iteration", [&](int nj, int np) { return measured("newton-fd", nj, np, kNone); });
+    measured("Newton (ID), real-time iteration", "newton-id", kNone);
+    measured("Newton (FD), real-time iteration", "newton-fd", kNone);
   }
-  // The ratio of two formulations' mean update per cell ("-" where one is missing or
-  // diverged), with the paper's ratio of C/GMRES (ID) to (FD) beside it when asked.
   auto ratio = [&](const char* title, const std::string& num, const std::string& den, bool with_paper) {
     if (!r.cells.count(num) || !r.cells.count(den)) return;
-    table(title, [&](int nj, int np) {
-      const SweepCell* a = findCell(r, num, nj, np);
-      const SweepCell* b = findCell(r, den, nj, np);
-      if (!a || !b) return std::string("-");
-      std::ostringstream c;
-      c << std::fixed << std::setprecision(2);
-      if (a->diverged || b->diverged) {
-        c << "-";
-      } else {
-        c << a->mean_ms / b->mean_ms;
-      }
-      const double p = paper(kPaperFd, nj, np);
-      if (with_paper && p > 0.0) c << " (paper " << paper(kPaperId, nj, np) / p << ")";
-      return c.str();
-    });
+    writeTable(os, s, title, [&](int nj, int np) { return ratioCell(r, num, den, with_paper, nj, np); });
   };
   ratio("ID / FD", "id", "fd", true);
   ratio("Newton: ID / FD", "newton-id", "newton-fd", false);

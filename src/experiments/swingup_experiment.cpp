@@ -118,6 +118,82 @@ MpcSolverStack makeSwingUpSolver(const SwingUpSettings& s, OcpProblem& ocp) {
                                                       s.zeta, s.newton_iterations, s.threads}));
 }
 
+// The plan's largest torque at t, from its torque-limit rows (g = U -+ u), outside the timed
+// update: for C/GMRES the rows of the residual at the updated U (its stages' g), for Newton
+// the multiple-shooting problem's inequality values. -1 when nothing is recorded.
+class PlannedTorque {
+ public:
+  PlannedTorque(const SwingUpSettings& s, OcpProblem& ocp, const MpcSolverStack& stack)
+      : s_(s), ocp_(ocp), stack_(stack), x_(ocp.dimX()), F_(ocp.dimU()) {}
+
+  double peak(double t, const VectorX& q, const VectorX& v) {
+    if (s_.solver == SolverKind::Ipopt || s_.torque_limit <= 0.0) return -1.0;
+    x_ << q, v;
+    double peak = -1.0;
+    if (stack_.cgmres) {
+      ocp_.residual(t, x_, stack_.cgmres->horizon(t), stack_.cgmres->solution(), F_);
+      const bool fd = s_.formulation == Formulation::ForwardDynamics;
+      for (int i = 0; i < s_.N; ++i) {
+        const StageData& d = fd ? static_cast<ForwardDynamicsOcp&>(ocp_).stageData(i)
+                                : static_cast<InverseDynamicsOcp&>(ocp_).stageData(i);
+        peak = std::max(peak, s_.torque_limit - d.ineq.minCoeff());
+      }
+      return peak;
+    }
+    ShootingProblem& p = *stack_.problem;
+    p.evaluate(t, x_, s_.Tf, stack_.newton->solution());
+    for (int i = 0; i < p.N(); ++i) peak = std::max(peak, s_.torque_limit - p.inequalityValues(i).minCoeff());
+    return peak;
+  }
+
+ private:
+  const SwingUpSettings& s_;
+  OcpProblem& ocp_;
+  const MpcSolverStack& stack_;
+  VectorX x_, F_;
+};
+
+// C/GMRES and Newton bounded by the model's effort limits and latched on a failure; the Ipopt
+// baseline as the paper ran it, unbounded, its failed solves zero torque and the next period
+// solving again (the plant saturates the torque whatever the solver).
+NmpcSettings swingUpControllerSettings(const SwingUpSettings& s, const Model& model) {
+  NmpcSettings ns;
+  if (s.solver == SolverKind::Ipopt) {
+    ns.torque_limit = VectorX::Constant(model.nv, std::numeric_limits<double>::infinity());
+    ns.latch_failure = false;
+  }
+  return ns;
+}
+
+// The summary's start: the choices, and the initialisation's status (none for Ipopt).
+SwingUpSummary startSummary(const SwingUpSettings& s, SolverStatus init, std::ostream* progress) {
+  SwingUpSummary summary;
+  summary.formulation = formulationName(s.formulation);
+  summary.solver = solverKindName(s.solver);
+  summary.status = "ok";
+  if (s.solver == SolverKind::Ipopt) return summary;
+  summary.initialization = solverStatusName(init);
+  if (init != SolverStatus::Ok) {
+    summary.status = std::string("initialization: ") + solverStatusName(init);
+    if (progress) *progress << "swingup: initialisation " << solverStatusName(init) << "\n";
+  }
+  return summary;
+}
+
+// The loop's outcome in the summary. A run without a successful update has shown nothing
+// (docs/experiments.md, "At least one update").
+void finishSummary(const SwingUpSettings& s, const LoopStats& stats, const Plant& plant, double upright_since,
+                   SwingUpSummary& summary) {
+  summary.failures = stats.failures;
+  summary.peak_applied_torque = stats.max_applied_torque;  // after the plant's saturation
+  if (summary.status == "ok") summary.status = stats.status();
+  setTimings(stats, summary);
+  summary.final_q_error = plant.q().cwiseAbs().maxCoeff();
+  summary.time_to_upright_s = upright_since;
+  summary.success = summary.updates > 0 && upright_since >= 0.0 && upright_since <= s.duration - s.hold + 1e-9 &&
+                    summary.failures == 0;
+}
+
 }  // namespace
 
 SwingUpSummary runSwingUp(const SwingUpSettings& s, std::vector<SwingUpRow>* log,
@@ -136,91 +212,36 @@ SwingUpSummary runSwingUp(const SwingUpSettings& s, std::vector<SwingUpRow>* log
                       camera, progress);
 #endif
   const Model model = buildChain(4, 1);
-  const bool ipopt = s.solver == SolverKind::Ipopt;
-  const bool fd = s.formulation == Formulation::ForwardDynamics;
-  ChainProblemSettings cs{s.N, s.Qq, s.Qv, s.Qa, s.R, fd, s.derivatives_vjp, s.threads, s.torque_limit};
+  ChainProblemSettings cs{s.N,  s.Qq, s.Qv, s.Qa, s.R, s.formulation == Formulation::ForwardDynamics,
+                          s.derivatives_vjp, s.threads, s.torque_limit};
   cs.barrier = {s.barrier_weight, s.barrier_delta};
   const std::unique_ptr<OcpProblem> ocp = makeChainProblem(model, VectorX::Zero(model.nq), cs);
-
-  const bool newton = s.solver == SolverKind::Newton;
   const MpcSolverStack stack = makeSwingUpSolver(s, *ocp);
-  // C/GMRES and Newton bounded by the model's effort limits and latched on a failure; the
-  // Ipopt baseline as the paper ran it, unbounded, its failed solves zero torque and the next
-  // period solving again (the plant saturates the torque whatever the solver).
-  NmpcSettings ns;
-  if (ipopt) {
-    ns.torque_limit = VectorX::Constant(model.nv, std::numeric_limits<double>::infinity());
-    ns.latch_failure = false;
-  }
-  NmpcController controller(*stack.solver, model, ns);
-
+  NmpcController controller(*stack.solver, model, swingUpControllerSettings(s, model));
   VectorX q0(4);
   for (int k = 0; k < 4; ++k) q0[k] = s.q0[k];
   const VectorX v0 = VectorX::Zero(model.nv);
   // From U = 0 for C/GMRES and Ipopt, the state held for Newton: each solver's own guess.
-  const SolverStatus init = controller.initialize(0.0, q0, v0);
+  SwingUpSummary summary = startSummary(s, controller.initialize(0.0, q0, v0), progress);
 
-  const std::unique_ptr<Plant> plant_owner = makeSwingUpPlant(model, s);
-  Plant& plant = *plant_owner;
-  plant.reset(q0, v0);
-  SwingUpSummary summary;
-  summary.formulation = formulationName(s.formulation);
-  summary.solver = solverKindName(s.solver);
-  summary.status = "ok";
-  if (!ipopt) {
-    summary.initialization = solverStatusName(init);
-    if (init != SolverStatus::Ok) {
-      summary.status = std::string("initialization: ") + solverStatusName(init);
-      if (progress) *progress << "swingup: initialisation " << solverStatusName(init) << "\n";
-    }
-  }
-  // The plan's largest torque, from its torque-limit rows (g = U -+ u): outside the timed
-  // update. For C/GMRES the rows of the residual at the updated U (its stages' g).
-  VectorX x_now(model.nq + model.nv), F_plan(ocp->dimU());
-  auto recordPlan = [&](double t, const VectorX& q, const VectorX& v) {
-    if (ipopt || s.torque_limit <= 0.0) return;
-    x_now << q, v;
-    if (!newton) {
-      const CGmresSolver& solver = *stack.cgmres;
-      ocp->residual(t, x_now, solver.horizon(t), solver.solution(), F_plan);
-      for (int i = 0; i < s.N; ++i) {
-        const StageData& d = fd ? static_cast<ForwardDynamicsOcp&>(*ocp).stageData(i)
-                                : static_cast<InverseDynamicsOcp&>(*ocp).stageData(i);
-        summary.peak_planned_torque = std::max(summary.peak_planned_torque, s.torque_limit - d.ineq.minCoeff());
-      }
-      return;
-    }
-    ShootingProblem& p = *stack.problem;
-    p.evaluate(t, x_now, s.Tf, stack.newton->solution());
-    for (int i = 0; i < p.N(); ++i) {
-      const double margin = p.inequalityValues(i).minCoeff();
-      summary.peak_planned_torque = std::max(summary.peak_planned_torque, s.torque_limit - margin);
-    }
-  };
+  const std::unique_ptr<Plant> plant = makeSwingUpPlant(model, s);
+  plant->reset(q0, v0);
+  PlannedTorque planned(s, *ocp, stack);
   auto control = [&](double t, const VectorX& q, const VectorX& v) {
 #ifdef IDMPC_HAVE_MUJOCO
     video.period(q.data());  // the state at t, before the period's step
 #endif
     ControlSample c = controlSample(controller.update(t, q, v));
-    recordPlan(t, q, v);
+    summary.peak_planned_torque = std::max(summary.peak_planned_torque, planned.peak(t, q, v));
     return c;
   };
   SwingUpRecorder observe{s, summary.formulation, log, progress};
   const int steps = static_cast<int>(std::round(s.duration / s.sampling_period));
-  const LoopStats stats = runClosedLoop(plant, 0.0, s.sampling_period, steps, control, observe);
+  const LoopStats stats = runClosedLoop(*plant, 0.0, s.sampling_period, steps, control, observe);
 #ifdef IDMPC_HAVE_MUJOCO
   summary.video = video.finish();
 #endif
-  summary.failures = stats.failures;
-  summary.peak_applied_torque = stats.max_applied_torque;  // after the plant's saturation
-  if (summary.status == "ok") summary.status = stats.status();
-  setTimings(stats, summary);
-  summary.final_q_error = plant.q().cwiseAbs().maxCoeff();
-  summary.time_to_upright_s = observe.upright_since;
-  // A run without a successful update has shown nothing (docs/experiments.md, "At least one
-  // update").
-  summary.success = summary.updates > 0 && observe.upright_since >= 0.0 &&
-                    observe.upright_since <= s.duration - s.hold + 1e-9 && summary.failures == 0;
+  finishSummary(s, stats, *plant, observe.upright_since, summary);
   return summary;
 }
 

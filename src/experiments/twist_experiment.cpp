@@ -4,6 +4,7 @@
 #include "idmpc/experiments/settings_checks.hpp"
 #include "idmpc/experiments/output_file.hpp"
 #include "idmpc/experiments/statistics.hpp"
+#include "height_integral.hpp"
 #include "summary_json.hpp"
 
 #include <algorithm>
@@ -67,13 +68,10 @@ double yawReference(const TwistSettings& s, double t, double* rate) {
   return on ? s.yaw_amplitude * std::sin(w * (t - s.t1)) : 0.0;
 }
 
-TwistProblem makeTwistProblem(const Model& model, const TwistSettings& s, const VectorX& q0) {
-  const int nq = model.nq, nv = model.nv;
-  TwistProblem problem;
-  // The contact references: the feet where they are at q0.
-  Data data(model);
-  forwardKinematics(model, data, q0);
-  updateFramePlacements(model, data);
+namespace {
+
+// The problem's settings: Baumgarte's gains, the four point feet, the derivatives.
+InverseDynamicsOcpSettings twistOcpSettings(const TwistSettings& s) {
   InverseDynamicsOcpSettings os;
   os.N = s.N;
   os.baumgarte = {s.k_v, s.k_q};
@@ -85,20 +83,23 @@ TwistProblem makeTwistProblem(const Model& model, const TwistSettings& s, const 
     c.frame = foot;
     os.contacts.push_back(c);
   }
+  return os;
+}
 
-  // Costs (44) with Table 3.
+// Costs (44) with Table 3: the standing configuration turned by the yaw reference (42).
+void twistCosts(const Model& model, const TwistSettings& s, CostSum& stage, CostSum& terminal) {
+  const int nq = model.nq, nv = model.nv;
   const VectorX qref0 = twistStandingConfiguration(model, s.base_height);
-  const TwistSettings settings = s;
-  const Reference qref = Reference::function(nq, [qref0, settings](double t, Eigen::Ref<VectorX> out) {
+  const Reference qref = Reference::function(nq, [qref0, s](double t, Eigen::Ref<VectorX> out) {
     out = qref0;
-    const double th = yawReference(settings, t);
+    const double th = yawReference(s, t);
     out[5] = std::sin(0.5 * th);
     out[6] = std::cos(0.5 * th);
   });
-  const Reference vref = Reference::function(nv, [settings, nv](double t, Eigen::Ref<VectorX> out) {
+  const Reference vref = Reference::function(nv, [s](double t, Eigen::Ref<VectorX> out) {
     out.setZero();
     double rate = 0.0;
-    yawReference(settings, t, &rate);
+    yawReference(s, t, &rate);
     out[5] = rate;
   });
   VectorX qw = VectorX::Constant(nq, 0.1);
@@ -107,7 +108,6 @@ TwistProblem makeTwistProblem(const Model& model, const TwistSettings& s, const 
   vw.head<6>().setConstant(10.0);
   VectorX aw = VectorX::Constant(nv, 0.01);
   aw.head<6>().setConstant(0.1);
-  CostSum stage, terminal;
   const auto q_res = std::make_shared<ConfigurationResidual>(model, qref);
   const auto v_res = std::make_shared<VariableResidual>(KnotVariable::Velocity, nv, vref);
   stage.add("configuration", q_res, Weight::diagonal(qw));
@@ -118,6 +118,28 @@ TwistProblem makeTwistProblem(const Model& model, const TwistSettings& s, const 
   stage.add("force", std::make_shared<VariableResidual>(KnotVariable::Force, 12), Weight::scaledIdentity(12, 1e-4));
   terminal.add("configuration", q_res, Weight::diagonal(s.terminal_weight * qw));
   terminal.add("velocity", v_res, Weight::diagonal(s.terminal_weight * vw));
+}
+
+}  // namespace
+
+VectorX restingGuess(const Model& model, const InverseDynamicsOcp& ocp) {
+  VectorX U = VectorX::Zero(ocp.dimU());
+  const ContactSchedule& schedule = ocp.contactSchedule();
+  const int contacts = schedule.numContacts();
+  if (contacts == 0) return U;
+  const double fz = model.totalMass() * -model.gravity.z() / contacts;
+  IdBlocks<VectorX> b = ocp.blocks(U);
+  for (int i = 0; i < ocp.N(); ++i) {
+    for (int c = 0; c < contacts; ++c) b.f(i, c)[2] = fz;
+  }
+  return U;
+}
+
+TwistProblem makeTwistProblem(const Model& model, const TwistSettings& s, const VectorX& q0) {
+  TwistProblem problem;
+  const InverseDynamicsOcpSettings os = twistOcpSettings(s);
+  CostSum stage, terminal;
+  twistCosts(model, s, stage, terminal);
   InequalityConstraints inequalities;
   if (s.inequalities) {
     inequalities = contactForceTerms(os.contacts, s.friction_mu);
@@ -125,13 +147,15 @@ TwistProblem makeTwistProblem(const Model& model, const TwistSettings& s, const 
   }
   problem.ocp = std::make_unique<InverseDynamicsOcp>(model, stage, terminal, os, EqualityConstraints{}, inequalities);
   // Four stance feet at every stage, held where they are at q0 (the contact schedule).
+  Data data(model);
+  forwardKinematics(model, data, q0);
+  updateFramePlacements(model, data);
   ContactSchedule& schedule = problem.ocp->contactSchedule();
   for (const char* foot : kFeet) {
     const Vec3 p = data.oMf[model.frameIndex(foot)].p;
     schedule.setPointReference(schedule.index(foot), p);
     problem.feet.push_back(p);
   }
-
   problem.solver.sampling_period = s.sampling_period;
   problem.solver.h = s.h;
   problem.solver.kmax = s.kmax;
@@ -139,14 +163,7 @@ TwistProblem makeTwistProblem(const Model& model, const TwistSettings& s, const 
   problem.solver.horizon.alpha = s.alpha;
   problem.solver.newton_max_iterations = 20;
   problem.solver.newton_tolerance = 1e-6;
-
-  // Initial guess: at rest, a quarter of the weight on each foot.
-  problem.U0 = VectorX::Zero(problem.ocp->dimU());
-  const double fz = model.totalMass() * -model.gravity.z() / 4.0;
-  IdBlocks<VectorX> U0 = problem.ocp->blocks(problem.U0);
-  for (int i = 0; i < s.N; ++i) {
-    for (const char* foot : kFeet) U0.f(i, foot)[2] = fz;
-  }
+  problem.U0 = restingGuess(model, *problem.ocp);  // at rest, a quarter of the weight on each foot
   return problem;
 }
 
@@ -330,6 +347,46 @@ void recordPlanMargins(ShootingProblem& problem, const NewtonMpc& newton, const 
   }
 }
 
+// The controller of the twist: C/GMRES with the paper's settings or the Newton iteration, the
+// standing torque as its safe torque when the torque is bounded, initialised at (q0, 0).
+struct TwistController {
+  MpcSolverStack stack;
+  std::unique_ptr<NmpcController> controller;
+  SolverStatus init = SolverStatus::NotInitialized;
+};
+
+TwistController makeTwistController(const TwistSettings& s, const Model& model, TwistProblem& problem,
+                                    const VectorX& q0, std::ostream* progress) {
+  TwistController c;
+  MpcSolverSettings solver_settings =
+      experimentSolverSettings({s.solver, s.sampling_period, s.Tf, s.alpha, s.h, s.kmax, 0.0, s.newton_iterations});
+  solver_settings.cgmres = problem.solver;
+  c.stack = makeMpcSolver(*problem.ocp, solver_settings);
+  NmpcSettings ns;
+  if (!s.bound_torque) ns.torque_limit = VectorX::Constant(model.nv, std::numeric_limits<double>::infinity());
+  c.controller = std::make_unique<NmpcController>(*c.stack.solver, model, ns);
+  if (s.bound_torque) c.controller->setSafeTorque(standingTorque(model, q0));
+  c.init = c.controller->initialize(0.0, q0, VectorX::Zero(model.nv), problem.U0);
+  if (progress) {
+    *progress << "twist: " << (c.stack.newton ? "Newton" : "Newton-GMRES") << " initialisation: "
+              << solverStatusName(c.init) << ", residual " << c.stack.solver->residualNorm() << "\n";
+  }
+  return c;
+}
+
+// The loop's outcome in the summary. A run without a successful update has shown nothing
+// (docs/experiments.md, "At least one update").
+void finishTwistSummary(const TwistSettings& s, const LoopStats& loop, TwistSummary& summary) {
+  summary.failures = loop.failures;
+  if (summary.status == "ok") summary.status = loop.status();
+  setTimings(loop, summary);
+  summary.max_applied_torque_nm = loop.max_applied_torque;
+  summary.success = summary.updates > 0 && summary.failures == 0 &&
+                    std::abs(summary.min_base_height_m - s.base_height) <= s.height_tol &&
+                    std::abs(summary.max_base_height_m - s.base_height) <= s.height_tol &&
+                    summary.max_foot_slip_m <= s.slip_tol && !(summary.min_plan_contact_margin < -s.cone_tol);
+}
+
 }  // namespace
 
 TwistSummary runTwist(const TwistSettings& s, std::vector<TwistRow>* log, std::ostream* progress,
@@ -337,7 +394,6 @@ TwistSummary runTwist(const TwistSettings& s, std::vector<TwistRow>* log, std::o
   validate(s);
   noteLoweredThreads(s.threads, progress);
   const Model model = loadModel("anymal");
-  const int nq = model.nq, nv = model.nv;
   MujocoSim sim(model, modelDirectory() + "/anymal/anymal.xml", s.sim_timestep);
   sim.setEffortLimit(model.effort_limit);  // the motors saturate (docs/conventions.md, Plants)
   // The video (docs/video.md) of the plant itself, from the snapshots' camera; made before the
@@ -350,77 +406,44 @@ TwistSummary runTwist(const TwistSettings& s, std::vector<TwistRow>* log, std::o
   VideoRecorder video("twist", s.video, "", sim.mjModel(), s.sampling_period, camera, progress);
 
   // Start at rest in the standing reference, the foot spheres touching the floor, settled.
-  const VectorX v0 = VectorX::Zero(nv);
   const VectorX q0 = settleOnFeet(model, s, sim);
   perturbPlant(s, sim);
-
   TwistProblem problem = makeTwistProblem(model, s, q0);
   InverseDynamicsOcp& ocp = *problem.ocp;
-  NmpcSettings ns;
-  if (!s.bound_torque) ns.torque_limit = VectorX::Constant(nv, std::numeric_limits<double>::infinity());
-  const bool newton = s.solver == SolverKind::Newton;
-  MpcSolverSettings solver_settings =
-      experimentSolverSettings({s.solver, s.sampling_period, s.Tf, s.alpha, s.h, s.kmax, 0.0, s.newton_iterations});
-  solver_settings.cgmres = problem.solver;
-  const MpcSolverStack stack = makeMpcSolver(ocp, solver_settings);
-  NmpcController controller(*stack.solver, model, ns);
-  if (s.bound_torque) controller.setSafeTorque(standingTorque(model, q0));
-  const SolverStatus init = controller.initialize(0.0, q0, v0, problem.U0);
-  if (progress) {
-    *progress << "twist: " << (newton ? "Newton" : "Newton-GMRES") << " initialisation: "
-              << solverStatusName(init) << ", residual " << controller.solver().residualNorm() << "\n";
-  }
+  const TwistController c = makeTwistController(s, model, problem, q0, progress);
+  NmpcController& controller = *c.controller;
 
   TwistSummary summary;
-  summary.initialization = solverStatusName(init);
-  if (init != SolverStatus::Ok) summary.status = std::string("initialization: ") + solverStatusName(init);
+  summary.initialization = solverStatusName(c.init);
+  if (c.init != SolverStatus::Ok) summary.status = std::string("initialization: ") + solverStatusName(c.init);
   summary.min_base_height_m = summary.max_base_height_m = q0[2];
-  const int steps = static_cast<int>(std::round(s.duration / s.sampling_period));
   Measurement sensor(model, s.measurement);
-  VectorX q_meas(nq), v_meas(nv);
-  // Integral action on the base height (TwistSettings::height_integral_gain): the problem is
-  // told of an extra weight on the base (InverseDynamicsOcp::setDisturbance), which grows
-  // while the base is low.
-  double extra_weight = 0.0;
-  VectorX disturbance = VectorX::Zero(nv);
-  TwistRecorder observe(model, s, ocp, stack, problem.feet, summary, log, progress);
+  VectorX q_meas(model.nq), v_meas(model.nv);
+  HeightIntegral height(s.height_integral_gain, s.height_integral_limit, s.base_height, s.sampling_period, model.nv);
+  TwistRecorder observe(model, s, ocp, c.stack, problem.feet, summary, log, progress);
   auto control = [&](double t, const VectorX& q, const VectorX& v) {
     sensor.measure(q, v, q_meas, v_meas);
-    if (s.height_integral_gain > 0.0 && q_meas.allFinite()) {
-      extra_weight += s.height_integral_gain * (s.base_height - q_meas[2]) * s.sampling_period;
-      extra_weight = std::clamp(extra_weight, -s.height_integral_limit, s.height_integral_limit);
-      // The free-flyer's generalized force of a world force on the base: R^T F (conventions).
-      const Quat quat(q_meas[6], q_meas[3], q_meas[4], q_meas[5]);
-      disturbance.head<3>() =
-          quat.normalized().toRotationMatrix().transpose() * Vec3(0.0, 0.0, -extra_weight);
-      ocp.setDisturbance(disturbance);
-    }
+    height.update(q_meas, ocp);
     observe.beforeUpdate(q_meas, v_meas);
     const ControlOutput out = controller.update(t, q_meas, v_meas);
-    if (newton && s.inequalities) recordPlanMargins(*stack.problem, *stack.newton, ocp, t, q_meas, v_meas, summary);
+    if (c.stack.newton && s.inequalities) {
+      recordPlanMargins(*c.stack.problem, *c.stack.newton, ocp, t, q_meas, v_meas, summary);
+    }
     if (out.status == ControlStatus::TorqueLimit) ++summary.torque_limit_periods;
-    summary.max_commanded_torque_nm = std::max(summary.max_commanded_torque_nm, out.torque->tail(nv - 6).cwiseAbs().maxCoeff());
+    summary.max_commanded_torque_nm =
+        std::max(summary.max_commanded_torque_nm, out.torque->tail(model.nv - 6).cwiseAbs().maxCoeff());
     // Snapshots like the paper's Fig. 3, of the state at t (before this period's step): at
     // rest, then at the quarter periods of the twist.
     if (!snapshot_dir.empty()) renderSnapshots(s, t, sim, snapshot_dir, progress);
     video.period(sim.mjData()->qpos);  // the plant's state at t, posed in a data of its own
     return controlSample(out);
   };
+  const int steps = static_cast<int>(std::round(s.duration / s.sampling_period));
   const LoopStats loop = runClosedLoop(sim, 0.0, s.sampling_period, steps, control, observe);
   summary.video = video.finish();
-  summary.failures = loop.failures;
-  if (summary.status == "ok") summary.status = loop.status();
-  setTimings(loop, summary);
-  summary.max_applied_torque_nm = loop.max_applied_torque;
   observe.finish(loop.periods);
-  summary.extra_weight_n = extra_weight;
-  // A run without a successful update has shown nothing (docs/experiments.md, "At least one
-  // update").
-  summary.success = summary.updates > 0 && summary.failures == 0 &&
-                    std::abs(summary.min_base_height_m - s.base_height) <= s.height_tol &&
-                    std::abs(summary.max_base_height_m - s.base_height) <= s.height_tol &&
-                    summary.max_foot_slip_m <= s.slip_tol &&
-                    !(summary.min_plan_contact_margin < -s.cone_tol);
+  summary.extra_weight_n = height.extraWeight();
+  finishTwistSummary(s, loop, summary);
   return summary;
 }
 #else

@@ -1,5 +1,7 @@
 #include "idmpc/experiments/walk_experiment.hpp"
 
+#include "height_integral.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <iomanip>
@@ -248,13 +250,7 @@ WalkSummary runWalk(const WalkSettings& s, std::vector<WalkRow>* log, std::ostre
   NmpcController controller(*newton.solver, model, ns);
   controller.setSafeTorque(standingTorque(model, q0));
   // From rest, a quarter of the weight on each foot.
-  VectorX U0 = VectorX::Zero(ocp->dimU());
-  const double fz = model.totalMass() * -model.gravity.z() / 4.0;
-  IdBlocks<VectorX> b = ocp->blocks(U0);
-  for (int i = 0; i < s.N; ++i) {
-    for (const char* foot : kFeet) b.f(i, foot)[2] = fz;
-  }
-  const SolverStatus init = controller.initialize(0.0, q0, v0, U0);
+  const SolverStatus init = controller.initialize(0.0, q0, v0, restingGuess(model, *ocp));
   if (progress) *progress << "walk: Newton initialisation: " << solverStatusName(init) << "\n";
 
   WalkSummary summary;
@@ -266,8 +262,7 @@ WalkSummary runWalk(const WalkSettings& s, std::vector<WalkRow>* log, std::ostre
   summary.min_base_height_m = q0[2];
 
   const int steps = static_cast<int>(std::round(s.duration / s.sampling_period));
-  double extra_weight = 0.0;
-  VectorX disturbance = VectorX::Zero(nv);
+  HeightIntegral height(s.height_integral_gain, s.height_integral_limit, s.base_height, s.sampling_period, nv);
   double yaw_unwrapped = path.yaw0, yaw_prev = path.yaw0;
   // Per foot: the stance phase being measured for slip (its cycle, start, landing point).
   std::array<int, 4> slip_cycle{-1, -1, -1, -1};
@@ -336,13 +331,7 @@ WalkSummary runWalk(const WalkSettings& s, std::vector<WalkRow>* log, std::ostre
       plan.setNextFoothold(c, p);
     }
     plan.fill(t, dtau, schedule);
-    // Integral action on the base height, as the twist's.
-    if (s.height_integral_gain > 0.0) {
-      extra_weight += s.height_integral_gain * (s.base_height - q[2]) * s.sampling_period;
-      extra_weight = std::clamp(extra_weight, -s.height_integral_limit, s.height_integral_limit);
-      disturbance.head<3>() = Rb.transpose() * Vec3(0.0, 0.0, -extra_weight);
-      ocp->setDisturbance(disturbance);
-    }
+    height.update(q, *ocp);  // integral action on the base height, as the twist's
     const ControlOutput out = controller.update(t, q, v);
     summary.max_commanded_torque_nm = std::max(summary.max_commanded_torque_nm, out.torque->tail(nv - 6).cwiseAbs().maxCoeff());
 

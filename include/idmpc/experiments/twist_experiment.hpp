@@ -140,6 +140,10 @@ struct TwistProblem {
 };
 TwistProblem makeTwistProblem(const Model& model, const TwistSettings& s, const VectorX& q0);
 
+/// The single-shooting guess at rest: every acceleration zero, the weight shared equally by the
+/// problem's contacts at every stage (vertical forces).
+VectorX restingGuess(const Model& model, const InverseDynamicsOcp& ocp);
+
 /// The generalized torque (nv, zero on the free-flyer) that holds ANYmal at rest at q with a
 /// quarter of its weight on each foot: the twist's safe torque.
 VectorX standingTorque(const Model& model, const VectorX& q);
