@@ -25,6 +25,17 @@ SettingsTable<S> horizonSettings() {
   };
 }
 
+// The chain experiments' cost weights (38)-(40).
+template <class S>
+SettingsTable<S> chainWeightSettings() {
+  return {
+      {"Qq", "--Qq", "Qq", "configuration weight", field(&S::Qq), in(0.0, 1e12)},
+      {"Qv", "--Qv", "Qv", "velocity weight", field(&S::Qv), in(0.0, 1e12)},
+      {"Qa", "--Qa", "Qa", "acceleration weight", field(&S::Qa), in(0.0, 1e12)},
+      {"R", "--R", "R", "torque weight", field(&S::R), in(0.0, 1e12)},
+  };
+}
+
 // The parts in order, as one table.
 template <class S>
 SettingsTable<S> join(std::initializer_list<SettingsTable<S>> parts) {
@@ -51,10 +62,7 @@ const SettingsTable<SwingUpSettings>& swingUpSettingsTable() {
       {"duration", "--duration", "the duration", "simulated time [s]", field(&S::duration), above(0.0, 1e6)},
   }, horizonSettings<S>(), {
       {"zeta", "--zeta", "zeta", "continuation stabilisation (0: 1/dt)", field(&S::zeta), in(0.0, 1e9)},
-      {"Qq", "--Qq", "Qq", "configuration weight", field(&S::Qq), in(0.0, 1e12)},
-      {"Qv", "--Qv", "Qv", "velocity weight", field(&S::Qv), in(0.0, 1e12)},
-      {"Qa", "--Qa", "Qa", "acceleration weight", field(&S::Qa), in(0.0, 1e12)},
-      {"R", "--R", "R", "torque weight", field(&S::R), in(0.0, 1e12)},
+  }, chainWeightSettings<S>(), {
       {"q0", "--q0", "an entry of q0", "initial configuration (4 angles from upright)", field(&S::q0),
        in(-1e3, 1e3)},
       {"ipopt_tol", "--ipopt-tol", "ipopt_tol", "Ipopt tolerance", field(&S::ipopt_tol), above(0.0, 1e6)},
@@ -92,12 +100,7 @@ const SettingsTable<SweepSettings>& sweepSettingsTable() {
        namedFlag(&S::derivatives_vjp, "sweep: --derivatives", "vjp", "matrix")},
       {"joints", "--joints", "an nJ value", "the nJ values", field(&S::joints), in(1, 256)},
       {"passive", "--passive", "an nP value", "the nP values", field(&S::passive), in(0, 255)},
-  }, horizonSettings<S>(), {
-      {"Qq", "--Qq", "Qq", "configuration weight", field(&S::Qq), in(0.0, 1e12)},
-      {"Qv", "--Qv", "Qv", "velocity weight", field(&S::Qv), in(0.0, 1e12)},
-      {"Qa", "--Qa", "Qa", "acceleration weight", field(&S::Qa), in(0.0, 1e12)},
-      {"R", "--R", "R", "torque weight", field(&S::R), in(0.0, 1e12)},
-  }});
+  }, horizonSettings<S>(), chainWeightSettings<S>()});
   return table;
 }
 
