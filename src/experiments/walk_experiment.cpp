@@ -92,6 +92,21 @@ bool velocityWithinTolerance(const WalkSettings& s, double mean_vx, double mean_
 #ifdef IDMPC_HAVE_MUJOCO
 namespace {
 
+// Each foot's frame on its reference curve (GaitPlan::footReference), in the stage and the
+// terminal costs.
+void addFootCosts(const Model& model, const WalkSettings& s, const GaitPlan& plan, CostSum& stage, CostSum& terminal) {
+  for (int c = 0; c < 4; ++c) {
+    const Reference pref = Reference::function(3, [&plan, c](double t, Eigen::Ref<VectorX> out) {
+      Vec3 p;
+      plan.footReference(c, t, p);
+      for (int k = 0; k < 3; ++k) out[k] = p[k];  // (GCC 12 misreads a vectorised Vec3 copy here)
+    });
+    const auto swing = std::make_shared<FrameTranslationResidual>(model, kFeet[c], pref);
+    stage.add(std::string("foot ") + kFeet[c], swing, Weight::scaledIdentity(3, s.swing_weight));
+    terminal.add(std::string("foot ") + kFeet[c], swing, Weight::scaledIdentity(3, s.swing_weight));
+  }
+}
+
 // The walking problem: the twist's stage (configuration, velocity, acceleration, torque and
 // force terms) with the configuration in tangent form along the base path, a swing cost per
 // foot on GaitPlan::footReference, the friction cones, unilateral forces and torque limits.
@@ -140,16 +155,7 @@ std::unique_ptr<InverseDynamicsOcp> makeWalkProblem(const Model& model, const Wa
   stage.add("acceleration", std::make_shared<VariableResidual>(KnotVariable::Acceleration, nv), Weight::diagonal(aw));
   stage.add("torque", std::make_shared<VariableResidual>(KnotVariable::Torque, nv), Weight::scaledIdentity(nv, 1e-4));
   stage.add("force", std::make_shared<VariableResidual>(KnotVariable::Force, 12), Weight::scaledIdentity(12, 1e-4));
-  for (int c = 0; c < 4; ++c) {
-    const Reference pref = Reference::function(3, [&plan, c](double t, Eigen::Ref<VectorX> out) {
-      Vec3 p;
-      plan.footReference(c, t, p);
-      for (int k = 0; k < 3; ++k) out[k] = p[k];  // (GCC 12 misreads a vectorised Vec3 copy here)
-    });
-    const auto swing = std::make_shared<FrameTranslationResidual>(model, kFeet[c], pref);
-    stage.add(std::string("foot ") + kFeet[c], swing, Weight::scaledIdentity(3, s.swing_weight));
-    terminal.add(std::string("foot ") + kFeet[c], swing, Weight::scaledIdentity(3, s.swing_weight));
-  }
+  addFootCosts(model, s, plan, stage, terminal);
   terminal.add("configuration", q_res, Weight::diagonal(s.terminal_weight * qw));
   terminal.add("velocity", v_res, Weight::diagonal(s.terminal_weight * vw));
   InequalityConstraints inequalities;
@@ -174,22 +180,357 @@ double baseBoxBottom(const VectorX& q) {
   return centre - (R.row(2).cwiseAbs().transpose().cwiseProduct(half)).sum();
 }
 
+
+// Keeps the base path's start on the command and within reach of the measured base, so that
+// a push or a lag does not wind up an unbounded reference (docs/walking.md, "The base path").
+class PathFollower {
+ public:
+  explicit PathFollower(double yaw0) : yaw_unwrapped_(yaw0), yaw_prev_(yaw0) {}
+
+  void follow(BasePath& path, double t, const VectorX& q, double vx, double vy, double wz) {
+    double x, y, yaw;
+    path.at(t, x, y, yaw);
+    const double heading = headingOf(q);
+    yaw_unwrapped_ += wrapAngle(heading - yaw_prev_);
+    yaw_prev_ = heading;
+    const Eigen::Vector2d d = Eigen::Vector2d(x, y) - q.head<2>();
+    const double reach = 0.15;
+    const Eigen::Vector2d dc = d.norm() > reach ? Eigen::Vector2d(d * (reach / d.norm())) : d;
+    path.t0 = t;
+    path.x0 = q[0] + dc.x();
+    path.y0 = q[1] + dc.y();
+    path.yaw0 = yaw_unwrapped_ + std::clamp(yaw - yaw_unwrapped_, -0.3, 0.3);
+    path.vx = vx;
+    path.vy = vy;
+    path.wz = wz;
+  }
+  /// The measured heading, unwrapped.
+  double yaw() const { return yaw_unwrapped_; }
+
+ private:
+  double yaw_unwrapped_, yaw_prev_;
+};
+
+// Footholds by Raibert's heuristic: a foot in stance in a new cycle has landed where it is;
+// every foot's next foothold is its hip at the path's pose at touch-down, half a stance ahead
+// along the commanded velocity, plus gain times the velocity error (docs/walking.md).
+void planFootholds(const Model& model, Data& data, const WalkSettings& s, const BasePath& path,
+                   const std::array<Vec3, 4>& hip, double t, const Vec3& v_world, GaitPlan& plan) {
+  const Gait& gait = plan.gait();
+  for (int c = 0; c < 4 && !gait.standing(); ++c) {  // a standing gait keeps its feet
+    const int n = gait.cycle(c, t);
+    const bool on = gait.stance(c, t);
+    if (on && n > plan.landedCycle(c)) plan.land(c, n, footPosition(model, data, c));
+    const int n_td = plan.landedCycle(c);  // the swing of this cycle ends at the next landing
+    const double t_td = gait.touchdown(c, n_td);
+    if (!on && t_td - t < 0.3 * gait.swingDuration()) continue;  // late in the swing: keep it
+    double x, y, yaw;
+    path.at(t_td, x, y, yaw);
+    const Mat3 Ry = yawRotation(yaw);
+    const Vec3 r = Ry * hip[static_cast<size_t>(c)];
+    Vec3 v_cmd = Ry * Vec3(path.vx, path.vy, 0.0);
+    v_cmd += Vec3(-path.wz * r.y(), path.wz * r.x(), 0.0);
+    Vec3 p = Vec3(x, y, 0.0) + r + 0.5 * gait.stanceDuration() * v_cmd;
+    Vec3 dv = v_world - Ry * Vec3(path.vx, path.vy, 0.0);
+    dv.z() = 0.0;
+    p += s.raibert_gain * dv;
+    plan.setNextFoothold(c, p);
+  }
+}
+
+// What the plan asks (outside the timed update): the smallest cone and torque margins over
+// its stages into the summary; returns the smallest cone margin of stage 0.
+double recordPlanMargins(const InverseDynamicsOcp& ocp, const MpcSolverStack& newton, double t, const VectorX& q,
+                         const VectorX& v, WalkSummary& summary) {
+  double cone0 = std::numeric_limits<double>::infinity();
+  VectorX x(q.size() + v.size());
+  x << q, v;
+  newton.problem->evaluate(t, x, newton.newton->horizon(t), newton.newton->solution());
+  const StageInequalities& inequalities = ocp.stage().inequalities();
+  const InequalityConstraints& terms = inequalities.terms();
+  for (int i = 0; i < ocp.N(); ++i) {
+    const VectorX& g = newton.problem->inequalityValues(i);
+    int r = 0;
+    for (size_t k = 0; k < terms.size(); ++k) {
+      const int dim = terms[k]->dim(), contact = inequalities.termContact(k);
+      if (contact < 0 || ocp.contactSchedule().active(i, contact)) {  // dropped rows read 1
+        const double m = g.segment(r, dim).minCoeff();
+        if (terms[k]->forceSlot() >= 0) {
+          summary.min_plan_contact_margin = std::min(summary.min_plan_contact_margin, m);
+          if (i == 0) cone0 = std::min(cone0, m);
+        } else {
+          summary.min_plan_torque_margin = std::min(summary.min_plan_torque_margin, m);
+        }
+      }
+      r += dim;
+    }
+  }
+  return cone0;
+}
+
+// The slip of each stance phase of each foot: its largest horizontal distance from where it
+// landed, measured from the first period its foot is down while the gait holds it in stance.
+class SlipMeter {
+ public:
+  void update(int c, double t, bool stance, int cycle, int landed_cycle, const Vec3& p, double ground,
+              WalkSummary& summary) {
+    const size_t k = static_cast<size_t>(c);
+    if (!stance || cycle != cycle_[k]) close(c, t, summary);
+    if (stance && cycle_[k] < 0 && p.z() < ground + 0.01 && cycle == landed_cycle && cycle != cycle_[k]) {
+      cycle_[k] = cycle;
+      origin_[k] = p;
+      start_[k] = t;
+      max_[k] = 0.0;
+    }
+    if (cycle_[k] >= 0) max_[k] = std::max(max_[k], (p - origin_[k]).head<2>().norm());
+  }
+  void close(int c, double t_end, WalkSummary& summary) {
+    const size_t k = static_cast<size_t>(c);
+    if (cycle_[k] < 0) return;
+    summary.slips.push_back({c, start_[k], t_end, max_[k]});
+    summary.max_slip_m = std::max(summary.max_slip_m, max_[k]);
+    cycle_[k] = -1;
+  }
+
+ private:
+  std::array<int, 4> cycle_{-1, -1, -1, -1};
+  std::array<Vec3, 4> origin_;
+  std::array<double, 4> start_{}, max_{};
+};
+
+// The lateral drift: the base's distance across the commanded path from the start (the ramped
+// command integrated, without the loop's corrections), or from the start for a turn on the spot.
+class DriftMeter {
+ public:
+  explicit DriftMeter(const VectorX& q0) : x_(q0[0]), y_(q0[1]), yaw_(headingOf(q0)) {}
+
+  double update(const WalkSettings& s, const VectorX& q, double vx, double vy, double wz) {
+    const Eigen::Vector2d d = q.head<2>() - Eigen::Vector2d(x_, y_);
+    const Eigen::Vector2d dir = yawRotation(yaw_).topLeftCorner<2, 2>() * Eigen::Vector2d(s.vx, s.vy);
+    const double across = dir.norm() > 0.0 ? std::abs(dir.x() * d.y() - dir.y() * d.x()) / dir.norm() : d.norm();
+    const Eigen::Vector2d step = yawRotation(yaw_).topLeftCorner<2, 2>() * Eigen::Vector2d(vx, vy);
+    x_ += s.sampling_period * step.x();
+    y_ += s.sampling_period * step.y();
+    yaw_ += s.sampling_period * wz;
+    return across;
+  }
+
+ private:
+  double x_, y_, yaw_;
+};
+
+// The mean velocities (heading frame) and yaw rate over the last half of the run.
+struct VelocityMean {
+  double vx = 0.0, vy = 0.0, wz = 0.0;
+  int n = 0;
+  void add(const WalkRow& row) {
+    vx += row.v_heading.x();
+    vy += row.v_heading.y();
+    wz += row.yaw_rate;
+    ++n;
+  }
+};
+
+// The walk's closed loop: the problem, the controller and what each period measures.
+class WalkLoop {
+ public:
+  WalkLoop(const WalkSettings& s, const Model& model, MujocoSim& sim, const VectorX& q0, std::ostream* progress)
+      : s_(s), model_(model), sim_(sim), q0_(q0), data_(model), path_follower_(headingOf(q0)), drift_(q0),
+        height_(s.height_integral_gain, s.height_integral_limit, s.base_height, s.sampling_period, model.nv) {
+    makePlan();
+    ocp_ = makeWalkProblem(model, s, standingReference(), path_, *plan_);
+    plan_->fill(0.0, s.T / s.N, ocp_->contactSchedule());
+    makeController(progress);
+  }
+
+  ControlSample period(double t, const VectorX& q, const VectorX& v, std::vector<WalkRow>* log, std::ostream* progress);
+  void finish(const LoopStats& loop, int steps);
+  WalkSummary& summary() { return summary_; }
+
+ private:
+  void makePlan();
+  VectorX standingReference() const;
+  void makeController(std::ostream* progress);
+  WalkRow measure(double t, const VectorX& q, const VectorX& v, const ControlOutput& out, double vx, double vy,
+                  double wz, const Mat3& Rb);
+
+  const WalkSettings& s_;
+  const Model& model_;
+  MujocoSim& sim_;
+  VectorX q0_;
+  Data data_;
+  std::array<Vec3, 4> hip_;  // the hips of Raibert's heuristic: the standing feet about the base
+  std::unique_ptr<GaitPlan> plan_;
+  BasePath path_;
+  std::unique_ptr<InverseDynamicsOcp> ocp_;
+  MpcSolverStack newton_;
+  std::unique_ptr<NmpcController> controller_;
+  SolverStatus init_ = SolverStatus::NotInitialized;
+  PathFollower path_follower_;
+  SlipMeter slip_;
+  DriftMeter drift_;
+  VelocityMean mean_;
+  HeightIntegral height_;
+  WalkSummary summary_;
+};
+
+void WalkLoop::makePlan() {
+  forwardKinematics(model_, data_, q0_);
+  updateFramePlacements(model_, data_);
+  std::vector<Vec3> feet;
+  double ground = 0.0;
+  const Mat3 R0 = yawRotation(headingOf(q0_));
+  for (int c = 0; c < 4; ++c) {
+    feet.push_back(footPosition(model_, data_, c));
+    ground += feet.back().z() / 4.0;
+    hip_[static_cast<size_t>(c)] = R0.transpose() * (feet.back() - q0_.head<3>());
+    hip_[static_cast<size_t>(c)].z() = 0.0;
+  }
+  plan_ = std::make_unique<GaitPlan>(Gait::standard(s_.gait, s_.stand_time, s_.period, s_.duty), feet, ground,
+                                     s_.swing_height);
+  path_.x0 = q0_[0];
+  path_.y0 = q0_[1];
+  path_.yaw0 = headingOf(q0_);
+  path_.height = s_.base_height;
+}
+
+VectorX WalkLoop::standingReference() const {
+  VectorX q_stand = twistStandingConfiguration(model_, s_.base_height);
+  q_stand.head<2>() = q0_.head<2>();
+  return q_stand;
+}
+
+// The controller's torque check is a net for a diverged plan: the plan keeps ANYmal's effort
+// limits by its own inequality rows, up to the real-time iteration's inexactness (a Newton
+// step leaves the plan a fraction of a N m past them at a switch), which the plant clips at
+// its actuators; past 1.2 times the limits the controller gives the safe torque.
+void WalkLoop::makeController(std::ostream* progress) {
+  MpcSolverSettings solver_settings;
+  solver_settings.kind = SolverKind::Newton;
+  solver_settings.newton.sampling_period = s_.sampling_period;
+  solver_settings.newton.horizon.Tf = s_.T;
+  solver_settings.newton.iterations = s_.newton_iterations;
+  newton_ = makeMpcSolver(*ocp_, solver_settings);
+  NmpcSettings ns;
+  ns.torque_limit = 1.2 * model_.effort_limit;
+  controller_ = std::make_unique<NmpcController>(*newton_.solver, model_, ns);
+  controller_->setSafeTorque(standingTorque(model_, q0_));
+  // From rest, a quarter of the weight on each foot.
+  init_ = controller_->initialize(0.0, q0_, VectorX::Zero(model_.nv), restingGuess(model_, *ocp_));
+  if (progress) *progress << "walk: Newton initialisation: " << solverStatusName(init_) << "\n";
+  summary_.initialization = solverStatusName(init_);
+  if (init_ != SolverStatus::Ok) summary_.status = std::string("initialization: ") + solverStatusName(init_);
+  summary_.cmd_vx = s_.vx;
+  summary_.cmd_vy = s_.vy;
+  summary_.cmd_yaw_rate = s_.yaw_rate;
+  summary_.min_base_height_m = q0_[2];
+}
+
+ControlSample WalkLoop::period(double t, const VectorX& q, const VectorX& v, std::vector<WalkRow>* log,
+                               std::ostream* progress) {
+  double vx, vy, wz;
+  commandAt(s_, t, vx, vy, wz);
+  path_follower_.follow(path_, t, q, vx, vy, wz);
+  forwardKinematics(model_, data_, q);
+  updateFramePlacements(model_, data_);
+  const Mat3 Rb = Quat(q[6], q[3], q[4], q[5]).normalized().toRotationMatrix();
+  planFootholds(model_, data_, s_, path_, hip_, t, Rb * v.head<3>(), *plan_);
+  plan_->fill(t, s_.T / s_.N, ocp_->contactSchedule());
+  height_.update(q, *ocp_);  // integral action on the base height, as the twist's
+  const ControlOutput out = controller_->update(t, q, v);
+  summary_.max_commanded_torque_nm =
+      std::max(summary_.max_commanded_torque_nm, out.torque->tail(model_.nv - 6).cwiseAbs().maxCoeff());
+  WalkRow row = measure(t, q, v, out, vx, vy, wz, Rb);
+  if (progress && (static_cast<int>(std::lround(t / s_.sampling_period)) + 1) % 200 == 0) {
+    *progress << "walk: t = " << std::fixed << std::setprecision(2) << t << " s, x " << q[0] << " y " << q[1]
+              << " z " << std::setprecision(3) << q[2] << ", v " << row.v_heading.x() << " " << row.v_heading.y()
+              << ", yaw rate " << row.yaw_rate << ", update " << std::setprecision(2) << out.update_ms << " ms"
+              << std::defaultfloat << "\n";
+  }
+  if (log) log->push_back(row);
+  return controlSample(out);
+}
+
+// The log row of the period, and the slip, velocity, drift and height it measures.
+WalkRow WalkLoop::measure(double t, const VectorX& q, const VectorX& v, const ControlOutput& out, double vx, double vy,
+                          double wz, const Mat3& Rb) {
+  WalkRow row;
+  row.min_cone_margin = s_.inequalities && out.status == ControlStatus::Ok
+                            ? recordPlanMargins(*ocp_, newton_, t, q, v, summary_)
+                            : std::numeric_limits<double>::infinity();
+  row.t = t;
+  row.base_pos = q.head<3>();
+  row.base_quat = q.segment<4>(3);
+  row.yaw = path_follower_.yaw();
+  row.v_heading = yawRotation(headingOf(q)).transpose() * (Rb * v.head<3>());
+  row.yaw_rate = (Rb * v.segment<3>(3)).z();
+  row.cmd_vx = vx;
+  row.cmd_vy = vy;
+  row.cmd_yaw_rate = wz;
+  const VectorX& f0 = newton_.newton->solution().f[0];
+  const Gait& gait = plan_->gait();
+  for (int c = 0; c < 4; ++c) {
+    const Vec3 p = footPosition(model_, data_, c);
+    row.foot_z[c] = p.z();
+    row.stance[c] = gait.stance(c, t) ? 1 : 0;
+    row.force[c] = ocp_->contactSchedule().active(0, c) ? Vec3(f0.segment<3>(3 * c)) : Vec3::Zero();
+    slip_.update(c, t, row.stance[c] != 0, gait.cycle(c, t), plan_->landedCycle(c), p, plan_->groundHeight(),
+                 summary_);
+  }
+  row.update_ms = out.update_ms;
+  row.iterations = out.gmres_iterations;
+  row.status = static_cast<int>(out.status);
+  if (t >= 0.5 * s_.duration) mean_.add(row);
+  summary_.lateral_drift_m = std::max(summary_.lateral_drift_m, drift_.update(s_, q, vx, vy, wz));
+  summary_.min_base_height_m = std::min(summary_.min_base_height_m, q[2]);
+  if (baseBoxBottom(q) <= 0.0) summary_.base_contact = true;
+  return row;
+}
+
+// The loop's outcome in the summary. A run without a successful update has shown nothing
+// (docs/experiments.md, "At least one update").
+void WalkLoop::finish(const LoopStats& loop, int steps) {
+  WalkSummary& r = summary_;
+  for (int c = 0; c < 4; ++c) slip_.close(c, loop.periods * s_.sampling_period, r);
+  r.failures = loop.failures;
+  if (r.status == "ok") r.status = loop.status();
+  setTimings(loop, r);
+  r.max_applied_torque_nm = loop.max_applied_torque;
+  if (mean_.n > 0) {
+    r.mean_vx = mean_.vx / mean_.n;
+    r.mean_vy = mean_.vy / mean_.n;
+    r.mean_yaw_rate = mean_.wz / mean_.n;
+  }
+  const auto relative = [](double mean, double command) {
+    return command != 0.0 ? std::abs(mean - command) / std::abs(command) : 0.0;
+  };
+  r.vx_error_rel = relative(r.mean_vx, s_.vx);
+  r.vy_error_rel = relative(r.mean_vy, s_.vy);
+  r.yaw_rate_error_rel = relative(r.mean_yaw_rate, s_.yaw_rate);
+  r.vx_error = std::abs(r.mean_vx - s_.vx);
+  r.vy_error = std::abs(r.mean_vy - s_.vy);
+  r.yaw_rate_error = std::abs(r.mean_yaw_rate - s_.yaw_rate);
+  r.distance_m = (sim_.q().head<2>() - q0_.head<2>()).norm();
+  r.success = r.updates > 0 && init_ == SolverStatus::Ok && r.failures == 0 && loop.periods == steps &&
+              r.min_base_height_m > s_.min_height && !r.base_contact &&
+              velocityWithinTolerance(s_, r.mean_vx, r.mean_vy, r.mean_yaw_rate) && r.lateral_drift_m < s_.drift_tol &&
+              r.max_slip_m <= s_.slip_tol && !(r.min_plan_contact_margin < -s_.cone_tol);
+}
+
 }  // namespace
 
 WalkSummary runWalk(const WalkSettings& s, std::vector<WalkRow>* log, std::ostream* progress) {
   validate(s);
   noteLoweredThreads(s.threads, progress);
   const Model model = loadModel("anymal");
-  const int nq = model.nq, nv = model.nv;
   MujocoSim sim(model, modelDirectory() + "/anymal/anymal.xml", s.sim_timestep);
   sim.setEffortLimit(model.effort_limit);  // the motors saturate (docs/conventions.md, Plants)
   // A fixed camera on the middle of the commanded straight path, far enough back to see it
   // all (the video follows no body).
   VideoSettings camera;
-  const double reach = 0.5 * std::hypot(s.vx, s.vy) * std::max(0.0, s.duration - s.stand_time);
-  camera.lookat = Vec3(0.5 * s.vx * std::max(0.0, s.duration - s.stand_time),
-                       0.5 * s.vy * std::max(0.0, s.duration - s.stand_time), 0.3);
-  camera.distance = std::max(2.5, 1.6 * reach);
+  const double walked = std::max(0.0, s.duration - s.stand_time);
+  camera.lookat = Vec3(0.5 * s.vx * walked, 0.5 * s.vy * walked, 0.3);
+  camera.distance = std::max(2.5, 1.6 * 0.5 * std::hypot(s.vx, s.vy) * walked);
   camera.azimuth = 120.0;
   camera.elevation = -20.0;
   VideoRecorder video("walk", s.video, "", sim.mjModel(), s.sampling_period, camera, progress);
@@ -199,267 +540,22 @@ WalkSummary runWalk(const WalkSettings& s, std::vector<WalkRow>* log, std::ostre
   stand.base_height = s.base_height;
   stand.sampling_period = s.sampling_period;
   const VectorX q0 = settleOnFeet(model, stand, sim);
-  const VectorX v0 = VectorX::Zero(nv);
   if (s.push_force != 0.0) {
     sim.addExternalWrench({"base", Vec3(0.0, s.push_force, 0.0), Vec3::Zero(), s.push_time,
                            s.push_time + s.push_duration});
   }
-
-  Data data(model);
-  forwardKinematics(model, data, q0);
-  updateFramePlacements(model, data);
-  std::vector<Vec3> feet;
-  double ground = 0.0;
-  // The hips of Raibert's heuristic: the standing feet in the heading frame, about the base.
-  std::array<Vec3, 4> hip;
-  const Mat3 R0 = yawRotation(headingOf(q0));
-  for (int c = 0; c < 4; ++c) {
-    feet.push_back(footPosition(model, data, c));
-    ground += feet.back().z() / 4.0;
-    hip[static_cast<size_t>(c)] = R0.transpose() * (feet.back() - q0.head<3>());
-    hip[static_cast<size_t>(c)].z() = 0.0;
-  }
-  GaitPlan plan(Gait::standard(s.gait, s.stand_time, s.period, s.duty), feet, ground, s.swing_height);
-  const Gait& gait = plan.gait();
-
-  BasePath path;
-  path.x0 = q0[0];
-  path.y0 = q0[1];
-  path.yaw0 = headingOf(q0);
-  path.height = s.base_height;
-  VectorX q_stand = twistStandingConfiguration(model, s.base_height);
-  q_stand.head<2>() = q0.head<2>();
-
-  std::unique_ptr<InverseDynamicsOcp> ocp = makeWalkProblem(model, s, q_stand, path, plan);
-  ContactSchedule& schedule = ocp->contactSchedule();
-  const double dtau = s.T / s.N;
-  plan.fill(0.0, dtau, schedule);
-
-  // The controller's torque check is a net for a diverged plan: the plan keeps ANYmal's effort
-  // limits by its own inequality rows, up to the real-time iteration's inexactness (a newton
-  // step leaves the plan a fraction of a N m past them at a switch), which the plant clips at
-  // its actuators; past 1.2 times the limits the controller gives the safe torque.
-  NmpcSettings ns;
-  ns.torque_limit = 1.2 * model.effort_limit;
-  MpcSolverSettings solver_settings;
-  solver_settings.kind = SolverKind::Newton;
-  solver_settings.newton.sampling_period = s.sampling_period;
-  solver_settings.newton.horizon.Tf = s.T;
-  solver_settings.newton.iterations = s.newton_iterations;
-  const MpcSolverStack newton = makeMpcSolver(*ocp, solver_settings);
-  NmpcController controller(*newton.solver, model, ns);
-  controller.setSafeTorque(standingTorque(model, q0));
-  // From rest, a quarter of the weight on each foot.
-  const SolverStatus init = controller.initialize(0.0, q0, v0, restingGuess(model, *ocp));
-  if (progress) *progress << "walk: Newton initialisation: " << solverStatusName(init) << "\n";
-
-  WalkSummary summary;
-  summary.initialization = solverStatusName(init);
-  if (init != SolverStatus::Ok) summary.status = std::string("initialization: ") + solverStatusName(init);
-  summary.cmd_vx = s.vx;
-  summary.cmd_vy = s.vy;
-  summary.cmd_yaw_rate = s.yaw_rate;
-  summary.min_base_height_m = q0[2];
-
-  const int steps = static_cast<int>(std::round(s.duration / s.sampling_period));
-  HeightIntegral height(s.height_integral_gain, s.height_integral_limit, s.base_height, s.sampling_period, nv);
-  double yaw_unwrapped = path.yaw0, yaw_prev = path.yaw0;
-  // Per foot: the stance phase being measured for slip (its cycle, start, landing point).
-  std::array<int, 4> slip_cycle{-1, -1, -1, -1};
-  std::array<Vec3, 4> slip_origin;
-  std::array<double, 4> slip_start{}, slip_max{};
-  auto closeSlip = [&](int c, double t_end) {
-    if (slip_cycle[c] < 0) return;
-    summary.slips.push_back({c, slip_start[c], t_end, slip_max[c]});
-    summary.max_slip_m = std::max(summary.max_slip_m, slip_max[c]);
-    slip_cycle[c] = -1;
-  };
-  // The commanded path from the start (the ramped command integrated, without the loop's
-  // corrections): the lateral drift is the base's distance across it, or from the start for a
-  // turn on the spot.
-  double cmd_x = q0[0], cmd_y = q0[1], cmd_yaw = headingOf(q0);
-  // Velocity statistics over the last half of the run.
-  double sum_vx = 0.0, sum_vy = 0.0, sum_wz = 0.0;
-  int n_mean = 0;
-  const double t_mean = 0.5 * s.duration;
-  const InequalityConstraints& terms = ocp->stage().inequalities().terms();
-
+  WalkLoop walk(s, model, sim, q0, progress);
   auto control = [&](double t, const VectorX& q, const VectorX& v) {
-    // The command and the base path: moved along the command, kept within reach of the base.
-    double vx, vy, wz;
-    commandAt(s, t, vx, vy, wz);
-    {
-      double x, y, yaw;
-      path.at(t, x, y, yaw);
-      const double heading = headingOf(q);
-      yaw_unwrapped += wrapAngle(heading - yaw_prev);
-      yaw_prev = heading;
-      const Eigen::Vector2d d = Eigen::Vector2d(x, y) - q.head<2>();
-      const double reach = 0.15;
-      const Eigen::Vector2d dc = d.norm() > reach ? Eigen::Vector2d(d * (reach / d.norm())) : d;
-      path.t0 = t;
-      path.x0 = q[0] + dc.x();
-      path.y0 = q[1] + dc.y();
-      path.yaw0 = yaw_unwrapped + std::clamp(yaw - yaw_unwrapped, -0.3, 0.3);
-      path.vx = vx;
-      path.vy = vy;
-      path.wz = wz;
-    }
-    // Footholds: a foot in stance in a new cycle has landed where it is; every foot's next
-    // foothold by Raibert's heuristic at its next touch-down.
-    forwardKinematics(model, data, q);
-    updateFramePlacements(model, data);
-    const Mat3 Rb = Quat(q[6], q[3], q[4], q[5]).normalized().toRotationMatrix();
-    const Vec3 v_world = Rb * v.head<3>();
-    for (int c = 0; c < 4 && !gait.standing(); ++c) {  // a standing gait keeps its feet
-      const int n = gait.cycle(c, t);
-      const bool on = gait.stance(c, t);
-      if (on && n > plan.landedCycle(c)) plan.land(c, n, footPosition(model, data, c));
-      const int n_td = plan.landedCycle(c);  // the swing of this cycle ends at the next landing
-      const double t_td = gait.touchdown(c, n_td);
-      if (!on && t_td - t < 0.3 * gait.swingDuration()) continue;  // late in the swing: keep it
-      double x, y, yaw;
-      path.at(t_td, x, y, yaw);
-      const Mat3 Ry = yawRotation(yaw);
-      const Vec3 r = Ry * hip[static_cast<size_t>(c)];
-      Vec3 v_cmd = Ry * Vec3(path.vx, path.vy, 0.0);
-      v_cmd += Vec3(-path.wz * r.y(), path.wz * r.x(), 0.0);
-      Vec3 p = Vec3(x, y, 0.0) + r + 0.5 * gait.stanceDuration() * v_cmd;
-      Vec3 dv = v_world - Ry * Vec3(path.vx, path.vy, 0.0);
-      dv.z() = 0.0;
-      p += s.raibert_gain * dv;
-      plan.setNextFoothold(c, p);
-    }
-    plan.fill(t, dtau, schedule);
-    height.update(q, *ocp);  // integral action on the base height, as the twist's
-    const ControlOutput out = controller.update(t, q, v);
-    summary.max_commanded_torque_nm = std::max(summary.max_commanded_torque_nm, out.torque->tail(nv - 6).cwiseAbs().maxCoeff());
-
-    // What the plan asks (outside the timed update): its cone and torque margins.
-    double cone0 = std::numeric_limits<double>::infinity();
-    if (s.inequalities && out.status == ControlStatus::Ok) {
-      VectorX x(nq + nv);
-      x << q, v;
-      newton.problem->evaluate(t, x, newton.newton->horizon(t), newton.newton->solution());
-      for (int i = 0; i < s.N; ++i) {
-        const VectorX& g = newton.problem->inequalityValues(i);
-        int r = 0;
-        for (size_t k = 0; k < terms.size(); ++k) {
-          const auto& term = terms[k];
-          const int contact = ocp->stage().inequalities().termContact(k);
-          if (contact >= 0 && !schedule.active(i, contact)) {  // dropped: its rows read 1
-            r += term->dim();
-            continue;
-          }
-          const double m = g.segment(r, term->dim()).minCoeff();
-          if (term->forceSlot() >= 0) {
-            summary.min_plan_contact_margin = std::min(summary.min_plan_contact_margin, m);
-            if (i == 0) cone0 = std::min(cone0, m);
-          } else {
-            summary.min_plan_torque_margin = std::min(summary.min_plan_torque_margin, m);
-          }
-          r += term->dim();
-        }
-      }
-    }
-
-    // Slip of the stance feet, the base, the log.
-    WalkRow row;
-    row.t = t;
-    row.base_pos = q.head<3>();
-    row.base_quat = q.segment<4>(3);
-    row.yaw = yaw_unwrapped;
-    const Mat3 Rh = yawRotation(headingOf(q));
-    row.v_heading = Rh.transpose() * v_world;
-    row.yaw_rate = (Rb * v.segment<3>(3)).z();
-    row.cmd_vx = vx;
-    row.cmd_vy = vy;
-    row.cmd_yaw_rate = wz;
-    const VectorX& f0 = newton.newton->solution().f[0];
-    for (int c = 0; c < 4; ++c) {
-      const Vec3 p = footPosition(model, data, c);
-      row.foot_z[c] = p.z();
-      row.stance[c] = gait.stance(c, t) ? 1 : 0;
-      row.force[c] = schedule.active(0, c) ? Vec3(f0.segment<3>(3 * c)) : Vec3::Zero();
-      const int n = gait.cycle(c, t);
-      if (!row.stance[c] || n != slip_cycle[c]) closeSlip(c, t);
-      if (row.stance[c] && slip_cycle[c] < 0 && p.z() < ground + 0.01 && n == plan.landedCycle(c)) {
-        // The phase is measured from the first period its foot is down.
-        if (n != slip_cycle[c]) {
-          slip_cycle[c] = n;
-          slip_origin[c] = p;
-          slip_start[c] = t;
-          slip_max[c] = 0.0;
-        }
-      }
-      if (slip_cycle[c] >= 0) slip_max[c] = std::max(slip_max[c], (p - slip_origin[c]).head<2>().norm());
-    }
-    row.min_cone_margin = cone0;
-    row.update_ms = out.update_ms;
-    row.iterations = out.gmres_iterations;
-    row.status = static_cast<int>(out.status);
-    if (t >= t_mean) {
-      sum_vx += row.v_heading.x();
-      sum_vy += row.v_heading.y();
-      sum_wz += row.yaw_rate;
-      ++n_mean;
-    }
-    {
-      const Eigen::Vector2d d = q.head<2>() - Eigen::Vector2d(cmd_x, cmd_y);
-      const Eigen::Vector2d dir = yawRotation(cmd_yaw).topLeftCorner<2, 2>() * Eigen::Vector2d(s.vx, s.vy);
-      const double across = dir.norm() > 0.0 ? std::abs(dir.x() * d.y() - dir.y() * d.x()) / dir.norm() : d.norm();
-      summary.lateral_drift_m = std::max(summary.lateral_drift_m, across);
-      const Eigen::Vector2d step = yawRotation(cmd_yaw).topLeftCorner<2, 2>() * Eigen::Vector2d(vx, vy);
-      cmd_x += s.sampling_period * step.x();
-      cmd_y += s.sampling_period * step.y();
-      cmd_yaw += s.sampling_period * wz;
-    }
-    summary.min_base_height_m = std::min(summary.min_base_height_m, q[2]);
-    if (baseBoxBottom(q) <= 0.0) summary.base_contact = true;
-    if (progress && (static_cast<int>(std::lround(t / s.sampling_period)) + 1) % 200 == 0) {
-      *progress << "walk: t = " << std::fixed << std::setprecision(2) << t << " s, x " << q[0] << " y "
-                << q[1] << " z " << std::setprecision(3) << q[2] << ", v " << row.v_heading.x() << " "
-                << row.v_heading.y() << ", yaw rate " << row.yaw_rate << ", update "
-                << std::setprecision(2) << out.update_ms << " ms" << std::defaultfloat << "\n";
-    }
-    if (log) log->push_back(row);
+    const ControlSample c = walk.period(t, q, v, log, progress);
     video.period(sim.mjData()->qpos);
-    return controlSample(out);
+    return c;
   };
-  auto observe = [&](const LoopPeriod& p, const Plant&) {
-    // A fallen robot ends the run.
-    return p.q[2] > 0.2;
-  };
+  auto observe = [&](const LoopPeriod& p, const Plant&) { return p.q[2] > 0.2; };  // a fall ends the run
+  const int steps = static_cast<int>(std::round(s.duration / s.sampling_period));
   const LoopStats loop = runClosedLoop(sim, 0.0, s.sampling_period, steps, control, observe);
-  for (int c = 0; c < 4; ++c) closeSlip(c, loop.periods * s.sampling_period);
-  summary.video = video.finish();
-  summary.failures = loop.failures;
-  if (summary.status == "ok") summary.status = loop.status();
-  setTimings(loop, summary);
-  summary.max_applied_torque_nm = loop.max_applied_torque;
-  if (n_mean > 0) {
-    summary.mean_vx = sum_vx / n_mean;
-    summary.mean_vy = sum_vy / n_mean;
-    summary.mean_yaw_rate = sum_wz / n_mean;
-  }
-  summary.vx_error_rel = s.vx != 0.0 ? std::abs(summary.mean_vx - s.vx) / std::abs(s.vx) : 0.0;
-  summary.vy_error_rel = s.vy != 0.0 ? std::abs(summary.mean_vy - s.vy) / std::abs(s.vy) : 0.0;
-  summary.yaw_rate_error_rel =
-      s.yaw_rate != 0.0 ? std::abs(summary.mean_yaw_rate - s.yaw_rate) / std::abs(s.yaw_rate) : 0.0;
-  summary.vx_error = std::abs(summary.mean_vx - s.vx);
-  summary.vy_error = std::abs(summary.mean_vy - s.vy);
-  summary.yaw_rate_error = std::abs(summary.mean_yaw_rate - s.yaw_rate);
-  summary.distance_m = (sim.q().head<2>() - q0.head<2>()).norm();
-  const bool velocity_ok =
-      velocityWithinTolerance(s, summary.mean_vx, summary.mean_vy, summary.mean_yaw_rate);
-  // A run without a successful update has shown nothing (docs/experiments.md, "At least one
-  // update").
-  summary.success = summary.updates > 0 && init == SolverStatus::Ok && summary.failures == 0 &&
-                    loop.periods == steps &&
-                    summary.min_base_height_m > s.min_height &&
-                    !summary.base_contact && velocity_ok && summary.lateral_drift_m < s.drift_tol &&
-                    summary.max_slip_m <= s.slip_tol && !(summary.min_plan_contact_margin < -s.cone_tol);
-  return summary;
+  walk.summary().video = video.finish();
+  walk.finish(loop, steps);
+  return walk.summary();
 }
 #else
 WalkSummary runWalk(const WalkSettings&, std::vector<WalkRow>*, std::ostream*) {
