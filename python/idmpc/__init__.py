@@ -44,7 +44,7 @@ def _holding_terms(cls):
 for _cls in (InverseDynamicsOcp, ForwardDynamicsOcp):  # noqa: F405
     _holding_terms(_cls)
 
-for _cls in (HorizonLaw, InverseDynamicsOcpSettings, ForwardDynamicsOcpSettings, CGmresSettings,  # noqa: F405
+for _cls in (HorizonLaw, MpcSolverSettings, InverseDynamicsOcpSettings, ForwardDynamicsOcpSettings, CGmresSettings,  # noqa: F405
              NewtonSettings, NewtonMpcSettings, NmpcSettings):  # noqa: F405
     _keyword_settings(_cls)
 del _cls

@@ -9,6 +9,7 @@
 #include "idmpc/solvers/cgmres_solver.hpp"
 #include "idmpc/solvers/newton_mpc.hpp"
 #include "idmpc/solvers/newton_solver.hpp"
+#include "idmpc/solvers/solver_factory.hpp"
 
 namespace idmpc::python {
 
@@ -160,6 +161,26 @@ void bindSolvers(py::module_& m) {
       .def_property_readonly("solution", [](const NewtonMpc& s) { return ShootingIterate(s.solution()); },
                              "The current iterate (a copy: the solver's own changes at every update).")
       .def("solution_u", [](NewtonMpc& s) { return toArray(s.solutionU()); }, "The solution as the single-shooting U.");
+
+  py::enum_<SolverKind>(m, "SolverKind", "Which MPC solver make_mpc_solver builds (IPOPT: the baseline, not built here).")
+      .value("CGMRES", SolverKind::CGmres)
+      .value("NEWTON", SolverKind::Newton)
+      .value("IPOPT", SolverKind::Ipopt);
+  py::class_<MpcSolverSettings>(m, "MpcSolverSettings", "The solver's kind and each solver's settings.")
+      .def(py::init<>(), "The defaults (C/GMRES).")
+      .def_readwrite("kind", &MpcSolverSettings::kind, "The solver.")
+      .def_readwrite("cgmres", &MpcSolverSettings::cgmres, "Used when kind is CGMRES.")
+      .def_readwrite("newton", &MpcSolverSettings::newton, "Used when kind is NEWTON.")
+      .def_readwrite("threads", &MpcSolverSettings::threads, "The FD multiple-shooting problem's threads (0: all cores).");
+  py::class_<MpcSolverStack>(m, "MpcSolverStack", "A solver and what it owns (make_mpc_solver).")
+      .def_property_readonly("solver", [](MpcSolverStack& s) { return s.solver.get(); },
+                             py::return_value_policy::reference_internal, "The solver (CGmresSolver or NewtonMpc).")
+      .def_property_readonly("problem", [](MpcSolverStack& s) { return s.problem.get(); },
+                             py::return_value_policy::reference_internal, "The multiple-shooting problem (Newton; else None).");
+  m.def("make_mpc_solver",
+        [](OcpProblem& ocp, const MpcSolverSettings& settings) { return makeMpcSolver(ocp, settings); },
+        py::arg("ocp"), py::arg("settings") = MpcSolverSettings{}, py::keep_alive<0, 1>(),
+        "The solver settings.kind for ocp (either formulation); ocp is kept alive with it.");
 
   py::enum_<ControlStatus>(m, "ControlStatus", "How a control update ended; anything but OK came with the safe torque.")
       .value("OK", ControlStatus::Ok)

@@ -190,3 +190,23 @@ except idmpc.Error as e:
 """
     run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
     assert run.returncode == 0, run.stderr
+
+
+def test_the_formulation_and_the_solver_are_two_choices():
+    """make_mpc_solver builds either solver for either formulation; each runs in the one controller."""
+    arm = idmpc.load_model("arm")
+    cost = idmpc.CostSum()
+    cost.add("v", idmpc.VariableResidual(idmpc.KnotVariable.VELOCITY, arm.nv), 1.0)
+    problems = {"id": idmpc.InverseDynamicsOcp(arm, cost, idmpc.CostSum(), idmpc.InverseDynamicsOcpSettings(N=5)),
+                "fd": idmpc.ForwardDynamicsOcp(arm, cost, idmpc.CostSum(), idmpc.ForwardDynamicsOcpSettings(N=5))}
+    x = np.zeros(8)
+    for name, ocp in problems.items():
+        for kind, cls in ((idmpc.SolverKind.CGMRES, idmpc.CGmresSolver), (idmpc.SolverKind.NEWTON, idmpc.NewtonMpc)):
+            stack = idmpc.make_mpc_solver(ocp, idmpc.MpcSolverSettings(kind=kind))
+            assert isinstance(stack, idmpc.MpcSolverStack) and isinstance(stack.solver, cls), (name, kind)
+            assert (stack.problem is None) == (kind == idmpc.SolverKind.CGMRES)
+            controller = idmpc.NmpcController(stack.solver, arm, idmpc.NmpcSettings(torque_limit=np.full(4, np.inf)))
+            assert controller.initialize(0.0, x[:4], x[4:]) == idmpc.SolverStatus.OK, (name, kind)
+            assert controller.update(0.001, x[:4], x[4:]).status == idmpc.ControlStatus.OK, (name, kind)
+    with pytest.raises(idmpc.Error, match="makeIpoptMpc"):
+        idmpc.make_mpc_solver(problems["id"], idmpc.MpcSolverSettings(kind=idmpc.SolverKind.IPOPT))
