@@ -132,12 +132,7 @@ class PlannedTorque {
     double peak = -1.0;
     if (stack_.cgmres) {
       ocp_.residual(t, x_, stack_.cgmres->horizon(t), stack_.cgmres->solution(), F_);
-      const bool fd = s_.formulation == Formulation::ForwardDynamics;
-      for (int i = 0; i < s_.N; ++i) {
-        const StageData& d = fd ? static_cast<ForwardDynamicsOcp&>(ocp_).stageData(i)
-                                : static_cast<InverseDynamicsOcp&>(ocp_).stageData(i);
-        peak = std::max(peak, s_.torque_limit - d.ineq.minCoeff());
-      }
+      for (int i = 0; i < s_.N; ++i) peak = std::max(peak, s_.torque_limit - ocp_.inequalityValues(i).minCoeff());
       return peak;
     }
     ShootingProblem& p = *stack_.problem;

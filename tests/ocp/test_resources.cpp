@@ -134,6 +134,8 @@ TEST(Memory, CGmresRefusesKrylovBasesBeyondWhatTheProcessCanGet) {
       x_next = x;
     }
     const VectorX& appliedTorque(const VectorX& x, const VectorX&) override { return x; }
+    const VectorX& inequalityValues(int) const override { return none_; }
+    VectorX none_;
   } huge;
   EXPECT_EQ(
       expectError([&] { CGmresSolver solver(huge, CGmresSettings{}); },

@@ -188,6 +188,7 @@ class ThrowingProblem final : public OcpProblem {
     inner_.predictState(x, U, h, xh);
   }
   const VectorX& appliedTorque(const VectorX& x, const VectorX& U) override { return inner_.appliedTorque(x, U); }
+  const VectorX& inequalityValues(int i) const override { return inner_.inequalityValues(i); }
   int calls_ = 0;
 
  private:

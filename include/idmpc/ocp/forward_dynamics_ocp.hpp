@@ -52,6 +52,7 @@ class ForwardDynamicsOcp : public OcpProblem {
   const TerminalStage& terminal() const { return terminal_; }
   const ForwardDynamicsOcpSettings& settings() const { return settings_; }
   const StageData& stageData(int i) const { return data_.at(static_cast<size_t>(i)); }
+  const VectorX& inequalityValues(int i) const override { return stageData(i).ineq; }
   int dimX() const override { return model_.nq + model_.nv; }
   int N() const { return N_; }
   int stageSize() const { return stage_size_; }

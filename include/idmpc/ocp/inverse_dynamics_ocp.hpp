@@ -84,6 +84,7 @@ class InverseDynamicsOcp : public OcpProblem {
   /// terms' data. (The rigid-body passes live in per-thread workspaces.)
   const InverseDynamicsStage& stage() const { return stage_; }
   const StageData& stageData(int i) const { return data_.at(static_cast<size_t>(i)); }
+  const VectorX& inequalityValues(int i) const override { return stageData(i).ineq; }
   /// The terminal knot's cost, weighted by terminalWeight(T, terminal_ramp).
   const TerminalStage& terminal() const { return terminal_; }
 

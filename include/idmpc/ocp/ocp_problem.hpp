@@ -20,6 +20,9 @@ class OcpProblem {
   /// The generalized torque (nv) to apply at state x for the solution U: eq. (33) for the
   /// inverse-dynamics formulation, S^T u_0 for the forward one.
   virtual const VectorX& appliedTorque(const VectorX& x, const VectorX& U) = 0;
+  /// The inequality rows g (>= 0 feasible) of stage i at the last residual evaluation, as
+  /// ShootingProblem::inequalityValues gives them for the multiple-shooting problem.
+  virtual const VectorX& inequalityValues(int i) const = 0;
 
  protected:
   /// Throws idmpc::Error naming `problem` and `function` if x or U has the wrong size.
