@@ -100,6 +100,8 @@ idmpc_layer(rbd
     src/rbd/minv.cpp
     src/rbd/configuration.cpp
     src/rbd/urdf.cpp
+    src/rbd/urdf_structure.cpp
+    src/rbd/urdf_checks.cpp
     src/rbd/srdf.cpp
     src/rbd/xml_scan.cpp
     src/rbd/reduced_model.cpp

@@ -1,31 +1,24 @@
 #include "idmpc/rbd/urdf.hpp"
 
-#include "xml_scan.hpp"
-
 #include <algorithm>
-#include <cctype>
 #include <cmath>
-#include <cstdlib>
 #include <limits>
-#include <iostream>
 #include <map>
-#include <set>
-#include <sstream>
 
 #include <Eigen/Eigenvalues>
 #include <console_bridge/console.h>
-#include <tinyxml.h>
 #include <urdf_parser/urdf_parser.h>
 
 #include "idmpc/error.hpp"
-#include "idmpc/rbd/aba.hpp"
-#include "idmpc/rbd/configuration.hpp"
-#include "idmpc/rbd/crba.hpp"
-#include "idmpc/rbd/data.hpp"
-#include "idmpc/rbd/rnea.hpp"
+#include "urdf_checks.hpp"
+#include "urdf_structure.hpp"
+#include "xml_scan.hpp"
 
 namespace idmpc {
 namespace {
+
+using detail::Warnings;
+using detail::XmlJoint;
 
 // Collects what urdfdom reports through console_bridge, so that its reasons reach our message.
 class CapturedLog : public console_bridge::OutputHandler {
@@ -41,242 +34,11 @@ class CapturedLog : public console_bridge::OutputHandler {
   std::string text_;
 };
 
-struct XmlJoint {
-  std::string name, type, parent, child;
-  int line = 0;
-  bool mimic = false;  // has a <mimic> element
-  double mimic_offset = 0.0;
-};
-
-// The structure of the document, read with tinyxml before urdfdom sees it, so that every
-// structural error can name its element and line.
-struct XmlStructure {
-  std::vector<std::string> links;
-  std::vector<XmlJoint> joints;  // document order
-};
-
-// A number attribute, read strictly: the whole text must be one finite number.
-double strictNumber(const char* text, const std::string& where, const std::string& source) {
-  if (text == nullptr) fail("URDF '", source, "': ", where, " is missing");
-  char* end = nullptr;
-  const double x = std::strtod(text, &end);
-  while (end && (*end == ' ' || *end == '\t' || *end == '\n')) ++end;
-  if (end == text || (end && *end != '\0') || !std::isfinite(x)) {
-    fail("URDF '", source, "': ", where, " = '", text, "' is not a finite number");
-  }
-  return x;
-}
-
-// A triple "x y z", read strictly.
-void strictTriple(const char* text, const std::string& where, const std::string& source) {
-  if (text == nullptr) return;  // optional (an origin defaults to zero)
-  std::istringstream in(text);
-  std::string token;
-  int n = 0;
-  while (in >> token) {
-    char* end = nullptr;
-    const double x = std::strtod(token.c_str(), &end);
-    if (end == token.c_str() || *end != '\0' || !std::isfinite(x)) n = -100;
-    ++n;
-  }
-  if (n != 3) fail("URDF '", source, "': ", where, " = '", text, "' is not three finite numbers");
-}
-
-// The inertial of a link, checked before urdfdom reads it (urdfdom zeroes an inertial it
-// cannot parse and only logs it).
-void checkInertialText(const TiXmlElement* link, const std::string& name,
-                       const std::string& source) {
-  const TiXmlElement* in = link->FirstChildElement("inertial");
-  if (in == nullptr) return;
-  const std::string at = "link '" + name + "' <inertial>";
-  // urdfdom reads the first of each and drops the rest without a word.
-  if (in->NextSiblingElement("inertial") != nullptr) {
-    fail("URDF '", source, "': link '", name, "' has a second <inertial> (line ",
-         in->NextSiblingElement("inertial")->Row(), "); a link has one");
-  }
-  for (const char* child : {"mass", "inertia", "origin"}) {
-    const TiXmlElement* first = in->FirstChildElement(child);
-    if (first != nullptr && first->NextSiblingElement(child) != nullptr) {
-      fail("URDF '", source, "': ", at, " has a second <", child, "> (line ",
-           first->NextSiblingElement(child)->Row(), ")");
-    }
-  }
-  const TiXmlElement* mass = in->FirstChildElement("mass");
-  if (mass == nullptr) fail("URDF '", source, "': ", at, " has no <mass>");
-  strictNumber(mass->Attribute("value"), at + " <mass value>", source);
-  const TiXmlElement* inertia = in->FirstChildElement("inertia");
-  if (inertia == nullptr) fail("URDF '", source, "': ", at, " has no <inertia>");
-  for (const char* a : {"ixx", "ixy", "ixz", "iyy", "iyz", "izz"}) {
-    strictNumber(inertia->Attribute(a), at + " <inertia " + a + ">", source);
-  }
-  if (const TiXmlElement* origin = in->FirstChildElement("origin")) {
-    strictTriple(origin->Attribute("xyz"), at + " <origin xyz>", source);
-    strictTriple(origin->Attribute("rpy"), at + " <origin rpy>", source);
-  }
-}
-
-XmlStructure readStructure(const std::string& xml, const UrdfOptions& options,
-                           const std::string& source) {
-  detail::checkXmlMarkup(xml, "URDF '" + source + "'");
-  TiXmlDocument doc;
-  doc.Parse(xml.c_str());
-  if (doc.Error()) {
-    fail("URDF '", source, "': malformed XML at line ", doc.ErrorRow(), ", column ",
-         doc.ErrorCol(), ": ", doc.ErrorDesc());
-  }
-  const TiXmlElement* robot = doc.FirstChildElement("robot");
-  if (robot == nullptr) fail("URDF '", source, "': no <robot> element");
-  XmlStructure s;
-  std::set<std::string> link_names;
-  for (const TiXmlElement* e = robot->FirstChildElement("link"); e;
-       e = e->NextSiblingElement("link")) {
-    const char* name = e->Attribute("name");
-    if (name == nullptr) fail("URDF '", source, "': <link> at line ", e->Row(), " has no name");
-    if (!link_names.insert(name).second) {
-      fail("URDF '", source, "': link '", name, "' is defined twice (line ", e->Row(), ")");
-    }
-    if (std::string(name) == "universe") {
-      fail("URDF '", source, "': link 'universe' (line ", e->Row(), ") has the name of idmpc's "
-           "world frame; rename the link");
-    }
-    checkInertialText(e, name, source);
-    s.links.push_back(name);
-  }
-  if (s.links.empty()) fail("URDF '", source, "': the robot has no <link>");
-  std::set<std::string> joint_names;
-  static const std::set<std::string> kKnown = {"revolute", "continuous", "prismatic",
-                                               "fixed",    "floating",   "planar"};
-  for (const TiXmlElement* e = robot->FirstChildElement("joint"); e;
-       e = e->NextSiblingElement("joint")) {
-    XmlJoint j;
-    j.line = e->Row();
-    const char* name = e->Attribute("name");
-    const char* type = e->Attribute("type");
-    if (name == nullptr) fail("URDF '", source, "': <joint> at line ", j.line, " has no name");
-    j.name = name;
-    if (j.name == "universe" || (j.name == "root_joint" && options.root == RootJoint::FreeFlyer)) {
-      fail("URDF '", source, "': joint '", j.name, "' (line ", j.line, ") has the name idmpc gives ",
-           j.name == "universe" ? "the world frame" : "the free-flyer root joint", "; rename the joint");
-    }
-    if (const TiXmlElement* mimic = e->FirstChildElement("mimic")) {
-      j.mimic = true;
-      if (mimic->Attribute("offset") != nullptr) {
-        j.mimic_offset = strictNumber(mimic->Attribute("offset"),
-                                      "joint '" + j.name + "' <mimic offset>", source);
-      }
-      if (mimic->Attribute("multiplier") != nullptr) {
-        strictNumber(mimic->Attribute("multiplier"), "joint '" + j.name + "' <mimic multiplier>", source);
-      }
-    }
-    if (type == nullptr) fail("URDF '", source, "': joint '", j.name, "' has no type");
-    j.type = type;
-    if (kKnown.count(j.type) == 0) {
-      fail("URDF '", source, "': joint '", j.name, "' has unknown type '", j.type,
-           "' (known: revolute, continuous, prismatic, fixed, floating, planar)");
-    }
-    if (j.type == "floating" || j.type == "planar") {
-      fail("URDF '", source, "': joint '", j.name, "' has type '", j.type,
-           "', which idmpc does not support inside a tree (use a free-flyer root instead)");
-    }
-    const TiXmlElement* p = e->FirstChildElement("parent");
-    const TiXmlElement* c = e->FirstChildElement("child");
-    if (p == nullptr || p->Attribute("link") == nullptr) {
-      fail("URDF '", source, "': joint '", j.name, "' has no <parent link=...>");
-    }
-    if (c == nullptr || c->Attribute("link") == nullptr) {
-      fail("URDF '", source, "': joint '", j.name, "' has no <child link=...>");
-    }
-    j.parent = p->Attribute("link");
-    j.child = c->Attribute("link");
-    if (link_names.count(j.parent) == 0) {
-      fail("URDF '", source, "': joint '", j.name, "' names an unknown parent link '", j.parent,
-           "'");
-    }
-    if (link_names.count(j.child) == 0) {
-      fail("URDF '", source, "': joint '", j.name, "' names an unknown child link '", j.child,
-           "'");
-    }
-    if (!joint_names.insert(j.name).second) {
-      fail("URDF '", source, "': joint '", j.name, "' is defined twice (line ", j.line, ")");
-    }
-    s.joints.push_back(j);
-  }
-  return s;
-}
-
-// The single root link; throws on several roots, two parents or a loop.
-std::string findRoot(const XmlStructure& s, const std::string& source) {
-  std::map<std::string, const XmlJoint*> parent_joint;
-  for (const XmlJoint& j : s.joints) {
-    auto [it, fresh] = parent_joint.emplace(j.child, &j);
-    if (!fresh) {
-      fail("URDF '", source, "': link '", j.child, "' has two parent joints, '", it->second->name,
-           "' and '", j.name, "' (a kinematic loop; idmpc needs a tree)");
-    }
-  }
-  std::vector<std::string> roots;
-  for (const std::string& l : s.links) {
-    if (parent_joint.count(l) == 0) roots.push_back(l);
-  }
-  if (roots.size() > 1) {
-    std::ostringstream os;
-    for (const std::string& r : roots) os << " '" << r << "'";
-    fail("URDF '", source, "': several root links (links without a parent joint):", os.str());
-  }
-  // With one parent per link, a link that cannot reach a root lies on a loop. Each link is
-  // walked once: a walk stops at a link already known to reach a root (O(n) in all).
-  std::set<std::string> reaches_root;
-  for (const std::string& l : s.links) {
-    std::vector<std::string> path;
-    std::set<std::string> on_path;
-    std::string cur = l;
-    while (reaches_root.count(cur) == 0) {
-      if (!on_path.insert(cur).second) {
-        std::ostringstream os;
-        size_t start = 0;
-        while (path[start] != cur) ++start;
-        for (size_t k = start; k < path.size(); ++k) os << (k > start ? " <- " : "") << path[k];
-        os << " <- " << cur;
-        fail("URDF '", source, "': the joints form a kinematic loop: ", os.str());
-      }
-      path.push_back(cur);
-      const auto it = parent_joint.find(cur);
-      if (it == parent_joint.end()) break;  // a root
-      cur = it->second->parent;
-    }
-    reaches_root.insert(path.begin(), path.end());
-  }
-  if (roots.empty()) fail("URDF '", source, "': no root link");
-  return roots.front();
-}
-
 SE3 toSE3(const urdf::Pose& pose) {
   const Quat q(pose.rotation.w, pose.rotation.x, pose.rotation.y, pose.rotation.z);
   return SE3(q.normalized().toRotationMatrix(),
              Vec3(pose.position.x, pose.position.y, pose.position.z));
 }
-
-// What the loader reports as odd but usable: printed once, kept in the model, or an error
-// under UrdfOptions::strict.
-class Warnings {
- public:
-  Warnings(Model& model, const UrdfOptions& options, const std::string& source)
-      : model_(model), options_(options), source_(source) {}
-  template <typename... Args>
-  void add(const Args&... args) {
-    std::ostringstream os;
-    os << "URDF '" << source_ << "': ";
-    detail::appendAll(os, args...);
-    if (options_.strict) fail(os.str(), " (strict: warnings are errors)");
-    if (options_.print_warnings) std::cerr << "idmpc: warning: " << os.str() << "\n";
-    model_.load_warnings.push_back(os.str());
-  }
-
- private:
-  Model& model_;
-  const UrdfOptions& options_;
-  const std::string& source_;
-};
 
 // Mass below which a link is reported as tiny (a dummy link: docs/conventions.md, "Models and
 // URDF").
@@ -287,7 +49,7 @@ constexpr double kMinMass = 1e-15, kMaxMass = 1e12, kMaxLength = 1e6;
 // The link's inertia in its own frame. A negative or non-finite mass is an error; what is odd
 // but usable is a warning: a mass under kTinyMass, a massless link with a rotational inertia
 // (kept as it is), principal moments that violate the triangle inequality or are negative
-// (the merged body is checked after merging, in checkMergedInertias).
+// (the merged body is checked after merging, in checkMergedInertias of urdf_checks.cpp).
 Inertia linkInertia(const urdf::Link& link, const std::string& source, Warnings& warnings) {
   if (!link.inertial) return Inertia::Zero();
   const urdf::Inertial& in = *link.inertial;
@@ -484,127 +246,6 @@ void addJoint(Loader& L, const XmlJoint& xj) {
   L.link_body[xj.child] = {b, SE3::Identity()};
 }
 
-// Each moving body, with every link merged into it, must have a positive semi-definite
-// rotational inertia about its centre of mass (docs/conventions.md, "Models and URDF").
-void checkMergedInertias(const Loader& L) {
-  const Model& model = L.model;
-  for (int i = 1; i < model.nbodies; ++i) {
-    const Mat3 Ic = model.inertias[i].inertiaAboutCom();
-    const Eigen::SelfAdjointEigenSolver<Mat3> eig(Ic);
-    const Vec3 l = eig.eigenvalues();
-    const double scale = model.inertias[i].I.cwiseAbs().maxCoeff();
-    if (l[0] < -1e-10 * scale) {
-      std::ostringstream links;
-      for (const std::string& name : L.body_links[i - 1]) links << " '" << name << "'";
-      fail("URDF '", L.source, "': the moving body '", model.body_names[i], "' (joint '",
-           model.joint_names[i], "'; links", links.str(), ") has mass ", model.inertias[i].m,
-           " and a rotational inertia that is not positive semi-definite (principal moments ",
-           l.transpose(), ")");
-    }
-  }
-}
-
-// Every moving body must carry inertia (a mass, or a massless link's rotational inertia)
-// somewhere in its subtree, else M is singular. Bodies come after their parents, so one
-// backward sweep sums the subtrees (O(n)).
-void checkSubtreeMasses(const Model& model, const std::string& source) {
-  std::vector<double> subtree_mass(static_cast<size_t>(model.nbodies), 0.0);
-  for (int i = model.nbodies - 1; i > 0; --i) {
-    subtree_mass[i] += model.inertias[i].m + model.inertias[i].I.cwiseAbs().sum();
-    subtree_mass[model.parents[i]] += subtree_mass[i];
-    if (!(subtree_mass[i] > 0.0)) {
-      fail("URDF '", source, "': the moving body '", model.body_names[i], "' (joint '",
-           model.joint_names[i], "') and its subtree have no mass; the mass matrix would be singular");
-    }
-  }
-}
-
-// The mass matrix must be positive definite, which a mass in every moving subtree does not
-// ensure: a free-flyer root without inertia of its own carrying one revolute child, or a
-// massless link between two coaxial joints, leaves a direction of motion without inertia.
-// The articulated-body pass of ABA (Featherstone, Rigid Body Dynamics Algorithms, sec. 7.3)
-// at the neutral configuration finds it in O(n): D_i = S_i^T IA_i S_i of every 1-dof joint
-// must be positive relative to the composite inertia S_i^T IC_i S_i it is bounded by, and the
-// free-flyer's 6x6 IA must be positive definite. Spatial vectors are linear first; a child's
-// 6x6 inertia I enters its parent's frame as X I X^T with X = [[R, 0], [[p]x R, R]] (the
-// force transform of liMi = (R, p)); at the neutral configuration liMi is the joint placement.
-void checkMassMatrix(const Model& model, const std::string& source) {
-  constexpr double kRelative = 1e-10;
-  const size_t n = static_cast<size_t>(model.nbodies);
-  std::vector<Mat6> IA(n, Mat6::Zero()), IC(n, Mat6::Zero());
-  for (size_t i = 1; i < n; ++i) IA[i] = IC[i] = model.inertias[i].matrix();
-  for (int i = model.nbodies - 1; i > 0; --i) {
-    const JointModel& j = model.joints[i];
-    const int p = model.parents[i];
-    if (j.nv == 1) {
-      const Vec6 S = model.motion_subspace.col(j.idx_v);
-      const Vec6 U = IA[i] * S;
-      const double D = S.dot(U);
-      const double bound = S.dot(IC[i] * S);
-      if (!(D > kRelative * bound)) {
-        fail("URDF '", source, "': joint '", model.joint_names[i], "' (link '", model.body_names[i],
-             "') moves no inertia of its own along its axis (articulated inertia ", D,
-             " of at most ", bound, "), so the mass matrix is singular; a link without "
-             "<inertial> between two joints of the same axis does this");
-      }
-      if (p > 0) {
-        const Mat6 Ia = IA[i] - U * U.transpose() / D;
-        const SE3& X = model.joint_placements[i];
-        Mat6 F = Mat6::Zero();
-        F.topLeftCorner<3, 3>() = X.R;
-        F.bottomRightCorner<3, 3>() = X.R;
-        Mat3 P;
-        P << 0, -X.p.z(), X.p.y(), X.p.z(), 0, -X.p.x(), -X.p.y(), X.p.x(), 0;
-        F.bottomLeftCorner<3, 3>() = P * X.R;
-        IA[p] += F * Ia * F.transpose();
-        IC[p] += F * IC[i] * F.transpose();
-      }
-    } else {
-      const Eigen::SelfAdjointEigenSolver<Mat6> eig(IA[i], Eigen::EigenvaluesOnly);
-      const auto l = eig.eigenvalues();  // ascending
-      if (!(l[0] > kRelative * l[5])) {
-        fail("URDF '", source, "': the free-flyer root link '", model.body_names[i],
-             "' and what it carries have no inertia in some direction of motion (smallest "
-             "articulated inertia ", l[0], " of ", l[5], "), so the mass matrix is singular; "
-             "give the root link an <inertial> or fix a link with one to it");
-      }
-    }
-  }
-}
-
-// The dynamics at the neutral configuration, at rest, must be finite, with a positive
-// definite M: huge or denormal numbers pass every check above and still make CRBA or ABA
-// overflow (a mass of 1e308, a joint origin at 1e308, a mass of 1e-320). The message names
-// the extreme values of the file, one of which is the cause.
-void checkNeutralDynamics(const Model& model, const std::string& source) {
-  Data data(model);
-  const VectorX q = neutralConfiguration(model);
-  const VectorX zero = VectorX::Zero(model.nv);
-  const char* failed = nullptr;
-  if (!rnea(model, data, q, zero, zero).allFinite()) {
-    failed = "the gravity torque (RNEA) is not finite";
-  } else if (!crba(model, data, q).allFinite()) {
-    failed = "the mass matrix (CRBA) is not finite";
-  } else if (Eigen::LLT<MatrixX>(data.M.selfadjointView<Eigen::Upper>()).info() != Eigen::Success) {
-    failed = "the mass matrix (CRBA) is not positive definite";
-  } else if (!aba(model, data, q, zero, zero).allFinite()) {
-    failed = "the free fall acceleration (ABA) is not finite";
-  }
-  if (failed == nullptr) return;
-  int heaviest = 1, lightest = 1, farthest = 1;
-  for (int i = 1; i < model.nbodies; ++i) {
-    const double m = model.inertias[i].m;
-    if (m > model.inertias[heaviest].m) heaviest = i;
-    if (m > 0.0 && (model.inertias[lightest].m <= 0.0 || m < model.inertias[lightest].m)) lightest = i;
-    if (model.joint_placements[i].p.norm() > model.joint_placements[farthest].p.norm()) farthest = i;
-  }
-  fail("URDF '", source, "': at the neutral configuration ", failed, "; the file's extreme values: "
-       "the heaviest body '", model.body_names[heaviest], "' has ", model.inertias[heaviest].m,
-       " kg, the lightest '", model.body_names[lightest], "' ", model.inertias[lightest].m,
-       " kg, and joint '", model.joint_names[farthest], "' is placed ",
-       model.joint_placements[farthest].p.norm(), " m from its parent");
-}
-
 }  // namespace
 
 Model loadUrdfFromString(const std::string& xml, const UrdfOptions& options,
@@ -613,8 +254,8 @@ Model loadUrdfFromString(const std::string& xml, const UrdfOptions& options,
     fail("URDF '", source, "' has ", xml.size(), " bytes, more than the ", kMaxUrdfBytes,
          " the loader reads");
   }
-  const XmlStructure s = readStructure(xml, options, source);
-  const std::string root = findRoot(s, source);
+  const detail::XmlStructure s = detail::readStructure(xml, options, source);
+  const std::string root = detail::findRoot(s, source);
   std::string urdfdom_log;
   const urdf::ModelInterfaceSharedPtr urdf_model = parseWithUrdfdom(xml, source, urdfdom_log);
 
@@ -642,10 +283,7 @@ Model loadUrdfFromString(const std::string& xml, const UrdfOptions& options,
     pushChildren(xj.child);
   }
 
-  checkMergedInertias(loader);
-  checkSubtreeMasses(model, source);
-  checkMassMatrix(model, source);
-  checkNeutralDynamics(model, source);
+  detail::checkLoadedModel(model, loader.body_links, source);
   for (const std::string& name : options.passive_joints) {
     if (!model.hasJoint(name)) {
       fail("URDF '", source, "': passive joint '", name, "' is not a moving joint of the model");
