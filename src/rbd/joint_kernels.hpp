@@ -75,6 +75,14 @@ inline SE3 bodyPlacement(const JointModel& j, const SE3& parentMjoint, const dou
   return parentMjoint;
 }
 
+/// X_J(q) of a 1-dof joint (revolute or prismatic) about or along the unit axis, with Eigen's
+/// AngleAxis: for the model builders (a locked mimic joint of a URDF, lockJoints), which place
+/// frames once; the sweeps use bodyPlacement.
+inline SE3 jointTransform(JointKind kind, const Vec3& axis, double q) {
+  if (kind == JointKind::Prismatic) return SE3(Mat3::Identity(), q * axis);
+  return SE3(Eigen::AngleAxisd(q, axis).toRotationMatrix(), Vec3::Zero());
+}
+
 /// S qd for the joint's velocity components.
 inline Motion jointMotion(const JointModel& j, const double* v) {
   switch (j.kind) {

@@ -3,15 +3,10 @@
 #include <set>
 
 #include "idmpc/error.hpp"
+#include "joint_kernels.hpp"
 
 namespace idmpc {
 namespace {
-
-// The motion of 1-dof joint j at position q, in its own frame.
-SE3 jointMotion(const JointModel& j, double q) {
-  if (j.kind == JointKind::Prismatic) return SE3(Mat3::Identity(), q * j.axis);
-  return SE3(Eigen::AngleAxisd(q, j.axis).toRotationMatrix(), Vec3::Zero());
-}
 
 // Whether frame f is one addBody makes for body b (its joint or its link).
 bool isBodyFrame(const Model& model, const Frame& f) {
@@ -62,7 +57,7 @@ Model lockJoints(const Model& model, const std::vector<std::string>& joint_names
       continue;
     }
     new_body[i] = new_body[p];
-    nbMb[i] = nbMj * jointMotion(j, q_reference[j.idx_q]);
+    nbMb[i] = nbMj * kernels::jointTransform(j.kind, j.axis, q_reference[j.idx_q]);
     // Mass fixed to the world plays no role in the dynamics.
     if (new_body[i] != 0) reduced.appendInertia(new_body[i], model.inertias[i].transformedBy(nbMb[i]));
     // The joint frame moves with the joint (liMi = placement * X_J(q)): it is fixed at the locked q.

@@ -10,6 +10,7 @@
 #include <urdf_parser/urdf_parser.h>
 
 #include "idmpc/error.hpp"
+#include "joint_kernels.hpp"
 #include "urdf_checks.hpp"
 #include "urdf_structure.hpp"
 #include "xml_scan.hpp"
@@ -193,12 +194,6 @@ double mimicReference(const XmlJoint& xj, const urdf::Joint& joint) {
   return q;
 }
 
-// The joint's own motion at position q, for a 1-dof joint about or along a unit axis.
-SE3 jointMotion(const std::string& type, const Vec3& axis, double q) {
-  if (type == "prismatic") return SE3(Mat3::Identity(), q * axis);
-  return SE3(Eigen::AngleAxisd(q, axis).toRotationMatrix(), Vec3::Zero());
-}
-
 // One joint and its child link: a fixed (or locked mimic) joint merges the child into the
 // parent body (docs/conventions.md, "Models and URDF"), a moving one adds a body.
 void addJoint(Loader& L, const XmlJoint& xj) {
@@ -214,6 +209,7 @@ void addJoint(Loader& L, const XmlJoint& xj) {
   const Inertia Y = linkInertia(*child, L.source, L.warnings);
   const Vec3 axis(joint->axis.x, joint->axis.y, joint->axis.z);
   const bool moving = xj.type != "fixed";
+  const JointKind kind = xj.type == "prismatic" ? JointKind::Prismatic : JointKind::Revolute;
   if (moving && !(axis.norm() > 1e-9)) {
     fail("URDF '", L.source, "': joint '", xj.name, "' has a zero axis");
   }
@@ -224,7 +220,7 @@ void addJoint(Loader& L, const XmlJoint& xj) {
     const double q = mimicReference(xj, *joint);
     L.warnings.add("joint '", xj.name, "' mimics another joint: it is locked at q = ", q,
                    " (UrdfOptions::mimic = Independent keeps it as a joint)");
-    bMj = bMj * jointMotion(xj.type, axis.normalized(), q);
+    bMj = bMj * kernels::jointTransform(kind, axis.normalized(), q);
   }
   if (!moving || locked) {
     if (parent_body == 0 && L.options.root == RootJoint::Fixed) {
@@ -238,7 +234,6 @@ void addJoint(Loader& L, const XmlJoint& xj) {
     L.link_body[xj.child] = {parent_body, bMj};
     return;
   }
-  const JointKind kind = xj.type == "prismatic" ? JointKind::Prismatic : JointKind::Revolute;
   const int b = model.addBody(parent_body, kind, axis, bMj, Y, xj.name, xj.child);
   L.body_links.push_back({xj.child});
   if (joint->limits) setJointLimits(model, xj, *joint->limits, L.source);
