@@ -153,7 +153,52 @@ void pointForceCorrections(const Model& model, Data& data, const std::vector<Fra
 
 // The subtree operators Bc and Wc have zero left columns (above): their products read the
 // right three columns, on the angular part of the motion (D_c.w, S_c.w), and their transposed
-// products give a pure moment.
+// products give a pure moment. Those columns of body k's Bc and Wc as 3x3 blocks, the rows of
+// the force (Bf, Wf) and of the moment (Bn, Wn).
+struct SubtreeBlocks {
+  const Mat6& Bc;
+  const Mat6& Wc;
+  auto Bf() const { return Bc.topRightCorner<3, 3>(); }
+  auto Bn() const { return Bc.bottomRightCorner<3, 3>(); }
+  auto Wf() const { return Wc.topRightCorner<3, 3>(); }
+  auto Wn() const { return Wc.bottomRightCorner<3, 3>(); }
+};
+
+// Row r of joint k, in the columns of k and of its ancestors: yr = Ycrb_k S_r, and Bc^T S_r
+// (Wc^T S_r) a pure moment br (wr).
+IDMPC_ALWAYS_INLINE void jointRow(const Model& model, Data& data, int k, int r, const Force& yr,
+                                  const SubtreeBlocks& O, bool with_point_forces) {
+  const auto Srv = data.J.col(r).head<3>();
+  const auto Srw = data.J.col(r).tail<3>();
+  Vec3 br = O.Bf().transpose() * Srv;
+  br.noalias() += O.Bn().transpose() * Srw;
+  Vec3 wr = Vec3::Zero();
+  if (with_point_forces) {
+    wr.noalias() = O.Wf().transpose() * Srv;
+    wr.noalias() += O.Wn().transpose() * Srw;
+  }
+  for (int j = k; j > 0; j = model.parents[j]) {
+    const JointModel& jj = model.joints[j];
+    for (int c = jj.idx_v; c < jj.idx_v + jj.nv; ++c) {
+      const auto Sv = data.J.col(c).head<3>();
+      const auto Sw = data.J.col(c).tail<3>();
+      double dq = yr.f.dot(data.dAdq.col(c).head<3>()) + yr.n.dot(data.dAdq.col(c).tail<3>()) +
+                  br.dot(data.dVdq.col(c).tail<3>());
+      if (with_point_forces) dq += wr.dot(Sw);
+      data.dtau_dq(r, c) = dq;
+      data.dtau_dv(r, c) =
+          yr.f.dot(data.dAdv.col(c).head<3>()) + yr.n.dot(data.dAdv.col(c).tail<3>()) + br.dot(Sw);
+      if (j == k) data.M(r, c) = yr.f.dot(Sv) + yr.n.dot(Sw);
+    }
+  }
+}
+
+// The backward pass of the derivatives: dtau/dq, dtau/dv and M, body k from the leaves up, with
+// the sums Ycrb, Bc (and Wc) over its subtree. The sums stay forces (linear and angular halves)
+// and the dots are taken half by half: 6-vectors assembled from two halves and then read as
+// packets stall on store forwarding. (The rows of k are a function of their own; the columns of
+// k stay here: in a function of their own, GCC fuses their products into FMAs differently and
+// the results change in the last bit.)
 IDMPC_FLATTEN void derivativesBackward(const Model& model, Data& data, bool with_point_forces) {
   data.dtau_dq.setZero();
   data.dtau_dv.setZero();
@@ -162,30 +207,25 @@ IDMPC_FLATTEN void derivativesBackward(const Model& model, Data& data, bool with
     data.Ycrb[i] = data.oY[i];
     bodyVelocityOperator(data.oY[i], data.ov[i], data.oh[i], data.oBc[i]);
   }
-  // The sums stay forces (linear and angular halves) and the dots are taken half by half:
-  // 6-vectors assembled from two halves and then read as packets stall on store forwarding.
   for (int k = model.nbodies - 1; k > 0; --k) {
     const JointModel& jk = model.joints[k];
     const Inertia& Yc = data.Ycrb[k];
-    const auto Bf = data.oBc[k].topRightCorner<3, 3>();
-    const auto Bn = data.oBc[k].bottomRightCorner<3, 3>();
-    const auto Wf = data.oWc[k].topRightCorner<3, 3>();
-    const auto Wn = data.oWc[k].bottomRightCorner<3, 3>();
+    const SubtreeBlocks O{data.oBc[k], data.oWc[k]};
     // Columns of k, rows of the strict ancestors. M is symmetric: M(c, r) = M(r, c) there.
     Force gam[6];  // Ycrb_k S_c per column of k (a joint has at most 6)
     for (int c = jk.idx_v; c < jk.idx_v + jk.nv; ++c) {
       const Motion S(data.J.col(c));
       const Vec3 Dw = data.dVdq.col(c).tail<3>();
       Force Phi = Yc * Motion(data.dAdq.col(c)) + crossDual(S, data.oF[k]);
-      Phi.f.noalias() += Bf * Dw;
-      Phi.n.noalias() += Bn * Dw;
+      Phi.f.noalias() += O.Bf() * Dw;
+      Phi.n.noalias() += O.Bn() * Dw;
       if (with_point_forces) {
-        Phi.f.noalias() += Wf * S.w;
-        Phi.n.noalias() += Wn * S.w;
+        Phi.f.noalias() += O.Wf() * S.w;
+        Phi.n.noalias() += O.Wn() * S.w;
       }
       Force Psi = Yc * Motion(data.dAdv.col(c));
-      Psi.f.noalias() += Bf * S.w;
-      Psi.n.noalias() += Bn * S.w;
+      Psi.f.noalias() += O.Bf() * S.w;
+      Psi.n.noalias() += O.Bn() * S.w;
       const Force& Gam = gam[c - jk.idx_v] = Yc * S;
       for (int j = model.parents[k]; j > 0; j = model.parents[j]) {
         const JointModel& jj = model.joints[j];
@@ -198,33 +238,8 @@ IDMPC_FLATTEN void derivativesBackward(const Model& model, Data& data, bool with
         }
       }
     }
-    // Rows of k, columns of k and of its ancestors; y_r = Ycrb_k S_r is gam of column r, and
-    // Bc^T S_r (Wc^T S_r) a pure moment br (wr).
     for (int r = jk.idx_v; r < jk.idx_v + jk.nv; ++r) {
-      const Force& yr = gam[r - jk.idx_v];
-      const auto Srv = data.J.col(r).head<3>();
-      const auto Srw = data.J.col(r).tail<3>();
-      Vec3 br = Bf.transpose() * Srv;
-      br.noalias() += Bn.transpose() * Srw;
-      Vec3 wr = Vec3::Zero();
-      if (with_point_forces) {
-        wr.noalias() = Wf.transpose() * Srv;
-        wr.noalias() += Wn.transpose() * Srw;
-      }
-      for (int j = k; j > 0; j = model.parents[j]) {
-        const JointModel& jj = model.joints[j];
-        for (int c = jj.idx_v; c < jj.idx_v + jj.nv; ++c) {
-          const auto Sv = data.J.col(c).head<3>();
-          const auto Sw = data.J.col(c).tail<3>();
-          double dq = yr.f.dot(data.dAdq.col(c).head<3>()) + yr.n.dot(data.dAdq.col(c).tail<3>()) +
-                      br.dot(data.dVdq.col(c).tail<3>());
-          if (with_point_forces) dq += wr.dot(Sw);
-          data.dtau_dq(r, c) = dq;
-          data.dtau_dv(r, c) =
-              yr.f.dot(data.dAdv.col(c).head<3>()) + yr.n.dot(data.dAdv.col(c).tail<3>()) + br.dot(Sw);
-          if (j == k) data.M(r, c) = yr.f.dot(Sv) + yr.n.dot(Sw);
-        }
-      }
+      jointRow(model, data, k, r, gam[r - jk.idx_v], O, with_point_forces);
     }
     const int p = model.parents[k];
     if (p > 0) {
