@@ -306,11 +306,9 @@ void writeBody(std::ostream& os,
   os << pad << "</body>\n";
 }
 
-}  // namespace
-
-std::string generateMjcf(const Model& model, const MjcfOptions& options) {
-  checkOptions(options);
-  checkModel(model);
+// The bodies' children and feet, checked (each foot on a moving body, once, and not named as
+// the floor), and the bodies' inertials.
+Tree makeTree(const Model& model, const MjcfOptions& options) {
   Tree tree;
   tree.children.resize(model.nbodies);
   tree.feet.resize(model.nbodies);
@@ -334,6 +332,36 @@ std::string generateMjcf(const Model& model, const MjcfOptions& options) {
     tree.feet[f.body].push_back(static_cast<int>(k));
   }
   tree.inertials = inertials(model);
+  return tree;
+}
+
+// A motor for every actuated 1-dof joint, limited to its effort limit when it has one.
+void writeActuators(std::ostream& os, const Model& model) {
+  std::ostringstream motors;
+  for (int i = 1; i < model.nbodies; ++i) {
+    const JointModel& j = model.joints[i];
+    if (j.nv != 1 || model.passive_v[j.idx_v]) continue;
+    const std::string name = escaped(model.joint_names[i]);
+    const double effort = model.effort_limit[j.idx_v];
+    motors << "    <motor name=\"" << name << "\" joint=\"" << name << "\" gear=\"1\"";
+    if (effort > 0.0 && std::isfinite(effort)) {
+      const std::string range = number(-effort) + " " + number(effort);
+      motors << " ctrllimited=\"true\" ctrlrange=\"" << range << "\" forcelimited=\"true\" "
+             << "forcerange=\"" << range << "\"";
+    } else {
+      motors << " ctrllimited=\"false\" forcelimited=\"false\"";
+    }
+    motors << "/>\n";
+  }
+  if (!motors.str().empty()) os << "  <actuator>\n" << motors.str() << "  </actuator>\n";
+}
+
+}  // namespace
+
+std::string generateMjcf(const Model& model, const MjcfOptions& options) {
+  checkOptions(options);
+  checkModel(model);
+  const Tree tree = makeTree(model, options);
 
   std::ostringstream os;
   os << "<!-- Written by idmpc::generateMjcf from an idmpc Model (docs/conventions.md,\n"
@@ -352,23 +380,7 @@ std::string generateMjcf(const Model& model, const MjcfOptions& options) {
   for (const int c : tree.children[0]) writeBody(os, model, options, tree, c, 2);
   os << "  </worldbody>\n";
 
-  std::ostringstream motors;
-  for (int i = 1; i < model.nbodies; ++i) {
-    const JointModel& j = model.joints[i];
-    if (j.nv != 1 || model.passive_v[j.idx_v]) continue;
-    const std::string name = escaped(model.joint_names[i]);
-    const double effort = model.effort_limit[j.idx_v];
-    motors << "    <motor name=\"" << name << "\" joint=\"" << name << "\" gear=\"1\"";
-    if (effort > 0.0 && std::isfinite(effort)) {
-      const std::string range = number(-effort) + " " + number(effort);
-      motors << " ctrllimited=\"true\" ctrlrange=\"" << range << "\" forcelimited=\"true\" "
-             << "forcerange=\"" << range << "\"";
-    } else {
-      motors << " ctrllimited=\"false\" forcelimited=\"false\"";
-    }
-    motors << "/>\n";
-  }
-  if (!motors.str().empty()) os << "  <actuator>\n" << motors.str() << "  </actuator>\n";
+  writeActuators(os, model);
   os << "</mujoco>\n";
   return os.str();
 }
