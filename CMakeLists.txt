@@ -183,7 +183,7 @@ find_package(nlohmann_json 3 REQUIRED)
 idmpc_layer(experiments
   SOURCES src/experiments/statistics.cpp src/experiments/closed_loop.cpp src/experiments/settings_checks.cpp src/experiments/chain_problem.cpp
           src/experiments/swingup_experiment.cpp src/experiments/sweep_experiment.cpp
-          src/experiments/twist_experiment.cpp src/experiments/walk_output.cpp src/experiments/settings_tables.cpp
+          src/experiments/twist_experiment.cpp src/experiments/twist_problem.cpp src/experiments/walk_output.cpp src/experiments/settings_tables.cpp
           src/experiments/solver_choice.cpp
           src/experiments/video_recording.cpp
           src/experiments/walk_experiment.cpp

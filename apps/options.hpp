@@ -98,8 +98,9 @@ class OptionTable {
     }
   }
 
-  /// Applies the --config file, if one was given, then sets the choices of addSettings. Throws idmpc::Error for an unreadable or
-  /// oversized file and for everything applyConfigText refuses.
+  /// Applies the --config file, if one was given, then sets the choices of addSettings.
+  /// Throws idmpc::Error for an unreadable or oversized file and for everything
+  /// applyConfigText refuses.
   void applyConfig() const;
 
   /// Applies config text; `source` names it in messages (the file name). Throws idmpc::Error

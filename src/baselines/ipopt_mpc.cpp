@@ -52,7 +52,9 @@ SolverStatus IpoptMpc::update(double t, const VectorX& x) {
 }
 
 const VectorX& IpoptMpc::appliedTorque(const VectorX&, double delay) {
-  if (delay != 0.0) fail("IpoptMpc::appliedTorque: the Ipopt baseline has no delay compensation (eq. 34); got ", delay, " s");
+  if (delay != 0.0) {
+    fail("IpoptMpc::appliedTorque: the Ipopt baseline has no delay compensation (eq. 34); got ", delay, " s");
+  }
   return tau_;
 }
 

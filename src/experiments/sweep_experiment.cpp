@@ -61,7 +61,8 @@ SweepCell runCell(const SweepSettings& s, int nj, int np, const std::string& kin
       makeChainProblem(model, qref, {s.N, s.Qq, s.Qv, s.Qa, s.R, fd, s.derivatives_vjp});
   const VectorX v0 = VectorX::Zero(model.nv);
   SweepCell cell;
-  const ExperimentSolver es{newton ? SolverKind::Newton : SolverKind::CGmres, s.sampling_period, s.Tf, s.alpha, s.h, s.kmax};
+  const ExperimentSolver es{newton ? SolverKind::Newton : SolverKind::CGmres, s.sampling_period, s.Tf, s.alpha,
+                            s.h, s.kmax};
   const MpcSolverStack stack = makeMpcSolver(*ocp, experimentSolverSettings(es));
   NmpcController controller(*stack.solver, model);
   // From U = 0 for C/GMRES, the state held for Newton: each solver's own guess.
